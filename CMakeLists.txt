@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(mapfw VERSION 0.1.0 LANGUAGES CXX)
+
+# mapfw: learning-based multi-agent path finding (MAPF-World), see README.md and docs/.
+# Layers (SPEC §2), each depending only on the ones listed before it:
+#   core -> solvers -> tokens -> model -> train (optional, libtorch) -> osm (libosmium)
+#   -> eval -> storage/server/worker/client (the service) -> app (the `mapfw` binary)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MAPFW_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(MAPFW_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# The "lean" build holds only the layers that need nothing but a C++20 compiler and
+# Eigen (core, solvers, tokens, model): it is what an accelerator machine without a
+# package registry can build.
+option(MAPFW_LEAN "Build only the std/Eigen layers (no service, no app)" OFF)
+
+find_package(Threads REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# Every layer folder with a CMakeLists.txt is added in dependency order.
+set(MAPFW_LAYERS core solvers tokens model train osm eval proto storage server worker client app)
+if(MAPFW_LEAN)
+  set(MAPFW_LAYERS core solvers tokens model train)
+endif()
+foreach(layer IN LISTS MAPFW_LAYERS)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt")
+    add_subdirectory(${layer})
+  endif()
+endforeach()
+
+if(MAPFW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MAPFW_BUILD_BENCH AND NOT MAPFW_LEAN)
+  add_subdirectory(bench)
+endif()

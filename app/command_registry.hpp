@@ -1,0 +1,28 @@
+#pragma once
+// Subcommands register themselves at static-initialisation time:
+//   static const bool registered = mapfw::app::register_command({"solve", "...", setup_fn, order});
+// `setup` adds the CLI11 subcommand (options and callback) to the root app.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace mapfw::app {
+
+struct CommandSpec {
+  std::string name;
+  std::function<void(CLI::App& root)> setup;
+  int order = 100;  // position in `mapfw --help`
+};
+
+bool register_command(CommandSpec spec);
+std::vector<CommandSpec>& registered_commands();
+
+// Thrown by a command to end with a message and a non-zero exit code.
+struct CommandFailed : std::runtime_error {
+  explicit CommandFailed(const std::string& message, int code = 1) : std::runtime_error(message), exit_code(code) {}
+  int exit_code;
+};
+
+}  // namespace mapfw::app

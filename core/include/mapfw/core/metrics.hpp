@@ -1,0 +1,25 @@
+#pragma once
+// Episode metrics with the POGEMA benchmark's definitions (SPEC §3) and their
+// aggregation over a suite (mean and 95% confidence interval).
+#include <vector>
+
+namespace mapfw {
+
+struct EpisodeMetrics {
+  double csr = 0.0;    // 1 iff every agent is on its goal at the end
+  double isr = 0.0;    // fraction of agents on their goal at the end ("finish": ever reached)
+  long soc = 0;        // sum over agents of the step after which it stayed on its goal; failed = steps
+  int makespan = 0;    // max of the same
+  int steps = 0;       // steps taken
+  double wall_ms = 0;  // wall time of the episode, including the policy
+};
+
+struct Summary {
+  double mean = 0.0;
+  double ci95 = 0.0;  // half-width: 1.96 * sample sd / sqrt(n) (0 for n < 2)
+  int n = 0;
+};
+
+Summary summarize(const std::vector<double>& values);
+
+}  // namespace mapfw

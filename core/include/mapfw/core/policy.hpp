@@ -1,0 +1,59 @@
+#pragma once
+// The interface every decentralised (step-wise) solver implements, and the
+// episode loops that drive it. A Policy acts for all agents of one episode; a
+// BatchPolicy acts for several episodes at once so that a learned model can put
+// every agent of every episode into one forward pass.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mapfw/core/metrics.hpp"
+#include "mapfw/core/simulator.hpp"
+
+namespace mapfw {
+
+class Policy {
+ public:
+  virtual ~Policy() = default;
+  // Called once before the first step of an episode.
+  virtual void reset(const Simulator& sim, uint64_t seed) = 0;
+  // Fills one action per agent for the current state of `sim`.
+  virtual void act(const Simulator& sim, std::vector<Action>& actions) = 0;
+};
+
+class BatchPolicy {
+ public:
+  virtual ~BatchPolicy() = default;
+  // Starts a batch of episodes; seeds[i] belongs to sims[i].
+  virtual void reset(std::span<const Simulator* const> sims, std::span<const uint64_t> seeds) = 0;
+  // Acts for the episodes in `slots` (indices into the batch given to reset),
+  // all of them not done; actions[k] is for slots[k].
+  virtual void act(std::span<const Simulator* const> sims, std::span<const int> slots,
+                   std::span<std::vector<Action>> actions) = 0;
+};
+
+using PolicyFactory = std::function<std::unique_ptr<Policy>()>;
+
+// Adapts a per-episode policy to the batch interface (one Policy per episode).
+class PerEpisodeBatch final : public BatchPolicy {
+ public:
+  explicit PerEpisodeBatch(PolicyFactory factory) : factory_(std::move(factory)) {}
+  void reset(std::span<const Simulator* const> sims, std::span<const uint64_t> seeds) override;
+  void act(std::span<const Simulator* const> sims, std::span<const int> slots,
+           std::span<std::vector<Action>> actions) override;
+
+ private:
+  PolicyFactory factory_;
+  std::vector<std::unique_ptr<Policy>> policies_;
+};
+
+// Runs one episode to its end; fills wall_ms.
+EpisodeMetrics run_episode(Simulator& sim, Policy& policy, uint64_t seed);
+// Runs several episodes in lock-step until each is done; metrics in input order.
+std::vector<EpisodeMetrics> run_episodes(std::vector<Simulator>& sims, BatchPolicy& policy,
+                                         std::span<const uint64_t> seeds);
+
+}  // namespace mapfw

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# mapfw set-up: installs missing Debian packages, builds, then either runs the
+# main job (`run`) or the test suite (`test`). Safe to re-run: apt-get is only
+# called when a package is missing.
+#   scripts/setup.sh run    # build + small embedded evaluation, prints a success-rate table
+#   scripts/setup.sh test   # build + every CTest suite
+set -euo pipefail
+mode="${1:-run}"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$here"
+
+# One list of what the project needs from Debian (layer in the comment).
+packages=(
+  cmake g++ ninja-build pkg-config git                      # build
+  libgtest-dev libgmock-dev libbenchmark-dev                # tests, benchmarks
+  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev  # app
+  libeigen3-dev                                             # model
+  libtorch-dev libopenblas0-pthread                         # train (libtorch CPU)
+  libosmium2-dev libprotozero-dev libbz2-dev libexpat1-dev zlib1g-dev libpng-dev  # osm
+  libsqlite3-dev sqlite3 libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
+  prometheus-cpp-dev                                        # service
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  "${sudo_cmd[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+build_dir="${MAPFW_BUILD_DIR:-build}"
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build_dir" -j"$(nproc)"
+
+case "$mode" in
+  run)
+    # The main job: a small evaluation on generated maps, success-rate table at the end.
+    "$build_dir/app/mapfw" eval --family random --count 16 --seed 0 --agents 8,16,32 --max-steps 128 \
+      --solver pibt
+    ;;
+  test)
+    ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" --timeout 900
+    ;;
+  *)
+    echo "usage: scripts/setup.sh run|test" >&2
+    exit 2
+    ;;
+esac

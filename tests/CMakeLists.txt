@@ -1,0 +1,26 @@
+# GoogleTest suites, one folder per layer. Labels: `unit` (fast, default),
+# `e2e` (whole pipelines, real processes), `fault` (kills, corrupt files).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# mapfw_add_test(NAME name LABELS l1 [l2] SOURCES a.cpp ... LIBS lib ...)
+function(mapfw_add_test)
+  cmake_parse_arguments(T "" "NAME" "LABELS;SOURCES;LIBS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE GTest::gtest_main ${T_LIBS})
+  target_compile_definitions(${T_NAME} PRIVATE
+    MAPFW_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    MAPFW_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    MAPFW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
+  endif()
+  gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir IN LISTS test_dirs)
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
