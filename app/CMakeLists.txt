@@ -3,9 +3,9 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 file(GLOB MAPFW_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
-add_executable(mapfw main.cpp command_registry.cpp ${MAPFW_COMMAND_SOURCES})
+add_executable(mapfw main.cpp command_registry.cpp cli_util.cpp ${MAPFW_COMMAND_SOURCES})
 target_include_directories(mapfw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mapfw PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json mapfw_core)
+target_link_libraries(mapfw PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json mapfw_core mapfw_eval)
 # Layers that exist are linked in (they are added before app, see top-level CMakeLists.txt).
 foreach(lib mapfw_solvers mapfw_tokens mapfw_model mapfw_train mapfw_osm mapfw_eval
             mapfw_storage mapfw_server mapfw_worker mapfw_client)

@@ -1,6 +1,8 @@
 # GoogleTest suites, one folder per layer. Labels: `unit` (fast, default),
 # `e2e` (whole pipelines, real processes), `fault` (kills, corrupt files).
 find_package(GTest REQUIRED)
+# Public test data (maps, configs, OSM extracts) lives beside the checkout, never inside it.
+set(MAPFW_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "the shared/ folder with public test data")
 include(GoogleTest)
 
 # mapfw_add_test(NAME name LABELS l1 [l2] SOURCES a.cpp ... LIBS lib ...)
@@ -9,7 +11,7 @@ function(mapfw_add_test)
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE GTest::gtest_main ${T_LIBS})
   target_compile_definitions(${T_NAME} PRIVATE
-    MAPFW_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    MAPFW_SHARED_DIR="${MAPFW_SHARED_DIR}"
     MAPFW_BINARY_DIR="${PROJECT_BINARY_DIR}"
     MAPFW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(NOT T_LABELS)

@@ -53,8 +53,9 @@ class Grid {
   int neighbors(CellId v, std::array<CellId, 4>& out) const;
 
   const std::vector<uint8_t>& free_mask() const { return free_; }
-  // 4-connected component label of every cell (-1 for obstacles), computed on demand.
-  const std::vector<int>& components() const;
+  // 4-connected component label of every cell (-1 for obstacles), computed at construction.
+  const std::vector<int>& components() const { return components_; }
+  int component(CellId v) const { return components_[v]; }
   // Content hash of size and obstacles (FNV-1a 64): identifies a map in results.
   uint64_t hash() const { return hash_; }
 
@@ -62,8 +63,9 @@ class Grid {
   int rows_ = 0, cols_ = 0, free_count_ = 0;
   uint64_t hash_ = 0;
   std::vector<uint8_t> free_;
+  void label_components();
   std::vector<CellId> moves_;
-  mutable std::vector<int> components_;
+  std::vector<int> components_;
 };
 
 std::string hash_hex(uint64_t h);

@@ -2,6 +2,7 @@
 // Deterministic random numbers: xoshiro256** seeded through splitmix64. The
 // standard library's distributions differ between implementations, so every
 // draw that decides an instance or a map goes through this class.
+#include <cstddef>
 #include <cstdint>
 #include <utility>
 #include <vector>

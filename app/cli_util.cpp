@@ -1,0 +1,75 @@
+#include "cli_util.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "command_registry.hpp"
+#include "mapfw/core/generators.hpp"
+#include "mapfw/core/map_io.hpp"
+
+namespace mapfw::app {
+
+std::vector<int> parse_int_list(const std::string& text, const std::string& what) {
+  std::vector<int> out;
+  size_t pos = 0;
+  while (pos <= text.size()) {
+    const size_t comma = text.find(',', pos);
+    const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    try {
+      size_t used = 0;
+      const size_t dash = item.find('-', 1);
+      if (dash != std::string::npos) {
+        const int lo = std::stoi(item.substr(0, dash), &used);
+        if (used != dash) throw std::invalid_argument(item);
+        const int hi = std::stoi(item.substr(dash + 1), &used);
+        if (used != item.size() - dash - 1 || hi < lo) throw std::invalid_argument(item);
+        for (int v = lo; v <= hi; ++v) out.push_back(v);
+      } else {
+        out.push_back(std::stoi(item, &used));
+        if (used != item.size()) throw std::invalid_argument(item);
+      }
+    } catch (const std::exception&) {
+      throw CommandFailed(what + ": '" + item + "' is not an integer or range (expected e.g. 8,16,32 or 0-9)", 2);
+    }
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  if (out.empty()) throw CommandFailed(what + ": empty list", 2);
+  return out;
+}
+
+void ProgressLine::update(size_t done, size_t total) {
+  if (total == 0) return;
+  if (isatty(STDERR_FILENO)) {
+    std::fprintf(stderr, "\r%s %zu/%zu (%.0f%%)", label_.c_str(), done, total, 100.0 * done / total);
+    drawn_ = true;
+  } else {
+    const int decile = static_cast<int>(10 * done / total);
+    if (decile != last_decile_) {
+      last_decile_ = decile;
+      std::fprintf(stderr, "%s %zu/%zu (%d%%)\n", label_.c_str(), done, total, decile * 10);
+    }
+  }
+}
+
+void ProgressLine::finish() {
+  if (drawn_) std::fprintf(stderr, "\n");
+  drawn_ = false;
+}
+
+std::vector<MapSpec> load_or_generate_maps(const std::string& maps_path, const std::string& family, int count, uint64_t seed) {
+  if (!maps_path.empty()) {
+    auto maps = load_maps(maps_path);
+    if (count > 0 && static_cast<int>(maps.size()) > count) maps.resize(count);
+    return maps;
+  }
+  if (family.empty()) throw CommandFailed("give --maps FILE or --family NAME", 2);
+  try {
+    return generate_family(family, count, seed);
+  } catch (const std::invalid_argument& e) {
+    throw CommandFailed(std::string("--family: ") + e.what(), 2);
+  }
+}
+
+}  // namespace mapfw::app

@@ -1,0 +1,14 @@
+# eval: the solver registry (names -> step-wise policies), episode runs over
+# maps x agent counts x seeds, and their aggregation into tables. Shared by the
+# `mapfw eval` command and the service's workers.
+file(GLOB MAPFW_EVAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(mapfw_eval STATIC ${MAPFW_EVAL_SOURCES})
+target_include_directories(mapfw_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mapfw_eval PUBLIC mapfw_core)
+foreach(lib mapfw_solvers mapfw_model)
+  if(TARGET ${lib})
+    target_link_libraries(mapfw_eval PUBLIC ${lib})
+    string(TOUPPER ${lib} upper)
+    target_compile_definitions(mapfw_eval PRIVATE ${upper}_AVAILABLE=1)
+  endif()
+endforeach()

@@ -1,0 +1,67 @@
+#pragma once
+// Runs a solver over maps x agent counts x seeds in the simulator, in parallel,
+// and aggregates the episodes into per-agent-count tables (SPEC §3 metrics with
+// 95% confidence intervals).
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mapfw/core/map_spec.hpp"
+#include "mapfw/core/metrics.hpp"
+#include "mapfw/core/simulator.hpp"
+#include "mapfw/eval/solver_registry.hpp"
+
+namespace mapfw::eval {
+
+struct EpisodeTask {
+  int map_index = 0;
+  int agents = 0;
+  uint64_t seed = 0;
+};
+
+struct EpisodeRecord {
+  std::string solver;
+  std::string map_name;
+  uint64_t map_hash = 0;
+  int agents = 0;
+  uint64_t seed = 0;
+  int max_steps = 0;
+  EpisodeMetrics metrics;
+  std::string error;  // non-empty when the instance could not be built (the episode did not run)
+};
+
+struct EvalConfig {
+  std::vector<MapSpec> maps;
+  std::vector<int> agents;
+  std::vector<uint64_t> seeds = {0};
+  SimConfig sim;
+  std::string solver = "greedy";
+  SolverOptions options;
+  int threads = 1;       // episodes run on this many threads
+  int batch_size = 16;   // episodes a thread hands its solver at once
+};
+
+// Every (map, agents, seed) combination, agents outermost so partial results come per table row.
+std::vector<EpisodeTask> expand_tasks(const EvalConfig& config);
+
+using Progress = std::function<void(size_t done, size_t total)>;
+// Records in task order; throws std::invalid_argument for an unknown solver.
+std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector<EpisodeTask>& tasks,
+                                     const Progress& progress = {});
+std::vector<EpisodeRecord> run_eval(const EvalConfig& config, const Progress& progress = {});
+
+struct TableRow {
+  std::string solver;
+  int agents = 0;
+  int episodes = 0;
+  int skipped = 0;
+  Summary csr, isr, soc, makespan, wall_ms;
+};
+// One row per (solver, agent count), sorted by solver then agents.
+std::vector<TableRow> aggregate(const std::vector<EpisodeRecord>& records);
+std::string format_table(const std::vector<TableRow>& rows);
+// One JSON object (single line) per episode.
+std::string episode_json(const EpisodeRecord& record);
+
+}  // namespace mapfw::eval

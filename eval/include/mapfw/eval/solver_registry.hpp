@@ -1,0 +1,32 @@
+#pragma once
+// Solver names -> step-wise batch policies. Every evaluation (the `mapfw eval`
+// command, the service's workers) builds its solvers here, so a name means the
+// same thing everywhere and is what the results record.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mapfw/core/policy.hpp"
+
+namespace mapfw::eval {
+
+struct SolverOptions {
+  int time_limit_ms = 1000;   // budget of planning solvers per episode
+  std::string model_path;     // weight file of MAPF-World solvers
+  int threads = 1;            // threads a solver may use inside one batch
+};
+
+struct SolverInfo {
+  std::string name;
+  std::string description;
+};
+
+// Known solver names (e.g. "greedy", "pibt", "lacam", "mapfw-fast", ...).
+std::vector<SolverInfo> list_solvers();
+bool solver_exists(const std::string& name);
+// Throws std::invalid_argument naming the solver when it is unknown or cannot be built.
+std::unique_ptr<BatchPolicy> make_solver(const std::string& name, const SolverOptions& options);
+
+}  // namespace mapfw::eval

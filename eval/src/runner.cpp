@@ -1,0 +1,156 @@
+#include "mapfw/eval/runner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "mapfw/core/instance.hpp"
+
+namespace mapfw::eval {
+
+std::vector<EpisodeTask> expand_tasks(const EvalConfig& config) {
+  std::vector<EpisodeTask> tasks;
+  for (int n : config.agents)
+    for (int m = 0; m < static_cast<int>(config.maps.size()); ++m)
+      for (uint64_t s : config.seeds) tasks.push_back({m, n, s});
+  return tasks;
+}
+
+std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector<EpisodeTask>& tasks, const Progress& progress) {
+  if (!solver_exists(config.solver)) make_solver(config.solver, config.options);  // throws with the known names
+  std::vector<EpisodeRecord> records(tasks.size());
+  std::atomic<size_t> next{0}, done{0};
+  std::mutex progress_mutex;
+  std::exception_ptr failure;
+  const int threads = std::max(1, std::min<int>(config.threads, static_cast<int>(tasks.size())));
+  const size_t batch = static_cast<size_t>(std::max(1, config.batch_size));
+  auto worker = [&] {
+    try {
+      auto solver = make_solver(config.solver, config.options);
+      std::vector<Simulator> sims;
+      std::vector<uint64_t> seeds;
+      std::vector<size_t> index;
+      while (true) {
+        const size_t begin = next.fetch_add(batch);
+        if (begin >= tasks.size()) break;
+        const size_t end = std::min(tasks.size(), begin + batch);
+        sims.clear();
+        seeds.clear();
+        index.clear();
+        for (size_t k = begin; k < end; ++k) {
+          const EpisodeTask& task = tasks[k];
+          const MapSpec& map = config.maps.at(task.map_index);
+          EpisodeRecord& r = records[k];
+          r.solver = config.solver;
+          r.map_name = map.name;
+          r.map_hash = map.grid.hash();
+          r.agents = task.agents;
+          r.seed = task.seed;
+          r.max_steps = config.sim.max_steps;
+          try {
+            sims.emplace_back(map.grid, make_instance(map, task.agents, task.seed), config.sim);
+            seeds.push_back(task.seed);
+            index.push_back(k);
+          } catch (const std::invalid_argument& e) {
+            r.error = e.what();
+          }
+        }
+        if (!sims.empty()) {
+          const auto metrics = run_episodes(sims, *solver, seeds);
+          for (size_t j = 0; j < index.size(); ++j) records[index[j]].metrics = metrics[j];
+        }
+        const size_t finished = done.fetch_add(end - begin) + (end - begin);
+        if (progress) {
+          std::lock_guard lock(progress_mutex);
+          progress(finished, tasks.size());
+        }
+      }
+    } catch (...) {
+      std::lock_guard lock(progress_mutex);
+      if (!failure) failure = std::current_exception();
+      next.store(tasks.size());
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return records;
+}
+
+std::vector<EpisodeRecord> run_eval(const EvalConfig& config, const Progress& progress) {
+  return run_tasks(config, expand_tasks(config), progress);
+}
+
+std::vector<TableRow> aggregate(const std::vector<EpisodeRecord>& records) {
+  struct Acc {
+    std::vector<double> csr, isr, soc, makespan, wall;
+    int skipped = 0;
+  };
+  std::map<std::pair<std::string, int>, Acc> groups;
+  for (const auto& r : records) {
+    Acc& a = groups[{r.solver, r.agents}];
+    if (!r.error.empty()) {
+      ++a.skipped;
+      continue;
+    }
+    a.csr.push_back(r.metrics.csr);
+    a.isr.push_back(r.metrics.isr);
+    a.soc.push_back(static_cast<double>(r.metrics.soc));
+    a.makespan.push_back(r.metrics.makespan);
+    a.wall.push_back(r.metrics.wall_ms);
+  }
+  std::vector<TableRow> rows;
+  for (const auto& [key, a] : groups) {
+    TableRow row;
+    row.solver = key.first;
+    row.agents = key.second;
+    row.episodes = static_cast<int>(a.csr.size());
+    row.skipped = a.skipped;
+    row.csr = summarize(a.csr);
+    row.isr = summarize(a.isr);
+    row.soc = summarize(a.soc);
+    row.makespan = summarize(a.makespan);
+    row.wall_ms = summarize(a.wall);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string format_table(const std::vector<TableRow>& rows) {
+  std::string out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-14s %6s %8s %15s %15s %19s %15s\n", "solver", "agents", "episodes", "CSR", "ISR", "SoC",
+                "makespan");
+  out += line;
+  for (const auto& r : rows) {
+    std::snprintf(line, sizeof line, "%-14s %6d %8d %7.3f ± %5.3f %7.3f ± %5.3f %9.1f ± %7.1f %7.1f ± %5.1f%s\n", r.solver.c_str(),
+                  r.agents, r.episodes, r.csr.mean, r.csr.ci95, r.isr.mean, r.isr.ci95, r.soc.mean, r.soc.ci95, r.makespan.mean,
+                  r.makespan.ci95, r.skipped ? ("  (" + std::to_string(r.skipped) + " skipped: instance not buildable)").c_str() : "");
+    out += line;
+  }
+  return out;
+}
+
+std::string episode_json(const EpisodeRecord& r) {
+  std::string name;
+  for (char c : r.map_name) {
+    if (c == '"' || c == '\\') name.push_back('\\');
+    name.push_back(c);
+  }
+  char buf[768];
+  std::snprintf(buf, sizeof buf,
+                "{\"solver\":\"%s\",\"map\":\"%s\",\"map_hash\":\"%016llx\",\"agents\":%d,\"seed\":%llu,\"max_steps\":%d,"
+                "\"csr\":%g,\"isr\":%g,\"soc\":%ld,\"makespan\":%d,\"steps\":%d,\"wall_ms\":%.3f%s}",
+                r.solver.c_str(), name.c_str(), static_cast<unsigned long long>(r.map_hash), r.agents,
+                static_cast<unsigned long long>(r.seed), r.max_steps, r.metrics.csr, r.metrics.isr, r.metrics.soc,
+                r.metrics.makespan, r.metrics.steps, r.metrics.wall_ms, r.error.empty() ? "" : ",\"skipped\":true");
+  return buf;
+}
+
+}  // namespace mapfw::eval
