@@ -4,8 +4,10 @@
 file(GLOB MAPFW_EVAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(mapfw_eval STATIC ${MAPFW_EVAL_SOURCES})
 target_include_directories(mapfw_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mapfw_eval PUBLIC mapfw_core)
-foreach(lib mapfw_solvers mapfw_model)
+# Suite files (suite*.cpp) are YAML, read with yaml-cpp.
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(mapfw_eval PUBLIC mapfw_core PRIVATE yaml-cpp)
+foreach(lib mapfw_solvers mapfw_model mapfw_osm)
   if(TARGET ${lib})
     target_link_libraries(mapfw_eval PUBLIC ${lib})
     string(TOUPPER ${lib} upper)

@@ -1,0 +1,46 @@
+#pragma once
+// Internal helpers of the suite readers: typed access to yaml-cpp nodes with
+// errors that name the file, the line and the field, and `${var}` expansion.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "mapfw/core/map_spec.hpp"
+#include "mapfw/eval/suite.hpp"
+
+namespace mapfw::eval::detail {
+
+struct YamlContext {
+  std::string source;    // file name (or builtin:<name>) for errors
+  std::string base_dir;  // relative paths resolve against it
+  const SuiteOptions* options = nullptr;
+};
+
+int line_of(const YAML::Node& node);  // 1-based, 0 when unknown
+[[noreturn]] void fail(const YamlContext& ctx, const YAML::Node& node, const std::string& field, const std::string& message);
+
+std::string get_string(const YamlContext& ctx, const YAML::Node& node, const std::string& field);
+int get_int(const YamlContext& ctx, const YAML::Node& node, const std::string& field);
+double get_double(const YamlContext& ctx, const YAML::Node& node, const std::string& field);
+bool get_bool(const YamlContext& ctx, const YAML::Node& node, const std::string& field);
+// A list of integers: a YAML sequence, a single integer, or a string such as "0-9,12".
+std::vector<int> get_int_list(const YamlContext& ctx, const YAML::Node& node, const std::string& field);
+// Rejects keys of a mapping that are not in `known`, naming the first unknown one.
+void check_keys(const YamlContext& ctx, const YAML::Node& map, const std::string& where,
+                const std::vector<std::string>& known);
+
+// Replaces `${name}` with options.vars[name]; throws MissingInput when unset.
+std::string expand_vars(const YamlContext& ctx, const YAML::Node& node, const std::string& field, const std::string& text);
+// A path from the suite: variables expanded, relative paths joined to base_dir.
+std::string resolve_path(const YamlContext& ctx, const YAML::Node& node, const std::string& field);
+
+// The maps one `maps:` entry describes (generator, file, folder or osm source).
+std::vector<MapSpec> load_map_source(const YamlContext& ctx, const YAML::Node& source, const std::string& field);
+
+// Our format (`families:` list) and the pogema-toolbox format (`environment:`).
+Suite parse_native_suite(const YamlContext& ctx, const YAML::Node& root);
+Suite parse_pogema_config(const YamlContext& ctx, const YAML::Node& root);
+
+}  // namespace mapfw::eval::detail
