@@ -46,3 +46,31 @@ TEST(SimulatorProperties, NoSharedCellsNoSwapsAllWaitIsIdentity) {
 
 }  // namespace
 }  // namespace mapfw
+
+#include "pogema_reference.hpp"
+
+namespace mapfw {
+namespace {
+
+TEST(SimulatorProperties, AgreesWithLiteralPogemaProcedure) {
+  Rng rng(7);
+  int steps = 0;
+  for (uint64_t seed = 0; seed < 60; ++seed) {
+    // Dense crowds on small maps make contests, cascades and rotations common.
+    const MapSpec map = generate_random_map({.min_side = 6, .max_side = 10, .min_density = 0.0, .max_density = 0.2}, seed);
+    const int agents = seed % 2 ? map.grid.free_count() / 2 - 1 : map.grid.free_count() / 5;
+    const Instance inst = sample_instance(map.grid, agents, seed);
+    Simulator sim(map.grid, inst, {OnTarget::Nothing, 1000});
+    std::vector<Action> actions(inst.size());
+    for (int step = 0; step < 50 && !sim.done(); ++step, ++steps) {
+      for (auto& a : actions) a = static_cast<Action>(rng.below(kNumActions));
+      const auto expected = test::pogema_soft_step(map.grid, sim.positions(), actions);
+      sim.step(actions);
+      ASSERT_EQ(sim.positions(), expected) << "seed " << seed << " step " << step;
+    }
+  }
+  EXPECT_GT(steps, 2000);
+}
+
+}  // namespace
+}  // namespace mapfw
