@@ -5,11 +5,9 @@
 namespace mapfw {
 
 DistanceTable::DistanceTable(std::shared_ptr<const Grid> grid, CellId goal)
-    : grid_(std::move(grid)), goal_(goal), dist_(new std::atomic<int32_t>[grid_->size()]) {
-  const int n = grid_->size();
-  for (int i = 0; i < n; ++i) dist_[i].store(kUnknown, std::memory_order_relaxed);
+    : grid_(std::move(grid)), goal_(goal), dist_(grid_->size(), kUnknown) {
   if (grid_->is_free(goal_)) {
-    dist_[goal_].store(0, std::memory_order_relaxed);
+    dist_[goal_] = 0;
     queue_.reserve(64);
     queue_.push_back(goal_);
   } else {
@@ -20,40 +18,34 @@ DistanceTable::DistanceTable(std::shared_ptr<const Grid> grid, CellId goal)
 int DistanceTable::expand_until(CellId target) const {
   // BFS with unit weights: a cell's distance is final when it is discovered, so
   // values are published as soon as they are written and readers never lock.
+  if (target != kNoCell && !grid_->is_free(target)) return kUnreachable;  // no BFS ever reaches an obstacle
   std::lock_guard lock(mutex_);
-  if (target != kNoCell) {
-    const int32_t d = dist_[target].load(std::memory_order_relaxed);
-    if (d != kUnknown) return d;
-  }
+  if (target != kNoCell && dist_[target] != kUnknown) return dist_[target];  // settled by another thread
   const Grid& g = *grid_;
   while (head_ < queue_.size()) {
     const CellId u = queue_[head_++];
-    const int32_t du = dist_[u].load(std::memory_order_relaxed);
+    const int32_t du = dist_[u];
     bool found = false;
     for (int a = 1; a < kNumActions; ++a) {
       const CellId v = g.move(u, static_cast<Action>(a));
-      if (v == kNoCell || dist_[v].load(std::memory_order_relaxed) != kUnknown) continue;
-      dist_[v].store(du + 1, std::memory_order_release);
+      if (v == kNoCell || dist_[v] != kUnknown) continue;
+      std::atomic_ref<int32_t>(dist_[v]).store(du + 1, std::memory_order_release);
       queue_.push_back(v);
       found |= v == target;
     }
     if (found) return du + 1;
   }
-  if (!finished_) {
-    finished_ = true;
-    // Everything not reached is unreachable: mark it so later reads need no lock.
-    for (int i = 0; i < g.size(); ++i)
-      if (dist_[i].load(std::memory_order_relaxed) == kUnknown) dist_[i].store(kUnreachable, std::memory_order_release);
-    std::vector<CellId>().swap(queue_);
-    head_ = 0;
-  }
-  return target == kNoCell ? 0 : dist_[target].load(std::memory_order_relaxed);
+  // Exhausted: every cell still unknown is unreachable (get() reads that from finished_).
+  std::vector<CellId>().swap(queue_);
+  head_ = 0;
+  finished_.store(true, std::memory_order_release);
+  return target == kNoCell || dist_[target] == kUnknown ? kUnreachable : dist_[target];
 }
 
 size_t DistanceTable::settled() const {
   std::lock_guard lock(mutex_);
   if (finished_) return grid_->size();
-  return queue_.size();
+  return queue_.size();  // every discovered cell is in the queue until the BFS finishes
 }
 
 const DistanceTable& DistanceCache::table(CellId goal) {

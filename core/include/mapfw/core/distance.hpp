@@ -27,8 +27,10 @@ class DistanceTable {
   // Distance from v to the goal (kUnreachable for obstacles and other components).
   // Thread-safe: settled cells are read without a lock.
   int get(CellId v) const {
-    const int32_t d = dist_[v].load(std::memory_order_acquire);
-    return d != kUnknown ? d : expand_until(v);
+    const int32_t d = std::atomic_ref<int32_t>(dist_[v]).load(std::memory_order_acquire);
+    if (d != kUnknown) return d;
+    if (finished_.load(std::memory_order_acquire)) return kUnreachable;
+    return expand_until(v);
   }
   // Finishes the BFS (e.g. before timing-sensitive work).
   void complete() const { expand_until(kNoCell); }
@@ -41,10 +43,12 @@ class DistanceTable {
 
   std::shared_ptr<const Grid> grid_;
   CellId goal_;
-  mutable std::unique_ptr<std::atomic<int32_t>[]> dist_;
+  // Written under mutex_, read lock-free through std::atomic_ref: a cell's entry
+  // changes once, from kUnknown to its final distance.
+  mutable std::vector<int32_t> dist_;
   mutable std::vector<CellId> queue_;
   mutable size_t head_ = 0;
-  mutable bool finished_ = false;
+  mutable std::atomic<bool> finished_{false};
   mutable std::mutex mutex_;
 };
 
