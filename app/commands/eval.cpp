@@ -1,86 +1,196 @@
-// mapfw eval: run step-wise solvers over generated or given maps in the
-// simulator and print a success-rate table per agent count.
+// mapfw eval: run step-wise solvers over a benchmark suite (built-in, our suite
+// file, or a published pogema-toolbox config) or over generated / given maps, in
+// the simulator; prints a success-rate table per family and can write every
+// episode as a JSON line for `mapfw report`.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <thread>
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "mapfw/eval/runner.hpp"
+#include "mapfw/eval/suite.hpp"
 
 namespace {
 
+namespace ev = mapfw::eval;
+
 struct Options {
   std::string family, maps, agents = "8,16,32", seeds = "0", solvers = "greedy", model;
-  int count = 16;
+  std::string suite, out, maps_dir, osm, print_suite;
+  std::vector<std::string> sets;
+  int count = 16, crop = 0;
   uint64_t seed = 0;
   int max_steps = 128;
   int threads = 0;
   int time_limit_ms = 1000;
-  bool finish = false, json = false, list = false;
+  bool finish = false, json = false, list = false, list_suites = false;
+  CLI::Option *agents_opt = nullptr, *seeds_opt = nullptr, *steps_opt = nullptr, *solver_opt = nullptr;
 };
 
+std::vector<std::string> split_commas(const std::string& list) {
+  std::vector<std::string> names;
+  size_t start = 0;
+  while (start <= list.size()) {
+    const size_t comma = list.find(',', start);
+    names.push_back(list.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return names;
+}
+
+std::string known_solvers() {
+  std::string known;
+  for (const auto& s : ev::list_solvers()) known += (known.empty() ? "" : ", ") + s.name;
+  return known;
+}
+
+ev::Suite suite_from_options(const Options& o) {
+  if (o.suite.empty()) {  // --family / --maps: a one-family suite built from the flags
+    ev::SuiteFamily fam;
+    fam.maps = mapfw::app::load_or_generate_maps(o.maps, o.family, o.count, o.seed);
+    fam.name = !o.family.empty() ? o.family : std::filesystem::path(o.maps).stem().string();
+    ev::Suite s;
+    s.families.push_back(std::move(fam));
+    return s;
+  }
+  ev::SuiteOptions so;
+  if (!o.maps_dir.empty()) so.vars["maps_dir"] = o.maps_dir;
+  if (!o.osm.empty()) so.vars["osm"] = o.osm;
+  for (const auto& kv : o.sets) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw mapfw::app::CommandFailed("--set: expected NAME=VALUE, got '" + kv + "'", 2);
+    so.vars[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  if (!o.maps.empty()) so.map_files.push_back(o.maps);
+  so.crop = o.crop;
+  return ev::load_suite(o.suite, so);
+}
+
+// The solvers to run: --solver when given, else the suite's own list (those we have).
+std::vector<std::string> choose_solvers(const Options& o, const ev::Suite& suite) {
+  std::vector<std::string> names;
+  if (o.solver_opt->count() > 0 || suite.solvers.empty()) {
+    names = split_commas(o.solvers);
+    for (const auto& name : names)
+      if (!ev::solver_exists(name))
+        throw mapfw::app::CommandFailed("--solver: unknown solver '" + name + "' (known: " + known_solvers() + ")", 2);
+    return names;
+  }
+  std::string missing;
+  for (const auto& name : suite.solvers) {
+    if (ev::solver_exists(name)) names.push_back(name);
+    else missing += (missing.empty() ? "" : ", ") + name;
+  }
+  if (names.empty())
+    throw mapfw::app::CommandFailed("none of the suite's solvers (" + missing + ") is available; give --solver (known: " +
+                                        known_solvers() + ")", 2);
+  if (!missing.empty()) std::cerr << "note: the suite also names " << missing << ", which this build lacks\n";
+  return names;
+}
+
+void apply_overrides(const Options& o, ev::Suite& suite) {
+  for (auto& fam : suite.families) {
+    if (o.suite.empty() || o.agents_opt->count() > 0) fam.agents = mapfw::app::parse_int_list(o.agents, "--agents");
+    if (o.suite.empty() || o.seeds_opt->count() > 0) {
+      fam.seeds.clear();
+      for (int s : mapfw::app::parse_int_list(o.seeds, "--seeds")) fam.seeds.push_back(static_cast<uint64_t>(s));
+    }
+    if (o.suite.empty() || o.steps_opt->count() > 0) fam.sim.max_steps = o.max_steps;
+    if (o.finish) fam.sim.on_target = mapfw::OnTarget::Finish;
+  }
+}
+
 void run(const Options& o) {
-  namespace ev = mapfw::eval;
   if (o.list) {
     for (const auto& s : ev::list_solvers()) std::cout << s.name << "\t" << s.description << "\n";
     return;
   }
-  ev::EvalConfig cfg;
-  cfg.maps = mapfw::app::load_or_generate_maps(o.maps, o.family, o.count, o.seed);
-  cfg.agents = mapfw::app::parse_int_list(o.agents, "--agents");
-  for (int s : mapfw::app::parse_int_list(o.seeds, "--seeds")) cfg.seeds.push_back(static_cast<uint64_t>(s));
-  cfg.seeds.erase(cfg.seeds.begin());  // drop the default {0}
-  cfg.sim.max_steps = o.max_steps;
-  cfg.sim.on_target = o.finish ? mapfw::OnTarget::Finish : mapfw::OnTarget::Nothing;
-  cfg.options.time_limit_ms = o.time_limit_ms;
-  cfg.options.model_path = o.model;
-  cfg.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<ev::EpisodeRecord> all;
-  size_t solver_start = 0;
-  std::string list = o.solvers;
-  std::vector<std::string> names;
-  while (solver_start <= list.size()) {
-    const size_t comma = list.find(',', solver_start);
-    names.push_back(list.substr(solver_start, comma == std::string::npos ? std::string::npos : comma - solver_start));
-    if (comma == std::string::npos) break;
-    solver_start = comma + 1;
+  if (o.list_suites) {
+    for (const auto& s : ev::builtin_suites()) std::cout << s.name << "\t" << s.description << "\n";
+    return;
   }
-  for (const auto& name : names)
-    if (!ev::solver_exists(name)) {
-      std::string known;
-      for (const auto& s : ev::list_solvers()) known += (known.empty() ? "" : ", ") + s.name;
-      throw mapfw::app::CommandFailed("--solver: unknown solver '" + name + "' (known: " + known + ")", 2);
+  if (!o.print_suite.empty()) {
+    try {
+      std::cout << ev::builtin_suite_text(o.print_suite);
+    } catch (const std::invalid_argument& e) {
+      throw mapfw::app::CommandFailed(std::string("--print-suite: ") + e.what(), 2);
     }
-  for (const auto& name : names) {
-    cfg.solver = name;
-    mapfw::app::ProgressLine progress("eval " + name);
-    auto records = ev::run_eval(cfg, [&](size_t done, size_t total) { progress.update(done, total); });
-    progress.finish();
-    if (o.json)
-      for (const auto& r : records) std::cout << ev::episode_json(r) << "\n";
-    all.insert(all.end(), records.begin(), records.end());
+    return;
   }
-  std::cout << "\n" << cfg.maps.size() << " map(s) x " << cfg.seeds.size() << " seed(s), horizon " << cfg.sim.max_steps << "\n";
-  std::cout << ev::format_table(ev::aggregate(all));
+  ev::Suite suite;
+  try {
+    suite = suite_from_options(o);
+  } catch (const mapfw::InputError& e) {
+    throw mapfw::app::CommandFailed(e.what(), 2);
+  }
+  for (const auto& note : suite.notes) std::cerr << "note: " << note << "\n";
+  apply_overrides(o, suite);
+  const std::vector<std::string> solvers = choose_solvers(o, suite);
+
+  ev::EvalConfig base;
+  base.options.time_limit_ms = o.time_limit_ms;
+  base.options.model_path = o.model;
+  base.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::ofstream out;
+  if (!o.out.empty()) {
+    out.open(o.out, std::ios::trunc);
+    if (!out) throw mapfw::app::CommandFailed("--out: cannot write '" + o.out + "'");
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  size_t episodes = 0;
+  for (const auto& fam : suite.families) {
+    std::vector<ev::EpisodeRecord> family_records;
+    for (const auto& name : solvers) {
+      base.solver = name;
+      mapfw::app::ProgressLine progress(fam.name + " " + name);
+      auto records = ev::run_suite_family(suite, fam, base, [&](size_t done, size_t total) { progress.update(done, total); });
+      progress.finish();
+      for (const auto& r : records) {
+        if (out.is_open()) out << ev::suite_record_json(r) << "\n";
+        if (o.json) std::cout << ev::episode_json(r.episode) << "\n";
+        family_records.push_back(r.episode);
+      }
+      out.flush();
+      episodes += records.size();
+    }
+    std::cout << "\n" << fam.name << ": " << fam.maps.size() << " map(s) x " << fam.seeds.size() << " seed(s), horizon "
+              << fam.sim.max_steps << "\n"
+              << ev::format_table(ev::aggregate(family_records));
+  }
+  if (out.is_open() && !out) throw mapfw::app::CommandFailed("--out: writing '" + o.out + "' failed");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "\n" << episodes << " episode(s) in " << seconds << " s" << (o.out.empty() ? "" : ", written to " + o.out) << "\n";
 }
 
 const bool registered = mapfw::app::register_command({"eval", [](CLI::App& root) {
   auto opts = std::make_shared<Options>();
-  auto* cmd = root.add_subcommand("eval", "Evaluate step-wise solvers in the simulator; prints CSR/ISR/SoC/makespan tables");
-  cmd->add_option("--family", opts->family, "generate maps of this family (random, mazes, warehouse, puzzles, empty)");
-  cmd->add_option("--maps", opts->maps, "use the maps of a .map or maps.yaml file instead");
+  auto* cmd = root.add_subcommand("eval", "Evaluate step-wise solvers on a suite or on maps; prints CSR/ISR/SoC/makespan tables");
+  cmd->add_option("--suite", opts->suite, "built-in suite (see --list-suites) or suite / pogema-toolbox config file");
+  cmd->add_option("--out", opts->out, "write one JSON line per episode to this file (input of `mapfw report`)");
+  cmd->add_option("--maps-dir", opts->maps_dir, "folder of .map files for suites that use ${maps_dir} (movingai)");
+  cmd->add_option("--osm", opts->osm, "OSM extract for suites that use ${osm} (europe)");
+  cmd->add_option("--set", opts->sets, "NAME=VALUE for ${NAME} in a suite file (repeatable)");
+  cmd->add_option("--crop", opts->crop, "with a pogema config: cut --maps / --maps-dir maps into NxN tiles first");
+  cmd->add_option("--family", opts->family, "without --suite: generate maps of this family (random, mazes, warehouse, puzzles, empty)");
+  cmd->add_option("--maps", opts->maps, "without --suite: a .map or maps.yaml file; with a pogema config: where its maps are");
   cmd->add_option("--count", opts->count, "number of maps (generated, or first K of --maps)");
   cmd->add_option("--seed", opts->seed, "first map seed of --family");
-  cmd->add_option("--agents", opts->agents, "agent counts, e.g. 8,16,32");
-  cmd->add_option("--seeds", opts->seeds, "instance seeds, e.g. 0 or 0-9");
-  cmd->add_option("--max-steps", opts->max_steps, "episode horizon")->check(CLI::PositiveNumber);
-  cmd->add_option("--solver", opts->solvers, "solver name(s), comma separated (see --list-solvers)");
+  opts->agents_opt = cmd->add_option("--agents", opts->agents, "agent counts, e.g. 8,16,32 (overrides the suite's)");
+  opts->seeds_opt = cmd->add_option("--seeds", opts->seeds, "instance seeds, e.g. 0 or 0-9 (overrides the suite's)");
+  opts->steps_opt = cmd->add_option("--max-steps", opts->max_steps, "episode horizon (overrides the suite's)")->check(CLI::PositiveNumber);
+  opts->solver_opt = cmd->add_option("--solver", opts->solvers, "solver name(s), comma separated (see --list-solvers)");
   cmd->add_option("--model", opts->model, "weight file for MAPF-World solvers");
   cmd->add_option("--time-limit-ms", opts->time_limit_ms, "planning budget for centralised solvers");
   cmd->add_option("--threads", opts->threads, "worker threads (default: all cores)");
   cmd->add_flag("--finish", opts->finish, "on_target=finish (agents leave at their goal)");
   cmd->add_flag("--json", opts->json, "also print one JSON line per episode");
   cmd->add_flag("--list-solvers", opts->list, "list the solver names and exit");
+  cmd->add_flag("--list-suites", opts->list_suites, "list the built-in suites and exit");
+  cmd->add_option("--print-suite", opts->print_suite, "print the YAML of a built-in suite and exit");
   cmd->callback([opts] { run(*opts); });
 }, 30});
 

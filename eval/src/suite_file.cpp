@@ -30,6 +30,7 @@ SuiteFamily parse_family(const YamlContext& ctx, const YAML::Node& node, const s
   if (!node["agents"]) fail(ctx, node, where, "needs 'agents'");
   const YAML::Node maps = node["maps"];
   if (maps.IsSequence()) {
+    if (maps.size() == 0) fail(ctx, maps, where + ".maps", "empty list");
     for (size_t i = 0; i < maps.size(); ++i) {
       auto part = load_map_source(ctx, maps[i], where + ".maps[" + std::to_string(i) + "]");
       fam.maps.insert(fam.maps.end(), part.begin(), part.end());
@@ -75,11 +76,11 @@ Suite parse_native_suite(const YamlContext& ctx, const YAML::Node& root) {
   if (root["horizon"]) defaults.max_steps = get_int(ctx, root["horizon"], "horizon");
   if (root["on_target"]) defaults.on_target = parse_on_target(ctx, root["on_target"], "on_target");
   const YAML::Node families = root["families"];
-  if (!families.IsSequence() || families.size() == 0) fail(ctx, families, "families", "expected a non-empty list");
+  if (!families || !families.IsSequence() || families.size() == 0) fail(ctx, families, "families", "expected a non-empty list");
   for (size_t i = 0; i < families.size(); ++i) {
     const std::string field = "families[" + std::to_string(i) + "]";
     const YAML::Node node = families[i];
-    const bool optional = node.IsMap() && node["optional"] && get_bool(ctx, node["optional"], field + ".optional");
+    const bool optional = node && node.IsMap() && node["optional"] && get_bool(ctx, node["optional"], field + ".optional");
     try {
       suite.families.push_back(parse_family(ctx, node, field, defaults));
     } catch (const MissingInput& e) {

@@ -27,7 +27,7 @@ std::vector<YAML::Node> grid_values(const YamlContext& ctx, const YAML::Node& no
   if (node.IsMap()) {
     check_keys(ctx, node, field, {"grid_search"});
     const YAML::Node list = node["grid_search"];
-    if (!list.IsSequence() || list.size() == 0) fail(ctx, list, field + ".grid_search", "expected a non-empty list");
+    if (!list || !list.IsSequence() || list.size() == 0) fail(ctx, list, field + ".grid_search", "expected a non-empty list");
     std::vector<YAML::Node> out;
     for (const auto& v : list) out.push_back(v);
     return out;
@@ -47,7 +47,7 @@ std::string family_from_source(const std::string& source) {
 
 // Our solver for a published algorithm entry, or its alias when we have none.
 std::string solver_for(const YamlContext& ctx, const std::string& alias, const YAML::Node& algo) {
-  const std::string name = algo.IsMap() && algo["name"] ? get_string(ctx, algo["name"], "algorithms." + alias + ".name") : alias;
+  const std::string name = algo && algo.IsMap() && algo["name"] ? get_string(ctx, algo["name"], "algorithms." + alias + ".name") : alias;
   if (name == "MAPF-World") {
     const bool slow = algo["is_slow"] && get_bool(ctx, algo["is_slow"], "algorithms." + alias + ".is_slow");
     return slow ? "mapfw-slow" : "mapfw-fast";
@@ -96,7 +96,7 @@ Suite parse_pogema_config(const YamlContext& ctx, const YAML::Node& root) {
   if (root["scenarios"])
     fail(ctx, root["scenarios"], "scenarios", "fixed scenarios are not supported; use seeds (grid_search over seed)");
   const YAML::Node env = root["environment"];
-  if (!env.IsMap()) fail(ctx, env, "environment", "expected a mapping of GridConfig fields");
+  if (!env || !env.IsMap()) fail(ctx, env, "environment", "expected a mapping of GridConfig fields");
   SuiteFamily fam;
   fam.name = family_from_source(ctx.source);
   std::vector<YAML::Node> seeds = {YAML::Node(0)}, agents, patterns;
@@ -158,7 +158,7 @@ Suite parse_pogema_config(const YamlContext& ctx, const YAML::Node& root) {
   Suite suite;
   suite.source = ctx.source;
   suite.families.push_back(std::move(fam));
-  if (const YAML::Node algos = root["algorithms"]; algos.IsMap())
+  if (const YAML::Node algos = root["algorithms"]; algos && algos.IsMap())
     for (const auto& kv : algos) {
       const std::string solver = solver_for(ctx, kv.first.Scalar(), kv.second);
       if (std::find(suite.solvers.begin(), suite.solvers.end(), solver) == suite.solvers.end()) suite.solvers.push_back(solver);

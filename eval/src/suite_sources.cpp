@@ -98,7 +98,7 @@ std::vector<MapSpec> apply_crop(const YamlContext& ctx, const YAML::Node& crop, 
 }  // namespace
 
 std::vector<MapSpec> load_map_source(const YamlContext& ctx, const YAML::Node& src, const std::string& field) {
-  if (!src.IsMap()) fail(ctx, src, field, "expected a mapping with one of generator, file, folder, osm");
+  if (!src || !src.IsMap()) fail(ctx, src, field, "expected a mapping with one of generator, file, folder, osm");
   std::vector<MapSpec> maps;
   if (src["generator"]) {
     maps = generate(ctx, src, field);

@@ -27,12 +27,12 @@ void fail(const YamlContext& ctx, const YAML::Node& node, const std::string& fie
 }
 
 std::string get_string(const YamlContext& ctx, const YAML::Node& node, const std::string& field) {
-  if (!node.IsScalar()) fail(ctx, node, field, "expected a string");
+  if (!node || !node.IsScalar()) fail(ctx, node, field, "expected a string");
   return node.Scalar();
 }
 
 int get_int(const YamlContext& ctx, const YAML::Node& node, const std::string& field) {
-  if (!node.IsScalar()) fail(ctx, node, field, "expected an integer");
+  if (!node || !node.IsScalar()) fail(ctx, node, field, "expected an integer");
   try {
     return node.as<int>();
   } catch (const YAML::Exception&) {
@@ -41,7 +41,7 @@ int get_int(const YamlContext& ctx, const YAML::Node& node, const std::string& f
 }
 
 double get_double(const YamlContext& ctx, const YAML::Node& node, const std::string& field) {
-  if (!node.IsScalar()) fail(ctx, node, field, "expected a number");
+  if (!node || !node.IsScalar()) fail(ctx, node, field, "expected a number");
   try {
     return node.as<double>();
   } catch (const YAML::Exception&) {
@@ -50,7 +50,7 @@ double get_double(const YamlContext& ctx, const YAML::Node& node, const std::str
 }
 
 bool get_bool(const YamlContext& ctx, const YAML::Node& node, const std::string& field) {
-  if (!node.IsScalar()) fail(ctx, node, field, "expected true or false");
+  if (!node || !node.IsScalar()) fail(ctx, node, field, "expected true or false");
   try {
     return node.as<bool>();
   } catch (const YAML::Exception&) {
@@ -60,6 +60,7 @@ bool get_bool(const YamlContext& ctx, const YAML::Node& node, const std::string&
 
 std::vector<int> get_int_list(const YamlContext& ctx, const YAML::Node& node, const std::string& field) {
   std::vector<int> out;
+  if (!node) fail(ctx, node, field, "missing");
   if (node.IsSequence()) {
     for (size_t i = 0; i < node.size(); ++i) out.push_back(get_int(ctx, node[i], field + "[" + std::to_string(i) + "]"));
   } else if (node.IsMap()) {  // {from: 0, to: 127}: an inclusive range
@@ -77,7 +78,7 @@ std::vector<int> get_int_list(const YamlContext& ctx, const YAML::Node& node, co
 
 void check_keys(const YamlContext& ctx, const YAML::Node& map, const std::string& where,
                 const std::vector<std::string>& known) {
-  if (!map.IsMap()) fail(ctx, map, where, "expected a mapping");
+  if (!map || !map.IsMap()) fail(ctx, map, where, "expected a mapping");
   for (const auto& kv : map) {
     const std::string key = kv.first.Scalar();
     if (std::find(known.begin(), known.end(), key) == known.end()) {

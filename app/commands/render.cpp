@@ -1,0 +1,91 @@
+// mapfw render: one episode as an animated SVG or HTML page (agents, goals,
+// paths so far), from a map, an optional scenario and a solver.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "cli_util.hpp"
+#include "command_registry.hpp"
+#include "mapfw/core/errors.hpp"
+#include "mapfw/core/map_io.hpp"
+#include "mapfw/core/scen_io.hpp"
+#include "mapfw/eval/solver_registry.hpp"
+#include "mapfw/report/episode_svg.hpp"
+
+namespace {
+
+struct Options {
+  std::string map, map_name, scen, solver = "greedy", out, model;
+  int agents = 16, max_steps = 128, time_limit_ms = 1000;
+  uint64_t seed = 0;
+  double seconds_per_step = 0.2;
+  bool no_trails = false;
+};
+
+mapfw::MapSpec pick_map(const Options& o) {
+  auto maps = mapfw::load_maps(o.map);
+  if (maps.empty()) throw mapfw::app::CommandFailed("--map: '" + o.map + "' holds no map", 2);
+  if (o.map_name.empty()) return maps.front();
+  for (auto& m : maps)
+    if (m.name == o.map_name) return m;
+  throw mapfw::app::CommandFailed("--map-name: no map '" + o.map_name + "' in " + o.map, 2);
+}
+
+void run(const Options& o) {
+  namespace rp = mapfw::report;
+  const std::string ext = std::filesystem::path(o.out).extension().string();
+  if (ext != ".svg" && ext != ".html") throw mapfw::app::CommandFailed("--out: expected a .svg or .html file name", 2);
+  if (!mapfw::eval::solver_exists(o.solver)) throw mapfw::app::CommandFailed("--solver: unknown solver '" + o.solver + "'", 2);
+  mapfw::MapSpec map;
+  mapfw::Instance instance;
+  try {
+    map = pick_map(o);
+    instance = o.scen.empty() ? mapfw::make_instance(map, o.agents, o.seed)
+                              : mapfw::instance_from_scen(map.grid, mapfw::read_scen(o.scen), o.agents, o.scen);
+    mapfw::check_instance(map.grid, instance, o.scen.empty() ? o.map : o.scen);
+  } catch (const mapfw::InputError& e) {
+    throw mapfw::app::CommandFailed(e.what(), 2);
+  } catch (const std::invalid_argument& e) {
+    throw mapfw::app::CommandFailed(std::string("cannot place the agents: ") + e.what(), 2);
+  }
+  mapfw::eval::SolverOptions so;
+  so.time_limit_ms = o.time_limit_ms;
+  so.model_path = o.model;
+  auto policy = mapfw::eval::make_solver(o.solver, so);
+  mapfw::SimConfig sim;
+  sim.max_steps = o.max_steps;
+  std::cerr << "render: running " << o.solver << " with " << instance.size() << " agents on " << map.name << "\n";
+  rp::EpisodeTrace trace = rp::record_episode(map.grid, instance, sim, *policy, o.seed);
+  trace.map_name = map.name;
+  trace.solver = o.solver;
+  rp::EpisodeSvgOptions options;
+  options.seconds_per_step = o.seconds_per_step;
+  options.trails = !o.no_trails;
+  const std::string text = ext == ".svg" ? rp::render_episode_svg(trace, options) : rp::render_episode_html(trace, options);
+  std::ofstream out(o.out, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out) throw mapfw::app::CommandFailed("--out: cannot write '" + o.out + "'");
+  std::cout << o.solver << " on " << map.name << ": " << instance.size() << " agents, " << trace.steps() << " steps, CSR "
+            << trace.metrics.csr << ", ISR " << trace.metrics.isr << ", SoC " << trace.metrics.soc << ", makespan "
+            << trace.metrics.makespan << "\nwrote " << o.out << " (" << text.size() / 1024 << " KiB)\n";
+}
+
+const bool registered = mapfw::app::register_command({"render", [](CLI::App& root) {
+  auto opts = std::make_shared<Options>();
+  auto* cmd = root.add_subcommand("render", "Animate one episode as SVG (SMIL) or HTML (with a step slider)");
+  cmd->add_option("--map", opts->map, ".map or maps.yaml file")->required();
+  cmd->add_option("--map-name", opts->map_name, "map inside a maps.yaml (default: the first)");
+  cmd->add_option("--scen", opts->scen, "MovingAI .scen file (default: agents placed by --seed)");
+  cmd->add_option("--agents", opts->agents, "number of agents")->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", opts->seed, "instance seed (without --scen) and solver seed");
+  cmd->add_option("--solver", opts->solver, "solver name (see `mapfw eval --list-solvers`)");
+  cmd->add_option("--model", opts->model, "weight file for MAPF-World solvers");
+  cmd->add_option("--time-limit-ms", opts->time_limit_ms, "planning budget for centralised solvers");
+  cmd->add_option("--max-steps", opts->max_steps, "episode horizon")->check(CLI::PositiveNumber);
+  cmd->add_option("--seconds-per-step", opts->seconds_per_step, "animation speed")->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-trails", opts->no_trails, "leave out the paths so far (smaller file)");
+  cmd->add_option("--out", opts->out, "episode.svg or episode.html")->required();
+  cmd->callback([opts] { run(*opts); });
+}, 36});
+
+}  // namespace

@@ -1,0 +1,58 @@
+// mapfw report: episode results -> a self-contained HTML report with SVG plots
+// (success rate, SoC, makespan against agents, per family, one line per solver
+// with 95% bands), a table, and the same numbers as CSV.
+#include <iostream>
+
+#include "cli_util.hpp"
+#include "command_registry.hpp"
+#include "mapfw/core/errors.hpp"
+#include "mapfw/report/html_report.hpp"
+
+namespace {
+
+struct Options {
+  std::vector<std::string> results;
+  std::string out, title = "mapfw results";
+};
+
+void run(const Options& o) {
+  namespace rp = mapfw::report;
+  std::vector<rp::ResultRow> rows;
+  std::string source;
+  for (const auto& path : o.results) {
+    try {
+      auto part = rp::read_results_jsonl(path);
+      rows.insert(rows.end(), part.begin(), part.end());
+    } catch (const mapfw::InputError& e) {
+      throw mapfw::app::CommandFailed(e.what(), 2);
+    }
+    source += (source.empty() ? "" : ", ") + path;
+  }
+  if (rows.empty()) throw mapfw::app::CommandFailed("no episode rows in " + source, 2);
+  rp::ReportOptions options;
+  options.title = o.title;
+  options.source = source;
+  rp::ReportFiles files;
+  try {
+    files = rp::write_report(rows, o.out, options);
+  } catch (const std::runtime_error& e) {
+    throw mapfw::app::CommandFailed(e.what());
+  }
+  const auto families = rp::summarize_results(rows);
+  std::cout << rows.size() << " episode(s), " << families.size() << " famil" << (families.size() == 1 ? "y" : "ies") << "\n";
+  for (const auto& f : families) {
+    std::cout << "\n" << (f.family.empty() ? "(no family)" : f.family) << "\n" << mapfw::eval::format_table(f.rows);
+  }
+  std::cout << "\nwrote " << files.html << ", " << files.summary_csv << ", " << files.episodes_csv << "\n";
+}
+
+const bool registered = mapfw::app::register_command({"report", [](CLI::App& root) {
+  auto opts = std::make_shared<Options>();
+  auto* cmd = root.add_subcommand("report", "Turn episode results into an HTML report with plots and CSV tables");
+  cmd->add_option("--results", opts->results, "JSON-lines file(s) written by `mapfw eval --out` (repeatable)")->required();
+  cmd->add_option("--out", opts->out, "output folder (index.html, summary.csv, episodes.csv)")->required();
+  cmd->add_option("--title", opts->title, "page title");
+  cmd->callback([opts] { run(*opts); });
+}, 35});
+
+}  // namespace

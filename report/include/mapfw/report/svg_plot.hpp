@@ -1,0 +1,38 @@
+#pragma once
+// Line plots with 95% confidence bands as standalone SVG (no scripts, no
+// external fonts), one line per series, x at the given ticks (agent counts).
+#include <string>
+#include <vector>
+
+namespace mapfw::report {
+
+struct PlotPoint {
+  double x = 0, mean = 0, ci95 = 0;  // the band is mean ± ci95, clipped to the y range
+};
+
+struct PlotSeries {
+  std::string label;
+  std::string color;  // any SVG colour
+  std::vector<PlotPoint> points;  // sorted by x
+};
+
+struct PlotSpec {
+  std::string title, x_label, y_label;
+  std::string css_class = "plot";
+  std::vector<std::pair<std::string, std::string>> data;  // extra data-* attributes of the <svg>
+  std::vector<double> x_ticks;
+  bool unit_interval = false;  // y from 0 to 1 (rates); otherwise 0 to a rounded-up maximum
+  std::vector<PlotSeries> series;
+  int width = 360, height = 260;
+};
+
+std::string render_line_plot(const PlotSpec& spec);
+
+// Colour of series i in every plot of a report (a colour-blind-safe palette, then hues).
+std::string series_color(size_t i);
+// XML text and attribute escaping.
+std::string xml_escape(const std::string& s);
+// "0.875", "1234.5", "12": short, fixed rules so tests can find the numbers.
+std::string format_number(double v);
+
+}  // namespace mapfw::report

@@ -1,0 +1,114 @@
+#include "mapfw/report/html_report.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "mapfw/report/svg_plot.hpp"
+
+namespace mapfw::report {
+
+namespace {
+
+struct Metric {
+  const char* key;
+  const char* label;
+  bool unit_interval;
+  Summary eval::TableRow::*field;
+};
+const Metric kMetrics[] = {
+    {"csr", "success rate (CSR)", true, &eval::TableRow::csr},
+    {"soc", "sum of costs (SoC)", false, &eval::TableRow::soc},
+    {"makespan", "makespan", false, &eval::TableRow::makespan},
+};
+
+std::string plot_for(const FamilySummary& f, const Metric& m) {
+  PlotSpec spec;
+  spec.title = f.family.empty() ? m.label : f.family + ": " + m.label;
+  spec.x_label = "agents";
+  spec.y_label = m.label;
+  spec.unit_interval = m.unit_interval;
+  spec.data = {{"family", f.family}, {"metric", m.key}};
+  for (int a : f.agents) spec.x_ticks.push_back(a);
+  for (size_t i = 0; i < f.solvers.size(); ++i) {
+    PlotSeries s;
+    s.label = f.solvers[i];
+    s.color = series_color(i);
+    for (const auto& row : f.rows)
+      if (row.solver == f.solvers[i] && row.episodes > 0) {
+        const Summary& v = row.*(m.field);
+        s.points.push_back({static_cast<double>(row.agents), v.mean, v.ci95});
+      }
+    spec.series.push_back(std::move(s));
+  }
+  return render_line_plot(spec);
+}
+
+std::string cell(const char* cls, const Summary& v) {
+  return "<td class=\"" + std::string(cls) + "\">" + format_number(v.mean) + "<span class=\"ci\"> ± " + format_number(v.ci95) +
+         "</span></td>";
+}
+
+std::string table_for(const FamilySummary& f) {
+  std::string t = "<table class=\"summary\" data-family=\"" + xml_escape(f.family) +
+                  "\">\n<thead><tr><th>solver</th><th>agents</th><th>episodes</th><th>CSR</th><th>ISR</th><th>SoC</th>"
+                  "<th>makespan</th><th>ms / episode</th></tr></thead>\n<tbody>\n";
+  for (const auto& r : f.rows) {
+    t += "<tr data-solver=\"" + xml_escape(r.solver) + "\" data-agents=\"" + std::to_string(r.agents) + "\"><td>" +
+         xml_escape(r.solver) + "</td><td class=\"agents\">" + std::to_string(r.agents) + "</td><td class=\"episodes\">" +
+         std::to_string(r.episodes) + (r.skipped ? " (+" + std::to_string(r.skipped) + " skipped)" : "") + "</td>" +
+         cell("csr", r.csr) + cell("isr", r.isr) + cell("soc", r.soc) + cell("makespan", r.makespan) + cell("wall_ms", r.wall_ms) +
+         "</tr>\n";
+  }
+  return t + "</tbody></table>\n";
+}
+
+const char* kStyle = R"(body{font-family:sans-serif;margin:24px;color:#222;max-width:1200px}
+h1{font-size:22px}h2{font-size:18px;margin-top:32px;border-bottom:1px solid #ccc}
+.plots{display:flex;flex-wrap:wrap;gap:12px}
+table{border-collapse:collapse;margin-top:12px;font-size:13px}
+th,td{border:1px solid #ccc;padding:3px 8px;text-align:right}th{background:#f3f3f3}
+td:first-child{text-align:left}.ci{color:#777;font-size:11px}.meta{color:#555;font-size:13px})";
+
+void write_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out) throw std::runtime_error(path.string() + ": cannot write the file");
+}
+
+}  // namespace
+
+std::string render_report_html(const std::vector<FamilySummary>& families, const ReportOptions& options) {
+  size_t episodes = 0;
+  for (const auto& f : families)
+    for (const auto& r : f.rows) episodes += static_cast<size_t>(r.episodes);
+  std::string html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + xml_escape(options.title) +
+                     "</title>\n<style>" + kStyle + "</style></head>\n<body>\n<h1>" + xml_escape(options.title) + "</h1>\n";
+  html += "<p class=\"meta\">" + std::to_string(episodes) + " episodes in " + std::to_string(families.size()) + " famil" +
+          (families.size() == 1 ? "y" : "ies") + (options.source.empty() ? "" : " from " + xml_escape(options.source)) +
+          ". Bands and ± are 95% confidence intervals (1.96 standard errors). SoC and makespan count the full horizon "
+          "for agents that did not stay on their goal.</p>\n";
+  for (const auto& f : families) {
+    html += "<section class=\"family\" data-family=\"" + xml_escape(f.family) + "\">\n<h2>" +
+            xml_escape(f.family.empty() ? "(no family)" : f.family) + "</h2>\n<div class=\"plots\">\n";
+    for (const auto& m : kMetrics) html += plot_for(f, m);
+    html += "</div>\n" + table_for(f) + "</section>\n";
+  }
+  return html + "</body></html>\n";
+}
+
+ReportFiles write_report(const std::vector<ResultRow>& rows, const std::string& dir, const ReportOptions& options) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir)) throw std::runtime_error(dir + ": cannot create the report folder");
+  const auto families = summarize_results(rows);
+  ReportFiles files{(fs::path(dir) / "index.html").string(), (fs::path(dir) / "summary.csv").string(),
+                    (fs::path(dir) / "episodes.csv").string()};
+  write_file(files.html, render_report_html(families, options));
+  write_file(files.summary_csv, summary_csv(families));
+  write_file(files.episodes_csv, episodes_csv(rows));
+  return files;
+}
+
+}  // namespace mapfw::report

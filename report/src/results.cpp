@@ -1,0 +1,140 @@
+#include "mapfw/report/results.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "mapfw/core/errors.hpp"
+
+namespace mapfw::report {
+
+namespace {
+
+using nlohmann::json;
+
+// A required field of the right type, else an InputError naming it.
+template <class T>
+T field(const json& j, const char* key, const std::string& source, int line) {
+  const auto it = j.find(key);
+  if (it == j.end()) throw InputError(source, line, std::string("missing field '") + key + "'");
+  try {
+    return it->get<T>();
+  } catch (const json::exception&) {
+    throw InputError(source, line, std::string("field '") + key + "' has the wrong type");
+  }
+}
+
+std::string optional_string(const json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out.push_back('"');
+    out.push_back(c);
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+std::vector<ResultRow> parse_results_jsonl(std::istream& in, const std::string& source) {
+  std::vector<ResultRow> rows;
+  std::string text;
+  int line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
+    json j;
+    try {
+      j = json::parse(text);
+    } catch (const json::parse_error& e) {
+      throw InputError(source, line, std::string("not a JSON object: ") + e.what());
+    }
+    if (!j.is_object()) throw InputError(source, line, "not a JSON object");
+    ResultRow r;
+    r.suite = optional_string(j, "suite");
+    r.family = optional_string(j, "family");
+    eval::EpisodeRecord& e = r.episode;
+    e.solver = field<std::string>(j, "solver", source, line);
+    e.map_name = field<std::string>(j, "map", source, line);
+    const std::string hash = optional_string(j, "map_hash");
+    e.map_hash = hash.empty() ? 0 : std::strtoull(hash.c_str(), nullptr, 16);
+    e.agents = field<int>(j, "agents", source, line);
+    e.seed = field<uint64_t>(j, "seed", source, line);
+    e.max_steps = field<int>(j, "max_steps", source, line);
+    e.metrics.csr = field<double>(j, "csr", source, line);
+    e.metrics.isr = field<double>(j, "isr", source, line);
+    e.metrics.soc = field<long>(j, "soc", source, line);
+    e.metrics.makespan = field<int>(j, "makespan", source, line);
+    e.metrics.steps = field<int>(j, "steps", source, line);
+    e.metrics.wall_ms = field<double>(j, "wall_ms", source, line);
+    if (j.value("skipped", false)) e.error = "skipped";
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+std::vector<ResultRow> read_results_jsonl(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open the results file");
+  return parse_results_jsonl(in, path);
+}
+
+std::vector<FamilySummary> summarize_results(const std::vector<ResultRow>& rows) {
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<eval::EpisodeRecord>> by_family;
+  for (const auto& r : rows) {
+    auto [it, fresh] = by_family.try_emplace(r.family);
+    if (fresh) order.push_back(r.family);
+    it->second.push_back(r.episode);
+  }
+  std::vector<FamilySummary> out;
+  for (const auto& name : order) {
+    FamilySummary f;
+    f.family = name;
+    f.rows = eval::aggregate(by_family[name]);
+    for (const auto& row : f.rows) {
+      if (std::find(f.solvers.begin(), f.solvers.end(), row.solver) == f.solvers.end()) f.solvers.push_back(row.solver);
+      if (std::find(f.agents.begin(), f.agents.end(), row.agents) == f.agents.end()) f.agents.push_back(row.agents);
+    }
+    std::sort(f.solvers.begin(), f.solvers.end());
+    std::sort(f.agents.begin(), f.agents.end());
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+std::string summary_csv(const std::vector<FamilySummary>& families) {
+  std::string out =
+      "family,solver,agents,episodes,skipped,csr,csr_ci95,isr,isr_ci95,soc,soc_ci95,makespan,makespan_ci95,wall_ms,wall_ms_ci95\n";
+  char buf[512];
+  for (const auto& f : families)
+    for (const auto& r : f.rows) {
+      std::snprintf(buf, sizeof buf, ",%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f\n", r.agents, r.episodes,
+                    r.skipped, r.csr.mean, r.csr.ci95, r.isr.mean, r.isr.ci95, r.soc.mean, r.soc.ci95, r.makespan.mean,
+                    r.makespan.ci95, r.wall_ms.mean, r.wall_ms.ci95);
+      out += csv_field(f.family) + "," + csv_field(r.solver) + buf;
+    }
+  return out;
+}
+
+std::string episodes_csv(const std::vector<ResultRow>& rows) {
+  std::string out = "suite,family,solver,map,map_hash,agents,seed,max_steps,csr,isr,soc,makespan,steps,wall_ms,skipped\n";
+  char buf[512];
+  for (const auto& r : rows) {
+    const eval::EpisodeRecord& e = r.episode;
+    std::snprintf(buf, sizeof buf, ",%016llx,%d,%llu,%d,%g,%g,%ld,%d,%d,%.3f,%d\n", static_cast<unsigned long long>(e.map_hash),
+                  e.agents, static_cast<unsigned long long>(e.seed), e.max_steps, e.metrics.csr, e.metrics.isr, e.metrics.soc,
+                  e.metrics.makespan, e.metrics.steps, e.metrics.wall_ms, e.error.empty() ? 0 : 1);
+    out += csv_field(r.suite) + "," + csv_field(r.family) + "," + csv_field(e.solver) + "," + csv_field(e.map_name) + buf;
+  }
+  return out;
+}
+
+}  // namespace mapfw::report

@@ -1,0 +1,3 @@
+find_package(nlohmann_json 3 REQUIRED)
+mapfw_add_test(NAME suite_tests LABELS unit SOURCES suite_maps_test.cpp suite_file_test.cpp suite_pogema_test.cpp
+  LIBS mapfw_eval nlohmann_json::nlohmann_json)

@@ -1,0 +1,13 @@
+mapfw_add_test(NAME report_tests LABELS unit SOURCES results_test.cpp plot_test.cpp episode_render_test.cpp LIBS mapfw_report)
+
+# The report and the episode animation rendered by a real browser (Debian
+# `chromium`, installed by scripts/setup.sh).
+find_program(MAPFW_CHROMIUM NAMES chromium chromium-browser google-chrome)
+find_package(PNG)
+if(MAPFW_CHROMIUM AND PNG_FOUND AND TARGET mapfw)
+  mapfw_add_test(NAME report_browser_tests LABELS e2e SOURCES browser_test.cpp LIBS mapfw_report PNG::PNG)
+  target_compile_definitions(report_browser_tests PRIVATE MAPFW_CHROMIUM="${MAPFW_CHROMIUM}")
+  add_dependencies(report_browser_tests mapfw)
+else()
+  message(WARNING "report_browser_tests left out: needs chromium (found: ${MAPFW_CHROMIUM}) and libpng")
+endif()

@@ -1,0 +1,125 @@
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "mapfw/core/errors.hpp"
+#include "mapfw/eval/suite.hpp"
+#include "mapfw/report/html_report.hpp"
+#include "mapfw/report/results.hpp"
+#include "../eval/temp_dir.hpp"
+
+namespace mapfw::report {
+namespace {
+
+eval::SuiteRecord record(const std::string& family, const std::string& solver, int agents, double csr, long soc) {
+  eval::SuiteRecord r;
+  r.suite = "s";
+  r.family = family;
+  r.episode.solver = solver;
+  r.episode.map_name = "m \"1\"";
+  r.episode.map_hash = 0xabcdef;
+  r.episode.agents = agents;
+  r.episode.seed = 3;
+  r.episode.max_steps = 128;
+  r.episode.metrics.csr = csr;
+  r.episode.metrics.isr = csr;
+  r.episode.metrics.soc = soc;
+  r.episode.metrics.makespan = 20;
+  r.episode.metrics.steps = 20;
+  r.episode.metrics.wall_ms = 1.5;
+  return r;
+}
+
+TEST(Results, JsonLinesRoundTripThroughSuiteRecords) {
+  std::stringstream in;
+  in << eval::suite_record_json(record("random", "pibt", 8, 1.0, 100)) << "\n\n"
+     << eval::suite_record_json(record("mazes", "greedy", 16, 0.0, 2048)) << "\n";
+  const auto rows = parse_results_jsonl(in, "r.jsonl");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].suite, "s");
+  EXPECT_EQ(rows[0].family, "random");
+  EXPECT_EQ(rows[0].episode.solver, "pibt");
+  EXPECT_EQ(rows[0].episode.map_name, "m \"1\"");
+  EXPECT_EQ(rows[0].episode.map_hash, 0xabcdefu);
+  EXPECT_EQ(rows[0].episode.seed, 3u);
+  EXPECT_EQ(rows[1].episode.metrics.soc, 2048);
+  EXPECT_EQ(rows[1].episode.agents, 16);
+  EXPECT_DOUBLE_EQ(rows[1].episode.metrics.wall_ms, 1.5);
+}
+
+TEST(Results, BadLinesNameTheLineAndField) {
+  std::stringstream broken;
+  broken << eval::suite_record_json(record("random", "pibt", 8, 1.0, 100)) << "\n{\"solver\":\n";
+  try {
+    parse_results_jsonl(broken, "r.jsonl");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2);
+  }
+  std::stringstream missing("{\"solver\":\"x\",\"map\":\"m\",\"agents\":2,\"seed\":0,\"max_steps\":9,\"isr\":1,"
+                            "\"soc\":1,\"makespan\":1,\"steps\":1,\"wall_ms\":1}\n");
+  try {
+    parse_results_jsonl(missing, "r.jsonl");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'csr'"), std::string::npos) << e.what();
+  }
+  std::stringstream wrong("{\"solver\":\"x\",\"map\":\"m\",\"agents\":\"two\"}\n");
+  EXPECT_THROW(parse_results_jsonl(wrong, "r.jsonl"), InputError);
+  EXPECT_THROW(read_results_jsonl("/no/such/results.jsonl"), InputError);
+}
+
+TEST(Results, SummaryGroupsByFamilyInOrderThenSolverAndAgents) {
+  std::vector<ResultRow> rows;
+  auto add = [&](const eval::SuiteRecord& r) { rows.push_back({r.suite, r.family, r.episode}); };
+  add(record("mazes", "pibt", 16, 1.0, 100));
+  add(record("mazes", "pibt", 16, 0.0, 300));
+  add(record("mazes", "greedy", 8, 1.0, 50));
+  add(record("random", "pibt", 8, 1.0, 10));
+  const auto fams = summarize_results(rows);
+  ASSERT_EQ(fams.size(), 2u);
+  EXPECT_EQ(fams[0].family, "mazes");  // first seen, not alphabetical
+  EXPECT_EQ(fams[0].solvers, (std::vector<std::string>{"greedy", "pibt"}));
+  EXPECT_EQ(fams[0].agents, (std::vector<int>{8, 16}));
+  ASSERT_EQ(fams[0].rows.size(), 2u);
+  const auto& pibt16 = fams[0].rows[1];
+  EXPECT_EQ(pibt16.solver, "pibt");
+  EXPECT_EQ(pibt16.episodes, 2);
+  EXPECT_DOUBLE_EQ(pibt16.csr.mean, 0.5);
+  EXPECT_DOUBLE_EQ(pibt16.soc.mean, 200.0);
+  const std::string csv = summary_csv(fams);
+  EXPECT_NE(csv.find("mazes,pibt,16,2,0,0.5000,"), std::string::npos) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);  // header + 3 rows
+  const std::string episodes = episodes_csv(rows);
+  EXPECT_EQ(std::count(episodes.begin(), episodes.end(), '\n'), 5);
+}
+
+TEST(Report, WritesHtmlWithThreePlotsPerFamilyAndTheCsvFiles) {
+  std::vector<ResultRow> rows;
+  for (int n : {4, 8})
+    for (const char* fam : {"random", "warehouse"})
+      for (const char* solver : {"greedy", "pibt"}) {
+        const auto r = record(fam, solver, n, n == 4 ? 1.0 : 0.5, 10 * n);
+        rows.push_back({r.suite, r.family, r.episode});
+      }
+  test::TempDir dir;
+  const ReportFiles files = write_report(rows, dir.file("out"), {"T <1>", "r.jsonl"});
+  std::ifstream in(files.html);
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto count = [&](const std::string& needle) {
+    size_t n = 0;
+    for (size_t p = html.find(needle); p != std::string::npos; p = html.find(needle, p + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\""), 6u);
+  EXPECT_EQ(count("data-metric=\"csr\""), 2u);
+  EXPECT_EQ(count("<polyline class=\"line\""), 12u);  // 2 families x 3 metrics x 2 solvers
+  EXPECT_EQ(count("<title>T &lt;1&gt;</title>"), 1u);
+  EXPECT_EQ(count("<tr data-solver="), 8u);
+  EXPECT_EQ(html.find("http://") , html.find("http://www.w3.org/2000/svg"));  // no other URL: nothing fetched
+  EXPECT_TRUE(std::filesystem::exists(files.summary_csv));
+  EXPECT_TRUE(std::filesystem::exists(files.episodes_csv));
+}
+
+}  // namespace
+}  // namespace mapfw::report
