@@ -1,0 +1,28 @@
+#pragma once
+// Per-agent view of the core's lazy distance tables: agent i's table is the
+// one of its goal, shared through the process-wide DistanceCache, so solvers,
+// the simulator's metrics and the tokenizer never compute a BFS twice.
+#include <memory>
+#include <vector>
+
+#include "mapfw/core/distance.hpp"
+#include "mapfw/core/instance.hpp"
+
+namespace mapfw {
+
+class AgentDistances {
+ public:
+  AgentDistances(const Grid& grid, const Instance& inst);
+  // BFS distance from cell v to agent i's goal (kUnreachable if none).
+  int get(int agent, CellId v) const { return tables_[agent]->get(v); }
+  int agents() const { return static_cast<int>(tables_.size()); }
+  // Σ and max over agents of dist(start, goal): the usual lower bounds.
+  long soc_lower_bound(const Instance& inst) const;
+  int makespan_lower_bound(const Instance& inst) const;
+
+ private:
+  std::shared_ptr<DistanceCache> cache_;
+  std::vector<const DistanceTable*> tables_;
+};
+
+}  // namespace mapfw

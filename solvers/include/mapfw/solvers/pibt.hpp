@@ -1,0 +1,62 @@
+#pragma once
+// One step of PIBT with the swap extension (reference/lacam.md §4): fills the
+// next configuration from the current one, agents in priority order, with
+// priority inheritance and backtracking. It is the configuration generator of
+// LaCAM* and the engine of the one-shot PIBT solver and the PIBT policy.
+// Scratch arrays are allocated once; one call does not allocate.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "mapfw/core/plan.hpp"
+#include "mapfw/core/rng.hpp"
+#include "mapfw/solvers/agent_distances.hpp"
+
+namespace mapfw {
+
+// Free 4-neighbours of every cell, flat, for the solvers' hot loops.
+class Adjacency {
+ public:
+  explicit Adjacency(const Grid& grid);
+  int degree(CellId v) const { return degree_[v]; }
+  const CellId* begin(CellId v) const { return &neighbors_[static_cast<size_t>(v) * 4]; }
+  const CellId* end(CellId v) const { return begin(v) + degree_[v]; }
+
+ private:
+  std::vector<CellId> neighbors_;
+  std::vector<uint8_t> degree_;
+};
+
+class PibtStep {
+ public:
+  PibtStep(const Grid& grid, const Adjacency& adjacency, const std::vector<CellId>& goals,
+           const AgentDistances& dist, uint64_t seed, bool swap);
+
+  // `to` holds kNoCell for free agents and a cell for agents constrained to it.
+  // Agents with from[i] == kNoCell are absent (they left the map) and are skipped.
+  // Plans every free agent in `order` (highest priority first). Returns false
+  // when the constraints clash or a top-level agent cannot move; on success
+  // `to` is a collision-free successor of `from` (no vertex or swap conflict).
+  bool generate(const Config& from, Config& to, const std::vector<int>& order);
+
+ private:
+  static constexpr int32_t kNone = -1;
+  bool plan_agent(int i, const Config& from, Config& to);
+  int swap_partner(int i, const std::array<CellId, 5>& cand, const Config& from, const Config& to) const;
+  bool swap_required(int pusher, int puller, CellId v_pusher, CellId v_puller) const;
+  bool swap_possible(CellId v_pusher, CellId v_puller) const;
+  // Exits of `v` when coming from `from`: neighbours other than `from`, not
+  // counting dead ends held by an agent resting on its goal. `exit` gets one of them.
+  int exits(CellId v, CellId from, CellId& exit) const;
+  bool conflict_free(const Config& from, const Config& to);
+
+  const Grid& grid_;
+  const Adjacency& adj_;
+  const std::vector<CellId>& goals_;
+  const AgentDistances& dist_;
+  Rng rng_;
+  bool swap_;
+  std::vector<int32_t> occupied_now_, occupied_next_;
+};
+
+}  // namespace mapfw

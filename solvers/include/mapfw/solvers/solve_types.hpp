@@ -1,0 +1,49 @@
+#pragma once
+// Options and results shared by the centralised solvers (PIBT, LaCAM*).
+#include <cstdint>
+#include <string>
+
+#include "mapfw/core/plan.hpp"
+
+namespace mapfw {
+
+enum class Objective { SumOfCosts, SumOfLoss };
+
+struct SolveOptions {
+  // Wall-clock budget for the whole call, preprocessing (distance tables) included.
+  double time_limit_ms = 1000.0;
+  uint64_t seed = 0;
+  // Threads > 1 run cooperating LaCAM* searches with different seeds that graft
+  // each other's best plans (see docs/solvers.md). PIBT ignores it.
+  int threads = 1;
+  Objective objective = Objective::SumOfCosts;
+  // LaCAM*: PIBT samples per successor generation (best of K kept); 0 = automatic.
+  int pibt_samples = 0;
+  // LaCAM*: false stops at the first solution (plain LaCAM with swap).
+  bool anytime = true;
+  // PIBT with the swap extension (reference/lacam.md §4).
+  bool swap = true;
+  // LaCAM*: stop after this many high-level iterations per search thread
+  // (0 = no limit). With one thread this makes anytime runs reproducible,
+  // independent of the machine's speed.
+  long max_iterations = 0;
+  // One-shot PIBT: give up after this many steps (0 = automatic from the map size).
+  int max_steps = 0;
+};
+
+struct SolveResult {
+  // "solved", "no solution" (proved: the search space is exhausted, or PIBT is
+  // stuck for good), or "timeout" (budget spent without a solution).
+  std::string status = "timeout";
+  bool solved() const { return status == "solved"; }
+  bool optimal = false;  // LaCAM* exhausted its search after a solution (optimal for sum-of-loss)
+  Solution solution;     // solution[t][agent]; empty unless solved
+  PlanCost cost;
+  long soc_lb = 0;       // sum of BFS distances
+  int makespan_lb = 0;   // max of BFS distances
+  double time_first_ms = -1.0;  // first solution, from the start of the call
+  double time_total_ms = 0.0;
+  long iterations = 0;   // LaCAM*: high-level iterations (all threads); PIBT: steps
+};
+
+}  // namespace mapfw

@@ -1,0 +1,26 @@
+#include "mapfw/solvers/agent_distances.hpp"
+
+#include <algorithm>
+
+namespace mapfw {
+
+AgentDistances::AgentDistances(const Grid& grid, const Instance& inst)
+    : cache_(DistanceCache::for_grid(grid)) {
+  tables_.reserve(inst.goals.size());
+  // Tables are only looked up here; their BFS runs lazily on the first queries.
+  for (CellId goal : inst.goals) tables_.push_back(&cache_->table(goal));
+}
+
+long AgentDistances::soc_lower_bound(const Instance& inst) const {
+  long sum = 0;
+  for (int i = 0; i < inst.size(); ++i) sum += get(i, inst.starts[i]);
+  return sum;
+}
+
+int AgentDistances::makespan_lower_bound(const Instance& inst) const {
+  int best = 0;
+  for (int i = 0; i < inst.size(); ++i) best = std::max(best, get(i, inst.starts[i]));
+  return best;
+}
+
+}  // namespace mapfw

@@ -1,0 +1,106 @@
+#include "mapfw/solvers/pibt_policy.hpp"
+
+#include <algorithm>
+#include <optional>
+
+#include "mapfw/solvers/pibt.hpp"
+#include "mapfw/solvers/priorities.hpp"
+#include "mapfw/solvers/solvers.hpp"
+
+namespace mapfw {
+namespace {
+
+// The PIBT state of one episode; shared by both policies.
+class PibtStepper {
+ public:
+  PibtStepper(const Simulator& sim, uint64_t seed, bool swap)
+      : goals_(sim.goals()),
+        dist_(sim.grid(), sim.instance()),
+        adjacency_(sim.grid()),
+        step_(sim.grid(), adjacency_, goals_, dist_, seed, swap),
+        priorities_(sim.grid(), sim.instance(), dist_) {}
+
+  void act(const Simulator& sim, std::vector<Action>& actions) {
+    const int n = sim.num_agents();
+    from_.assign(sim.positions().begin(), sim.positions().end());
+    for (int i = 0; i < n; ++i) {
+      if (!sim.active(i)) from_[i] = kNoCell;
+    }
+    priorities_.sorted_order(order_);
+    to_.assign(n, kNoCell);
+    actions.assign(n, kWait);
+    if (!step_.generate(from_, to_, order_)) return;  // all wait (cannot happen unconstrained)
+    for (int i = 0; i < n; ++i) {
+      if (from_[i] != kNoCell) actions[i] = static_cast<Action>(sim.grid().action_between(from_[i], to_[i]));
+    }
+    priorities_.advance(to_, goals_);
+  }
+
+ private:
+  std::vector<CellId> goals_;  // a copy: the simulator may move during an episode
+  AgentDistances dist_;
+  Adjacency adjacency_;
+  PibtStep step_;
+  Priorities priorities_;
+  Config from_, to_;
+  std::vector<int> order_;
+};
+
+class PibtPolicy final : public Policy {
+ public:
+  explicit PibtPolicy(PibtPolicyOptions options) : options_(options) {}
+  void reset(const Simulator& sim, uint64_t seed) override { stepper_.emplace(sim, seed, options_.swap); }
+  void act(const Simulator& sim, std::vector<Action>& actions) override { stepper_->act(sim, actions); }
+
+ private:
+  PibtPolicyOptions options_;
+  std::optional<PibtStepper> stepper_;
+};
+
+class LacamPolicy final : public Policy {
+ public:
+  explicit LacamPolicy(SolveOptions options) : options_(options) {}
+
+  void reset(const Simulator& sim, uint64_t seed) override {
+    SolveOptions options = options_;
+    options.seed = seed;
+    // Plan from where the agents stand now (normally the instance's starts).
+    Instance inst = sim.instance();
+    inst.starts = sim.positions();
+    plan_ = solve_lacam(sim.grid(), inst, options).solution;
+    start_t_ = sim.t();
+    fallback_.emplace(sim, seed, true);
+  }
+
+  void act(const Simulator& sim, std::vector<Action>& actions) override {
+    const int n = sim.num_agents();
+    const size_t t = static_cast<size_t>(sim.t() - start_t_);
+    if (!plan_.empty() && t < plan_.size() && plan_[t] == sim.positions()) {
+      const Config& next = plan_[std::min(t + 1, plan_.size() - 1)];
+      actions.resize(n);
+      for (int i = 0; i < n; ++i) {
+        actions[i] = static_cast<Action>(sim.grid().action_between(sim.positions()[i], next[i]));
+      }
+      return;
+    }
+    fallback_->act(sim, actions);
+  }
+
+ private:
+  SolveOptions options_;
+  Solution plan_;
+  int start_t_ = 0;
+  std::optional<PibtStepper> fallback_;
+};
+
+}  // namespace
+
+std::unique_ptr<Policy> make_pibt_policy(const PibtPolicyOptions& options) {
+  return std::make_unique<PibtPolicy>(options);
+}
+
+std::unique_ptr<Policy> make_lacam_policy(const SolveOptions& options) {
+  return std::make_unique<LacamPolicy>(options);
+}
+
+}  // namespace mapfw

@@ -1,0 +1,178 @@
+// LaCAM*: optimality on tiny instances (against brute force), completeness,
+// determinism, budget, threads. The validator runs on every plan.
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "mapfw/core/generators.hpp"
+#include "mapfw/core/map_io.hpp"
+#include "solver_test_util.hpp"
+
+namespace mapfw {
+namespace {
+
+using test::ascii_grid;
+using test::expect_valid;
+using test::make_inst;
+
+SolveOptions generous(Objective objective = Objective::SumOfLoss) {
+  SolveOptions opt;
+  opt.time_limit_ms = 20000;  // only a safety net: these searches exhaust in milliseconds
+  opt.objective = objective;
+  return opt;
+}
+
+TEST(Lacam, CorridorSingleAgent) {
+  const Grid g = ascii_grid(".....");
+  const Instance inst = make_inst(g, {{{0, 0}, {0, 4}}});
+  const SolveResult r = solve_lacam(g, inst, generous());
+  ASSERT_TRUE(r.solved());
+  expect_valid(g, inst, r);
+  EXPECT_TRUE(r.optimal);
+  EXPECT_EQ(r.cost.soc, 4);
+}
+
+TEST(Lacam, SwapInTJunctionIsOptimal) {
+  // One agent ducks into the pocket: 4 + 3 steps is the optimum.
+  const Grid g = ascii_grid("#.#\n...");
+  const Instance inst = make_inst(g, {{{1, 0}, {1, 2}}, {{1, 2}, {1, 0}}});
+  const SolveResult r = solve_lacam(g, inst, generous(Objective::SumOfCosts));
+  ASSERT_TRUE(r.solved());
+  expect_valid(g, inst, r);
+  EXPECT_TRUE(r.optimal);
+  EXPECT_EQ(r.cost.soc, 7);
+  EXPECT_EQ(r.cost.sum_of_loss, 7);
+}
+
+TEST(Lacam, RingRotation) {
+  // 3x3 with a blocked centre: eight agents each move one cell clockwise,
+  // which needs a simultaneous rotation (allowed: no vertex or swap conflict).
+  const Grid g = ascii_grid("...\n.#.\n...");
+  const std::vector<Cell> ring = {{0, 0}, {0, 1}, {0, 2}, {1, 2}, {2, 2}, {2, 1}, {2, 0}, {1, 0}};
+  std::vector<std::pair<Cell, Cell>> agents;
+  for (size_t k = 0; k < ring.size(); ++k) agents.push_back({ring[k], ring[(k + 1) % ring.size()]});
+  const Instance inst = make_inst(g, agents);
+  const SolveResult r = solve_lacam(g, inst, generous(Objective::SumOfCosts));
+  ASSERT_TRUE(r.solved());
+  expect_valid(g, inst, r);
+  EXPECT_EQ(r.cost.soc, 8);
+  EXPECT_EQ(r.cost.makespan, 1);
+}
+
+TEST(Lacam, MatchesBruteForceOptimumOnTinyMaps) {
+  // Bottlenecks and corridors where agents must give way to each other.
+  const std::vector<std::string> maps = {
+      "....\n.##.\n....",         // a ring around a block
+      "##.##\n.....\n##.##",      // a cross
+      "..#..\n.....\n..#..",      // two rooms with two doors
+      "...\n.#.\n.#.\n...",
+  };
+  int checked = 0;
+  for (size_t m = 0; m < maps.size(); ++m) {
+    const Grid g = ascii_grid(maps[m]);
+    for (uint64_t seed = 0; seed < 4; ++seed) {
+      const Instance inst = sample_instance(g, 3, seed * 7 + m);
+      const long optimum = test::brute_force_sum_of_loss(g, inst);
+      SolveOptions opt = generous();
+      opt.seed = seed;
+      const SolveResult r = solve_lacam(g, inst, opt);
+      expect_valid(g, inst, r);
+      if (optimum < 0) {
+        EXPECT_EQ(r.status, "no solution") << "map " << m << " seed " << seed;
+        continue;
+      }
+      ASSERT_TRUE(r.solved()) << "map " << m << " seed " << seed;
+      EXPECT_TRUE(r.optimal);
+      EXPECT_EQ(r.cost.sum_of_loss, optimum) << "map " << m << " seed " << seed;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 8);
+}
+
+TEST(Lacam, UnsolvableCasesEndWithNoSolution) {
+  const std::string two_by_one = std::string(MAPFW_SHARED_DIR) + "/data/maps/movingai/2x1.map";
+  const Grid g2 = read_movingai_map(two_by_one);
+  ASSERT_EQ(g2.free_count(), 2);
+  std::vector<CellId> free;
+  for (CellId v = 0; v < g2.size(); ++v)
+    if (g2.is_free(v)) free.push_back(v);
+  const Instance swap2{{free[0], free[1]}, {free[1], free[0]}};
+  const SolveResult r2 = solve_lacam(g2, swap2, generous());
+  EXPECT_EQ(r2.status, "no solution");
+  EXPECT_FALSE(r2.solved());
+
+  // A dead-end corridor of three cells: the order of two agents cannot change.
+  const Grid g3 = ascii_grid("...");
+  const Instance swap3 = make_inst(g3, {{{0, 0}, {0, 2}}, {{0, 2}, {0, 0}}});
+  const SolveResult r3 = solve_lacam(g3, swap3, generous());
+  EXPECT_EQ(r3.status, "no solution");
+}
+
+TEST(Lacam, DeterministicWithOneThread) {
+  const Grid g = generate_random_map({}, 4).grid;
+  const Instance inst = sample_instance(g, 32, 4);
+  SolveOptions opt;
+  opt.time_limit_ms = 60000;
+  opt.max_iterations = 3000;  // reproducible anytime run: a fixed amount of search
+  opt.seed = 9;
+  const SolveResult a = solve_lacam(g, inst, opt);
+  const SolveResult b = solve_lacam(g, inst, opt);
+  ASSERT_TRUE(a.solved());
+  expect_valid(g, inst, a);
+  EXPECT_EQ(a.solution, b.solution);
+  EXPECT_EQ(a.iterations, b.iterations);
+  opt.anytime = false;
+  const SolveResult c = solve_lacam(g, inst, opt);
+  const SolveResult d = solve_lacam(g, inst, opt);
+  ASSERT_TRUE(c.solved());
+  EXPECT_EQ(c.solution, d.solution);
+  EXPECT_LE(a.cost.sum_of_loss, c.cost.sum_of_loss);  // refinement never makes it worse
+}
+
+TEST(Lacam, BudgetIsHonoured) {
+  // A dense instance that the anytime search cannot finish: it must return
+  // close to the 50 ms budget (generous bound: loaded CI machines).
+  const Grid g = read_movingai_map(std::string(MAPFW_SHARED_DIR) + "/data/maps/movingai/random-32-32-20.map");
+  const Instance inst = sample_instance(g, 200, 1);
+  SolveOptions opt;
+  opt.time_limit_ms = 50;
+  const auto t0 = std::chrono::steady_clock::now();
+  const SolveResult r = solve_lacam(g, inst, opt);
+  const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  expect_valid(g, inst, r);
+  EXPECT_GE(r.time_total_ms, 50.0);
+  EXPECT_LT(wall, 50.0 + 1000.0);
+  EXPECT_FALSE(r.optimal);
+}
+
+TEST(Lacam, TwoThreadsSolveAndShare) {
+  const Grid g = generate_maze({}, 2).grid;
+  const Instance inst = sample_instance(g, 24, 2);
+  SolveOptions opt;
+  opt.time_limit_ms = 300;
+  opt.threads = 2;
+  const SolveResult r = solve_lacam(g, inst, opt);
+  ASSERT_TRUE(r.solved());
+  expect_valid(g, inst, r);
+  EXPECT_GT(r.iterations, 0);
+}
+
+TEST(Lacam, SolvesTrainingDistribution) {
+  // The paper's expert data: random and maze maps 17-21 per side, 16-32 agents.
+  for (uint64_t seed = 0; seed < 4; ++seed) {
+    for (const char* family : {"random", "mazes"}) {
+      const Grid g = generate_family(family, 1, seed).front().grid;
+      const Instance inst = sample_instance(g, 32, seed);
+      SolveOptions opt;
+      opt.time_limit_ms = 2000;
+      opt.anytime = false;
+      const SolveResult r = solve_lacam(g, inst, opt);
+      ASSERT_TRUE(r.solved()) << family << " seed " << seed;
+      expect_valid(g, inst, r);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mapfw
