@@ -1,0 +1,90 @@
+// mapfw solve: run LaCAM* or PIBT on one instance; JSON summary, lacam3-style plan file.
+#include <fstream>
+#include <iostream>
+
+#include "solve_common.hpp"
+
+namespace {
+
+struct Options {
+  mapfw::app::ProblemSource problem;
+  std::string solver = "lacam", out, objective = "soc";
+  double time_limit_ms = 1000;
+  int threads = 1, samples = 0;
+  uint64_t seed = 0;
+  bool json = false, first_only = false;
+};
+
+void run(const Options& o) {
+  using namespace mapfw;
+  app::ProblemSource src = o.problem;
+  src.seed = o.seed;
+  const app::Problem p = app::load_problem(src);
+  SolveOptions opt;
+  opt.time_limit_ms = o.time_limit_ms;
+  opt.seed = o.seed;
+  opt.threads = o.threads;
+  opt.pibt_samples = o.samples;
+  opt.anytime = !o.first_only;
+  opt.objective = app::parse_objective(o.objective);
+  if (!o.json) {
+    std::cerr << "solving " << p.inst.size() << " agents on " << p.map_label << " (" << p.map.grid.rows() << "x"
+              << p.map.grid.cols() << ") with " << o.solver << ", " << o.time_limit_ms << " ms...\n";
+  }
+  SolveResult r;
+  try {
+    r = solve(o.solver, p.map.grid, p.inst, opt);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--solver", 0, e.what());
+  }
+  if (!o.out.empty() && r.solved()) {
+    std::ofstream file(o.out);
+    if (!file) throw app::CommandFailed("cannot write " + o.out);
+    PlanFileHeader header;
+    header.fields = {{"agents", std::to_string(p.inst.size())},
+                     {"map_file", p.map_label},
+                     {"solver", o.solver == "lacam" ? "mapfw-lacam*" : "mapfw-pibt"},
+                     {"solved", "1"},
+                     {"soc", std::to_string(r.cost.soc)},
+                     {"soc_lb", std::to_string(r.soc_lb)},
+                     {"makespan", std::to_string(r.cost.makespan)},
+                     {"makespan_lb", std::to_string(r.makespan_lb)},
+                     {"sum_of_loss", std::to_string(r.cost.sum_of_loss)},
+                     {"sum_of_loss_lb", std::to_string(r.soc_lb)},
+                     {"comp_time", std::to_string(static_cast<long>(r.time_total_ms))},
+                     {"seed", std::to_string(o.seed)}};
+    write_lacam_plan(p.map.grid, r.solution, file, header);
+    if (!file) throw app::CommandFailed("error while writing " + o.out);
+  }
+  if (o.json) {
+    std::cout << app::result_json(r).dump() << "\n";
+  } else if (r.solved()) {
+    std::cout << "solved" << (r.optimal ? " (optimal for sum-of-loss)" : "") << ": SoC " << r.cost.soc << " (LB "
+              << r.soc_lb << "), makespan " << r.cost.makespan << " (LB " << r.makespan_lb << "), sum-of-loss "
+              << r.cost.sum_of_loss << "; first solution " << r.time_first_ms << " ms, total " << r.time_total_ms
+              << " ms, " << r.iterations << " iterations" << (o.out.empty() ? "" : "; plan in " + o.out) << "\n";
+  }
+  if (!r.solved()) {
+    throw app::CommandFailed(r.status == "no solution"
+                                 ? std::string("no solution") + (o.solver == "lacam" ? " (search space exhausted)" : " (PIBT step limit reached)")
+                                 : "no solution within " + std::to_string(static_cast<long>(o.time_limit_ms)) + " ms (timeout)");
+  }
+}
+
+const bool registered = mapfw::app::register_command({"solve", [](CLI::App& root) {
+  auto opts = std::make_shared<Options>();
+  auto* cmd = root.add_subcommand("solve", "Solve one MAPF instance with LaCAM* or PIBT; exit 1 without a solution");
+  mapfw::app::add_problem_options(cmd, opts->problem);
+  cmd->add_option("--solver", opts->solver, "lacam (anytime, complete) or pibt")->check(CLI::IsMember({"lacam", "pibt"}));
+  cmd->add_option("--time-limit-ms", opts->time_limit_ms, "budget for the whole call, distance tables included");
+  cmd->add_option("--threads", opts->threads, "LaCAM* search threads (they share their best plans)");
+  cmd->add_option("--seed", opts->seed, "seed of the solver, of the sampled instance and of a generated map");
+  cmd->add_option("--objective", opts->objective, "soc (default) or sum-of-loss");
+  cmd->add_option("--samples", opts->samples, "LaCAM*: PIBT samples per successor (0 = automatic)");
+  cmd->add_flag("--first-only", opts->first_only, "LaCAM*: stop at the first solution");
+  cmd->add_option("--out", opts->out, "write the plan (lacam3 `solution=` format)");
+  cmd->add_flag("--json", opts->json, "print one JSON object");
+  cmd->callback([opts] { run(*opts); });
+}, 20});
+
+}  // namespace

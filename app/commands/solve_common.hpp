@@ -1,0 +1,100 @@
+#pragma once
+// Shared by `mapfw solve` and `mapfw bench solve`: building an instance from
+// the command line's map/scenario/family options, and the result as JSON.
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "command_registry.hpp"
+#include "mapfw/core/errors.hpp"
+#include "mapfw/core/generators.hpp"
+#include "mapfw/core/instance.hpp"
+#include "mapfw/core/map_io.hpp"
+#include "mapfw/core/scen_io.hpp"
+#include "mapfw/solvers/solvers.hpp"
+
+namespace mapfw::app {
+
+struct ProblemSource {
+  std::string map, map_name, scen, family;
+  int agents = 0;
+  uint64_t seed = 0;
+};
+
+struct Problem {
+  MapSpec map;
+  Instance inst;
+  std::string map_label;  // file or generated name, for plan headers and tables
+};
+
+// A map from --map (a .map file or a maps.yaml, --map-name picks one) or
+// --family/--seed; the instance from --scen (first N rows) or sampled by seed.
+inline Problem load_problem(const ProblemSource& src) {
+  Problem p;
+  if (!src.map.empty()) {
+    auto maps = load_maps(src.map);
+    if (maps.empty()) throw InputError(src.map, 0, "no map in file");
+    if (src.map_name.empty()) {
+      p.map = std::move(maps.front());
+    } else {
+      bool found = false;
+      for (auto& m : maps) {
+        if (m.name == src.map_name) {
+          p.map = std::move(m);
+          found = true;
+          break;
+        }
+      }
+      if (!found) throw InputError(src.map, 0, "no map named '" + src.map_name + "'");
+    }
+    p.map_label = src.map;
+  } else if (!src.family.empty()) {
+    try {
+      p.map = generate_family(src.family, 1, src.seed).front();
+    } catch (const std::invalid_argument& e) {
+      throw InputError("--family", 0, e.what());
+    }
+    p.map_label = p.map.name;
+  } else {
+    throw CommandFailed("give --map FILE or --family NAME", 2);
+  }
+  if (src.agents <= 0) throw InputError("--agents", 0, "must be a positive number of agents");
+  if (!src.scen.empty()) {
+    p.inst = instance_from_scen(p.map.grid, read_scen(src.scen), src.agents, src.scen);
+    check_instance(p.map.grid, p.inst, src.scen);
+  } else {
+    p.inst = make_instance(p.map, src.agents, src.seed);
+  }
+  return p;
+}
+
+inline void add_problem_options(CLI::App* cmd, ProblemSource& src) {
+  cmd->add_option("--map", src.map, "MovingAI .map file or maps.yaml");
+  cmd->add_option("--map-name", src.map_name, "map to use from a maps.yaml (default: the first)");
+  cmd->add_option("--scen", src.scen, "MovingAI .scen file (first --agents rows); default: sample by --seed")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--family", src.family, "generate the map instead: random, mazes, warehouse, puzzles, empty");
+  cmd->add_option("--agents", src.agents, "number of agents")->required();
+}
+
+inline nlohmann::json result_json(const SolveResult& r) {
+  return nlohmann::json{{"solved", r.solved()},
+                        {"soc", r.cost.soc},
+                        {"makespan", r.cost.makespan},
+                        {"sum_of_loss", r.cost.sum_of_loss},
+                        {"soc_lb", r.soc_lb},
+                        {"makespan_lb", r.makespan_lb},
+                        {"time_first_ms", r.time_first_ms},
+                        {"time_total_ms", r.time_total_ms},
+                        {"iterations", r.iterations}};
+}
+
+inline Objective parse_objective(const std::string& name) {
+  if (name == "soc") return Objective::SumOfCosts;
+  if (name == "sum-of-loss" || name == "sol") return Objective::SumOfLoss;
+  throw InputError("--objective", 0, "expected soc or sum-of-loss, got '" + name + "'");
+}
+
+}  // namespace mapfw::app
