@@ -1,1 +1,1 @@
-mapfw_add_bench(NAME bench_solvers SOURCES solvers_bench.cpp LIBS mapfw_solvers)
+mapfw_add_bench(NAME solvers_bench SOURCES solvers_bench.cpp LIBS mapfw_solvers)

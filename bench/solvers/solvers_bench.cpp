@@ -1,7 +1,7 @@
 // Solver micro-benchmarks. Each figure comes with its baseline from the same
 // run: LaCAM* first solution with lazy distance tables against the same search
 // after completing every table up front (what lacam3 does), and PIBT steps.
-//   build/bench/bench_solvers --benchmark_min_time=1
+//   build/bench/solvers/solvers_bench --benchmark_min_time=1
 #include <benchmark/benchmark.h>
 
 #include "mapfw/core/distance.hpp"
