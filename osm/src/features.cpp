@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
 #include <osmium/area/assembler.hpp>
 #include <osmium/area/multipolygon_manager.hpp>
@@ -11,6 +12,9 @@
 #include <osmium/index/map/flex_mem.hpp>
 #include <osmium/io/any_input.hpp>
 #include <osmium/relations/relations_manager.hpp>
+#include <osmium/handler/check_order.hpp>
+#include <osmium/object_pointer_collection.hpp>
+#include <osmium/osm/object_comparisons.hpp>
 #include <osmium/visitor.hpp>
 
 #include "mapfw/core/errors.hpp"
@@ -115,6 +119,63 @@ GeoBox to_geobox(const osmium::Box& box) {
   return {box.bottom_left().lon(), box.bottom_left().lat(), box.top_right().lon(), box.top_right().lat()};
 }
 
+// The two passes libosmium's area assembly needs: relations first (to know
+// which ways they use), then everything, with node locations added to ways.
+// `relations(handler)` and `everything(handlers...)` apply handlers to the data.
+template <class ApplyRelations, class ApplyAll>
+void assemble(FeatureCollector& collector, ApplyRelations&& relations, ApplyAll&& everything) {
+  osmium::area::Assembler::config_type assembler_config;
+  osmium::area::MultipolygonManager<osmium::area::Assembler> multipolygons{assembler_config, area_key_filter()};
+  relations(multipolygons);
+  multipolygons.prepare_for_lookup();
+  using Index = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
+  Index index;
+  osmium::handler::NodeLocationsForWays<Index> locations{index};
+  locations.ignore_errors();  // extracts cut ways at their border
+  auto areas = multipolygons.handler([&collector](osmium::memory::Buffer&& buffer) { osmium::apply(buffer, collector); });
+  everything(locations, collector, areas);
+}
+
+GeoBox header_box_of(const osmium::io::Header& header) {
+  return header.box().valid() ? to_geobox(header.box()) : GeoBox{};
+}
+
+GeoBox read_streaming(const osmium::io::File& file, FeatureCollector& collector) {
+  GeoBox box;
+  assemble(
+      collector,
+      [&](auto& manager) {
+        osmium::io::Reader reader{file, osmium::osm_entity_bits::relation};
+        osmium::apply(reader, manager);
+        reader.close();
+      },
+      [&](auto&... handlers) {
+        osmium::io::Reader reader{file};
+        box = header_box_of(reader.header());
+        osmium::apply(reader, handlers...);
+        reader.close();
+      });
+  return box;
+}
+
+GeoBox read_sorted_in_memory(const osmium::io::File& file, FeatureCollector& collector) {
+  osmium::io::Reader reader{file};
+  const GeoBox box = header_box_of(reader.header());
+  osmium::memory::Buffer all{1 << 20, osmium::memory::Buffer::auto_grow::yes};
+  while (osmium::memory::Buffer buffer = reader.read()) {
+    all.add_buffer(buffer);
+    all.commit();
+  }
+  reader.close();
+  osmium::ObjectPointerCollection objects;
+  osmium::apply(all, objects);
+  objects.sort(osmium::object_order_type_id_version());
+  assemble(
+      collector, [&](auto& manager) { osmium::apply(objects.begin(), objects.end(), manager); },
+      [&](auto&... handlers) { osmium::apply(objects.begin(), objects.end(), handlers...); });
+  return box;
+}
+
 }  // namespace
 
 FeatureSet read_features(const std::string& path, const ReadOptions& options) {
@@ -122,43 +183,34 @@ FeatureSet read_features(const std::string& path, const ReadOptions& options) {
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, 0, "no such OSM file");
   if (std::filesystem::file_size(path, ec) == 0) throw InputError(path, 0, "the OSM file is empty");
 
-  FeatureCollector collector(options);
+  // Streaming needs the file sorted by type and id (as every .pbf extract is);
+  // a hand-edited or exported .osm may not be, and is read into memory and sorted.
+  std::optional<FeatureCollector> collector;
   GeoBox header_box;
   try {
     const osmium::io::File file{path};
-    osmium::area::Assembler::config_type assembler_config;
-    osmium::area::MultipolygonManager<osmium::area::Assembler> multipolygons{assembler_config, area_key_filter()};
-    osmium::relations::read_relations(file, multipolygons);
-
-    using Index = osmium::index::map::FlexMem<osmium::unsigned_object_id_type, osmium::Location>;
-    Index index;
-    osmium::handler::NodeLocationsForWays<Index> locations{index};
-    locations.ignore_errors();  // extracts cut ways at their border
-
-    osmium::io::Reader reader{file, osmium::osm_entity_bits::node | osmium::osm_entity_bits::way |
-                                        osmium::osm_entity_bits::relation};
-    const auto header = reader.header();
-    if (header.box().valid()) header_box = to_geobox(header.box());
-    osmium::apply(reader, locations, collector,
-                  multipolygons.handler([&collector](osmium::memory::Buffer&& buffer) {
-                    osmium::apply(buffer, collector);
-                  }));
-    reader.close();
+    try {
+      collector.emplace(options);
+      header_box = read_streaming(file, *collector);
+    } catch (const osmium::out_of_order_error&) {
+      collector.emplace(options);
+      header_box = read_sorted_in_memory(file, *collector);
+    }
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
     throw InputError(path, 0, std::string("cannot read OSM data: ") + e.what());
   }
-  if (collector.nodes == 0 || collector.ways == 0)
-    throw InputError(path, 0, "holds no OSM data (" + std::to_string(collector.nodes) + " nodes, " +
-                                  std::to_string(collector.ways) + " ways)");
+  if (collector->nodes == 0 || collector->ways == 0)
+    throw InputError(path, 0, "holds no OSM data (" + std::to_string(collector->nodes) + " nodes, " +
+                                  std::to_string(collector->ways) + " ways)");
 
   FeatureSet set;
-  set.nodes = collector.nodes;
-  set.ways = collector.ways;
-  set.relations = collector.relations;
-  set.areas = collector.areas;
-  set.data_bounds = header_box.valid() ? header_box : to_geobox(collector.node_box);
+  set.nodes = collector->nodes;
+  set.ways = collector->ways;
+  set.relations = collector->relations;
+  set.areas = collector->areas;
+  set.data_bounds = header_box.valid() ? header_box : to_geobox(collector->node_box);
   set.region = set.data_bounds;
   if (options.bbox) {
     if (!options.bbox->intersects(set.data_bounds))
@@ -170,10 +222,10 @@ FeatureSet read_features(const std::string& path, const ReadOptions& options) {
   set.region_m = inscribed_rect(set.projection, set.region);
 
   // Drawing order: layer first, then file order (stable), so output does not depend on hashing.
-  std::stable_sort(collector.features.begin(), collector.features.end(),
+  std::stable_sort(collector->features.begin(), collector->features.end(),
                    [](const RawFeature& a, const RawFeature& b) { return a.layer < b.layer; });
-  set.features.reserve(collector.features.size());
-  for (RawFeature& raw : collector.features) {
+  set.features.reserve(collector->features.size());
+  for (RawFeature& raw : collector->features) {
     Feature f;
     f.layer = raw.layer;
     f.is_area = raw.is_area;

@@ -1,6 +1,7 @@
 // Bad input gets an InputError that names the file or the option.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "mapfw/core/errors.hpp"

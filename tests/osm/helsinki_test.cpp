@@ -33,9 +33,10 @@ const DatasetSummary& run_once() {
 TEST(OsmHelsinki, KnownBuildingsBlockedAndFootwayFree) {
   const FeatureSet set = read_features(kHelsinki, {});
   const TileGenerator g(set, paper());
-  // Buildings (way centroids): Hopeatalo and Lasipalatsi.
+  // Buildings, at the centroid of their way's nodes: Hopeatalo, Ateneum, Kiasma.
   EXPECT_EQ(osm_test::tile_value(g, 256, 24.9366467, 60.1674049), 0);
-  EXPECT_EQ(osm_test::tile_value(g, 256, 24.9366552, 60.1702647), 0);
+  EXPECT_EQ(osm_test::tile_value(g, 256, 24.9442259, 60.1700155), 0);
+  EXPECT_EQ(osm_test::tile_value(g, 256, 24.9366756, 60.1720145), 0);
   // Ateneuminkuja (highway=footway, way 8035183) between buildings: free after clean-up,
   // and free even when everything no rule names is blocked.
   EXPECT_EQ(osm_test::tile_value(g, 256, 24.9453729, 60.1697711), 1);
