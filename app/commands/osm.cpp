@@ -87,6 +87,11 @@ void run_osm(const OsmArgs& a, const Given& given) {
   out.preview_tiles = a.preview_tiles;
 
   ProgressBar bar(a.quiet);
+  if (!a.quiet) {
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(a.input, ec);
+    if (!ec) std::fprintf(stderr, "[osm] reading %s (%.1f MB), preset %s\n", a.input.c_str(), bytes / 1e6, a.preset.c_str());
+  }
   const auto start = std::chrono::steady_clock::now();
   const osm::DatasetSummary s = osm::write_dataset(a.input, o, out, std::ref(bar));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -136,8 +136,8 @@ DatasetSummary write_dataset(const std::string& input, const GenerateOptions& op
                              const Progress& progress) {
   if (output.out_dir.empty()) throw InputError("--out", 0, "an output directory is required");
   DatasetSummary summary;
+  const FeatureSet features = read_features(input, options.read);  // first: it explains a bad file best
   summary.input = sha256_file(input);
-  const FeatureSet features = read_features(input, options.read);
   const TileGenerator generator(features, options);
   summary.region = features.region;
   summary.grid_rows = generator.grid_rows();
