@@ -1,3 +1,3 @@
 mapfw_add_test(NAME test_tokens LABELS unit
-  SOURCES test_vocab.cpp test_sre.cpp test_world_targets.cpp test_encoder.cpp test_roundtrip.cpp
+  SOURCES test_vocab.cpp test_sre.cpp test_world_targets.cpp test_encoder.cpp test_roundtrip.cpp test_shard.cpp
   LIBS mapfw_tokens)
