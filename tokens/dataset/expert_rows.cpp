@@ -1,0 +1,103 @@
+// One expert episode -> rows: solve, validate, replay, encode.
+#include <stdexcept>
+
+#include "mapfw/core/distance.hpp"
+#include "mapfw/core/instance.hpp"
+#include "mapfw/core/simulator.hpp"
+#include "mapfw/solvers/solvers.hpp"
+#include "mapfw/tokens/dataset.hpp"
+#include "mapfw/tokens/encoder.hpp"
+
+namespace mapfw::tokens {
+
+std::string instance_id(const std::string& map_name, int agents, uint64_t seed) {
+  return map_name + "/a" + std::to_string(agents) + "/s" + std::to_string(seed);
+}
+
+EpisodeRows rows_from_plan(const Grid& grid, const Instance& inst, const Solution& sol, int horizon,
+                           ShardEpisode meta) {
+  EpisodeRows out;
+  out.episode = std::move(meta);
+  const auto violations = validate_solution(grid, inst, sol, 1);
+  if (!violations.empty()) {
+    out.status = "invalid plan: " + violations.front().message;
+    return out;
+  }
+  const int plan_steps = static_cast<int>(sol.size()) - 1;
+  if (plan_steps > horizon) {
+    out.status = "plan of " + std::to_string(plan_steps) + " steps exceeds the horizon of " + std::to_string(horizon);
+    return out;
+  }
+  const int n = inst.size();
+  Simulator sim(grid, inst, SimConfig{OnTarget::Nothing, horizon});
+  ObservationEncoder enc(grid);
+  enc.reset(sim);
+  std::vector<uint8_t> cur(static_cast<size_t>(n) * kSeqLen), next(cur.size());
+  enc.encode_all(cur);
+  std::vector<Action> actions(n);
+  out.rows.reserve(static_cast<size_t>(n) * plan_steps);
+  int t = 0;
+  for (; t < plan_steps && !sim.done(); ++t) {
+    for (int i = 0; i < n; ++i) actions[i] = static_cast<Action>(grid.action_between(sol[t][i], sol[t + 1][i]));
+    const std::vector<Action>& executed = sim.step(actions);
+    for (int i = 0; i < n; ++i)
+      if (executed[i] != actions[i] || sim.positions()[i] != sol[t + 1][i]) {
+        out.status = "replay: the simulator reverted agent " + std::to_string(i) + "'s move at step " + std::to_string(t);
+        out.rows.clear();
+        return out;
+      }
+    enc.step(sim);
+    enc.encode_all(next);
+    for (int i = 0; i < n; ++i)
+      out.rows.add({cur.data() + static_cast<size_t>(i) * kSeqLen, kSeqLen},
+                   {next.data() + static_cast<size_t>(i) * kSeqLen, kSeqLen}, actions[i], 0,
+                   static_cast<uint16_t>(i), static_cast<uint16_t>(t));
+    cur.swap(next);
+  }
+  if (!sim.all_on_goal()) {
+    out.status = "replay: not every agent is on its goal at the end (CSR 0)";
+    out.rows.clear();
+    return out;
+  }
+  out.episode.agents = static_cast<uint32_t>(n);
+  out.episode.steps = static_cast<uint32_t>(t);
+  out.episode.soc = sim.metrics().soc;
+  out.status = "solved";
+  return out;
+}
+
+EpisodeRows expert_episode(const MapSpec& map, int agents, uint64_t seed, int horizon, const ExpertOptions& expert) {
+  ShardEpisode meta;
+  meta.instance = instance_id(map.name, agents, seed);
+  meta.map_name = map.name;
+  meta.map_hash = map.grid.hash();
+  meta.seed = seed;
+  meta.agents = static_cast<uint32_t>(agents);
+  EpisodeRows out;
+  try {
+    const Instance inst = make_instance(map, agents, seed);
+    // Held for the whole episode so the encoder reuses the solver's distance tables.
+    const auto cache = DistanceCache::for_grid(map.grid);
+    SolveOptions options;
+    options.time_limit_ms = expert.time_ms;
+    options.max_iterations = expert.max_iterations;
+    options.anytime = expert.anytime;
+    options.seed = seed;
+    options.threads = 1;
+    const SolveResult result = solve_lacam(map.grid, inst, options);
+    if (!result.solved()) {
+      out.episode = meta;
+      out.status = "expert: " + result.status;
+      out.expert_ms = result.time_total_ms;
+      return out;
+    }
+    out = rows_from_plan(map.grid, inst, result.solution, horizon, meta);
+    out.expert_ms = result.time_total_ms;
+  } catch (const std::exception& e) {
+    out.episode = meta;
+    out.status = std::string("error: ") + e.what();
+  }
+  return out;
+}
+
+}  // namespace mapfw::tokens
