@@ -3,8 +3,11 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 
 #include "command_registry.hpp"
+#include "mapfw/core/errors.hpp"
 #include "mapfw/core/generators.hpp"
 #include "mapfw/core/map_io.hpp"
 
@@ -39,16 +42,18 @@ std::vector<int> parse_int_list(const std::string& text, const std::string& what
   return out;
 }
 
-void ProgressLine::update(size_t done, size_t total) {
+void ProgressLine::update(size_t done, size_t total, const std::string& extra) {
   if (total == 0) return;
   if (isatty(STDERR_FILENO)) {
-    std::fprintf(stderr, "\r%s %zu/%zu (%.0f%%)", label_.c_str(), done, total, 100.0 * done / total);
+    std::fprintf(stderr, "\r%s %zu/%zu (%.0f%%)%s%s", label_.c_str(), done, total, 100.0 * done / total,
+                 extra.empty() ? "" : "  ", extra.c_str());
     drawn_ = true;
   } else {
     const int decile = static_cast<int>(10 * done / total);
     if (decile != last_decile_) {
       last_decile_ = decile;
-      std::fprintf(stderr, "%s %zu/%zu (%d%%)\n", label_.c_str(), done, total, decile * 10);
+      std::fprintf(stderr, "%s %zu/%zu (%d%%)%s%s\n", label_.c_str(), done, total, decile * 10,
+                   extra.empty() ? "" : "  ", extra.c_str());
     }
   }
 }
@@ -70,6 +75,37 @@ std::vector<MapSpec> load_or_generate_maps(const std::string& maps_path, const s
   } catch (const std::invalid_argument& e) {
     throw CommandFailed(std::string("--family: ") + e.what(), 2);
   }
+}
+
+std::vector<std::vector<Action>> read_joint_actions(const std::string& path, int agents) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open file");
+  std::vector<std::vector<Action>> steps;
+  std::string line;
+  int lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    std::vector<Action> step;
+    if (line.find_first_of(" \t") == std::string::npos) {
+      for (char c : line) {
+        if (c < '0' || c > '4') throw InputError(path, lineno, std::string("action '") + c + "' is not 0-4");
+        step.push_back(static_cast<Action>(c - '0'));
+      }
+    } else {
+      std::istringstream ss(line);
+      std::string tok;
+      while (ss >> tok) {
+        if (tok.size() != 1 || tok[0] < '0' || tok[0] > '4') throw InputError(path, lineno, "action '" + tok + "' is not 0-4");
+        step.push_back(static_cast<Action>(tok[0] - '0'));
+      }
+    }
+    if (static_cast<int>(step.size()) != agents)
+      throw InputError(path, lineno, std::to_string(step.size()) + " actions for " + std::to_string(agents) + " agents");
+    steps.push_back(std::move(step));
+  }
+  return steps;
 }
 
 }  // namespace mapfw::app

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/instance.hpp"
@@ -22,43 +23,11 @@ struct Options {
   bool json = false;
 };
 
-// One line per step: either N digits "01234..." or N space-separated integers.
-std::vector<std::vector<mapfw::Action>> read_actions(const std::string& path, int agents) {
-  std::ifstream in(path);
-  if (!in) throw mapfw::InputError(path, 0, "cannot open file");
-  std::vector<std::vector<mapfw::Action>> steps;
-  std::string line;
-  int lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos) continue;
-    std::vector<mapfw::Action> step;
-    if (line.find_first_of(" \t") == std::string::npos) {
-      for (char c : line) {
-        if (c < '0' || c > '4') throw mapfw::InputError(path, lineno, std::string("action '") + c + "' is not 0-4");
-        step.push_back(static_cast<mapfw::Action>(c - '0'));
-      }
-    } else {
-      std::istringstream ss(line);
-      std::string tok;
-      while (ss >> tok) {
-        if (tok.size() != 1 || tok[0] < '0' || tok[0] > '4') throw mapfw::InputError(path, lineno, "action '" + tok + "' is not 0-4");
-        step.push_back(static_cast<mapfw::Action>(tok[0] - '0'));
-      }
-    }
-    if (static_cast<int>(step.size()) != agents)
-      throw mapfw::InputError(path, lineno, std::to_string(step.size()) + " actions for " + std::to_string(agents) + " agents");
-    steps.push_back(std::move(step));
-  }
-  return steps;
-}
-
 void run(const Options& o) {
   const mapfw::Grid grid = mapfw::read_movingai_map(o.map);
   const auto scen = mapfw::read_scen(o.scen);
   const mapfw::Instance inst = mapfw::instance_from_scen(grid, scen, o.agents, o.scen);
-  const auto steps = read_actions(o.actions, o.agents);
+  const auto steps = mapfw::app::read_joint_actions(o.actions, o.agents);
   mapfw::SimConfig cfg;
   cfg.on_target = o.finish ? mapfw::OnTarget::Finish : mapfw::OnTarget::Nothing;
   cfg.max_steps = o.max_steps > 0 ? o.max_steps : static_cast<int>(steps.size());

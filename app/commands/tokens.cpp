@@ -1,0 +1,97 @@
+// mapfw tokens: replay joint actions in the simulator and show one agent's
+// 256-token observation at a step, decoded (or as JSON for scripts and tests).
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_util.hpp"
+#include "command_registry.hpp"
+#include "mapfw/core/instance.hpp"
+#include "mapfw/core/map_io.hpp"
+#include "mapfw/core/scen_io.hpp"
+#include "mapfw/core/simulator.hpp"
+#include "mapfw/tokens/decoder.hpp"
+#include "mapfw/tokens/encoder.hpp"
+
+namespace {
+
+using mapfw::app::CommandFailed;
+namespace tk = mapfw::tokens;
+
+struct Options {
+  std::string map, map_name, scen, actions;
+  int agents = 0, step = 0, agent = 0;
+  uint64_t seed = 0;
+  bool json = false;
+};
+
+mapfw::MapSpec pick_map(const Options& o) {
+  const auto maps = mapfw::load_maps(o.map);
+  if (o.map_name.empty()) return maps.front();
+  for (const auto& m : maps)
+    if (m.name == o.map_name) return m;
+  throw CommandFailed("--map-name: no map '" + o.map_name + "' in " + o.map, 2);
+}
+
+void run(const Options& o) {
+  const mapfw::MapSpec map = pick_map(o);
+  const mapfw::Instance inst = o.scen.empty()
+                                   ? mapfw::make_instance(map, o.agents, o.seed)
+                                   : mapfw::instance_from_scen(map.grid, mapfw::read_scen(o.scen), o.agents, o.scen);
+  if (o.agent < 0 || o.agent >= inst.size())
+    throw CommandFailed("--agent " + std::to_string(o.agent) + " is not one of the " + std::to_string(inst.size()) + " agents", 2);
+  const auto steps = o.actions.empty() ? std::vector<std::vector<mapfw::Action>>{}
+                                       : mapfw::app::read_joint_actions(o.actions, o.agents);
+  if (o.step < 0) throw CommandFailed("--step must be >= 0", 2);
+  if (o.step > static_cast<int>(steps.size()) && !o.actions.empty())
+    throw CommandFailed("--step " + std::to_string(o.step) + " is beyond the " + std::to_string(steps.size()) +
+                            " steps of " + o.actions, 2);
+
+  mapfw::Simulator sim(map.grid, inst, mapfw::SimConfig{mapfw::OnTarget::Nothing, std::max(o.step, 1)});
+  tk::ObservationEncoder enc(map.grid);
+  enc.reset(sim);
+  // Without an action file every agent waits: the step only ages the histories.
+  const std::vector<mapfw::Action> wait_all(inst.size(), mapfw::kWait);
+  for (int t = 0; t < o.step; ++t) {
+    sim.step(steps.empty() ? wait_all : steps[t]);
+    enc.step(sim);
+  }
+  tk::Observation tokens;
+  std::array<int, tk::kMaxAgents> slots;
+  enc.encode(o.agent, tokens, slots);
+
+  if (o.json) {
+    nlohmann::json j;
+    j["tokens"] = std::vector<int>(tokens.begin(), tokens.end());
+    auto& agents = j["agents"] = nlohmann::json::array();
+    for (int s : slots)
+      if (s >= 0) agents.push_back(s);
+    std::cout << j.dump() << "\n";
+    return;
+  }
+  const mapfw::Cell pos = map.grid.cell(sim.positions()[o.agent]), goal = map.grid.cell(inst.goals[o.agent]);
+  std::cout << "map " << map.name << "  step " << o.step << "  agent " << o.agent << " at (" << pos.row << ","
+            << pos.col << ") goal (" << goal.row << "," << goal.col << ")\n";
+  std::cout << "slots:";
+  for (int k = 0; k < tk::kMaxAgents && slots[k] >= 0; ++k) std::cout << " " << static_cast<char>('A' + k) << "=" << slots[k];
+  std::cout << "\n" << tk::render(tk::decode(tokens));
+}
+
+const bool registered = mapfw::app::register_command({"tokens", [](CLI::App& root) {
+  auto opts = std::make_shared<Options>();
+  auto* cmd = root.add_subcommand("tokens", "Show one agent's 256-token observation at a step, decoded");
+  cmd->add_option("--map", opts->map, "map file (.map, or maps.yaml with --map-name)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--map-name", opts->map_name, "map inside a maps.yaml (default: the first)");
+  cmd->add_option("--scen", opts->scen, "MovingAI .scen file (first N rows); without it the instance is sampled by --seed")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--seed", opts->seed, "instance seed when there is no --scen");
+  cmd->add_option("--agents", opts->agents, "number of agents N")->required()->check(CLI::PositiveNumber);
+  cmd->add_option("--actions", opts->actions, "joint actions, one line per step (N digits or N integers 0-4)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--step", opts->step, "time step t of the observation (0 = start)");
+  cmd->add_option("--agent", opts->agent, "agent index i");
+  cmd->add_flag("--json", opts->json, "print {\"tokens\":[256 ids],\"agents\":[agents in the slots]}");
+  cmd->callback([opts] { run(*opts); });
+}, 50});
+
+}  // namespace
