@@ -4,3 +4,8 @@ mapfw_add_test(NAME test_tokens LABELS unit
 if(TARGET mapfw_dataset)
   mapfw_add_test(NAME test_dataset LABELS unit SOURCES test_dataset.cpp LIBS mapfw_dataset)
 endif()
+if(TARGET mapfw)
+  find_package(nlohmann_json 3 REQUIRED)
+  mapfw_add_test(NAME test_tokens_cli LABELS e2e SOURCES test_cli.cpp LIBS mapfw_tokens nlohmann_json::nlohmann_json)
+  add_dependencies(test_tokens_cli mapfw)
+endif()

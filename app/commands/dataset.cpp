@@ -1,0 +1,216 @@
+// mapfw dataset generate|inspect|export: the expert data pipeline (SPEC §6,
+// docs/shards.md). generate runs LaCAM* on our own training distribution and
+// writes resumable shard files; inspect checks and summarises a shard; export
+// writes NumPy arrays for PyTorch users.
+#include <algorithm>
+#include <array>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_util.hpp"
+#include "command_registry.hpp"
+#include "mapfw/core/generators.hpp"
+#include "mapfw/core/map_io.hpp"
+#include "mapfw/tokens/dataset.hpp"
+#include "mapfw/tokens/decoder.hpp"
+#include "mapfw/tokens/npy_export.hpp"
+#include "mapfw/tokens/shard.hpp"
+
+namespace {
+
+using mapfw::app::CommandFailed;
+namespace tk = mapfw::tokens;
+namespace fs = std::filesystem;
+
+std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> out;
+  size_t pos = 0;
+  while (pos <= text.size()) {
+    const size_t comma = text.find(',', pos);
+    const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    if (!item.empty()) out.push_back(item);
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return out;
+}
+
+// ---- generate ----------------------------------------------------------------
+
+struct GenerateArgs {
+  std::string families = "random,mazes", maps_file, agents = "16,24,32", out;
+  int maps = 8, seeds = 1, steps = 128, threads = 1, per_shard = 64;
+  uint64_t map_seed = 0;
+  double expert_ms = 1000;
+  long expert_iterations = 0;
+};
+
+void generate(const GenerateArgs& a) {
+  std::vector<mapfw::MapSpec> maps;
+  if (!a.maps_file.empty()) {
+    maps = mapfw::load_maps(a.maps_file);
+    if (a.maps > 0 && static_cast<int>(maps.size()) > a.maps) maps.resize(a.maps);
+  } else {
+    for (const auto& family : split_commas(a.families)) {
+      try {
+        auto fam = mapfw::generate_family(family, a.maps, a.map_seed);
+        maps.insert(maps.end(), fam.begin(), fam.end());
+      } catch (const std::invalid_argument& e) {
+        throw CommandFailed(std::string("--families: ") + e.what(), 2);
+      }
+    }
+  }
+  if (maps.empty()) throw CommandFailed("no maps to generate from", 2);
+  const std::vector<int> agents = mapfw::app::parse_int_list(a.agents, "--agents");
+  std::vector<uint64_t> seeds;
+  for (int s = 0; s < a.seeds; ++s) seeds.push_back(static_cast<uint64_t>(s));
+  const auto tasks = tk::plan_tasks(maps.size(), agents, seeds);
+
+  tk::GenerateOptions opt;
+  opt.out_dir = a.out;
+  opt.threads = a.threads;
+  opt.instances_per_shard = a.per_shard;
+  opt.horizon = a.steps;
+  opt.expert.time_ms = a.expert_ms;
+  opt.expert.max_iterations = a.expert_iterations;
+  mapfw::app::ProgressLine line("dataset");
+  opt.progress = [&](const tk::GenerateProgress& p) {
+    char rate[64];
+    std::snprintf(rate, sizeof rate, "%zu solved, %llu rows, %.0f rows/s", p.solved,
+                  static_cast<unsigned long long>(p.rows), p.wall_s > 0 ? p.rows / p.wall_s : 0.0);
+    line.update(p.instances_done, p.instances_total, rate);
+  };
+  std::cerr << "dataset: " << maps.size() << " maps x " << agents.size() << " agent counts x " << seeds.size()
+            << " seeds = " << tasks.size() << " instances, " << a.threads << " threads, expert " << a.expert_ms
+            << " ms -> " << a.out << "\n";
+  const tk::GenerateSummary s = tk::generate_dataset(maps, tasks, opt);
+  line.finish();
+  std::cerr << "dataset: " << s.solved << "/" << s.instances << " instances solved, " << s.rows << " rows in "
+            << s.shards << " shards (" << s.shards_skipped << " already done), " << s.wall_s << " s\n";
+  const nlohmann::json j = {{"rows", s.rows},         {"instances", s.instances},
+                            {"solved", s.solved},     {"rows_per_core_s", s.rows_per_core_s()},
+                            {"rows_generated", s.rows_generated}, {"shards", s.shards},
+                            {"shards_skipped", s.shards_skipped}, {"wall_s", s.wall_s},
+                            {"cpu_s", s.cpu_s}};
+  std::cout << j.dump() << "\n";
+}
+
+// ---- inspect -----------------------------------------------------------------
+
+void inspect(const std::string& path, int show_rows, bool json) {
+  const tk::ShardReader r(path);
+  std::array<uint64_t, 5> hist{};
+  uint64_t waits_at_goal = 0;
+  tk::ShardRows first;
+  for (size_t b = 0; b < r.blocks(); ++b) {
+    const tk::ShardRows rows = r.read_block(b);  // CRC-checked
+    for (size_t i = 0; i < rows.size(); ++i) {
+      ++hist[rows.action[i]];
+      // On its goal: the goal offset of slot 0 is (0, 0).
+      const auto o = rows.obs_row(i);
+      if (rows.action[i] == 0 && o[tk::block_pos(0, tk::kOffGoalRow)] == tk::kTokValueZero &&
+          o[tk::block_pos(0, tk::kOffGoalCol)] == tk::kTokValueZero)
+        ++waits_at_goal;
+    }
+    if (first.size() < static_cast<size_t>(show_rows)) first.append(rows);
+  }
+  if (json) {
+    nlohmann::json j = {{"file", path}, {"version", tk::kShardVersion}, {"rows", r.rows()}, {"blocks", r.blocks()},
+                        {"block_rows", r.block_rows()}, {"episodes", r.episodes().size()},
+                        {"actions", hist}, {"waits_at_goal", waits_at_goal}};
+    std::cout << j.dump() << "\n";
+    return;
+  }
+  std::cout << path << ": mapfw shard version " << tk::kShardVersion << ", " << r.rows() << " rows in " << r.blocks()
+            << " blocks of up to " << r.block_rows() << ", " << r.episodes().size() << " episodes; every block's CRC verified\n";
+  static const char* names[5] = {"wait", "up", "down", "left", "right"};
+  std::cout << "actions:";
+  for (int a = 0; a < 5; ++a)
+    std::cout << "  " << names[a] << " " << hist[a] << " ("
+              << (r.rows() ? static_cast<int>(100.0 * hist[a] / r.rows() + 0.5) : 0) << "%)";
+  std::cout << "\nwaits at the goal: " << waits_at_goal << "\n";
+  const size_t ep_show = std::min<size_t>(r.episodes().size(), 5);
+  for (size_t e = 0; e < ep_show; ++e) {
+    const auto& ep = r.episodes()[e];
+    std::cout << "episode " << e << ": " << ep.instance << "  map hash " << std::hex << ep.map_hash << std::dec
+              << "  agents " << ep.agents << "  steps " << ep.steps << "  SoC " << ep.soc << "\n";
+  }
+  if (r.episodes().size() > ep_show) std::cout << "... " << r.episodes().size() - ep_show << " more episodes\n";
+  for (size_t i = 0; i < std::min<size_t>(first.size(), static_cast<size_t>(show_rows)); ++i) {
+    std::cout << "\nrow " << i << ": episode " << first.episode[i] << " agent " << first.agent[i] << " step "
+              << first.step[i] << " action " << names[first.action[i]] << "\n"
+              << tk::render(tk::decode(first.obs_row(i)));
+  }
+}
+
+// ---- export ------------------------------------------------------------------
+
+std::vector<std::string> shard_files(const std::vector<std::string>& inputs) {
+  std::vector<std::string> files;
+  for (const auto& in : inputs) {
+    if (fs::is_directory(in)) {
+      std::vector<std::string> found;
+      for (const auto& entry : fs::directory_iterator(in))
+        if (entry.path().extension() == ".mapfw") found.push_back(entry.path().string());
+      std::sort(found.begin(), found.end());
+      files.insert(files.end(), found.begin(), found.end());
+    } else {
+      files.push_back(in);
+    }
+  }
+  if (files.empty()) throw CommandFailed("no shard files (*.mapfw) in the inputs", 2);
+  return files;
+}
+
+const bool registered = mapfw::app::register_command({"dataset", [](CLI::App& root) {
+  auto* cmd = root.add_subcommand("dataset", "Expert dataset: generate shards with LaCAM*, inspect them, export to NumPy");
+  cmd->require_subcommand(1);
+
+  auto g = std::make_shared<GenerateArgs>();
+  auto* gen = cmd->add_subcommand("generate", "Solve instances with LaCAM* and write rows (o_t, o_t+1, a_t) to shard files");
+  gen->alias("gen");
+  gen->add_option("--families", g->families, "generated map families, comma list (random, mazes, warehouse, puzzles)")
+      ->capture_default_str();
+  gen->add_option("--maps-file", g->maps_file, "use the maps of this .map/maps.yaml instead of generated families")
+      ->check(CLI::ExistingFile);
+  gen->add_option("--maps", g->maps, "maps per family (or the first K of --maps-file)")->capture_default_str();
+  gen->add_option("--map-seed", g->map_seed, "seed of the first generated map")->capture_default_str();
+  gen->add_option("--seeds", g->seeds, "instance seeds per map and agent count (0..S-1)")->capture_default_str();
+  gen->add_option("--agents", g->agents, "agent counts, comma list")->capture_default_str();
+  gen->add_option("--steps", g->steps, "horizon: plans longer than this are dropped")->capture_default_str();
+  gen->add_option("--expert-ms", g->expert_ms, "LaCAM* time budget per instance (ms)")->capture_default_str();
+  gen->add_option("--expert-iterations", g->expert_iterations, "also stop LaCAM* after this many iterations (reproducible)");
+  gen->add_option("--threads", g->threads, "worker threads")->capture_default_str()->check(CLI::PositiveNumber);
+  gen->add_option("--instances-per-shard", g->per_shard, "instances per shard file")->capture_default_str();
+  gen->add_option("--out", g->out, "output directory")->required();
+  gen->callback([g] { generate(*g); });
+
+  auto path = std::make_shared<std::string>();
+  auto show = std::make_shared<int>(2);
+  auto json = std::make_shared<bool>(false);
+  auto* ins = cmd->add_subcommand("inspect", "Check a shard (every CRC) and print header, counts, action histogram, a few decoded rows");
+  ins->add_option("file", *path, "shard file")->required()->check(CLI::ExistingFile);
+  ins->add_option("--rows", *show, "decoded rows to print")->capture_default_str();
+  ins->add_flag("--json", *json, "print one JSON object with the counts");
+  ins->callback([path, show, json] { inspect(*path, *show, *json); });
+
+  auto inputs = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  auto format = std::make_shared<std::string>("npy");
+  auto* exp = cmd->add_subcommand("export", "Concatenate shards into NumPy .npy columns (obs, next_obs, action, ...)");
+  exp->add_option("inputs", *inputs, "shard files or directories of shards")->required();
+  exp->add_option("--format", *format, "output format")->check(CLI::IsMember({"npy"}))->capture_default_str();
+  exp->add_option("--out", *out, "output directory")->required();
+  exp->callback([inputs, out, format] {  // the captures keep the bound option variables alive
+    const auto files = shard_files(*inputs);
+    const tk::NpyExportSummary s = tk::export_npy(files, *out);
+    std::cerr << "export: " << s.rows << " rows, " << s.episodes << " episodes from " << files.size() << " shards -> "
+              << *out << "\n";
+    std::cout << nlohmann::json({{"rows", s.rows}, {"episodes", s.episodes}, {"files", s.files}}).dump() << "\n";
+  });
+}, 30});
+
+}  // namespace
