@@ -238,3 +238,17 @@ TEST(Encoder, RejectsBadEpisodes) {
   enc.reset(std::vector<CellId>{0}, std::vector<CellId>{3});
   EXPECT_THROW(enc.step(std::vector<CellId>{1}, std::vector<Action>{7}), std::invalid_argument);
 }
+
+TEST(Encoder, AgentsThatLeftTheMapAreHidden) {
+  // "finish" mode: agent 1 reached its goal and left; agent 2 now stands on that cell.
+  const Grid grid = Grid::empty(3, 3);
+  ObservationEncoder enc(std::make_shared<DistanceCache>(std::make_shared<Grid>(grid)));
+  enc.reset(std::vector<CellId>{0, 1, 5}, std::vector<CellId>{8, 2, 6});
+  enc.step(std::vector<CellId>{0, 2, 2}, std::vector<Action>{kWait, kRight, kUp}, std::vector<uint8_t>{1, 0, 1});
+  Observation o;
+  std::array<int, kMaxAgents> slots;
+  enc.encode(0, o, slots);
+  EXPECT_EQ(slots[0], 0);
+  EXPECT_EQ(slots[1], 2);
+  EXPECT_EQ(slots[2], -1);
+}
