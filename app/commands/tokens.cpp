@@ -8,6 +8,7 @@
 #include "command_registry.hpp"
 #include "mapfw/core/instance.hpp"
 #include "mapfw/core/map_io.hpp"
+#include "mapfw/core/plan.hpp"
 #include "mapfw/core/scen_io.hpp"
 #include "mapfw/core/simulator.hpp"
 #include "mapfw/tokens/decoder.hpp"
@@ -19,7 +20,7 @@ using mapfw::app::CommandFailed;
 namespace tk = mapfw::tokens;
 
 struct Options {
-  std::string map, map_name, scen, actions;
+  std::string map, map_name, scen, actions, plan;
   int agents = 0, step = 0, agent = 0;
   uint64_t seed = 0;
   bool json = false;
@@ -33,6 +34,19 @@ mapfw::MapSpec pick_map(const Options& o) {
   throw CommandFailed("--map-name: no map '" + o.map_name + "' in " + o.map, 2);
 }
 
+// The joint actions of a plan file (lacam3 or JSON paths), after checking it with the validator.
+std::vector<std::vector<mapfw::Action>> plan_actions(const mapfw::Grid& grid, const mapfw::Instance& inst,
+                                                     const std::string& path) {
+  const mapfw::Solution sol = mapfw::read_plan(grid, path);
+  const auto violations = mapfw::validate_solution(grid, inst, sol, 1);
+  if (!violations.empty()) throw CommandFailed(path + ": " + violations.front().message, 2);
+  std::vector<std::vector<mapfw::Action>> steps(sol.size() - 1, std::vector<mapfw::Action>(inst.size()));
+  for (size_t t = 0; t + 1 < sol.size(); ++t)
+    for (int i = 0; i < inst.size(); ++i)
+      steps[t][i] = static_cast<mapfw::Action>(grid.action_between(sol[t][i], sol[t + 1][i]));
+  return steps;
+}
+
 void run(const Options& o) {
   const mapfw::MapSpec map = pick_map(o);
   const mapfw::Instance inst = o.scen.empty()
@@ -40,12 +54,14 @@ void run(const Options& o) {
                                    : mapfw::instance_from_scen(map.grid, mapfw::read_scen(o.scen), o.agents, o.scen);
   if (o.agent < 0 || o.agent >= inst.size())
     throw CommandFailed("--agent " + std::to_string(o.agent) + " is not one of the " + std::to_string(inst.size()) + " agents", 2);
-  const auto steps = o.actions.empty() ? std::vector<std::vector<mapfw::Action>>{}
-                                       : mapfw::app::read_joint_actions(o.actions, o.agents);
+  std::vector<std::vector<mapfw::Action>> steps;
+  if (!o.actions.empty()) steps = mapfw::app::read_joint_actions(o.actions, o.agents);
+  if (!o.plan.empty()) steps = plan_actions(map.grid, inst, o.plan);
+  const std::string& source = o.actions.empty() ? o.plan : o.actions;
   if (o.step < 0) throw CommandFailed("--step must be >= 0", 2);
-  if (o.step > static_cast<int>(steps.size()) && !o.actions.empty())
+  if (o.step > static_cast<int>(steps.size()) && !source.empty())
     throw CommandFailed("--step " + std::to_string(o.step) + " is beyond the " + std::to_string(steps.size()) +
-                            " steps of " + o.actions, 2);
+                            " steps of " + source, 2);
 
   mapfw::Simulator sim(map.grid, inst, mapfw::SimConfig{mapfw::OnTarget::Nothing, std::max(o.step, 1)});
   tk::ObservationEncoder enc(map.grid);
@@ -88,6 +104,9 @@ const bool registered = mapfw::app::register_command({"tokens", [](CLI::App& roo
   cmd->add_option("--agents", opts->agents, "number of agents N")->required()->check(CLI::PositiveNumber);
   cmd->add_option("--actions", opts->actions, "joint actions, one line per step (N digits or N integers 0-4)")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--plan", opts->plan, "or: a plan file (lacam3 `solution=` or JSON paths) of the same instance")
+      ->check(CLI::ExistingFile)
+      ->excludes("--actions");
   cmd->add_option("--step", opts->step, "time step t of the observation (0 = start)");
   cmd->add_option("--agent", opts->agent, "agent index i");
   cmd->add_flag("--json", opts->json, "print {\"tokens\":[256 ids],\"agents\":[agents in the slots]}");

@@ -101,6 +101,29 @@ TEST(TokensCli, JsonMatchesTheLibraryEncoder) {
   EXPECT_NE(bad.err.find("--agent"), std::string::npos) << bad.err;
 }
 
+TEST(TokensCli, ReplaysAPlanFile) {
+  const fs::path dir = temp_dir("plan");
+  const Result solve = mapfw_cli("solve --map " + kRandomMaps + " --agents 16 --seed 1 --first-only --out " +
+                                 (dir / "plan.txt").string() + " --json");
+  ASSERT_EQ(solve.code, 0) << solve.err;
+  const int makespan = nlohmann::json::parse(solve.out)["makespan"];
+  // At the end of the plan every agent stands on its goal: goal offset (0,0), greedy bits 0000.
+  for (int agent : {0, 7, 15}) {
+    const Result r = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --plan " + (dir / "plan.txt").string() +
+                               " --step " + std::to_string(makespan) + " --agent " + std::to_string(agent) + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto t = nlohmann::json::parse(r.out)["tokens"].get<std::vector<int>>();
+    EXPECT_EQ(t[tokens::block_pos(0, tokens::kOffGoalRow)], tokens::kTokValueZero) << agent;
+    EXPECT_EQ(t[tokens::block_pos(0, tokens::kOffGoalCol)], tokens::kTokValueZero) << agent;
+    EXPECT_EQ(t[tokens::block_pos(0, tokens::kOffGreedy)], tokens::kTokGreedyBase) << agent;
+  }
+  const Result beyond = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --plan " +
+                                  (dir / "plan.txt").string() + " --step " + std::to_string(makespan + 1));
+  EXPECT_NE(beyond.code, 0);
+  EXPECT_NE(beyond.err.find("beyond"), std::string::npos) << beyond.err;
+  fs::remove_all(dir);
+}
+
 TEST(DatasetCli, GenerateInspectExportAndResume) {
   const fs::path dir = temp_dir("dataset");
   const std::string gen = "dataset gen --families random,mazes --maps 2 --seeds 1 --agents 8,16 --expert-ms 60000 "
