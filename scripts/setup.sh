@@ -40,7 +40,7 @@ case "$mode" in
   run)
     # The main job: a small evaluation on generated maps, success-rate table at the end.
     "$build_dir/app/mapfw" eval --family random --count 16 --seed 0 --agents 8,16,32 --max-steps 128 \
-      --solver greedy
+      --solver greedy,pibt,lacam --time-limit-ms 200
     ;;
   test)
     ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" --timeout 900

@@ -4,6 +4,9 @@
 #include <stdexcept>
 
 #include "mapfw/eval/greedy_policy.hpp"
+#if MAPFW_SOLVERS_AVAILABLE
+#include "mapfw/solvers/pibt_policy.hpp"
+#endif
 
 namespace mapfw::eval {
 
@@ -21,6 +24,17 @@ const std::vector<Entry>& entries() {
     std::vector<Entry> e;
     e.push_back({{"greedy", "each agent steps along its own shortest path, ignoring the others"},
                  [](const SolverOptions&) { return per_episode([] { return std::make_unique<GreedyPolicy>(); }); }});
+#if MAPFW_SOLVERS_AVAILABLE
+    e.push_back({{"pibt", "PIBT with swap, one step per simulator step (priorities carried over)"},
+                 [](const SolverOptions&) { return per_episode([] { return make_pibt_policy(); }); }});
+    e.push_back({{"lacam", "LaCAM* plans once per episode within the time limit, then the agents follow the plan"},
+                 [](const SolverOptions& o) {
+                   SolveOptions so;
+                   so.time_limit_ms = o.time_limit_ms;
+                   so.threads = o.threads;
+                   return per_episode([so] { return make_lacam_policy(so); });
+                 }});
+#endif
     return e;
   }();
   return all;

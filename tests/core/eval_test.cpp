@@ -62,3 +62,21 @@ TEST(Eval, UnknownSolverIsAClearError) {
 
 }  // namespace
 }  // namespace mapfw::eval
+
+namespace mapfw::eval {
+namespace {
+
+TEST(Eval, ExpertSolversAreRegisteredAndSolveEasyInstances) {
+  if (!solver_exists("pibt")) GTEST_SKIP() << "built without the solvers layer";
+  EvalConfig cfg;
+  cfg.maps = generate_family("random", 4, 100);
+  cfg.agents = {8};
+  cfg.options.time_limit_ms = 200;
+  for (const char* name : {"pibt", "lacam"}) {
+    cfg.solver = name;
+    for (const auto& r : run_eval(cfg)) EXPECT_EQ(r.metrics.csr, 1.0) << name << " on " << r.map_name;
+  }
+}
+
+}  // namespace
+}  // namespace mapfw::eval
