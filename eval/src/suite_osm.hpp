@@ -13,8 +13,10 @@ struct OsmSuiteSource {
   int size = 60;                 // side of the maps the tiles are downsampled to
   int max_tiles = 0;             // 0: every tile the generator keeps
   std::string preset = "paper";  // paper | roads (docs/osm.md)
+  std::string name;              // tiles are named <name>-tile_<ix>_<iy>
 };
 
+// `name` defaults to the file name without its .osm / .osm.pbf / .osm.bz2 ending.
 // Throws InputError naming `where` when this build has no osm layer or the
 // extract yields no map.
 std::vector<MapSpec> load_osm_maps(const OsmSuiteSource& source, const std::string& where);

@@ -113,12 +113,13 @@ std::vector<MapSpec> load_map_source(const YamlContext& ctx, const YAML::Node& s
     maps = load_map_folder(dir, pattern);
     if (maps.empty()) throw MissingInput(dir, 0, field + ".folder: no .map file matches '" + pattern + "'");
   } else if (src["osm"]) {
-    check_keys(ctx, src, field, {"osm", "size", "max_tiles", "preset", "names", "pick"});
+    check_keys(ctx, src, field, {"osm", "name", "size", "max_tiles", "preset", "names", "pick"});
     OsmSuiteSource osm;
     osm.path = resolve_path(ctx, src["osm"], field + ".osm");
     if (src["size"]) osm.size = get_int(ctx, src["size"], field + ".size");
     if (src["max_tiles"]) osm.max_tiles = get_int(ctx, src["max_tiles"], field + ".max_tiles");
     if (src["preset"]) osm.preset = get_string(ctx, src["preset"], field + ".preset");
+    if (src["name"]) osm.name = get_string(ctx, src["name"], field + ".name");
     if (osm.size < 2) fail(ctx, src["size"], field + ".size", "must be at least 2");
     maps = load_osm_maps(osm, ctx.source + ": " + field + ".osm");
   } else {

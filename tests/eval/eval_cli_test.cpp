@@ -12,12 +12,12 @@ namespace {
 const std::string kMapfw = std::string(MAPFW_BINARY_DIR) + "/app/mapfw";
 const std::string kShared = MAPFW_SHARED_DIR;
 
-struct Run {
+struct CliResult {
   int rc = -1;
   std::string output;
 };
 
-Run mapfw(const mapfw::test::TempDir& dir, const std::string& args) {
+CliResult mapfw(const mapfw::test::TempDir& dir, const std::string& args) {
   const std::string log = dir.file("out.log");
   const int rc = std::system((kMapfw + " " + args + " > " + log + " 2>&1").c_str());
   std::ifstream in(log);
@@ -33,20 +33,20 @@ std::vector<nlohmann::json> lines_of(const std::string& path) {
 
 TEST(EvalCli, UnknownSuitesAndMissingMapsFailWithTheOptionToGive) {
   mapfw::test::TempDir dir;
-  const Run unknown = mapfw(dir, "eval --suite no-such-suite --solver greedy");
+  const CliResult unknown = mapfw(dir, "eval --suite no-such-suite --solver greedy");
   EXPECT_EQ(unknown.rc, 2);
   EXPECT_NE(unknown.output.find("neither a suite file nor a built-in suite"), std::string::npos) << unknown.output;
-  const Run missing = mapfw(dir, "eval --suite movingai-quick --solver greedy");
+  const CliResult missing = mapfw(dir, "eval --suite movingai-quick --solver greedy");
   EXPECT_EQ(missing.rc, 2);
   EXPECT_NE(missing.output.find("--maps-dir"), std::string::npos) << missing.output;
-  const Run bad_solver = mapfw(dir, "eval --suite puzzles-quick --solver no-such-solver");
+  const CliResult bad_solver = mapfw(dir, "eval --suite puzzles-quick --solver no-such-solver");
   EXPECT_EQ(bad_solver.rc, 2);
   EXPECT_NE(bad_solver.output.find("unknown solver 'no-such-solver'"), std::string::npos) << bad_solver.output;
 }
 
 TEST(EvalCli, BuiltinSuiteWithMapsDirWritesOneLinePerEpisode) {
   mapfw::test::TempDir dir;
-  const Run run = mapfw(dir, "eval --suite movingai-quick --maps-dir " + kShared +
+  const CliResult run = mapfw(dir, "eval --suite movingai-quick --maps-dir " + kShared +
                                  "/data/maps/movingai_street --solver greedy --agents 8 --threads 2 --out " + dir.file("r.jsonl"));
   ASSERT_EQ(run.rc, 0) << run.output;
   const auto lines = lines_of(dir.file("r.jsonl"));
@@ -62,7 +62,7 @@ TEST(EvalCli, BuiltinSuiteWithMapsDirWritesOneLinePerEpisode) {
 
 TEST(EvalCli, PublishedConfigRunsWithTheMapsGivenBeside) {
   mapfw::test::TempDir dir;
-  const Run run = mapfw(dir, "eval --suite " + kShared + "/data/configs/mapf-world-suites/05-puzzles.yaml --maps " + kShared +
+  const CliResult run = mapfw(dir, "eval --suite " + kShared + "/data/configs/mapf-world-suites/05-puzzles.yaml --maps " + kShared +
                                  "/data/maps/puzzles/maps.yaml --solver greedy --seeds 0 --out " + dir.file("p.jsonl"));
   ASSERT_EQ(run.rc, 0) << run.output;
   const auto lines = lines_of(dir.file("p.jsonl"));

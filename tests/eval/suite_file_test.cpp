@@ -194,3 +194,29 @@ TEST(SuiteRun, RecordsCarrySuiteAndFamilyAndCoverTheGrid) {
 
 }  // namespace
 }  // namespace mapfw::eval
+
+namespace mapfw::eval {
+namespace {
+
+TEST(BuiltinSuites, EuropeMapsComeFromTheOsmExtract) {
+  SuiteOptions opts;
+  opts.vars["osm"] = std::string(MAPFW_SHARED_DIR) + "/data/osm/helsinki.osm.pbf";
+#if defined(MAPFW_OSM_AVAILABLE)
+  const Suite s = load_suite("europe-quick", opts);
+  const SuiteFamily& f = s.families.at(0);
+  EXPECT_EQ(f.name, "europe");
+  ASSERT_GE(f.maps.size(), 1u);
+  EXPECT_LE(f.maps.size(), 4u);
+  for (const auto& m : f.maps) {
+    EXPECT_EQ(m.grid.rows(), 60);
+    EXPECT_EQ(m.grid.cols(), 60);
+    EXPECT_EQ(m.name.rfind("helsinki-tile_", 0), 0u) << m.name;
+  }
+  EXPECT_EQ(f.agents, (std::vector<int>{64, 96}));
+#else
+  EXPECT_THROW(load_suite("europe-quick", opts), InputError);
+#endif
+}
+
+}  // namespace
+}  // namespace mapfw::eval
