@@ -1,0 +1,49 @@
+#pragma once
+// The MAPF-World inference engine (SPEC §5, docs/model.md): the fast path and
+// the world path of one weight file, batched over any number of observations
+// (every agent of every episode a process holds), multi-threaded over tiles of
+// observations, with all scratch memory allocated once at construction.
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include "mapfw/model/weights.hpp"
+
+namespace mapfw::model {
+
+struct EngineOptions {
+  int threads = 0;    // 0: every hardware thread
+  int max_tile = 8;   // observations one thread runs through the network at a time
+};
+
+class Engine {
+ public:
+  explicit Engine(std::shared_ptr<const Weights> weights, EngineOptions options = {});
+  ~Engine();
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  const ModelConfig& config() const;
+  const Weights& weights() const;
+  int threads() const;
+
+  // Fast path only. tokens: batch x 256 ids; action_logits: batch x 5.
+  void fast(std::span<const uint8_t> tokens, std::span<float> action_logits);
+
+  // Fast and world path on the same observations. sre: batch x 256 x 3 SRE
+  // features (tokens::sre_features); action_logits: batch x 5; world_logits:
+  // batch x 256 x vocab, the predicted next observation position by position.
+  void hybrid(std::span<const uint8_t> tokens, std::span<const float> sre, std::span<float> action_logits,
+              std::span<float> world_logits);
+
+  // Floating-point operations of one observation (multiply + add = 2), counting
+  // the matrix products only: the figure the benchmarks turn into FLOP/s.
+  static double fast_flops(const ModelConfig& config);
+  static double world_flops(const ModelConfig& config);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mapfw::model

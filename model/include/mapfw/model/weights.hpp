@@ -1,0 +1,80 @@
+#pragma once
+// The MAPF-World weight file (format in docs/weights.md): magic, version,
+// config, metadata, tensor table, 64-byte aligned little-endian float32 data
+// and an FNV-1a 64 content hash over everything before it. C++ standard
+// library only, so the trainer (train/) can write files through this header.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mapfw/model/config.hpp"
+
+namespace mapfw::model {
+
+inline constexpr char kWeightMagic[8] = {'M', 'A', 'P', 'F', 'W', 'W', 'T', '\n'};
+inline constexpr uint32_t kWeightVersion = 1;
+
+struct TensorSpec {
+  std::string name;
+  std::vector<int64_t> shape;
+  int64_t numel() const;
+};
+
+// Every tensor of a configuration, with its shape, in the canonical order
+// (the order of the file's tensor table; the contract in docs/weights.md).
+std::vector<TensorSpec> tensor_specs(const ModelConfig& config);
+
+class Weights {
+ public:
+  // All tensors of `config`, zero-filled (the trainer fills them, then writes).
+  explicit Weights(const ModelConfig& config);
+
+  const ModelConfig& config() const { return config_; }
+  const std::vector<TensorSpec>& specs() const { return specs_; }
+  bool has(std::string_view name) const;
+  // Row-major data of one tensor; throws std::out_of_range naming an unknown tensor.
+  std::span<float> tensor(std::string_view name);
+  std::span<const float> tensor(std::string_view name) const;
+  const TensorSpec& spec(std::string_view name) const;
+  int64_t parameter_count() const;
+
+  // Free text stored with the weights (e.g. the trainer's JSON: steps, loss, data).
+  std::string metadata;
+
+  // FNV-1a 64 of the file these weights were read from or last written to,
+  // 16 hex digits; empty for weights never read or written. Recorded with results.
+  const std::string& content_hash() const { return content_hash_; }
+
+ private:
+  friend Weights read_weights(const std::string& path);
+  friend std::string write_weights(const std::string& path, Weights& weights);
+  Weights() = default;
+  size_t index_of(std::string_view name) const;
+
+  ModelConfig config_;
+  std::vector<TensorSpec> specs_;
+  std::vector<size_t> offsets_;  // float index of each tensor in storage_
+  // The tensors; after read_weights it is the whole file (read in one call).
+  std::vector<float> storage_;
+  std::string content_hash_;
+};
+
+// Reads and checks a weight file: magic, version, config, the tensor table
+// against tensor_specs(config) (names and shapes), sizes, and the content hash.
+// Throws mapfw::InputError naming the file and the field on any mismatch.
+Weights read_weights(const std::string& path);
+
+// Writes atomically (temporary file + rename); returns and records the content hash.
+std::string write_weights(const std::string& path, Weights& weights);
+
+// GPT-2 style initialisation, deterministic by seed: Linear and embedding
+// weights N(0, 0.02) (residual projections 0.02/sqrt(2*layers)), SRE and
+// biases small uniform, norm weights 1. For tests and as a trainer start.
+Weights random_weights(const ModelConfig& config, uint64_t seed);
+
+// FNV-1a 64 over bytes (the weight-file content hash).
+uint64_t fnv1a64(const void* data, size_t bytes, uint64_t h = 0xcbf29ce484222325ull);
+
+}  // namespace mapfw::model

@@ -1,0 +1,64 @@
+#include "mapfw/model/config.hpp"
+
+#include <stdexcept>
+
+namespace mapfw::model {
+
+ModelConfig ModelConfig::small() { return ModelConfig{}; }
+
+ModelConfig ModelConfig::base() {
+  ModelConfig c;
+  c.world_layers = 8;
+  c.world_heads = 8;
+  return c;
+}
+
+ModelConfig ModelConfig::tiny() {
+  ModelConfig c;
+  c.d_model = 64;
+  c.backbone_layers = 2;
+  c.backbone_heads = 2;
+  c.world_layers = 1;
+  c.world_heads = 2;
+  return c;
+}
+
+ModelConfig ModelConfig::preset(const std::string& name) {
+  if (name == "tiny") return tiny();
+  if (name == "small") return small();
+  if (name == "base") return base();
+  throw std::invalid_argument("unknown model preset '" + name + "' (expected tiny, small or base)");
+}
+
+void ModelConfig::validate() const {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("model config: " + what); };
+  if (vocab < kFastActionLogits) fail("vocab must be at least " + std::to_string(kFastActionLogits));
+  if (seq_len != kReadoutPosition + 1) fail("seq_len must be " + std::to_string(kReadoutPosition + 1));
+  if (d_model <= 0 || mlp_ratio <= 0) fail("d_model and mlp_ratio must be positive");
+  if (backbone_layers < 1 || world_layers < 0) fail("need at least one backbone layer");
+  if (backbone_heads <= 0 || d_model % backbone_heads != 0) fail("backbone_heads must divide d_model");
+  if (world_heads <= 0 || d_model % world_heads != 0) fail("world_heads must divide d_model");
+  if (world_head_dim() % 2 != 0) fail("world head dimension must be even (RoPE rotates pairs)");
+  if (!(ln_eps > 0) || !(rms_eps > 0) || !(rope_base > 1)) fail("eps must be > 0 and rope_base > 1");
+}
+
+int64_t ModelConfig::fast_parameter_count() const {
+  const int64_t d = d_model, r = mlp_ratio;
+  const int64_t block = 2 * d + 3 * d * d + d * d + 2 * r * d * d;
+  return int64_t{vocab} * d + int64_t{seq_len} * d + d + backbone_layers * block;
+}
+
+int64_t ModelConfig::parameter_count() const {
+  const int64_t d = d_model, r = mlp_ratio;
+  const int64_t block = 2 * d + (3 * d * d + 3 * d) + (d * d + d) + (r * d * d + r * d) + (r * d * d + d);
+  const int64_t world = int64_t{vocab} * d + (3 * d + d) + world_layers * block + d + (int64_t{vocab} * d + vocab);
+  return fast_parameter_count() + world;
+}
+
+std::string ModelConfig::describe() const {
+  return "d" + std::to_string(d_model) + " backbone " + std::to_string(backbone_layers) + "x" +
+         std::to_string(backbone_heads) + " world " + std::to_string(world_layers) + "x" +
+         std::to_string(world_heads) + " vocab " + std::to_string(vocab) + " seq " + std::to_string(seq_len);
+}
+
+}  // namespace mapfw::model

@@ -1,0 +1,348 @@
+#include "mapfw/model/weights.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <stdexcept>
+
+#include "mapfw/core/errors.hpp"
+#include "mapfw/core/rng.hpp"
+
+static_assert(std::endian::native == std::endian::little,
+              "the weight file is little-endian and is read without byte swapping");
+
+namespace mapfw::model {
+
+namespace {
+
+constexpr size_t kAlign = 64;   // data region and every tensor start on a 64-byte boundary
+constexpr uint32_t kDtypeF32 = 1;
+
+size_t align_up(size_t n) { return (n + kAlign - 1) / kAlign * kAlign; }
+
+// Appends little-endian scalars and strings to a byte buffer.
+struct ByteWriter {
+  std::vector<char> bytes;
+  template <class T>
+  void put(T v) {
+    const char* p = reinterpret_cast<const char*>(&v);
+    bytes.insert(bytes.end(), p, p + sizeof(T));
+  }
+  void put_string(const std::string& s) {
+    put<uint32_t>(static_cast<uint32_t>(s.size()));
+    bytes.insert(bytes.end(), s.begin(), s.end());
+  }
+};
+
+// Reads the header fields back, naming the field in every error.
+struct ByteReader {
+  const char* data;
+  size_t size;
+  size_t pos;
+  const std::string& path;
+  template <class T>
+  T get(const char* field) {
+    if (pos + sizeof(T) > size) throw InputError(path, 0, "truncated header while reading " + std::string(field));
+    T v;
+    std::memcpy(&v, data + pos, sizeof(T));
+    pos += sizeof(T);
+    return v;
+  }
+  std::string get_string(const char* field, size_t max_len) {
+    const uint32_t n = get<uint32_t>(field);
+    if (n > max_len || pos + n > size) throw InputError(path, 0, "bad length " + std::to_string(n) + " of " + field);
+    std::string s(data + pos, n);
+    pos += n;
+    return s;
+  }
+};
+
+std::string shape_text(const std::vector<int64_t>& shape) {
+  std::string s = "[";
+  for (size_t i = 0; i < shape.size(); ++i) s += (i ? "," : "") + std::to_string(shape[i]);
+  return s + "]";
+}
+
+void put_config(ByteWriter& w, const ModelConfig& c) {
+  for (int v : {c.vocab, c.seq_len, c.d_model, c.backbone_layers, c.backbone_heads, c.world_layers, c.world_heads,
+                c.mlp_ratio})
+    w.put<uint32_t>(static_cast<uint32_t>(v));
+  w.put<float>(c.ln_eps);
+  w.put<float>(c.rms_eps);
+  w.put<float>(c.rope_base);
+}
+
+ModelConfig get_config(ByteReader& r) {
+  ModelConfig c;
+  for (auto [field, name] : {std::pair{&c.vocab, "config.vocab"}, {&c.seq_len, "config.seq_len"},
+                             {&c.d_model, "config.d_model"}, {&c.backbone_layers, "config.backbone_layers"},
+                             {&c.backbone_heads, "config.backbone_heads"}, {&c.world_layers, "config.world_layers"},
+                             {&c.world_heads, "config.world_heads"}, {&c.mlp_ratio, "config.mlp_ratio"}}) {
+    const uint32_t v = r.get<uint32_t>(name);
+    if (v > 1u << 20) throw InputError(r.path, 0, std::string(name) + " = " + std::to_string(v) + " is implausible");
+    *field = static_cast<int>(v);
+  }
+  c.ln_eps = r.get<float>("config.ln_eps");
+  c.rms_eps = r.get<float>("config.rms_eps");
+  c.rope_base = r.get<float>("config.rope_base");
+  return c;
+}
+
+std::string hex64(uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace
+
+int64_t TensorSpec::numel() const {
+  int64_t n = 1;
+  for (int64_t d : shape) n *= d;
+  return n;
+}
+
+std::vector<TensorSpec> tensor_specs(const ModelConfig& c) {
+  const int64_t d = c.d_model, v = c.vocab, h = c.mlp_width();
+  std::vector<TensorSpec> s;
+  s.push_back({"fast.tok_emb", {v, d}});
+  s.push_back({"fast.pos_emb", {c.seq_len, d}});
+  s.push_back({"fast.ln_f.weight", {d}});
+  for (int i = 0; i < c.backbone_layers; ++i) {
+    const std::string p = "backbone." + std::to_string(i) + ".";
+    s.push_back({p + "ln1.weight", {d}});
+    s.push_back({p + "attn.qkv.weight", {3 * d, d}});
+    s.push_back({p + "attn.proj.weight", {d, d}});
+    s.push_back({p + "ln2.weight", {d}});
+    s.push_back({p + "mlp.fc.weight", {h, d}});
+    s.push_back({p + "mlp.proj.weight", {d, h}});
+  }
+  s.push_back({"world.tok_emb", {v, d}});
+  s.push_back({"world.sre.weight", {d, kSreFeatures}});
+  s.push_back({"world.sre.bias", {d}});
+  for (int j = 0; j < c.world_layers; ++j) {
+    const std::string p = "world." + std::to_string(j) + ".";
+    s.push_back({p + "norm1.weight", {d}});
+    s.push_back({p + "attn.qkv.weight", {3 * d, d}});
+    s.push_back({p + "attn.qkv.bias", {3 * d}});
+    s.push_back({p + "attn.proj.weight", {d, d}});
+    s.push_back({p + "attn.proj.bias", {d}});
+    s.push_back({p + "norm2.weight", {d}});
+    s.push_back({p + "mlp.fc.weight", {h, d}});
+    s.push_back({p + "mlp.fc.bias", {h}});
+    s.push_back({p + "mlp.proj.weight", {d, h}});
+    s.push_back({p + "mlp.proj.bias", {d}});
+  }
+  s.push_back({"world.norm_f.weight", {d}});
+  s.push_back({"world.head.weight", {v, d}});
+  s.push_back({"world.head.bias", {v}});
+  return s;
+}
+
+Weights::Weights(const ModelConfig& config) : config_(config), specs_(tensor_specs(config)) {
+  config_.validate();
+  size_t floats = 0;
+  for (const TensorSpec& t : specs_) {
+    offsets_.push_back(floats);
+    floats += align_up(static_cast<size_t>(t.numel()) * sizeof(float)) / sizeof(float);
+  }
+  storage_.assign(floats, 0.0f);
+}
+
+size_t Weights::index_of(std::string_view name) const {
+  for (size_t i = 0; i < specs_.size(); ++i)
+    if (specs_[i].name == name) return i;
+  throw std::out_of_range("no tensor named '" + std::string(name) + "' in the model (" + config_.describe() + ")");
+}
+
+bool Weights::has(std::string_view name) const {
+  return std::any_of(specs_.begin(), specs_.end(), [&](const TensorSpec& t) { return t.name == name; });
+}
+
+std::span<float> Weights::tensor(std::string_view name) {
+  const size_t i = index_of(name);
+  return {storage_.data() + offsets_[i], static_cast<size_t>(specs_[i].numel())};
+}
+
+std::span<const float> Weights::tensor(std::string_view name) const {
+  const size_t i = index_of(name);
+  return {storage_.data() + offsets_[i], static_cast<size_t>(specs_[i].numel())};
+}
+
+const TensorSpec& Weights::spec(std::string_view name) const { return specs_[index_of(name)]; }
+
+int64_t Weights::parameter_count() const {
+  int64_t n = 0;
+  for (const TensorSpec& t : specs_) n += t.numel();
+  return n;
+}
+
+uint64_t fnv1a64(const void* data, size_t bytes, uint64_t h) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < bytes; ++i) {
+    h ^= p[i];
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+std::string write_weights(const std::string& path, Weights& weights) {
+  // Header: everything up to the data region, padded to the alignment.
+  ByteWriter w;
+  w.bytes.insert(w.bytes.end(), std::begin(kWeightMagic), std::end(kWeightMagic));
+  w.put<uint32_t>(kWeightVersion);
+  w.put<uint32_t>(kDtypeF32);
+  const size_t sizes_at = w.bytes.size();
+  w.put<uint64_t>(0);  // header bytes, patched below
+  w.put<uint64_t>(0);  // data bytes, patched below
+  put_config(w, weights.config_);
+  w.put_string(weights.metadata);
+  w.put<uint32_t>(static_cast<uint32_t>(weights.specs_.size()));
+  uint64_t data_bytes = 0;
+  std::vector<uint64_t> file_offsets;
+  for (const TensorSpec& t : weights.specs_) {
+    w.put_string(t.name);
+    w.put<uint32_t>(static_cast<uint32_t>(t.shape.size()));
+    for (int64_t d : t.shape) w.put<uint64_t>(static_cast<uint64_t>(d));
+    w.put<uint64_t>(data_bytes);
+    file_offsets.push_back(data_bytes);
+    data_bytes += align_up(static_cast<size_t>(t.numel()) * sizeof(float));
+  }
+  const uint64_t header_bytes = align_up(w.bytes.size());
+  w.bytes.resize(header_bytes, 0);
+  std::memcpy(w.bytes.data() + sizes_at, &header_bytes, 8);
+  std::memcpy(w.bytes.data() + sizes_at + 8, &data_bytes, 8);
+
+  // Data: each tensor at its aligned offset, zero padding between.
+  std::vector<char> data(data_bytes, 0);
+  for (size_t i = 0; i < weights.specs_.size(); ++i) {
+    const auto t = weights.tensor(weights.specs_[i].name);
+    std::memcpy(data.data() + file_offsets[i], t.data(), t.size_bytes());
+  }
+  const uint64_t hash = fnv1a64(data.data(), data.size(), fnv1a64(w.bytes.data(), w.bytes.size()));
+
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path, 0, "cannot open for writing");
+    out.write(w.bytes.data(), static_cast<std::streamsize>(w.bytes.size()));
+    out.write(data.data(), static_cast<std::streamsize>(data.size()));
+    out.write(reinterpret_cast<const char*>(&hash), sizeof hash);
+    out.flush();
+    if (!out) throw InputError(path, 0, "write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw InputError(path, 0, "cannot rename " + tmp + ": " + ec.message());
+  weights.content_hash_ = hex64(hash);
+  return weights.content_hash_;
+}
+
+Weights read_weights(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw InputError(path, 0, "cannot open weight file");
+  const auto file_bytes = static_cast<size_t>(in.tellg());
+  in.seekg(0);
+  // The whole file in one read, into float storage so the tensors need no copy.
+  Weights wts;
+  wts.storage_.resize((file_bytes + sizeof(float) - 1) / sizeof(float));
+  const char* bytes = reinterpret_cast<const char*>(wts.storage_.data());
+  in.read(reinterpret_cast<char*>(wts.storage_.data()), static_cast<std::streamsize>(file_bytes));
+  if (!in) throw InputError(path, 0, "cannot read " + std::to_string(file_bytes) + " bytes");
+
+  if (file_bytes < sizeof kWeightMagic || std::memcmp(bytes, kWeightMagic, sizeof kWeightMagic) != 0)
+    throw InputError(path, 0, "not a mapfw weight file (bad magic)");
+  ByteReader r{bytes, file_bytes, sizeof kWeightMagic, path};
+  const uint32_t version = r.get<uint32_t>("version");
+  if (version != kWeightVersion)
+    throw InputError(path, 0, "weight file version " + std::to_string(version) + " is not supported (this build reads version " +
+                                  std::to_string(kWeightVersion) + ")");
+  const uint32_t dtype = r.get<uint32_t>("dtype");
+  if (dtype != kDtypeF32) throw InputError(path, 0, "dtype " + std::to_string(dtype) + " is not supported (1 = float32)");
+  const uint64_t header_bytes = r.get<uint64_t>("header_bytes");
+  const uint64_t data_bytes = r.get<uint64_t>("data_bytes");
+  if (header_bytes % kAlign != 0 || data_bytes % kAlign != 0 || header_bytes > file_bytes ||
+      file_bytes != header_bytes + data_bytes + sizeof(uint64_t))
+    throw InputError(path, 0, "file is " + std::to_string(file_bytes) + " bytes but the header declares " +
+                                  std::to_string(header_bytes) + " header + " + std::to_string(data_bytes) +
+                                  " data + 8 hash bytes (truncated or corrupt)");
+  r.size = header_bytes;
+
+  // The content hash first: a flipped byte anywhere is reported as corruption.
+  uint64_t stored_hash;
+  std::memcpy(&stored_hash, bytes + header_bytes + data_bytes, sizeof stored_hash);
+  const uint64_t hash = fnv1a64(bytes, header_bytes + data_bytes);
+  if (hash != stored_hash)
+    throw InputError(path, 0, "content hash mismatch (stored " + hex64(stored_hash) + ", computed " + hex64(hash) +
+                                  "): the file is corrupt");
+
+  wts.config_ = get_config(r);
+  try {
+    wts.config_.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path, 0, e.what());
+  }
+  wts.metadata = r.get_string("metadata", header_bytes);
+  wts.specs_ = tensor_specs(wts.config_);
+  const uint32_t count = r.get<uint32_t>("tensor_count");
+  if (count != wts.specs_.size())
+    throw InputError(path, 0, "tensor_count " + std::to_string(count) + " but config " + wts.config_.describe() +
+                                  " has " + std::to_string(wts.specs_.size()) + " tensors");
+  const size_t data_begin = header_bytes / sizeof(float);
+  for (const TensorSpec& expected : wts.specs_) {
+    const std::string name = r.get_string("tensor name", 256);
+    if (name != expected.name)
+      throw InputError(path, 0, "tensor table: found '" + name + "' where '" + expected.name + "' was expected");
+    const uint32_t ndim = r.get<uint32_t>("tensor ndim");
+    if (ndim > 8) throw InputError(path, 0, "tensor " + name + ": ndim " + std::to_string(ndim));
+    std::vector<int64_t> shape(ndim);
+    for (auto& d : shape) d = static_cast<int64_t>(r.get<uint64_t>("tensor dim"));
+    if (shape != expected.shape)
+      throw InputError(path, 0, "tensor " + name + " has shape " + shape_text(shape) + ", expected " +
+                                    shape_text(expected.shape));
+    const uint64_t offset = r.get<uint64_t>("tensor offset");
+    if (offset % kAlign != 0 || offset + static_cast<uint64_t>(expected.numel()) * sizeof(float) > data_bytes)
+      throw InputError(path, 0, "tensor " + name + ": offset " + std::to_string(offset) + " outside the data region");
+    wts.offsets_.push_back(data_begin + offset / sizeof(float));
+  }
+  wts.content_hash_ = hex64(hash);
+  return wts;
+}
+
+Weights random_weights(const ModelConfig& config, uint64_t seed) {
+  Weights w(config);
+  Rng rng(seed);
+  auto normal = [&](float sd) {  // Box-Muller on the project's portable generator
+    const double u1 = 1.0 - rng.uniform(), u2 = rng.uniform();
+    return static_cast<float>(sd * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2));
+  };
+  auto uniform = [&](float bound) { return static_cast<float>((2.0 * rng.uniform() - 1.0) * bound); };
+  const float residual_sd = 0.02f / std::sqrt(2.0f * static_cast<float>(config.backbone_layers));
+  for (const TensorSpec& t : w.specs()) {
+    auto data = w.tensor(t.name);
+    const std::string& n = t.name;
+    const bool norm = n.ends_with("ln_f.weight") || n.ends_with("ln1.weight") || n.ends_with("ln2.weight") ||
+                      n.ends_with("norm1.weight") || n.ends_with("norm2.weight") || n.ends_with("norm_f.weight");
+    if (norm) {
+      std::fill(data.begin(), data.end(), 1.0f);
+    } else if (n.starts_with("world.")) {
+      // PyTorch's default Linear init, as the release keeps for the world branch: a bias
+      // uses the fan-in of its weight.
+      const std::string weight = n.ends_with(".bias") ? n.substr(0, n.size() - 4) + "weight" : n;
+      const float fan_in = static_cast<float>(w.spec(weight).shape.back());
+      const bool embedding = n == "world.tok_emb";
+      for (float& x : data) x = embedding ? normal(0.02f) : uniform(1.0f / std::sqrt(fan_in));
+    } else {
+      const bool residual = n.ends_with("attn.proj.weight") || n.ends_with("mlp.proj.weight");
+      for (float& x : data) x = normal(residual ? residual_sd : 0.02f);
+    }
+  }
+  return w;
+}
+
+}  // namespace mapfw::model

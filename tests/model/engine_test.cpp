@@ -1,0 +1,171 @@
+// The Eigen engine against an independent double-precision forward pass, an
+// analytic case, and batching/threading invariance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "mapfw/model/engine.hpp"
+#include "reference_model.hpp"
+
+using namespace mapfw::model;
+
+namespace {
+
+// A plausible observation written by hand: a cost-to-go window that falls
+// towards the lower right with a wall, the observer and two neighbours, pads.
+std::vector<uint8_t> hand_made_observation(int variant) {
+  std::vector<uint8_t> t(256, 66);
+  for (int i = 0; i < 11; ++i)
+    for (int j = 0; j < 11; ++j) t[i * 11 + j] = (j == 7 && i < 6) ? 41 : static_cast<uint8_t>(20 - (i - 5) - (j - 5) + variant);
+  const int agents[3][10] = {{20, 20, 27, 30, 44, 44, 46, 49, 49, 55},
+                             {22, 19, 10, 25, 45, 45, 45, 47, 48, 60},
+                             {17, 24, 31, 12, 44, 44, 44, 44, 45, 50}};
+  for (int a = 0; a < 3; ++a)
+    for (int k = 0; k < 10; ++k) t[121 + 10 * a + k] = static_cast<uint8_t>(agents[a][k]);
+  t[121 + 10 + 4] = static_cast<uint8_t>(45 + variant % 5);
+  return t;
+}
+
+// Polar features as the SRE defines them (release §2.3), from the layout: used
+// here only as input values; the real ones come from tokens::sre_features.
+std::vector<float> features(const std::vector<uint8_t>& t) {
+  std::vector<float> f(256 * 3, 0.0f);
+  auto polar = [&](int p, double x, double y) {
+    const double th = std::atan2(y, x);
+    f[p * 3] = static_cast<float>(std::hypot(x, y));
+    f[p * 3 + 1] = static_cast<float>(std::sin(th));
+    f[p * 3 + 2] = static_cast<float>(std::cos(th));
+  };
+  for (int k = 0; k < 121; ++k) polar(k, k / 11 - 5, k % 11 - 5);
+  auto value = [&](int p) { return t[p] <= 40 ? t[p] - 20 : 0; };
+  for (int s = 0; s < 13; ++s) {
+    const int b = 121 + 10 * s;
+    for (int k = 0; k < 10; ++k) {
+      const bool goal = k == 2 || k == 3;
+      polar(b + k, value(b + (goal ? 2 : 0)), value(b + (goal ? 3 : 1)));
+    }
+  }
+  return f;
+}
+
+// Random weights with every norm weight moved away from one, so a norm that
+// ignored its weight would show.
+std::shared_ptr<Weights> test_weights(uint64_t seed) {
+  auto w = std::make_shared<Weights>(random_weights(ModelConfig::tiny(), seed));
+  for (const TensorSpec& s : w->specs())
+    if (s.name.find("ln") != std::string::npos || s.name.find("norm") != std::string::npos) {
+      auto t = w->tensor(s.name);
+      for (size_t i = 0; i < t.size(); ++i) t[i] = 1.0f + 0.3f * std::sin(static_cast<float>(i) + seed);
+    }
+  return w;
+}
+
+double max_abs(std::span<const float> v) {
+  double m = 0;
+  for (float x : v) m = std::max(m, static_cast<double>(std::abs(x)));
+  return m;
+}
+
+}  // namespace
+
+TEST(Engine, FastPathMatchesTheIndependentReference) {
+  auto w = test_weights(11);
+  Engine engine(w, {.threads = 2});
+  for (int variant = 0; variant < 3; ++variant) {
+    const auto obs = hand_made_observation(variant);
+    std::vector<float> logits(5);
+    engine.fast(obs, logits);
+    const auto expected = reference::fast_logits(*w, obs);
+    for (int a = 0; a < 5; ++a) EXPECT_NEAR(logits[a], expected[a], 1e-4 * (1 + std::abs(expected[a]))) << a;
+    EXPECT_GT(max_abs(logits), 1e-3);  // not trivially zero
+  }
+}
+
+TEST(Engine, WorldPathMatchesTheIndependentReference) {
+  auto w = test_weights(12);
+  Engine engine(w, {.threads = 2});
+  const auto obs = hand_made_observation(1);
+  const auto sre = features(obs);
+  std::vector<float> action(5), world(256 * 67);
+  engine.hybrid(obs, sre, action, world);
+  const auto expected = reference::world_logits(*w, obs, sre);
+  double worst = 0;
+  for (int p = 0; p < 256; ++p)
+    for (int v = 0; v < 67; ++v) worst = std::max(worst, std::abs(world[p * 67 + v] - expected[p][v]));
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_GT(max_abs(world), 0.1);
+  const auto fast = reference::fast_logits(*w, obs);
+  for (int a = 0; a < 5; ++a) EXPECT_NEAR(action[a], fast[a], 1e-4 * (1 + std::abs(fast[a])));
+}
+
+// With every block's weights at zero the blocks are the identity, so the
+// action logits are LN(tok_emb[pad] + pos_emb[255]) . tok_emb[a], computed here.
+TEST(Engine, IdentityBlocksGiveTheTiedHeadOfTheReadoutEmbedding) {
+  auto w = test_weights(13);
+  for (const TensorSpec& s : w->specs())
+    if (s.name.starts_with("backbone.") && s.name.find("ln") == std::string::npos) {
+      auto t = w->tensor(s.name);
+      std::fill(t.begin(), t.end(), 0.0f);
+    }
+  Engine engine(w, {.threads = 1});
+  const auto obs = hand_made_observation(0);
+  std::vector<float> logits(5);
+  engine.fast(obs, logits);
+  const int d = w->config().d_model;
+  const auto tok = w->tensor("fast.tok_emb"), pos = w->tensor("fast.pos_emb"), g = w->tensor("fast.ln_f.weight");
+  std::vector<double> x(d);
+  double mean = 0, var = 0;
+  for (int e = 0; e < d; ++e) mean += (x[e] = tok[66 * d + e] + pos[255 * d + e]);
+  mean /= d;
+  for (int e = 0; e < d; ++e) var += (x[e] - mean) * (x[e] - mean);
+  var /= d;
+  for (int a = 0; a < 5; ++a) {
+    double expected = 0;
+    for (int e = 0; e < d; ++e) expected += (x[e] - mean) / std::sqrt(var + 1e-5) * g[e] * tok[a * d + e];
+    EXPECT_NEAR(logits[a], expected, 1e-5);
+  }
+}
+
+TEST(Engine, ResultsDoNotDependOnBatchingOrThreads) {
+  auto w = test_weights(14);
+  const int batch = 7;
+  std::vector<uint8_t> tokens;
+  std::vector<float> sre;
+  for (int b = 0; b < batch; ++b) {
+    const auto obs = hand_made_observation(b);
+    const auto f = features(obs);
+    tokens.insert(tokens.end(), obs.begin(), obs.end());
+    sre.insert(sre.end(), f.begin(), f.end());
+  }
+  Engine one(w, {.threads = 1, .max_tile = 1});
+  Engine many(w, {.threads = 2, .max_tile = 3});
+  std::vector<float> a1(batch * 5), a2(batch * 5), w1(batch * 256 * 67), w2(batch * 256 * 67), f2(batch * 5);
+  one.hybrid(tokens, sre, a1, w1);
+  many.hybrid(tokens, sre, a2, w2);
+  many.fast(tokens, f2);
+  for (size_t i = 0; i < a1.size(); ++i) {
+    EXPECT_NEAR(a1[i], a2[i], 1e-5);
+    EXPECT_NEAR(a1[i], f2[i], 1e-5);
+  }
+  double worst = 0;
+  for (size_t i = 0; i < w1.size(); ++i) worst = std::max(worst, static_cast<double>(std::abs(w1[i] - w2[i])));
+  EXPECT_LT(worst, 1e-5);
+  // Different observations give different actions' logits (the batch is not mixed up).
+  EXPECT_NE(a2[0], a2[5]);
+}
+
+TEST(Engine, RejectsBadInputWithAClearMessage) {
+  Engine engine(test_weights(15), {.threads = 1});
+  std::vector<uint8_t> obs = hand_made_observation(0);
+  std::vector<float> logits(5);
+  obs[130] = 67;
+  try {
+    engine.fast(obs, logits);
+    FAIL() << "token 67 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("position 130"), std::string::npos) << e.what();
+  }
+  obs.pop_back();
+  EXPECT_THROW(engine.fast(obs, logits), std::invalid_argument);
+}

@@ -1,0 +1,182 @@
+// Weight file: configuration sizes, round trip, and every way a file can be bad.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+
+#include "mapfw/core/errors.hpp"
+#include "mapfw/model/weights.hpp"
+
+using namespace mapfw::model;
+
+namespace {
+
+std::string temp_path(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("mapfw_model_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+std::vector<char> slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+void dump(const std::string& path, const std::vector<char>& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+// Rewrites the trailing content hash so that a deliberately edited header is
+// judged on its fields, not rejected as corrupt.
+void rehash(std::vector<char>& bytes) {
+  const uint64_t h = fnv1a64(bytes.data(), bytes.size() - 8);
+  std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
+}
+
+std::string error_of(const std::string& path) {
+  try {
+    read_weights(path);
+  } catch (const mapfw::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(ModelConfig, ParameterCountsMatchTheRelease) {
+  const ModelConfig small = ModelConfig::small(), base = ModelConfig::base(), tiny = ModelConfig::tiny();
+  std::cout << "small: " << small.parameter_count() << " parameters, fast path " << small.fast_parameter_count()
+            << "\nbase:  " << base.parameter_count() << " parameters\ntiny:  " << tiny.parameter_count()
+            << " parameters, fast path " << tiny.fast_parameter_count() << "\n";
+  // The release's own counts (reference/mapf-world-release.md §2.1).
+  EXPECT_EQ(small.parameter_count(), 2847587);
+  EXPECT_EQ(small.fast_parameter_count(), 1589440);
+  EXPECT_EQ(base.parameter_count(), 4083427);
+  for (const ModelConfig& c : {small, base, tiny}) {
+    c.validate();
+    EXPECT_EQ(Weights(c).parameter_count(), c.parameter_count()) << c.describe();
+  }
+}
+
+TEST(ModelConfig, TensorShapesFollowTheContract) {
+  const Weights w(ModelConfig::small());
+  EXPECT_EQ(w.spec("fast.tok_emb").shape, (std::vector<int64_t>{67, 160}));
+  EXPECT_EQ(w.spec("fast.pos_emb").shape, (std::vector<int64_t>{256, 160}));
+  EXPECT_EQ(w.spec("backbone.4.attn.qkv.weight").shape, (std::vector<int64_t>{480, 160}));
+  EXPECT_EQ(w.spec("backbone.0.mlp.proj.weight").shape, (std::vector<int64_t>{160, 640}));
+  EXPECT_EQ(w.spec("world.sre.weight").shape, (std::vector<int64_t>{160, 3}));
+  EXPECT_EQ(w.spec("world.3.mlp.fc.bias").shape, (std::vector<int64_t>{640}));
+  EXPECT_EQ(w.spec("world.head.bias").shape, (std::vector<int64_t>{67}));
+  EXPECT_FALSE(w.has("world.4.norm1.weight"));
+  EXPECT_THROW(w.tensor("backbone.5.ln1.weight"), std::out_of_range);
+}
+
+TEST(ModelConfig, RejectsImpossibleSizes) {
+  ModelConfig c = ModelConfig::tiny();
+  c.backbone_heads = 3;  // 64 is not divisible by 3
+  EXPECT_THROW(c.validate(), std::invalid_argument);
+  EXPECT_THROW(ModelConfig::preset("huge"), std::invalid_argument);
+  EXPECT_EQ(ModelConfig::preset("tiny"), ModelConfig::tiny());
+}
+
+TEST(WeightFile, RoundTripKeepsEveryValueAndTheHash) {
+  Weights w = random_weights(ModelConfig::tiny(), 7);
+  w.metadata = R"({"trained_steps": 0})";
+  const std::string path = temp_path("roundtrip.mapfw");
+  const std::string hash = write_weights(path, w);
+  EXPECT_EQ(hash.size(), 16u);
+  EXPECT_EQ(w.content_hash(), hash);
+  const Weights r = read_weights(path);
+  EXPECT_EQ(r.config(), w.config());
+  EXPECT_EQ(r.metadata, w.metadata);
+  EXPECT_EQ(r.content_hash(), hash);
+  for (const TensorSpec& t : w.specs()) {
+    const std::span<const float> a = w.tensor(t.name), b = r.tensor(t.name);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size_bytes()), 0) << t.name;
+  }
+  // The data region is 64-byte aligned in the file.
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(r.tensor("fast.pos_emb").data()) % 16, 0u);
+}
+
+TEST(WeightFile, RandomInitIsDeterministicBySeed) {
+  const Weights a = random_weights(ModelConfig::tiny(), 1), b = random_weights(ModelConfig::tiny(), 1),
+                c = random_weights(ModelConfig::tiny(), 2);
+  const auto ta = a.tensor("backbone.1.mlp.fc.weight"), tb = b.tensor("backbone.1.mlp.fc.weight"),
+             tc = c.tensor("backbone.1.mlp.fc.weight");
+  EXPECT_TRUE(std::equal(ta.begin(), ta.end(), tb.begin()));
+  EXPECT_FALSE(std::equal(ta.begin(), ta.end(), tc.begin()));
+  // GPT-2 style: sd 0.02 on the embeddings, norms at one.
+  double sq = 0;
+  for (float x : a.tensor("fast.tok_emb")) sq += x * x;
+  EXPECT_NEAR(std::sqrt(sq / a.tensor("fast.tok_emb").size()), 0.02, 0.003);
+  EXPECT_EQ(a.tensor("world.norm_f.weight")[5], 1.0f);
+}
+
+TEST(WeightFile, FlippedByteIsReportedAsCorruption) {
+  Weights w = random_weights(ModelConfig::tiny(), 3);
+  const std::string path = temp_path("corrupt.mapfw");
+  write_weights(path, w);
+  auto bytes = slurp(path);
+  bytes[bytes.size() / 2] ^= 0x10;
+  dump(path, bytes);
+  const std::string err = error_of(path);
+  EXPECT_NE(err.find("content hash mismatch"), std::string::npos) << err;
+  EXPECT_NE(err.find(path), std::string::npos) << err;
+}
+
+TEST(WeightFile, VersionMismatchIsNamed) {
+  Weights w = random_weights(ModelConfig::tiny(), 3);
+  const std::string path = temp_path("version.mapfw");
+  write_weights(path, w);
+  auto bytes = slurp(path);
+  const uint32_t future = kWeightVersion + 1;
+  std::memcpy(bytes.data() + 8, &future, 4);
+  rehash(bytes);
+  dump(path, bytes);
+  const std::string err = error_of(path);
+  EXPECT_NE(err.find("version 2 is not supported"), std::string::npos) << err;
+}
+
+TEST(WeightFile, BadMagicTruncationAndMissingFile) {
+  Weights w = random_weights(ModelConfig::tiny(), 3);
+  const std::string path = temp_path("bad.mapfw");
+  write_weights(path, w);
+  auto bytes = slurp(path);
+  auto truncated = bytes;
+  truncated.resize(bytes.size() - 100);
+  dump(path, truncated);
+  EXPECT_NE(error_of(path).find("truncated"), std::string::npos) << error_of(path);
+  bytes[0] = 'X';
+  dump(path, bytes);
+  EXPECT_NE(error_of(path).find("bad magic"), std::string::npos);
+  EXPECT_NE(error_of(temp_path("absent.mapfw")).find("cannot open"), std::string::npos);
+}
+
+TEST(WeightFile, ConfigThatDisagreesWithTheTableIsRejected) {
+  Weights w = random_weights(ModelConfig::tiny(), 3);
+  const std::string path = temp_path("table.mapfw");
+  write_weights(path, w);
+  auto bytes = slurp(path);
+  // config starts after magic(8) version(4) dtype(4) header_bytes(8) data_bytes(8);
+  // field 5 is world_layers: claim 2 world blocks where the table has 1.
+  const uint32_t two = 2;
+  std::memcpy(bytes.data() + 32 + 5 * 4, &two, 4);
+  rehash(bytes);
+  dump(path, bytes);
+  const std::string err = error_of(path);
+  EXPECT_NE(err.find("tensor_count"), std::string::npos) << err;
+  // A d_model the heads cannot split is a config error, named as such.
+  bytes = slurp(path);
+  const uint32_t odd = 63;
+  std::memcpy(bytes.data() + 32 + 2 * 4, &odd, 4);
+  rehash(bytes);
+  dump(path, bytes);
+  EXPECT_NE(error_of(path).find("model config"), std::string::npos) << error_of(path);
+}
