@@ -293,6 +293,10 @@ void Engine::hybrid(std::span<const uint8_t> tokens, std::span<const float> sre,
   });
 }
 
+std::shared_ptr<Engine> load_engine(const std::string& path, EngineOptions options) {
+  return std::make_shared<Engine>(std::make_shared<const Weights>(read_weights(path)), options);
+}
+
 // ---- FLOP counts ------------------------------------------------------------------
 
 static double block_flops(const ModelConfig& c) {

@@ -7,6 +7,7 @@
 #include <memory>
 #include <span>
 
+#include "mapfw/model/network.hpp"
 #include "mapfw/model/weights.hpp"
 
 namespace mapfw::model {
@@ -16,7 +17,7 @@ struct EngineOptions {
   int max_tile = 8;   // observations one thread runs through the network at a time
 };
 
-class Engine {
+class Engine final : public Network {
  public:
   explicit Engine(std::shared_ptr<const Weights> weights, EngineOptions options = {});
   ~Engine();
@@ -28,13 +29,14 @@ class Engine {
   int threads() const;
 
   // Fast path only. tokens: batch x 256 ids; action_logits: batch x 5.
-  void fast(std::span<const uint8_t> tokens, std::span<float> action_logits);
+  void fast(std::span<const uint8_t> tokens, std::span<float> action_logits) override;
 
   // Fast and world path on the same observations. sre: batch x 256 x 3 SRE
   // features (tokens::sre_features); action_logits: batch x 5; world_logits:
   // batch x 256 x vocab, the predicted next observation position by position.
   void hybrid(std::span<const uint8_t> tokens, std::span<const float> sre, std::span<float> action_logits,
-              std::span<float> world_logits);
+              std::span<float> world_logits) override;
+  std::string model_hash() const override { return weights().content_hash(); }
 
   // Floating-point operations of one observation (multiply + add = 2), counting
   // the matrix products only: the figure the benchmarks turn into FLOP/s.
@@ -45,5 +47,8 @@ class Engine {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// Reads a weight file (read_weights) and builds an engine on it.
+std::shared_ptr<Engine> load_engine(const std::string& path, EngineOptions options = {});
 
 }  // namespace mapfw::model

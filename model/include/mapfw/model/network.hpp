@@ -1,0 +1,23 @@
+#pragma once
+// What the Fast/Slow/Thinking policies need from a model: the fast path and the
+// joint fast+world pass over a batch of observations. The Eigen Engine is the
+// implementation; tests script their own to check the policies' bookkeeping.
+#include <cstdint>
+#include <span>
+#include <string>
+
+namespace mapfw::model {
+
+class Network {
+ public:
+  virtual ~Network() = default;
+  // tokens: batch x 256; action_logits: batch x 5.
+  virtual void fast(std::span<const uint8_t> tokens, std::span<float> action_logits) = 0;
+  // Also world_logits: batch x 256 x 67 for the predicted next observation; sre: batch x 256 x 3.
+  virtual void hybrid(std::span<const uint8_t> tokens, std::span<const float> sre, std::span<float> action_logits,
+                      std::span<float> world_logits) = 0;
+  // Identifies the weights in results (the weight file's content hash).
+  virtual std::string model_hash() const = 0;
+};
+
+}  // namespace mapfw::model

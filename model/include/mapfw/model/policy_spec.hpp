@@ -1,0 +1,32 @@
+#pragma once
+// Which MAPF-World policy to run, and its recorded solver name (docs/model.md).
+//   mapfw-fast             Fast: the fast head on the real observation, every step
+//   mapfw-slow<H>          Slow(H): H steps whose neighbours' greedy-bit tokens come from the
+//                          world head's prediction, then one plain fast step (cycle H+1)
+//   mapfw-think<H>         Thinking(H): one step on the real observation, then H-1 steps
+//                          on the model's own predicted observations (cycle H)
+//   +sample                seeded sampling instead of argmax (actions and predictions)
+// Accepted spellings: "fast", "slow", "slow:3", "thinking:2", "think2", "mapfw-slow2+sample", "fast+argmax"
+#include <string>
+#include <string_view>
+
+namespace mapfw::model {
+
+enum class Mode { Fast, Slow, Thinking };
+
+struct PolicySpec {
+  Mode mode = Mode::Fast;
+  int horizon = 2;      // H of Slow and Thinking (ignored by Fast)
+  bool sample = false;  // seeded sampling; argmax otherwise
+
+  // The canonical name recorded with results, e.g. "mapfw-slow2+sample".
+  std::string solver_name() const;
+  // Throws std::invalid_argument naming the bad part of the name.
+  static PolicySpec parse(std::string_view solver);
+  friend bool operator==(const PolicySpec&, const PolicySpec&) = default;
+};
+
+// True for names parse() accepts (so an eval front end can route them here).
+bool is_model_solver(std::string_view solver);
+
+}  // namespace mapfw::model
