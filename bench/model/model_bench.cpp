@@ -1,0 +1,201 @@
+// The inference engine's throughput (agent decisions per second) for the Fast
+// path and the Slow(2) cycle, and its FLOP/s against plain Eigen matrix
+// products of exactly the same shapes, split over the same threads, in the same
+// run (docs/model.md, "Performance").
+//   build/bench/model/model_bench                      # small, batch 256, both cores
+//   MAPFW_BENCH_BATCH=64 MAPFW_BENCH_CONFIG=tiny build/bench/model/model_bench
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
+
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "mapfw/model/engine.hpp"
+
+using namespace mapfw::model;
+
+namespace {
+
+using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+int env_int(const char* name, int fallback) {
+  const char* v = std::getenv(name);
+  return v ? std::atoi(v) : fallback;
+}
+
+struct Setup {
+  ModelConfig config = ModelConfig::preset(std::getenv("MAPFW_BENCH_CONFIG") ? std::getenv("MAPFW_BENCH_CONFIG") : "small");
+  int batch = env_int("MAPFW_BENCH_BATCH", 256);
+  int threads = env_int("MAPFW_BENCH_THREADS", std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+  int tile = env_int("MAPFW_BENCH_TILE", 8);
+  std::shared_ptr<Engine> engine;
+  std::vector<uint8_t> tokens;
+  std::vector<float> sre, actions, world;
+  Setup() {
+    engine = std::make_shared<Engine>(std::make_shared<const Weights>(random_weights(config, 1)),
+                                      EngineOptions{.threads = threads, .max_tile = tile});
+    tokens.resize(static_cast<size_t>(batch) * 256);
+    for (size_t i = 0; i < tokens.size(); ++i) tokens[i] = static_cast<uint8_t>((i * 7919 + i / 256) % 67);
+    sre.assign(tokens.size() * 3, 0.5f);
+    actions.resize(static_cast<size_t>(batch) * 5);
+    world.resize(tokens.size() * config.vocab);
+  }
+};
+
+Setup& setup() {
+  static Setup s;
+  return s;
+}
+
+void report(benchmark::State& state, double decisions, double flops) {
+  state.counters["decisions/s"] = benchmark::Counter(decisions, benchmark::Counter::kIsRate);
+  state.counters["GFLOP/s"] = benchmark::Counter(flops / 1e9, benchmark::Counter::kIsRate);
+}
+
+void BM_EngineFast(benchmark::State& state) {
+  Setup& s = setup();
+  s.engine->fast(s.tokens, s.actions);  // warm-up
+  for (auto _ : state) s.engine->fast(s.tokens, s.actions);
+  const double n = static_cast<double>(state.iterations()) * s.batch;
+  report(state, n, n * Engine::fast_flops(s.config));
+}
+
+// Slow(2)'s cycle of three steps: two joint fast+world passes, one fast pass.
+void BM_EngineSlow2Cycle(benchmark::State& state) {
+  Setup& s = setup();
+  for (auto _ : state) {
+    s.engine->hybrid(s.tokens, s.sre, s.actions, s.world);
+    s.engine->hybrid(s.tokens, s.sre, s.actions, s.world);
+    s.engine->fast(s.tokens, s.actions);
+  }
+  const double n = static_cast<double>(state.iterations()) * s.batch;
+  const double flops = 2 * (Engine::fast_flops(s.config) + Engine::world_flops(s.config)) + Engine::fast_flops(s.config);
+  report(state, 3 * n, n * flops);
+}
+
+// The fast path's matrix products alone, same shapes, same tiles, same threads:
+// what Eigen's GEMM does with no norms, softmax, GELU or copies in between.
+void BM_PlainGemmFastShapes(benchmark::State& state) {
+  Setup& s = setup();
+  const ModelConfig& c = s.config;
+  const int L = c.seq_len, d = c.d_model, f = c.mlp_width(), tile = s.tile;
+  const int hb = c.backbone_heads, hd = d / hb;
+  struct Space {
+    RowMat x, qkv, att, hidden, scores, w_qkv, w_proj, w_fc, w_fc_proj, x_out, q_out, hidden_out, head;
+  };
+  std::vector<Space> spaces(s.threads);
+  for (Space& sp : spaces) {
+    const int n = tile * L;
+    sp.x = RowMat::Random(n, d);
+    sp.qkv = RowMat::Random(n, 3 * d);
+    sp.att = RowMat::Random(n, d);
+    sp.hidden = RowMat::Random(n, f);
+    sp.scores = RowMat::Random(L, L);
+    sp.w_qkv = RowMat::Random(3 * d, d);
+    sp.w_proj = RowMat::Random(d, d);
+    sp.w_fc = RowMat::Random(f, d);
+    sp.w_fc_proj = RowMat::Random(d, f);
+    sp.x_out = RowMat::Random(tile, d);
+    sp.q_out = RowMat::Random(tile, d);
+    sp.hidden_out = RowMat::Random(tile, f);
+    sp.head = RowMat::Random(5, d);
+  }
+  auto run_tile = [&](Space& sp, int seqs) {
+    const int n = seqs * L;
+    auto x = sp.x.topRows(n);
+    auto qkv = sp.qkv.topRows(n);
+    auto att = sp.att.topRows(n);
+    auto hidden = sp.hidden.topRows(n);
+    for (int layer = 0; layer + 1 < c.backbone_layers; ++layer) {
+      qkv.noalias() = x * sp.w_qkv.transpose();
+      for (int q = 0; q < seqs; ++q)
+        for (int h = 0; h < hb; ++h) {
+          sp.scores.noalias() = qkv.block(q * L, h * hd, L, hd) * qkv.block(q * L, d + h * hd, L, hd).transpose();
+          att.block(q * L, h * hd, L, hd).noalias() = sp.scores * qkv.block(q * L, 2 * d + h * hd, L, hd);
+        }
+      x.noalias() += att * sp.w_proj.transpose();
+      hidden.noalias() = x * sp.w_fc.transpose();
+      x.noalias() += hidden * sp.w_fc_proj.transpose();
+    }
+    qkv.rightCols(2 * d).noalias() = x * sp.w_qkv.bottomRows(2 * d).transpose();
+    auto x_out = sp.x_out.topRows(seqs);
+    auto q_out = sp.q_out.topRows(seqs);
+    q_out.noalias() = x_out * sp.w_qkv.topRows(d).transpose();
+    for (int q = 0; q < seqs; ++q)
+      for (int h = 0; h < hb; ++h) {
+        sp.scores.topRows(1).noalias() = q_out.row(q).segment(h * hd, hd) * qkv.block(q * L, d + h * hd, L, hd).transpose();
+        x_out.row(q).segment(h * hd, hd).noalias() = sp.scores.topRows(1) * qkv.block(q * L, 2 * d + h * hd, L, hd);
+      }
+    x_out.noalias() += q_out * sp.w_proj.transpose();
+    auto hidden_out = sp.hidden_out.topRows(seqs);
+    hidden_out.noalias() = x_out * sp.w_fc.transpose();
+    x_out.noalias() += hidden_out * sp.w_fc_proj.transpose();
+    RowMat logits = x_out * sp.head.transpose();
+    benchmark::DoNotOptimize(logits.data());
+  };
+  // The engine's split: at least one tile per thread, each at most `tile` long.
+  const int tiles = std::max(std::min(s.batch, s.threads), (s.batch + tile - 1) / tile);
+  for (auto _ : state) {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < s.threads; ++t)
+      pool.emplace_back([&, t] {
+        for (int i = t; i < tiles; i += s.threads) {
+          const int first = s.batch * i / tiles, last = s.batch * (i + 1) / tiles;
+          run_tile(spaces[t], last - first);
+        }
+      });
+    for (auto& th : pool) th.join();
+  }
+  const double n = static_cast<double>(state.iterations()) * s.batch;
+  report(state, n, n * Engine::fast_flops(c));
+}
+
+// Prints the ratios the issue asks for after the table.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& r : runs) {
+      gflops_[r.benchmark_name()] = r.counters.at("GFLOP/s");
+      decisions_[r.benchmark_name()] = r.counters.at("decisions/s");
+    }
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    const Setup& s = setup();
+    std::printf("\nconfig %s, batch %d, %d threads, tile %d\n", s.config.describe().c_str(), s.batch, s.threads, s.tile);
+    auto find = [](const std::map<std::string, double>& m, const std::string& prefix) {
+      for (const auto& [k, v] : m)
+        if (k.rfind(prefix, 0) == 0) return v;
+      return 0.0;
+    };
+    const double fast = find(decisions_, "BM_EngineFast"), slow = find(decisions_, "BM_EngineSlow2Cycle");
+    const double fast_gf = find(gflops_, "BM_EngineFast"), gemm_gf = find(gflops_, "BM_PlainGemmFastShapes");
+    std::printf("engine fast path:  %8.1f decisions/s  %7.1f GFLOP/s\n", fast, fast_gf);
+    std::printf("engine Slow(2):    %8.1f decisions/s\n", slow);
+    std::printf("plain Eigen GEMM, same shapes: %7.1f GFLOP/s -> engine reaches %.0f %% of it\n", gemm_gf,
+                gemm_gf > 0 ? 100.0 * fast_gf / gemm_gf : 0.0);
+  }
+
+ private:
+  std::map<std::string, double> gflops_, decisions_;
+};
+
+}  // namespace
+
+BENCHMARK(BM_EngineFast)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_EngineSlow2Cycle)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_PlainGemmFastShapes)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+}
