@@ -86,10 +86,12 @@ void write_text(const std::string& path, const std::string& text) {
 
 // maps.yaml opens with the attribution as a YAML comment, then the maps one by
 // one, read back from their .map files so memory holds a single map at a time.
+void write_attribution_comment(std::ostream& out) { out << "# " << kAttribution << " (" << kAttributionUrl << ")\n"; }
+
 void write_yaml_from_files(const std::string& path, const std::vector<std::string>& names, const std::string& maps_dir,
                            int downsample) {
   std::ofstream out(path, std::ios::binary);
-  out << "# " << kAttribution << " (" << kAttributionUrl << ")\n";
+  write_attribution_comment(out);
   for (const std::string& name : names) {
     Grid grid = read_movingai_map(maps_dir + "/" + name + ".map");
     if (downsample > 0) grid = downsample_connected(grid, downsample, downsample);
@@ -102,6 +104,13 @@ void write_yaml_from_files(const std::string& path, const std::vector<std::strin
 }
 
 }  // namespace
+
+void write_attributed_maps_yaml(const std::vector<MapSpec>& maps, const std::string& path) {
+  std::ofstream out(path, std::ios::binary);
+  write_attribution_comment(out);
+  write_maps_yaml(maps, out);
+  if (!out) throw std::runtime_error(path + ": cannot write");
+}
 
 std::vector<size_t> select_tiles(const std::vector<TileRecord>& tiles, int max_tiles, int tile, int stride) {
   std::vector<size_t> kept;

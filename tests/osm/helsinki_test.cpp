@@ -103,6 +103,10 @@ TEST(OsmHelsinki, EuropeanSuiteMapsAre60x60AndConnected) {
   const std::vector<MapSpec> written = read_maps_yaml(s.downsampled_yaml);
   ASSERT_EQ(written.size(), small.size());
   const std::vector<MapSpec> big = read_maps_yaml(s.maps_yaml);
+  // The suites layer writes them with the attribution; the file must read back the same.
+  const std::string suite_yaml = osm_test::fresh_dir("suite") + "/maps.yaml";
+  write_attributed_maps_yaml(small, suite_yaml);
+  EXPECT_EQ(osm_test::slurp(suite_yaml), osm_test::slurp(s.downsampled_yaml));
   for (size_t i = 0; i < small.size(); ++i) {
     EXPECT_EQ(small[i].name, s.selected[i]);
     EXPECT_EQ(small[i].grid.rows(), 60);

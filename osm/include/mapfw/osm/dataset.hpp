@@ -52,6 +52,13 @@ std::vector<size_t> select_tiles(const std::vector<TileRecord>& tiles, int max_t
 // The European-suite maps for one OSM extract: the selected tiles of a run with
 // `options`, each downsampled to size x size with downsample_connected, named
 // like the tiles. Nothing is written to disk.
+// Writes maps as a maps.yaml whose first line is the ODbL attribution comment.
+void write_attributed_maps_yaml(const std::vector<MapSpec>& maps, const std::string& path);
+
+// Usage for a suite over several cities:
+//   std::vector<MapSpec> all;
+//   for (city : cities) { o.name = city.name; append(all, european_suite_maps(city.pbf, o)); }
+//   write_attributed_maps_yaml(all, "europe/maps.yaml");
 std::vector<MapSpec> european_suite_maps(const std::string& input, const GenerateOptions& options, int size = 60,
                                          int max_tiles = 0, const Progress& progress = {});
 
