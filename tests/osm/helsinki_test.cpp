@@ -129,3 +129,20 @@ TEST(OsmHelsinki, MaxTilesPicksTheBestSpreadOut) {
     if (t.kept()) best = std::max(best, t.stats.score);
   EXPECT_TRUE(s.tiles[two[0]].stats.score == best || s.tiles[two[1]].stats.score == best);
 }
+
+TEST(OsmHelsinki, LargestComponentOnlyLeavesOnePieceAndMaxTilesCapsTheOutput) {
+  GenerateOptions o = paper();
+  o.largest_component_only = true;
+  o.cleanup.smooth_passes = 1;
+  DatasetOptions out;
+  out.out_dir = osm_test::fresh_dir("helsinki_lcc");
+  out.max_tiles = 3;
+  const DatasetSummary s = write_dataset(kHelsinki, o, out);
+  const std::vector<MapSpec> maps = read_maps_yaml(s.maps_yaml);
+  ASSERT_EQ(maps.size(), 3u);
+  for (const MapSpec& m : maps) EXPECT_EQ(component_sizes(m.grid).size(), 1u) << m.name;
+  // Only the written tiles stay in maps/.
+  size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(out.out_dir + "/maps")) files += entry.path().extension() == ".map";
+  EXPECT_EQ(files, 3u);
+}
