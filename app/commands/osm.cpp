@@ -104,6 +104,9 @@ void run_osm(const OsmArgs& a, const Given& given) {
   const double cpu_s = usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
   std::printf("tiles %zu, kept %d, written %zu, mean free ratio %.3f, %.2f s (cpu %.2f s), peak memory %.0f MB\n",
               s.tiles.size(), kept, s.selected.size(), s.selected_mean_free, seconds, cpu_s, usage.ru_maxrss / 1024.0);
+  std::printf("reading %.2f s (cpu %.2f s), then hashing, tiling, writing %.2f s (cpu %.2f s, %.1fx the reading)\n",
+              s.read_seconds, s.read_cpu_seconds, s.tile_seconds, s.tile_cpu_seconds,
+              s.read_cpu_seconds > 0 ? s.tile_cpu_seconds / s.read_cpu_seconds : 0.0);
   std::printf("wrote %s, %s%s%s\n", s.maps_yaml.c_str(), s.provenance_json.c_str(),
               s.preview_png.empty() ? "" : (", " + s.preview_png).c_str(),
               s.downsampled_yaml.empty() ? "" : (", " + s.downsampled_yaml).c_str());

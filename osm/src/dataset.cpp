@@ -1,6 +1,8 @@
 #include "mapfw/osm/dataset.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -144,8 +146,17 @@ std::vector<size_t> select_tiles(const std::vector<TileRecord>& tiles, int max_t
 DatasetSummary write_dataset(const std::string& input, const GenerateOptions& options, const DatasetOptions& output,
                              const Progress& progress) {
   if (output.out_dir.empty()) throw InputError("--out", 0, "an output directory is required");
+  if (output.downsample < 0 || output.downsample > options.tile)
+    throw InputError("--downsample", 0, "must be between 1 and the tile size (" + std::to_string(options.tile) +
+                                            "), got " + std::to_string(output.downsample));
   DatasetSummary summary;
+  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   const FeatureSet features = read_features(input, options.read);  // first: it explains a bad file best
+  const auto read_done = std::chrono::steady_clock::now();
+  const std::clock_t cpu_read_done = std::clock();
+  summary.read_seconds = std::chrono::duration<double>(read_done - start).count();
+  summary.read_cpu_seconds = double(cpu_read_done - cpu_start) / CLOCKS_PER_SEC;
   summary.input = sha256_file(input);
   const TileGenerator generator(features, options);
   summary.region = features.region;
@@ -234,6 +245,8 @@ DatasetSummary write_dataset(const std::string& input, const GenerateOptions& op
   nlohmann::ordered_json tiles = nlohmann::ordered_json::array();
   for (size_t i = 0; i < summary.tiles.size(); ++i) tiles.push_back(tile_json(summary.tiles[i], is_selected[i]));
   p["tiles"] = std::move(tiles);
+  summary.tile_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - read_done).count();
+  summary.tile_cpu_seconds = double(std::clock() - cpu_read_done) / CLOCKS_PER_SEC;
   summary.provenance_json = output.out_dir + "/provenance.json";
   write_text(summary.provenance_json, p.dump(2) + "\n");
   write_text(output.out_dir + "/ATTRIBUTION.txt",

@@ -76,3 +76,12 @@ TEST(OsmErrors, BboxCropsTheRegion) {
   const FeatureSet all = read_features(osm_test::data("helsinki.osm.pbf"), {});
   EXPECT_LT(set.features.size(), all.features.size());
 }
+
+TEST(OsmErrors, DownsampleLargerThanATile) {
+  DatasetOptions out;
+  out.out_dir = osm_test::fresh_dir("errors_downsample");
+  out.downsample = 300;
+  const std::string message = input_error(
+      [&] { write_dataset(osm_test::data("helsinki.osm.pbf"), GenerateOptions::for_preset(Preset::Paper), out); });
+  EXPECT_EQ(message.rfind("--downsample", 0), 0u) << message;
+}

@@ -33,6 +33,10 @@ struct DatasetSummary {
   std::vector<TileRecord> tiles;    // every tile, in generation order
   std::vector<std::string> selected;  // names written to maps.yaml
   double selected_mean_free = 0;
+  // Wall time of reading the file (libosmium, area assembly, projection) and of
+  // everything after it; reported, never written to the outputs (they stay reproducible).
+  double read_seconds = 0, tile_seconds = 0;
+  double read_cpu_seconds = 0, tile_cpu_seconds = 0;  // process CPU time (all threads) of the same stages
   std::string maps_yaml, provenance_json, preview_png, downsampled_yaml;
 };
 
