@@ -84,3 +84,19 @@ TEST(OsmRaster, ThinFenceLeavesNoDiagonalGap) {
   r.fill_buffered_line(fence, draw_radius_m(fence, 1.0), 0);
   EXPECT_EQ(component_sizes(to_grid(r)).size(), 2u);
 }
+
+TEST(OsmProjection, MetresMatchTheSphereNearTheCentre) {
+  const LocalProjection p(24.94, 60.17);
+  const PointM origin = p.forward(24.94, 60.17);
+  EXPECT_NEAR(origin.x, 0.0, 1e-9);
+  EXPECT_NEAR(origin.y, 0.0, 1e-9);
+  const double deg = 3.14159265358979323846 / 180.0, R = LocalProjection::kEarthRadiusM;
+  EXPECT_NEAR(p.forward(24.94, 60.18).y, R * 0.01 * deg, 0.01);                         // 1112 m north
+  EXPECT_NEAR(p.forward(24.96, 60.17).x, R * 0.02 * deg * std::cos(60.17 * deg), 0.05);  // 555 m east
+  // Conformal: the east-west and north-south scales agree 1 km away from the centre.
+  const PointM e0 = p.forward(24.958, 60.17), e1 = p.forward(24.9581, 60.17);
+  const PointM n0 = p.forward(24.958, 60.17), n1 = p.forward(24.958, 60.1701);
+  const double sx = std::hypot(e1.x - e0.x, e1.y - e0.y) / (R * 0.0001 * deg * std::cos(60.17 * deg));
+  const double sy = std::hypot(n1.x - n0.x, n1.y - n0.y) / (R * 0.0001 * deg);
+  EXPECT_NEAR(sx / sy, 1.0, 1e-5);
+}
