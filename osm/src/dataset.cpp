@@ -64,7 +64,7 @@ nlohmann::ordered_json tile_json(const TileRecord& t, bool selected) {
   return j;
 }
 
-// Up to `count` maps side by side, 4 px apart, free white and obstacles dark.
+// The maps side by side in a near-square arrangement, 4 px apart, free white and obstacles dark.
 void write_preview(const std::vector<Grid>& maps, const std::string& path, const std::string& description) {
   if (maps.empty()) return;
   const int n = static_cast<int>(maps.size());
