@@ -26,11 +26,21 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
   std::atomic<size_t> next{0}, done{0};
   std::mutex progress_mutex;
   std::exception_ptr failure;
-  const int threads = std::max(1, std::min<int>(config.threads, static_cast<int>(tasks.size())));
-  const size_t batch = static_cast<size_t>(std::max(1, config.batch_size));
+  int threads = std::max(1, std::min<int>(config.threads, static_cast<int>(tasks.size())));
+  size_t batch = static_cast<size_t>(std::max(1, config.batch_size));
+  SolverOptions options = config.options;
+  const std::string solver_name = canonical_solver_name(config.solver);
+  if (solver_is_model(config.solver)) {
+    // The engine parallelises each forward pass; one runner thread feeds it batches
+    // of many episodes so that every agent of every episode shares a pass.
+    options.threads = threads;
+    threads = 1;
+    batch = std::max<size_t>(batch, 64);
+  }
+  const std::string model_hash = solver_model_hash(config.solver, options);
   auto worker = [&] {
     try {
-      auto solver = make_solver(config.solver, config.options);
+      auto solver = make_solver(config.solver, options);
       std::vector<Simulator> sims;
       std::vector<uint64_t> seeds;
       std::vector<size_t> index;
@@ -45,7 +55,8 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
           const EpisodeTask& task = tasks[k];
           const MapSpec& map = config.maps.at(task.map_index);
           EpisodeRecord& r = records[k];
-          r.solver = config.solver;
+          r.solver = solver_name;
+          r.model_hash = model_hash;
           r.map_name = map.name;
           r.map_hash = map.grid.hash();
           r.agents = task.agents;
@@ -146,10 +157,10 @@ std::string episode_json(const EpisodeRecord& r) {
   char buf[768];
   std::snprintf(buf, sizeof buf,
                 "{\"solver\":\"%s\",\"map\":\"%s\",\"map_hash\":\"%016llx\",\"agents\":%d,\"seed\":%llu,\"max_steps\":%d,"
-                "\"csr\":%g,\"isr\":%g,\"soc\":%ld,\"makespan\":%d,\"steps\":%d,\"wall_ms\":%.3f%s}",
+                "\"csr\":%g,\"isr\":%g,\"soc\":%ld,\"makespan\":%d,\"steps\":%d,\"wall_ms\":%.3f,\"model_hash\":\"%s\"%s}",
                 r.solver.c_str(), name.c_str(), static_cast<unsigned long long>(r.map_hash), r.agents,
                 static_cast<unsigned long long>(r.seed), r.max_steps, r.metrics.csr, r.metrics.isr, r.metrics.soc,
-                r.metrics.makespan, r.metrics.steps, r.metrics.wall_ms, r.error.empty() ? "" : ",\"skipped\":true");
+                r.metrics.makespan, r.metrics.steps, r.metrics.wall_ms, r.model_hash.c_str(), r.error.empty() ? "" : ",\"skipped\":true");
   return buf;
 }
 

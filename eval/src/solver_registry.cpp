@@ -7,6 +7,14 @@
 #if MAPFW_SOLVERS_AVAILABLE
 #include "mapfw/solvers/pibt_policy.hpp"
 #endif
+#if MAPFW_MODEL_AVAILABLE
+#include <map>
+#include <mutex>
+
+#include "mapfw/model/engine.hpp"
+#include "mapfw/model/policies.hpp"
+#include "mapfw/model/policy_spec.hpp"
+#endif
 
 namespace mapfw::eval {
 
@@ -35,12 +43,62 @@ const std::vector<Entry>& entries() {
                    return per_episode([so] { return make_lacam_policy(so); });
                  }});
 #endif
+#if MAPFW_MODEL_AVAILABLE
+    // Listed for --list-solvers; make_solver also accepts any H and "+sample" (policy_spec.hpp).
+    for (const char* n : {"mapfw-fast", "mapfw-slow2", "mapfw-think2"})
+      e.push_back({{n, "MAPF-World (needs --model): " + std::string(n == std::string("mapfw-fast") ? "Fast, policy head only"
+                                                              : n == std::string("mapfw-slow2") ? "Slow(2), world-predicted neighbour greedy bits"
+                                                                                               : "Thinking(2), acts on its own predicted observation")},
+                   [n](const SolverOptions& o) {
+                     if (o.model_path.empty()) throw std::invalid_argument(std::string("solver '") + n + "' needs --model FILE");
+                     return std::unique_ptr<BatchPolicy>(model::make_model_batch_policy(n, engine_for(o)));
+                   }});
+#endif
     return e;
   }();
   return all;
 }
 
+#if MAPFW_MODEL_AVAILABLE
+// One engine per (weight file, threads) in the process: every batch of an
+// evaluation shares the loaded weights.
+std::shared_ptr<model::Engine> engine_for(const SolverOptions& o) {
+  static std::mutex mutex;
+  static std::map<std::pair<std::string, int>, std::weak_ptr<model::Engine>> cache;
+  std::lock_guard lock(mutex);
+  auto& slot = cache[{o.model_path, o.threads}];
+  if (auto e = slot.lock()) return e;
+  model::EngineOptions eo;
+  eo.threads = o.threads;
+  auto e = model::load_engine(o.model_path, eo);
+  slot = e;
+  return e;
+}
+#endif
+
 }  // namespace
+
+bool solver_is_model(const std::string& name) {
+#if MAPFW_MODEL_AVAILABLE
+  return model::is_model_solver(name);
+#else
+  return name.rfind("mapfw-", 0) == 0;
+#endif
+}
+
+std::string canonical_solver_name(const std::string& name) {
+#if MAPFW_MODEL_AVAILABLE
+  if (model::is_model_solver(name)) return model::PolicySpec::parse(name).solver_name();
+#endif
+  return name;
+}
+
+std::string solver_model_hash(const std::string& name, const SolverOptions& options) {
+#if MAPFW_MODEL_AVAILABLE
+  if (model::is_model_solver(name) && !options.model_path.empty()) return engine_for(options)->model_hash();
+#endif
+  return "";
+}
 
 std::vector<SolverInfo> list_solvers() {
   std::vector<SolverInfo> out;
@@ -51,14 +109,27 @@ std::vector<SolverInfo> list_solvers() {
 bool solver_exists(const std::string& name) {
   for (const auto& e : entries())
     if (e.info.name == name) return true;
+#if MAPFW_MODEL_AVAILABLE
+  if (model::is_model_solver(name)) return true;
+#endif
   return false;
 }
 
 std::unique_ptr<BatchPolicy> make_solver(const std::string& name, const SolverOptions& options) {
   for (const auto& e : entries())
     if (e.info.name == name) return e.make(options);
+#if MAPFW_MODEL_AVAILABLE
+  if (model::is_model_solver(name)) {
+    if (options.model_path.empty())
+      throw std::invalid_argument("solver '" + name + "' needs a MAPF-World weight file (--model FILE)");
+    return model::make_model_batch_policy(name, engine_for(options));
+  }
+#endif
   std::string known;
   for (const auto& e : entries()) known += (known.empty() ? "" : ", ") + e.info.name;
+#if MAPFW_MODEL_AVAILABLE
+  known += ", mapfw-fast, mapfw-slow<H>, mapfw-think<H> (+sample)";
+#endif
   throw std::invalid_argument("unknown solver '" + name + "' (known: " + known + ")");
 }
 

@@ -28,5 +28,12 @@ std::vector<SolverInfo> list_solvers();
 bool solver_exists(const std::string& name);
 // Throws std::invalid_argument naming the solver when it is unknown or cannot be built.
 std::unique_ptr<BatchPolicy> make_solver(const std::string& name, const SolverOptions& options);
+// MAPF-World solvers batch every agent of every episode into one forward pass
+// and run multi-threaded themselves: the runner gives them one large batch.
+bool solver_is_model(const std::string& name);
+// The name recorded with results ("slow:2" -> "mapfw-slow2").
+std::string canonical_solver_name(const std::string& name);
+// Content hash of the weights a solver uses ("" for solvers without a model).
+std::string solver_model_hash(const std::string& name, const SolverOptions& options);
 
 }  // namespace mapfw::eval
