@@ -17,7 +17,7 @@ packages=(
   libeigen3-dev                                             # model
   python3-numpy                                             # tokens e2e test: the .npy export read by NumPy
   libtorch-dev libopenblas0-pthread                         # train (libtorch CPU)
-  libosmium2-dev libprotozero-dev libbz2-dev libexpat1-dev zlib1g-dev libpng-dev  # osm
+  libosmium2-dev libprotozero-dev libbz2-dev libexpat1-dev zlib1g-dev libpng-dev libssl-dev  # osm
   libsqlite3-dev sqlite3 libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
   prometheus-cpp-dev                                        # service
 )
