@@ -1,6 +1,8 @@
 #include "mapfw/osm/dataset.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -62,7 +64,7 @@ nlohmann::ordered_json tile_json(const TileRecord& t, bool selected) {
   return j;
 }
 
-// Up to `count` maps side by side, 4 px apart, free white and obstacles dark.
+// The maps side by side in a near-square arrangement, 4 px apart, free white and obstacles dark.
 void write_preview(const std::vector<Grid>& maps, const std::string& path, const std::string& description) {
   if (maps.empty()) return;
   const int n = static_cast<int>(maps.size());
@@ -86,10 +88,12 @@ void write_text(const std::string& path, const std::string& text) {
 
 // maps.yaml opens with the attribution as a YAML comment, then the maps one by
 // one, read back from their .map files so memory holds a single map at a time.
+void write_attribution_comment(std::ostream& out) { out << "# " << kAttribution << " (" << kAttributionUrl << ")\n"; }
+
 void write_yaml_from_files(const std::string& path, const std::vector<std::string>& names, const std::string& maps_dir,
                            int downsample) {
   std::ofstream out(path, std::ios::binary);
-  out << "# " << kAttribution << " (" << kAttributionUrl << ")\n";
+  write_attribution_comment(out);
   for (const std::string& name : names) {
     Grid grid = read_movingai_map(maps_dir + "/" + name + ".map");
     if (downsample > 0) grid = downsample_connected(grid, downsample, downsample);
@@ -102,6 +106,13 @@ void write_yaml_from_files(const std::string& path, const std::vector<std::strin
 }
 
 }  // namespace
+
+void write_attributed_maps_yaml(const std::vector<MapSpec>& maps, const std::string& path) {
+  std::ofstream out(path, std::ios::binary);
+  write_attribution_comment(out);
+  write_maps_yaml(maps, out);
+  if (!out) throw std::runtime_error(path + ": cannot write");
+}
 
 std::vector<size_t> select_tiles(const std::vector<TileRecord>& tiles, int max_tiles, int tile, int stride) {
   std::vector<size_t> kept;
@@ -135,8 +146,17 @@ std::vector<size_t> select_tiles(const std::vector<TileRecord>& tiles, int max_t
 DatasetSummary write_dataset(const std::string& input, const GenerateOptions& options, const DatasetOptions& output,
                              const Progress& progress) {
   if (output.out_dir.empty()) throw InputError("--out", 0, "an output directory is required");
+  if (output.downsample < 0 || output.downsample > options.tile)
+    throw InputError("--downsample", 0, "must be between 1 and the tile size (" + std::to_string(options.tile) +
+                                            "), got " + std::to_string(output.downsample));
   DatasetSummary summary;
+  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   const FeatureSet features = read_features(input, options.read);  // first: it explains a bad file best
+  const auto read_done = std::chrono::steady_clock::now();
+  const std::clock_t cpu_read_done = std::clock();
+  summary.read_seconds = std::chrono::duration<double>(read_done - start).count();
+  summary.read_cpu_seconds = double(cpu_read_done - cpu_start) / CLOCKS_PER_SEC;
   summary.input = sha256_file(input);
   const TileGenerator generator(features, options);
   summary.region = features.region;
@@ -225,6 +245,8 @@ DatasetSummary write_dataset(const std::string& input, const GenerateOptions& op
   nlohmann::ordered_json tiles = nlohmann::ordered_json::array();
   for (size_t i = 0; i < summary.tiles.size(); ++i) tiles.push_back(tile_json(summary.tiles[i], is_selected[i]));
   p["tiles"] = std::move(tiles);
+  summary.tile_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - read_done).count();
+  summary.tile_cpu_seconds = double(std::clock() - cpu_read_done) / CLOCKS_PER_SEC;
   summary.provenance_json = output.out_dir + "/provenance.json";
   write_text(summary.provenance_json, p.dump(2) + "\n");
   write_text(output.out_dir + "/ATTRIBUTION.txt",

@@ -33,6 +33,10 @@ struct DatasetSummary {
   std::vector<TileRecord> tiles;    // every tile, in generation order
   std::vector<std::string> selected;  // names written to maps.yaml
   double selected_mean_free = 0;
+  // Wall time of reading the file (libosmium, area assembly, projection) and of
+  // everything after it; reported, never written to the outputs (they stay reproducible).
+  double read_seconds = 0, tile_seconds = 0;
+  double read_cpu_seconds = 0, tile_cpu_seconds = 0;  // process CPU time (all threads) of the same stages
   std::string maps_yaml, provenance_json, preview_png, downsampled_yaml;
 };
 
@@ -52,6 +56,13 @@ std::vector<size_t> select_tiles(const std::vector<TileRecord>& tiles, int max_t
 // The European-suite maps for one OSM extract: the selected tiles of a run with
 // `options`, each downsampled to size x size with downsample_connected, named
 // like the tiles. Nothing is written to disk.
+// Writes maps as a maps.yaml whose first line is the ODbL attribution comment.
+void write_attributed_maps_yaml(const std::vector<MapSpec>& maps, const std::string& path);
+
+// Usage for a suite over several cities:
+//   std::vector<MapSpec> all;
+//   for (city : cities) { o.name = city.name; append(all, european_suite_maps(city.pbf, o)); }
+//   write_attributed_maps_yaml(all, "europe/maps.yaml");
 std::vector<MapSpec> european_suite_maps(const std::string& input, const GenerateOptions& options, int size = 60,
                                          int max_tiles = 0, const Progress& progress = {});
 
