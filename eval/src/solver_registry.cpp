@@ -27,6 +27,23 @@ struct Entry {
 
 std::unique_ptr<BatchPolicy> per_episode(PolicyFactory f) { return std::make_unique<PerEpisodeBatch>(std::move(f)); }
 
+#if MAPFW_MODEL_AVAILABLE
+// One engine per (weight file, threads) in the process: every batch of an
+// evaluation shares the loaded weights.
+std::shared_ptr<model::Engine> engine_for(const SolverOptions& o) {
+  static std::mutex mutex;
+  static std::map<std::pair<std::string, int>, std::weak_ptr<model::Engine>> cache;
+  std::lock_guard lock(mutex);
+  auto& slot = cache[{o.model_path, o.threads}];
+  if (auto e = slot.lock()) return e;
+  model::EngineOptions eo;
+  eo.threads = o.threads;
+  auto e = model::load_engine(o.model_path, eo);
+  slot = e;
+  return e;
+}
+#endif
+
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> all = [] {
     std::vector<Entry> e;
@@ -59,22 +76,6 @@ const std::vector<Entry>& entries() {
   return all;
 }
 
-#if MAPFW_MODEL_AVAILABLE
-// One engine per (weight file, threads) in the process: every batch of an
-// evaluation shares the loaded weights.
-std::shared_ptr<model::Engine> engine_for(const SolverOptions& o) {
-  static std::mutex mutex;
-  static std::map<std::pair<std::string, int>, std::weak_ptr<model::Engine>> cache;
-  std::lock_guard lock(mutex);
-  auto& slot = cache[{o.model_path, o.threads}];
-  if (auto e = slot.lock()) return e;
-  model::EngineOptions eo;
-  eo.threads = o.threads;
-  auto e = model::load_engine(o.model_path, eo);
-  slot = e;
-  return e;
-}
-#endif
 
 }  // namespace
 

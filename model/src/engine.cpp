@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -77,6 +78,9 @@ struct Engine::Impl {
   Rope rope;
   std::vector<Workspace> spaces;
   ThreadPool pool;
+  // One pass at a time: the workspaces belong to the pool's threads, so callers
+  // sharing an engine (e.g. several evaluation threads) take turns.
+  std::mutex call_mutex;
 
   Impl(std::shared_ptr<const Weights> w, EngineOptions o)
       : weights(std::move(w)),
@@ -272,6 +276,7 @@ void Engine::fast(std::span<const uint8_t> tokens, std::span<float> action_logit
   Impl& m = *impl_;
   const int batch = m.check_batch(tokens);
   check_size("action_logits", action_logits.size(), static_cast<size_t>(batch) * kFastActionLogits);
+  std::lock_guard lock(m.call_mutex);
   m.for_tiles(batch, [&](int first, int count, Workspace& ws) {
     m.fast_tile(tokens.data() + static_cast<size_t>(first) * m.c.seq_len, count,
                 action_logits.data() + static_cast<size_t>(first) * kFastActionLogits, ws);
@@ -286,6 +291,7 @@ void Engine::hybrid(std::span<const uint8_t> tokens, std::span<const float> sre,
   check_size("sre", sre.size(), positions * kSreFeatures);
   check_size("action_logits", action_logits.size(), static_cast<size_t>(batch) * kFastActionLogits);
   check_size("world_logits", world_logits.size(), positions * m.c.vocab);
+  std::lock_guard lock(m.call_mutex);
   m.for_tiles(batch, [&](int first, int count, Workspace& ws) {
     const size_t at = static_cast<size_t>(first) * m.c.seq_len;
     m.fast_tile(tokens.data() + at, count, action_logits.data() + static_cast<size_t>(first) * kFastActionLogits, ws);

@@ -3,6 +3,7 @@
 // the world path of one weight file, batched over any number of observations
 // (every agent of every episode a process holds), multi-threaded over tiles of
 // observations, with all scratch memory allocated once at construction.
+// Thread-safe: callers sharing one engine take turns (one pass at a time).
 #include <cstdint>
 #include <memory>
 #include <span>
