@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "mapfw/core/generators.hpp"
+#include "mapfw/core/instance.hpp"
+#include "mapfw/solvers/solvers.hpp"
 #include "mapfw/tokens/dataset.hpp"
 
 namespace {
@@ -103,5 +105,21 @@ int main(int argc, char** argv) {
     std::printf("%10.0f %5zu/%-2d %10ld %10.4f %12.0f %12.0f\n", b, solved, n, soc,
                 static_cast<double>(soc) / ref_soc, rows / r.cpu_s, rows / r.wall_s);
   }
+  // Our own share: validation, replay and encoding of the same instances' plans, the expert excluded.
+  size_t rows = 0;
+  double cpu = 0;
+  for (int k = 0; k < n; ++k) {
+    const Instance inst = make_instance(maps[k], agents[k], k);
+    SolveOptions o;
+    o.time_limit_ms = 100;
+    o.seed = k;
+    const SolveResult plan = solve_lacam(maps[k].grid, inst, o);
+    if (!plan.solved()) continue;
+    const double c0 = thread_cpu_s();
+    const EpisodeRows ep = rows_from_plan(maps[k].grid, inst, plan.solution, 128, {});
+    cpu += thread_cpu_s() - c0;
+    rows += ep.rows.size();
+  }
+  std::printf("pipeline without the expert (validate + replay + encode): %.0f rows per CPU second\n", rows / cpu);
   return 0;
 }
