@@ -3,3 +3,7 @@ mapfw_add_test(NAME model_engine_test LABELS unit SOURCES engine_test.cpp refere
 if(TARGET mapfw_tokens)
   mapfw_add_test(NAME model_policy_test LABELS unit SOURCES policy_test.cpp LIBS mapfw_model)
 endif()
+if(TARGET mapfw)
+  mapfw_add_test(NAME model_cli_test LABELS e2e SOURCES cli_test.cpp LIBS mapfw_model)
+  add_dependencies(model_cli_test mapfw)
+endif()
