@@ -49,7 +49,7 @@ std::vector<Row> read_rows(const std::string& path, const std::string& default_s
   return rows;
 }
 
-void run(const std::string& list, const std::string& default_solver) {
+void run(const std::string& list, const std::string& default_solver, bool cpu_clock) {
   using namespace mapfw;
   const auto rows = read_rows(list, default_solver);
   struct Line {
@@ -72,6 +72,7 @@ void run(const std::string& list, const std::string& default_solver) {
     opt.time_limit_ms = row.time_limit_ms;
     opt.threads = row.threads;
     opt.seed = row.seed;
+    opt.cpu_clock = cpu_clock;
     const auto t0 = std::chrono::steady_clock::now();
     SolveResult r = solve(row.solver, p.map.grid, p.inst, opt);
     const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -84,6 +85,7 @@ void run(const std::string& list, const std::string& default_solver) {
     j["time_limit_ms"] = row.time_limit_ms;
     j["seed"] = row.seed;
     j["wall_ms"] = wall;
+    j["clock"] = cpu_clock ? "cpu" : "wall";
     std::cout << j.dump() << std::endl;
     done.push_back({std::filesystem::path(row.map).stem().string(), std::move(r), wall});
   }
@@ -119,7 +121,9 @@ const bool registered = mapfw::app::register_command({"bench-solve", [](CLI::App
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--solver", *solver, "solver for rows that name none")->check(CLI::IsMember({"lacam", "pibt"}));
-  cmd->callback([list, solver] { run(*list, *solver); });
+  auto cpu_clock = std::make_shared<bool>(false);
+  cmd->add_flag("--cpu-clock", *cpu_clock, "budgets and times in process CPU time / threads (shared machines)");
+  cmd->callback([list, solver, cpu_clock] { run(*list, *solver, *cpu_clock); });
 }, 90});
 
 }  // namespace

@@ -8,11 +8,11 @@ namespace {
 
 struct Options {
   mapfw::app::ProblemSource problem;
-  std::string solver = "lacam", out, objective = "soc";
+  std::string solver = "lacam", out, objective = "soc", save_scen;
   double time_limit_ms = 1000;
   int threads = 1, samples = 0;
   uint64_t seed = 0;
-  bool json = false, first_only = false;
+  bool json = false, first_only = false, cpu_clock = false;
 };
 
 void run(const Options& o) {
@@ -20,12 +20,14 @@ void run(const Options& o) {
   app::ProblemSource src = o.problem;
   src.seed = o.seed;
   const app::Problem p = app::load_problem(src);
+  if (!o.save_scen.empty()) write_scen(instance_to_scen(p.map.grid, p.inst, p.map_label), o.save_scen);
   SolveOptions opt;
   opt.time_limit_ms = o.time_limit_ms;
   opt.seed = o.seed;
   opt.threads = o.threads;
   opt.pibt_samples = o.samples;
   opt.anytime = !o.first_only;
+  opt.cpu_clock = o.cpu_clock;
   opt.objective = app::parse_objective(o.objective);
   if (!o.json) {
     std::cerr << "solving " << p.inst.size() << " agents on " << p.map_label << " (" << p.map.grid.rows() << "x"
@@ -82,7 +84,10 @@ const bool registered = mapfw::app::register_command({"solve", [](CLI::App& root
   cmd->add_option("--objective", opts->objective, "soc (default) or sum-of-loss");
   cmd->add_option("--samples", opts->samples, "LaCAM*: PIBT samples per successor (0 = automatic)");
   cmd->add_flag("--first-only", opts->first_only, "LaCAM*: stop at the first solution");
+  cmd->add_flag("--cpu-clock", opts->cpu_clock,
+                "benchmarks on a shared machine: budget and times in process CPU time / threads, not wall time");
   cmd->add_option("--out", opts->out, "write the plan (lacam3 `solution=` format)");
+  cmd->add_option("--save-scen", opts->save_scen, "write the instance as a MovingAI .scen file (e.g. a sampled one)");
   cmd->add_flag("--json", opts->json, "print one JSON object");
   cmd->callback([opts] { run(*opts); });
 }, 20});

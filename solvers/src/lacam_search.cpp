@@ -7,20 +7,22 @@ namespace mapfw::lacam {
 
 // ---- SharedIncumbent ------------------------------------------------------
 
-void SharedIncumbent::offer(const Solution& plan, long objective_value, double elapsed_ms) {
+void SharedIncumbent::offer(const Solution& plan, long objective_value, double elapsed_ms, bool from_search) {
   std::lock_guard lock(mutex_);
   if (first_ms_ < 0) first_ms_ = elapsed_ms;
   if (value_ >= 0 && objective_value >= value_) return;
   plan_ = plan;
   value_ = objective_value;
+  from_search_ = from_search;
   version_.fetch_add(1, std::memory_order_acq_rel);
 }
 
-bool SharedIncumbent::fetch_if_newer(uint64_t& seen, Solution& out) const {
+bool SharedIncumbent::fetch_if_newer(uint64_t& seen, Solution& out, bool only_search) const {
   std::lock_guard lock(mutex_);
   const uint64_t now = version_.load(std::memory_order_acquire);
   if (now == seen) return false;
   seen = now;
+  if (only_search && !from_search_) return false;
   out = plan_;
   return true;
 }
@@ -221,7 +223,7 @@ void Search::on_goal_cost_changed() {
   if (goal_ == nullptr || (best_goal_g_ >= 0 && goal_->g >= best_goal_g_)) return;
   best_goal_g_ = goal_->g;
   const Solution plan = extract_plan();
-  shared_.offer(plan, objective_value(plan), deadline_.elapsed_ms());
+  shared_.offer(plan, objective_value(plan), deadline_.elapsed_ms(), true);
   seen_version_ = std::max(seen_version_, shared_.version());
 }
 
@@ -253,16 +255,23 @@ void Search::remove_from_open(size_t index) {
   }
 }
 
-Outcome Search::run() {
-  init_ = create(inst_.starts, hash_config(inst_.starts), nullptr);
-  open_.push_back(init_);
+Outcome Search::run(double until_ms, bool stop_at_goal, long max_steps) {
+  const long stop_after = max_steps > 0 ? iterations_ + max_steps : -1;
+  if (!started_) {
+    started_ = true;
+    init_ = create(inst_.starts, hash_config(inst_.starts), nullptr);
+    open_.push_back(init_);
+  }
   Solution incoming;
   while (!open_.empty()) {
-    if (deadline_.expired()) return Outcome::Deadline;
+    const double now = deadline_.elapsed_ms();
+    if (now >= deadline_.limit_ms()) return Outcome::Deadline;
+    if (now >= until_ms || iterations_ == stop_after) return Outcome::Running;
     if (shared_.stop.load(std::memory_order_relaxed)) return Outcome::Stopped;
     if (options_.max_iterations > 0 && iterations_ >= options_.max_iterations) return Outcome::Stopped;
     ++iterations_;
-    if (shared_.version() != seen_version_ && shared_.fetch_if_newer(seen_version_, incoming)) graft(incoming);
+    if (shared_.version() != seen_version_ && shared_.fetch_if_newer(seen_version_, incoming, true)) graft(incoming);
+    if (stop_at_goal && goal_ != nullptr) return Outcome::Stopped;
 
     size_t index = open_.size() - 1;
     if (goal_ != nullptr && rng_.uniform() < kRandomPick) index = rng_.below(open_.size());
@@ -274,7 +283,7 @@ Outcome Search::run() {
     if (goal_ == nullptr && node->h == 0) {
       goal_ = node;
       on_goal_cost_changed();
-      if (!options_.anytime) return Outcome::Stopped;
+      if (stop_at_goal) return Outcome::Stopped;
       continue;
     }
     const LowNode* low = next_low_node(*node);

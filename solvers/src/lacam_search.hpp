@@ -24,9 +24,12 @@ namespace mapfw::lacam {
 class SharedIncumbent {
  public:
   // Offers a plan; kept if it beats the current one under the objective.
-  void offer(const Solution& plan, long objective_value, double elapsed_ms);
-  // Copies the plan if its version is newer than `seen`; returns whether it did.
-  bool fetch_if_newer(uint64_t& seen, Solution& out) const;
+  // Plans from searches may be grafted into the other searches' graphs; the
+  // refiners' frequent small improvements are not (memory), `from_search` false.
+  void offer(const Solution& plan, long objective_value, double elapsed_ms, bool from_search);
+  // Copies the best plan if its version is newer than `seen` (and, with
+  // only_search, if a search found it); returns whether it did.
+  bool fetch_if_newer(uint64_t& seen, Solution& out, bool only_search = false) const;
   uint64_t version() const { return version_.load(std::memory_order_acquire); }
   long best_value() const;
   double first_ms() const;
@@ -38,6 +41,7 @@ class SharedIncumbent {
   mutable std::mutex mutex_;
   Solution plan_;
   long value_ = -1;
+  bool from_search_ = false;
   double first_ms_ = -1.0;
   std::atomic<uint64_t> version_{0};
 };
@@ -71,9 +75,11 @@ class Search {
          const SolveOptions& options, uint64_t seed, const Deadline& deadline, SharedIncumbent& shared);
   Search(const Search&) = delete;
   Search& operator=(const Search&) = delete;
-  // Runs until the deadline, a proof (search space exhausted), or the first
-  // solution when not anytime.
-  Outcome run();
+  // Runs until `until_ms` (on the solve deadline's clock) or the deadline, a
+  // proof (search space exhausted), or, with stop_at_goal, a known solution.
+  // Later calls resume the same search.
+  // `max_steps` > 0 also ends the call after that many iterations.
+  Outcome run(double until_ms, bool stop_at_goal, long max_steps = 0);
   long iterations() const { return iterations_; }
   bool found_goal() const { return goal_ != nullptr; }
 
@@ -112,6 +118,7 @@ class Search {
   long best_goal_g_ = -1;
   long iterations_ = 0;
   uint64_t seen_version_ = 0;
+  bool started_ = false;
   // Scratch buffers of generate().
   Config constrained_, candidate_, sample_;
 };

@@ -27,6 +27,9 @@ struct SolveOptions {
   // (0 = no limit). With one thread this makes anytime runs reproducible,
   // independent of the machine's speed.
   long max_iterations = 0;
+  // Measure the budget and the reported times in process CPU time / threads
+  // instead of wall time (for benchmarks on a loaded machine; see deadline.hpp).
+  bool cpu_clock = false;
   // One-shot PIBT: give up after this many steps (0 = automatic from the map size).
   int max_steps = 0;
 };

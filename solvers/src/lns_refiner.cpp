@@ -1,0 +1,150 @@
+#include "lns_refiner.hpp"
+
+#include <algorithm>
+
+namespace mapfw::lns {
+
+namespace {
+constexpr int kMaxNeighbourhood = 16;
+constexpr long kMaxExpansions = 200000;
+constexpr double kReaction = 0.1;  // how fast the neighbourhood weights adapt
+}  // namespace
+
+Refiner::Refiner(const Grid& grid, const Instance& inst, const AgentDistances& dist, const Adjacency& adjacency,
+                 Objective objective, uint64_t seed)
+    : inst_(inst),
+      dist_(dist),
+      adj_(adjacency),
+      objective_(objective),
+      rng_(seed),
+      n_(inst.size()),
+      res_(grid.size()),
+      astar_(adjacency, grid.size()),
+      in_set_(inst.size(), 0) {
+  lower_bounds_.resize(n_);
+  for (int i = 0; i < n_; ++i) lower_bounds_[i] = dist.get(i, inst.starts[i]);
+}
+
+long Refiner::path_cost(int agent, const Path& p) const {
+  if (objective_ == Objective::SumOfCosts) return static_cast<long>(p.size()) - 1;
+  const CellId g = inst_.goals[agent];
+  long loss = 0;
+  for (size_t t = 0; t + 1 < p.size(); ++t) loss += !(p[t] == g && p[t + 1] == g);
+  return loss;
+}
+
+void Refiner::load(const Solution& plan) {
+  for (int i = 0; i < static_cast<int>(paths_.size()); ++i) res_.remove(i, paths_[i]);
+  paths_.assign(n_, {});
+  costs_.assign(n_, 0);
+  total_ = 0;
+  for (int i = 0; i < n_; ++i) {
+    // The agent's path up to its last arrival; afterwards it rests on the goal.
+    size_t arrive = plan.size() - 1;
+    while (arrive > 0 && plan[arrive - 1][i] == inst_.goals[i]) --arrive;
+    Path& p = paths_[i];
+    p.resize(arrive + 1);
+    for (size_t t = 0; t <= arrive; ++t) p[t] = plan[t][i];
+    res_.add(i, p);
+    costs_[i] = path_cost(i, p);
+    total_ += costs_[i];
+  }
+}
+
+Solution Refiner::solution() const { return paths_to_solution(paths_); }
+
+void Refiner::pick_random(int k, std::vector<int>& out) {
+  while (static_cast<int>(out.size()) < k) {
+    const int a = static_cast<int>(rng_.below(n_));
+    if (!in_set_[a]) {
+      in_set_[a] = 1;
+      out.push_back(a);
+    }
+  }
+}
+
+void Refiner::pick_around_delayed(int k, std::vector<int>& out) {
+  // The most delayed of a few random agents, then whoever stands next to its
+  // path at the same time: those are the agents that made it wait or detour.
+  int worst = static_cast<int>(rng_.below(n_));
+  for (int s = 0; s < 8; ++s) {
+    const int a = static_cast<int>(rng_.below(n_));
+    if (costs_[a] - lower_bounds_[a] > costs_[worst] - lower_bounds_[worst]) worst = a;
+  }
+  in_set_[worst] = 1;
+  out.push_back(worst);
+  const Path& p = paths_[worst];
+  const int start = p.size() > 1 ? static_cast<int>(rng_.below(p.size())) : 0;
+  for (size_t step = 0; step < p.size() && static_cast<int>(out.size()) < k; ++step) {
+    const int t = static_cast<int>((start + step) % p.size());
+    auto visit = [&](CellId v) {
+      for (int dt = 0; dt <= 1 && static_cast<int>(out.size()) < k; ++dt) {
+        const int b = res_.agent_at(t + dt, v);
+        if (b >= 0 && !in_set_[b]) {
+          in_set_[b] = 1;
+          out.push_back(b);
+        }
+      }
+    };
+    visit(p[t]);
+    for (const CellId* u = adj_.begin(p[t]); u != adj_.end(p[t]); ++u) visit(*u);
+  }
+  pick_random(k, out);  // fill up when the path met too few agents
+}
+
+bool Refiner::step() {
+  if (n_ == 0 || paths_.empty()) return false;
+  const int k = std::min(n_, 2 + static_cast<int>(rng_.below(kMaxNeighbourhood - 1)));
+  const int method = rng_.uniform() * (weights_[0] + weights_[1]) < weights_[0] ? 0 : 1;
+  std::vector<int> set;
+  if (method == 0) {
+    pick_random(k, set);
+  } else {
+    pick_around_delayed(k, set);
+  }
+  for (int a : set) in_set_[a] = 0;
+  rng_.shuffle(set);
+
+  long old_cost = 0, lb_rest = 0;
+  for (int a : set) {
+    old_cost += costs_[a];
+    lb_rest += lower_bounds_[a];
+    res_.remove(a, paths_[a]);
+  }
+  std::vector<Path> fresh(set.size());
+  long new_cost = 0;
+  bool ok = true;
+  for (size_t s = 0; s < set.size() && ok; ++s) {
+    const int a = set[s];
+    lb_rest -= lower_bounds_[a];
+    // Sum of costs: the arrival time is the cost, so the remaining budget bounds the search.
+    const long budget = old_cost - new_cost - lb_rest;
+    const int max_arrival = objective_ == Objective::SumOfCosts
+                                ? static_cast<int>(std::min<long>(budget, Reservations::kNever - 1))
+                                : res_.horizon() + static_cast<int>(paths_[a].size()) + 64;
+    fresh[s] = astar_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, kMaxExpansions);
+    if (fresh[s].empty()) {
+      ok = false;
+      break;
+    }
+    res_.add(a, fresh[s]);
+    new_cost += path_cost(a, fresh[s]);
+  }
+  if (ok && new_cost <= old_cost) {
+    for (size_t s = 0; s < set.size(); ++s) {
+      paths_[set[s]] = std::move(fresh[s]);
+      costs_[set[s]] = path_cost(set[s], paths_[set[s]]);
+    }
+    total_ += new_cost - old_cost;
+  } else {
+    for (size_t s = 0; s < set.size(); ++s) {
+      if (!fresh[s].empty()) res_.remove(set[s], fresh[s]);
+    }
+    for (int a : set) res_.add(a, paths_[a]);
+  }
+  const double gain = ok && new_cost < old_cost ? static_cast<double>(old_cost - new_cost) : 0.0;
+  weights_[method] = (1 - kReaction) * weights_[method] + kReaction * std::max(gain, 0.01);
+  return gain > 0;
+}
+
+}  // namespace mapfw::lns
