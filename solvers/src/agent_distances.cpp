@@ -23,4 +23,16 @@ int AgentDistances::makespan_lower_bound(const Instance& inst) const {
   return best;
 }
 
+bool AgentDistances::lower_bounds(const Instance& inst, const Deadline& deadline, long& soc, int& makespan) const {
+  soc = 0;
+  makespan = 0;
+  for (int i = 0; i < inst.size(); ++i) {
+    if ((i & 31) == 0 && deadline.expired()) return false;
+    const int d = get(i, inst.starts[i]);
+    soc += d;
+    makespan = std::max(makespan, d);
+  }
+  return true;
+}
+
 }  // namespace mapfw

@@ -68,8 +68,12 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
   SolveResult result;
   const AgentDistances dist(grid, inst);
   const Adjacency adjacency(grid);
-  const long soc_lb = dist.soc_lower_bound(inst);
-  const int makespan_lb = dist.makespan_lower_bound(inst);
+  long soc_lb = 0;
+  int makespan_lb = 0;
+  if (!dist.lower_bounds(inst, deadline, soc_lb, makespan_lb)) {
+    finish_result(grid, inst, deadline.elapsed_ms(), 0, 0, result);  // budget spent on distances
+    return result;
+  }
 
   lacam::SharedIncumbent shared;
   const int threads = std::max(1, options.threads);

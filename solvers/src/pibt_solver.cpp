@@ -14,9 +14,13 @@ SolveResult solve_pibt(const Grid& grid, const Instance& inst, const SolveOption
   const AgentDistances dist(grid, inst);
   const Adjacency adjacency(grid);
   PibtStep step(grid, adjacency, inst.goals, dist, options.seed, options.swap);
+  long soc_lb = 0;
+  int makespan_lb = 0;
+  if (!dist.lower_bounds(inst, deadline, soc_lb, makespan_lb)) {
+    finish_result(grid, inst, deadline.elapsed_ms(), 0, 0, result);  // budget spent on distances
+    return result;
+  }
   Priorities priorities(grid, inst, dist);
-  const long soc_lb = dist.soc_lower_bound(inst);
-  const int makespan_lb = dist.makespan_lower_bound(inst);
   // PIBT only guarantees that each agent reaches its goal at some time, not all
   // at once; without progress it would loop forever, hence a step limit.
   const int max_steps =

@@ -7,6 +7,7 @@
 
 #include "mapfw/core/distance.hpp"
 #include "mapfw/core/instance.hpp"
+#include "mapfw/solvers/deadline.hpp"
 
 namespace mapfw {
 
@@ -19,6 +20,9 @@ class AgentDistances {
   // Σ and max over agents of dist(start, goal): the usual lower bounds.
   long soc_lower_bound(const Instance& inst) const;
   int makespan_lower_bound(const Instance& inst) const;
+  // Both bounds at once, giving up (false) when the deadline passes: on big
+  // maps these first queries run most of every agent's lazy BFS.
+  bool lower_bounds(const Instance& inst, const Deadline& deadline, long& soc, int& makespan) const;
 
  private:
   std::shared_ptr<DistanceCache> cache_;
