@@ -4,6 +4,8 @@
 // alternates short slices of the anytime LaCAM* search (which alone can prove
 // optimality, and improves slowly) with slices of LNS refinement on the best
 // plan known to all workers (which improves fast). The best plan is shared.
+#include <cstdio>
+#include <cstdlib>
 #include <thread>
 
 #include "lacam_search.hpp"
@@ -94,6 +96,12 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
     for (auto& t : pool) t.join();
   }
 
+  if (std::getenv("MAPFW_SOLVER_DEBUG") != nullptr) {
+    for (const Worker& w : workers) {
+      std::fprintf(stderr, "lacam worker: %ld search iterations, %ld refine rounds, %ld improving, refiner cost %ld\n",
+                   w.search->iterations(), w.refine_rounds, w.refiner->improvements(), w.refiner->cost());
+    }
+  }
   bool exhausted = false;
   for (const Worker& w : workers) {
     result.iterations += w.search->iterations();

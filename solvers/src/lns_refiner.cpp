@@ -6,7 +6,7 @@ namespace mapfw::lns {
 
 namespace {
 constexpr int kMaxNeighbourhood = 16;
-constexpr long kMaxExpansions = 200000;
+constexpr long kMaxExpansions = 20000;
 constexpr double kReaction = 0.1;  // how fast the neighbourhood weights adapt
 }  // namespace
 
@@ -144,6 +144,7 @@ bool Refiner::step() {
   }
   const double gain = ok && new_cost < old_cost ? static_cast<double>(old_cost - new_cost) : 0.0;
   weights_[method] = (1 - kReaction) * weights_[method] + kReaction * std::max(gain, 0.01);
+  improvements_ += gain > 0;
   return gain > 0;
 }
 

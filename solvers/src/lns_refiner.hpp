@@ -22,6 +22,7 @@ class Refiner {
   // One destroy-and-repair round; true if the objective strictly improved.
   bool step();
   Solution solution() const;
+  long improvements() const { return improvements_; }
 
  private:
   long path_cost(int agent, const Path& p) const;
@@ -40,6 +41,7 @@ class Refiner {
   std::vector<long> costs_;
   std::vector<int> lower_bounds_;
   long total_ = 0;
+  long improvements_ = 0;
   double weights_[2] = {1.0, 1.0};  // adaptive choice between the two neighbourhoods
   std::vector<uint8_t> in_set_;
 };
