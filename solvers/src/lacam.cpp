@@ -6,10 +6,12 @@
 // plan known to all workers (which improves fast). The best plan is shared.
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <thread>
 
 #include "lacam_search.hpp"
 #include "lns_refiner.hpp"
+#include "mapfw/solvers/guidance.hpp"
 #include "mapfw/solvers/solvers.hpp"
 
 namespace mapfw {
@@ -21,20 +23,55 @@ constexpr double kSearchSliceMs = 10.0;
 constexpr double kRefineSliceMs = 40.0;
 constexpr long kSearchSliceSteps = 100;
 constexpr long kRefineSliceRounds = 50;
+// Guide paths may use up to this share of the budget (lacam3 gives SUO half of
+// it, which is what makes it miss first solutions on big maps).
+constexpr double kGuidanceShare = 0.1;
+constexpr int kGuidancePasses = 6;
 
 struct Worker {
+  std::unique_ptr<Guidance> guidance;
   std::unique_ptr<lacam::Search> search;
   std::unique_ptr<lns::Refiner> refiner;
+  std::function<std::unique_ptr<Guidance>()> make_guidance;
+  std::function<std::unique_ptr<lacam::Search>(const Guidance*, int)> make_search;
   lacam::Outcome outcome = lacam::Outcome::Running;
+  bool guided_restart = false;  // first an unguided search, then a guided one
+  long earlier_iterations = 0;   // of a search that was replaced
   long refine_rounds = 0;
+  long iterations() const { return earlier_iterations + (search ? search->iterations() : 0); }
 };
 
-void run_worker(Worker& w, const SolveOptions& options, const Deadline& deadline, lacam::SharedIncumbent& shared) {
+void build_guidance(Guidance& guidance, const SolveOptions& options, const Deadline& deadline) {
+  // Counted (reproducible) runs are not cut by the clock, except at the deadline.
+  const double until = options.max_iterations > 0
+                           ? deadline.limit_ms()
+                           : std::min(deadline.limit_ms(), deadline.elapsed_ms() + deadline.limit_ms() * kGuidanceShare);
+  guidance.build(deadline, until, kGuidancePasses);
+}
+
+void run_worker(Worker& w, const Instance& inst, const SolveOptions& options, const Deadline& deadline,
+                lacam::SharedIncumbent& shared) {
+  if (w.guidance) build_guidance(*w.guidance, options, deadline);
   w.outcome = w.search->run(deadline.limit_ms(), true);
   if (w.outcome == lacam::Outcome::Exhausted) shared.stop.store(true);
   if (w.outcome != lacam::Outcome::Stopped || !options.anytime || shared.stop.load()) {
     if (!options.anytime && w.search->found_goal()) shared.stop.store(true);
     return;
+  }
+  if (w.guided_restart) {
+    // One thread: the quick unguided solution is in; now search again with
+    // guide paths, which gives much better plans on congested maps.
+    w.earlier_iterations += w.search->iterations();
+    w.search.reset();
+    w.guidance = w.make_guidance();
+    build_guidance(*w.guidance, options, deadline);
+    // The second search has time to spare: more PIBT samples per successor.
+    w.search = w.make_search(w.guidance.get(), inst.size() <= 2000 ? options.samples_after_first : 0);
+    w.search->set_grafting(false);  // find its own solution first
+    w.outcome = w.search->run(deadline.limit_ms(), true);
+    if (w.outcome == lacam::Outcome::Exhausted) shared.stop.store(true);
+    if (w.outcome != lacam::Outcome::Stopped) return;
+    w.search->set_grafting(true);
   }
   uint64_t seen = 0;
   Solution plan;
@@ -83,28 +120,41 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
   for (int k = 0; k < threads; ++k) {
     // Worker 0 uses the caller's seed, so one thread reproduces a single search.
     const uint64_t seed = k == 0 ? options.seed : Rng::derive(options.seed, 1000 + k);
-    workers[k].search = std::make_unique<lacam::Search>(grid, inst, dist, adjacency, options, seed, deadline, shared);
+    Worker& w = workers[k];
+    w.make_guidance = [&, seed] { return std::make_unique<Guidance>(grid, inst, dist, adjacency, Rng::derive(seed, 55)); };
+    w.make_search = [&, seed](const Guidance* g, int samples) {
+      return std::make_unique<lacam::Search>(grid, inst, dist, adjacency, options, seed, deadline, shared, g, samples);
+    };
+    // Even workers search with guide paths, odd ones without (diversity). A
+    // single worker does both: unguided first (fast), then guided (better).
+    w.guided_restart = options.guidance && threads == 1;
+    if (options.guidance && k % 2 == 0 && !w.guided_restart) w.guidance = w.make_guidance();
+    w.search = w.make_search(w.guidance.get(), 0);
     workers[k].refiner =
         std::make_unique<lns::Refiner>(grid, inst, dist, adjacency, options.objective, Rng::derive(seed, 77));
   }
   if (threads == 1) {
-    run_worker(workers[0], options, deadline, shared);
+    run_worker(workers[0], inst, options, deadline, shared);
   } else {
     std::vector<std::thread> pool;
-    for (int k = 0; k < threads; ++k) pool.emplace_back(run_worker, std::ref(workers[k]), std::cref(options),
+    for (int k = 0; k < threads; ++k) pool.emplace_back(run_worker, std::ref(workers[k]), std::cref(inst), std::cref(options),
                                                         std::cref(deadline), std::ref(shared));
     for (auto& t : pool) t.join();
   }
 
   if (std::getenv("MAPFW_SOLVER_DEBUG") != nullptr) {
     for (const Worker& w : workers) {
-      std::fprintf(stderr, "lacam worker: %ld search iterations, %ld refine rounds, %ld improving, refiner cost %ld\n",
-                   w.search->iterations(), w.refine_rounds, w.refiner->improvements(), w.refiner->cost());
+      std::fprintf(stderr,
+                   "lacam worker: guidance %d passes, %ld collisions; %ld search iterations, %ld refine rounds, "
+                   "%ld improving, refiner cost %ld; first solution %.1f ms\n",
+                   w.guidance ? w.guidance->passes() : 0, w.guidance ? w.guidance->collisions() : 0L,
+                   w.iterations(), w.refine_rounds, w.refiner->improvements(), w.refiner->cost(),
+                   shared.first_ms());
     }
   }
   bool exhausted = false;
   for (const Worker& w : workers) {
-    result.iterations += w.search->iterations();
+    result.iterations += w.iterations();
     exhausted = exhausted || w.outcome == lacam::Outcome::Exhausted;
   }
   result.solution = shared.take();

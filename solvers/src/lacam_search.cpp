@@ -61,7 +61,8 @@ int automatic_samples(int agents) {
 }  // namespace
 
 Search::Search(const Grid& grid, const Instance& inst, const AgentDistances& dist, const Adjacency& adjacency,
-               const SolveOptions& options, uint64_t seed, const Deadline& deadline, SharedIncumbent& shared)
+               const SolveOptions& options, uint64_t seed, const Deadline& deadline, SharedIncumbent& shared,
+               const Guidance* guidance, int samples_override)
     : grid_(grid),
       inst_(inst),
       dist_(dist),
@@ -71,10 +72,13 @@ Search::Search(const Grid& grid, const Instance& inst, const AgentDistances& dis
       shared_(shared),
       n_(inst.size()),
       rng_(seed) {
-  const int samples = options.pibt_samples > 0 ? options.pibt_samples : automatic_samples(n_);
+  const int samples = options.pibt_samples > 0 ? options.pibt_samples
+                      : samples_override > 0     ? samples_override
+                                                 : automatic_samples(n_);
   for (int k = 0; k < samples; ++k) {
     pibts_.push_back(std::make_unique<PibtStep>(grid, adjacency, inst.goals, dist, Rng::derive(seed, k + 1),
                                                 options.swap));
+    pibts_.back()->set_guidance(guidance);
   }
 }
 
@@ -270,7 +274,9 @@ Outcome Search::run(double until_ms, bool stop_at_goal, long max_steps) {
     if (shared_.stop.load(std::memory_order_relaxed)) return Outcome::Stopped;
     if (options_.max_iterations > 0 && iterations_ >= options_.max_iterations) return Outcome::Stopped;
     ++iterations_;
-    if (shared_.version() != seen_version_ && shared_.fetch_if_newer(seen_version_, incoming, true)) graft(incoming);
+    if (grafting_ && shared_.version() != seen_version_ && shared_.fetch_if_newer(seen_version_, incoming, true)) {
+      graft(incoming);
+    }
     if (stop_at_goal && goal_ != nullptr) return Outcome::Stopped;
 
     size_t index = open_.size() - 1;

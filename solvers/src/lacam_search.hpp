@@ -72,7 +72,8 @@ enum class Outcome { Running, Exhausted, Stopped, Deadline };
 class Search {
  public:
   Search(const Grid& grid, const Instance& inst, const AgentDistances& dist, const Adjacency& adjacency,
-         const SolveOptions& options, uint64_t seed, const Deadline& deadline, SharedIncumbent& shared);
+         const SolveOptions& options, uint64_t seed, const Deadline& deadline, SharedIncumbent& shared,
+         const Guidance* guidance = nullptr, int samples = 0);
   Search(const Search&) = delete;
   Search& operator=(const Search&) = delete;
   // Runs until `until_ms` (on the solve deadline's clock) or the deadline, a
@@ -81,6 +82,8 @@ class Search {
   // `max_steps` > 0 also ends the call after that many iterations.
   Outcome run(double until_ms, bool stop_at_goal, long max_steps = 0);
   long iterations() const { return iterations_; }
+  // Whether plans of other searches are grafted in (on by default).
+  void set_grafting(bool on) { grafting_ = on; }
   bool found_goal() const { return goal_ != nullptr; }
 
  private:
@@ -119,6 +122,7 @@ class Search {
   long iterations_ = 0;
   uint64_t seen_version_ = 0;
   bool started_ = false;
+  bool grafting_ = true;
   // Scratch buffers of generate().
   Config constrained_, candidate_, sample_;
 };

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "mapfw/solvers/guidance.hpp"
+
 namespace mapfw {
 
 Adjacency::Adjacency(const Grid& grid)
@@ -93,6 +95,15 @@ bool PibtStep::plan_agent(int i, const Config& from, Config& to) {
     for (int b = a; b > 0 && key[b] < key[b - 1]; --b) {
       std::swap(key[b], key[b - 1]);
       std::swap(cand[b], cand[b - 1]);
+    }
+  }
+  if (guidance_ != nullptr) {
+    const CellId want = guidance_->next(i, v);
+    for (int k = 1; k < k_count && want != kNoCell; ++k) {
+      if (cand[k] == want) {
+        std::rotate(cand.begin(), cand.begin() + k, cand.begin() + k + 1);
+        break;
+      }
     }
   }
   int swap_agent = kNone;

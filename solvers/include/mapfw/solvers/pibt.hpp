@@ -27,6 +27,8 @@ class Adjacency {
   std::vector<uint8_t> degree_;
 };
 
+class Guidance;
+
 class PibtStep {
  public:
   PibtStep(const Grid& grid, const Adjacency& adjacency, const std::vector<CellId>& goals,
@@ -38,6 +40,8 @@ class PibtStep {
   // when the constraints clash or a top-level agent cannot move; on success
   // `to` is a collision-free successor of `from` (no vertex or swap conflict).
   bool generate(const Config& from, Config& to, const std::vector<int>& order);
+  // With guidance, an agent on its guide path tries the path's next cell first.
+  void set_guidance(const Guidance* guidance) { guidance_ = guidance; }
 
  private:
   static constexpr int32_t kNone = -1;
@@ -56,6 +60,7 @@ class PibtStep {
   const AgentDistances& dist_;
   Rng rng_;
   bool swap_;
+  const Guidance* guidance_ = nullptr;
   std::vector<int32_t> occupied_now_, occupied_next_;
 };
 
