@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
+#include <sys/resource.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -53,22 +54,34 @@ Setup& setup() {
   return s;
 }
 
-void report(benchmark::State& state, double decisions, double flops) {
+// CPU seconds of the whole process (every thread): on a shared machine the
+// wall-clock rates depend on the other load, the rates per CPU second much less.
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+void report(benchmark::State& state, double decisions, double flops, double cpu_seconds) {
   state.counters["decisions/s"] = benchmark::Counter(decisions, benchmark::Counter::kIsRate);
   state.counters["GFLOP/s"] = benchmark::Counter(flops / 1e9, benchmark::Counter::kIsRate);
+  state.counters["decisions/cpu-s"] = decisions / cpu_seconds;
+  state.counters["GFLOP/cpu-s"] = flops / 1e9 / cpu_seconds;
 }
 
 void BM_EngineFast(benchmark::State& state) {
   Setup& s = setup();
   s.engine->fast(s.tokens, s.actions);  // warm-up
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) s.engine->fast(s.tokens, s.actions);
   const double n = static_cast<double>(state.iterations()) * s.batch;
-  report(state, n, n * Engine::fast_flops(s.config));
+  report(state, n, n * Engine::fast_flops(s.config), process_cpu_seconds() - cpu0);
 }
 
 // Slow(2)'s cycle of three steps: two joint fast+world passes, one fast pass.
 void BM_EngineSlow2Cycle(benchmark::State& state) {
   Setup& s = setup();
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     s.engine->hybrid(s.tokens, s.sre, s.actions, s.world);
     s.engine->hybrid(s.tokens, s.sre, s.actions, s.world);
@@ -76,7 +89,7 @@ void BM_EngineSlow2Cycle(benchmark::State& state) {
   }
   const double n = static_cast<double>(state.iterations()) * s.batch;
   const double flops = 2 * (Engine::fast_flops(s.config) + Engine::world_flops(s.config)) + Engine::fast_flops(s.config);
-  report(state, 3 * n, n * flops);
+  report(state, 3 * n, n * flops, process_cpu_seconds() - cpu0);
 }
 
 // The fast path's matrix products alone, same shapes, same tiles, same threads:
@@ -141,6 +154,7 @@ void BM_PlainGemmFastShapes(benchmark::State& state) {
   };
   // The engine's split: at least one tile per thread, each at most `tile` long.
   const int tiles = std::max(std::min(s.batch, s.threads), (s.batch + tile - 1) / tile);
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     std::vector<std::thread> pool;
     for (int t = 0; t < s.threads; ++t)
@@ -153,7 +167,7 @@ void BM_PlainGemmFastShapes(benchmark::State& state) {
     for (auto& th : pool) th.join();
   }
   const double n = static_cast<double>(state.iterations()) * s.batch;
-  report(state, n, n * Engine::fast_flops(c));
+  report(state, n, n * Engine::fast_flops(c), process_cpu_seconds() - cpu0);
 }
 
 // Prints the ratios the issue asks for after the table.
@@ -164,6 +178,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
     for (const Run& r : runs) {
       gflops_[r.benchmark_name()] = r.counters.at("GFLOP/s");
       decisions_[r.benchmark_name()] = r.counters.at("decisions/s");
+      cpu_gflops_[r.benchmark_name()] = r.counters.at("GFLOP/cpu-s");
+      cpu_decisions_[r.benchmark_name()] = r.counters.at("decisions/cpu-s");
     }
   }
   void Finalize() override {
@@ -181,10 +197,16 @@ class RatioReporter : public benchmark::ConsoleReporter {
     std::printf("engine Slow(2):    %8.1f decisions/s\n", slow);
     std::printf("plain Eigen GEMM, same shapes: %7.1f GFLOP/s -> engine reaches %.0f %% of it\n", gemm_gf,
                 gemm_gf > 0 ? 100.0 * fast_gf / gemm_gf : 0.0);
+    // The same per CPU second of the process (robust to other load on the machine).
+    const double cfast = find(cpu_decisions_, "BM_EngineFast"), cslow = find(cpu_decisions_, "BM_EngineSlow2Cycle");
+    const double cfast_gf = find(cpu_gflops_, "BM_EngineFast"), cgemm_gf = find(cpu_gflops_, "BM_PlainGemmFastShapes");
+    std::printf("per CPU second: fast %.1f decisions, Slow(2) %.1f decisions; engine %.1f GFLOP vs plain GEMM %.1f GFLOP"
+                " -> %.0f %%\n",
+                cfast, cslow, cfast_gf, cgemm_gf, cgemm_gf > 0 ? 100.0 * cfast_gf / cgemm_gf : 0.0);
   }
 
  private:
-  std::map<std::string, double> gflops_, decisions_;
+  std::map<std::string, double> gflops_, decisions_, cpu_gflops_, cpu_decisions_;
 };
 
 }  // namespace
