@@ -4,17 +4,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 option(MAPFW_NATIVE "Compile the inference engine for the build machine's CPU (-march=native)" ON)
 
 file(GLOB MAPFW_MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-# The policies read observations through the tokens layer; until that layer is
-# on main the library holds the weight file and the engine only.
-if(NOT TARGET mapfw_tokens)
-  list(FILTER MAPFW_MODEL_SOURCES EXCLUDE REGEX "(prediction|model_policy)\\.cpp$")
-endif()
 add_library(mapfw_model STATIC ${MAPFW_MODEL_SOURCES})
 target_include_directories(mapfw_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mapfw_model PUBLIC mapfw_core PRIVATE Eigen3::Eigen Threads::Threads)
-if(TARGET mapfw_tokens)
-  target_link_libraries(mapfw_model PUBLIC mapfw_tokens)
-endif()
+# The policies read observations, SRE inputs and world-model regions through the tokens layer.
+target_link_libraries(mapfw_model PUBLIC mapfw_tokens mapfw_core PRIVATE Eigen3::Eigen Threads::Threads)
 # Eigen's matrix products keep their packing buffers on the stack up to this size
 # instead of calling malloc on every product (the engine allocates nothing per step).
 target_compile_definitions(mapfw_model PRIVATE EIGEN_STACK_ALLOCATION_LIMIT=1048576 EIGEN_DONT_PARALLELIZE)

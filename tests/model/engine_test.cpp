@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "mapfw/model/engine.hpp"
+#include "mapfw/tokens/sre.hpp"
 #include "reference_model.hpp"
 
 using namespace mapfw::model;
@@ -27,25 +28,10 @@ std::vector<uint8_t> hand_made_observation(int variant) {
   return t;
 }
 
-// Polar features as the SRE defines them (release §2.3), from the layout: used
-// here only as input values; the real ones come from tokens::sre_features.
+// The SRE inputs of an observation, from the tokens layer (the engine's real call site).
 std::vector<float> features(const std::vector<uint8_t>& t) {
-  std::vector<float> f(256 * 3, 0.0f);
-  auto polar = [&](int p, double x, double y) {
-    const double th = std::atan2(y, x);
-    f[p * 3] = static_cast<float>(std::hypot(x, y));
-    f[p * 3 + 1] = static_cast<float>(std::sin(th));
-    f[p * 3 + 2] = static_cast<float>(std::cos(th));
-  };
-  for (int k = 0; k < 121; ++k) polar(k, k / 11 - 5, k % 11 - 5);
-  auto value = [&](int p) { return t[p] <= 40 ? t[p] - 20 : 0; };
-  for (int s = 0; s < 13; ++s) {
-    const int b = 121 + 10 * s;
-    for (int k = 0; k < 10; ++k) {
-      const bool goal = k == 2 || k == 3;
-      polar(b + k, value(b + (goal ? 2 : 0)), value(b + (goal ? 3 : 1)));
-    }
-  }
+  std::vector<float> f(256 * 3);
+  mapfw::tokens::sre_features(t, f);
   return f;
 }
 
@@ -168,4 +154,33 @@ TEST(Engine, RejectsBadInputWithAClearMessage) {
   }
   obs.pop_back();
   EXPECT_THROW(engine.fast(obs, logits), std::invalid_argument);
+}
+
+// SRE values at known offsets of the hand-made observation (paper §SRE): map
+// cells by their fixed offset, agent blocks by position / goal / displacement,
+// zeros on the pads.
+TEST(Sre, KnownOffsetsOfTheHandMadeObservation) {
+  const auto f = features(hand_made_observation(0));
+  auto expect_polar = [&](int p, double x, double y) {
+    const double r = std::hypot(x, y), th = std::atan2(y, x);
+    EXPECT_NEAR(f[p * 3], r, 1e-5) << p;
+    EXPECT_NEAR(f[p * 3 + 1], r == 0 ? 0.0 : std::sin(th), 1e-5) << p;
+    EXPECT_NEAR(f[p * 3 + 2], r == 0 ? 1.0 : std::cos(th), 1e-5) << p;
+  };
+  expect_polar(0, -5, -5);   // top-left window cell
+  expect_polar(60, 0, 0);    // the centre: (0, 0, 1)
+  expect_polar(120, 5, 5);
+  expect_polar(16, -4, 0);   // row 1, column 5
+  expect_polar(21, -4, 5);   // row 1, column 10
+  // Slot 1 of the observation: relative position (2, -1), goal (-10, 5).
+  expect_polar(131, 2, -1);
+  expect_polar(132, 2, -1);
+  expect_polar(133, -10, 5);
+  expect_polar(134, -10, 5);
+  expect_polar(135, -12, 6);  // displacement goal - position
+  expect_polar(140, -12, 6);
+  // An absent agent (slot 3) reads as (0, 0); the pads get zeros.
+  expect_polar(151, 0, 0);
+  for (int p = 251; p < 256; ++p)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(f[p * 3 + k], 0.0f) << p;
 }
