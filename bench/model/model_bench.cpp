@@ -1,5 +1,5 @@
 // The inference engine's throughput (agent decisions per second) for the Fast
-// path and the Slow(2) cycle, and its FLOP/s against plain Eigen matrix
+// path, the Slow(2) cycle and whole Slow(2) policy steps, and its FLOP/s against plain Eigen matrix
 // products of exactly the same shapes, split over the same threads, in the same
 // run (docs/model.md, "Performance").
 //   build/bench/model/model_bench                      # small, batch 256, both cores
@@ -17,7 +17,11 @@
 #include <thread>
 #include <vector>
 
+#include "mapfw/core/generators.hpp"
+#include "mapfw/core/instance.hpp"
+#include "mapfw/core/simulator.hpp"
 #include "mapfw/model/engine.hpp"
+#include "mapfw/model/policies.hpp"
 
 using namespace mapfw::model;
 
@@ -170,6 +174,48 @@ void BM_PlainGemmFastShapes(benchmark::State& state) {
   report(state, n, n * Engine::fast_flops(c), process_cpu_seconds() - cpu0);
 }
 
+// Whole policy steps on real episodes: 8 random maps x 32 agents (256 agents in
+// one batch), Slow(2), observation encoding and simulator included. One
+// iteration = one simulator step of all 8 episodes; episodes are restarted when done.
+void BM_PolicySlow2Steps(benchmark::State& state) {
+  Setup& s = setup();
+  const auto maps = mapfw::generate_family("random", 8, 0);
+  const int agents = s.batch / static_cast<int>(maps.size());
+  std::vector<mapfw::Simulator> sims;
+  std::vector<uint64_t> seeds;
+  for (size_t i = 0; i < maps.size(); ++i) {
+    sims.emplace_back(maps[i].grid, mapfw::make_instance(maps[i], agents, i), mapfw::SimConfig{});
+    seeds.push_back(i);
+  }
+  std::vector<const mapfw::Simulator*> views;
+  for (auto& sim : sims) views.push_back(&sim);
+  std::vector<int> slots(sims.size());
+  for (size_t i = 0; i < slots.size(); ++i) slots[i] = static_cast<int>(i);
+  std::vector<std::vector<mapfw::Action>> actions(sims.size());
+  auto policy = make_model_batch_policy("slow:2", s.engine);
+  policy->reset(views, seeds);
+  double decisions = 0;
+  const double cpu0 = process_cpu_seconds();
+  for (auto _ : state) {
+    policy->act(views, slots, actions);
+    for (size_t i = 0; i < sims.size(); ++i) {
+      sims[i].step(actions[i]);
+      decisions += sims[i].num_agents();
+    }
+    bool restart = false;
+    for (auto& sim : sims) restart = restart || sim.done();
+    if (restart) {
+      state.PauseTiming();
+      for (size_t i = 0; i < sims.size(); ++i) sims[i] = mapfw::Simulator(maps[i].grid, sims[i].instance(), mapfw::SimConfig{});
+      policy->reset(views, seeds);
+      state.ResumeTiming();
+    }
+  }
+  const double flops_per_decision =
+      (2 * (Engine::fast_flops(s.config) + Engine::world_flops(s.config)) + Engine::fast_flops(s.config)) / 3;
+  report(state, decisions, decisions * flops_per_decision, process_cpu_seconds() - cpu0);
+}
+
 // Prints the ratios the issue asks for after the table.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
@@ -195,6 +241,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
     const double fast_gf = find(gflops_, "BM_EngineFast"), gemm_gf = find(gflops_, "BM_PlainGemmFastShapes");
     std::printf("engine fast path:  %8.1f decisions/s  %7.1f GFLOP/s\n", fast, fast_gf);
     std::printf("engine Slow(2):    %8.1f decisions/s\n", slow);
+    std::printf("policy Slow(2) on 8 episodes (encoder + simulator included): %.1f decisions/s\n",
+                find(decisions_, "BM_PolicySlow2Steps"));
     std::printf("plain Eigen GEMM, same shapes: %7.1f GFLOP/s -> engine reaches %.0f %% of it\n", gemm_gf,
                 gemm_gf > 0 ? 100.0 * fast_gf / gemm_gf : 0.0);
     // The same per CPU second of the process (robust to other load on the machine).
@@ -213,6 +261,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 
 BENCHMARK(BM_EngineFast)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_EngineSlow2Cycle)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_PolicySlow2Steps)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_PlainGemmFastShapes)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 int main(int argc, char** argv) {
