@@ -1,5 +1,5 @@
 // The inference engine's throughput (agent decisions per second) for the Fast
-// path and the Slow(2) cycle, and its FLOP/s against plain Eigen matrix
+// path, the Slow(2) cycle and whole Slow(2) policy steps, and its FLOP/s against plain Eigen matrix
 // products of exactly the same shapes, split over the same threads, in the same
 // run (docs/model.md, "Performance").
 //   build/bench/model/model_bench                      # small, batch 256, both cores
@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
+#include <sys/resource.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -16,7 +17,11 @@
 #include <thread>
 #include <vector>
 
+#include "mapfw/core/generators.hpp"
+#include "mapfw/core/instance.hpp"
+#include "mapfw/core/simulator.hpp"
 #include "mapfw/model/engine.hpp"
+#include "mapfw/model/policies.hpp"
 
 using namespace mapfw::model;
 
@@ -53,22 +58,34 @@ Setup& setup() {
   return s;
 }
 
-void report(benchmark::State& state, double decisions, double flops) {
+// CPU seconds of the whole process (every thread): on a shared machine the
+// wall-clock rates depend on the other load, the rates per CPU second much less.
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+void report(benchmark::State& state, double decisions, double flops, double cpu_seconds) {
   state.counters["decisions/s"] = benchmark::Counter(decisions, benchmark::Counter::kIsRate);
   state.counters["GFLOP/s"] = benchmark::Counter(flops / 1e9, benchmark::Counter::kIsRate);
+  state.counters["decisions/cpu-s"] = decisions / cpu_seconds;
+  state.counters["GFLOP/cpu-s"] = flops / 1e9 / cpu_seconds;
 }
 
 void BM_EngineFast(benchmark::State& state) {
   Setup& s = setup();
   s.engine->fast(s.tokens, s.actions);  // warm-up
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) s.engine->fast(s.tokens, s.actions);
   const double n = static_cast<double>(state.iterations()) * s.batch;
-  report(state, n, n * Engine::fast_flops(s.config));
+  report(state, n, n * Engine::fast_flops(s.config), process_cpu_seconds() - cpu0);
 }
 
 // Slow(2)'s cycle of three steps: two joint fast+world passes, one fast pass.
 void BM_EngineSlow2Cycle(benchmark::State& state) {
   Setup& s = setup();
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     s.engine->hybrid(s.tokens, s.sre, s.actions, s.world);
     s.engine->hybrid(s.tokens, s.sre, s.actions, s.world);
@@ -76,7 +93,7 @@ void BM_EngineSlow2Cycle(benchmark::State& state) {
   }
   const double n = static_cast<double>(state.iterations()) * s.batch;
   const double flops = 2 * (Engine::fast_flops(s.config) + Engine::world_flops(s.config)) + Engine::fast_flops(s.config);
-  report(state, 3 * n, n * flops);
+  report(state, 3 * n, n * flops, process_cpu_seconds() - cpu0);
 }
 
 // The fast path's matrix products alone, same shapes, same tiles, same threads:
@@ -141,6 +158,7 @@ void BM_PlainGemmFastShapes(benchmark::State& state) {
   };
   // The engine's split: at least one tile per thread, each at most `tile` long.
   const int tiles = std::max(std::min(s.batch, s.threads), (s.batch + tile - 1) / tile);
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     std::vector<std::thread> pool;
     for (int t = 0; t < s.threads; ++t)
@@ -153,7 +171,49 @@ void BM_PlainGemmFastShapes(benchmark::State& state) {
     for (auto& th : pool) th.join();
   }
   const double n = static_cast<double>(state.iterations()) * s.batch;
-  report(state, n, n * Engine::fast_flops(c));
+  report(state, n, n * Engine::fast_flops(c), process_cpu_seconds() - cpu0);
+}
+
+// Whole policy steps on real episodes: 8 random maps x 32 agents (256 agents in
+// one batch), Slow(2), observation encoding and simulator included. One
+// iteration = one simulator step of all 8 episodes; episodes are restarted when done.
+void BM_PolicySlow2Steps(benchmark::State& state) {
+  Setup& s = setup();
+  const auto maps = mapfw::generate_family("random", 8, 0);
+  const int agents = s.batch / static_cast<int>(maps.size());
+  std::vector<mapfw::Simulator> sims;
+  std::vector<uint64_t> seeds;
+  for (size_t i = 0; i < maps.size(); ++i) {
+    sims.emplace_back(maps[i].grid, mapfw::make_instance(maps[i], agents, i), mapfw::SimConfig{});
+    seeds.push_back(i);
+  }
+  std::vector<const mapfw::Simulator*> views;
+  for (auto& sim : sims) views.push_back(&sim);
+  std::vector<int> slots(sims.size());
+  for (size_t i = 0; i < slots.size(); ++i) slots[i] = static_cast<int>(i);
+  std::vector<std::vector<mapfw::Action>> actions(sims.size());
+  auto policy = make_model_batch_policy("slow:2", s.engine);
+  policy->reset(views, seeds);
+  double decisions = 0;
+  const double cpu0 = process_cpu_seconds();
+  for (auto _ : state) {
+    policy->act(views, slots, actions);
+    for (size_t i = 0; i < sims.size(); ++i) {
+      sims[i].step(actions[i]);
+      decisions += sims[i].num_agents();
+    }
+    bool restart = false;
+    for (auto& sim : sims) restart = restart || sim.done();
+    if (restart) {
+      state.PauseTiming();
+      for (size_t i = 0; i < sims.size(); ++i) sims[i] = mapfw::Simulator(maps[i].grid, sims[i].instance(), mapfw::SimConfig{});
+      policy->reset(views, seeds);
+      state.ResumeTiming();
+    }
+  }
+  const double flops_per_decision =
+      (2 * (Engine::fast_flops(s.config) + Engine::world_flops(s.config)) + Engine::fast_flops(s.config)) / 3;
+  report(state, decisions, decisions * flops_per_decision, process_cpu_seconds() - cpu0);
 }
 
 // Prints the ratios the issue asks for after the table.
@@ -164,6 +224,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
     for (const Run& r : runs) {
       gflops_[r.benchmark_name()] = r.counters.at("GFLOP/s");
       decisions_[r.benchmark_name()] = r.counters.at("decisions/s");
+      cpu_gflops_[r.benchmark_name()] = r.counters.at("GFLOP/cpu-s");
+      cpu_decisions_[r.benchmark_name()] = r.counters.at("decisions/cpu-s");
     }
   }
   void Finalize() override {
@@ -179,18 +241,27 @@ class RatioReporter : public benchmark::ConsoleReporter {
     const double fast_gf = find(gflops_, "BM_EngineFast"), gemm_gf = find(gflops_, "BM_PlainGemmFastShapes");
     std::printf("engine fast path:  %8.1f decisions/s  %7.1f GFLOP/s\n", fast, fast_gf);
     std::printf("engine Slow(2):    %8.1f decisions/s\n", slow);
+    std::printf("policy Slow(2) on 8 episodes (encoder + simulator included): %.1f decisions/s\n",
+                find(decisions_, "BM_PolicySlow2Steps"));
     std::printf("plain Eigen GEMM, same shapes: %7.1f GFLOP/s -> engine reaches %.0f %% of it\n", gemm_gf,
                 gemm_gf > 0 ? 100.0 * fast_gf / gemm_gf : 0.0);
+    // The same per CPU second of the process (robust to other load on the machine).
+    const double cfast = find(cpu_decisions_, "BM_EngineFast"), cslow = find(cpu_decisions_, "BM_EngineSlow2Cycle");
+    const double cfast_gf = find(cpu_gflops_, "BM_EngineFast"), cgemm_gf = find(cpu_gflops_, "BM_PlainGemmFastShapes");
+    std::printf("per CPU second: fast %.1f decisions, Slow(2) %.1f decisions; engine %.1f GFLOP vs plain GEMM %.1f GFLOP"
+                " -> %.0f %%\n",
+                cfast, cslow, cfast_gf, cgemm_gf, cgemm_gf > 0 ? 100.0 * cfast_gf / cgemm_gf : 0.0);
   }
 
  private:
-  std::map<std::string, double> gflops_, decisions_;
+  std::map<std::string, double> gflops_, decisions_, cpu_gflops_, cpu_decisions_;
 };
 
 }  // namespace
 
 BENCHMARK(BM_EngineFast)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_EngineSlow2Cycle)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_PolicySlow2Steps)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_PlainGemmFastShapes)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 int main(int argc, char** argv) {
