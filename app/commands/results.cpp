@@ -1,0 +1,52 @@
+// mapfw results JOB: the success-rate table per family x solver x agents, or
+// the raw episode rows as CSV/JSON.
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "command_registry.hpp"
+#include "mapfw/client/results_table.hpp"
+#include "service_cli.hpp"
+
+namespace {
+
+struct Options {
+  mapfw::app::service_cli::Connection connection;
+  std::string job, format = "table", output;
+  bool summary = false;
+};
+
+void run(const Options& o) {
+  namespace sc = mapfw::app::service_cli;
+  namespace mc = mapfw::client;
+  auto client = sc::connect(o.connection);
+  std::vector<mapfw::v1::EpisodeRow> rows;
+  const int64_t id = sc::parse_job_id(o.job);
+  sc::with_rpc_errors([&] { rows = client.results(id); });
+  std::string text;
+  if (o.format == "table") text = mc::format_table(mc::group_results(rows));
+  else if (o.format == "csv") text = o.summary ? mc::groups_csv(mc::group_results(rows)) : mc::rows_csv(rows);
+  else text = o.summary ? mc::groups_json(mc::group_results(rows)) : mc::rows_json(rows);
+  if (o.output.empty()) {
+    std::cout << text;
+  } else {
+    std::ofstream out(o.output);
+    out << text;
+    if (!out) throw mapfw::app::CommandFailed(o.output + ": cannot write", 1);
+  }
+  std::cerr << "job " << id << ": " << rows.size() << " episode row(s)\n";
+}
+
+const bool registered = mapfw::app::register_command({"results", [](CLI::App& root) {
+  auto o = std::make_shared<Options>();
+  auto* cmd = root.add_subcommand("results", "A job's results: success-rate table, or raw rows as CSV/JSON");
+  mapfw::app::service_cli::add_connection_options(cmd, o->connection);
+  cmd->add_option("JOB", o->job, "job id")->required();
+  cmd->add_option("--format", o->format, "table (per family x solver x agents), csv or json (raw rows)")
+      ->check(CLI::IsMember({"table", "csv", "json"}));
+  cmd->add_flag("--summary", o->summary, "csv/json: the per-group table instead of raw rows");
+  cmd->add_option("-o,--output", o->output, "write to a file instead of stdout");
+  cmd->callback([o] { run(*o); });
+}, 65});
+
+}  // namespace

@@ -1,0 +1,73 @@
+// mapfw serve: the coordinator (gRPC Jobs + Work services, SQLite state,
+// Prometheus metrics). Runs until SIGTERM/SIGINT.
+#include <iostream>
+#include <memory>
+
+#include "command_registry.hpp"
+#include "mapfw/eval/solver_registry.hpp"
+#include "mapfw/server/server.hpp"
+#include "service_cli.hpp"
+
+namespace {
+
+struct Options {
+  std::string db, bind = "127.0.0.1", token_file, tls_cert, tls_key;
+  int port = 50051, metrics_port = 9464;
+  bool no_metrics = false;
+  int lease_ms = 30000, heartbeat_ms = 5000;
+};
+
+void run(const Options& o) {
+  namespace sc = mapfw::app::service_cli;
+  mapfw::server::ServerOptions so;
+  so.db_path = o.db;
+  so.address = o.bind + ":" + std::to_string(o.port);
+  if (!o.no_metrics) so.metrics_address = o.bind + ":" + std::to_string(o.metrics_port);
+  so.token = sc::token_or_fail(o.token_file);
+  so.tls.cert_file = o.tls_cert;
+  so.tls.key_file = o.tls_key;
+  so.lease_ms = o.lease_ms;
+  so.heartbeat_ms = o.heartbeat_ms;
+  so.solver_known = [](const std::string& name) { return mapfw::eval::solver_exists(name); };
+  // Signals are blocked before gRPC starts its threads, then handled on one thread.
+  std::unique_ptr<mapfw::server::Server> server;
+  std::mutex mutex;
+  bool stop_requested = false;
+  sc::on_termination([&] {
+    std::lock_guard lock(mutex);
+    stop_requested = true;
+    if (server) server->shutdown();
+  });
+  {
+    auto created = std::make_unique<mapfw::server::Server>(so);
+    std::lock_guard lock(mutex);
+    server = std::move(created);
+    if (stop_requested) server->shutdown();
+  }
+  std::cout << "mapfw serve: listening on " << o.bind << ":" << server->port();
+  if (!o.no_metrics) std::cout << ", metrics on http://" << o.bind << ":" << server->metrics_port() << "/metrics";
+  std::cout << ", database " << o.db << (o.tls_cert.empty() ? "" : ", TLS") << std::endl;
+  server->wait();
+  server->shutdown();
+  std::cout << "mapfw serve: stopped" << std::endl;
+}
+
+const bool registered = mapfw::app::register_command({"serve", [](CLI::App& root) {
+  auto o = std::make_shared<Options>();
+  auto* cmd = root.add_subcommand("serve", "Run the coordinator: hands out shards to workers, stores results in SQLite");
+  cmd->add_option("--db", o->db, "SQLite file holding jobs, shards and results (created if missing)")->required();
+  cmd->add_option("--port", o->port, "gRPC port (0: pick a free one, printed)");
+  cmd->add_option("--bind", o->bind, "address to listen on (0.0.0.0 inside a container)");
+  cmd->add_option("--metrics-port", o->metrics_port, "Prometheus /metrics port (0: pick a free one)");
+  cmd->add_flag("--no-metrics", o->no_metrics, "no Prometheus endpoint");
+  cmd->add_option("--token-file", o->token_file, "file holding the bearer token every call must carry (else $MAPFW_TOKEN)");
+  cmd->add_option("--tls-cert", o->tls_cert, "PEM certificate: serve TLS");
+  cmd->add_option("--tls-key", o->tls_key, "PEM private key of --tls-cert");
+  cmd->add_option("--lease-ms", o->lease_ms, "a lease not renewed for this long returns its shard to the queue")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--heartbeat-ms", o->heartbeat_ms, "heartbeat interval the workers are told to use")
+      ->check(CLI::PositiveNumber);
+  cmd->callback([o] { run(*o); });
+}, 60});
+
+}  // namespace

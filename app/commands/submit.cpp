@@ -1,0 +1,139 @@
+// mapfw submit: send an eval (or datagen) job to a coordinator; prints its id.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <google/protobuf/util/json_util.h>
+
+#include "cli_util.hpp"
+#include "command_registry.hpp"
+#include "service_cli.hpp"
+
+namespace {
+
+struct Options {
+  mapfw::app::service_cli::Connection connection;
+  std::string spec_file, kind = "eval", name, family, agents = "8,16,32", seeds = "0", model;
+  std::vector<std::string> maps, scens, solvers;
+  int count = 16, horizon = 128, shard_size = 16, max_attempts = 3;
+  uint64_t map_seed = 0;
+  double time_limit_s = 0;
+  bool finish = false, json = false;
+};
+
+// "lacam:time_limit_ms=500" -> name lacam, params {time_limit_ms: 500}
+mapfw::v1::SolverSpec parse_solver(const std::string& text) {
+  mapfw::v1::SolverSpec s;
+  const size_t colon = text.find(':');
+  s.set_name(text.substr(0, colon));
+  if (colon == std::string::npos) return s;
+  std::string rest = text.substr(colon + 1);
+  size_t pos = 0;
+  while (pos < rest.size()) {
+    const size_t comma = rest.find(',', pos);
+    const std::string kv = rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos) throw mapfw::app::CommandFailed("--solver: '" + kv + "' is not key=value", 2);
+    (*s.mutable_params())[kv.substr(0, eq)] = kv.substr(eq + 1);
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return s;
+}
+
+mapfw::v1::JobSpec spec_from_flags(const Options& o) {
+  mapfw::v1::JobSpec spec;
+  spec.set_spec_version(mapfw::service::kSpecVersion);
+  if (o.kind == "eval") spec.set_kind(mapfw::v1::EVAL);
+  else if (o.kind == "datagen") spec.set_kind(mapfw::v1::DATAGEN);
+  else throw mapfw::app::CommandFailed("--kind: must be eval or datagen", 2);
+  spec.set_name(o.name);
+  if (!o.maps.empty()) {
+    auto* files = spec.mutable_instances()->mutable_files();
+    files->set_family(o.family.empty() ? "custom" : o.family);
+    for (const auto& path : o.maps) {
+      auto* f = files->add_maps();
+      f->set_name(std::filesystem::path(path).filename().string());
+      f->set_content(mapfw::service::read_file_bytes(path));
+    }
+    for (const auto& entry : o.scens) {
+      const size_t eq = entry.find('=');
+      if (eq == std::string::npos) throw mapfw::app::CommandFailed("--scen: expected MAP=FILE, got '" + entry + "'", 2);
+      auto* s = files->add_scens();
+      s->set_map_name(entry.substr(0, eq));
+      s->set_content(mapfw::service::read_file_bytes(entry.substr(eq + 1)));
+    }
+  } else {
+    if (o.family.empty()) throw mapfw::app::CommandFailed("give --family (generated maps) or --maps FILE", 2);
+    auto* g = spec.mutable_instances()->mutable_generated();
+    g->set_family(o.family);
+    g->set_count(o.count);
+    g->set_seed(o.map_seed);
+  }
+  for (int a : mapfw::app::parse_int_list(o.agents, "--agents")) spec.add_agents(a);
+  for (int s : mapfw::app::parse_int_list(o.seeds, "--seeds")) spec.add_seeds(static_cast<uint64_t>(s));
+  spec.set_horizon(o.horizon);
+  for (const auto& s : o.solvers) *spec.add_solvers() = parse_solver(s);
+  spec.set_shard_size(o.shard_size);
+  spec.set_max_attempts(o.max_attempts);
+  spec.set_on_target_finish(o.finish);
+  spec.set_time_limit_s(o.time_limit_s);
+  return spec;
+}
+
+void run(const Options& o) {
+  namespace sc = mapfw::app::service_cli;
+  mapfw::v1::JobSpec spec;
+  if (!o.spec_file.empty()) {
+    const auto status = google::protobuf::util::JsonStringToMessage(mapfw::service::read_file_bytes(o.spec_file), &spec);
+    if (!status.ok()) throw mapfw::app::CommandFailed(o.spec_file + ": not a JobSpec: " + status.ToString(), 2);
+  } else {
+    spec = spec_from_flags(o);
+  }
+  auto client = sc::connect(o.connection);
+  sc::with_rpc_errors([&] {
+    if (!o.model.empty()) {
+      const auto uploaded = client.upload_model(o.model);
+      // The model goes to every MAPF-World solver of the job.
+      for (auto& s : *spec.mutable_solvers())
+        if (s.name().rfind("mapfw", 0) == 0) s.set_model_hash(uploaded.sha256());
+      std::cerr << "model " << o.model << ": sha256 " << uploaded.sha256() << (uploaded.already_present() ? " (already on the coordinator)" : " (uploaded)") << "\n";
+    }
+    const auto reply = client.submit(spec);
+    if (o.json) {
+      std::cout << "{\"job_id\": " << reply.job_id() << ", \"shards\": " << reply.shards() << ", \"episodes\": " << reply.episodes()
+                << "}" << std::endl;
+    } else {
+      std::cout << reply.job_id() << std::endl;
+      std::cerr << "submitted job " << reply.job_id() << ": " << reply.shards() << " shard(s), " << reply.episodes()
+                << " episode(s)\n";
+    }
+  });
+}
+
+const bool registered = mapfw::app::register_command({"submit", [](CLI::App& root) {
+  auto o = std::make_shared<Options>();
+  auto* cmd = root.add_subcommand("submit", "Submit an eval or datagen job to a coordinator; prints the job id");
+  mapfw::app::service_cli::add_connection_options(cmd, o->connection);
+  cmd->add_option("--spec", o->spec_file, "the whole job as JSON (mapfw.v1.JobSpec); other job flags are ignored");
+  cmd->add_option("--kind", o->kind, "eval or datagen");
+  cmd->add_option("--name", o->name, "a name for the job");
+  cmd->add_option("--family", o->family, "generated maps of this family (or the results label of --maps)");
+  cmd->add_option("--count", o->count, "number of generated maps");
+  cmd->add_option("--map-seed", o->map_seed, "seed of the first generated map");
+  cmd->add_option("--maps", o->maps, "a .map or maps.yaml file sent with the job (repeatable)");
+  cmd->add_option("--scen", o->scens, "MAP=FILE: a .scen for the map named MAP (repeatable)");
+  cmd->add_option("--agents", o->agents, "agent counts, e.g. 8,16,32");
+  cmd->add_option("--seeds", o->seeds, "instance seeds, e.g. 0-9");
+  cmd->add_option("--horizon", o->horizon, "episode horizon (max steps)");
+  cmd->add_option("--solver", o->solvers, "solver[:key=value,...] (repeatable; see mapfw eval --list-solvers)");
+  cmd->add_option("--model", o->model, "weight file for MAPF-World solvers (uploaded, referenced by hash)");
+  cmd->add_option("--shard-size", o->shard_size, "episodes per shard");
+  cmd->add_option("--max-attempts", o->max_attempts, "a shard failing this often is marked failed");
+  cmd->add_option("--time-limit-s", o->time_limit_s, "planning budget per instance (lacam, datagen)");
+  cmd->add_flag("--finish", o->finish, "POGEMA on_target=finish (agents leave at their goal)");
+  cmd->add_flag("--json", o->json, "print {job_id, shards, episodes} as JSON");
+  cmd->callback([o] { run(*o); });
+}, 62});
+
+}  // namespace

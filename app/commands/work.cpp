@@ -1,0 +1,67 @@
+// mapfw work: a worker. Leases shards from the coordinator, runs them, streams
+// the results back; SIGTERM gives the current leases back and exits 0.
+#include <chrono>
+#include <ctime>
+#include <iostream>
+#include <memory>
+#include <mutex>
+
+#include "command_registry.hpp"
+#include "mapfw/worker/worker.hpp"
+#include "service_cli.hpp"
+
+namespace {
+
+struct Options {
+  mapfw::app::service_cli::Connection connection;
+  int threads = 1, pause_ms = 0;
+  std::string name, cache_dir;
+  bool quiet = false;
+};
+
+void run(const Options& o) {
+  namespace sc = mapfw::app::service_cli;
+  mapfw::worker::WorkerOptions wo;
+  wo.coordinator = o.connection.coordinator;
+  wo.token = sc::token_or_fail(o.connection.token_file);
+  wo.tls.ca_file = o.connection.tls_ca;
+  wo.threads = o.threads;
+  wo.name = o.name;
+  wo.cache_dir = o.cache_dir;
+  wo.pause_ms = o.pause_ms;
+  wo.rpc_timeout_ms = o.connection.timeout_ms;
+  static std::mutex log_mutex;
+  if (!o.quiet)
+    wo.log = [](const std::string& line) {
+      const std::time_t now = std::time(nullptr);
+      char stamp[32];
+      std::strftime(stamp, sizeof(stamp), "%H:%M:%S", std::localtime(&now));
+      std::lock_guard lock(log_mutex);
+      std::cerr << stamp << " mapfw work: " << line << std::endl;
+    };
+  auto worker = std::make_shared<mapfw::worker::Worker>(wo);
+  sc::on_termination([worker] { worker->stop(); });
+  try {
+    worker->run();
+  } catch (const std::runtime_error& e) {
+    throw mapfw::app::CommandFailed(e.what(), 4);
+  }
+  const auto s = worker->stats();
+  std::cerr << "mapfw work: stopped after " << s.shards_completed << " shard(s), " << s.episodes << " episode(s), "
+            << s.duplicates << " duplicate(s), " << s.failures << " failure(s), " << s.given_back << " given back"
+            << std::endl;
+}
+
+const bool registered = mapfw::app::register_command({"work", [](CLI::App& root) {
+  auto o = std::make_shared<Options>();
+  auto* cmd = root.add_subcommand("work", "Run a worker: lease shards from a coordinator and run them");
+  mapfw::app::service_cli::add_connection_options(cmd, o->connection);
+  cmd->add_option("--threads", o->threads, "shards run at once")->check(CLI::PositiveNumber);
+  cmd->add_option("--name", o->name, "name shown by the coordinator (default host:pid)");
+  cmd->add_option("--cache-dir", o->cache_dir, "where fetched models are kept");
+  cmd->add_option("--pause-ms", o->pause_ms, "sleep after each episode (emulates a slow solver for demos and fault drills)");
+  cmd->add_flag("--quiet", o->quiet, "no log lines");
+  cmd->callback([o] { run(*o); });
+}, 61});
+
+}  // namespace

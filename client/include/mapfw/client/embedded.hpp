@@ -1,0 +1,40 @@
+#pragma once
+// Embedded mode (`mapfw eval ... --workers N`): a coordinator in this process on
+// loopback, N `mapfw work` processes, one job, its rows, then everything shut
+// down. The SQLite file stays (a temporary one unless db_path is given), so a
+// run can be queried or resumed like any served job.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mapfw/v1/service.pb.h"
+
+namespace mapfw::client {
+
+struct EmbeddedOptions {
+  int workers = 2;              // worker processes
+  int worker_threads = 1;       // shards each worker runs at once
+  std::string db_path;          // empty: a fresh file in the temporary directory
+  std::string worker_program;   // the `mapfw` binary (default: this process's executable)
+  int lease_ms = 20000;
+  int heartbeat_ms = 2000;
+  bool quiet_workers = true;    // workers' log lines are dropped
+  // Progress (called on every status change of the job).
+  std::function<void(const v1::JobStatus&)> progress;
+  // Solver names the coordinator accepts (default: the eval layer's registry).
+  std::function<bool(const std::string&)> solver_known;
+};
+
+struct EmbeddedResult {
+  int64_t job_id = 0;
+  std::string db_path;
+  v1::JobStatus status;
+  std::vector<v1::EpisodeRow> rows;  // in episode order
+};
+
+// Throws std::runtime_error when the spec is refused (message names the field),
+// a worker cannot start, or every worker died before the job ended.
+EmbeddedResult run_embedded(const v1::JobSpec& spec, const EmbeddedOptions& options = {});
+
+}  // namespace mapfw::client

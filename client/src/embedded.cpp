@@ -1,0 +1,157 @@
+#include "mapfw/client/embedded.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "mapfw/client/client.hpp"
+#include "mapfw/eval/solver_registry.hpp"
+#include "mapfw/server/server.hpp"
+
+extern char** environ;
+
+namespace mapfw::client {
+namespace {
+
+std::string random_hex(size_t bytes) {
+  std::random_device rd;  // /dev/urandom
+  static const char* digits = "0123456789abcdef";
+  std::string out;
+  for (size_t i = 0; i < bytes; ++i) {
+    const auto b = static_cast<unsigned>(rd() & 0xFF);
+    out += digits[b >> 4];
+    out += digits[b & 15];
+  }
+  return out;
+}
+
+std::string self_executable() { return std::filesystem::read_symlink("/proc/self/exe").string(); }
+
+// The worker processes; SIGTERM (leases given back) then reaped on destruction.
+class WorkerProcesses {
+ public:
+  void spawn(const std::vector<std::string>& args, bool quiet) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    if (quiet) {
+      posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+      posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    }
+    pid_t pid = 0;
+    const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0) throw std::runtime_error("cannot start worker " + args[0] + ": " + std::strerror(rc));
+    pids_.push_back(pid);
+  }
+  // Workers that have not exited yet.
+  int alive() {
+    int n = 0;
+    for (auto& pid : pids_) {
+      if (pid <= 0) continue;
+      int status = 0;
+      if (waitpid(pid, &status, WNOHANG) == pid) pid = -1;
+      else ++n;
+    }
+    return n;
+  }
+  void stop() {
+    for (pid_t pid : pids_)
+      if (pid > 0) kill(pid, SIGTERM);
+    for (auto& pid : pids_) {
+      if (pid <= 0) continue;
+      // Bounded wait: a worker stops within a heartbeat; one that hangs is killed.
+      for (int i = 0; i < 100 && waitpid(pid, nullptr, WNOHANG) == 0; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (waitpid(pid, nullptr, WNOHANG) == 0) {
+        kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+      }
+      pid = -1;
+    }
+  }
+  ~WorkerProcesses() { stop(); }
+
+ private:
+  std::vector<pid_t> pids_;
+};
+
+}  // namespace
+
+EmbeddedResult run_embedded(const v1::JobSpec& spec, const EmbeddedOptions& options) {
+  if (options.workers < 1) throw std::runtime_error("--workers must be at least 1");
+  EmbeddedResult result;
+  const auto tmp = std::filesystem::temp_directory_path();
+  const std::string tag = std::to_string(getpid()) + "-" + random_hex(4);
+  result.db_path = options.db_path.empty() ? (tmp / ("mapfw-embedded-" + tag + ".sqlite")).string() : options.db_path;
+
+  // A fresh secret for this run, handed to the workers in a private file.
+  const std::string token = random_hex(24);
+  const std::string token_file = (tmp / ("mapfw-embedded-" + tag + ".token")).string();
+  {
+    const int fd = ::open(token_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    if (fd < 0 || ::write(fd, token.data(), token.size()) != static_cast<ssize_t>(token.size()))
+      throw std::runtime_error(token_file + ": cannot write the token file");
+    ::close(fd);
+  }
+  struct RemoveOnExit {
+    std::string path;
+    ~RemoveOnExit() { std::filesystem::remove(path); }
+  } remove_token{token_file};
+
+  server::ServerOptions so;
+  so.db_path = result.db_path;
+  so.address = "127.0.0.1:0";
+  so.token = token;
+  so.lease_ms = options.lease_ms;
+  so.heartbeat_ms = options.heartbeat_ms;
+  so.solver_known = options.solver_known ? options.solver_known : [](const std::string& n) { return eval::solver_exists(n); };
+  server::Server server(so);
+  const std::string address = "127.0.0.1:" + std::to_string(server.port());
+
+  Client client({address, token, {}, 15000});
+  v1::SubmitJobReply submitted;
+  try {
+    submitted = client.submit(spec);
+  } catch (const RpcError& e) {
+    throw std::runtime_error(e.what());
+  }
+  result.job_id = submitted.job_id();
+
+  const std::string program = options.worker_program.empty() ? self_executable() : options.worker_program;
+  WorkerProcesses workers;
+  for (int i = 0; i < options.workers; ++i)
+    workers.spawn({program, "work", "--coordinator", address, "--token-file", token_file, "--threads",
+                   std::to_string(options.worker_threads), "--name", "embedded-" + std::to_string(i)},
+                  options.quiet_workers);
+
+  std::string last;
+  while (true) {
+    result.status = client.get(result.job_id);
+    std::string key = result.status.SerializeAsString();
+    if (options.progress && key != last) options.progress(result.status);
+    last = std::move(key);
+    if (job_finished(result.status.state())) break;
+    if (workers.alive() == 0) throw std::runtime_error("every worker process exited before the job ended");
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  workers.stop();
+  result.rows = client.results(result.job_id);
+  server.shutdown();
+  return result;
+}
+
+}  // namespace mapfw::client

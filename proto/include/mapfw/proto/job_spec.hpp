@@ -1,0 +1,67 @@
+#pragma once
+// What a job spec means, shared by the coordinator (validation, sharding), the
+// workers (which episode is which) and the client (defaults): one place that
+// turns a mapfw.v1.JobSpec into maps, instances and an episode enumeration.
+//
+// Episode enumeration (stable, part of the protocol): index =
+//   ((map * |agents| + agents_i) * |seeds| + seed_i) * |solvers| + solver_i
+// so consecutive episodes share a map and a shard needs few maps.
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "mapfw/core/instance.hpp"
+#include "mapfw/core/map_spec.hpp"
+#include "mapfw/v1/service.pb.h"
+
+namespace mapfw::service {
+
+inline constexpr uint32_t kSpecVersion = 1;
+inline constexpr uint32_t kProtocolVersion = 1;
+
+// A spec field that is wrong: `field` is its path, e.g. "agents[2]" or "instances.generated.family".
+class SpecError : public std::invalid_argument {
+ public:
+  SpecError(std::string field, const std::string& message)
+      : std::invalid_argument(field + ": " + message), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+// Fills the defaults of unset fields (version 1, horizon 128, shard size 16, 3 attempts, seed 0).
+v1::JobSpec with_defaults(v1::JobSpec spec);
+
+// The maps of a job, in enumeration order. A map sent with a `.scen` carries
+// the scenario's rows as fixed starts and targets, so core's make_instance
+// (and with it every episode runner) takes its first k rows for k agents.
+struct JobMaps {
+  std::string family;
+  std::vector<MapSpec> maps;
+};
+// Generates or parses the job's maps; throws SpecError naming the field.
+JobMaps load_job_maps(const v1::JobSpec& spec);
+
+// Throws SpecError unless `spec` (after with_defaults) is runnable: every field
+// in range, maps parse, the largest agent count fits every map, and every
+// solver is known to `solver_known` (when given). Returns the job's maps.
+JobMaps validate_job_spec(const v1::JobSpec& spec, const std::function<bool(const std::string&)>& solver_known = {});
+
+struct EpisodeKey {
+  int map = 0;
+  int agents = 0;
+  uint64_t seed = 0;
+  int solver = 0;  // index into spec.solvers (0 for datagen without solvers)
+};
+int64_t episode_count(const v1::JobSpec& spec, size_t map_count);
+EpisodeKey episode_key(const v1::JobSpec& spec, int64_t index);
+// The instance of one episode (core's make_instance on the episode's map).
+Instance episode_instance(const JobMaps& maps, const EpisodeKey& key);
+
+const char* job_kind_name(v1::JobKind kind);
+const char* job_state_name(v1::JobState state);
+
+}  // namespace mapfw::service

@@ -1,0 +1,54 @@
+#pragma once
+// The shared secret every RPC carries, content hashes, and the TLS set-up of
+// channels and servers. A token is read from a file or an environment variable,
+// never from the command line (it would show in `ps`).
+#include <chrono>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include <grpcpp/grpcpp.h>
+
+namespace mapfw::service {
+
+inline constexpr const char* kTokenEnv = "MAPFW_TOKEN";
+inline constexpr const char* kAuthMetadata = "authorization";  // value: "Bearer <token>"
+
+// The token from `token_file` if given, else from $MAPFW_TOKEN; surrounding
+// whitespace is dropped. Throws std::runtime_error if neither gives one.
+std::string load_token(const std::string& token_file);
+
+// Constant-time check of the request's bearer token.
+bool token_matches(const grpc::ServerContext& context, const std::string& token);
+
+// Incremental SHA-256 (OpenSSL), hex digests: content hashes of models and shard files.
+class Sha256 {
+ public:
+  Sha256();
+  ~Sha256();
+  Sha256(const Sha256&) = delete;
+  Sha256& operator=(const Sha256&) = delete;
+  void update(std::string_view data);
+  std::string hex();  // finishes the hash
+
+ private:
+  void* ctx_;
+};
+std::string sha256_hex(std::string_view data);
+std::string sha256_file(const std::string& path);
+
+// TLS: with cert+key the server speaks TLS; with a CA file a client verifies the server.
+struct TlsFiles {
+  std::string cert_file, key_file;  // server side
+  std::string ca_file;              // client side (root certificate)
+  bool server_enabled() const { return !cert_file.empty(); }
+};
+std::shared_ptr<grpc::ServerCredentials> server_credentials(const TlsFiles& tls);
+std::shared_ptr<grpc::Channel> make_channel(const std::string& address, const TlsFiles& tls);
+
+// Adds the token and a deadline to a client call.
+void prepare_call(grpc::ClientContext& context, const std::string& token, std::chrono::milliseconds deadline);
+
+std::string read_file_bytes(const std::string& path);
+
+}  // namespace mapfw::service

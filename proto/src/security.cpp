@@ -1,0 +1,123 @@
+#include "mapfw/proto/security.hpp"
+
+#include <openssl/evp.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace mapfw::service {
+namespace {
+
+std::string trim(std::string s) {
+  const auto first = s.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return {};
+  const auto last = s.find_last_not_of(" \t\r\n");
+  return s.substr(first, last - first + 1);
+}
+
+}  // namespace
+
+std::string read_file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+std::string load_token(const std::string& token_file) {
+  std::string token;
+  if (!token_file.empty()) {
+    token = trim(read_file_bytes(token_file));
+    if (token.empty()) throw std::runtime_error(token_file + ": the token file is empty");
+    return token;
+  }
+  if (const char* env = std::getenv(kTokenEnv)) token = trim(env);
+  if (token.empty())
+    throw std::runtime_error(std::string("no token: give --token-file FILE or set $") + kTokenEnv);
+  return token;
+}
+
+bool token_matches(const grpc::ServerContext& context, const std::string& token) {
+  const auto& meta = context.client_metadata();
+  auto it = meta.find(kAuthMetadata);
+  if (it == meta.end()) return false;
+  const std::string expected = "Bearer " + token;
+  const std::string_view got(it->second.data(), it->second.size());
+  // Compare every byte whatever the first difference, so timing tells nothing.
+  unsigned diff = got.size() != expected.size();
+  for (size_t i = 0; i < expected.size(); ++i) diff |= static_cast<unsigned>(expected[i] ^ (i < got.size() ? got[i] : 0));
+  return diff == 0;
+}
+
+Sha256::Sha256() : ctx_(EVP_MD_CTX_new()) {
+  if (!ctx_ || EVP_DigestInit_ex(static_cast<EVP_MD_CTX*>(ctx_), EVP_sha256(), nullptr) != 1)
+    throw std::runtime_error("sha256: OpenSSL initialisation failed");
+}
+Sha256::~Sha256() { EVP_MD_CTX_free(static_cast<EVP_MD_CTX*>(ctx_)); }
+void Sha256::update(std::string_view data) { EVP_DigestUpdate(static_cast<EVP_MD_CTX*>(ctx_), data.data(), data.size()); }
+std::string Sha256::hex() {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  EVP_DigestFinal_ex(static_cast<EVP_MD_CTX*>(ctx_), digest, &len);
+  static const char* digits = "0123456789abcdef";
+  std::string out;
+  for (unsigned i = 0; i < len; ++i) {
+    out += digits[digest[i] >> 4];
+    out += digits[digest[i] & 15];
+  }
+  return out;
+}
+
+std::string sha256_hex(std::string_view data) {
+  Sha256 h;
+  h.update(data);
+  return h.hex();
+}
+
+std::string sha256_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  Sha256 h;
+  std::string buf(1 << 16, '\0');
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    h.update(std::string_view(buf.data(), static_cast<size_t>(in.gcount())));
+  }
+  return h.hex();
+}
+
+std::shared_ptr<grpc::ServerCredentials> server_credentials(const TlsFiles& tls) {
+  if (!tls.server_enabled()) return grpc::InsecureServerCredentials();
+  if (tls.key_file.empty()) throw std::runtime_error("TLS: --tls-cert needs --tls-key");
+  grpc::SslServerCredentialsOptions options;
+  options.pem_key_cert_pairs.push_back({read_file_bytes(tls.key_file), read_file_bytes(tls.cert_file)});
+  return grpc::SslServerCredentials(options);
+}
+
+std::shared_ptr<grpc::Channel> make_channel(const std::string& address, const TlsFiles& tls) {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(64 << 20);
+  // Reconnect quickly after a coordinator restart (gRPC's default backoff grows to 2 minutes).
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 2000);
+  args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
+  args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
+  std::shared_ptr<grpc::ChannelCredentials> creds;
+  if (tls.ca_file.empty()) {
+    creds = grpc::InsecureChannelCredentials();
+  } else {
+    grpc::SslCredentialsOptions options;
+    options.pem_root_certs = read_file_bytes(tls.ca_file);
+    creds = grpc::SslCredentials(options);
+  }
+  return grpc::CreateCustomChannel(address, creds, args);
+}
+
+void prepare_call(grpc::ClientContext& context, const std::string& token, std::chrono::milliseconds deadline) {
+  context.AddMetadata(kAuthMetadata, "Bearer " + token);
+  context.set_deadline(std::chrono::system_clock::now() + deadline);
+}
+
+}  // namespace mapfw::service

@@ -1,0 +1,49 @@
+#pragma once
+// The coordinator: the Jobs service for users, the Work service for workers,
+// a lease reaper, and a Prometheus pull endpoint, all over one SQLite store.
+// Everything it knows is in the store, so a restarted coordinator on the same
+// file carries on where the killed one stopped.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "mapfw/proto/security.hpp"
+
+namespace mapfw::server {
+
+struct ServerOptions {
+  std::string db_path;
+  std::string address = "127.0.0.1:0";  // port 0: pick a free one (see Server::port)
+  std::string metrics_address;          // e.g. "127.0.0.1:9464"; empty: no metrics endpoint
+  std::string token;                    // every RPC must carry it
+  service::TlsFiles tls;
+  int lease_ms = 30000;                 // a lease not renewed for this long expires
+  int heartbeat_ms = 5000;              // what workers are told to use
+  int max_message_bytes = 16 << 20;     // bound on one request message
+  int64_t max_model_bytes = int64_t{1} << 30;
+  int64_t max_shard_file_bytes = int64_t{1} << 30;
+  // Decides whether a solver name is runnable by the workers (empty: accept any name).
+  std::function<bool(const std::string&)> solver_known;
+};
+
+class Server {
+ public:
+  // Opens the store, binds, starts serving; throws std::runtime_error if it cannot.
+  explicit Server(ServerOptions options);
+  ~Server();
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  int port() const;
+  int metrics_port() const;  // 0 without an endpoint
+  // Blocks until shutdown() is called (from another thread or a signal handler thread).
+  void wait();
+  void shutdown();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mapfw::server

@@ -1,0 +1,133 @@
+#include "jobs_service.hpp"
+
+#include <thread>
+
+#include "mapfw/proto/job_spec.hpp"
+
+namespace mapfw::server {
+namespace {
+
+grpc::Status not_found(int64_t job_id) { return {grpc::StatusCode::NOT_FOUND, "no job " + std::to_string(job_id)}; }
+
+bool finished(v1::JobState s) { return s == v1::DONE || s == v1::FAILED || s == v1::CANCELLED; }
+
+}  // namespace
+
+grpc::Status JobsService::SubmitJob(grpc::ServerContext* context, const v1::SubmitJobRequest* request,
+                                    v1::SubmitJobReply* reply) {
+  return handle(state_, context, "SubmitJob", [&]() -> grpc::Status {
+    const v1::JobSpec spec = service::with_defaults(request->spec());
+    service::JobMaps maps;
+    try {
+      maps = service::validate_job_spec(spec, state_.options.solver_known);
+    } catch (const service::SpecError& e) {
+      return {grpc::StatusCode::INVALID_ARGUMENT, e.what()};
+    }
+    for (int i = 0; i < spec.solvers_size(); ++i) {
+      const auto& hash = spec.solvers(i).model_hash();
+      if (!hash.empty() && !state_.store.has_model(hash))
+        return {grpc::StatusCode::INVALID_ARGUMENT,
+                "solvers[" + std::to_string(i) + "].model_hash: no uploaded model " + hash + " (upload it first)"};
+    }
+    const int64_t episodes = service::episode_count(spec, maps.maps.size());
+    std::vector<storage::NewShard> shards;
+    for (int64_t first = 0; first < episodes; first += spec.shard_size())
+      shards.push_back({first, static_cast<int32_t>(std::min<int64_t>(spec.shard_size(), episodes - first))});
+    const int64_t id = state_.store.create_job(spec, maps.family, episodes, shards, State::now_ms());
+    reply->set_job_id(id);
+    reply->set_shards(static_cast<int32_t>(shards.size()));
+    reply->set_episodes(episodes);
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status JobsService::GetJob(grpc::ServerContext* context, const v1::JobRef* request, v1::JobStatus* reply) {
+  return handle(state_, context, "GetJob", [&]() -> grpc::Status {
+    auto status = state_.store.job_status(request->job_id());
+    if (!status) return not_found(request->job_id());
+    *reply = std::move(*status);
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status JobsService::ListJobs(grpc::ServerContext* context, const v1::ListJobsRequest* request,
+                                   v1::ListJobsReply* reply) {
+  return handle(state_, context, "ListJobs", [&]() -> grpc::Status {
+    for (auto& s : state_.store.list_jobs(request->limit())) *reply->add_jobs() = std::move(s);
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status JobsService::CancelJob(grpc::ServerContext* context, const v1::JobRef* request, v1::JobStatus* reply) {
+  return handle(state_, context, "CancelJob", [&]() -> grpc::Status {
+    if (!state_.store.cancel_job(request->job_id(), State::now_ms())) return not_found(request->job_id());
+    *reply = *state_.store.job_status(request->job_id());
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status JobsService::WatchJob(grpc::ServerContext* context, const v1::WatchJobRequest* request,
+                                   grpc::ServerWriter<v1::JobStatus>* writer) {
+  return handle(state_, context, "WatchJob", [&]() -> grpc::Status {
+    const auto interval = std::chrono::milliseconds(request->interval_ms() > 0 ? request->interval_ms() : 500);
+    std::string last;
+    while (!context->IsCancelled() && !state_.stopping) {
+      auto status = state_.store.job_status(request->job_id());
+      if (!status) return not_found(request->job_id());
+      // Only changes are sent (the rate field moves every time, so compare the rest).
+      v1::JobStatus key = *status;
+      key.clear_episodes_per_second();
+      std::string serialized = key.SerializeAsString();
+      if (serialized != last) {
+        if (!writer->Write(*status)) break;
+        last = std::move(serialized);
+      }
+      if (finished(status->state())) break;
+      std::this_thread::sleep_for(interval);
+    }
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status JobsService::QueryResults(grpc::ServerContext* context, const v1::QueryResultsRequest* request,
+                                       grpc::ServerWriter<v1::RowBatch>* writer) {
+  return handle(state_, context, "QueryResults", [&]() -> grpc::Status {
+    if (!state_.store.job_status(request->job_id())) return not_found(request->job_id());
+    const int batch = request->batch_size() > 0 ? std::min(request->batch_size(), 10000) : 1000;
+    int64_t after = -1;
+    while (!context->IsCancelled()) {
+      auto rows = state_.store.rows_after(request->job_id(), after, batch);
+      if (rows.empty()) break;
+      after = rows.back().episode_index();
+      v1::RowBatch message;
+      for (auto& r : rows) *message.add_rows() = std::move(r);
+      if (!writer->Write(message)) break;
+    }
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status JobsService::UploadModel(grpc::ServerContext* context, grpc::ServerReader<v1::ModelChunk>* reader,
+                                      v1::UploadModelReply* reply) {
+  return handle(state_, context, "UploadModel", [&]() -> grpc::Status {
+    std::string data, claimed;
+    v1::ModelChunk chunk;
+    while (reader->Read(&chunk)) {
+      if (static_cast<int64_t>(data.size() + chunk.data().size()) > state_.options.max_model_bytes)
+        return {grpc::StatusCode::RESOURCE_EXHAUSTED, "model larger than the coordinator accepts"};
+      data += chunk.data();
+      if (!chunk.sha256().empty()) claimed = chunk.sha256();
+    }
+    if (data.empty()) return {grpc::StatusCode::INVALID_ARGUMENT, "data: empty model upload"};
+    const std::string hash = service::sha256_hex(data);
+    if (!claimed.empty() && claimed != hash)
+      return {grpc::StatusCode::DATA_LOSS, "sha256: upload hashes to " + hash + ", the client said " + claimed};
+    reply->set_already_present(state_.store.has_model(hash));
+    if (!reply->already_present()) state_.store.put_model(hash, data, State::now_ms());
+    reply->set_sha256(hash);
+    reply->set_size(static_cast<int64_t>(data.size()));
+    return grpc::Status::OK;
+  });
+}
+
+}  // namespace mapfw::server

@@ -1,0 +1,24 @@
+#pragma once
+#include "mapfw/v1/service.grpc.pb.h"
+#include "state.hpp"
+
+namespace mapfw::server {
+
+// The user-facing service: submit, inspect, cancel, watch jobs; read results; upload models.
+class JobsService final : public v1::Jobs::Service {
+ public:
+  explicit JobsService(State& state) : state_(state) {}
+  grpc::Status SubmitJob(grpc::ServerContext*, const v1::SubmitJobRequest*, v1::SubmitJobReply*) override;
+  grpc::Status GetJob(grpc::ServerContext*, const v1::JobRef*, v1::JobStatus*) override;
+  grpc::Status ListJobs(grpc::ServerContext*, const v1::ListJobsRequest*, v1::ListJobsReply*) override;
+  grpc::Status CancelJob(grpc::ServerContext*, const v1::JobRef*, v1::JobStatus*) override;
+  grpc::Status WatchJob(grpc::ServerContext*, const v1::WatchJobRequest*, grpc::ServerWriter<v1::JobStatus>*) override;
+  grpc::Status QueryResults(grpc::ServerContext*, const v1::QueryResultsRequest*,
+                            grpc::ServerWriter<v1::RowBatch>*) override;
+  grpc::Status UploadModel(grpc::ServerContext*, grpc::ServerReader<v1::ModelChunk>*, v1::UploadModelReply*) override;
+
+ private:
+  State& state_;
+};
+
+}  // namespace mapfw::server

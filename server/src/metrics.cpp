@@ -1,0 +1,177 @@
+#include "metrics.hpp"
+
+#include <prometheus/collectable.h>
+#include <prometheus/counter.h>
+#include <prometheus/exposer.h>
+#include <prometheus/family.h>
+#include <prometheus/registry.h>
+
+#include <chrono>
+#include <deque>
+#include <mutex>
+
+namespace mapfw::server {
+namespace {
+
+using prometheus::ClientMetric;
+using prometheus::MetricFamily;
+using prometheus::MetricType;
+
+int64_t now_ms() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+ClientMetric gauge(double value, std::vector<ClientMetric::Label> labels = {}) {
+  ClientMetric m;
+  m.label = std::move(labels);
+  m.gauge.value = value;
+  return m;
+}
+
+// Episodes stored over the last minute, for a throughput gauge that needs no PromQL.
+class ThroughputWindow {
+ public:
+  void add(int64_t n) {
+    std::lock_guard lock(mutex_);
+    events_.push_back({now_ms(), n});
+    trim();
+  }
+  double per_second() {
+    std::lock_guard lock(mutex_);
+    trim();
+    int64_t total = 0;
+    for (const auto& e : events_) total += e.second;
+    return static_cast<double>(total) / (kWindowMs / 1000.0);
+  }
+
+ private:
+  static constexpr int64_t kWindowMs = 60000;
+  void trim() {
+    const int64_t cutoff = now_ms() - kWindowMs;
+    while (!events_.empty() && events_.front().first < cutoff) events_.pop_front();
+  }
+  std::mutex mutex_;
+  std::deque<std::pair<int64_t, int64_t>> events_;
+};
+
+// Gauges computed from the store at scrape time.
+class StoreCollector : public prometheus::Collectable {
+ public:
+  StoreCollector(storage::Store& store, ThroughputWindow& window, int lease_ms)
+      : store_(store), window_(window), lease_ms_(lease_ms) {}
+
+  std::vector<MetricFamily> Collect() const override {
+    std::vector<MetricFamily> out;
+    MetricFamily shards{"mapfw_shards", "Shards by job and state", MetricType::Gauge, {}};
+    for (const auto& c : store_.shard_state_counts())
+      shards.metric.push_back(gauge(static_cast<double>(c.count), {{"job", std::to_string(c.job_id)}, {"state", c.state}}));
+    out.push_back(std::move(shards));
+
+    out.push_back({"mapfw_rows_stored", "Episode rows in the results database", MetricType::Gauge,
+                   {gauge(static_cast<double>(store_.total_rows()))}});
+
+    MetricFamily rate{"mapfw_success_rate", "Mean CSR by job, family, solver and agent count", MetricType::Gauge, {}};
+    MetricFamily isr{"mapfw_isr", "Mean ISR by job, family, solver and agent count", MetricType::Gauge, {}};
+    MetricFamily episodes{"mapfw_episodes", "Stored episodes by job, family, solver and agent count", MetricType::Gauge, {}};
+    for (const auto& r : store_.success_rates()) {
+      std::vector<ClientMetric::Label> labels = {
+          {"job", std::to_string(r.job_id)}, {"family", r.family}, {"solver", r.solver}, {"agents", std::to_string(r.agents)}};
+      rate.metric.push_back(gauge(r.csr_mean, labels));
+      isr.metric.push_back(gauge(r.isr_mean, labels));
+      episodes.metric.push_back(gauge(static_cast<double>(r.episodes), labels));
+    }
+    out.push_back(std::move(rate));
+    out.push_back(std::move(isr));
+    out.push_back(std::move(episodes));
+
+    MetricFamily age{"mapfw_worker_heartbeat_age_seconds", "Seconds since each worker's last call", MetricType::Gauge, {}};
+    int live = 0;
+    const int64_t now = now_ms();
+    for (const auto& w : store_.workers()) {
+      const double seconds = static_cast<double>(now - w.last_heartbeat_ms) / 1000.0;
+      if (now - w.last_heartbeat_ms <= lease_ms_) {
+        ++live;
+        age.metric.push_back(gauge(seconds, {{"worker", std::to_string(w.id)}, {"name", w.name}}));
+      }
+    }
+    out.push_back(std::move(age));
+    out.push_back({"mapfw_workers_live", "Workers heard from within one lease period", MetricType::Gauge, {gauge(live)}});
+    out.push_back({"mapfw_throughput_episodes_per_second", "Episodes stored per second over the last minute",
+                   MetricType::Gauge, {gauge(window_.per_second())}});
+    out.push_back({"mapfw_duplicate_completions", "Late duplicate shard results dropped (since the database was created)",
+                   MetricType::Gauge, {gauge(static_cast<double>(store_.counter("duplicate_completions")))}});
+    out.push_back({"mapfw_unauthenticated_calls", "Calls refused for a missing or wrong token (since the database was created)",
+                   MetricType::Gauge, {gauge(static_cast<double>(store_.counter("unauthenticated_calls")))}});
+    return out;
+  }
+
+ private:
+  storage::Store& store_;
+  ThroughputWindow& window_;
+  int lease_ms_;
+};
+
+}  // namespace
+
+struct CoordinatorMetrics::Impl {
+  storage::Store& store;
+  ThroughputWindow window;
+  std::shared_ptr<prometheus::Registry> registry = std::make_shared<prometheus::Registry>();
+  std::shared_ptr<StoreCollector> collector;
+  prometheus::Family<prometheus::Counter>& rpcs =
+      prometheus::BuildCounter().Name("mapfw_rpc_calls_total").Help("RPCs received, by method").Register(*registry);
+  prometheus::Family<prometheus::Counter>& refused = prometheus::BuildCounter()
+                                                         .Name("mapfw_rpc_unauthenticated_total")
+                                                         .Help("RPCs refused with UNAUTHENTICATED, by method")
+                                                         .Register(*registry);
+  prometheus::Family<prometheus::Counter>& completions = prometheus::BuildCounter()
+                                                             .Name("mapfw_shard_completions_total")
+                                                             .Help("Shard results received, by outcome")
+                                                             .Register(*registry);
+  prometheus::Counter& episodes = prometheus::BuildCounter()
+                                      .Name("mapfw_episodes_stored_total")
+                                      .Help("Episode rows stored by this coordinator process")
+                                      .Register(*registry)
+                                      .Add({});
+  prometheus::Counter& expired = prometheus::BuildCounter()
+                                     .Name("mapfw_leases_expired_total")
+                                     .Help("Leases that expired and went back to the queue or failed")
+                                     .Register(*registry)
+                                     .Add({});
+  std::unique_ptr<prometheus::Exposer> exposer;
+
+  Impl(storage::Store& s, int lease_ms) : store(s), collector(std::make_shared<StoreCollector>(s, window, lease_ms)) {}
+};
+
+CoordinatorMetrics::CoordinatorMetrics(storage::Store& store, int lease_ms)
+    : impl_(std::make_unique<Impl>(store, lease_ms)) {}
+CoordinatorMetrics::~CoordinatorMetrics() = default;
+
+void CoordinatorMetrics::serve(const std::string& address) {
+  impl_->exposer = std::make_unique<prometheus::Exposer>(address);
+  impl_->exposer->RegisterCollectable(impl_->registry);
+  impl_->exposer->RegisterCollectable(impl_->collector);
+}
+
+int CoordinatorMetrics::port() const {
+  if (!impl_->exposer) return 0;
+  const auto ports = impl_->exposer->GetListeningPorts();
+  return ports.empty() ? 0 : ports.front();
+}
+
+void CoordinatorMetrics::rpc(const char* method) { impl_->rpcs.Add({{"method", method}}).Increment(); }
+void CoordinatorMetrics::unauthenticated(const char* method) {
+  impl_->refused.Add({{"method", method}}).Increment();
+  impl_->store.add_counter("unauthenticated_calls", 1);
+}
+void CoordinatorMetrics::completion(const char* outcome) { impl_->completions.Add({{"outcome", outcome}}).Increment(); }
+void CoordinatorMetrics::episodes_stored(int64_t n) {
+  impl_->episodes.Increment(static_cast<double>(n));
+  impl_->window.add(n);
+}
+void CoordinatorMetrics::leases_expired(int n) {
+  if (n > 0) impl_->expired.Increment(n);
+}
+
+}  // namespace mapfw::server

@@ -1,0 +1,33 @@
+#pragma once
+// The coordinator's Prometheus endpoint. Counters of events seen by this
+// process plus gauges read from the store at every scrape (so they are right
+// after a restart): shards by job and state, stored rows, success rate by
+// job/family/solver/agents, worker count and heartbeat age, throughput.
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "mapfw/storage/store.hpp"
+
+namespace mapfw::server {
+
+class CoordinatorMetrics {
+ public:
+  CoordinatorMetrics(storage::Store& store, int lease_ms);
+  ~CoordinatorMetrics();
+  // Starts the HTTP endpoint (GET /metrics); throws if it cannot bind.
+  void serve(const std::string& address);
+  int port() const;
+
+  void rpc(const char* method);
+  void unauthenticated(const char* method);
+  void completion(const char* outcome);  // accepted, duplicate, rejected, truncated
+  void episodes_stored(int64_t n);
+  void leases_expired(int n);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mapfw::server

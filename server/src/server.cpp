@@ -1,0 +1,81 @@
+#include "mapfw/server/server.hpp"
+
+#include <condition_variable>
+#include <stdexcept>
+#include <thread>
+
+#include "jobs_service.hpp"
+#include "state.hpp"
+#include "work_service.hpp"
+
+namespace mapfw::server {
+
+struct Server::Impl {
+  explicit Impl(ServerOptions options) : state(std::move(options)), jobs(state), work(state) {}
+
+  State state;
+  JobsService jobs;
+  WorkService work;
+  std::unique_ptr<grpc::Server> server;
+  int port = 0;
+  std::thread reaper;
+  std::mutex mutex;
+  std::condition_variable wake;
+  bool shut = false;
+
+  // Expired leases go back to the queue without waiting for a worker to ask.
+  void reap() {
+    const auto period = std::chrono::milliseconds(std::max(20, state.options.lease_ms / 4));
+    std::unique_lock lock(mutex);
+    while (!shut) {
+      wake.wait_for(lock, period, [&] { return shut; });
+      if (shut) break;
+      lock.unlock();
+      try {
+        state.metrics.leases_expired(state.store.expire_leases(State::now_ms()));
+      } catch (const std::exception&) {
+        // A busy database is retried at the next period.
+      }
+      lock.lock();
+    }
+  }
+};
+
+Server::Server(ServerOptions options) {
+  if (options.token.empty()) throw std::runtime_error("the coordinator needs a token (--token-file or $MAPFW_TOKEN)");
+  if (options.lease_ms <= 0 || options.heartbeat_ms <= 0 || options.heartbeat_ms >= options.lease_ms)
+    throw std::runtime_error("need 0 < heartbeat interval < lease time");
+  impl_ = std::make_unique<Impl>(std::move(options));
+  auto& o = impl_->state.options;
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(o.address, service::server_credentials(o.tls), &impl_->port);
+  builder.SetMaxReceiveMessageSize(o.max_message_bytes);
+  builder.SetMaxSendMessageSize(64 << 20);
+  builder.RegisterService(&impl_->jobs);
+  builder.RegisterService(&impl_->work);
+  impl_->server = builder.BuildAndStart();
+  if (!impl_->server || impl_->port == 0) throw std::runtime_error("cannot listen on " + o.address);
+  if (!o.metrics_address.empty()) impl_->state.metrics.serve(o.metrics_address);
+  impl_->reaper = std::thread([this] { impl_->reap(); });
+}
+
+Server::~Server() { shutdown(); }
+
+int Server::port() const { return impl_->port; }
+int Server::metrics_port() const { return impl_->state.metrics.port(); }
+
+void Server::wait() { impl_->server->Wait(); }
+
+void Server::shutdown() {
+  {
+    std::lock_guard lock(impl_->mutex);
+    if (impl_->shut) return;
+    impl_->shut = true;
+  }
+  impl_->state.stopping = true;
+  impl_->wake.notify_all();
+  impl_->server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  if (impl_->reaper.joinable()) impl_->reaper.join();
+}
+
+}  // namespace mapfw::server

@@ -1,0 +1,187 @@
+#include "work_service.hpp"
+
+#include <algorithm>
+
+#include "mapfw/proto/job_spec.hpp"
+
+namespace mapfw::server {
+namespace {
+
+constexpr int kIdleRetryMs = 250;
+constexpr size_t kModelChunkBytes = 1 << 20;
+
+grpc::Status unknown_worker(int64_t id) {
+  return {grpc::StatusCode::NOT_FOUND, "unknown worker " + std::to_string(id) + ": register first"};
+}
+
+}  // namespace
+
+const v1::JobSpec* WorkService::job_spec(int64_t job_id) {
+  std::lock_guard lock(specs_mutex_);
+  auto& slot = specs_[job_id];
+  if (!slot) {
+    auto spec = state_.store.job_spec(job_id);
+    if (!spec) return nullptr;
+    slot = std::make_unique<v1::JobSpec>(std::move(*spec));
+  }
+  return slot.get();
+}
+
+grpc::Status WorkService::Register(grpc::ServerContext* context, const v1::RegisterRequest* request,
+                                   v1::RegisterReply* reply) {
+  return handle(state_, context, "Register", [&]() -> grpc::Status {
+    if (request->protocol_version() != service::kProtocolVersion)
+      return {grpc::StatusCode::FAILED_PRECONDITION,
+              "protocol_version: worker speaks " + std::to_string(request->protocol_version()) + ", coordinator " +
+                  std::to_string(service::kProtocolVersion)};
+    const int64_t now = State::now_ms();
+    int64_t id = request->worker_id();
+    if (id == 0 || !state_.store.touch_worker(id, now))
+      id = state_.store.register_worker(request->name(), std::max(1, request->threads()), now);
+    reply->set_worker_id(id);
+    reply->set_heartbeat_interval_ms(state_.options.heartbeat_ms);
+    reply->set_lease_ms(state_.options.lease_ms);
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status WorkService::LeaseShard(grpc::ServerContext* context, const v1::LeaseRequest* request,
+                                     v1::LeaseReply* reply) {
+  return handle(state_, context, "LeaseShard", [&]() -> grpc::Status {
+    const int64_t now = State::now_ms();
+    if (!state_.store.touch_worker(request->worker_id(), now)) return unknown_worker(request->worker_id());
+    if (state_.stopping) {
+      reply->set_retry_after_ms(kIdleRetryMs);
+      return grpc::Status::OK;
+    }
+    auto lease = state_.store.lease_next(request->worker_id(), now, state_.options.lease_ms);
+    if (!lease) {
+      reply->set_retry_after_ms(kIdleRetryMs);
+      return grpc::Status::OK;
+    }
+    reply->set_has_shard(true);
+    auto* out = reply->mutable_lease();
+    *out->mutable_shard() = lease->ref;
+    out->set_first_episode(lease->first_episode);
+    out->set_episode_count(lease->episode_count);
+    out->set_lease_expires_ms(lease->expires_ms);
+    const auto& known = request->known_jobs();
+    if (std::find(known.begin(), known.end(), lease->ref.job_id()) == known.end()) {
+      const v1::JobSpec* spec = job_spec(lease->ref.job_id());
+      if (!spec) return {grpc::StatusCode::INTERNAL, "leased a shard of a job without a spec"};
+      *out->mutable_spec() = *spec;
+    }
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status WorkService::Heartbeat(grpc::ServerContext* context, const v1::HeartbeatRequest* request,
+                                    v1::HeartbeatReply* reply) {
+  return handle(state_, context, "Heartbeat", [&]() -> grpc::Status {
+    const int64_t now = State::now_ms();
+    if (!state_.store.touch_worker(request->worker_id(), now)) return unknown_worker(request->worker_id());
+    for (const auto& ref : request->held())
+      if (!state_.store.extend_lease(ref, request->worker_id(), now, state_.options.lease_ms)) *reply->add_lost() = ref;
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status WorkService::CompleteShard(grpc::ServerContext* context, grpc::ServerReader<v1::CompleteChunk>* reader,
+                                        v1::CompleteReply* reply) {
+  return handle(state_, context, "CompleteShard", [&]() -> grpc::Status {
+    v1::CompleteChunk chunk;
+    if (!reader->Read(&chunk) || !chunk.has_header())
+      return {grpc::StatusCode::INVALID_ARGUMENT, "header: a completion stream starts with its header"};
+    const v1::CompleteHeader header = chunk.header();
+    std::vector<v1::EpisodeRow> rows;
+    std::string file;
+    bool have_trailer = false;
+    v1::CompleteTrailer trailer;
+    while (reader->Read(&chunk)) {
+      if (have_trailer) return {grpc::StatusCode::INVALID_ARGUMENT, "trailer: data after the trailer"};
+      switch (chunk.part_case()) {
+        case v1::CompleteChunk::kRows:
+          for (const auto& r : chunk.rows().rows()) rows.push_back(r);
+          break;
+        case v1::CompleteChunk::kFile:
+          if (chunk.file().offset() != static_cast<int64_t>(file.size()))
+            return {grpc::StatusCode::INVALID_ARGUMENT, "file.offset: chunks out of order"};
+          if (static_cast<int64_t>(file.size() + chunk.file().data().size()) > state_.options.max_shard_file_bytes)
+            return {grpc::StatusCode::RESOURCE_EXHAUSTED, "file: shard file larger than the coordinator accepts"};
+          file += chunk.file().data();
+          break;
+        case v1::CompleteChunk::kTrailer:
+          trailer = chunk.trailer();
+          have_trailer = true;
+          break;
+        default:
+          return {grpc::StatusCode::INVALID_ARGUMENT, "part: unexpected message in a completion stream"};
+      }
+    }
+    // A stream cut short (worker died, network broke) stores nothing; the
+    // worker retries or its lease expires and the shard runs again.
+    if (!have_trailer) {
+      state_.metrics.completion("truncated");
+      return {grpc::StatusCode::DATA_LOSS, "trailer: the completion stream ended before its trailer"};
+    }
+    if (trailer.row_count() != static_cast<int64_t>(rows.size()) || trailer.file_size() != static_cast<int64_t>(file.size())) {
+      state_.metrics.completion("truncated");
+      return {grpc::StatusCode::DATA_LOSS, "trailer: " + std::to_string(rows.size()) + " rows and " +
+                                               std::to_string(file.size()) + " file bytes arrived, the trailer says " +
+                                               std::to_string(trailer.row_count()) + " and " +
+                                               std::to_string(trailer.file_size())};
+    }
+    std::optional<storage::ShardFile> shard_file;
+    if (!header.file_name().empty()) {
+      const std::string hash = service::sha256_hex(file);
+      if (hash != trailer.file_sha256()) {
+        state_.metrics.completion("truncated");
+        return {grpc::StatusCode::DATA_LOSS, "trailer.file_sha256: the file arrived with hash " + hash};
+      }
+      shard_file = storage::ShardFile{header.file_name(), std::move(file), hash};
+    }
+    const auto result = state_.store.complete_shard(header.shard(), header.worker_id(), rows, shard_file, State::now_ms());
+    reply->set_message(result.message);
+    switch (result.outcome) {
+      case storage::CompleteOutcome::Accepted:
+        reply->set_accepted(true);
+        state_.metrics.completion("accepted");
+        state_.metrics.episodes_stored(static_cast<int64_t>(rows.size()));
+        return grpc::Status::OK;
+      case storage::CompleteOutcome::Duplicate:
+        reply->set_duplicate(true);
+        state_.metrics.completion("duplicate");
+        return grpc::Status::OK;
+      case storage::CompleteOutcome::Rejected:
+        state_.metrics.completion("rejected");
+        return {grpc::StatusCode::FAILED_PRECONDITION, result.message};
+    }
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status WorkService::FailShard(grpc::ServerContext* context, const v1::FailRequest* request, v1::FailReply* reply) {
+  return handle(state_, context, "FailShard", [&]() -> grpc::Status {
+    reply->set_recorded(state_.store.fail_shard(request->shard(), request->worker_id(), request->error(),
+                                                request->give_back(), State::now_ms()));
+    return grpc::Status::OK;
+  });
+}
+
+grpc::Status WorkService::FetchModel(grpc::ServerContext* context, const v1::FetchModelRequest* request,
+                                     grpc::ServerWriter<v1::ModelChunk>* writer) {
+  return handle(state_, context, "FetchModel", [&]() -> grpc::Status {
+    auto data = state_.store.model(request->sha256());
+    if (!data) return {grpc::StatusCode::NOT_FOUND, "no model " + request->sha256()};
+    for (size_t offset = 0; offset < data->size() || offset == 0; offset += kModelChunkBytes) {
+      v1::ModelChunk chunk;
+      chunk.set_data(data->substr(offset, kModelChunkBytes));
+      if (offset + kModelChunkBytes >= data->size()) chunk.set_sha256(request->sha256());
+      if (!writer->Write(chunk)) break;
+      if (data->empty()) break;
+    }
+    return grpc::Status::OK;
+  });
+}
+
+}  // namespace mapfw::server

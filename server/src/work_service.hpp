@@ -1,0 +1,30 @@
+#pragma once
+#include <mutex>
+#include <unordered_map>
+
+#include "mapfw/v1/service.grpc.pb.h"
+#include "state.hpp"
+
+namespace mapfw::server {
+
+// The worker-facing service: register, lease, heartbeat, complete (streamed), fail, fetch models.
+class WorkService final : public v1::Work::Service {
+ public:
+  explicit WorkService(State& state) : state_(state) {}
+  grpc::Status Register(grpc::ServerContext*, const v1::RegisterRequest*, v1::RegisterReply*) override;
+  grpc::Status LeaseShard(grpc::ServerContext*, const v1::LeaseRequest*, v1::LeaseReply*) override;
+  grpc::Status Heartbeat(grpc::ServerContext*, const v1::HeartbeatRequest*, v1::HeartbeatReply*) override;
+  grpc::Status CompleteShard(grpc::ServerContext*, grpc::ServerReader<v1::CompleteChunk>*, v1::CompleteReply*) override;
+  grpc::Status FailShard(grpc::ServerContext*, const v1::FailRequest*, v1::FailReply*) override;
+  grpc::Status FetchModel(grpc::ServerContext*, const v1::FetchModelRequest*, grpc::ServerWriter<v1::ModelChunk>*) override;
+
+ private:
+  // Specs are immutable once stored, so they are cached per job.
+  const v1::JobSpec* job_spec(int64_t job_id);
+
+  State& state_;
+  std::mutex specs_mutex_;
+  std::unordered_map<int64_t, std::unique_ptr<v1::JobSpec>> specs_;
+};
+
+}  // namespace mapfw::server

@@ -1,0 +1,131 @@
+#pragma once
+// The coordinator's state machine over SQLite. Every method is one transaction,
+// so a coordinator killed at any instant restarts from a consistent file:
+// a shard is PENDING, LEASED (with an expiry), COMPLETED (its rows stored in
+// the same transaction that marked it), FAILED or CANCELLED. Thread-safe (one
+// connection behind a mutex; SQLite serialises writers anyway).
+//
+// Times are wall-clock milliseconds since the epoch passed in by the caller,
+// so leases survive a restart and tests can drive the clock.
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mapfw/storage/sqlite.hpp"
+#include "mapfw/v1/service.pb.h"
+
+namespace mapfw::storage {
+
+struct NewShard {
+  int64_t first_episode = 0;
+  int32_t episode_count = 0;
+};
+
+struct Lease {
+  v1::ShardRef ref;
+  int64_t first_episode = 0;
+  int32_t episode_count = 0;
+  int64_t expires_ms = 0;
+};
+
+enum class CompleteOutcome { Accepted, Duplicate, Rejected };
+struct CompleteResult {
+  CompleteOutcome outcome = CompleteOutcome::Rejected;
+  std::string message;
+};
+
+// A datagen shard file that has arrived whole and matches its hash.
+struct ShardFile {
+  std::string name;
+  std::string data;
+  std::string sha256;
+};
+
+struct ShardStateCount {
+  int64_t job_id;
+  std::string state;  // pending, leased, completed, failed, cancelled
+  int64_t count;
+};
+struct SuccessRate {
+  int64_t job_id;
+  std::string family, solver;
+  int agents;
+  int64_t episodes;
+  double csr_mean, isr_mean;
+};
+struct WorkerInfo {
+  int64_t id;
+  std::string name;
+  int threads;
+  int64_t last_heartbeat_ms;
+};
+
+class Store {
+ public:
+  // Opens (creating) the database and migrates it; shard files go to `<path>.files/`.
+  explicit Store(const std::string& path);
+  const std::string& path() const { return db_.path(); }
+  std::string files_dir() const { return db_.path() + ".files"; }
+
+  // Jobs. `spec` is the serialised spec with defaults applied.
+  int64_t create_job(const v1::JobSpec& spec, const std::string& family, int64_t episodes,
+                     const std::vector<NewShard>& shards, int64_t now_ms);
+  std::optional<v1::JobSpec> job_spec(int64_t job_id);
+  std::optional<v1::JobStatus> job_status(int64_t job_id);
+  std::vector<v1::JobStatus> list_jobs(int limit);
+  // Marks the job and every unfinished shard cancelled; false if the job is unknown.
+  bool cancel_job(int64_t job_id, int64_t now_ms);
+
+  // Workers.
+  int64_t register_worker(const std::string& name, int threads, int64_t now_ms);
+  // Re-registration after a coordinator restart keeps the id; false if unknown.
+  bool touch_worker(int64_t worker_id, int64_t now_ms);
+  std::vector<WorkerInfo> workers();
+
+  // Shards. lease_next hands out the oldest pending shard of the oldest job.
+  std::optional<Lease> lease_next(int64_t worker_id, int64_t now_ms, int64_t lease_ms);
+  // Extends a lease the worker still holds; false if it lost it.
+  bool extend_lease(const v1::ShardRef& ref, int64_t worker_id, int64_t now_ms, int64_t lease_ms);
+  // Returns expired leases to the queue (counting a failure); returns how many expired.
+  int expire_leases(int64_t now_ms);
+  // Stores the result of one attempt, once per shard: rows must cover the
+  // shard's episodes exactly (eval) and a file must be present (datagen).
+  CompleteResult complete_shard(const v1::ShardRef& ref, int64_t worker_id, const std::vector<v1::EpisodeRow>& rows,
+                                const std::optional<ShardFile>& file, int64_t now_ms);
+  // A failed attempt (give_back: requeued without counting a failure). False if the worker does not hold it.
+  bool fail_shard(const v1::ShardRef& ref, int64_t worker_id, const std::string& error, bool give_back, int64_t now_ms);
+
+  // Results.
+  // Rows with episode_index > after, in episode order, at most `limit` (paged so
+  // a slow reader never holds the store).
+  std::vector<v1::EpisodeRow> rows_after(int64_t job_id, int64_t after, int limit);
+  int64_t row_count(int64_t job_id);
+  std::optional<std::string> shard_file_path(int64_t job_id, int shard_index);
+
+  // Models by content hash.
+  bool has_model(const std::string& sha256);
+  void put_model(const std::string& sha256, const std::string& data, int64_t now_ms);
+  std::optional<std::string> model(const std::string& sha256);
+
+  // Persistent counters (rejected calls, dropped duplicates) and metric queries.
+  void add_counter(const std::string& name, int64_t delta);
+  int64_t counter(const std::string& name);
+  std::vector<ShardStateCount> shard_state_counts();
+  std::vector<SuccessRate> success_rates();
+  int64_t total_rows();
+
+ private:
+  void finish_job_if_done(int64_t job_id, int64_t now_ms);
+  void end_attempt(const v1::ShardRef& ref, const char* outcome, const std::string& error, int64_t now_ms);
+  std::optional<v1::JobStatus> job_status_locked(int64_t job_id);
+
+  std::mutex mutex_;
+  Database db_;
+};
+
+const char* shard_state_label(int state);
+
+}  // namespace mapfw::storage

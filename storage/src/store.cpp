@@ -1,0 +1,498 @@
+#include "mapfw/storage/store.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <stdexcept>
+
+#include "mapfw/storage/migrations.hpp"
+
+namespace mapfw::storage {
+namespace {
+
+constexpr int kPending = v1::PENDING, kLeased = v1::LEASED, kCompleted = v1::COMPLETED, kFailed = v1::SHARD_FAILED,
+              kCancelled = v1::SHARD_CANCELLED;
+
+int64_t wall_now_ms() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// Writes a file so that it is either absent or whole: temporary name, fsync, rename.
+void write_file_atomically(const std::filesystem::path& path, const std::string& data) {
+  std::filesystem::create_directories(path.parent_path());
+  const auto tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(data.data(), static_cast<std::streamsize>(data.size()));
+    out.flush();
+    if (!out) throw std::runtime_error(tmp + ": write failed");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+const char* shard_state_label(int state) {
+  switch (state) {
+    case kPending: return "pending";
+    case kLeased: return "leased";
+    case kCompleted: return "completed";
+    case kFailed: return "failed";
+    case kCancelled: return "cancelled";
+    default: return "unknown";
+  }
+}
+
+Store::Store(const std::string& path) : db_(path) { migrate(db_); }
+
+int64_t Store::create_job(const v1::JobSpec& spec, const std::string& family, int64_t episodes,
+                          const std::vector<NewShard>& shards, int64_t now_ms) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(db_);
+  auto job = db_.prepare(
+      "INSERT INTO jobs(name, kind, state, family, spec, shards, episodes, max_attempts, created_ms) "
+      "VALUES(?,?,?,?,?,?,?,?,?)");
+  job.bind(1, spec.name()).bind(2, static_cast<int>(spec.kind())).bind(3, static_cast<int>(v1::QUEUED));
+  job.bind(4, family).bind_blob(5, spec.SerializeAsString()).bind(6, static_cast<int64_t>(shards.size()));
+  job.bind(7, episodes).bind(8, spec.max_attempts()).bind(9, now_ms);
+  job.run();
+  const int64_t job_id = db_.last_insert_id();
+  auto shard = db_.prepare(
+      "INSERT INTO shards(job_id, shard_index, first_episode, episode_count, state) VALUES(?,?,?,?,?)");
+  for (size_t i = 0; i < shards.size(); ++i) {
+    shard.bind(1, job_id).bind(2, static_cast<int64_t>(i)).bind(3, shards[i].first_episode);
+    shard.bind(4, shards[i].episode_count).bind(5, kPending);
+    shard.run();
+  }
+  tx.commit();
+  return job_id;
+}
+
+std::optional<v1::JobSpec> Store::job_spec(int64_t job_id) {
+  std::lock_guard lock(mutex_);
+  auto st = db_.prepare("SELECT spec FROM jobs WHERE id=?");
+  st.bind(1, job_id);
+  if (!st.step()) return std::nullopt;
+  v1::JobSpec spec;
+  if (!spec.ParseFromString(st.text(0))) throw std::runtime_error("job " + std::to_string(job_id) + ": stored spec is corrupt");
+  return spec;
+}
+
+std::optional<v1::JobStatus> Store::job_status(int64_t job_id) {
+  std::lock_guard lock(mutex_);
+  return job_status_locked(job_id);
+}
+
+std::optional<v1::JobStatus> Store::job_status_locked(int64_t job_id) {
+  auto job = db_.prepare(
+      "SELECT name, kind, state, shards, episodes, created_ms, started_ms, finished_ms FROM jobs WHERE id=?");
+  job.bind(1, job_id);
+  if (!job.step()) return std::nullopt;
+  v1::JobStatus s;
+  s.set_job_id(job_id);
+  s.set_name(job.text(0));
+  s.set_kind(static_cast<v1::JobKind>(job.int64(1)));
+  s.set_state(static_cast<v1::JobState>(job.int64(2)));
+  s.set_shards_total(static_cast<int32_t>(job.int64(3)));
+  s.set_episodes_total(job.int64(4));
+  s.set_created_ms(job.int64(5));
+  s.set_started_ms(job.is_null(6) ? 0 : job.int64(6));
+  s.set_finished_ms(job.is_null(7) ? 0 : job.int64(7));
+
+  auto counts = db_.prepare("SELECT state, COUNT(*), SUM(episode_count) FROM shards WHERE job_id=? GROUP BY state");
+  counts.bind(1, job_id);
+  while (counts.step()) {
+    const auto n = static_cast<int32_t>(counts.int64(1));
+    switch (counts.int64(0)) {
+      case kPending: s.set_shards_pending(n); break;
+      case kLeased: s.set_shards_leased(n); break;
+      case kCompleted: s.set_shards_completed(n); s.set_episodes_done(counts.int64(2)); break;
+      case kFailed: s.set_shards_failed(n); break;
+      default: break;
+    }
+  }
+  auto errors = db_.prepare(
+      "SELECT shard_index, attempt, worker_id, outcome, error FROM attempts WHERE job_id=? AND error IS NOT NULL "
+      "ORDER BY ended_ms DESC LIMIT 20");
+  errors.bind(1, job_id);
+  while (errors.step())
+    s.add_errors("shard " + std::to_string(errors.int64(0)) + " attempt " + std::to_string(errors.int64(1)) +
+                 " (worker " + std::to_string(errors.int64(2)) + ", " + errors.text(3) + "): " + errors.text(4));
+  auto files = db_.prepare("SELECT COUNT(*) FROM shard_files WHERE job_id=?");
+  files.bind(1, job_id);
+  files.step();
+  s.set_shard_files(files.int64(0));
+  if (s.started_ms() > 0) {
+    const int64_t end = s.finished_ms() > 0 ? s.finished_ms() : wall_now_ms();
+    const double seconds = std::max<int64_t>(1, end - s.started_ms()) / 1000.0;
+    s.set_episodes_per_second(static_cast<double>(s.episodes_done()) / seconds);
+  }
+  return s;
+}
+
+std::vector<v1::JobStatus> Store::list_jobs(int limit) {
+  std::lock_guard lock(mutex_);
+  std::vector<int64_t> ids;
+  auto st = db_.prepare("SELECT id FROM jobs ORDER BY id DESC LIMIT ?");
+  st.bind(1, static_cast<int64_t>(limit > 0 ? limit : 100));
+  while (st.step()) ids.push_back(st.int64(0));
+  std::vector<v1::JobStatus> out;
+  for (int64_t id : ids) out.push_back(*job_status_locked(id));
+  return out;
+}
+
+bool Store::cancel_job(int64_t job_id, int64_t now_ms) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(db_);
+  auto exists = db_.prepare("SELECT state FROM jobs WHERE id=?");
+  exists.bind(1, job_id);
+  if (!exists.step()) return false;
+  auto job = db_.prepare("UPDATE jobs SET state=?, finished_ms=? WHERE id=? AND state IN (?,?)");
+  job.bind(1, static_cast<int>(v1::CANCELLED)).bind(2, now_ms).bind(3, job_id);
+  job.bind(4, static_cast<int>(v1::QUEUED)).bind(5, static_cast<int>(v1::RUNNING));
+  job.run();
+  auto shards = db_.prepare("UPDATE shards SET state=?, lease_expires_ms=NULL WHERE job_id=? AND state IN (?,?)");
+  shards.bind(1, kCancelled).bind(2, job_id).bind(3, kPending).bind(4, kLeased);
+  shards.run();
+  auto attempts = db_.prepare("UPDATE attempts SET outcome='cancelled', ended_ms=? WHERE job_id=? AND outcome='running'");
+  attempts.bind(1, now_ms).bind(2, job_id);
+  attempts.run();
+  tx.commit();
+  return true;
+}
+
+int64_t Store::register_worker(const std::string& name, int threads, int64_t now_ms) {
+  std::lock_guard lock(mutex_);
+  auto st = db_.prepare("INSERT INTO workers(name, threads, registered_ms, last_heartbeat_ms) VALUES(?,?,?,?)");
+  st.bind(1, name).bind(2, threads).bind(3, now_ms).bind(4, now_ms);
+  st.run();
+  return db_.last_insert_id();
+}
+
+bool Store::touch_worker(int64_t worker_id, int64_t now_ms) {
+  std::lock_guard lock(mutex_);
+  auto st = db_.prepare("UPDATE workers SET last_heartbeat_ms=? WHERE id=?");
+  st.bind(1, now_ms).bind(2, worker_id);
+  st.run();
+  return db_.changes() == 1;
+}
+
+std::vector<WorkerInfo> Store::workers() {
+  std::lock_guard lock(mutex_);
+  std::vector<WorkerInfo> out;
+  auto st = db_.prepare("SELECT id, name, threads, last_heartbeat_ms FROM workers ORDER BY id");
+  while (st.step()) out.push_back({st.int64(0), st.text(1), static_cast<int>(st.int64(2)), st.int64(3)});
+  return out;
+}
+
+std::optional<Lease> Store::lease_next(int64_t worker_id, int64_t now_ms, int64_t lease_ms) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(db_);
+  auto pick = db_.prepare(
+      "SELECT job_id, shard_index, first_episode, episode_count, attempts FROM shards WHERE state=? "
+      "ORDER BY job_id, shard_index LIMIT 1");
+  pick.bind(1, kPending);
+  if (!pick.step()) return std::nullopt;  // the transaction rolls back: nothing was written
+  Lease lease;
+  lease.ref.set_job_id(pick.int64(0));
+  lease.ref.set_shard_index(static_cast<int32_t>(pick.int64(1)));
+  lease.ref.set_attempt(static_cast<int32_t>(pick.int64(4) + 1));
+  lease.first_episode = pick.int64(2);
+  lease.episode_count = static_cast<int32_t>(pick.int64(3));
+  lease.expires_ms = now_ms + lease_ms;
+
+  auto take = db_.prepare(
+      "UPDATE shards SET state=?, attempts=?, worker_id=?, lease_expires_ms=? WHERE job_id=? AND shard_index=?");
+  take.bind(1, kLeased).bind(2, lease.ref.attempt()).bind(3, worker_id).bind(4, lease.expires_ms);
+  take.bind(5, lease.ref.job_id()).bind(6, lease.ref.shard_index());
+  take.run();
+  auto attempt = db_.prepare("INSERT INTO attempts(job_id, shard_index, attempt, worker_id, started_ms) VALUES(?,?,?,?,?)");
+  attempt.bind(1, lease.ref.job_id()).bind(2, lease.ref.shard_index()).bind(3, lease.ref.attempt());
+  attempt.bind(4, worker_id).bind(5, now_ms);
+  attempt.run();
+  auto job = db_.prepare("UPDATE jobs SET state=?, started_ms=COALESCE(started_ms, ?) WHERE id=? AND state=?");
+  job.bind(1, static_cast<int>(v1::RUNNING)).bind(2, now_ms).bind(3, lease.ref.job_id()).bind(4, static_cast<int>(v1::QUEUED));
+  job.run();
+  tx.commit();
+  return lease;
+}
+
+bool Store::extend_lease(const v1::ShardRef& ref, int64_t worker_id, int64_t now_ms, int64_t lease_ms) {
+  std::lock_guard lock(mutex_);
+  auto st = db_.prepare(
+      "UPDATE shards SET lease_expires_ms=? WHERE job_id=? AND shard_index=? AND state=? AND attempts=? AND worker_id=?");
+  st.bind(1, now_ms + lease_ms).bind(2, ref.job_id()).bind(3, ref.shard_index()).bind(4, kLeased);
+  st.bind(5, ref.attempt()).bind(6, worker_id);
+  st.run();
+  return db_.changes() == 1;
+}
+
+void Store::end_attempt(const v1::ShardRef& ref, const char* outcome, const std::string& error, int64_t now_ms) {
+  auto st = db_.prepare(
+      "UPDATE attempts SET outcome=?, ended_ms=?, error=COALESCE(?, error) WHERE job_id=? AND shard_index=? AND attempt=?");
+  st.bind(1, std::string_view(outcome)).bind(2, now_ms);
+  if (error.empty()) st.bind_null(3); else st.bind(3, error);
+  st.bind(4, ref.job_id()).bind(5, ref.shard_index()).bind(6, ref.attempt());
+  st.run();
+}
+
+void Store::finish_job_if_done(int64_t job_id, int64_t now_ms) {
+  auto st = db_.prepare(
+      "SELECT SUM(state IN (?,?)), SUM(state=?) FROM shards WHERE job_id=?");
+  st.bind(1, kPending).bind(2, kLeased).bind(3, kFailed).bind(4, job_id);
+  st.step();
+  if (st.int64(0) > 0) return;
+  const int state = st.int64(1) > 0 ? v1::FAILED : v1::DONE;
+  auto job = db_.prepare("UPDATE jobs SET state=?, finished_ms=? WHERE id=? AND state<>? AND state<>?");
+  job.bind(1, state).bind(2, now_ms).bind(3, job_id).bind(4, static_cast<int>(v1::CANCELLED)).bind(5, state);
+  job.run();
+}
+
+int Store::expire_leases(int64_t now_ms) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(db_);
+  struct Expired {
+    v1::ShardRef ref;
+    int64_t worker_id;
+    int failures, max_attempts;
+  };
+  std::vector<Expired> expired;
+  {
+    auto st = db_.prepare(
+        "SELECT s.job_id, s.shard_index, s.attempts, s.worker_id, s.failures, j.max_attempts FROM shards s "
+        "JOIN jobs j ON j.id=s.job_id WHERE s.state=? AND s.lease_expires_ms<?");
+    st.bind(1, kLeased).bind(2, now_ms);
+    while (st.step()) {
+      Expired e;
+      e.ref.set_job_id(st.int64(0));
+      e.ref.set_shard_index(static_cast<int32_t>(st.int64(1)));
+      e.ref.set_attempt(static_cast<int32_t>(st.int64(2)));
+      e.worker_id = st.int64(3);
+      e.failures = static_cast<int>(st.int64(4)) + 1;
+      e.max_attempts = static_cast<int>(st.int64(5));
+      expired.push_back(e);
+    }
+  }
+  std::set<int64_t> jobs;
+  for (const auto& e : expired) {
+    auto st = db_.prepare(
+        "UPDATE shards SET state=?, failures=?, worker_id=NULL, lease_expires_ms=NULL WHERE job_id=? AND shard_index=?");
+    st.bind(1, e.failures >= e.max_attempts ? kFailed : kPending).bind(2, e.failures);
+    st.bind(3, e.ref.job_id()).bind(4, e.ref.shard_index());
+    st.run();
+    end_attempt(e.ref, "expired", "lease expired: worker " + std::to_string(e.worker_id) + " stopped heartbeating", now_ms);
+    jobs.insert(e.ref.job_id());
+  }
+  for (int64_t job : jobs) finish_job_if_done(job, now_ms);
+  tx.commit();
+  return static_cast<int>(expired.size());
+}
+
+CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id, const std::vector<v1::EpisodeRow>& rows,
+                                     const std::optional<ShardFile>& file, int64_t now_ms) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(db_);
+  auto shard = db_.prepare(
+      "SELECT s.state, s.attempts, s.first_episode, s.episode_count, j.kind FROM shards s JOIN jobs j ON j.id=s.job_id "
+      "WHERE s.job_id=? AND s.shard_index=?");
+  shard.bind(1, ref.job_id()).bind(2, ref.shard_index());
+  if (!shard.step()) return {CompleteOutcome::Rejected, "no shard " + std::to_string(ref.shard_index()) + " in job " +
+                                                            std::to_string(ref.job_id())};
+  const int state = static_cast<int>(shard.int64(0));
+  const int64_t attempts = shard.int64(1), first = shard.int64(2), count = shard.int64(3);
+  const auto kind = static_cast<v1::JobKind>(shard.int64(4));
+  if (ref.attempt() < 1 || ref.attempt() > attempts)
+    return {CompleteOutcome::Rejected, "attempt " + std::to_string(ref.attempt()) + " was never leased"};
+  if (state == kCompleted) {
+    auto counter = db_.prepare(
+        "INSERT INTO counters(name, value) VALUES('duplicate_completions', 1) "
+        "ON CONFLICT(name) DO UPDATE SET value=value+1");
+    counter.run();
+    tx.commit();
+    return {CompleteOutcome::Duplicate, "shard already completed; this result was dropped"};
+  }
+  if (state == kCancelled) return {CompleteOutcome::Rejected, "the job was cancelled"};
+
+  if (kind == v1::EVAL) {
+    if (static_cast<int64_t>(rows.size()) != count)
+      return {CompleteOutcome::Rejected, "expected " + std::to_string(count) + " rows, got " + std::to_string(rows.size())};
+    std::set<int64_t> seen;
+    for (const auto& r : rows)
+      if (r.episode_index() < first || r.episode_index() >= first + count || !seen.insert(r.episode_index()).second)
+        return {CompleteOutcome::Rejected, "row for episode " + std::to_string(r.episode_index()) +
+                                               " is outside the shard or repeated"};
+  } else if (!file) {
+    return {CompleteOutcome::Rejected, "a datagen shard needs its shard file"};
+  }
+
+  auto insert = db_.prepare(
+      "INSERT INTO episodes(job_id, episode_index, shard_index, attempt, worker_id, solver, model_hash, family, map_name, "
+      "map_hash, agents, seed, csr, isr, soc, makespan, steps, wall_ms) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  for (const auto& r : rows) {
+    insert.bind(1, ref.job_id()).bind(2, r.episode_index()).bind(3, ref.shard_index()).bind(4, ref.attempt());
+    insert.bind(5, worker_id).bind(6, r.solver()).bind(7, r.model_hash()).bind(8, r.family()).bind(9, r.map_name());
+    insert.bind(10, r.map_hash()).bind(11, r.agents()).bind(12, static_cast<int64_t>(r.seed()));
+    insert.bind(13, r.csr()).bind(14, r.isr()).bind(15, static_cast<int64_t>(r.soc())).bind(16, r.makespan());
+    insert.bind(17, r.steps()).bind(18, r.wall_ms());
+    insert.run();
+  }
+  if (file) {
+    const std::string relative = "job-" + std::to_string(ref.job_id()) + "/shard-" + std::to_string(ref.shard_index()) +
+                                 "-" + std::filesystem::path(file->name).filename().string();
+    write_file_atomically(std::filesystem::path(files_dir()) / relative, file->data);
+    auto st = db_.prepare(
+        "INSERT OR REPLACE INTO shard_files(job_id, shard_index, name, path, size, sha256) VALUES(?,?,?,?,?,?)");
+    st.bind(1, ref.job_id()).bind(2, ref.shard_index()).bind(3, file->name).bind(4, relative);
+    st.bind(5, static_cast<int64_t>(file->data.size())).bind(6, file->sha256);
+    st.run();
+  }
+  auto done = db_.prepare(
+      "UPDATE shards SET state=?, completed_attempt=?, completed_ms=?, worker_id=?, lease_expires_ms=NULL "
+      "WHERE job_id=? AND shard_index=?");
+  done.bind(1, kCompleted).bind(2, ref.attempt()).bind(3, now_ms).bind(4, worker_id);
+  done.bind(5, ref.job_id()).bind(6, ref.shard_index());
+  done.run();
+  end_attempt(ref, "completed", "", now_ms);
+  // Another attempt still running on this shard (its lease had expired) is now moot.
+  auto others = db_.prepare(
+      "UPDATE attempts SET outcome='superseded', ended_ms=? WHERE job_id=? AND shard_index=? AND outcome='running'");
+  others.bind(1, now_ms).bind(2, ref.job_id()).bind(3, ref.shard_index());
+  others.run();
+  finish_job_if_done(ref.job_id(), now_ms);
+  tx.commit();
+  return {CompleteOutcome::Accepted, "stored " + std::to_string(rows.size()) + " rows"};
+}
+
+bool Store::fail_shard(const v1::ShardRef& ref, int64_t worker_id, const std::string& error, bool give_back,
+                       int64_t now_ms) {
+  std::lock_guard lock(mutex_);
+  Transaction tx(db_);
+  auto shard = db_.prepare(
+      "SELECT s.state, s.attempts, s.worker_id, s.failures, j.max_attempts FROM shards s JOIN jobs j ON j.id=s.job_id "
+      "WHERE s.job_id=? AND s.shard_index=?");
+  shard.bind(1, ref.job_id()).bind(2, ref.shard_index());
+  if (!shard.step()) return false;
+  if (shard.int64(0) != kLeased || shard.int64(1) != ref.attempt() || shard.is_null(2) || shard.int64(2) != worker_id)
+    return false;
+  const int failures = static_cast<int>(shard.int64(3)) + (give_back ? 0 : 1);
+  const int next = !give_back && failures >= shard.int64(4) ? kFailed : kPending;
+  auto st = db_.prepare(
+      "UPDATE shards SET state=?, failures=?, worker_id=NULL, lease_expires_ms=NULL WHERE job_id=? AND shard_index=?");
+  st.bind(1, next).bind(2, failures).bind(3, ref.job_id()).bind(4, ref.shard_index());
+  st.run();
+  end_attempt(ref, give_back ? "returned" : "failed", give_back ? std::string() : error, now_ms);
+  finish_job_if_done(ref.job_id(), now_ms);
+  tx.commit();
+  return true;
+}
+
+std::vector<v1::EpisodeRow> Store::rows_after(int64_t job_id, int64_t after, int limit) {
+  std::lock_guard lock(mutex_);
+  auto st = db_.prepare(
+      "SELECT episode_index, shard_index, solver, model_hash, family, map_name, map_hash, agents, seed, csr, isr, soc, "
+      "makespan, steps, wall_ms FROM episodes WHERE job_id=? AND episode_index>? ORDER BY episode_index LIMIT ?");
+  st.bind(1, job_id).bind(2, after).bind(3, static_cast<int64_t>(limit));
+  std::vector<v1::EpisodeRow> out;
+  while (st.step()) {
+    v1::EpisodeRow& r = out.emplace_back();
+    r.set_episode_index(st.int64(0));
+    r.set_shard_index(static_cast<int32_t>(st.int64(1)));
+    r.set_solver(st.text(2));
+    r.set_model_hash(st.text(3));
+    r.set_family(st.text(4));
+    r.set_map_name(st.text(5));
+    r.set_map_hash(st.text(6));
+    r.set_agents(static_cast<int32_t>(st.int64(7)));
+    r.set_seed(static_cast<uint64_t>(st.int64(8)));
+    r.set_csr(st.real(9));
+    r.set_isr(st.real(10));
+    r.set_soc(st.int64(11));
+    r.set_makespan(static_cast<int32_t>(st.int64(12)));
+    r.set_steps(static_cast<int32_t>(st.int64(13)));
+    r.set_wall_ms(st.real(14));
+  }
+  return out;
+}
+
+int64_t Store::row_count(int64_t job_id) {
+  std::lock_guard lock(mutex_);
+  auto st = db_.prepare("SELECT COUNT(*) FROM episodes WHERE job_id=?");
+  st.bind(1, job_id);
+  st.step();
+  return st.int64(0);
+}
+
+std::optional<std::string> Store::shard_file_path(int64_t job_id, int shard_index) {
+  std::lock_guard lock(mutex_);
+  auto st = db_.prepare("SELECT path FROM shard_files WHERE job_id=? AND shard_index=?");
+  st.bind(1, job_id).bind(2, shard_index);
+  if (!st.step()) return std::nullopt;
+  return (std::filesystem::path(files_dir()) / st.text(0)).string();
+}
+
+bool Store::has_model(const std::string& sha256) {
+  std::lock_guard lock(mutex_);
+  auto st = db_.prepare("SELECT 1 FROM models WHERE sha256=?");
+  st.bind(1, sha256);
+  return st.step();
+}
+
+void Store::put_model(const std::string& sha256, const std::string& data, int64_t now_ms) {
+  std::lock_guard lock(mutex_);
+  auto st = db_.prepare("INSERT OR IGNORE INTO models(sha256, size, data, created_ms) VALUES(?,?,?,?)");
+  st.bind(1, sha256).bind(2, static_cast<int64_t>(data.size())).bind_blob(3, data).bind(4, now_ms);
+  st.run();
+}
+
+std::optional<std::string> Store::model(const std::string& sha256) {
+  std::lock_guard lock(mutex_);
+  auto st = db_.prepare("SELECT data FROM models WHERE sha256=?");
+  st.bind(1, sha256);
+  if (!st.step()) return std::nullopt;
+  return st.text(0);
+}
+
+void Store::add_counter(const std::string& name, int64_t delta) {
+  std::lock_guard lock(mutex_);
+  auto st = db_.prepare(
+      "INSERT INTO counters(name, value) VALUES(?, ?) ON CONFLICT(name) DO UPDATE SET value=value+excluded.value");
+  st.bind(1, name).bind(2, delta);
+  st.run();
+}
+
+int64_t Store::counter(const std::string& name) {
+  std::lock_guard lock(mutex_);
+  auto st = db_.prepare("SELECT value FROM counters WHERE name=?");
+  st.bind(1, name);
+  return st.step() ? st.int64(0) : 0;
+}
+
+std::vector<ShardStateCount> Store::shard_state_counts() {
+  std::lock_guard lock(mutex_);
+  std::vector<ShardStateCount> out;
+  auto st = db_.prepare("SELECT job_id, state, COUNT(*) FROM shards GROUP BY job_id, state ORDER BY job_id, state");
+  while (st.step()) out.push_back({st.int64(0), shard_state_label(static_cast<int>(st.int64(1))), st.int64(2)});
+  return out;
+}
+
+std::vector<SuccessRate> Store::success_rates() {
+  std::lock_guard lock(mutex_);
+  std::vector<SuccessRate> out;
+  auto st = db_.prepare(
+      "SELECT job_id, family, solver, agents, COUNT(*), AVG(csr), AVG(isr) FROM episodes "
+      "GROUP BY job_id, family, solver, agents ORDER BY job_id, family, solver, agents");
+  while (st.step())
+    out.push_back({st.int64(0), st.text(1), st.text(2), static_cast<int>(st.int64(3)), st.int64(4), st.real(5), st.real(6)});
+  return out;
+}
+
+int64_t Store::total_rows() {
+  std::lock_guard lock(mutex_);
+  auto st = db_.prepare("SELECT COUNT(*) FROM episodes");
+  st.step();
+  return st.int64(0);
+}
+
+}  // namespace mapfw::storage

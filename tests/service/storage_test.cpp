@@ -1,0 +1,214 @@
+// The coordinator's state machine on a real SQLite file: leases, expiry,
+// idempotent completion, K failures, cancel, restart on the same file, migrations.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "mapfw/storage/migrations.hpp"
+#include "mapfw/storage/store.hpp"
+
+namespace {
+
+using mapfw::storage::CompleteOutcome;
+using mapfw::storage::Store;
+namespace v1 = mapfw::v1;
+
+std::string fresh_db(const std::string& name) {
+  const auto dir = std::filesystem::path(MAPFW_BINARY_DIR) / "test-scratch" / "storage";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / (name + ".sqlite");
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
+  std::filesystem::remove_all(path.string() + ".files");
+  return path.string();
+}
+
+v1::JobSpec eval_spec(int max_attempts = 3) {
+  v1::JobSpec spec;
+  spec.set_kind(v1::EVAL);
+  spec.set_name("t");
+  spec.set_max_attempts(max_attempts);
+  return spec;
+}
+
+std::vector<v1::EpisodeRow> rows_for(int64_t first, int count) {
+  std::vector<v1::EpisodeRow> rows;
+  for (int i = 0; i < count; ++i) {
+    auto& r = rows.emplace_back();
+    r.set_episode_index(first + i);
+    r.set_solver("greedy");
+    r.set_family("random");
+    r.set_agents(8);
+    r.set_csr(i % 2);
+  }
+  return rows;
+}
+
+int64_t two_shard_job(Store& store, int max_attempts = 3) {
+  return store.create_job(eval_spec(max_attempts), "random", 6, {{0, 3}, {3, 3}}, 1000);
+}
+
+TEST(Store, LeasesShardsInOrderAndCompletesEachOnce) {
+  Store store(fresh_db("order"));
+  const int64_t job = two_shard_job(store);
+  const int64_t w = store.register_worker("w", 1, 1000);
+  auto a = store.lease_next(w, 1000, 500);
+  auto b = store.lease_next(w, 1000, 500);
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->ref.shard_index(), 0);
+  EXPECT_EQ(b->ref.shard_index(), 1);
+  EXPECT_EQ(a->ref.attempt(), 1);
+  EXPECT_FALSE(store.lease_next(w, 1000, 500));
+  EXPECT_EQ(store.job_status(job)->state(), v1::RUNNING);
+
+  EXPECT_EQ(store.complete_shard(a->ref, w, rows_for(0, 3), std::nullopt, 1100).outcome, CompleteOutcome::Accepted);
+  // The same result again (a retry after a lost reply) is dropped, not stored twice.
+  EXPECT_EQ(store.complete_shard(a->ref, w, rows_for(0, 3), std::nullopt, 1200).outcome, CompleteOutcome::Duplicate);
+  EXPECT_EQ(store.counter("duplicate_completions"), 1);
+  EXPECT_EQ(store.row_count(job), 3);
+  EXPECT_EQ(store.complete_shard(b->ref, w, rows_for(3, 3), std::nullopt, 1300).outcome, CompleteOutcome::Accepted);
+  const auto status = store.job_status(job);
+  EXPECT_EQ(status->state(), v1::DONE);
+  EXPECT_EQ(status->episodes_done(), 6);
+  EXPECT_EQ(store.row_count(job), 6);
+}
+
+TEST(Store, RejectsResultsThatDoNotCoverTheShard) {
+  Store store(fresh_db("reject"));
+  two_shard_job(store);
+  const int64_t w = store.register_worker("w", 1, 0);
+  auto a = store.lease_next(w, 0, 500);
+  EXPECT_EQ(store.complete_shard(a->ref, w, rows_for(0, 2), std::nullopt, 1).outcome, CompleteOutcome::Rejected);
+  EXPECT_EQ(store.complete_shard(a->ref, w, rows_for(1, 3), std::nullopt, 1).outcome, CompleteOutcome::Rejected);
+  v1::ShardRef never = a->ref;
+  never.set_attempt(2);
+  EXPECT_EQ(store.complete_shard(never, w, rows_for(0, 3), std::nullopt, 1).outcome, CompleteOutcome::Rejected);
+  EXPECT_EQ(store.complete_shard(a->ref, w, rows_for(0, 3), std::nullopt, 1).outcome, CompleteOutcome::Accepted);
+}
+
+TEST(Store, ExpiredLeaseRequeuesAndLateFirstResultWins) {
+  Store store(fresh_db("expire"));
+  const int64_t job = two_shard_job(store);
+  const int64_t dead = store.register_worker("dead", 1, 0), alive = store.register_worker("alive", 1, 0);
+  auto first = store.lease_next(dead, 0, 100);
+  EXPECT_TRUE(store.extend_lease(first->ref, dead, 50, 100));   // heartbeat: now expires at 150
+  EXPECT_EQ(store.expire_leases(120), 0);
+  EXPECT_EQ(store.expire_leases(200), 1);
+  EXPECT_FALSE(store.extend_lease(first->ref, dead, 210, 100));  // the dead worker lost it
+  auto again = store.lease_next(alive, 210, 100);
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->ref.shard_index(), 0);
+  EXPECT_EQ(again->ref.attempt(), 2);
+  // The presumed-dead worker reports first: its (valid) result is kept once,
+  // and the second attempt's result becomes the duplicate.
+  EXPECT_EQ(store.complete_shard(first->ref, dead, rows_for(0, 3), std::nullopt, 220).outcome, CompleteOutcome::Accepted);
+  EXPECT_EQ(store.complete_shard(again->ref, alive, rows_for(0, 3), std::nullopt, 230).outcome, CompleteOutcome::Duplicate);
+  EXPECT_EQ(store.row_count(job), 3);
+  const auto status = store.job_status(job);
+  ASSERT_GE(status->errors_size(), 1);
+  EXPECT_NE(status->errors(0).find("lease expired"), std::string::npos);
+}
+
+TEST(Store, ShardFailingKTimesIsMarkedFailedWithTheErrors) {
+  Store store(fresh_db("fail"));
+  const int64_t job = store.create_job(eval_spec(2), "random", 3, {{0, 3}}, 0);
+  const int64_t w = store.register_worker("w", 1, 0);
+  auto a = store.lease_next(w, 0, 100);
+  EXPECT_TRUE(store.fail_shard(a->ref, w, "solver crashed", false, 1));
+  auto b = store.lease_next(w, 2, 100);
+  ASSERT_TRUE(b);
+  EXPECT_FALSE(store.fail_shard(a->ref, w, "stale attempt", false, 3));  // not the current attempt
+  EXPECT_TRUE(store.fail_shard(b->ref, w, "solver crashed again", false, 3));
+  EXPECT_FALSE(store.lease_next(w, 4, 100));
+  const auto status = store.job_status(job);
+  EXPECT_EQ(status->state(), v1::FAILED);
+  EXPECT_EQ(status->shards_failed(), 1);
+  EXPECT_EQ(status->errors_size(), 2);
+}
+
+TEST(Store, GiveBackRequeuesWithoutCountingAFailure) {
+  Store store(fresh_db("giveback"));
+  store.create_job(eval_spec(1), "random", 3, {{0, 3}}, 0);
+  const int64_t w = store.register_worker("w", 1, 0);
+  auto a = store.lease_next(w, 0, 100);
+  EXPECT_TRUE(store.fail_shard(a->ref, w, "", true, 1));
+  auto b = store.lease_next(w, 2, 100);  // max_attempts 1, still leasable
+  ASSERT_TRUE(b);
+  EXPECT_EQ(b->ref.attempt(), 2);
+}
+
+TEST(Store, CancelStopsLeasingAndRefusesResults) {
+  Store store(fresh_db("cancel"));
+  const int64_t job = two_shard_job(store);
+  const int64_t w = store.register_worker("w", 1, 0);
+  auto a = store.lease_next(w, 0, 100);
+  EXPECT_TRUE(store.cancel_job(job, 1));
+  EXPECT_FALSE(store.cancel_job(job + 100, 1));
+  EXPECT_FALSE(store.lease_next(w, 2, 100));
+  EXPECT_FALSE(store.extend_lease(a->ref, w, 2, 100));
+  EXPECT_EQ(store.complete_shard(a->ref, w, rows_for(0, 3), std::nullopt, 3).outcome, CompleteOutcome::Rejected);
+  EXPECT_EQ(store.job_status(job)->state(), v1::CANCELLED);
+}
+
+TEST(Store, ReopenedFileContinuesWhereItStopped) {
+  const std::string path = fresh_db("reopen");
+  int64_t job = 0, w = 0;
+  v1::ShardRef held;
+  {
+    Store store(path);
+    job = two_shard_job(store);
+    w = store.register_worker("w", 1, 0);
+    auto a = store.lease_next(w, 0, 1000);
+    store.complete_shard(a->ref, w, rows_for(0, 3), std::nullopt, 1);
+    held = store.lease_next(w, 2, 1000)->ref;
+  }
+  Store store(path);  // as after a coordinator restart
+  EXPECT_TRUE(store.touch_worker(w, 10));
+  EXPECT_TRUE(store.extend_lease(held, w, 10, 1000));
+  EXPECT_EQ(store.complete_shard(held, w, rows_for(3, 3), std::nullopt, 20).outcome, CompleteOutcome::Accepted);
+  EXPECT_EQ(store.row_count(job), 6);
+  EXPECT_EQ(store.job_status(job)->state(), v1::DONE);
+  auto spec = store.job_spec(job);
+  ASSERT_TRUE(spec);
+  EXPECT_EQ(spec->name(), "t");
+}
+
+TEST(Store, DatagenShardFileIsWrittenWithItsHash) {
+  Store store(fresh_db("files"));
+  v1::JobSpec spec = eval_spec();
+  spec.set_kind(v1::DATAGEN);
+  const int64_t job = store.create_job(spec, "random", 3, {{0, 3}}, 0);
+  const int64_t w = store.register_worker("w", 1, 0);
+  auto a = store.lease_next(w, 0, 100);
+  EXPECT_EQ(store.complete_shard(a->ref, w, {}, std::nullopt, 1).outcome, CompleteOutcome::Rejected);
+  mapfw::storage::ShardFile file{"rows.bin", std::string("\x01\x02\x03", 3), "abc"};
+  EXPECT_EQ(store.complete_shard(a->ref, w, {}, file, 1).outcome, CompleteOutcome::Accepted);
+  const auto path = store.shard_file_path(job, 0);
+  ASSERT_TRUE(path);
+  EXPECT_EQ(std::filesystem::file_size(*path), 3u);
+  EXPECT_EQ(store.job_status(job)->shard_files(), 1);
+}
+
+TEST(Migrations, FreshFileReachesTheLatestVersionAndOldFilesAreUpgraded) {
+  const std::string path = fresh_db("migrate");
+  {
+    mapfw::storage::Database db(path);
+    mapfw::storage::migrate(db, 1);
+    EXPECT_EQ(mapfw::storage::schema_version(db), 1);
+  }
+  Store store(path);  // opens and upgrades
+  mapfw::storage::Database db(path);
+  EXPECT_EQ(mapfw::storage::schema_version(db), mapfw::storage::latest_schema_version());
+  store.add_counter("x", 2);
+  EXPECT_EQ(store.counter("x"), 2);
+}
+
+TEST(Migrations, RefusesAFileFromANewerBuild) {
+  const std::string path = fresh_db("newer");
+  {
+    mapfw::storage::Database db(path);
+    db.exec("PRAGMA user_version=999");
+  }
+  EXPECT_THROW(Store store(path), std::runtime_error);
+}
+
+}  // namespace

@@ -1,0 +1,99 @@
+#include "mapfw/worker/shard_runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+#include "mapfw/core/grid.hpp"
+#include "mapfw/eval/runner.hpp"
+
+namespace mapfw::worker {
+namespace {
+
+// Episodes handed to a solver at once (a batch policy puts them in one pass).
+constexpr int kBatch = 16;
+
+eval::SolverOptions solver_options(const v1::JobSpec& spec, const v1::SolverSpec& solver, const ModelLocator& models) {
+  eval::SolverOptions options;
+  if (spec.time_limit_s() > 0) options.time_limit_ms = static_cast<int>(spec.time_limit_s() * 1000);
+  if (auto it = solver.params().find("time_limit_ms"); it != solver.params().end()) options.time_limit_ms = std::stoi(it->second);
+  if (!solver.model_hash().empty()) {
+    if (!models) throw std::runtime_error("solver " + solver.name() + " needs model " + solver.model_hash());
+    options.model_path = models(solver.model_hash());
+  }
+  options.threads = 1;
+  return options;
+}
+
+}  // namespace
+
+std::vector<v1::EpisodeRow> run_eval_shard(const ShardWork& work, const ModelLocator& models,
+                                           const std::atomic<bool>* abort, int pause_ms) {
+  const v1::JobSpec& spec = *work.spec;
+  // The shard's episodes grouped by solver, each group in episode order.
+  std::map<int, std::vector<int64_t>> by_solver;
+  for (int64_t e = work.first_episode; e < work.first_episode + work.episode_count; ++e)
+    by_solver[service::episode_key(spec, e).solver].push_back(e);
+
+  std::vector<v1::EpisodeRow> rows;
+  for (const auto& [solver_index, episodes] : by_solver) {
+    const v1::SolverSpec& solver = spec.solvers(solver_index);
+    eval::EvalConfig config;
+    // Only the maps this group touches (consecutive episodes share maps).
+    std::map<int, int> local;
+    for (int64_t e : episodes) {
+      const int m = service::episode_key(spec, e).map;
+      if (local.emplace(m, static_cast<int>(config.maps.size())).second) config.maps.push_back(work.maps->maps[m]);
+    }
+    config.sim.max_steps = spec.horizon();
+    config.sim.on_target = spec.on_target_finish() ? OnTarget::Finish : OnTarget::Nothing;
+    config.solver = solver.name();
+    config.options = solver_options(spec, solver, models);
+    config.threads = 1;
+    config.batch_size = kBatch;
+    for (size_t begin = 0; begin < episodes.size(); begin += kBatch) {
+      if (abort && abort->load()) return rows;
+      const size_t end = std::min(episodes.size(), begin + kBatch);
+      std::vector<eval::EpisodeTask> tasks;
+      for (size_t k = begin; k < end; ++k) {
+        const auto key = service::episode_key(spec, episodes[k]);
+        tasks.push_back({local.at(key.map), key.agents, key.seed});
+      }
+      const auto records = eval::run_tasks(config, tasks);
+      for (size_t k = begin; k < end; ++k) {
+        const auto& rec = records[k - begin];
+        if (!rec.error.empty()) throw std::runtime_error("episode " + std::to_string(episodes[k]) + ": " + rec.error);
+        v1::EpisodeRow& r = rows.emplace_back();
+        r.set_episode_index(episodes[k]);
+        r.set_shard_index(work.shard_index);
+        r.set_solver(rec.solver);
+        r.set_model_hash(solver.model_hash());
+        r.set_family(work.maps->family);
+        r.set_map_name(rec.map_name);
+        r.set_map_hash(hash_hex(rec.map_hash));
+        r.set_agents(rec.agents);
+        r.set_seed(rec.seed);
+        r.set_csr(rec.metrics.csr);
+        r.set_isr(rec.metrics.isr);
+        r.set_soc(rec.metrics.soc);
+        r.set_makespan(rec.metrics.makespan);
+        r.set_steps(rec.metrics.steps);
+        r.set_wall_ms(rec.metrics.wall_ms);
+        if (pause_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms));
+      }
+    }
+  }
+  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.episode_index() < b.episode_index(); });
+  return rows;
+}
+
+std::vector<v1::EpisodeRow> run_eval_job(const v1::JobSpec& spec_in, const ModelLocator& models) {
+  const v1::JobSpec spec = service::with_defaults(spec_in);
+  const service::JobMaps maps = service::validate_job_spec(spec);
+  ShardWork work{&spec, &maps, 0, static_cast<int32_t>(service::episode_count(spec, maps.maps.size())), 0};
+  return run_eval_shard(work, models);
+}
+
+}  // namespace mapfw::worker
