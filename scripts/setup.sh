@@ -17,7 +17,7 @@ packages=(
   libeigen3-dev                                             # model
   libtorch-dev libopenblas0-pthread                         # train (libtorch CPU)
   libosmium2-dev libprotozero-dev libbz2-dev libexpat1-dev zlib1g-dev libpng-dev  # osm
-  libsqlite3-dev sqlite3 libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
+  libsqlite3-dev sqlite3 libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc libssl-dev openssl
   prometheus-cpp-dev                                        # service
 )
 missing=()

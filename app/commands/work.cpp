@@ -39,8 +39,24 @@ void run(const Options& o) {
       std::lock_guard lock(log_mutex);
       std::cerr << stamp << " mapfw work: " << line << std::endl;
     };
+  // Signals are blocked before gRPC starts any thread, then handled on one thread.
+  struct Holder {
+    std::mutex mutex;
+    std::shared_ptr<mapfw::worker::Worker> worker;
+    bool stop_requested = false;
+  };
+  auto holder = std::make_shared<Holder>();
+  sc::on_termination([holder] {
+    std::lock_guard lock(holder->mutex);
+    holder->stop_requested = true;
+    if (holder->worker) holder->worker->stop();
+  });
   auto worker = std::make_shared<mapfw::worker::Worker>(wo);
-  sc::on_termination([worker] { worker->stop(); });
+  {
+    std::lock_guard lock(holder->mutex);
+    holder->worker = worker;
+    if (holder->stop_requested) worker->stop();
+  }
   try {
     worker->run();
   } catch (const std::runtime_error& e) {

@@ -12,10 +12,12 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include "mapfw/client/client.hpp"
+#include "mapfw/core/map_io.hpp"
 #include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/server/server.hpp"
 
@@ -91,6 +93,31 @@ class WorkerProcesses {
 
 }  // namespace
 
+v1::JobSpec make_eval_spec(const EvalJob& job) {
+  v1::JobSpec spec;
+  spec.set_spec_version(1);
+  spec.set_kind(v1::EVAL);
+  spec.set_name(job.name);
+  auto* files = spec.mutable_instances()->mutable_files();
+  files->set_family(job.family);
+  std::ostringstream yaml;
+  write_maps_yaml(job.maps, yaml);
+  auto* file = files->add_maps();
+  file->set_name("maps.yaml");
+  file->set_content(yaml.str());
+  for (int a : job.agents) spec.add_agents(a);
+  for (uint64_t s : job.seeds) spec.add_seeds(s);
+  for (const auto& name : job.solvers) {
+    auto* solver = spec.add_solvers();
+    solver->set_name(name);
+    if (job.time_limit_ms > 0) (*solver->mutable_params())["time_limit_ms"] = std::to_string(job.time_limit_ms);
+  }
+  spec.set_horizon(job.horizon);
+  spec.set_on_target_finish(job.finish);
+  spec.set_shard_size(job.shard_size);
+  return spec;
+}
+
 EmbeddedResult run_embedded(const v1::JobSpec& spec, const EmbeddedOptions& options) {
   if (options.workers < 1) throw std::runtime_error("--workers must be at least 1");
   EmbeddedResult result;
@@ -125,7 +152,13 @@ EmbeddedResult run_embedded(const v1::JobSpec& spec, const EmbeddedOptions& opti
   Client client({address, token, {}, 15000});
   v1::SubmitJobReply submitted;
   try {
-    submitted = client.submit(spec);
+    v1::JobSpec job = spec;
+    if (!options.model_path.empty()) {
+      const auto uploaded = client.upload_model(options.model_path);
+      for (auto& s : *job.mutable_solvers())
+        if (s.name().rfind("mapfw", 0) == 0) s.set_model_hash(uploaded.sha256());
+    }
+    submitted = client.submit(job);
   } catch (const RpcError& e) {
     throw std::runtime_error(e.what());
   }

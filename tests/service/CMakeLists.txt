@@ -6,3 +6,15 @@ endif()
 mapfw_add_test(NAME service_unit_test LABELS unit
   SOURCES storage_test.cpp job_spec_test.cpp results_table_test.cpp
   LIBS mapfw_storage mapfw_client)
+mapfw_add_test(NAME service_rpc_test LABELS e2e
+  SOURCES rpc_test.cpp
+  LIBS mapfw_client mapfw_worker mapfw_server)
+mapfw_add_test(NAME service_process_test LABELS e2e fault
+  SOURCES process_test.cpp
+  LIBS mapfw_client mapfw_worker nlohmann_json::nlohmann_json)
+# The process tests run the real binary.
+add_dependencies(service_process_test mapfw)
+find_package(yaml-cpp REQUIRED)
+mapfw_add_test(NAME service_deploy_test LABELS unit
+  SOURCES deploy_test.cpp
+  LIBS mapfw_client mapfw_worker yaml-cpp nlohmann_json::nlohmann_json)

@@ -8,18 +8,21 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <vector>
 
 #include "mapfw/proto/job_spec.hpp"
 #include "mapfw/v1/service.grpc.pb.h"
+#include "mapfw/worker/datagen_runner.hpp"
 #include "mapfw/worker/shard_runner.hpp"
 
 namespace mapfw::worker {
 namespace {
 
 constexpr int kRowsPerMessage = 512;
+constexpr size_t kFileChunkBytes = 1 << 20;
 
 std::string default_name() {
   char host[256] = {0};
@@ -221,14 +224,22 @@ struct Worker::Impl {
     return path.string();
   }
 
-  grpc::Status send_completion(const v1::ShardRef& ref, const std::vector<v1::EpisodeRow>& rows, v1::CompleteReply& reply) {
+  grpc::Status send_completion(const v1::ShardRef& ref, const std::vector<v1::EpisodeRow>& rows, const DatagenOutput* file,
+                               v1::CompleteReply& reply) {
     grpc::ClientContext context;
     service::prepare_call(context, options.token, std::chrono::milliseconds(options.rpc_timeout_ms * 6));
     auto writer = stub->CompleteShard(&context, &reply);
     v1::CompleteChunk chunk;
     chunk.mutable_header()->mutable_shard()->CopyFrom(ref);
     chunk.mutable_header()->set_worker_id(id());
+    if (file) chunk.mutable_header()->set_file_name(file->file_name);
     bool ok = writer->Write(chunk);
+    for (size_t offset = 0; ok && file && offset < file->bytes.size(); offset += kFileChunkBytes) {
+      v1::CompleteChunk part;
+      part.mutable_file()->set_offset(static_cast<int64_t>(offset));
+      part.mutable_file()->set_data(file->bytes.substr(offset, kFileChunkBytes));
+      ok = writer->Write(part);
+    }
     for (size_t i = 0; ok && i < rows.size(); i += kRowsPerMessage) {
       v1::CompleteChunk batch;
       for (size_t k = i; k < std::min(rows.size(), i + kRowsPerMessage); ++k) *batch.mutable_rows()->add_rows() = rows[k];
@@ -237,6 +248,10 @@ struct Worker::Impl {
     if (ok) {
       v1::CompleteChunk trailer;
       trailer.mutable_trailer()->set_row_count(static_cast<int64_t>(rows.size()));
+      if (file) {
+        trailer.mutable_trailer()->set_file_size(static_cast<int64_t>(file->bytes.size()));
+        trailer.mutable_trailer()->set_file_sha256(service::sha256_hex(file->bytes));
+      }
       ok = writer->Write(trailer);
     }
     writer->WritesDone();
@@ -269,12 +284,17 @@ struct Worker::Impl {
       held.erase(key);
     };
     std::vector<v1::EpisodeRow> rows;
+    std::optional<DatagenOutput> file;
     try {
       auto cache = job(lease);
-      if (cache->spec.kind() != v1::EVAL)
-        throw std::runtime_error("this worker runs eval shards only; datagen needs the tokens and solvers layers");
       ShardWork work{&cache->spec, &cache->maps, lease.first_episode(), lease.episode_count(), lease.shard().shard_index()};
-      rows = run_eval_shard(work, [&](const std::string& h) { return model_path(h); }, &slot.abort, options.pause_ms);
+      if (cache->spec.kind() == v1::DATAGEN) {
+        file = run_datagen_shard(work, slot.ref.job_id(), (std::filesystem::path(options.cache_dir) / "datagen").string());
+        log("shard " + key + ": " + std::to_string(file->rows) + " rows from " + std::to_string(file->solved) + "/" +
+            std::to_string(lease.episode_count()) + " solved instances");
+      } else {
+        rows = run_eval_shard(work, [&](const std::string& h) { return model_path(h); }, &slot.abort, options.pause_ms);
+      }
     } catch (const std::exception& e) {
       log("shard " + key + " failed: " + e.what());
       fail(slot.ref, e.what(), false);
@@ -288,7 +308,7 @@ struct Worker::Impl {
       release();
       return;
     }
-    if (slot.abort) {  // stopping: hand the shard back for another worker
+    if (!file && static_cast<int32_t>(rows.size()) < lease.episode_count()) {  // stopped mid-shard: hand it back
       fail(slot.ref, "worker shutting down", true);
       log("shard " + key + " given back");
       release();
@@ -301,12 +321,12 @@ struct Worker::Impl {
     int backoff = 100, tries_while_stopping = 0;
     while (true) {
       v1::CompleteReply reply;
-      const auto status = send_completion(slot.ref, rows, reply);
+      const auto status = send_completion(slot.ref, rows, file ? &*file : nullptr, reply);
       if (status.ok()) {
         std::lock_guard lock(stats_mutex);
         if (reply.accepted()) {
           ++stats.shards_completed;
-          stats.episodes += static_cast<int64_t>(rows.size());
+          stats.episodes += file ? lease.episode_count() : static_cast<int64_t>(rows.size());
         } else {
           ++stats.duplicates;
         }

@@ -8,9 +8,27 @@
 #include <string>
 #include <vector>
 
+#include "mapfw/core/map_spec.hpp"
 #include "mapfw/v1/service.pb.h"
 
 namespace mapfw::client {
+
+// What `mapfw eval` knows about a run, as a job spec: the maps travel with the
+// job as one maps.yaml (so generated, MovingAI and POGEMA maps all work), and
+// the episodes are the same (map, agents, seed) runs as eval::run_eval's.
+struct EvalJob {
+  std::string name = "eval";
+  std::string family = "custom";  // results label
+  std::vector<MapSpec> maps;
+  std::vector<int> agents;
+  std::vector<uint64_t> seeds = {0};
+  std::vector<std::string> solvers;
+  int horizon = 128;
+  bool finish = false;      // on_target = finish
+  int time_limit_ms = 0;    // 0: the solvers' default
+  int shard_size = 16;
+};
+v1::JobSpec make_eval_spec(const EvalJob& job);
 
 struct EmbeddedOptions {
   int workers = 2;              // worker processes
@@ -20,6 +38,7 @@ struct EmbeddedOptions {
   int lease_ms = 20000;
   int heartbeat_ms = 2000;
   bool quiet_workers = true;    // workers' log lines are dropped
+  std::string model_path;       // uploaded first; its hash goes to every mapfw-* solver
   // Progress (called on every status change of the job).
   std::function<void(const v1::JobStatus&)> progress;
   // Solver names the coordinator accepts (default: the eval layer's registry).

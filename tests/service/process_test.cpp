@@ -1,0 +1,273 @@
+// The service as users run it: `mapfw serve`, `mapfw work`, `mapfw submit /
+// watch / status / results` as real processes over loopback, and the faults
+// of issue 7: a worker SIGKILLed holding a lease, the coordinator SIGKILLed
+// mid-job and restarted, SIGTERM giving a lease back, missing tokens, bad specs.
+// Every run ends with every episode stored exactly once.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <map>
+#include <tuple>
+#include <set>
+#include <thread>
+
+#include "mapfw/client/client.hpp"
+#include "mapfw/client/embedded.hpp"
+#include "mapfw/core/generators.hpp"
+#include "mapfw/eval/runner.hpp"
+#include "mapfw/worker/shard_runner.hpp"
+#include "process.hpp"
+#include "service_test_util.hpp"
+
+namespace {
+
+namespace v1 = mapfw::v1;
+using mapfw::test::Process;
+using namespace std::chrono_literals;
+
+class Service : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    unsetenv("MAPFW_TOKEN");
+    dir_ = mapfw::test::scratch_dir(std::string("proc-") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    token_file_ = mapfw::test::write_token(dir_);
+    db_ = (dir_ / "coordinator.sqlite").string();
+  }
+
+  // Starts `mapfw serve` (port 0 picks one the first time; a restart reuses it).
+  std::unique_ptr<Process> serve(int lease_ms, const std::string& log = "serve.log") {
+    auto p = std::make_unique<Process>(
+        std::vector<std::string>{mapfw::test::mapfw_binary(), "serve", "--db", db_, "--port", std::to_string(port_),
+                                 "--metrics-port", "0", "--token-file", token_file_, "--lease-ms", std::to_string(lease_ms),
+                                 "--heartbeat-ms", std::to_string(std::max(50, lease_ms / 5))},
+        (dir_ / log).string());
+    const auto port = p->wait_for("listening on 127\\.0\\.0\\.1:([0-9]+)");
+    EXPECT_TRUE(port) << p->output();
+    if (port) port_ = std::stoi(*port);
+    const auto metrics = p->wait_for("metrics on http://127\\.0\\.0\\.1:([0-9]+)");
+    if (metrics) metrics_port_ = std::stoi(*metrics);
+    return p;
+  }
+
+  std::unique_ptr<Process> work(const std::string& name, int pause_ms = 0, const std::string& token_file = "") {
+    std::vector<std::string> args{mapfw::test::mapfw_binary(), "work", "--coordinator", address(), "--token-file",
+                                  token_file.empty() ? token_file_ : token_file, "--name", name};
+    if (pause_ms > 0) {
+      args.push_back("--pause-ms");
+      args.push_back(std::to_string(pause_ms));
+    }
+    return std::make_unique<Process>(args, (dir_ / (name + ".log")).string());
+  }
+
+  std::pair<int, std::string> cli(std::vector<std::string> args, const std::string& log) {
+    std::vector<std::string> full{mapfw::test::mapfw_binary()};
+    full.insert(full.end(), args.begin(), args.end());
+    return mapfw::test::run_command(full, dir_ / log);
+  }
+
+  std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
+  mapfw::client::Client client() { return mapfw::client::Client({address(), "test-secret-token", {}, 10000}); }
+
+  // Polls (bounded) until `pred(status)` holds; returns the last status.
+  v1::JobStatus wait_job(int64_t job, const std::function<bool(const v1::JobStatus&)>& pred, int timeout_ms = 60000) {
+    v1::JobStatus s;
+    for (int waited = 0; waited < timeout_ms; waited += 50) {
+      try {
+        s = client().get(job);
+        if (pred(s)) return s;
+      } catch (const mapfw::client::RpcError&) {
+        // coordinator restarting
+      }
+      std::this_thread::sleep_for(50ms);
+    }
+    return s;
+  }
+
+  // Every episode of the job exactly once, equal to the in-process run.
+  void expect_complete_and_exact(int64_t job, const v1::JobSpec& spec) {
+    const auto rows = client().results(job);
+    std::set<int64_t> indices;
+    for (const auto& r : rows) indices.insert(r.episode_index());
+    const auto expected = mapfw::worker::run_eval_job(spec);
+    EXPECT_EQ(rows.size(), expected.size());
+    EXPECT_EQ(indices.size(), expected.size());
+    EXPECT_EQ(mapfw::test::outcomes(rows), mapfw::test::outcomes(expected));
+  }
+
+  std::filesystem::path dir_;
+  std::string token_file_, db_;
+  int port_ = 0, metrics_port_ = 0;
+};
+
+TEST_F(Service, ThreeWorkerProcessesMatchTheInProcessEvaluation) {
+  auto server = serve(5000);
+  std::vector<std::unique_ptr<Process>> workers;
+  for (int i = 0; i < 3; ++i) workers.push_back(work("w" + std::to_string(i)));
+  // 8 maps x 3 agent counts x 9 seeds = 216 episodes in 22 shards.
+  auto [rc, out] = cli({"submit", "--coordinator", address(), "--token-file", token_file_, "--family", "random", "--count",
+                        "8", "--agents", "8,16,24", "--seeds", "0-8", "--horizon", "64", "--solver", mapfw::test::stepwise_solver(),
+                        "--shard-size", "10", "--json"},
+                       "submit.log");
+  ASSERT_EQ(rc, 0) << out;
+  const auto reply = nlohmann::json::parse(out.substr(out.find('{')));
+  const int64_t job = reply["job_id"];
+  EXPECT_EQ(reply["episodes"], 216);
+  auto [watch_rc, watch_out] = cli({"watch", std::to_string(job), "--coordinator", address(), "--token-file", token_file_},
+                                   "watch.log");
+  EXPECT_EQ(watch_rc, 0) << watch_out;
+  EXPECT_NE(watch_out.find("episodes 216/216"), std::string::npos) << watch_out;
+
+  auto [json_rc, json_out] = cli({"results", std::to_string(job), "--format", "json", "--coordinator", address(),
+                                  "--token-file", token_file_},
+                                 "results.json");
+  ASSERT_EQ(json_rc, 0);
+  const auto rows = nlohmann::json::parse(json_out.substr(json_out.find('['), json_out.rfind(']') - json_out.find('[') + 1));
+  EXPECT_EQ(rows.size(), 216u);
+  auto [table_rc, table] = cli({"results", std::to_string(job), "--coordinator", address(), "--token-file", token_file_},
+                               "results.table");
+  EXPECT_EQ(table_rc, 0);
+  EXPECT_NE(table.find("random  " + mapfw::test::stepwise_solver()), std::string::npos) << table;
+
+  v1::JobSpec spec = mapfw::test::generated_job("random", 8, {8, 16, 24}, 9, {mapfw::test::stepwise_solver()}, 10);
+  expect_complete_and_exact(job, spec);
+  // Every worker took part, and the dashboard's metrics are there.
+  const std::string metrics = mapfw::test::http_get(metrics_port_);
+  EXPECT_NE(metrics.find("mapfw_workers_live 3"), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("mapfw_success_rate{job=\"" + std::to_string(job) + "\",family=\"random\",solver=\"" + mapfw::test::stepwise_solver() + "\",agents=\"8\"}"),
+            std::string::npos);
+  for (auto& w : workers) w->signal(SIGTERM);
+  for (auto& w : workers) EXPECT_EQ(w->wait(), 0) << w->output();
+}
+
+TEST_F(Service, WorkerKilledWhileHoldingALeaseIsRedoneElsewhere) {
+  auto server = serve(1200);
+  auto slow = work("doomed", 40);
+  const auto spec = mapfw::test::generated_job("random", 2, {8}, 10, {mapfw::test::stepwise_solver()}, 10);  // 20 episodes, 2 shards
+  const int64_t job = client().submit(spec).job_id();
+  const auto held = wait_job(job, [](const v1::JobStatus& s) { return s.shards_leased() > 0; });
+  ASSERT_GT(held.shards_leased(), 0);
+  slow->kill_now();  // SIGKILL mid-shard: no give-back, no result
+  auto rescuer = work("rescuer");
+  const auto done = wait_job(job, [](const v1::JobStatus& s) { return mapfw::client::job_finished(s.state()); });
+  ASSERT_EQ(done.state(), v1::DONE);
+  bool expired = false;
+  for (const auto& e : done.errors()) expired |= e.find("lease expired") != std::string::npos;
+  EXPECT_TRUE(expired) << "the killed worker's lease should have expired";
+  expect_complete_and_exact(job, spec);
+}
+
+TEST_F(Service, CoordinatorKilledMidJobRestartsOnTheSameFileLosingAndRepeatingNothing) {
+  auto server = serve(1500);
+  std::vector<std::unique_ptr<Process>> workers;
+  for (int i = 0; i < 2; ++i) workers.push_back(work("w" + std::to_string(i), 25));
+  const auto spec = mapfw::test::generated_job("mazes", 4, {4, 8}, 6, {mapfw::test::stepwise_solver()}, 4);  // 48 episodes, 12 shards
+  const int64_t job = client().submit(spec).job_id();
+  const auto partial = wait_job(job, [](const v1::JobStatus& s) { return s.shards_completed() >= 2; });
+  ASSERT_LT(partial.shards_completed(), partial.shards_total()) << "job finished before the kill";
+  server->kill_now();
+  std::this_thread::sleep_for(300ms);
+  server = serve(1500, "serve-restarted.log");
+  const auto done = wait_job(job, [](const v1::JobStatus& s) { return mapfw::client::job_finished(s.state()); });
+  ASSERT_EQ(done.state(), v1::DONE) << server->output();
+  expect_complete_and_exact(job, spec);
+  for (auto& w : workers) w->signal(SIGTERM);
+  for (auto& w : workers) EXPECT_EQ(w->wait(), 0) << w->output();
+}
+
+TEST_F(Service, SigtermGivesTheLeaseBackAtOnce) {
+  auto server = serve(30000);  // long leases: only the give-back can free the shard quickly
+  auto worker = work("leaving", 50);
+  const auto spec = mapfw::test::generated_job("random", 1, {8}, 10, {mapfw::test::stepwise_solver()}, 10);
+  const int64_t job = client().submit(spec).job_id();
+  ASSERT_GT(wait_job(job, [](const v1::JobStatus& s) { return s.shards_leased() > 0; }).shards_leased(), 0);
+  worker->signal(SIGTERM);
+  EXPECT_EQ(worker->wait(), 0) << worker->output();
+  EXPECT_NE(worker->output().find("1 given back"), std::string::npos) << worker->output();
+  const auto s = client().get(job);
+  EXPECT_EQ(s.shards_leased(), 0);
+  EXPECT_EQ(s.shards_pending(), 1);
+  auto next = work("next");
+  const auto done = wait_job(job, [](const v1::JobStatus& st) { return mapfw::client::job_finished(st.state()); });
+  EXPECT_EQ(done.state(), v1::DONE);
+  expect_complete_and_exact(job, spec);
+}
+
+TEST_F(Service, WorkerAndClientWithoutTheTokenAreRefused) {
+  auto server = serve(5000);
+  const auto wrong = dir_ / "wrong-token";
+  std::ofstream(wrong) << "not-the-token\n";
+  auto intruder = work("intruder", 0, wrong.string());
+  EXPECT_EQ(intruder->wait(), 4) << intruder->output();
+  EXPECT_NE(intruder->output().find("missing or wrong bearer token"), std::string::npos) << intruder->output();
+  auto [rc, out] = cli({"status", "--coordinator", address(), "--token-file", wrong.string()}, "status-wrong.log");
+  EXPECT_EQ(rc, 4) << out;
+  auto [rc2, out2] = cli({"status", "--coordinator", address()}, "status-none.log");  // no file, no $MAPFW_TOKEN
+  EXPECT_EQ(rc2, 4) << out2;
+  EXPECT_NE(out2.find("no token"), std::string::npos) << out2;
+  auto [rc3, out3] = cli({"status", "--coordinator", address(), "--token-file", token_file_}, "status-ok.log");
+  EXPECT_EQ(rc3, 0) << out3;
+  const std::string metrics = mapfw::test::http_get(metrics_port_);
+  EXPECT_NE(metrics.find("mapfw_unauthenticated_calls 2"), std::string::npos) << metrics;
+}
+
+TEST_F(Service, SubmitWithABadFieldExitsSixNamingIt) {
+  auto server = serve(5000);
+  auto [rc, out] = cli({"submit", "--coordinator", address(), "--token-file", token_file_, "--family", "random",
+                        "--agents", "8,0", "--solver", mapfw::test::stepwise_solver()},
+                       "submit-bad.log");
+  EXPECT_EQ(rc, 6) << out;
+  EXPECT_NE(out.find("agents[1]"), std::string::npos) << out;
+  auto [rc2, out2] = cli({"status", "999", "--coordinator", address(), "--token-file", token_file_}, "status-missing.log");
+  EXPECT_EQ(rc2, 5) << out2;
+}
+
+// What `mapfw eval --workers N` does: the eval command's maps and episodes as a
+// job through the embedded service, against eval::run_eval in this process.
+TEST_F(Service, EmbeddedEvalJobEqualsTheInProcessEval) {
+  mapfw::client::EvalJob job;
+  job.family = "mazes";
+  job.maps = mapfw::generate_family("mazes", 3, 7);
+  job.agents = {4, 12};
+  job.seeds = {0, 1, 2};
+  job.solvers = {mapfw::test::stepwise_solver()};
+  job.horizon = 96;
+  job.shard_size = 5;
+  mapfw::client::EmbeddedOptions o;
+  o.workers = 2;
+  o.worker_program = mapfw::test::mapfw_binary();
+  o.db_path = (dir_ / "embedded-eval.sqlite").string();
+  const auto result = mapfw::client::run_embedded(mapfw::client::make_eval_spec(job), o);
+  ASSERT_EQ(result.rows.size(), 18u);
+
+  mapfw::eval::EvalConfig config;
+  config.maps = job.maps;
+  config.agents = job.agents;
+  config.seeds = job.seeds;
+  config.sim.max_steps = job.horizon;
+  config.solver = job.solvers[0];
+  std::map<std::tuple<std::string, int, uint64_t>, std::string> expected, got;
+  for (const auto& r : mapfw::eval::run_eval(config))
+    expected[{r.map_name, r.agents, r.seed}] = std::to_string(r.metrics.csr) + " " + std::to_string(r.metrics.isr) + " " +
+                                               std::to_string(r.metrics.soc) + " " + std::to_string(r.metrics.makespan) +
+                                               " " + std::to_string(r.metrics.steps) + " " + mapfw::hash_hex(r.map_hash);
+  for (const auto& r : result.rows)
+    got[{r.map_name(), r.agents(), r.seed()}] = std::to_string(r.csr()) + " " + std::to_string(r.isr()) + " " +
+                                                std::to_string(r.soc()) + " " + std::to_string(r.makespan()) + " " +
+                                                std::to_string(r.steps()) + " " + r.map_hash();
+  EXPECT_EQ(got, expected);
+}
+
+TEST_F(Service, EmbeddedModeRunsWorkerProcessesAndMatchesInProcess) {
+  const auto spec = mapfw::test::generated_job("random", 3, {8, 16}, 4, {mapfw::test::stepwise_solver(), "greedy"}, 6);  // 48 episodes
+  mapfw::client::EmbeddedOptions o;
+  o.workers = 2;
+  o.worker_program = mapfw::test::mapfw_binary();
+  o.db_path = (dir_ / "embedded.sqlite").string();
+  const auto result = mapfw::client::run_embedded(spec, o);
+  EXPECT_EQ(result.status.state(), v1::DONE);
+  EXPECT_EQ(mapfw::test::outcomes(result.rows), mapfw::test::outcomes(mapfw::worker::run_eval_job(spec)));
+}
+
+}  // namespace

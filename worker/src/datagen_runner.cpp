@@ -1,0 +1,59 @@
+#include "mapfw/worker/datagen_runner.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "mapfw/proto/security.hpp"
+#if MAPFW_HAVE_DATASET
+#include "mapfw/tokens/dataset.hpp"
+#endif
+
+namespace mapfw::worker {
+
+#if MAPFW_HAVE_DATASET
+
+bool datagen_available() { return true; }
+
+DatagenOutput run_datagen_shard(const ShardWork& work, int64_t job_id, const std::string& scratch_dir) {
+  const v1::JobSpec& spec = *work.spec;
+  std::vector<tokens::DatasetTask> tasks;
+  for (int64_t e = work.first_episode; e < work.first_episode + work.episode_count; ++e) {
+    const auto key = service::episode_key(spec, e);
+    tasks.push_back({key.map, key.agents, key.seed});
+  }
+  const auto dir = std::filesystem::path(scratch_dir) / ("job-" + std::to_string(job_id) + "-shard-" +
+                                                        std::to_string(work.shard_index));
+  std::filesystem::remove_all(dir);  // a file left by an earlier, interrupted attempt is not reused
+  tokens::GenerateOptions options;
+  options.out_dir = dir.string();
+  options.threads = 1;
+  options.instances_per_shard = static_cast<int>(tasks.size());  // one file per service shard
+  options.horizon = spec.horizon();
+  if (spec.time_limit_s() > 0) options.expert.time_ms = spec.time_limit_s() * 1000.0;
+  const auto summary = tokens::generate_dataset(work.maps->maps, tasks, options);
+  if (summary.shard_paths.size() != 1)
+    throw std::runtime_error("dataset writer produced " + std::to_string(summary.shard_paths.size()) + " files, expected 1");
+  DatagenOutput out;
+  char name[64];
+  std::snprintf(name, sizeof(name), "job-%lld-shard-%05d.mapfw", static_cast<long long>(job_id), work.shard_index);
+  out.file_name = name;
+  out.bytes = service::read_file_bytes(summary.shard_paths.front());
+  out.rows = static_cast<int64_t>(summary.rows);
+  out.solved = static_cast<int64_t>(summary.solved);
+  std::filesystem::remove_all(dir);
+  return out;
+}
+
+#else
+
+bool datagen_available() { return false; }
+
+DatagenOutput run_datagen_shard(const ShardWork&, int64_t, const std::string&) {
+  throw std::runtime_error("this worker was built without the dataset pipeline (tokens + solvers layers); "
+                           "it cannot run datagen shards");
+}
+
+#endif
+
+}  // namespace mapfw::worker
