@@ -239,12 +239,15 @@ void Store::end_attempt(const v1::ShardRef& ref, const char* outcome, const std:
 }
 
 void Store::finish_job_if_done(int64_t job_id, int64_t now_ms) {
+  // Index lookups (state, job_id) only: this runs at every completion, and a
+  // job may have many thousands of shards.
   auto st = db_.prepare(
-      "SELECT SUM(state IN (?,?)), SUM(state=?) FROM shards WHERE job_id=?");
-  st.bind(1, kPending).bind(2, kLeased).bind(3, kFailed).bind(4, job_id);
+      "SELECT EXISTS(SELECT 1 FROM shards WHERE state=? AND job_id=?) OR "
+      "EXISTS(SELECT 1 FROM shards WHERE state=? AND job_id=?), EXISTS(SELECT 1 FROM shards WHERE state=? AND job_id=?)");
+  st.bind(1, kPending).bind(2, job_id).bind(3, kLeased).bind(4, job_id).bind(5, kFailed).bind(6, job_id);
   st.step();
-  if (st.int64(0) > 0) return;
-  const int state = st.int64(1) > 0 ? v1::FAILED : v1::DONE;
+  if (st.int64(0) != 0) return;
+  const int state = st.int64(1) != 0 ? v1::FAILED : v1::DONE;
   auto job = db_.prepare("UPDATE jobs SET state=?, finished_ms=? WHERE id=? AND state<>? AND state<>?");
   job.bind(1, state).bind(2, now_ms).bind(3, job_id).bind(4, static_cast<int>(v1::CANCELLED)).bind(5, state);
   job.run();

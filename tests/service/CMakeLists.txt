@@ -3,9 +3,11 @@
 if(NOT TARGET mapfw_client)
   return()
 endif()
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
 mapfw_add_test(NAME service_unit_test LABELS unit
   SOURCES storage_test.cpp job_spec_test.cpp results_table_test.cpp
-  LIBS mapfw_storage mapfw_client)
+  LIBS mapfw_storage mapfw_client nlohmann_json::nlohmann_json)
 mapfw_add_test(NAME service_rpc_test LABELS e2e
   SOURCES rpc_test.cpp
   LIBS mapfw_client mapfw_worker mapfw_server)
@@ -14,7 +16,6 @@ mapfw_add_test(NAME service_process_test LABELS e2e fault
   LIBS mapfw_client mapfw_worker nlohmann_json::nlohmann_json)
 # The process tests run the real binary.
 add_dependencies(service_process_test mapfw)
-find_package(yaml-cpp REQUIRED)
 mapfw_add_test(NAME service_deploy_test LABELS unit
   SOURCES deploy_test.cpp
   LIBS mapfw_client mapfw_worker yaml-cpp nlohmann_json::nlohmann_json)
