@@ -20,6 +20,7 @@ packages=(
   libosmium2-dev libprotozero-dev libbz2-dev libexpat1-dev zlib1g-dev libpng-dev libssl-dev  # osm
   libsqlite3-dev sqlite3 libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc openssl
   prometheus-cpp-dev                                        # service
+  chromium                                                  # report (headless render test)
 )
 missing=()
 for p in "${packages[@]}"; do
