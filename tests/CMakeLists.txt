@@ -10,6 +10,7 @@ function(mapfw_add_test)
   cmake_parse_arguments(T "" "NAME" "LABELS;SOURCES;LIBS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE GTest::gtest_main ${T_LIBS})
+  target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   target_compile_definitions(${T_NAME} PRIVATE
     MAPFW_SHARED_DIR="${MAPFW_SHARED_DIR}"
     MAPFW_BINARY_DIR="${PROJECT_BINARY_DIR}"

@@ -1,6 +1,8 @@
 // The `mapfw` binary's core commands, run as a user would.
 #include <gtest/gtest.h>
 
+#include "cli_runner.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,31 +14,14 @@
 #include "mapfw/core/map_io.hpp"
 #include "mapfw/core/scen_io.hpp"
 
+namespace mapfw {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int code;
-  std::string out;
-};
-
-CommandResult run(const std::string& args) {
-  const std::string cmd = std::string(MAPFW_BINARY_DIR) + "/app/mapfw " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("mapfw-cli-" + name + "-" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using test::CommandResult;
+CommandResult run(const std::string& args) { return test::run_mapfw(args); }
+fs::path temp_dir(const std::string& name) { return test::fresh_temp_dir("mapfw-cli-" + name); }
 
 TEST(Cli, HelpListsCommands) {
   const CommandResult r = run("--help");
@@ -89,3 +74,4 @@ TEST(Cli, EvalPrintsTableAndJson) {
 }
 
 }  // namespace
+}  // namespace mapfw
