@@ -61,7 +61,7 @@ const std::vector<Entry>& entries() {
                  }});
 #endif
 #if MAPFW_MODEL_AVAILABLE
-    // Listed for --list-solvers; make_solver also accepts any H and "+sample" (policy_spec.hpp).
+    // Listed for --list-solvers; make_solver also accepts any H, "+sample" and "+shield" (policy_spec.hpp).
     for (const char* n : {"mapfw-fast", "mapfw-slow2", "mapfw-think2"})
       e.push_back({{n, "MAPF-World (needs --model): " + std::string(n == std::string("mapfw-fast") ? "Fast, policy head only"
                                                               : n == std::string("mapfw-slow2") ? "Slow(2), world-predicted neighbour greedy bits"
@@ -70,6 +70,14 @@ const std::vector<Entry>& entries() {
                      if (o.model_path.empty()) throw std::invalid_argument(std::string("solver '") + n + "' needs --model FILE");
                      return std::unique_ptr<BatchPolicy>(model::make_model_batch_policy(n, engine_for(o)));
                    }});
+    // Not one of the paper's modes, so listed (and recorded) under its own name.
+    e.push_back({{"mapfw-fast+shield",
+                  "MAPF-World Fast behind a collision shield (needs --model): the action logits are the agents' "
+                  "preferences in one PIBT step, so no move is ever reverted"},
+                 [](const SolverOptions& o) {
+                   if (o.model_path.empty()) throw std::invalid_argument("solver 'mapfw-fast+shield' needs --model FILE");
+                   return std::unique_ptr<BatchPolicy>(model::make_model_batch_policy("mapfw-fast+shield", engine_for(o)));
+                 }});
 #endif
     return e;
   }();
@@ -129,7 +137,7 @@ std::unique_ptr<BatchPolicy> make_solver(const std::string& name, const SolverOp
   std::string known;
   for (const auto& e : entries()) known += (known.empty() ? "" : ", ") + e.info.name;
 #if MAPFW_MODEL_AVAILABLE
-  known += ", mapfw-fast, mapfw-slow<H>, mapfw-think<H> (+sample)";
+  known += ", mapfw-fast, mapfw-slow<H>, mapfw-think<H> (+sample, +shield)";
 #endif
   throw std::invalid_argument("unknown solver '" + name + "' (known: " + known + ")");
 }

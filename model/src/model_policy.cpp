@@ -9,6 +9,8 @@
 //   Thinking(H): cycle of H steps. Phase 0 acts on the real observation, phases
 //                1..H-1 on the observation the world head predicted the step
 //                before; the world head runs in phases 0..H-2.
+//   +shield:     the actions of any mode go through one PIBT step in which every
+//                agent tries its chosen action first, then the others by logit.
 #include "mapfw/model/policies.hpp"
 
 #include <algorithm>
@@ -68,6 +70,7 @@ void ModelPolicy::reset(std::span<const Simulator* const> sims, std::span<const 
     e.agents = sim.num_agents();
     e.start_t = sim.t();
     e.predicted.assign(static_cast<size_t>(e.agents) * kSeq, tokens::kTokPad);
+    if (spec_.shield) e.shield = std::make_unique<PibtStepper>(sim, seeds[i], /*swap=*/false);
     episodes_.push_back(std::move(e));
   }
 }
@@ -133,6 +136,7 @@ void ModelPolicy::act(std::span<const Simulator* const> sims, std::span<const in
     for (int i = 0; i < e.agents; ++i)
       actions[k][i] = static_cast<Action>(
           pick(std::span<const float>(logits).subspan((e.row + i) * kActions, kActions), rng));
+    if (e.shield) shield(e, *sims[slots[k]], std::span<const float>(logits).subspan(e.row * kActions, e.agents * kActions), actions[k]);
     if (e.world) {
       for (int i = 0; i < e.agents; ++i) {
         const std::span<const uint8_t> in{world_tokens_.data() + (e.row + i) * kSeq, kSeq};
@@ -148,6 +152,19 @@ void ModelPolicy::act(std::span<const Simulator* const> sims, std::span<const in
     }
     e.has_prediction = e.world;
   }
+}
+
+void ModelPolicy::shield(Episode& e, const Simulator& sim, std::span<const float> logits, std::vector<Action>& actions) {
+  // Preferences: the chosen action (argmax or sampled) first, the others in the
+  // order of their logits. Without conflicts PIBT takes every chosen action.
+  grow(shield_scores_, logits.size());
+  const std::span<float> scores = std::span<float>(shield_scores_).first(logits.size());
+  std::copy(logits.begin(), logits.end(), scores.begin());
+  for (int i = 0; i < e.agents; ++i) {
+    const std::span<float> s = scores.subspan(i * kActions, kActions);
+    s[actions[i]] = *std::max_element(s.begin(), s.end()) + 1.0f;
+  }
+  e.shield->act(sim, actions, scores);
 }
 
 std::span<const uint8_t> ModelPolicy::last_input(int slot, int agent) const {

@@ -14,6 +14,7 @@ std::string PolicySpec::solver_name() const {
     case Mode::Thinking: s += "think" + std::to_string(horizon); break;
   }
   if (sample) s += "+sample";
+  if (shield) s += "+shield";
   return s;
 }
 
@@ -21,7 +22,7 @@ PolicySpec PolicySpec::parse(std::string_view solver) {
   const std::string full(solver);
   auto fail = [&](const std::string& why) {
     throw std::invalid_argument("solver '" + full + "': " + why +
-                                " (expected fast, slow[:H], thinking[:H], optionally +sample)");
+                                " (expected fast, slow[:H], thinking[:H], optionally +sample, +shield)");
   };
   PolicySpec spec;
   std::string_view rest = solver;
@@ -33,6 +34,7 @@ PolicySpec PolicySpec::parse(std::string_view solver) {
     const std::string_view opt = opts.substr(0, next);
     if (opt == "sample") spec.sample = true;
     else if (opt == "argmax") spec.sample = false;
+    else if (opt == "shield") spec.shield = true;
     else fail("unknown option '+" + std::string(opt) + "'");
     opts = next == std::string_view::npos ? "" : opts.substr(next + 1);
   }

@@ -87,8 +87,14 @@ bool PibtStep::plan_agent(int i, const Config& from, Config& to) {
   int k_count = 0;
   for (const CellId* u = adj_.begin(v); u != adj_.end(v); ++u) cand[k_count++] = *u;
   cand[k_count++] = v;
-  for (int k = 0; k < k_count; ++k) {
-    key[k] = static_cast<float>(dist_.get(i, cand[k])) + static_cast<float>(rng_.uniform());
+  if (action_scores_ != nullptr) {
+    // Preferred first; the sort is stable, so equal scores keep the adjacency order.
+    const float* score = action_scores_ + static_cast<size_t>(i) * 5;
+    for (int k = 0; k < k_count; ++k) key[k] = -score[grid_.action_between(v, cand[k])];
+  } else {
+    for (int k = 0; k < k_count; ++k) {
+      key[k] = static_cast<float>(dist_.get(i, cand[k])) + static_cast<float>(rng_.uniform());
+    }
   }
   // Insertion sort by key: at most five items.
   for (int a = 1; a < k_count; ++a) {

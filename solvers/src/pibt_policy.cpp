@@ -3,48 +3,11 @@
 #include <algorithm>
 #include <optional>
 
-#include "mapfw/solvers/pibt.hpp"
-#include "mapfw/solvers/priorities.hpp"
+#include "mapfw/solvers/pibt_stepper.hpp"
 #include "mapfw/solvers/solvers.hpp"
 
 namespace mapfw {
 namespace {
-
-// The PIBT state of one episode; shared by both policies.
-class PibtStepper {
- public:
-  PibtStepper(const Simulator& sim, uint64_t seed, bool swap)
-      : goals_(sim.goals()),
-        dist_(sim.grid(), sim.instance()),
-        adjacency_(sim.grid()),
-        step_(sim.grid(), adjacency_, goals_, dist_, seed, swap),
-        priorities_(sim.grid(), sim.instance(), dist_) {}
-
-  void act(const Simulator& sim, std::vector<Action>& actions) {
-    const int n = sim.num_agents();
-    from_.assign(sim.positions().begin(), sim.positions().end());
-    for (int i = 0; i < n; ++i) {
-      if (!sim.active(i)) from_[i] = kNoCell;
-    }
-    priorities_.sorted_order(order_);
-    to_.assign(n, kNoCell);
-    actions.assign(n, kWait);
-    if (!step_.generate(from_, to_, order_)) return;  // all wait (cannot happen unconstrained)
-    for (int i = 0; i < n; ++i) {
-      if (from_[i] != kNoCell) actions[i] = static_cast<Action>(sim.grid().action_between(from_[i], to_[i]));
-    }
-    priorities_.advance(to_, goals_);
-  }
-
- private:
-  std::vector<CellId> goals_;  // a copy: the simulator may move during an episode
-  AgentDistances dist_;
-  Adjacency adjacency_;
-  PibtStep step_;
-  Priorities priorities_;
-  Config from_, to_;
-  std::vector<int> order_;
-};
 
 class PibtPolicy final : public Policy {
  public:

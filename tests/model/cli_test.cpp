@@ -42,6 +42,20 @@ TEST(ModelCli, InitInfoAndEvalWithEveryMode) {
   EXPECT_NE(r.out.find(hash), std::string::npos) << "the model hash is recorded with the episodes\n" << r.out;
 }
 
+TEST(ModelCli, ShieldedSolverIsRegisteredUnderItsOwnName) {
+  const fs::path d = temp_dir("shield");
+  const std::string file = (d / "tiny.mapfw").string();
+  ASSERT_EQ(run("model init --config tiny --seed 4 -o " + file).code, 0);
+  CommandResult r = run("eval --list-solvers");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("mapfw-fast+shield\t"), std::string::npos) << r.out;
+  r = run("eval --family random --count 2 --seed 1 --agents 16 --max-steps 16 --threads 1 --model " + file +
+          " --solver mapfw-fast+shield,slow:2+shield --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* name : {"\"mapfw-fast+shield\"", "\"mapfw-slow2+shield\""})
+    EXPECT_NE(r.out.find(name), std::string::npos) << name << "\n" << r.out;
+}
+
 TEST(ModelCli, BadWeightFilesAndMissingModelFailClearly) {
   const fs::path d = temp_dir("bad");
   const std::string file = (d / "tiny.mapfw").string();

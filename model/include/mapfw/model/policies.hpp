@@ -3,7 +3,9 @@
 // Fast, Slow(H) and Thinking(H) (policy_spec.hpp, docs/model.md). One
 // ModelPolicy acts for every agent of every episode it was reset with, in one
 // batched call of the network per step (two when some episodes need the world
-// head and others do not).
+// head and others do not). With the collision shield (+shield) the chosen
+// actions go through one PIBT step (solvers/pibt_stepper.hpp) as each agent's
+// preferences, so that the joint move is conflict-free.
 #include <memory>
 #include <span>
 #include <string>
@@ -13,6 +15,7 @@
 #include "mapfw/core/rng.hpp"
 #include "mapfw/model/network.hpp"
 #include "mapfw/model/policy_spec.hpp"
+#include "mapfw/solvers/pibt_stepper.hpp"
 #include "mapfw/tokens/encoder.hpp"
 
 namespace mapfw::model {
@@ -46,11 +49,16 @@ class ModelPolicy final : public BatchPolicy {
     bool real_input = true;
     std::vector<uint8_t> predicted;  // agents x 256: the last world prediction
     bool has_prediction = false;
+    // The shield's PIBT state (priorities carried between steps); on the heap
+    // because it refers to its own members and episodes move.
+    std::unique_ptr<PibtStepper> shield;
   };
 
   // Step t (since reset) of the mode's cycle; phase 0 acts on the real observation.
   int phase(int t) const;
   bool needs_world(int phase) const;
+  // Replaces `actions` by the PIBT step over the agents' preferences (logits: agents x 5).
+  void shield(Episode& e, const Simulator& sim, std::span<const float> logits, std::vector<Action>& actions);
 
   PolicySpec spec_;
   std::shared_ptr<Network> network_;
@@ -60,6 +68,7 @@ class ModelPolicy final : public BatchPolicy {
   // the others to the fast batch.
   std::vector<uint8_t> world_tokens_, fast_tokens_;
   std::vector<float> sre_, world_logits_, world_actions_, fast_actions_;
+  std::vector<float> shield_scores_;  // agents x 5 of the episode being shielded
 };
 
 // Adapts the batch policy to one episode at a time.

@@ -6,7 +6,11 @@
 //   mapfw-think<H>         Thinking(H): one step on the real observation, then H-1 steps
 //                          on the model's own predicted observations (cycle H)
 //   +sample                seeded sampling instead of argmax (actions and predictions)
-// Accepted spellings: "fast", "slow", "slow:3", "thinking:2", "think2", "mapfw-slow2+sample", "fast+argmax"
+//   +shield                collision shield, not one of the paper's modes: the action logits are
+//                          each agent's preferences in one PIBT step (the chosen action first),
+//                          so the joint move is conflict-free (docs/model.md)
+// Accepted spellings: "fast", "slow", "slow:3", "thinking:2", "think2", "mapfw-slow2+sample", "fast+argmax",
+// "fast+shield", "slow:2+sample+shield"
 #include <string>
 #include <string_view>
 
@@ -18,8 +22,9 @@ struct PolicySpec {
   Mode mode = Mode::Fast;
   int horizon = 2;      // H of Slow and Thinking (ignored by Fast)
   bool sample = false;  // seeded sampling; argmax otherwise
+  bool shield = false;  // PIBT collision shield over the action preferences
 
-  // The canonical name recorded with results, e.g. "mapfw-slow2+sample".
+  // The canonical name recorded with results, e.g. "mapfw-slow2+sample", "mapfw-fast+shield".
   std::string solver_name() const;
   // Throws std::invalid_argument naming the bad part of the name.
   static PolicySpec parse(std::string_view solver);

@@ -42,6 +42,12 @@ class PibtStep {
   bool generate(const Config& from, Config& to, const std::vector<int>& order);
   // With guidance, an agent on its guide path tries the path's next cell first.
   void set_guidance(const Guidance* guidance) { guidance_ = guidance; }
+  // With action scores (5 per agent in Action order, kWait..kRight; higher is
+  // preferred), every agent tries its moves in the order of its own scores
+  // instead of by distance to its goal: a learned policy's preferences become a
+  // conflict-free joint move (the collision shield). nullptr turns it off; the
+  // array must live until the next generate() that uses it.
+  void set_action_scores(const float* scores) { action_scores_ = scores; }
 
  private:
   static constexpr int32_t kNone = -1;
@@ -61,6 +67,7 @@ class PibtStep {
   Rng rng_;
   bool swap_;
   const Guidance* guidance_ = nullptr;
+  const float* action_scores_ = nullptr;
   std::vector<int32_t> occupied_now_, occupied_next_;
 };
 
