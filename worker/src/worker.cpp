@@ -205,7 +205,9 @@ struct Worker::Impl {
     service::prepare_call(context, options.token, std::chrono::minutes(10));
     auto reader = stub->FetchModel(&context, request);
     service::Sha256 hash;
-    const std::string tmp = path.string() + ".part";
+    // One partial file per process: workers on one machine share the cache, and
+    // two fetching the same model must not write into (or rename) each other's file.
+    const std::string tmp = path.string() + ".part." + std::to_string(::getpid());
     {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
       v1::ModelChunk chunk;
