@@ -1,23 +1,27 @@
-// A MAPF-World eval job through the service on loopback: the coordinator (the
-// embedded one `mapfw eval --workers N` uses) stores the uploaded weight file,
-// two real `mapfw work` processes fetch it by its sha256, run the episodes and
+// A MAPF-World eval job through the service on loopback, as users run it:
+// `mapfw serve`, two `mapfw work` processes with their own model caches, the
+// weight file uploaded to the coordinator and the job submitted with its
+// sha256; the workers fetch the model by that hash, run the episodes and
 // stream the rows back. The rows must equal `eval::run_eval` in this process
-// with the same weight file, episode for episode.
+// with the same weight file, episode for episode, for every mode.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
+#include <thread>
 #include <tuple>
 
-#include "cli_runner.hpp"
+#include "mapfw/client/client.hpp"
 #include "mapfw/client/embedded.hpp"
 #include "mapfw/core/generators.hpp"
 #include "mapfw/eval/runner.hpp"
 #include "mapfw/model/weights.hpp"
 #include "mapfw/proto/security.hpp"
+#include "service/process.hpp"
 
 namespace {
 
@@ -36,13 +40,25 @@ std::string file_bytes(const fs::path& p) {
 }
 
 TEST(ModelServiceEval, WorkersFetchTheModelByHashAndMatchTheInProcessEval) {
-  const fs::path dir = mapfw::test::fresh_temp_dir("mapfw-model-service");
-  // The workers inherit TMPDIR: their model cache starts empty, so the model is really fetched.
-  setenv("TMPDIR", dir.c_str(), 1);
+  const fs::path dir = mapfw::test::scratch_dir("model-service-eval");
+  const std::string token_file = mapfw::test::write_token(dir);
   const std::string model = (dir / "tiny.mapfw").string();
   mapfw::model::Weights weights = mapfw::model::random_weights(mapfw::model::ModelConfig::preset("tiny"), 21);
   mapfw::model::write_weights(model, weights);
   const std::string sha = mapfw::service::sha256_file(model);
+
+  mapfw::test::Process serve({mapfw::test::mapfw_binary(), "serve", "--db", (dir / "coordinator.sqlite").string(), "--port",
+                              "0", "--metrics-port", "0", "--token-file", token_file},
+                             (dir / "serve.log").string());
+  const auto port = serve.wait_for("listening on 127\\.0\\.0\\.1:([0-9]+)");
+  ASSERT_TRUE(port) << serve.output();
+  const std::string address = "127.0.0.1:" + *port;
+  std::vector<std::unique_ptr<mapfw::test::Process>> workers;
+  for (const char* name : {"w1", "w2"})
+    workers.push_back(std::make_unique<mapfw::test::Process>(
+        std::vector<std::string>{mapfw::test::mapfw_binary(), "work", "--coordinator", address, "--token-file", token_file,
+                                 "--name", name, "--cache-dir", (dir / name).string()},
+        (dir / (std::string(name) + ".log")).string()));
 
   mapfw::client::EvalJob job;
   job.family = "random";
@@ -51,25 +67,37 @@ TEST(ModelServiceEval, WorkersFetchTheModelByHashAndMatchTheInProcessEval) {
   job.seeds = {0, 1};
   job.solvers = {"mapfw-fast", "mapfw-slow2", "mapfw-think2+sample", "mapfw-fast+shield"};
   job.horizon = 12;
-  job.shard_size = 3;
-  mapfw::client::EmbeddedOptions options;
-  options.workers = 2;
-  options.worker_program = std::string(MAPFW_BINARY_DIR) + "/app/mapfw";
-  options.db_path = (dir / "service.sqlite").string();
-  options.model_path = model;
-  const auto result = mapfw::client::run_embedded(mapfw::client::make_eval_spec(job), options);
-  ASSERT_EQ(result.rows.size(), 16u);
+  job.shard_size = 2;
+  mapfw::v1::JobSpec spec = mapfw::client::make_eval_spec(job);
+  mapfw::client::Client client({address, "test-secret-token", {}, 15000});
+  EXPECT_EQ(client.upload_model(model).sha256(), sha);
+  for (auto& s : *spec.mutable_solvers()) s.set_model_hash(sha);
+  const int64_t id = client.submit(spec).job_id();
+  mapfw::v1::JobStatus status;
+  for (int waited = 0; waited < 300000; waited += 100) {  // bounded: a hung job fails the test, not CI
+    status = client.get(id);
+    if (mapfw::client::job_finished(status.state())) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_EQ(status.state(), mapfw::v1::DONE) << status.DebugString() << workers[0]->output() << workers[1]->output();
+  const auto rows = client.results(id);
+  ASSERT_EQ(rows.size(), 16u);
 
   std::map<Key, std::string> got, expected;
-  for (const auto& r : result.rows) {
+  for (const auto& r : rows) {
     EXPECT_EQ(r.model_hash(), sha) << r.solver();
     got[{r.solver(), r.map_name(), r.agents(), r.seed()}] =
         metrics_text(r.csr(), r.isr(), r.soc(), r.makespan(), r.steps());
   }
-  // What the workers fetched, kept under the hash it was checked against.
-  const fs::path cached = dir / "mapfw-worker-cache" / "models" / sha;
-  ASSERT_TRUE(fs::exists(cached)) << cached;
-  EXPECT_EQ(file_bytes(cached), file_bytes(model));
+  // What a worker fetched lies in its cache under the hash it was checked against.
+  int fetched = 0;
+  for (const char* name : {"w1", "w2"}) {
+    const fs::path cached = dir / name / "models" / sha;
+    if (!fs::exists(cached)) continue;
+    ++fetched;
+    EXPECT_EQ(file_bytes(cached), file_bytes(model)) << cached;
+  }
+  EXPECT_GE(fetched, 1);
 
   for (const std::string& solver : job.solvers) {
     mapfw::eval::EvalConfig config;
