@@ -40,9 +40,12 @@ cmake --build "$build_dir" -j"$(nproc)"
 
 case "$mode" in
   run)
-    # The main job: a small evaluation on generated maps, success-rate table at the end.
+    # The main job: a small evaluation on generated maps through the embedded service (a
+    # coordinator on loopback and 2 worker processes; results kept in build/main-job.sqlite),
+    # success-rate table at the end.
+    rm -f "$build_dir/main-job.sqlite" "$build_dir/main-job.sqlite-wal" "$build_dir/main-job.sqlite-shm"
     "$build_dir/app/mapfw" eval --family random --count 16 --seed 0 --agents 8,16,32 --max-steps 128 \
-      --solver greedy,pibt,lacam --time-limit-ms 200
+      --solver greedy,pibt,lacam --time-limit-ms 200 --workers 2 --db "$build_dir/main-job.sqlite"
     ;;
   test)
     ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" --timeout 900

@@ -1,7 +1,10 @@
 // mapfw eval: run step-wise solvers over a benchmark suite (built-in, our suite
 // file, or a published pogema-toolbox config) or over generated / given maps, in
 // the simulator; prints a success-rate table per family and can write every
-// episode as a JSON line for `mapfw report`.
+// episode as a JSON line for `mapfw report`. The same evaluation runs in this
+// process, through an embedded coordinator and N local worker processes
+// (--workers N), or on a running coordinator (--coordinator HOST:PORT); the
+// output is the same (eval_service.hpp).
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +13,7 @@
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
+#include "eval_service.hpp"
 #include "mapfw/eval/runner.hpp"
 #include "mapfw/eval/suite.hpp"
 
@@ -27,7 +31,9 @@ struct Options {
   int threads = 0;
   int time_limit_ms = 1000;
   bool finish = false, json = false, list = false, list_suites = false;
-  CLI::Option *agents_opt = nullptr, *seeds_opt = nullptr, *steps_opt = nullptr, *solver_opt = nullptr;
+  mapfw::app::EvalServiceOptions service;
+  CLI::Option *agents_opt = nullptr, *seeds_opt = nullptr, *steps_opt = nullptr, *solver_opt = nullptr,
+              *threads_opt = nullptr;
 };
 
 std::vector<std::string> split_commas(const std::string& list) {
@@ -131,35 +137,53 @@ void run(const Options& o) {
   apply_overrides(o, suite);
   const std::vector<std::string> solvers = choose_solvers(o, suite);
 
-  ev::EvalConfig base;
-  base.options.time_limit_ms = o.time_limit_ms;
-  base.options.model_path = o.model;
-  base.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::ofstream out;
   if (!o.out.empty()) {
     out.open(o.out, std::ios::trunc);
     if (!out) throw mapfw::app::CommandFailed("--out: cannot write '" + o.out + "'");
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  size_t episodes = 0;
-  for (const auto& fam : suite.families) {
+  // Every family's records in the in-process order, whichever way they ran.
+  auto report_family = [&](const ev::SuiteFamily& fam, const std::vector<ev::SuiteRecord>& records) {
     std::vector<ev::EpisodeRecord> family_records;
-    for (const auto& name : solvers) {
-      base.solver = name;
-      mapfw::app::ProgressLine progress(fam.name + " " + name);
-      auto records = ev::run_suite_family(suite, fam, base, [&](size_t done, size_t total) { progress.update(done, total); });
-      progress.finish();
-      for (const auto& r : records) {
-        if (out.is_open()) out << ev::suite_record_json(r) << "\n";
-        if (o.json) std::cout << ev::episode_json(r.episode) << "\n";
-        family_records.push_back(r.episode);
-      }
-      out.flush();
-      episodes += records.size();
+    for (const auto& r : records) {
+      if (out.is_open()) out << ev::suite_record_json(r) << "\n";
+      if (o.json) std::cout << ev::episode_json(r.episode) << "\n";
+      family_records.push_back(r.episode);
     }
+    out.flush();
     std::cout << "\n" << fam.name << ": " << fam.maps.size() << " map(s) x " << fam.seeds.size() << " seed(s), horizon "
               << fam.sim.max_steps << "\n"
               << ev::format_table(ev::aggregate(family_records));
+    return family_records.size();
+  };
+
+  const auto t0 = std::chrono::steady_clock::now();
+  size_t episodes = 0;
+  if (o.service.enabled()) {
+    mapfw::app::EvalServiceOptions service = o.service;
+    service.model = o.model;
+    service.time_limit_ms = o.time_limit_ms;
+    service.worker_threads = o.threads_opt->count() > 0 ? o.threads : 1;
+    const auto run = mapfw::app::run_eval_through_service(suite, solvers, service);
+    for (size_t f = 0; f < suite.families.size(); ++f) episodes += report_family(suite.families[f], run.families[f]);
+    if (!run.where.empty()) std::cout << "\nresults stored in " << run.where << "\n";
+    run.throw_if_failed();
+  } else {
+    ev::EvalConfig base;
+    base.options.time_limit_ms = o.time_limit_ms;
+    base.options.model_path = o.model;
+    base.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    for (const auto& fam : suite.families) {
+      std::vector<ev::SuiteRecord> family_records;
+      for (const auto& name : solvers) {
+        base.solver = name;
+        mapfw::app::ProgressLine progress(fam.name + " " + name);
+        auto records = ev::run_suite_family(suite, fam, base, [&](size_t done, size_t total) { progress.update(done, total); });
+        progress.finish();
+        family_records.insert(family_records.end(), records.begin(), records.end());
+      }
+      episodes += report_family(fam, family_records);
+    }
   }
   if (out.is_open() && !out) throw mapfw::app::CommandFailed("--out: writing '" + o.out + "' failed");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -185,7 +209,9 @@ const bool registered = mapfw::app::register_command({"eval", [](CLI::App& root)
   opts->solver_opt = cmd->add_option("--solver", opts->solvers, "solver name(s), comma separated (see --list-solvers)");
   cmd->add_option("--model", opts->model, "weight file for MAPF-World solvers");
   cmd->add_option("--time-limit-ms", opts->time_limit_ms, "planning budget for centralised solvers");
-  cmd->add_option("--threads", opts->threads, "worker threads (default: all cores)");
+  opts->threads_opt = cmd->add_option("--threads", opts->threads,
+                                      "threads (default: all cores; with --workers: shards each worker runs at once, default 1)");
+  mapfw::app::add_eval_service_options(cmd, opts->service);
   cmd->add_flag("--finish", opts->finish, "on_target=finish (agents leave at their goal)");
   cmd->add_flag("--json", opts->json, "also print one JSON line per episode");
   cmd->add_flag("--list-solvers", opts->list, "list the solver names and exit");

@@ -1,10 +1,14 @@
 // mapfw report: episode results -> a self-contained HTML report with SVG plots
 // (success rate, SoC, makespan against agents, per family, one line per solver
-// with 95% bands), a table, and the same numbers as CSV.
+// with 95% bands), a table, and the same numbers as CSV. The episodes come from
+// `mapfw eval --out` JSON-lines files or from a coordinator's results database
+// (`mapfw serve --db`, `mapfw eval --workers N --db`).
 #include <iostream>
+#include <optional>
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
+#include "mapfw/client/stored_results.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/report/html_report.hpp"
 
@@ -12,21 +16,27 @@ namespace {
 
 struct Options {
   std::vector<std::string> results;
-  std::string out, title = "mapfw results";
+  std::string db, out, title = "mapfw results";
+  int64_t job = 0;
 };
 
 void run(const Options& o) {
   namespace rp = mapfw::report;
   std::vector<rp::ResultRow> rows;
   std::string source;
-  for (const auto& path : o.results) {
-    try {
+  try {
+    for (const auto& path : o.results) {
       auto part = rp::read_results_jsonl(path);
       rows.insert(rows.end(), part.begin(), part.end());
-    } catch (const mapfw::InputError& e) {
-      throw mapfw::app::CommandFailed(e.what(), 2);
+      source += (source.empty() ? "" : ", ") + path;
     }
-    source += (source.empty() ? "" : ", ") + path;
+    if (!o.db.empty()) {
+      const std::optional<int64_t> job = o.job > 0 ? std::optional<int64_t>(o.job) : std::nullopt;
+      rows = mapfw::client::read_stored_results(o.db, job);
+      source = o.db + (job ? " (job " + std::to_string(*job) + ")" : "");
+    }
+  } catch (const mapfw::InputError& e) {
+    throw mapfw::app::CommandFailed(e.what(), 2);
   }
   if (rows.empty()) throw mapfw::app::CommandFailed("no episode rows in " + source, 2);
   rp::ReportOptions options;
@@ -49,10 +59,18 @@ void run(const Options& o) {
 const bool registered = mapfw::app::register_command({"report", [](CLI::App& root) {
   auto opts = std::make_shared<Options>();
   auto* cmd = root.add_subcommand("report", "Turn episode results into an HTML report with plots and CSV tables");
-  cmd->add_option("--results", opts->results, "JSON-lines file(s) written by `mapfw eval --out` (repeatable)")->required();
+  auto* results = cmd->add_option("--results", opts->results, "JSON-lines file(s) written by `mapfw eval --out` (repeatable)");
+  auto* db = cmd->add_option("--db", opts->db, "a coordinator's results database (mapfw serve --db, mapfw eval --workers N --db)")
+                 ->excludes(results);
+  cmd->add_option("--job", opts->job, "with --db: only this job (default: every eval job in the file)")
+      ->needs(db)
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--out", opts->out, "output folder (index.html, summary.csv, episodes.csv)")->required();
   cmd->add_option("--title", opts->title, "page title");
-  cmd->callback([opts] { run(*opts); });
+  cmd->callback([opts] {
+    if (opts->results.empty() && opts->db.empty()) throw CLI::RequiredError("--results or --db");
+    run(*opts);
+  });
 }, 35});
 
 }  // namespace

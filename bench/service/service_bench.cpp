@@ -145,7 +145,7 @@ void BM_EmbeddedEpisodes(benchmark::State& state) {
   for (auto _ : state) {
     o.db_path = (coordinator().dir / ("embedded-" + std::to_string(o.workers) + ".sqlite")).string();
     for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(o.db_path + suffix);
-    episodes += static_cast<int64_t>(mapfw::client::run_embedded(spec, o).rows.size());
+    episodes += static_cast<int64_t>(mapfw::client::run_embedded(spec, o).jobs.at(0).rows.size());
   }
   state.counters["episodes_per_s"] = benchmark::Counter(static_cast<double>(episodes), benchmark::Counter::kIsRate);
 }

@@ -118,7 +118,7 @@ v1::JobSpec make_eval_spec(const EvalJob& job) {
   return spec;
 }
 
-EmbeddedResult run_embedded(const v1::JobSpec& spec, const EmbeddedOptions& options) {
+EmbeddedResult run_embedded(const std::vector<v1::JobSpec>& specs, const EmbeddedOptions& options) {
   if (options.workers < 1) throw std::runtime_error("--workers must be at least 1");
   EmbeddedResult result;
   const auto tmp = std::filesystem::temp_directory_path();
@@ -148,21 +148,7 @@ EmbeddedResult run_embedded(const v1::JobSpec& spec, const EmbeddedOptions& opti
   so.solver_known = options.solver_known ? options.solver_known : [](const std::string& n) { return eval::solver_exists(n); };
   server::Server server(so);
   const std::string address = "127.0.0.1:" + std::to_string(server.port());
-
   Client client({address, token, {}, 15000});
-  v1::SubmitJobReply submitted;
-  try {
-    v1::JobSpec job = spec;
-    if (!options.model_path.empty()) {
-      const auto uploaded = client.upload_model(options.model_path);
-      for (auto& s : *job.mutable_solvers())
-        if (s.name().rfind("mapfw", 0) == 0) s.set_model_hash(uploaded.sha256());
-    }
-    submitted = client.submit(job);
-  } catch (const RpcError& e) {
-    throw std::runtime_error(e.what());
-  }
-  result.job_id = submitted.job_id();
 
   const std::string program = options.worker_program.empty() ? self_executable() : options.worker_program;
   WorkerProcesses workers;
@@ -171,18 +157,14 @@ EmbeddedResult run_embedded(const v1::JobSpec& spec, const EmbeddedOptions& opti
                    std::to_string(options.worker_threads), "--name", "embedded-" + std::to_string(i)},
                   options.quiet_workers);
 
-  std::string last;
-  while (true) {
-    result.status = client.get(result.job_id);
-    std::string key = result.status.SerializeAsString();
-    if (options.progress && key != last) options.progress(result.status);
-    last = std::move(key);
-    if (job_finished(result.status.state())) break;
-    if (workers.alive() == 0) throw std::runtime_error("every worker process exited before the job ended");
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
+  RunJobsOptions ro;
+  ro.model_path = options.model_path;
+  ro.progress = options.progress;
+  ro.check = [&] {
+    if (workers.alive() == 0) throw std::runtime_error("every worker process exited before the jobs ended");
+  };
+  result.jobs = run_jobs(client, specs, ro);  // an RpcError (a std::runtime_error) keeps its code for the caller
   workers.stop();
-  result.rows = client.results(result.job_id);
   server.shutdown();
   return result;
 }

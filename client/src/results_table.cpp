@@ -1,11 +1,12 @@
 #include "mapfw/client/results_table.hpp"
 
+#include <algorithm>
 #include <cstdio>
-#include <map>
 #include <sstream>
-#include <tuple>
 
 #include <nlohmann/json.hpp>
+
+#include "mapfw/client/episode_rows.hpp"
 
 namespace mapfw::client {
 namespace {
@@ -28,37 +29,21 @@ std::string csv_field(const std::string& s) {
 
 }  // namespace
 
-std::vector<ResultGroup> group_results(const std::vector<v1::EpisodeRow>& rows) {
-  struct Acc {
-    std::vector<double> csr, isr, soc, makespan;
-  };
-  std::map<std::tuple<std::string, std::string, int>, Acc> groups;
-  for (const auto& r : rows) {
-    Acc& a = groups[{r.family(), r.solver(), r.agents()}];
-    a.csr.push_back(r.csr());
-    a.isr.push_back(r.isr());
-    a.soc.push_back(static_cast<double>(r.soc()));
-    a.makespan.push_back(r.makespan());
-  }
-  std::vector<ResultGroup> out;
-  for (const auto& [key, a] : groups) {
-    ResultGroup g;
-    std::tie(g.family, g.solver, g.agents) = key;
-    g.episodes = static_cast<int>(a.csr.size());
-    g.csr = summarize(a.csr);
-    g.isr = summarize(a.isr);
-    g.soc = summarize(a.soc);
-    g.makespan = summarize(a.makespan);
-    out.push_back(g);
-  }
-  return out;
+std::vector<report::FamilySummary> group_results(const std::vector<v1::EpisodeRow>& rows) {
+  std::vector<report::ResultRow> episodes;
+  episodes.reserve(rows.size());
+  for (const auto& r : rows) episodes.push_back(to_result_row(r, "", 0));
+  auto families = report::summarize_results(episodes);
+  std::sort(families.begin(), families.end(), [](const auto& a, const auto& b) { return a.family < b.family; });
+  return families;
 }
 
-std::string format_table(const std::vector<ResultGroup>& groups) {
+std::string format_table(const std::vector<report::FamilySummary>& groups) {
   std::vector<std::vector<std::string>> cells = {{"family", "solver", "agents", "episodes", "CSR", "ISR", "SoC", "makespan"}};
-  for (const auto& g : groups)
-    cells.push_back({g.family, g.solver, std::to_string(g.agents), std::to_string(g.episodes), pm(g.csr, 3), pm(g.isr, 3),
-                     pm(g.soc, 1), pm(g.makespan, 1)});
+  for (const auto& f : groups)
+    for (const auto& g : f.rows)
+      cells.push_back({f.family, g.solver, std::to_string(g.agents), std::to_string(g.episodes), pm(g.csr, 3), pm(g.isr, 3),
+                       pm(g.soc, 1), pm(g.makespan, 1)});
   std::vector<size_t> width(cells[0].size(), 0);
   // Column widths in characters (the ± sign is one character, two bytes).
   auto length = [](const std::string& s) {
@@ -80,24 +65,16 @@ std::string format_table(const std::vector<ResultGroup>& groups) {
   return out.str();
 }
 
-std::string groups_csv(const std::vector<ResultGroup>& groups) {
-  std::ostringstream out;
-  out << "family,solver,agents,episodes,csr_mean,csr_ci95,isr_mean,isr_ci95,soc_mean,soc_ci95,makespan_mean,makespan_ci95\n";
-  for (const auto& g : groups)
-    out << csv_field(g.family) << ',' << csv_field(g.solver) << ',' << g.agents << ',' << g.episodes << ','
-        << fixed(g.csr.mean, 6) << ',' << fixed(g.csr.ci95, 6) << ',' << fixed(g.isr.mean, 6) << ','
-        << fixed(g.isr.ci95, 6) << ',' << fixed(g.soc.mean, 3) << ',' << fixed(g.soc.ci95, 3) << ','
-        << fixed(g.makespan.mean, 3) << ',' << fixed(g.makespan.ci95, 3) << '\n';
-  return out.str();
-}
+std::string groups_csv(const std::vector<report::FamilySummary>& groups) { return report::summary_csv(groups); }
 
-std::string groups_json(const std::vector<ResultGroup>& groups) {
+std::string groups_json(const std::vector<report::FamilySummary>& groups) {
   nlohmann::json out = nlohmann::json::array();
   auto summary = [](const Summary& s) { return nlohmann::json{{"mean", s.mean}, {"ci95", s.ci95}}; };
-  for (const auto& g : groups)
-    out.push_back({{"family", g.family}, {"solver", g.solver}, {"agents", g.agents}, {"episodes", g.episodes},
-                   {"csr", summary(g.csr)}, {"isr", summary(g.isr)}, {"soc", summary(g.soc)},
-                   {"makespan", summary(g.makespan)}});
+  for (const auto& f : groups)
+    for (const auto& g : f.rows)
+      out.push_back({{"family", f.family}, {"solver", g.solver}, {"agents", g.agents}, {"episodes", g.episodes},
+                     {"csr", summary(g.csr)}, {"isr", summary(g.isr)}, {"soc", summary(g.soc)},
+                     {"makespan", summary(g.makespan)}});
   return out.dump(2) + "\n";
 }
 

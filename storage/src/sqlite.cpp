@@ -13,12 +13,55 @@ namespace {
 
 }  // namespace
 
-Statement::Statement(sqlite3* db, std::string_view sql) : db_(db), stmt_(nullptr) {
-  if (sqlite3_prepare_v2(db, sql.data(), static_cast<int>(sql.size()), &stmt_, nullptr) != SQLITE_OK)
+Statement::Statement(sqlite3* db, std::string_view sql, StatementCache* cache)
+    : db_(db), stmt_(nullptr), cache_(cache) {
+  if (cache_) {
+    sql_ = std::string(sql);
+    stmt_ = cache_->take(sql_);
+    if (stmt_) return;
+  }
+  if (sqlite3_prepare_v3(db, sql.data(), static_cast<int>(sql.size()), cache_ ? SQLITE_PREPARE_PERSISTENT : 0, &stmt_,
+                         nullptr) != SQLITE_OK) {
+    sqlite3_finalize(stmt_);
+    stmt_ = nullptr;
     fail(db, "prepare '" + std::string(sql.substr(0, 80)) + "'");
+  }
 }
-Statement::~Statement() { sqlite3_finalize(stmt_); }
-Statement::Statement(Statement&& other) noexcept : db_(other.db_), stmt_(other.stmt_) { other.stmt_ = nullptr; }
+Statement::~Statement() {
+  if (!stmt_) return;
+  if (!cache_) {
+    sqlite3_finalize(stmt_);
+    return;
+  }
+  // Reset before it idles: a statement left mid-result would hold a read snapshot.
+  sqlite3_reset(stmt_);
+  sqlite3_clear_bindings(stmt_);
+  cache_->give_back(sql_, stmt_);
+}
+Statement::Statement(Statement&& other) noexcept
+    : db_(other.db_), stmt_(other.stmt_), cache_(other.cache_), sql_(std::move(other.sql_)) {
+  other.stmt_ = nullptr;
+}
+
+StatementCache::~StatementCache() { clear(); }
+void StatementCache::clear() {
+  std::lock_guard lock(mutex_);
+  for (auto& [sql, stmts] : idle_)
+    for (sqlite3_stmt* s : stmts) sqlite3_finalize(s);
+  idle_.clear();
+}
+sqlite3_stmt* StatementCache::take(const std::string& sql) {
+  std::lock_guard lock(mutex_);
+  const auto it = idle_.find(sql);
+  if (it == idle_.end() || it->second.empty()) return nullptr;
+  sqlite3_stmt* s = it->second.back();
+  it->second.pop_back();
+  return s;
+}
+void StatementCache::give_back(const std::string& sql, sqlite3_stmt* stmt) {
+  std::lock_guard lock(mutex_);
+  idle_[sql].push_back(stmt);
+}
 
 Statement& Statement::bind(int index, int64_t value) {
   if (sqlite3_bind_int64(stmt_, index, value) != SQLITE_OK) fail(db_, "bind");
@@ -83,7 +126,10 @@ Database::Database(const std::string& path) : path_(path) {
   exec("PRAGMA synchronous=NORMAL");
   exec("PRAGMA foreign_keys=ON");
 }
-Database::~Database() { sqlite3_close(db_); }
+Database::~Database() {
+  cache_.clear();  // a connection closes only once its statements are finalised
+  sqlite3_close(db_);
+}
 
 void Database::exec(std::string_view sql) {
   char* error = nullptr;

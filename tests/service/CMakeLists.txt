@@ -19,3 +19,7 @@ add_dependencies(service_process_test mapfw)
 mapfw_add_test(NAME service_deploy_test LABELS unit
   SOURCES deploy_test.cpp
   LIBS mapfw_client mapfw_worker yaml-cpp nlohmann_json::nlohmann_json)
+mapfw_add_test(NAME service_eval_test LABELS e2e
+  SOURCES eval_service_test.cpp
+  LIBS mapfw_client nlohmann_json::nlohmann_json)
+add_dependencies(service_eval_test mapfw)

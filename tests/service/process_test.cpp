@@ -238,7 +238,9 @@ TEST_F(Service, EmbeddedEvalJobEqualsTheInProcessEval) {
   o.workers = 2;
   o.worker_program = mapfw::test::mapfw_binary();
   o.db_path = (dir_ / "embedded-eval.sqlite").string();
-  const auto result = mapfw::client::run_embedded(mapfw::client::make_eval_spec(job), o);
+  const auto run = mapfw::client::run_embedded(mapfw::client::make_eval_spec(job), o);
+  ASSERT_EQ(run.jobs.size(), 1u);
+  const auto& result = run.jobs[0];
   ASSERT_EQ(result.rows.size(), 18u);
 
   mapfw::eval::EvalConfig config;
@@ -265,7 +267,9 @@ TEST_F(Service, EmbeddedModeRunsWorkerProcessesAndMatchesInProcess) {
   o.workers = 2;
   o.worker_program = mapfw::test::mapfw_binary();
   o.db_path = (dir_ / "embedded.sqlite").string();
-  const auto result = mapfw::client::run_embedded(spec, o);
+  const auto run = mapfw::client::run_embedded(spec, o);
+  ASSERT_EQ(run.jobs.size(), 1u);
+  const auto& result = run.jobs[0];
   EXPECT_EQ(result.status.state(), v1::DONE);
   EXPECT_EQ(mapfw::test::outcomes(result.rows), mapfw::test::outcomes(mapfw::worker::run_eval_job(spec)));
 }

@@ -3,7 +3,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mapfw/client/episode_rows.hpp"
 #include "mapfw/client/results_table.hpp"
+#include "mapfw/eval/runner.hpp"
 
 namespace {
 
@@ -25,12 +27,13 @@ std::vector<mapfw::v1::EpisodeRow> sample_rows() {
 
 TEST(ResultsTable, GroupsByFamilySolverAndAgents) {
   const auto groups = mapfw::client::group_results(sample_rows());
-  ASSERT_EQ(groups.size(), 4u);
+  ASSERT_EQ(groups.size(), 2u);
   EXPECT_EQ(groups[0].family, "mazes");
-  EXPECT_EQ(groups[2].family, "random");
-  EXPECT_EQ(groups[2].agents, 8);
-  EXPECT_EQ(groups[2].episodes, 2);
-  EXPECT_DOUBLE_EQ(groups[2].csr.mean, 0.5);
+  ASSERT_EQ(groups[1].family, "random");
+  ASSERT_EQ(groups[1].rows.size(), 2u);
+  EXPECT_EQ(groups[1].rows[0].agents, 8);
+  EXPECT_EQ(groups[1].rows[0].episodes, 2);
+  EXPECT_DOUBLE_EQ(groups[1].rows[0].csr.mean, 0.5);
   const std::string table = mapfw::client::format_table(groups);
   EXPECT_NE(table.find("0.500 ± "), std::string::npos);
 }
@@ -45,6 +48,44 @@ TEST(ResultsTable, CsvAndJsonCarryEveryRow) {
   EXPECT_EQ(json[5]["soc"], 50);
   const auto summary = nlohmann::json::parse(mapfw::client::groups_json(mapfw::client::group_results(rows)));
   EXPECT_EQ(summary.size(), 4u);
+  // The summary CSV is the report's: one line per family x solver x agents.
+  const std::string groups = mapfw::client::groups_csv(mapfw::client::group_results(rows));
+  EXPECT_EQ(groups.rfind("family,solver,agents,episodes,skipped,csr", 0), 0u) << groups;
+  EXPECT_EQ(std::count(groups.begin(), groups.end(), '\n'), 5);
+}
+
+// The service's table and the in-process eval's come from one aggregation:
+// the same rows give eval::aggregate's numbers.
+TEST(ResultsTable, GroupsEqualEvalAggregate) {
+  const auto rows = sample_rows();
+  std::vector<mapfw::eval::EpisodeRecord> random;
+  for (const auto& r : rows)
+    if (r.family() == "random") random.push_back(mapfw::client::to_episode_record(r, 64));
+  const auto expected = mapfw::eval::aggregate(random);
+  const auto groups = mapfw::client::group_results(rows);
+  ASSERT_EQ(groups[1].rows.size(), expected.size());
+  for (size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(groups[1].rows[i].agents, expected[i].agents);
+    EXPECT_DOUBLE_EQ(groups[1].rows[i].soc.mean, expected[i].soc.mean);
+    EXPECT_DOUBLE_EQ(groups[1].rows[i].csr.ci95, expected[i].csr.ci95);
+  }
+}
+
+TEST(ResultsTable, RowsBackInTheInProcessEvalOrder) {
+  mapfw::v1::JobSpec spec;
+  for (int a : {8, 16}) spec.add_agents(a);
+  for (int s : {0, 1}) spec.add_seeds(s);
+  spec.add_solvers()->set_name("pibt");
+  spec.add_solvers()->set_name("greedy");
+  // 2 maps x 2 agents x 2 seeds x 2 solvers = 16 episodes, given in protocol order.
+  std::vector<mapfw::v1::EpisodeRow> rows(16);
+  for (int i = 0; i < 16; ++i) rows[i].set_episode_index(i);
+  const auto ordered = mapfw::client::in_eval_order(spec, rows);
+  std::vector<int64_t> got;
+  for (const auto& r : ordered) got.push_back(r.episode_index());
+  // pibt: (agents 8: map0 s0,s1, map1 s0,s1), (agents 16: ...); then greedy.
+  const std::vector<int64_t> expected = {0, 2, 8, 10, 4, 6, 12, 14, 1, 3, 9, 11, 5, 7, 13, 15};
+  EXPECT_EQ(got, expected);
 }
 
 }  // namespace

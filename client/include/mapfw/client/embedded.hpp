@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "mapfw/client/job_runner.hpp"
 #include "mapfw/core/map_spec.hpp"
 #include "mapfw/v1/service.pb.h"
 
@@ -39,21 +40,24 @@ struct EmbeddedOptions {
   int heartbeat_ms = 2000;
   bool quiet_workers = true;    // workers' log lines are dropped
   std::string model_path;       // uploaded first; its hash goes to every mapfw-* solver
-  // Progress (called on every status change of the job).
-  std::function<void(const v1::JobStatus&)> progress;
+  // Progress (called on every status change of any job, with all their statuses).
+  std::function<void(const std::vector<v1::JobStatus>&)> progress;
   // Solver names the coordinator accepts (default: the eval layer's registry).
   std::function<bool(const std::string&)> solver_known;
 };
 
 struct EmbeddedResult {
-  int64_t job_id = 0;
   std::string db_path;
-  v1::JobStatus status;
-  std::vector<v1::EpisodeRow> rows;  // in episode order
+  std::vector<JobOutcome> jobs;  // one per spec, in order
 };
 
-// Throws std::runtime_error when the spec is refused (message names the field),
-// a worker cannot start, or every worker died before the job ended.
-EmbeddedResult run_embedded(const v1::JobSpec& spec, const EmbeddedOptions& options = {});
+// Runs every spec as one job (all submitted at once, so the workers share one
+// queue). Throws RpcError when a spec is refused (INVALID_ARGUMENT, the message
+// names the field), std::runtime_error when a worker cannot start or every
+// worker died before the jobs ended.
+EmbeddedResult run_embedded(const std::vector<v1::JobSpec>& specs, const EmbeddedOptions& options = {});
+inline EmbeddedResult run_embedded(const v1::JobSpec& spec, const EmbeddedOptions& options = {}) {
+  return run_embedded(std::vector<v1::JobSpec>{spec}, options);
+}
 
 }  // namespace mapfw::client

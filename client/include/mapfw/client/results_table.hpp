@@ -4,23 +4,19 @@
 #include <string>
 #include <vector>
 
-#include "mapfw/core/metrics.hpp"
+#include "mapfw/report/results.hpp"
 #include "mapfw/v1/service.pb.h"
 
 namespace mapfw::client {
 
-struct ResultGroup {
-  std::string family, solver;
-  int agents = 0;
-  int episodes = 0;
-  Summary csr, isr, soc, makespan;
-};
-
-// Sorted by family, solver, agents.
-std::vector<ResultGroup> group_results(const std::vector<v1::EpisodeRow>& rows);
-std::string format_table(const std::vector<ResultGroup>& groups);
-std::string groups_csv(const std::vector<ResultGroup>& groups);
-std::string groups_json(const std::vector<ResultGroup>& groups);
+// One summary per family, sorted by family; within a family the rows of
+// eval::aggregate (by solver, then agents). The grouping is the report
+// layer's summarize_results, the same as `mapfw eval` and `mapfw report` use.
+std::vector<report::FamilySummary> group_results(const std::vector<v1::EpisodeRow>& rows);
+std::string format_table(const std::vector<report::FamilySummary>& groups);
+// report::summary_csv (the report's summary.csv columns).
+std::string groups_csv(const std::vector<report::FamilySummary>& groups);
+std::string groups_json(const std::vector<report::FamilySummary>& groups);
 std::string rows_csv(const std::vector<v1::EpisodeRow>& rows);
 std::string rows_json(const std::vector<v1::EpisodeRow>& rows);
 

@@ -1,18 +1,28 @@
 #pragma once
 // A thin RAII layer over the SQLite C API: a connection, prepared statements
 // with typed binds, and IMMEDIATE transactions that roll back unless committed.
+// Statements are cached per connection: preparing the same SQL again reuses a
+// compiled statement (the coordinator runs the same few statements thousands
+// of times a second, and compiling them was a third of its time).
 #include <cstdint>
+#include <mutex>
 #include <string>
 #include <string_view>
+#include <unordered_map>
+#include <vector>
 
 struct sqlite3;
 struct sqlite3_stmt;
 
 namespace mapfw::storage {
 
+class StatementCache;
+
 class Statement {
  public:
-  Statement(sqlite3* db, std::string_view sql);
+  // Compiled from `sql`, or taken from `cache` when it holds one; a cached
+  // statement goes back (reset, bindings cleared) when this object ends.
+  Statement(sqlite3* db, std::string_view sql, StatementCache* cache = nullptr);
   ~Statement();
   Statement(Statement&& other) noexcept;
   Statement(const Statement&) = delete;
@@ -39,6 +49,22 @@ class Statement {
  private:
   sqlite3* db_;
   sqlite3_stmt* stmt_;
+  StatementCache* cache_;
+  std::string sql_;  // the cache key (only when cache_)
+};
+
+// Idle compiled statements by SQL text. Several may exist for one text when
+// uses nest; each is handed to one Statement at a time.
+class StatementCache {
+ public:
+  ~StatementCache();
+  void clear();  // finalises every idle statement
+  sqlite3_stmt* take(const std::string& sql);
+  void give_back(const std::string& sql, sqlite3_stmt* stmt);
+
+ private:
+  std::mutex mutex_;
+  std::unordered_map<std::string, std::vector<sqlite3_stmt*>> idle_;
 };
 
 class Database {
@@ -50,7 +76,7 @@ class Database {
   Database& operator=(const Database&) = delete;
 
   void exec(std::string_view sql);
-  Statement prepare(std::string_view sql) { return Statement(db_, sql); }
+  Statement prepare(std::string_view sql) { return Statement(db_, sql, &cache_); }
   int64_t last_insert_id() const;
   int changes() const;
   const std::string& path() const { return path_; }
@@ -59,6 +85,7 @@ class Database {
  private:
   sqlite3* db_ = nullptr;
   std::string path_;
+  StatementCache cache_;
 };
 
 // BEGIN IMMEDIATE ... COMMIT; the destructor rolls back an uncommitted transaction.

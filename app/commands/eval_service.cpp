@@ -1,0 +1,151 @@
+#include "eval_service.hpp"
+
+#include <unistd.h>
+
+#include <iostream>
+
+#include "cli_util.hpp"
+#include "mapfw/client/embedded.hpp"
+#include "mapfw/client/episode_rows.hpp"
+#include "mapfw/client/job_runner.hpp"
+#include "mapfw/proto/job_spec.hpp"
+#include "service_cli.hpp"
+
+namespace mapfw::app {
+namespace {
+
+std::vector<v1::JobSpec> family_specs(const eval::Suite& suite, const std::vector<std::string>& solvers,
+                                      const EvalServiceOptions& o) {
+  std::vector<v1::JobSpec> specs;
+  for (const auto& fam : suite.families) {
+    client::EvalJob job;
+    job.name = suite.name.empty() ? fam.name : suite.name;  // `mapfw report --db` shows it as the suite
+    job.family = fam.name;
+    job.maps = fam.maps;
+    job.agents = fam.agents;
+    job.seeds = fam.seeds;
+    job.solvers = solvers;
+    job.horizon = fam.sim.max_steps;
+    job.finish = fam.sim.on_target == OnTarget::Finish;
+    job.time_limit_ms = o.time_limit_ms;
+    job.shard_size = o.shard_size;
+    specs.push_back(client::make_eval_spec(job));
+  }
+  return specs;
+}
+
+// One line for all jobs: episodes done of all, shards, failures.
+class JobsProgress {
+ public:
+  void operator()(const std::vector<v1::JobStatus>& statuses) {
+    int64_t done = 0, total = 0;
+    int shards = 0, shards_done = 0, failed = 0;
+    double rate = 0;
+    for (const auto& s : statuses) {
+      done += s.episodes_done();
+      total += s.episodes_total();
+      shards += s.shards_total();
+      shards_done += s.shards_completed();
+      failed += s.shards_failed();
+      rate += s.episodes_per_second();
+    }
+    char extra[160];
+    std::snprintf(extra, sizeof extra, "shards %d/%d, %d failed, %.0f ep/s", shards_done, shards, failed, rate);
+    line_.update(static_cast<size_t>(done), static_cast<size_t>(total), extra);
+  }
+  void finish() { line_.finish(); }
+
+ private:
+  ProgressLine line_{"service"};
+};
+
+std::string job_range(const std::vector<client::JobOutcome>& jobs) {
+  if (jobs.empty()) return "no jobs";
+  if (jobs.size() == 1) return "job " + std::to_string(jobs.front().job_id);
+  return "jobs " + std::to_string(jobs.front().job_id) + "-" + std::to_string(jobs.back().job_id);
+}
+
+}  // namespace
+
+void add_eval_service_options(CLI::App* cmd, EvalServiceOptions& o) {
+  auto* workers = cmd->add_option("--workers", o.workers,
+                                  "run through an embedded coordinator and N local worker processes on loopback")
+                      ->check(CLI::PositiveNumber);
+  cmd->add_option("--db", o.db, "with --workers: keep the results database here (default: a temporary file)")
+      ->needs(workers);
+  auto* coordinator = cmd->add_option("--coordinator", o.coordinator, "submit to a running coordinator HOST:PORT and wait")
+                          ->excludes(workers);
+  cmd->add_option("--token-file", o.token_file, "with --coordinator: file holding the bearer token (else $MAPFW_TOKEN)")
+      ->needs(coordinator);
+  cmd->add_option("--tls-ca", o.tls_ca, "with --coordinator: speak TLS, verifying the coordinator with this CA")
+      ->needs(coordinator);
+  cmd->add_option("--shard-size", o.shard_size, "with --workers/--coordinator: episodes per shard")
+      ->check(CLI::PositiveNumber);
+}
+
+void EvalServiceRun::throw_if_failed() const {
+  if (failures.empty()) return;
+  std::string message;
+  for (const auto& f : failures) message += (message.empty() ? "" : "; ") + f;
+  throw CommandFailed(message, 7);
+}
+
+EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vector<std::string>& solvers,
+                                        const EvalServiceOptions& o) {
+  const auto specs = family_specs(suite, solvers, o);
+  JobsProgress progress;
+  std::vector<client::JobOutcome> jobs;
+  EvalServiceRun run;
+  service_cli::with_rpc_errors([&] {
+    if (o.workers > 0) {
+      client::EmbeddedOptions eo;
+      eo.workers = o.workers;
+      eo.worker_threads = o.worker_threads;
+      eo.db_path = o.db;
+      eo.model_path = o.model;
+      eo.progress = std::ref(progress);
+      std::cerr << "embedded coordinator with " << o.workers << " worker process(es)\n";
+      auto result = [&] {
+        try {
+          return client::run_embedded(specs, eo);
+        } catch (const client::RpcError&) {
+          throw;
+        } catch (const std::runtime_error& e) {
+          throw CommandFailed(e.what(), 1);
+        }
+      }();
+      jobs = std::move(result.jobs);
+      run.where = result.db_path + " (" + job_range(jobs) + ")";
+    } else {
+      service_cli::Connection connection;
+      connection.coordinator = o.coordinator;
+      connection.token_file = o.token_file;
+      connection.tls_ca = o.tls_ca;
+      auto client = service_cli::connect(connection);
+      client::RunJobsOptions ro;
+      ro.model_path = o.model;
+      ro.progress = std::ref(progress);
+      ro.poll_ms = 250;
+      jobs = client::run_jobs(client, specs, ro);
+      run.where = o.coordinator + " (" + job_range(jobs) + ")";
+    }
+  });
+  progress.finish();
+
+  for (size_t f = 0; f < jobs.size(); ++f) {
+    const auto& job = jobs[f];
+    if (job.status.state() != v1::DONE) {
+      std::string failure = "job " + std::to_string(job.job_id) + " (" + suite.families[f].name + ") ended " +
+                            service::job_state_name(job.status.state());
+      for (const auto& e : job.status.errors()) failure += ": " + e;
+      run.failures.push_back(failure);
+    }
+    const int horizon = suite.families[f].sim.max_steps;
+    auto& records = run.families.emplace_back();
+    for (const auto& row : client::in_eval_order(service::with_defaults(job.spec), job.rows))
+      records.push_back({suite.name, suite.families[f].name, client::to_episode_record(row, horizon)});
+  }
+  return run;
+}
+
+}  // namespace mapfw::app

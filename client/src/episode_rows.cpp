@@ -1,0 +1,43 @@
+#include "mapfw/client/episode_rows.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <tuple>
+
+namespace mapfw::client {
+
+eval::EpisodeRecord to_episode_record(const v1::EpisodeRow& row, int max_steps) {
+  eval::EpisodeRecord e;
+  e.solver = row.solver();
+  e.model_hash = row.model_hash();
+  e.map_name = row.map_name();
+  e.map_hash = row.map_hash().empty() ? 0 : std::strtoull(row.map_hash().c_str(), nullptr, 16);  // core's hash_hex
+  e.agents = row.agents();
+  e.seed = row.seed();
+  e.max_steps = max_steps;
+  e.metrics.csr = row.csr();
+  e.metrics.isr = row.isr();
+  e.metrics.soc = row.soc();
+  e.metrics.makespan = row.makespan();
+  e.metrics.steps = row.steps();
+  e.metrics.wall_ms = row.wall_ms();
+  return e;
+}
+
+report::ResultRow to_result_row(const v1::EpisodeRow& row, const std::string& suite, int max_steps) {
+  return {suite, row.family(), to_episode_record(row, max_steps)};
+}
+
+std::vector<v1::EpisodeRow> in_eval_order(const v1::JobSpec& spec, std::vector<v1::EpisodeRow> rows) {
+  // Inverse of the episode enumeration ((map*|A| + a)*|S| + s)*|V| + v (proto/job_spec.hpp).
+  const int64_t solvers = std::max(1, spec.solvers_size()), seeds = std::max(1, spec.seeds_size()),
+                agents = std::max(1, spec.agents_size());
+  auto key = [&](const v1::EpisodeRow& r) {
+    const int64_t i = r.episode_index();
+    return std::make_tuple(i % solvers, (i / solvers / seeds) % agents, i / solvers / seeds / agents, (i / solvers) % seeds);
+  };
+  std::stable_sort(rows.begin(), rows.end(), [&](const auto& a, const auto& b) { return key(a) < key(b); });
+  return rows;
+}
+
+}  // namespace mapfw::client

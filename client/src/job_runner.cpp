@@ -1,0 +1,41 @@
+#include "mapfw/client/job_runner.hpp"
+
+#include <chrono>
+#include <thread>
+
+namespace mapfw::client {
+
+std::vector<JobOutcome> run_jobs(Client& client, const std::vector<v1::JobSpec>& specs, const RunJobsOptions& options) {
+  std::string model_hash;
+  if (!options.model_path.empty()) model_hash = client.upload_model(options.model_path).sha256();
+  std::vector<JobOutcome> jobs(specs.size());
+  // Every job is submitted before any is waited for, so the workers see one queue.
+  for (size_t i = 0; i < specs.size(); ++i) {
+    jobs[i].spec = specs[i];
+    if (!model_hash.empty())
+      for (auto& s : *jobs[i].spec.mutable_solvers())
+        if (s.name().rfind("mapfw", 0) == 0) s.set_model_hash(model_hash);
+    jobs[i].job_id = client.submit(jobs[i].spec).job_id();
+  }
+  std::string last;
+  while (true) {
+    std::vector<v1::JobStatus> statuses;
+    std::string key;
+    bool all_finished = true;
+    for (auto& job : jobs) {
+      job.status = client.get(job.job_id);
+      all_finished = all_finished && job_finished(job.status.state());
+      key += job.status.SerializeAsString();
+      statuses.push_back(job.status);
+    }
+    if (options.progress && key != last) options.progress(statuses);
+    last = std::move(key);
+    if (all_finished) break;
+    if (options.check) options.check();
+    std::this_thread::sleep_for(std::chrono::milliseconds(options.poll_ms));
+  }
+  for (auto& job : jobs) job.rows = client.results(job.job_id);
+  return jobs;
+}
+
+}  // namespace mapfw::client

@@ -1,0 +1,187 @@
+// `mapfw eval` through the service, as users run it: the same evaluation
+// in-process, with --workers N (embedded coordinator + N `mapfw work`
+// processes) and with --coordinator (a running `mapfw serve` and workers)
+// prints the same tables and writes the same episodes (wall time aside), and
+// `mapfw report --db` on the results database equals `mapfw report --results`
+// on the in-process output.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "process.hpp"
+#include "service_test_util.hpp"
+
+namespace {
+
+using mapfw::test::Process;
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The episodes of an `--out` file, in file order, without wall time.
+std::vector<nlohmann::json> episodes_without_wall(const std::filesystem::path& path) {
+  std::vector<nlohmann::json> out;
+  std::istringstream in(read_text(path));
+  for (std::string line; std::getline(in, line);) {
+    auto j = nlohmann::json::parse(line);
+    j.erase("wall_ms");
+    out.push_back(j);
+  }
+  return out;
+}
+
+// The lines of the per-family tables `mapfw eval` prints (headers and rows).
+std::vector<std::string> table_lines(const std::string& output) {
+  std::vector<std::string> out;
+  std::istringstream in(output);
+  for (std::string line; std::getline(in, line);)
+    if (line.find("map(s) x") != std::string::npos || line.rfind("solver ", 0) == 0 || line.find("±") != std::string::npos)
+      out.push_back(line);
+  return out;
+}
+
+// A CSV with the named columns removed.
+std::string without_columns(const std::string& csv, const std::vector<std::string>& drop) {
+  std::istringstream in(csv);
+  std::string line, out;
+  std::vector<bool> keep;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream cs(line);
+    for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+    if (keep.empty())
+      for (const auto& c : cells) keep.push_back(std::find(drop.begin(), drop.end(), c) == drop.end());
+    for (size_t i = 0; i < cells.size(); ++i)
+      if (i >= keep.size() || keep[i]) out += cells[i] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+class EvalThroughService : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    unsetenv("MAPFW_TOKEN");
+    dir_ = mapfw::test::scratch_dir(std::string("eval-") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    // Two families: the service runs one job per family.
+    suite_ = (dir_ / "suite.yaml").string();
+    std::ofstream(suite_) << "suite: two-families\n"
+                             "horizon: 64\n"
+                             "families:\n"
+                             "  - name: random\n"
+                             "    maps: {generator: random, count: 3, seed: 5}\n"
+                             "    agents: [8, 16]\n"
+                             "    seeds: {from: 0, to: 2}\n"
+                             "  - name: mazes\n"
+                             "    maps: {generator: mazes, count: 2, seed: 1}\n"
+                             "    agents: [4, 12]\n"
+                             "    seeds: [0, 3]\n";
+    solvers_ = mapfw::test::stepwise_solver() + ",greedy";
+  }
+
+  std::pair<int, std::string> mapfw(std::vector<std::string> args, const std::string& log) {
+    args.insert(args.begin(), mapfw::test::mapfw_binary());
+    return mapfw::test::run_command(args, dir_ / log, 120000);
+  }
+
+  std::filesystem::path dir_;
+  std::string suite_, solvers_;
+};
+
+TEST_F(EvalThroughService, WorkersAndReportFromTheDatabaseEqualTheInProcessRun) {
+  const auto local = dir_ / "local.jsonl", served = dir_ / "served.jsonl", db = dir_ / "results.sqlite";
+  auto [rc1, out1] = mapfw({"eval", "--suite", suite_, "--solver", solvers_, "--threads", "2", "--out", local.string()},
+                           "local.log");
+  ASSERT_EQ(rc1, 0) << out1;
+  auto [rc2, out2] = mapfw({"eval", "--suite", suite_, "--solver", solvers_, "--workers", "2", "--shard-size", "5", "--db",
+                            db.string(), "--out", served.string()},
+                           "served.log");
+  ASSERT_EQ(rc2, 0) << out2;
+  EXPECT_NE(out2.find("embedded coordinator with 2 worker process(es)"), std::string::npos) << out2;
+  EXPECT_NE(out2.find("service 52/52"), std::string::npos) << out2;  // progress reached the end
+  EXPECT_NE(out2.find("jobs 1-2"), std::string::npos) << out2;
+
+  // (3 maps x 2 agents x 3 seeds + 2 x 2 x 2) x 2 solvers = 52 episodes, in the same order.
+  const auto expected = episodes_without_wall(local);
+  ASSERT_EQ(expected.size(), 52u);
+  EXPECT_EQ(episodes_without_wall(served), expected);
+  EXPECT_EQ(table_lines(out2), table_lines(out1));
+  EXPECT_EQ(table_lines(out1).size(), 2u * (2 + 4));  // per family: header, column names, 2 agents x 2 solvers
+
+  // The report from the database equals the report from the in-process file.
+  auto [rc3, out3] = mapfw({"report", "--results", local.string(), "--out", (dir_ / "report-local").string()}, "r1.log");
+  ASSERT_EQ(rc3, 0) << out3;
+  auto [rc4, out4] = mapfw({"report", "--db", db.string(), "--out", (dir_ / "report-db").string()}, "r2.log");
+  ASSERT_EQ(rc4, 0) << out4;
+  const std::vector<std::string> timing = {"wall_ms", "wall_ms_ci95"};
+  EXPECT_EQ(without_columns(read_text(dir_ / "report-db" / "summary.csv"), timing),
+            without_columns(read_text(dir_ / "report-local" / "summary.csv"), timing));
+  EXPECT_EQ(without_columns(read_text(dir_ / "report-db" / "episodes.csv"), timing),
+            without_columns(read_text(dir_ / "report-local" / "episodes.csv"), timing));
+  EXPECT_NE(read_text(dir_ / "report-db" / "index.html").find("<svg"), std::string::npos);
+
+  // One job of the file: the second family only.
+  auto [rc5, out5] = mapfw({"report", "--db", db.string(), "--job", "2", "--out", (dir_ / "report-job2").string()}, "r3.log");
+  ASSERT_EQ(rc5, 0) << out5;
+  EXPECT_NE(out5.find("16 episode(s), 1 family"), std::string::npos) << out5;
+  auto [rc6, out6] = mapfw({"report", "--db", db.string(), "--job", "9", "--out", (dir_ / "report-none").string()}, "r4.log");
+  EXPECT_EQ(rc6, 2) << out6;
+  EXPECT_NE(out6.find("no job 9"), std::string::npos) << out6;
+  auto [rc7, out7] = mapfw({"report", "--db", (dir_ / "missing.sqlite").string(), "--out", (dir_ / "x").string()}, "r5.log");
+  EXPECT_EQ(rc7, 2) << out7;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "missing.sqlite"));
+}
+
+TEST_F(EvalThroughService, CoordinatorModeEqualsTheInProcessRun) {
+  const std::string token_file = mapfw::test::write_token(dir_);
+  Process serve({mapfw::test::mapfw_binary(), "serve", "--db", (dir_ / "c.sqlite").string(), "--port", "0",
+                 "--metrics-port", "0", "--token-file", token_file},
+                (dir_ / "serve.log").string());
+  const auto port = serve.wait_for("listening on 127\\.0\\.0\\.1:([0-9]+)");
+  ASSERT_TRUE(port) << serve.output();
+  const std::string address = "127.0.0.1:" + *port;
+  Process w1({mapfw::test::mapfw_binary(), "work", "--coordinator", address, "--token-file", token_file, "--name", "a"},
+             (dir_ / "w1.log").string());
+  Process w2({mapfw::test::mapfw_binary(), "work", "--coordinator", address, "--token-file", token_file, "--name", "b"},
+             (dir_ / "w2.log").string());
+
+  const std::vector<std::string> job = {"eval", "--family", "random", "--count", "4", "--seed", "11", "--agents", "8,24",
+                                        "--seeds", "0-2", "--max-steps", "48", "--solver", solvers_};
+  auto local_args = job, remote_args = job;
+  local_args.insert(local_args.end(), {"--out", (dir_ / "local.jsonl").string()});
+  remote_args.insert(remote_args.end(),
+                     {"--coordinator", address, "--token-file", token_file, "--out", (dir_ / "remote.jsonl").string()});
+  auto [rc1, out1] = mapfw(local_args, "local.log");
+  ASSERT_EQ(rc1, 0) << out1;
+  auto [rc2, out2] = mapfw(remote_args, "remote.log");
+  ASSERT_EQ(rc2, 0) << out2 << serve.output();
+  const auto expected = episodes_without_wall(dir_ / "local.jsonl");
+  ASSERT_EQ(expected.size(), 48u);
+  EXPECT_EQ(episodes_without_wall(dir_ / "remote.jsonl"), expected);
+  EXPECT_EQ(table_lines(out2), table_lines(out1));
+
+  // Without the token the coordinator refuses: exit 4.
+  std::filesystem::create_directories(dir_ / "bad");
+  auto bad = job;
+  bad.insert(bad.end(), {"--coordinator", address, "--token-file", mapfw::test::write_token(dir_ / "bad", "wrong")});
+  auto [rc3, out3] = mapfw(bad, "bad-token.log");
+  EXPECT_EQ(rc3, 4) << out3;
+}
+
+TEST_F(EvalThroughService, RefusedJobExitsSixNamingTheField) {
+  // 500 agents do not fit 17-21 cell random maps: the coordinator refuses the spec.
+  auto [rc, out] = mapfw({"eval", "--family", "random", "--count", "2", "--agents", "8,500", "--solver", "greedy", "--workers",
+                          "1"},
+                         "refused.log");
+  EXPECT_EQ(rc, 6) << out;
+  EXPECT_NE(out.find("agents"), std::string::npos) << out;
+}
+
+}  // namespace
