@@ -53,6 +53,11 @@ Server::Server(ServerOptions options) {
   builder.SetMaxSendMessageSize(64 << 20);
   builder.RegisterService(&impl_->jobs);
   builder.RegisterService(&impl_->work);
+  // Keep enough polling threads for a fleet of workers: with gRPC's default of
+  // at most 2 idle pollers, every burst of concurrent calls created and tore
+  // down threads (a tenth of the coordinator's time under 16 workers).
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MIN_POLLERS, 2);
+  builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, 32);
   impl_->server = builder.BuildAndStart();
   if (!impl_->server || impl_->port == 0) throw std::runtime_error("cannot listen on " + o.address);
   if (!o.metrics_address.empty()) impl_->state.metrics.serve(o.metrics_address);

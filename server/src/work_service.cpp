@@ -27,6 +27,18 @@ const v1::JobSpec* WorkService::job_spec(int64_t job_id) {
   return slot.get();
 }
 
+bool WorkService::touch_worker_on_lease(int64_t worker_id, int64_t now_ms) {
+  {
+    std::lock_guard lock(touched_mutex_);
+    const auto it = touched_ms_.find(worker_id);
+    if (it != touched_ms_.end() && now_ms - it->second < state_.options.heartbeat_ms) return true;
+  }
+  if (!state_.store.touch_worker(worker_id, now_ms)) return false;
+  std::lock_guard lock(touched_mutex_);
+  touched_ms_[worker_id] = now_ms;
+  return true;
+}
+
 grpc::Status WorkService::Register(grpc::ServerContext* context, const v1::RegisterRequest* request,
                                    v1::RegisterReply* reply) {
   return handle(state_, context, "Register", [&]() -> grpc::Status {
@@ -49,7 +61,7 @@ grpc::Status WorkService::LeaseShard(grpc::ServerContext* context, const v1::Lea
                                      v1::LeaseReply* reply) {
   return handle(state_, context, "LeaseShard", [&]() -> grpc::Status {
     const int64_t now = State::now_ms();
-    if (!state_.store.touch_worker(request->worker_id(), now)) return unknown_worker(request->worker_id());
+    if (!touch_worker_on_lease(request->worker_id(), now)) return unknown_worker(request->worker_id());
     if (state_.stopping) {
       reply->set_retry_after_ms(kIdleRetryMs);
       return grpc::Status::OK;

@@ -21,10 +21,17 @@ class WorkService final : public v1::Work::Service {
  private:
   // Specs are immutable once stored, so they are cached per job.
   const v1::JobSpec* job_spec(int64_t job_id);
+  // touch_worker for LeaseShard, written to the store at most once per
+  // heartbeat interval per worker: a lease is not a heartbeat (Heartbeat
+  // always writes), and a fast worker leases hundreds of times a second.
+  // Workers are never deleted, so one seen by this process stays known.
+  bool touch_worker_on_lease(int64_t worker_id, int64_t now_ms);
 
   State& state_;
   std::mutex specs_mutex_;
   std::unordered_map<int64_t, std::unique_ptr<v1::JobSpec>> specs_;
+  std::mutex touched_mutex_;
+  std::unordered_map<int64_t, int64_t> touched_ms_;  // worker -> last time its heartbeat was written here
 };
 
 }  // namespace mapfw::server
