@@ -128,16 +128,18 @@ void BM_Heartbeat(benchmark::State& state) {
 BENCHMARK(BM_Heartbeat)->Threads(16)->UseRealTime()->MinTime(2.0);
 
 void BM_EmbeddedEpisodes(benchmark::State& state) {
-  // 8 maps x 3 agent counts x 20 seeds: 480 episodes in 24 shards.
+  // Episodes long enough (PIBT, 64-192 agents on the 33x46 warehouse, 10-30 ms
+  // each) that the workers' compute, not the round trips, sets the pace:
+  // 3 agent counts x 160 seeds = 480 episodes in 30 shards.
   v1::JobSpec spec;
   spec.set_kind(v1::EVAL);
-  spec.mutable_instances()->mutable_generated()->set_family("random");
-  spec.mutable_instances()->mutable_generated()->set_count(8);
-  for (int a : {16, 32, 48}) spec.add_agents(a);
-  for (int s = 0; s < 20; ++s) spec.add_seeds(s);
+  spec.mutable_instances()->mutable_generated()->set_family("warehouse");
+  spec.mutable_instances()->mutable_generated()->set_count(1);
+  for (int a : {64, 128, 192}) spec.add_agents(a);
+  for (int s = 0; s < 160; ++s) spec.add_seeds(s);
   // PIBT when the eval registry has it (solvers layer), else the greedy baseline.
   spec.add_solvers()->set_name(mapfw::eval::solver_exists("pibt") ? "pibt" : "greedy");
-  spec.set_shard_size(20);
+  spec.set_shard_size(16);
   mapfw::client::EmbeddedOptions o;
   o.workers = static_cast<int>(state.range(0));
   o.worker_program = std::string(MAPFW_BINARY_DIR) + "/app/mapfw";
@@ -149,7 +151,7 @@ void BM_EmbeddedEpisodes(benchmark::State& state) {
   }
   state.counters["episodes_per_s"] = benchmark::Counter(static_cast<double>(episodes), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_EmbeddedEpisodes)->Arg(1)->Arg(2)->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EmbeddedEpisodes)->Arg(1)->Arg(2)->Iterations(1)->Repetitions(3)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -149,6 +149,9 @@ EmbeddedResult run_embedded(const std::vector<v1::JobSpec>& specs, const Embedde
   server::Server server(so);
   const std::string address = "127.0.0.1:" + std::to_string(server.port());
   Client client({address, token, {}, 15000});
+  // Submitted before the workers start, so their first lease finds work (and a
+  // refused spec starts no process). An RpcError keeps its code for the caller.
+  result.jobs = submit_jobs(client, specs, options.model_path);
 
   const std::string program = options.worker_program.empty() ? self_executable() : options.worker_program;
   WorkerProcesses workers;
@@ -158,12 +161,12 @@ EmbeddedResult run_embedded(const std::vector<v1::JobSpec>& specs, const Embedde
                   options.quiet_workers);
 
   RunJobsOptions ro;
-  ro.model_path = options.model_path;
   ro.progress = options.progress;
+  ro.poll_ms = 50;  // the job's end is noticed within 50 ms
   ro.check = [&] {
     if (workers.alive() == 0) throw std::runtime_error("every worker process exited before the jobs ended");
   };
-  result.jobs = run_jobs(client, specs, ro);  // an RpcError (a std::runtime_error) keeps its code for the caller
+  wait_for_jobs(client, result.jobs, ro);
   workers.stop();
   server.shutdown();
   return result;

@@ -6,8 +6,14 @@
 namespace mapfw::client {
 
 std::vector<JobOutcome> run_jobs(Client& client, const std::vector<v1::JobSpec>& specs, const RunJobsOptions& options) {
+  auto jobs = submit_jobs(client, specs, options.model_path);
+  wait_for_jobs(client, jobs, options);
+  return jobs;
+}
+
+std::vector<JobOutcome> submit_jobs(Client& client, const std::vector<v1::JobSpec>& specs, const std::string& model_path) {
   std::string model_hash;
-  if (!options.model_path.empty()) model_hash = client.upload_model(options.model_path).sha256();
+  if (!model_path.empty()) model_hash = client.upload_model(model_path).sha256();
   std::vector<JobOutcome> jobs(specs.size());
   // Every job is submitted before any is waited for, so the workers see one queue.
   for (size_t i = 0; i < specs.size(); ++i) {
@@ -17,6 +23,10 @@ std::vector<JobOutcome> run_jobs(Client& client, const std::vector<v1::JobSpec>&
         if (s.name().rfind("mapfw", 0) == 0) s.set_model_hash(model_hash);
     jobs[i].job_id = client.submit(jobs[i].spec).job_id();
   }
+  return jobs;
+}
+
+void wait_for_jobs(Client& client, std::vector<JobOutcome>& jobs, const RunJobsOptions& options) {
   std::string last;
   while (true) {
     std::vector<v1::JobStatus> statuses;
@@ -35,7 +45,6 @@ std::vector<JobOutcome> run_jobs(Client& client, const std::vector<v1::JobSpec>&
     std::this_thread::sleep_for(std::chrono::milliseconds(options.poll_ms));
   }
   for (auto& job : jobs) job.rows = client.results(job.job_id);
-  return jobs;
 }
 
 }  // namespace mapfw::client

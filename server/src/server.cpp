@@ -1,5 +1,7 @@
 #include "mapfw/server/server.hpp"
 
+#include <absl/synchronization/mutex.h>
+
 #include <condition_variable>
 #include <stdexcept>
 #include <thread>
@@ -45,6 +47,10 @@ Server::Server(ServerOptions options) {
   if (options.token.empty()) throw std::runtime_error("the coordinator needs a token (--token-file or $MAPFW_TOKEN)");
   if (options.lease_ms <= 0 || options.heartbeat_ms <= 0 || options.heartbeat_ms >= options.lease_ms)
     throw std::runtime_error("need 0 < heartbeat interval < lease time");
+  // gRPC's locks are absl::Mutex; Debian's absl checks every lock order
+  // against a global graph (GraphCycles, a few per cent of a busy coordinator).
+  // Lock-order bugs are a development-time concern: switch it off.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   impl_ = std::make_unique<Impl>(std::move(options));
   auto& o = impl_->state.options;
   grpc::ServerBuilder builder;

@@ -30,4 +30,9 @@ struct RunJobsOptions {
 // Throws RpcError when a call fails (a refused spec: INVALID_ARGUMENT naming the field).
 std::vector<JobOutcome> run_jobs(Client& client, const std::vector<v1::JobSpec>& specs, const RunJobsOptions& options = {});
 
+// The two halves of run_jobs: submit every spec (uploading the model first),
+// then wait for all of them and fetch their rows.
+std::vector<JobOutcome> submit_jobs(Client& client, const std::vector<v1::JobSpec>& specs, const std::string& model_path);
+void wait_for_jobs(Client& client, std::vector<JobOutcome>& jobs, const RunJobsOptions& options);
+
 }  // namespace mapfw::client
