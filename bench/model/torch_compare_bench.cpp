@@ -1,16 +1,22 @@
 // The engine against the libtorch forward of the same weights (the trainer's
 // network, train/net.hpp), same observations, same thread count, same run:
-// agent decisions per second of the fast path, and that both give the same
-// logits. Built only where the trainer (libtorch) is part of the build.
+// agent decisions per second of the fast path and of the Slow(2) cycle (two
+// joint fast+world passes and one fast pass per three decisions), and that both
+// implementations give the same logits. Built only where the trainer (libtorch)
+// is part of the build (docs/model.md, "Performance").
 //   build/bench/model/model_torch_bench     # small, batch 256, both cores (MAPFW_BENCH_* as model_bench)
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
+
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
+#include <string>
 #include <thread>
 
 #include "mapfw/model/engine.hpp"
@@ -26,6 +32,12 @@ int env_int(const char* name, int fallback) {
   return v ? std::atoi(v) : fallback;
 }
 
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 struct Setup {
   model::ModelConfig config =
       model::ModelConfig::preset(std::getenv("MAPFW_BENCH_CONFIG") ? std::getenv("MAPFW_BENCH_CONFIG") : "small");
@@ -35,8 +47,10 @@ struct Setup {
   std::shared_ptr<model::Engine> engine;
   train::MapfWorldNet net{nullptr};
   std::vector<uint8_t> tokens;
-  torch::Tensor tokens_tensor;
-  std::vector<float> actions;
+  std::vector<float> sre, actions, world;
+  torch::Tensor tokens_tensor, sre_tensor;
+  double fast_diff = -1, world_diff = -1;  // largest |engine - libtorch| over the batch
+
   Setup() {
     weights = std::make_shared<const model::Weights>(model::random_weights(config, 1));
     engine = std::make_shared<model::Engine>(weights, model::EngineOptions{.threads = threads});
@@ -46,8 +60,24 @@ struct Setup {
     torch::set_num_threads(threads);
     tokens.resize(static_cast<size_t>(batch) * 256);
     for (size_t i = 0; i < tokens.size(); ++i) tokens[i] = static_cast<uint8_t>((i * 7919 + i / 256) % 67);
-    tokens_tensor = torch::from_blob(tokens.data(), {batch, 256}, torch::kUInt8).to(torch::kLong);
+    sre.resize(tokens.size() * 3);
+    for (size_t i = 0; i < sre.size(); ++i) sre[i] = static_cast<float>((i * 37) % 11) / 5.0f - 1.0f;
     actions.resize(static_cast<size_t>(batch) * 5);
+    world.resize(tokens.size() * config.vocab);
+    tokens_tensor = torch::from_blob(tokens.data(), {batch, 256}, torch::kUInt8).to(torch::kLong);
+    sre_tensor = torch::from_blob(sre.data(), {batch, 256, 3}, torch::kFloat32).clone();
+    check_agreement();
+  }
+
+  // Same weights, same observations: both implementations must give the same logits.
+  void check_agreement() {
+    torch::InferenceMode guard;
+    engine->hybrid(tokens, sre, actions, world);
+    const train::NetOutput out = net->forward_joint(tokens_tensor, sre_tensor);
+    const auto ours_fast = torch::from_blob(actions.data(), {batch, 5}, torch::kFloat32);
+    const auto ours_world = torch::from_blob(world.data(), {batch, 256, config.vocab}, torch::kFloat32);
+    fast_diff = (out.fast_logits - ours_fast).abs().max().item<double>();
+    world_diff = (out.world_logits - ours_world).abs().max().item<double>();
   }
 };
 
@@ -56,27 +86,52 @@ Setup& setup() {
   return s;
 }
 
-double engine_rate = 0, torch_rate = 0, max_diff = -1;
+void report(benchmark::State& state, double decisions, double cpu_seconds) {
+  state.counters["decisions/s"] = benchmark::Counter(decisions, benchmark::Counter::kIsRate);
+  state.counters["decisions/cpu-s"] = decisions / cpu_seconds;
+}
 
 void BM_EngineFast(benchmark::State& state) {
   Setup& s = setup();
   s.engine->fast(s.tokens, s.actions);
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) s.engine->fast(s.tokens, s.actions);
-  state.counters["decisions/s"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * s.batch, benchmark::Counter::kIsRate);
+  report(state, static_cast<double>(state.iterations()) * s.batch, process_cpu_seconds() - cpu0);
 }
 
 void BM_TorchFast(benchmark::State& state) {
   Setup& s = setup();
-  torch::NoGradGuard no_grad;
-  torch::Tensor logits = s.net->forward_fast(s.tokens_tensor);
-  // Same weights, same observations: the two implementations must agree.
-  s.engine->fast(s.tokens, s.actions);
-  const auto ours = torch::from_blob(s.actions.data(), {s.batch, 5}, torch::kFloat32);
-  max_diff = (logits - ours).abs().max().item<double>();
+  torch::InferenceMode guard;
+  benchmark::DoNotOptimize(s.net->forward_fast(s.tokens_tensor).data_ptr());
+  const double cpu0 = process_cpu_seconds();
   for (auto _ : state) benchmark::DoNotOptimize(s.net->forward_fast(s.tokens_tensor).data_ptr());
-  state.counters["decisions/s"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * s.batch, benchmark::Counter::kIsRate);
+  report(state, static_cast<double>(state.iterations()) * s.batch, process_cpu_seconds() - cpu0);
+}
+
+// Slow(2)'s cycle of three decisions: two joint fast+world passes, one fast pass.
+void BM_EngineSlow2Cycle(benchmark::State& state) {
+  Setup& s = setup();
+  const double cpu0 = process_cpu_seconds();
+  for (auto _ : state) {
+    s.engine->hybrid(s.tokens, s.sre, s.actions, s.world);
+    s.engine->hybrid(s.tokens, s.sre, s.actions, s.world);
+    s.engine->fast(s.tokens, s.actions);
+  }
+  report(state, 3.0 * static_cast<double>(state.iterations()) * s.batch, process_cpu_seconds() - cpu0);
+}
+
+void BM_TorchSlow2Cycle(benchmark::State& state) {
+  Setup& s = setup();
+  torch::InferenceMode guard;
+  const double cpu0 = process_cpu_seconds();
+  for (auto _ : state) {
+    for (int k = 0; k < 2; ++k) {
+      const train::NetOutput out = s.net->forward_joint(s.tokens_tensor, s.sre_tensor);
+      benchmark::DoNotOptimize(out.world_logits.data_ptr());
+    }
+    benchmark::DoNotOptimize(s.net->forward_fast(s.tokens_tensor).data_ptr());
+  }
+  report(state, 3.0 * static_cast<double>(state.iterations()) * s.batch, process_cpu_seconds() - cpu0);
 }
 
 class RatioReporter : public benchmark::ConsoleReporter {
@@ -84,24 +139,37 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& r : runs) {
-      const double rate = r.counters.at("decisions/s");
-      if (r.benchmark_name().rfind("BM_EngineFast", 0) == 0) engine_rate = rate;
-      if (r.benchmark_name().rfind("BM_TorchFast", 0) == 0) torch_rate = rate;
+      const std::string name = r.benchmark_name().substr(0, r.benchmark_name().find('/'));
+      wall_[name] = r.counters.at("decisions/s");
+      cpu_[name] = r.counters.at("decisions/cpu-s");
     }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
     const Setup& s = setup();
-    std::printf("\nconfig %s, batch %d, %d threads\n", s.config.describe().c_str(), s.batch, s.threads);
-    std::printf("engine fast path %.1f decisions/s, libtorch %.1f decisions/s -> %.2fx; max |logit difference| %.2e\n",
-                engine_rate, torch_rate, torch_rate > 0 ? engine_rate / torch_rate : 0.0, max_diff);
+    std::printf("\nconfig %s, batch %d, %d threads (libtorch %d intra-op threads)\n", s.config.describe().c_str(),
+                s.batch, s.threads, torch::get_num_threads());
+    std::printf("max |engine - libtorch| logits: fast %.2e, world %.2e\n", s.fast_diff, s.world_diff);
+    line("fast path", "BM_EngineFast", "BM_TorchFast");
+    line("Slow(2)  ", "BM_EngineSlow2Cycle", "BM_TorchSlow2Cycle");
   }
+
+ private:
+  void line(const char* what, const std::string& engine, const std::string& torch_name) {
+    auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+    std::printf("%s: engine %8.1f decisions/s, libtorch %8.1f decisions/s -> %.2fx   (per CPU second: %.1f vs %.1f -> %.2fx)\n",
+                what, wall_[engine], wall_[torch_name], ratio(wall_[engine], wall_[torch_name]), cpu_[engine],
+                cpu_[torch_name], ratio(cpu_[engine], cpu_[torch_name]));
+  }
+  std::map<std::string, double> wall_, cpu_;
 };
 
 }  // namespace
 
 BENCHMARK(BM_EngineFast)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_TorchFast)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_EngineSlow2Cycle)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_TorchSlow2Cycle)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
