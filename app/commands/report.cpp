@@ -68,7 +68,8 @@ const bool registered = mapfw::app::register_command({"report", [](CLI::App& roo
   cmd->add_option("--out", opts->out, "output folder (index.html, summary.csv, episodes.csv)")->required();
   cmd->add_option("--title", opts->title, "page title");
   cmd->callback([opts] {
-    if (opts->results.empty() && opts->db.empty()) throw CLI::RequiredError("--results or --db");
+    if (opts->results.empty() && opts->db.empty())
+      throw mapfw::app::CommandFailed("give the episodes: --results FILE.jsonl or --db FILE.sqlite", 2);
     run(*opts);
   });
 }, 35});

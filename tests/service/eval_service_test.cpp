@@ -137,6 +137,8 @@ TEST_F(EvalThroughService, WorkersAndReportFromTheDatabaseEqualTheInProcessRun) 
   auto [rc7, out7] = mapfw({"report", "--db", (dir_ / "missing.sqlite").string(), "--out", (dir_ / "x").string()}, "r5.log");
   EXPECT_EQ(rc7, 2) << out7;
   EXPECT_FALSE(std::filesystem::exists(dir_ / "missing.sqlite"));
+  auto [rc8, out8] = mapfw({"report", "--out", (dir_ / "y").string()}, "r6.log");  // neither --results nor --db
+  EXPECT_EQ(rc8, 2) << out8;
 }
 
 TEST_F(EvalThroughService, CoordinatorModeEqualsTheInProcessRun) {
@@ -173,6 +175,27 @@ TEST_F(EvalThroughService, CoordinatorModeEqualsTheInProcessRun) {
   bad.insert(bad.end(), {"--coordinator", address, "--token-file", mapfw::test::write_token(dir_ / "bad", "wrong")});
   auto [rc3, out3] = mapfw(bad, "bad-token.log");
   EXPECT_EQ(rc3, 4) << out3;
+}
+
+// A MAPF-World solver: the weight file is uploaded once, fetched by the worker
+// by its SHA-256, and the rows name the model as the in-process run does.
+TEST_F(EvalThroughService, ModelSolverThroughWorkersEqualsTheInProcessRun) {
+  const std::string model = (dir_ / "tiny.mfw").string();
+  auto [rc0, out0] = mapfw({"model", "init", "--config", "tiny", "--seed", "3", "-o", model}, "model.log");
+  ASSERT_EQ(rc0, 0) << out0;
+  const std::vector<std::string> job = {"eval", "--family", "random", "--count", "2", "--agents", "4", "--seeds", "0-1",
+                                        "--max-steps", "12", "--solver", "mapfw-fast", "--model", model};
+  auto local_args = job, served_args = job;
+  local_args.insert(local_args.end(), {"--out", (dir_ / "local.jsonl").string()});
+  served_args.insert(served_args.end(), {"--workers", "1", "--out", (dir_ / "served.jsonl").string()});
+  auto [rc1, out1] = mapfw(local_args, "local.log");
+  ASSERT_EQ(rc1, 0) << out1;
+  auto [rc2, out2] = mapfw(served_args, "served.log");
+  ASSERT_EQ(rc2, 0) << out2;
+  const auto expected = episodes_without_wall(dir_ / "local.jsonl");
+  ASSERT_EQ(expected.size(), 4u);
+  EXPECT_FALSE(expected[0]["model_hash"].get<std::string>().empty());
+  EXPECT_EQ(episodes_without_wall(dir_ / "served.jsonl"), expected);
 }
 
 TEST_F(EvalThroughService, RefusedJobExitsSixNamingTheField) {
