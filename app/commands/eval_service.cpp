@@ -8,6 +8,7 @@
 #include "mapfw/client/embedded.hpp"
 #include "mapfw/client/episode_rows.hpp"
 #include "mapfw/client/job_runner.hpp"
+#include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/proto/job_spec.hpp"
 #include "service_cli.hpp"
 
@@ -132,6 +133,8 @@ EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vec
   });
   progress.finish();
 
+  eval::SolverOptions model_options;
+  model_options.model_path = o.model;
   for (size_t f = 0; f < jobs.size(); ++f) {
     const auto& job = jobs[f];
     if (job.status.state() != v1::DONE) {
@@ -142,8 +145,13 @@ EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vec
     }
     const int horizon = suite.families[f].sim.max_steps;
     auto& records = run.families.emplace_back();
-    for (const auto& row : client::in_eval_order(service::with_defaults(job.spec), job.rows))
-      records.push_back({suite.name, suite.families[f].name, client::to_episode_record(row, horizon)});
+    for (const auto& row : client::in_eval_order(service::with_defaults(job.spec), job.rows)) {
+      auto record = client::to_episode_record(row, horizon);
+      // Service rows name a model by the SHA-256 that distributed it; the
+      // in-process eval names it by the weight file's own content hash.
+      if (!record.model_hash.empty()) record.model_hash = eval::solver_model_hash(record.solver, model_options);
+      records.push_back({suite.name, suite.families[f].name, std::move(record)});
+    }
   }
   return run;
 }

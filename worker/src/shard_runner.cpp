@@ -69,10 +69,7 @@ std::vector<v1::EpisodeRow> run_eval_shard(const ShardWork& work, const ModelLoc
         r.set_episode_index(episodes[k]);
         r.set_shard_index(work.shard_index);
         r.set_solver(rec.solver);
-        // The model's identity as the eval layer records it (the weight file's
-        // content hash, as in-process `mapfw eval` and `mapfw model info` show it);
-        // the spec's SHA-256 only names the file for distribution.
-        r.set_model_hash(rec.model_hash);
+        r.set_model_hash(solver.model_hash());
         r.set_family(work.maps->family);
         r.set_map_name(rec.map_name);
         r.set_map_hash(hash_hex(rec.map_hash));
