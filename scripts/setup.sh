@@ -19,7 +19,7 @@ packages=(
   libtorch-dev libopenblas0-pthread                         # train (libtorch CPU)
   libosmium2-dev libprotozero-dev libbz2-dev libexpat1-dev zlib1g-dev libpng-dev libssl-dev  # osm
   libsqlite3-dev sqlite3 libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc openssl
-  prometheus-cpp-dev                                        # service
+  prometheus-cpp-dev libabsl-dev                            # service (absl: the coordinator tunes gRPC's mutexes)
   chromium                                                  # report (headless render test)
 )
 missing=()

@@ -106,15 +106,14 @@ EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vec
       eo.model_path = o.model;
       eo.progress = std::ref(progress);
       std::cerr << "embedded coordinator with " << o.workers << " worker process(es)\n";
-      auto result = [&] {
-        try {
-          return client::run_embedded(specs, eo);
-        } catch (const client::RpcError&) {
-          throw;
-        } catch (const std::runtime_error& e) {
-          throw CommandFailed(e.what(), 1);
-        }
-      }();
+      client::EmbeddedResult result;
+      try {
+        result = client::run_embedded(specs, eo);
+      } catch (const client::RpcError&) {
+        throw;  // refused spec, token: mapped to exit codes by with_rpc_errors
+      } catch (const std::runtime_error& e) {
+        throw CommandFailed(e.what(), 1);  // a worker could not start or every worker died
+      }
       jobs = std::move(result.jobs);
       run.where = result.db_path + " (" + job_range(jobs) + ")";
     } else {

@@ -4,10 +4,12 @@
 //  - BM_Heartbeat: the cheapest authenticated RPC that writes (one UPDATE);
 //  - BM_EmbeddedEpisodes/N: episodes per second of a real job through the
 //    coordinator and N `mapfw work` processes (N=1 is the scaling baseline).
-// Run: build/bench/service/service_bench --benchmark_counters_tabular=true
+// Run: build/bench/service/service_bench --benchmark_counters_tabular=true (ratios printed at the end)
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
 
@@ -153,6 +155,42 @@ void BM_EmbeddedEpisodes(benchmark::State& state) {
 }
 BENCHMARK(BM_EmbeddedEpisodes)->Arg(1)->Arg(2)->Iterations(1)->Repetitions(3)->UseRealTime()->Unit(benchmark::kMillisecond);
 
+// After the table: each figure as a ratio to its baseline from this run
+// (the median of the repetitions where there are several).
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& r : runs) {
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
+      for (const char* counter : {"round_trips_per_s", "episodes_per_s"})
+        if (auto it = r.counters.find(counter); it != r.counters.end())
+          rates_[r.run_name.function_name + (r.run_name.args.empty() ? "" : "/" + r.run_name.args)] = it->second;
+    }
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    auto rate = [&](const std::string& name) { return rates_.count(name) ? rates_.at(name) : 0.0; };
+    auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+    const double lease = rate("BM_LeaseComplete"), heartbeat = rate("BM_Heartbeat");
+    const double one = rate("BM_EmbeddedEpisodes/1"), two = rate("BM_EmbeddedEpisodes/2");
+    if (lease > 0)
+      std::printf("\nlease+complete, 16 simulated workers: %.0f round trips/s (goal >= 2000); Heartbeat %.0f/s; ratio %.3f\n",
+                  lease, heartbeat, ratio(lease, heartbeat));
+    if (one > 0)
+      std::printf("embedded episodes/s (median of 3): 1 worker %.1f, 2 workers %.1f; ratio %.2f\n", one, two, ratio(two, one));
+  }
+
+ private:
+  std::map<std::string, double> rates_;
+};
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}

@@ -105,6 +105,14 @@ TEST_F(Service, ThreeWorkerProcessesMatchTheInProcessEvaluation) {
   auto server = serve(5000);
   std::vector<std::unique_ptr<Process>> workers;
   for (int i = 0; i < 3; ++i) workers.push_back(work("w" + std::to_string(i)));
+  // All three registered before the job exists (on a loaded machine one worker
+  // could otherwise finish the whole job before the others have started).
+  bool all_registered = false;
+  for (int waited = 0; waited < 30000 && !all_registered; waited += 50) {
+    all_registered = mapfw::test::http_get(metrics_port_).find("mapfw_workers_live 3") != std::string::npos;
+    if (!all_registered) std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_TRUE(all_registered) << workers[0]->output() << workers[1]->output() << workers[2]->output();
   // 8 maps x 3 agent counts x 9 seeds = 216 episodes in 22 shards.
   auto [rc, out] = cli({"submit", "--coordinator", address(), "--token-file", token_file_, "--family", "random", "--count",
                         "8", "--agents", "8,16,24", "--seeds", "0-8", "--horizon", "64", "--solver", mapfw::test::stepwise_solver(),
