@@ -38,6 +38,36 @@ TEST(DistanceTable, LazyQueriesMatchFullBfs) {
   for (CellId v = grid->size() - 1; v >= 0; --v) EXPECT_EQ(table.get(v), ref[v]) << v;
 }
 
+// Both storage widths and the frontier compaction (queues far past 1024 cells),
+// against the plain BFS on every cell, queried in an order that resumes the BFS often.
+TEST(DistanceTable, NarrowAndWideStorageMatchFullBfs) {
+  const Grid narrow_grid = generate_random_map({}, 3).grid;  // few free cells: 16-bit entries
+  // A one-wide serpentine: free rows joined by one gap per wall row, at alternating ends.
+  const int rows = 331, cols = 400;
+  std::vector<uint8_t> free(rows * cols, 1);
+  for (int r = 1; r < rows; r += 2)
+    for (int c = 0; c < cols; ++c) free[r * cols + c] = c == ((r / 2) % 2 == 0 ? cols - 1 : 0);
+  const Grid wide_grid(rows, cols, free);
+  ASSERT_GE(wide_grid.free_count(), 0xFFFF);  // distances may not fit 16 bits
+  for (const Grid* g : {&narrow_grid, &wide_grid}) {
+    auto grid = std::make_shared<const Grid>(*g);
+    CellId goal = 0;
+    while (!grid->is_free(goal)) ++goal;
+    DistanceTable table(grid, goal);
+    EXPECT_EQ(table.bytes_per_cell(), g == &narrow_grid ? 2 : 4);
+    const auto ref = full_bfs(*grid, goal);
+    int longest = 0;
+    for (CellId k = 0; k < grid->size(); ++k) {
+      const CellId v = static_cast<CellId>((static_cast<int64_t>(k) * 7919) % grid->size());
+      ASSERT_EQ(table.get(v), ref[v]) << v;
+      if (ref[v] != kUnreachable) longest = std::max(longest, ref[v]);
+    }
+    if (g == &wide_grid) {
+      EXPECT_GT(longest, 0xFFFF);  // the serpentine is longer than 16 bits
+    }
+  }
+}
+
 TEST(DistanceTable, UnreachableAndObstacles) {
   const Grid g = test::grid_of({"..#..", "..#.."});
   DistanceTable t(std::make_shared<const Grid>(g), g.id(0, 0));
