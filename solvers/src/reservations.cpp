@@ -54,7 +54,7 @@ Path SpaceTimeAstar::plan(int agent, CellId start, CellId goal, const AgentDista
     const Entry e = open_.top();
     open_.pop();
     const Node n = nodes_[e.node];
-    if (!closed_.insert(key(n.t, n.v)).second) continue;
+    if (!closed_.insert(key(n.t, n.v))) continue;
     if (n.v == goal && n.t >= earliest) {
       Path path(n.t + 1);
       for (int k = e.node; k >= 0; k = nodes_[k].parent) path[nodes_[k].t] = nodes_[k].v;
@@ -65,7 +65,7 @@ Path SpaceTimeAstar::plan(int agent, CellId start, CellId goal, const AgentDista
     auto consider = [&](CellId u) {
       if (dist.get(agent, u) == kUnreachable) return;
       const int f = bound(nt, u);
-      if (f > max_arrival || !res.move_allowed(n.t, n.v, u) || closed_.count(key(nt, u))) return;
+      if (f > max_arrival || !res.move_allowed(n.t, n.v, u) || closed_.contains(key(nt, u))) return;
       nodes_.push_back({u, nt, e.node});
       open_.push({f, nt, static_cast<int>(nodes_.size()) - 1});
     };

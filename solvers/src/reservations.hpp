@@ -4,11 +4,11 @@
 // agent's goal, where the agent then stays forever ("parked").
 #include <cstdint>
 #include <queue>
-#include <unordered_set>
 #include <vector>
 
 #include "mapfw/solvers/agent_distances.hpp"
 #include "mapfw/solvers/pibt.hpp"
+#include "state_set.hpp"
 
 namespace mapfw::lns {
 
@@ -69,7 +69,7 @@ class SpaceTimeAstar {
   int cells_;
   std::vector<Node> nodes_;
   std::priority_queue<Entry> open_;
-  std::unordered_set<uint64_t> closed_;
+  StateSet closed_;
 };
 
 }  // namespace mapfw::lns
