@@ -1,6 +1,10 @@
 // mapfw work: a worker. Leases shards from the coordinator, runs them, streams
 // the results back; SIGTERM gives the current leases back and exits 0.
+#include <sys/prctl.h>
+#include <unistd.h>
+
 #include <chrono>
+#include <csignal>
 #include <ctime>
 #include <iostream>
 #include <memory>
@@ -15,6 +19,7 @@ namespace {
 struct Options {
   mapfw::app::service_cli::Connection connection;
   int threads = 1, pause_ms = 0;
+  int parent_pid = 0;
   std::string name, cache_dir;
   bool quiet = false;
 };
@@ -51,6 +56,13 @@ void run(const Options& o) {
     holder->stop_requested = true;
     if (holder->worker) holder->worker->stop();
   });
+  if (o.parent_pid > 0) {
+    // Embedded mode: a coordinator that dies (even by SIGKILL) must not leave
+    // its workers retrying forever. The kernel sends SIGTERM when the parent
+    // goes; one that is gone already is noticed here.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != o.parent_pid) kill(getpid(), SIGTERM);
+  }
   auto worker = std::make_shared<mapfw::worker::Worker>(wo);
   {
     std::lock_guard lock(holder->mutex);
@@ -77,6 +89,8 @@ const bool registered = mapfw::app::register_command({"work", [](CLI::App& root)
   cmd->add_option("--cache-dir", o->cache_dir, "where fetched models are kept");
   cmd->add_option("--pause-ms", o->pause_ms, "sleep after each episode (emulates a slow solver for demos and fault drills)");
   cmd->add_flag("--quiet", o->quiet, "no log lines");
+  cmd->add_option("--parent-pid", o->parent_pid, "stop (giving leases back) when this parent process exits (embedded mode)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([o] { run(*o); });
 }, 61});
 

@@ -157,7 +157,8 @@ EmbeddedResult run_embedded(const std::vector<v1::JobSpec>& specs, const Embedde
   WorkerProcesses workers;
   for (int i = 0; i < options.workers; ++i)
     workers.spawn({program, "work", "--coordinator", address, "--token-file", token_file, "--threads",
-                   std::to_string(options.worker_threads), "--name", "embedded-" + std::to_string(i)},
+                   std::to_string(options.worker_threads), "--name", "embedded-" + std::to_string(i), "--parent-pid",
+                   std::to_string(getpid())},
                   options.quiet_workers);
 
   RunJobsOptions ro;

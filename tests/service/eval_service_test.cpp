@@ -8,8 +8,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <signal.h>
+
+#include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "process.hpp"
 #include "service_test_util.hpp"
@@ -196,6 +200,48 @@ TEST_F(EvalThroughService, ModelSolverThroughWorkersEqualsTheInProcessRun) {
   ASSERT_EQ(expected.size(), 4u);
   EXPECT_FALSE(expected[0]["model_hash"].get<std::string>().empty());
   EXPECT_EQ(episodes_without_wall(dir_ / "served.jsonl"), expected);
+}
+
+// Pids of the `mapfw work` processes an embedded `mapfw eval` (pid `parent`)
+// started: their token file is named after it. Zombies count as gone.
+std::vector<pid_t> embedded_workers_of(pid_t parent) {
+  std::vector<pid_t> out;
+  const std::string tag = "mapfw-embedded-" + std::to_string(parent) + "-";
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmdline = read_text(entry.path() / "cmdline"), stat = read_text(entry.path() / "stat");
+    const size_t paren = stat.rfind(')');
+    if (paren == std::string::npos || paren + 2 >= stat.size() || stat[paren + 2] == 'Z') continue;
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (cmdline.find(" work ") != std::string::npos && cmdline.find(tag) != std::string::npos)
+      out.push_back(static_cast<pid_t>(std::stoi(name)));
+  }
+  return out;
+}
+
+TEST_F(EvalThroughService, WorkersStopWhenTheEmbeddedCoordinatorIsKilled) {
+  // A job long enough to be killed in the middle (about 12,000 PIBT episodes).
+  Process eval({mapfw::test::mapfw_binary(), "eval", "--family", "random", "--count", "8", "--agents", "8,16,32",
+                "--seeds", "0-499", "--solver", "pibt", "--workers", "2"},
+               (dir_ / "killed-eval.log").string());
+  const pid_t parent = eval.pid();
+  std::vector<pid_t> workers;
+  for (int waited = 0; waited < 30000 && workers.size() < 2; waited += 50) {
+    workers = embedded_workers_of(parent);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_EQ(workers.size(), 2u) << eval.output();
+  // Killed once the workers are at work (a worker that cannot register exits anyway).
+  ASSERT_TRUE(eval.wait_for("service [1-9][0-9]*/12000", 60000)) << eval.output();
+  eval.kill_now();  // SIGKILL: no destructor stops the workers
+  bool gone = false;
+  for (int waited = 0; waited < 30000 && !gone; waited += 50) {
+    gone = embedded_workers_of(parent).empty();
+    if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_TRUE(gone) << "the workers outlived their coordinator";
+  for (pid_t p : embedded_workers_of(parent)) kill(p, SIGKILL);  // never leave them behind
 }
 
 TEST_F(EvalThroughService, RefusedJobExitsSixNamingTheField) {
