@@ -6,6 +6,7 @@
 //    coordinator and N `mapfw work` processes (N=1 is the scaling baseline).
 // Run: build/bench/service/service_bench --benchmark_counters_tabular=true (ratios printed at the end)
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -60,6 +61,31 @@ Coordinator& coordinator() {
   return c;
 }
 
+// CPU seconds of this whole process (coordinator and simulated workers alike).
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// Thread 0 measures the process CPU time around the timed loop and reports
+// round trips per CPU second: unlike the wall-clock rate, it does not depend on
+// how much of the machine other work leaves to this process.
+class CpuRate {
+ public:
+  explicit CpuRate(const benchmark::State& state) : leader_(state.thread_index() == 0), start_(process_cpu_seconds()) {}
+  void report(benchmark::State& state) const {
+    if (!leader_) return;
+    const double cpu = process_cpu_seconds() - start_;
+    const double total = static_cast<double>(state.iterations()) * state.threads();
+    state.counters["round_trips_per_cpu_s"] = cpu > 0 ? total / cpu : 0.0;
+  }
+
+ private:
+  bool leader_;
+  double start_;
+};
+
 struct SimWorker {
   std::unique_ptr<v1::Work::Stub> stub;
   int64_t id = 0;
@@ -80,6 +106,7 @@ void BM_LeaseComplete(benchmark::State& state) {
   static std::once_flag once;
   std::call_once(once, [&] { c.add_job(60000); });
   SimWorker w(c.address);
+  const CpuRate cpu(state);
   for (auto _ : state) {
     v1::LeaseReply lease;
     {
@@ -112,11 +139,13 @@ void BM_LeaseComplete(benchmark::State& state) {
     if (!writer->Finish().ok() || !reply.accepted()) state.SkipWithError("completion refused");
   }
   state.counters["round_trips_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  cpu.report(state);
 }
 BENCHMARK(BM_LeaseComplete)->Threads(16)->UseRealTime()->MinTime(2.0);
 
 void BM_Heartbeat(benchmark::State& state) {
   SimWorker w(coordinator().address);
+  const CpuRate cpu(state);
   for (auto _ : state) {
     grpc::ClientContext ctx;
     mapfw::service::prepare_call(ctx, kToken, std::chrono::seconds(10));
@@ -126,6 +155,7 @@ void BM_Heartbeat(benchmark::State& state) {
     w.stub->Heartbeat(&ctx, req, &reply);
   }
   state.counters["round_trips_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  cpu.report(state);
 }
 BENCHMARK(BM_Heartbeat)->Threads(16)->UseRealTime()->MinTime(2.0);
 
@@ -163,9 +193,10 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& r : runs) {
       if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
+      const std::string name = r.run_name.function_name + (r.run_name.args.empty() ? "" : "/" + r.run_name.args);
       for (const char* counter : {"round_trips_per_s", "episodes_per_s"})
-        if (auto it = r.counters.find(counter); it != r.counters.end())
-          rates_[r.run_name.function_name + (r.run_name.args.empty() ? "" : "/" + r.run_name.args)] = it->second;
+        if (auto it = r.counters.find(counter); it != r.counters.end()) rates_[name] = it->second;
+      if (auto it = r.counters.find("round_trips_per_cpu_s"); it != r.counters.end()) cpu_rates_[name] = it->second;
     }
   }
   void Finalize() override {
@@ -177,12 +208,16 @@ class RatioReporter : public benchmark::ConsoleReporter {
     if (lease > 0)
       std::printf("\nlease+complete, 16 simulated workers: %.0f round trips/s (goal >= 2000); Heartbeat %.0f/s; ratio %.3f\n",
                   lease, heartbeat, ratio(lease, heartbeat));
+    if (cpu_rates_.count("BM_LeaseComplete") && cpu_rates_.count("BM_Heartbeat"))
+      std::printf("per CPU second of the process (coordinator + simulated workers): lease+complete %.0f, Heartbeat %.0f; ratio %.3f\n",
+                  cpu_rates_.at("BM_LeaseComplete"), cpu_rates_.at("BM_Heartbeat"),
+                  ratio(cpu_rates_.at("BM_LeaseComplete"), cpu_rates_.at("BM_Heartbeat")));
     if (one > 0)
       std::printf("embedded episodes/s (median of 3): 1 worker %.1f, 2 workers %.1f; ratio %.2f\n", one, two, ratio(two, one));
   }
 
  private:
-  std::map<std::string, double> rates_;
+  std::map<std::string, double> rates_, cpu_rates_;
 };
 
 }  // namespace
