@@ -156,6 +156,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 
  private:
   void line(const char* what, const std::string& engine, const std::string& torch_name) {
+    if (!wall_.count(engine) || !wall_.count(torch_name)) return;  // filtered out (--benchmark_filter)
     auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
     std::printf("%s: engine %8.1f decisions/s, libtorch %8.1f decisions/s -> %.2fx   (per CPU second: %.1f vs %.1f -> %.2fx)\n",
                 what, wall_[engine], wall_[torch_name], ratio(wall_[engine], wall_[torch_name]), cpu_[engine],
