@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
+#include <cstdlib>
 
 namespace mapfw::lacam {
 
@@ -11,6 +13,8 @@ void SharedIncumbent::offer(const Solution& plan, long objective_value, double e
   std::lock_guard lock(mutex_);
   if (first_ms_ < 0) first_ms_ = elapsed_ms;
   if (value_ >= 0 && objective_value >= value_) return;
+  static const bool trace = std::getenv("MAPFW_SOLVER_DEBUG") != nullptr;
+  if (trace) std::fprintf(stderr, "incumbent %ld at %.0f ms from %s\n", objective_value, elapsed_ms, from_search ? "search" : "lns");
   plan_ = plan;
   value_ = objective_value;
   from_search_ = from_search;

@@ -19,7 +19,7 @@ Refiner::Refiner(const Grid& grid, const Instance& inst, const AgentDistances& d
       rng_(seed),
       n_(inst.size()),
       res_(grid.size()),
-      astar_(adjacency, grid.size()),
+      planner_(adjacency, grid.size()),
       in_set_(inst.size(), 0) {
   lower_bounds_.resize(n_);
   for (int i = 0; i < n_; ++i) lower_bounds_[i] = dist.get(i, inst.starts[i]);
@@ -122,7 +122,7 @@ bool Refiner::step() {
     const int max_arrival = objective_ == Objective::SumOfCosts
                                 ? static_cast<int>(std::min<long>(budget, Reservations::kNever - 1))
                                 : res_.horizon() + static_cast<int>(paths_[a].size()) + 64;
-    fresh[s] = astar_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, kMaxExpansions);
+    fresh[s] = planner_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, kMaxExpansions);
     if (fresh[s].empty()) {
       ok = false;
       break;

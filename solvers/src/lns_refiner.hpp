@@ -1,7 +1,7 @@
 #pragma once
 // Large-neighbourhood search on a complete plan (MAPF-LNS, Li et al. IJCAI-21;
 // lacam3's iterative refinement): remove the paths of a few agents, replan them
-// one by one with space-time A* around everybody else, keep the new paths when
+// one by one with SIPP around everybody else (reservations.hpp), keep the new paths when
 // the objective does not get worse. Neighbourhoods: uniformly random agents, or
 // one much-delayed agent with the agents met along its path; chosen adaptively.
 #include <vector>
@@ -36,7 +36,7 @@ class Refiner {
   Rng rng_;
   int n_;
   Reservations res_;
-  SpaceTimeAstar astar_;
+  SafeIntervalPlanner planner_;
   std::vector<Path> paths_;
   std::vector<long> costs_;
   std::vector<int> lower_bounds_;

@@ -7,20 +7,25 @@ namespace mapfw::lns {
 void Reservations::grow(int horizon) {
   if (horizon <= horizon_) return;
   const int target = std::max(horizon, horizon_ + horizon_ / 4 + 8);
-  occ_.resize(static_cast<size_t>(target) * cells_, -1);
+  std::vector<int32_t> wider(static_cast<size_t>(target) * cells_, -1);
+  for (size_t v = 0; v < static_cast<size_t>(cells_); ++v) {
+    std::copy_n(occ_.begin() + static_cast<std::ptrdiff_t>(v * horizon_), horizon_,
+                wider.begin() + static_cast<std::ptrdiff_t>(v * target));
+  }
+  occ_.swap(wider);
   horizon_ = target;
 }
 
 void Reservations::add(int agent, const Path& path) {
   grow(static_cast<int>(path.size()));
-  for (size_t t = 0; t < path.size(); ++t) occ_[t * cells_ + path[t]] = agent;
+  for (size_t t = 0; t < path.size(); ++t) occ_[static_cast<size_t>(path[t]) * horizon_ + t] = agent;
   parked_since_[path.back()] = static_cast<int>(path.size()) - 1;
   parked_agent_[path.back()] = agent;
 }
 
 void Reservations::remove(int agent, const Path& path) {
   for (size_t t = 0; t < path.size(); ++t) {
-    int32_t& slot = occ_[t * cells_ + path[t]];
+    int32_t& slot = occ_[static_cast<size_t>(path[t]) * horizon_ + t];
     if (slot == agent) slot = -1;
   }
   if (parked_agent_[path.back()] == agent) {
@@ -31,48 +36,97 @@ void Reservations::remove(int agent, const Path& path) {
 
 int Reservations::free_forever_from(CellId v) const {
   if (parked_agent_[v] >= 0) return kNever;
+  const int32_t* row = occ_.data() + static_cast<size_t>(v) * horizon_;
   for (int t = horizon_ - 1; t >= 0; --t) {
-    if (occ_[static_cast<size_t>(t) * cells_ + v] >= 0) return t + 1;
+    if (row[t] >= 0) return t + 1;
   }
   return 0;
 }
 
-Path SpaceTimeAstar::plan(int agent, CellId start, CellId goal, const AgentDistances& dist, const Reservations& res,
-                          int max_arrival, long max_expansions) {
+void Reservations::safe_intervals(CellId v, std::vector<std::pair<int, int>>& out) const {
+  const int parked = parked_agent_[v] >= 0 ? parked_since_[v] : kNever;
+  const int limit = std::min(horizon_, parked);
+  const int32_t* row = occ_.data() + static_cast<size_t>(v) * horizon_;
+  int first = 0;
+  for (int t = 0; t < limit; ++t) {
+    if (row[t] < 0) continue;
+    if (first < t) out.emplace_back(first, t - 1);
+    first = t + 1;
+  }
+  if (parked == kNever) {
+    out.emplace_back(first, kNever);
+  } else if (first < parked) {
+    out.emplace_back(first, parked - 1);
+  }
+}
+
+int SafeIntervalPlanner::intervals_of(CellId v, const Reservations& res) {
+  if (stamp_[v] != generation_) {
+    stamp_[v] = generation_;
+    scratch_.clear();
+    res.safe_intervals(v, scratch_);
+    first_[v] = static_cast<int>(intervals_.size());
+    count_[v] = static_cast<int>(scratch_.size());
+    for (const auto& [first, last] : scratch_) intervals_.push_back({first, last, Reservations::kNever});
+  }
+  return first_[v];
+}
+
+Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const AgentDistances& dist, const Reservations& res,
+                               int max_arrival, long max_expansions) {
+  constexpr int kNever = Reservations::kNever;
   const int earliest = res.free_forever_from(goal);
-  if (earliest == Reservations::kNever) return {};
+  if (earliest == kNever || res.agent_at(0, start) >= 0) return {};
+  if (++generation_ == 0) {  // wrapped: forget every old stamp once
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    generation_ = 1;
+  }
+  intervals_.clear();
   nodes_.clear();
-  closed_.clear();
   open_ = {};
-  auto key = [&](int t, CellId v) { return static_cast<uint64_t>(t) * static_cast<uint64_t>(cells_) + v; };
+  // Arrival can be no earlier than the last time somebody else passes the goal.
   auto bound = [&](int t, CellId v) { return std::max(t + dist.get(agent, v), earliest); };
-  if (bound(0, start) > max_arrival || res.agent_at(0, start) >= 0) return {};
+  if (bound(0, start) > max_arrival) return {};
+  const int start_interval = intervals_of(start, res);  // starts at 0: start is free at t = 0
+  intervals_[start_interval].best = 0;
   nodes_.push_back({start, 0, -1});
-  open_.push({bound(0, start), 0, 0});
+  open_.push({bound(0, start), dist.get(agent, start), 0, 0, start_interval});
   long expansions = 0;
   while (!open_.empty()) {
     const Entry e = open_.top();
     open_.pop();
+    if (e.t > intervals_[e.interval].best) continue;  // a better arrival in this interval came later
     const Node n = nodes_[e.node];
-    if (!closed_.insert(key(n.t, n.v))) continue;
-    if (n.v == goal && n.t >= earliest) {
+    const int last = intervals_[e.interval].last;  // may wait here until `last`
+    if (n.v == goal && last == kNever) {
+      // The open-ended interval of the goal starts at `earliest`: rest here forever.
       Path path(n.t + 1);
-      for (int k = e.node; k >= 0; k = nodes_[k].parent) path[nodes_[k].t] = nodes_[k].v;
+      for (int k = e.node; k >= 0; k = nodes_[k].parent) {
+        const int from = nodes_[k].parent >= 0 ? nodes_[nodes_[k].parent].t + 1 : 0;
+        for (int t = from; t <= nodes_[k].t; ++t) path[t] = t == nodes_[k].t ? nodes_[k].v : nodes_[nodes_[k].parent].v;
+      }
       return path;
     }
     if (++expansions > max_expansions) return {};
-    const int nt = n.t + 1;
-    auto consider = [&](CellId u) {
-      if (dist.get(agent, u) == kUnreachable) return;
-      const int f = bound(nt, u);
-      if (f > max_arrival || !res.move_allowed(n.t, n.v, u) || closed_.contains(key(nt, u))) return;
-      nodes_.push_back({u, nt, e.node});
-      open_.push({f, nt, static_cast<int>(nodes_.size()) - 1});
-    };
-    for (const CellId* u = adj_.begin(n.v); u != adj_.end(n.v); ++u) consider(*u);
-    // Past the last reservation nothing changes any more, so waiting only helps
-    // while the goal is still in use.
-    if (n.t < res.horizon() || n.t < earliest) consider(n.v);
+    const int latest_arrival = last == kNever ? kNever : last + 1;
+    for (const CellId* u = adj_.begin(n.v); u != adj_.end(n.v); ++u) {
+      if (dist.get(agent, *u) == kUnreachable) continue;
+      const int first_j = intervals_of(*u, res);
+      for (int j = first_j; j < first_j + count_[*u]; ++j) {
+        const Interval iv = intervals_[j];
+        if (iv.first > latest_arrival) break;  // later intervals start even later
+        int arrival = std::max(n.t + 1, iv.first);
+        const int arrival_limit = std::min(latest_arrival, iv.last);
+        // Vertex conflicts are excluded by the interval; swap conflicts depend on the time.
+        while (arrival <= arrival_limit && !res.move_allowed(arrival - 1, n.v, *u)) ++arrival;
+        if (arrival > arrival_limit || arrival >= intervals_[j].best) continue;
+        const int f = bound(arrival, *u);
+        if (f > max_arrival) continue;
+        intervals_[j].best = arrival;
+        nodes_.push_back({*u, arrival, e.node});
+        open_.push({f, dist.get(agent, *u), arrival, static_cast<int>(nodes_.size()) - 1, j});
+      }
+    }
   }
   return {};
 }

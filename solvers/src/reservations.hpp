@@ -1,14 +1,14 @@
 #pragma once
 // Space-time occupancy of agent paths, for replanning a few agents around all
-// the others (the LNS refiner), and a space-time A* over it. A path ends at its
-// agent's goal, where the agent then stays forever ("parked").
+// the others (the LNS refiner), and a safe-interval planner over it. A path
+// ends at its agent's goal, where the agent then stays forever ("parked").
 #include <cstdint>
 #include <queue>
+#include <utility>
 #include <vector>
 
 #include "mapfw/solvers/agent_distances.hpp"
 #include "mapfw/solvers/pibt.hpp"
-#include "state_set.hpp"
 
 namespace mapfw::lns {
 
@@ -22,7 +22,7 @@ class Reservations {
   // The agent at v at time t (-1 if none).
   int agent_at(int t, CellId v) const {
     if (t < horizon_) {
-      const int a = occ_[static_cast<size_t>(t) * cells_ + v];
+      const int a = occ_[static_cast<size_t>(v) * horizon_ + t];
       if (a >= 0) return a;
     }
     return t >= parked_since_[v] ? parked_agent_[v] : -1;
@@ -36,6 +36,8 @@ class Reservations {
   }
   // Earliest time from which v is never used again (kNever if someone parks there).
   int free_forever_from(CellId v) const;
+  // Appends v's maximal free time ranges [first, last] (last = kNever: open-ended).
+  void safe_intervals(CellId v, std::vector<std::pair<int, int>>& out) const;
   int horizon() const { return horizon_; }
   static constexpr int kNever = 1 << 30;
 
@@ -43,33 +45,56 @@ class Reservations {
   void grow(int horizon);
   int cells_;
   int horizon_ = 0;
-  std::vector<int32_t> occ_;  // horizon_ rows of cells_ entries, -1 = free
+  // Cell-major: a cell's times are contiguous, so its safe intervals are one
+  // short scan. horizon_ entries per cell, -1 = free.
+  std::vector<int32_t> occ_;
   std::vector<int> parked_since_, parked_agent_;
 };
 
-// Minimises the arrival time after which the agent rests on its goal. Returns
-// an empty path if none arrives by max_arrival within the expansion budget.
-class SpaceTimeAstar {
+// SIPP (Phillips & Likhachev 2011): A* over (cell, safe interval) with the
+// earliest arrival in each interval, which dominates later arrivals because the
+// agent may wait inside the interval. Minimises the arrival time after which
+// the agent rests on its goal; swap conflicts are checked per departure time.
+// Returns an empty path if none arrives by max_arrival within the expansion budget.
+class SafeIntervalPlanner {
  public:
-  SpaceTimeAstar(const Adjacency& adjacency, int cells) : adj_(adjacency), cells_(cells) {}
+  explicit SafeIntervalPlanner(const Adjacency& adjacency, int cells)
+      : adj_(adjacency), stamp_(cells, 0), first_(cells, 0), count_(cells, 0) {}
   Path plan(int agent, CellId start, CellId goal, const AgentDistances& dist, const Reservations& res, int max_arrival,
             long max_expansions);
 
  private:
+  struct Interval {
+    int first, last;  // inclusive; last = kNever for the open-ended one
+    int best;         // earliest arrival found so far (kNever: none)
+  };
   struct Node {
     CellId v;
     int t;
     int parent;
   };
   struct Entry {
-    int f, t, node;
-    bool operator<(const Entry& o) const { return f != o.f ? f > o.f : t < o.t; }  // min f, then max t
+    int f, h, t, node, interval;
+    // Min f, then nearest to the goal, then latest. The bound is often the time
+    // the goal becomes free for good, equal for a whole region: without the h
+    // tie-break the search would sweep that region before heading to the goal.
+    bool operator<(const Entry& o) const {
+      if (f != o.f) return f > o.f;
+      if (h != o.h) return h > o.h;
+      return t < o.t;
+    }
   };
+  // Index of v's first interval in intervals_ (computed once per plan call).
+  int intervals_of(CellId v, const Reservations& res);
+
   const Adjacency& adj_;
-  int cells_;
+  std::vector<uint32_t> stamp_;  // per cell: plan call that computed its intervals
+  std::vector<int> first_, count_;
+  uint32_t generation_ = 0;
+  std::vector<Interval> intervals_;
+  std::vector<std::pair<int, int>> scratch_;
   std::vector<Node> nodes_;
   std::priority_queue<Entry> open_;
-  StateSet closed_;
 };
 
 }  // namespace mapfw::lns
