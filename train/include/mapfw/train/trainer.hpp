@@ -1,0 +1,86 @@
+#pragma once
+// The MAPF-World trainer: AdamW, warm-up + cosine schedule, gradient clipping and
+// accumulation, checkpoint + resume (optimizer state and data position included),
+// validation loss and action accuracy, a progress line with samples/s, and export
+// to the engine's weight file. The header keeps libtorch out (pimpl) so the CLI
+// compiles without it.
+#include <cstdint>
+#include <iosfwd>
+#include <memory>
+#include <string>
+
+#include "mapfw/train/rows.hpp"
+#include "mapfw/train/train_config.hpp"
+
+namespace mapfw::train {
+
+struct StepStats {
+  int64_t step = 0;  // optimizer steps done after this one
+  double loss = 0, fast = 0, slow = 0;
+  double lr = 0, grad_norm = 0;
+  double action_accuracy = 0;
+  double samples_per_second = 0;  // of this step, data wait included
+};
+
+struct EvalStats {
+  double loss = 0, fast = 0, slow = 0;
+  double action_accuracy = 0, balanced_accuracy = 0;
+  double region_ce[5] = {0, 0, 0, 0, 0};  // tokens::Region order
+  int64_t rows = 0;
+};
+
+struct TrainSummary {
+  int64_t steps = 0;
+  int64_t samples = 0;
+  double last_loss = 0;
+  EvalStats last_eval;
+  double best_val_loss = 0;
+  double samples_per_second = 0;  // over the whole run
+  double seconds = 0;
+  std::string weights_path;
+  std::string device;
+};
+
+// The learning rate at optimizer step `step` (0-based): linear warm-up to `lr`,
+// cosine decay to `min_lr` at `decay_steps`, then flat.
+double learning_rate(const TrainConfig& config, int64_t step, int64_t decay_steps);
+
+class Trainer {
+ public:
+  // `train_rows` supplies training rows; `val_rows`, if given, a held-out set whose
+  // first `val_rows` rows (config) are cached once. `log` receives progress lines.
+  Trainer(const TrainConfig& config, std::unique_ptr<RowSource> train_rows, std::unique_ptr<RowSource> val_rows,
+          std::ostream* log);
+  ~Trainer();
+  Trainer(const Trainer&) = delete;
+  Trainer& operator=(const Trainer&) = delete;
+
+  // One optimizer step over config.accumulation micro-batches.
+  StepStats step();
+  // Loss and accuracy over the cached held-out rows (eval mode, no dropout).
+  EvalStats evaluate();
+  // Training loss of the next micro-batch without changing any state (tests: resume).
+  double peek_loss();
+
+  void save_checkpoint(const std::string& path);
+  void load_checkpoint(const std::string& path);
+  // Writes the engine's weight file; returns its content hash.
+  std::string export_weights(const std::string& path);
+
+  int64_t steps_done() const;
+  int64_t samples_seen() const;
+  std::string device_name() const;
+
+  // The whole run: steps until max_steps or the time budget, evaluation and
+  // checkpoints on schedule, then the final export (out_dir/model.mfw).
+  TrainSummary run();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Builds the row sources from the config (shards, online stream, their mix) and runs.
+TrainSummary run_training(const TrainConfig& config, std::ostream& log);
+
+}  // namespace mapfw::train

@@ -1,0 +1,240 @@
+// The MAPF-World network (libtorch). Shapes and names follow the model contract
+// in docs/weights.md; the Eigen engine (model/) computes the same function.
+#include "mapfw/train/net.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <torch/version.h>
+
+namespace mapfw::train {
+
+namespace {
+
+torch::Tensor rotate_half(const torch::Tensor& x) {
+  const int64_t half = x.size(-1) / 2;
+  return torch::cat({-x.narrow(-1, half, half), x.narrow(-1, 0, half)}, -1);
+}
+
+// Non-causal softmax attention over [B, H, T, hd] inputs.
+torch::Tensor attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v, double dropout,
+                        bool training) {
+#if TORCH_VERSION_MAJOR >= 2
+  // Fused kernels (flash / memory-efficient) where the installed PyTorch has them.
+  return at::scaled_dot_product_attention(q, k, v, {}, training ? dropout : 0.0);
+#else
+  const double scale = 1.0 / std::sqrt(static_cast<double>(q.size(-1)));
+  auto weights = torch::softmax(torch::matmul(q, k.transpose(-2, -1)) * scale, -1);
+  weights = torch::dropout(weights, dropout, training);
+  return torch::matmul(weights, v);
+#endif
+}
+
+}  // namespace
+
+LayerNormNoBiasImpl::LayerNormNoBiasImpl(int64_t dim, double eps) : dim_(dim), eps_(eps) {
+  weight = register_parameter("weight", torch::ones({dim}));
+}
+
+torch::Tensor LayerNormNoBiasImpl::forward(const torch::Tensor& x) {
+  return torch::layer_norm(x, {dim_}, weight, {}, eps_);
+}
+
+RmsNormImpl::RmsNormImpl(int64_t dim, double eps) : eps_(eps) {
+  weight = register_parameter("weight", torch::ones({dim}));
+}
+
+torch::Tensor RmsNormImpl::forward(const torch::Tensor& x) {
+  // Normalise in float32 even under autocast: eps 1e-8 is below bf16 resolution.
+  auto xf = x.to(torch::kFloat32);
+  auto normed = xf * torch::rsqrt(xf.pow(2).mean(-1, true) + eps_);
+  return normed.to(x.scalar_type()) * weight;
+}
+
+SelfAttentionImpl::SelfAttentionImpl(int64_t dim, int64_t heads, bool bias, bool rope, int64_t seq_len,
+                                     double rope_base, double dropout)
+    : heads_(heads), head_dim_(dim / heads), rope_(rope), dropout_(dropout) {
+  if (dim % heads != 0) throw std::invalid_argument("d_model must be a multiple of the head count");
+  if (rope && head_dim_ % 2 != 0) throw std::invalid_argument("RoPE needs an even head dimension");
+  qkv = register_module("qkv", torch::nn::Linear(torch::nn::LinearOptions(dim, 3 * dim).bias(bias)));
+  proj = register_module("proj", torch::nn::Linear(torch::nn::LinearOptions(dim, dim).bias(bias)));
+  if (rope) {
+    const int64_t half = head_dim_ / 2;
+    auto inv_freq = torch::pow(rope_base, -torch::arange(0, half, torch::kFloat64) * 2.0 / head_dim_);
+    auto angles = torch::outer(torch::arange(0, seq_len, torch::kFloat64), inv_freq);  // [T, half]
+    auto both = torch::cat({angles, angles}, -1);
+    rope_cos_ = register_buffer("rope_cos", both.cos().to(torch::kFloat32));
+    rope_sin_ = register_buffer("rope_sin", both.sin().to(torch::kFloat32));
+  }
+}
+
+torch::Tensor SelfAttentionImpl::forward(const torch::Tensor& x) {
+  const int64_t batch = x.size(0), length = x.size(1), dim = x.size(2);
+  auto packed = qkv(x).view({batch, length, 3, heads_, head_dim_});
+  auto q = packed.select(2, 0).transpose(1, 2);  // [B, H, T, hd]
+  auto k = packed.select(2, 1).transpose(1, 2);
+  auto v = packed.select(2, 2).transpose(1, 2);
+  if (rope_) {
+    auto cos = rope_cos_.narrow(0, 0, length);
+    auto sin = rope_sin_.narrow(0, 0, length);
+    q = q * cos + rotate_half(q) * sin;
+    k = k * cos + rotate_half(k) * sin;
+    q = q.to(v.scalar_type());
+    k = k.to(v.scalar_type());
+  }
+  auto y = attention(q, k, v, dropout_, is_training());
+  y = y.transpose(1, 2).reshape({batch, length, dim});
+  return torch::dropout(proj(y), dropout_, is_training());
+}
+
+MlpImpl::MlpImpl(int64_t dim, int64_t hidden, bool bias, double dropout) : dropout_(dropout) {
+  fc = register_module("fc", torch::nn::Linear(torch::nn::LinearOptions(dim, hidden).bias(bias)));
+  proj = register_module("proj", torch::nn::Linear(torch::nn::LinearOptions(hidden, dim).bias(bias)));
+}
+
+torch::Tensor MlpImpl::forward(const torch::Tensor& x) {
+  // torch::gelu without an approximation argument is the exact erf form.
+  return torch::dropout(proj(torch::gelu(fc(x))), dropout_, is_training());
+}
+
+BackboneBlockImpl::BackboneBlockImpl(const model::ModelConfig& c, double dropout) {
+  ln1 = register_module("ln1", LayerNormNoBias(c.d_model, c.ln_eps));
+  attn = register_module("attn", SelfAttention(c.d_model, c.backbone_heads, false, false, c.seq_len, c.rope_base,
+                                               dropout));
+  ln2 = register_module("ln2", LayerNormNoBias(c.d_model, c.ln_eps));
+  mlp = register_module("mlp", Mlp(c.d_model, c.mlp_ratio * c.d_model, false, dropout));
+}
+
+torch::Tensor BackboneBlockImpl::forward(const torch::Tensor& x) {
+  auto h = x + attn(ln1(x));
+  return h + mlp(ln2(h));
+}
+
+WorldBlockImpl::WorldBlockImpl(const model::ModelConfig& c, double dropout) {
+  norm1 = register_module("norm1", RmsNorm(c.d_model, c.rms_eps));
+  attn = register_module("attn", SelfAttention(c.d_model, c.world_heads, true, true, c.seq_len, c.rope_base,
+                                               dropout));
+  norm2 = register_module("norm2", RmsNorm(c.d_model, c.rms_eps));
+  mlp = register_module("mlp", Mlp(c.d_model, c.mlp_ratio * c.d_model, true, dropout));
+}
+
+torch::Tensor WorldBlockImpl::forward(const torch::Tensor& x) {
+  auto h = x + attn(norm1(x));
+  return h + mlp(norm2(h));
+}
+
+FastInputImpl::FastInputImpl(const model::ModelConfig& c) {
+  tok_emb = register_parameter("tok_emb", torch::randn({c.vocab, c.d_model}) * 0.02);
+  pos_emb = register_parameter("pos_emb", torch::randn({c.seq_len, c.d_model}) * 0.02);
+  ln_f = register_module("ln_f", LayerNormNoBias(c.d_model, c.ln_eps));
+}
+
+WorldBranchImpl::WorldBranchImpl(const model::ModelConfig& c, double dropout) {
+  tok_emb = register_parameter("tok_emb", torch::randn({c.vocab, c.d_model}) * 0.02);
+  sre = register_module("sre", torch::nn::Linear(torch::nn::LinearOptions(3, c.d_model).bias(true)));
+  for (int j = 0; j < c.world_layers; ++j) {
+    blocks.push_back(register_module(std::to_string(j), WorldBlock(c, dropout)));
+  }
+  norm_f = register_module("norm_f", RmsNorm(c.d_model, c.rms_eps));
+  head = register_module("head", torch::nn::Linear(torch::nn::LinearOptions(c.d_model, c.vocab).bias(true)));
+}
+
+MapfWorldNetImpl::MapfWorldNetImpl(const model::ModelConfig& config, double dropout) : config_(config), dropout_(dropout) {
+  fast = register_module("fast", FastInput(config));
+  backbone = register_module("backbone", torch::nn::ModuleList());
+  for (int i = 0; i < config.backbone_layers; ++i) backbone->push_back(BackboneBlock(config, dropout));
+  world = register_module("world", WorldBranch(config, dropout));
+  auto mask = torch::zeros({config.seq_len, 1});
+  mask.narrow(0, 0, config.seq_len - 5).fill_(1.0f);
+  sre_pad_mask_ = register_buffer("sre_pad_mask", mask);
+  reset_gpt_init(0);
+}
+
+void MapfWorldNetImpl::reset_gpt_init(uint64_t seed) {
+  torch::NoGradGuard no_grad;
+  auto generator = at::make_generator<at::CPUGeneratorImpl>(seed);
+  auto normal = [&](torch::Tensor& t, double std) {
+    auto values = at::normal(0.0, std, t.sizes(), generator, torch::TensorOptions().dtype(torch::kFloat32));
+    t.copy_(values);
+  };
+  const double residual_std = 0.02 / std::sqrt(2.0 * config_.backbone_layers);
+  normal(fast->tok_emb, 0.02);
+  normal(fast->pos_emb, 0.02);
+  normal(world->tok_emb, 0.02);
+  for (const auto& module : *backbone) {
+    auto block = module->as<BackboneBlockImpl>();
+    normal(block->attn->qkv->weight, 0.02);
+    normal(block->attn->proj->weight, residual_std);
+    normal(block->mlp->fc->weight, 0.02);
+    normal(block->mlp->proj->weight, residual_std);
+  }
+  // The world branch keeps torch's default Linear init, U(-1/sqrt(fan_in), 1/sqrt(fan_in))
+  // for weight and bias (as the release does), redrawn here so that the seed fixes every weight.
+  auto torch_default = [&](torch::nn::Linear& linear) {
+    const double bound = 1.0 / std::sqrt(static_cast<double>(linear->weight.size(1)));
+    linear->weight.copy_(at::rand(linear->weight.sizes(), generator) * (2 * bound) - bound);
+    if (linear->bias.defined()) linear->bias.copy_(at::rand(linear->bias.sizes(), generator) * (2 * bound) - bound);
+  };
+  torch_default(world->sre);
+  for (auto& block : world->blocks) {
+    torch_default(block->attn->qkv);
+    torch_default(block->attn->proj);
+    torch_default(block->mlp->fc);
+    torch_default(block->mlp->proj);
+  }
+  torch_default(world->head);
+}
+
+torch::Tensor MapfWorldNetImpl::fast_embed(const torch::Tensor& tokens) {
+  auto x = torch::embedding(fast->tok_emb, tokens) + fast->pos_emb.narrow(0, 0, tokens.size(1));
+  return torch::dropout(x, dropout_, is_training());
+}
+
+torch::Tensor MapfWorldNetImpl::world_embed(const torch::Tensor& tokens, const torch::Tensor& sre) {
+  auto spatial = world->sre(sre) * sre_pad_mask_;  // the bias, too, is zero on the pads
+  auto x = torch::embedding(world->tok_emb, tokens) + spatial;
+  return torch::dropout(x, dropout_, is_training());
+}
+
+torch::Tensor MapfWorldNetImpl::run_backbone(torch::Tensor x) {
+  for (const auto& module : *backbone) x = module->as<BackboneBlockImpl>()->forward(x);
+  return x;
+}
+
+torch::Tensor MapfWorldNetImpl::fast_head(const torch::Tensor& x) {
+  auto last = fast->ln_f(x.select(1, config_.seq_len - 1));  // [B, D]
+  return torch::matmul(last, fast->tok_emb.t()).narrow(1, 0, 5);
+}
+
+torch::Tensor MapfWorldNetImpl::world_head(torch::Tensor x) {
+  for (auto& block : world->blocks) x = block->forward(x);
+  return world->head(world->norm_f(x));
+}
+
+torch::Tensor MapfWorldNetImpl::forward_fast(const torch::Tensor& tokens) {
+  return fast_head(run_backbone(fast_embed(tokens)));
+}
+
+torch::Tensor MapfWorldNetImpl::forward_world(const torch::Tensor& tokens, const torch::Tensor& sre) {
+  return world_head(run_backbone(world_embed(tokens, sre)));
+}
+
+NetOutput MapfWorldNetImpl::forward_joint(const torch::Tensor& tokens, const torch::Tensor& sre) {
+  const int64_t batch = tokens.size(0);
+  auto x = run_backbone(torch::cat({fast_embed(tokens), world_embed(tokens, sre)}, 0));
+  return {fast_head(x.narrow(0, 0, batch)), world_head(x.narrow(0, batch, batch))};
+}
+
+ParamCount count_parameters(MapfWorldNet& net) {
+  ParamCount count;
+  for (const auto& item : net->named_parameters()) {
+    const auto n = item.value().numel();
+    count.total += n;
+    if (item.key().rfind("fast.", 0) == 0 || item.key().rfind("backbone.", 0) == 0) count.fast_path += n;
+  }
+  return count;
+}
+
+}  // namespace mapfw::train

@@ -1,0 +1,504 @@
+// The training loop (SPEC §5): AdamW, warm-up + cosine, clipping, accumulation,
+// checkpoint + resume, validation, progress lines, export to the engine's file.
+#include "mapfw/train/trainer.hpp"
+
+#include <ATen/autocast_mode.h>
+#include <torch/torch.h>
+#include <torch/version.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <ostream>
+#include <sstream>
+
+#include "mapfw/core/errors.hpp"
+#include "mapfw/model/engine.hpp"
+#include "mapfw/model/weights.hpp"
+#include "mapfw/tokens/sre.hpp"
+#include "mapfw/train/host_batch.hpp"
+#include "mapfw/train/net.hpp"
+#include "mapfw/train/objective.hpp"
+#include "mapfw/train/weight_transfer.hpp"
+
+namespace mapfw::train {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr const char* kCheckpointFormat = "mapfw-train-checkpoint-1";
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+torch::Device choose_device(const std::string& name) {
+  if (name == "auto") return torch::cuda::is_available() ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
+  torch::Device device(name);  // throws on a malformed name
+  if (device.is_cuda() && !torch::cuda::is_available()) {
+    throw std::runtime_error("device " + name + " requested but this libtorch sees no CUDA device");
+  }
+  return device;
+}
+
+// bf16 autocast for the forward pass on CUDA (thread-local switch; the API moved in PyTorch 2.4).
+void set_cuda_autocast(bool on) {
+#if defined(MAPFW_TRAIN_AUTOCAST)
+#if TORCH_VERSION_MAJOR > 2 || (TORCH_VERSION_MAJOR == 2 && TORCH_VERSION_MINOR >= 4)
+  at::autocast::set_autocast_dtype(at::kCUDA, at::kBFloat16);
+  at::autocast::set_autocast_enabled(at::kCUDA, on);
+#else
+  at::autocast::set_autocast_gpu_dtype(at::kBFloat16);
+  at::autocast::set_enabled(on);
+#endif
+  if (!on) at::autocast::clear_cache();
+#else
+  if (on) throw std::runtime_error("this build has no bf16 autocast (MAPFW_TRAIN_AUTOCAST off); use --precision fp32");
+#endif
+}
+
+DeviceBatch to_device(const HostBatch& b, torch::Device device) {
+  const int64_t n = b.rows, T = tokens::kSeqLen;
+  auto u8 = torch::TensorOptions().dtype(torch::kUInt8);
+  DeviceBatch d;
+  // from_blob does not copy: clone on the CPU path so the batch owns its memory.
+  auto put = [&](torch::Tensor t) { return device.is_cpu() ? t.clone() : t.to(device, /*non_blocking=*/false); };
+  d.tokens = put(torch::from_blob(const_cast<uint8_t*>(b.tokens.data()), {n, T}, u8)).to(torch::kLong);
+  d.sre = put(torch::from_blob(const_cast<float*>(b.sre.data()), {n, T, tokens::kSreDims}, torch::kFloat32));
+  d.action = put(torch::from_blob(const_cast<uint8_t*>(b.action.data()), {n}, u8)).to(torch::kLong);
+  d.target_logit = put(torch::from_blob(const_cast<int16_t*>(b.target_logit.data()), {n, T}, torch::kInt16))
+                       .to(torch::kLong);
+  d.region = put(torch::from_blob(const_cast<uint8_t*>(b.region.data()), {n, T}, u8)).to(torch::kLong);
+  return d;
+}
+
+std::string fmt(double v, int precision = 4) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(precision) << v;
+  return s.str();
+}
+
+std::string clock_text(double seconds) {
+  const auto s = static_cast<int64_t>(seconds);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%02lld:%02lld:%02lld", static_cast<long long>(s / 3600),
+                static_cast<long long>(s / 60 % 60), static_cast<long long>(s % 60));
+  return buf;
+}
+
+}  // namespace
+
+double learning_rate(const TrainConfig& c, int64_t step, int64_t decay_steps) {
+  if (c.warmup_steps > 0 && step < c.warmup_steps) return c.lr * static_cast<double>(step + 1) / c.warmup_steps;
+  if (step >= decay_steps) return c.min_lr;
+  const double progress =
+      static_cast<double>(step - c.warmup_steps) / std::max<int64_t>(1, decay_steps - c.warmup_steps);
+  return c.min_lr + 0.5 * (1.0 + std::cos(M_PI * progress)) * (c.lr - c.min_lr);
+}
+
+struct Trainer::Impl {
+  TrainConfig cfg;
+  torch::Device device;
+  bool autocast = false;
+  MapfWorldNet net{nullptr};
+  std::unique_ptr<torch::optim::AdamW> optimizer;
+  std::unique_ptr<Objective> objective;
+  std::unique_ptr<RowSource> train_rows;
+  std::vector<HostBatch> val_batches;
+  std::ostream* log = nullptr;
+  std::ofstream log_file, metrics;
+
+  int64_t step = 0, samples = 0;
+  int64_t max_steps = 0, decay_steps = 0, warmup_steps = 0;
+  double best_val = std::numeric_limits<double>::infinity();
+  double flops_per_sample = 0;  // forward + backward (3x forward) of both paths
+  std::vector<Row> rows;
+  HostBatch host;
+
+  Impl(const TrainConfig& c, torch::Device d) : cfg(c), device(d) {}
+
+  void say(const std::string& line) {
+    if (log) *log << line << std::endl;
+    if (log_file.is_open()) log_file << line << std::endl;
+  }
+
+  DeviceBatch next_batch() {
+    rows.resize(cfg.micro_batch);
+    train_rows->next(rows);
+    assemble_batch(rows, host, train_rows->describe());
+    samples += cfg.micro_batch;
+    return to_device(host, device);
+  }
+
+  LossTerms forward(const DeviceBatch& batch) {
+    if (autocast) set_cuda_autocast(true);
+    auto out = net->forward_joint(batch.tokens, batch.sre);
+    if (autocast) set_cuda_autocast(false);
+    return (*objective)(out, batch);
+  }
+
+  void set_lr(double lr) {
+    for (auto& group : optimizer->param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
+  }
+};
+
+Trainer::Trainer(const TrainConfig& config, std::unique_ptr<RowSource> train_rows, std::unique_ptr<RowSource> val_rows,
+                 std::ostream* log)
+    : impl_(std::make_unique<Impl>(config, choose_device(config.device))) {
+  auto& m = *impl_;
+  m.log = log;
+  m.train_rows = std::move(train_rows);
+  if (!m.train_rows) throw std::invalid_argument("the trainer needs a source of training rows");
+  if (config.micro_batch <= 0 || config.accumulation <= 0) throw std::invalid_argument("batch sizes must be positive");
+  if (m.device.is_cpu()) torch::set_num_threads(std::max(1, config.threads));
+  const std::string& precision = config.precision;
+  if (precision != "auto" && precision != "fp32" && precision != "bf16") {
+    throw std::invalid_argument("precision must be auto, fp32 or bf16, not '" + precision + "'");
+  }
+  m.autocast = m.device.is_cuda() && precision != "fp32";
+#if !defined(MAPFW_TRAIN_AUTOCAST)
+  if (precision == "auto") m.autocast = false;
+#endif
+  if (precision == "bf16" && !m.device.is_cuda()) throw std::invalid_argument("bf16 autocast needs a CUDA device");
+  if (m.device.is_cuda()) {
+    // TF32 matrix products where bf16 is off: same range as fp32, much faster on Ampere and later.
+    at::globalContext().setAllowTF32CuBLAS(true);
+    at::globalContext().setAllowTF32CuDNN(true);
+  }
+
+  torch::manual_seed(config.seed);
+  const auto model_config = model::ModelConfig::preset(config.model_size);
+  m.net = MapfWorldNet(model_config, config.dropout);
+  m.net->reset_gpt_init(config.seed);
+  if (!config.init_weights.empty()) load_weights(m.net, model::read_weights(config.init_weights), config.init_weights);
+  m.net->to(m.device);
+  m.net->train();
+  m.optimizer = std::make_unique<torch::optim::AdamW>(
+      m.net->parameters(), torch::optim::AdamWOptions(config.lr)
+                               .betas({config.beta1, config.beta2})
+                               .weight_decay(config.weight_decay));
+  const auto& weighting = config.weighting.empty() ? tokens::kDefaultWeighting : tokens::weighting_by_name(config.weighting);
+  m.objective = std::make_unique<Objective>(weighting, m.device);
+  m.flops_per_sample = 3.0 * (model::Engine::fast_flops(model_config) + model::Engine::world_flops(model_config));
+
+  m.max_steps = config.max_steps;
+  m.decay_steps = config.decay_steps > 0 ? config.decay_steps : config.max_steps;
+  m.warmup_steps = config.warmup_steps;
+
+  if (!config.out_dir.empty()) {
+    fs::create_directories(config.out_dir);
+    m.log_file.open(fs::path(config.out_dir) / "train.log", std::ios::app);
+    const auto metrics_path = fs::path(config.out_dir) / "metrics.csv";
+    const bool fresh = !fs::exists(metrics_path);
+    m.metrics.open(metrics_path, std::ios::app);
+    if (fresh) {
+      m.metrics << "step,samples,seconds,loss,fast,slow,lr,grad_norm,samples_per_s,val_loss,val_fast,val_slow,"
+                   "val_acc,val_balanced_acc\n";
+    }
+  }
+
+  if (val_rows) {
+    const int total = config.val_rows > 0 ? config.val_rows : config.eval_batches * config.micro_batch;
+    std::vector<Row> rows(static_cast<size_t>(total));
+    val_rows->next(rows);
+    for (int begin = 0; begin < total; begin += config.micro_batch) {
+      const int n = std::min(config.micro_batch, total - begin);
+      HostBatch b;
+      assemble_batch(std::span<const Row>(rows).subspan(begin, n), b, val_rows->describe());
+      m.val_batches.push_back(std::move(b));
+    }
+  }
+
+  const auto count = count_parameters(m.net);
+  m.say("mapfw train: model " + config.model_size + " (" + model_config.describe() + "), " +
+        std::to_string(count.total) + " parameters (fast path " + std::to_string(count.fast_path) + "), device " +
+        device_name() + (m.autocast ? " bf16 autocast" : " fp32") + ", weighting " + std::string(weighting.name));
+  m.say("mapfw train: data " + m.train_rows->describe() + (val_rows ? "; validation " + val_rows->describe() : "") +
+        "; effective batch " + std::to_string(config.effective_batch()) + " (" + std::to_string(config.micro_batch) +
+        " x " + std::to_string(config.accumulation) + ")");
+}
+
+Trainer::~Trainer() = default;
+
+int64_t Trainer::steps_done() const { return impl_->step; }
+int64_t Trainer::samples_seen() const { return impl_->samples; }
+std::string Trainer::device_name() const {
+  return impl_->device.is_cuda() ? "cuda:" + std::to_string(std::max<int>(0, impl_->device.index())) : "cpu";
+}
+
+StepStats Trainer::step() {
+  auto& m = *impl_;
+  const auto t0 = Clock::now();
+  const double lr = learning_rate(m.cfg, m.step, std::max<int64_t>(m.decay_steps, 1));
+  m.set_lr(lr);
+  m.net->train();
+  m.optimizer->zero_grad();
+  StepStats stats;
+  double correct = 0;
+  for (int micro = 0; micro < m.cfg.accumulation; ++micro) {
+    auto batch = m.next_batch();
+    auto terms = m.forward(batch);
+    (terms.total / m.cfg.accumulation).backward();
+    stats.loss += terms.total.item<double>() / m.cfg.accumulation;
+    stats.fast += terms.fast.item<double>() / m.cfg.accumulation;
+    stats.slow += terms.slow.item<double>() / m.cfg.accumulation;
+    correct += terms.correct.item<double>();
+  }
+  if (m.autocast) at::autocast::clear_cache();
+  stats.grad_norm = m.cfg.grad_clip > 0 ? torch::nn::utils::clip_grad_norm_(m.net->parameters(), m.cfg.grad_clip)
+                                        : 0.0;
+  m.optimizer->step();
+  ++m.step;
+  stats.step = m.step;
+  stats.lr = lr;
+  stats.action_accuracy = correct / static_cast<double>(m.cfg.effective_batch());
+  stats.samples_per_second = m.cfg.effective_batch() / std::max(1e-9, seconds_since(t0));
+  return stats;
+}
+
+double Trainer::peek_loss() {
+  auto& m = *impl_;
+  torch::NoGradGuard no_grad;
+  const int64_t samples = m.samples;
+  m.net->eval();
+  auto batch = m.next_batch();
+  const double loss = m.forward(batch).total.item<double>();
+  m.train_rows->restart_at(samples);  // put the batch back
+  m.samples = samples;
+  m.net->train();
+  return loss;
+}
+
+EvalStats Trainer::evaluate() {
+  auto& m = *impl_;
+  EvalStats e;
+  if (m.val_batches.empty()) return e;
+  torch::NoGradGuard no_grad;
+  m.net->eval();
+  double region_rows[5] = {0, 0, 0, 0, 0};
+  auto confusion = torch::zeros({5, 5}, torch::kLong);
+  for (const auto& host : m.val_batches) {
+    auto batch = to_device(host, m.device);
+    auto terms = m.forward(batch);
+    // Forward again for the argmax actions: cheap next to the world path, and keeps LossTerms small.
+    auto predicted = m.net->forward_fast(batch.tokens).argmax(-1).to(torch::kCPU);
+    auto truth = batch.action.to(torch::kCPU);
+    confusion.view({-1}).index_add_(0, truth * 5 + predicted, torch::ones_like(truth));
+    const double n = static_cast<double>(host.rows);
+    e.loss += terms.total.item<double>() * n;
+    e.fast += terms.fast.item<double>() * n;
+    e.slow += terms.slow.item<double>() * n;
+    for (int r = 0; r < 5; ++r) {
+      e.region_ce[r] += terms.region_ce[r].item<double>() * n;
+      region_rows[r] += n;
+    }
+    e.rows += host.rows;
+  }
+  const double n = static_cast<double>(e.rows);
+  e.loss /= n;
+  e.fast /= n;
+  e.slow /= n;
+  for (int r = 0; r < 5; ++r) e.region_ce[r] /= std::max(1.0, region_rows[r]);
+  auto diag = confusion.diagonal().to(torch::kDouble);
+  auto per_class = confusion.sum(1).to(torch::kDouble);
+  e.action_accuracy = diag.sum().item<double>() / n;
+  auto present = per_class.gt(0);
+  e.balanced_accuracy = (diag.masked_select(present) / per_class.masked_select(present)).mean().item<double>();
+  m.net->train();
+  return e;
+}
+
+void Trainer::save_checkpoint(const std::string& path) {
+  auto& m = *impl_;
+  torch::serialize::OutputArchive archive;
+  archive.write("format", c10::IValue(std::string(kCheckpointFormat)));
+  archive.write("model_size", c10::IValue(m.cfg.model_size));
+  archive.write("model_config", c10::IValue(m.net->config().describe()));
+  archive.write("step", c10::IValue(m.step));
+  archive.write("samples", c10::IValue(m.samples));
+  archive.write("max_steps", c10::IValue(m.max_steps));
+  archive.write("decay_steps", c10::IValue(m.decay_steps));
+  archive.write("warmup_steps", c10::IValue(m.warmup_steps));
+  archive.write("best_val", c10::IValue(m.best_val));
+  {
+    auto generator = at::detail::getDefaultCPUGenerator();
+    std::lock_guard<std::mutex> lock(generator.mutex());
+    archive.write("cpu_rng", generator.get_state(), /*is_buffer=*/true);
+  }
+  torch::serialize::OutputArchive model_archive, optimizer_archive;
+  m.net->save(model_archive);
+  m.optimizer->save(optimizer_archive);
+  archive.write("model", model_archive);
+  archive.write("optimizer", optimizer_archive);
+  const std::string tmp = path + ".tmp";
+  archive.save_to(tmp);
+  fs::rename(tmp, path);  // atomic: a crash leaves the previous checkpoint intact
+}
+
+void Trainer::load_checkpoint(const std::string& path) {
+  auto& m = *impl_;
+  if (!fs::exists(path)) throw InputError(path, 0, "no such checkpoint");
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(path, m.device);
+  } catch (const c10::Error& e) {
+    throw InputError(path, 0, std::string("not a readable checkpoint: ") + e.what_without_backtrace());
+  }
+  c10::IValue value;
+  if (!archive.try_read("format", value) || !value.isString() || value.toStringRef() != kCheckpointFormat) {
+    throw InputError(path, 0, std::string("format: not a ") + kCheckpointFormat + " file");
+  }
+  archive.read("model_config", value);
+  if (value.toStringRef() != m.net->config().describe()) {
+    throw InputError(path, 0, "model_config: the checkpoint is " + value.toStringRef() + ", this run is " +
+                                  m.net->config().describe());
+  }
+  auto read_int = [&](const char* key) {
+    archive.read(key, value);
+    return value.toInt();
+  };
+  m.step = read_int("step");
+  m.samples = read_int("samples");
+  m.max_steps = read_int("max_steps");
+  m.decay_steps = read_int("decay_steps");
+  m.warmup_steps = read_int("warmup_steps");
+  archive.read("best_val", value);
+  m.best_val = value.toDouble();
+  torch::Tensor rng;
+  archive.read("cpu_rng", rng, /*is_buffer=*/true);
+  {
+    auto generator = at::detail::getDefaultCPUGenerator();
+    std::lock_guard<std::mutex> lock(generator.mutex());
+    generator.set_state(rng.to(torch::kCPU));
+  }
+  torch::serialize::InputArchive model_archive, optimizer_archive;
+  archive.read("model", model_archive);
+  archive.read("optimizer", optimizer_archive);
+  m.net->load(model_archive);
+  m.optimizer->load(optimizer_archive);
+  m.cfg.warmup_steps = m.warmup_steps;
+  m.train_rows->restart_at(static_cast<uint64_t>(m.samples));
+}
+
+std::string Trainer::export_weights(const std::string& path) {
+  auto& m = *impl_;
+  std::ostringstream meta;
+  meta << "{\"trainer\":\"mapfw-train\",\"model_size\":\"" << m.cfg.model_size << "\",\"steps\":" << m.step
+       << ",\"samples\":" << m.samples << ",\"weighting\":\"" << m.objective->weighting().name
+       << "\",\"best_val_loss\":" << (std::isfinite(m.best_val) ? fmt(m.best_val, 6) : "null") << ",\"seed\":"
+       << m.cfg.seed << "}";
+  auto weights = to_weights(m.net, meta.str());
+  return model::write_weights(path, weights);
+}
+
+TrainSummary Trainer::run() {
+  auto& m = *impl_;
+  const auto t0 = Clock::now();
+  const fs::path out = m.cfg.out_dir.empty() ? fs::path(".") : fs::path(m.cfg.out_dir);
+  const fs::path last = out / "last.ckpt", best = out / "best.ckpt";
+  if (m.cfg.resume) {
+    if (!fs::exists(last)) throw InputError(last.string(), 0, "--resume given but there is no checkpoint to resume from");
+    load_checkpoint(last.string());
+    m.say("mapfw train: resumed " + last.string() + " at step " + std::to_string(m.step) + ", " +
+          std::to_string(m.samples) + " samples");
+  }
+  const double budget = m.cfg.minutes * 60.0;
+  const bool fit_to_budget = budget > 0 && m.max_steps <= 0;
+  if (!fit_to_budget && m.max_steps <= 0) throw std::invalid_argument("max_steps must be positive (or give --minutes)");
+  constexpr int64_t kCalibrationSteps = 5;
+
+  TrainSummary summary;
+  summary.device = device_name();
+  auto window_start = Clock::now();
+  int64_t window_samples = 0, start_samples = m.samples, calibration_start = m.step + 1;
+  Clock::time_point calibration_t0 = t0;
+  StepStats stats;
+  EvalStats eval;
+  bool have_eval = false;
+  while (true) {
+    if (fit_to_budget && m.max_steps <= 0 && m.step == calibration_start + kCalibrationSteps) {
+      // Steps that fit the time budget, measured on the steps so far (the first one, with its
+      // warm-up allocations, is left out); the schedule then runs over them.
+      const double per_step = seconds_since(calibration_t0) / kCalibrationSteps;
+      const double left = budget - seconds_since(t0) - 30.0;  // room for the last evaluation and export
+      m.max_steps = m.step + std::max<int64_t>(1, static_cast<int64_t>(left / per_step));
+      m.decay_steps = m.max_steps;
+      m.warmup_steps = std::min<int64_t>(m.cfg.warmup_steps, std::max<int64_t>(1, m.max_steps / 10));
+      m.cfg.warmup_steps = m.warmup_steps;
+      m.say("mapfw train: " + fmt(per_step, 3) + " s/step, fitting " + std::to_string(m.max_steps) +
+            " steps to the " + fmt(m.cfg.minutes, 1) + "-minute budget (warm-up " + std::to_string(m.warmup_steps) +
+            ")");
+    }
+    if (m.max_steps > 0 && m.step >= m.max_steps) break;
+    if (budget > 0 && seconds_since(t0) > budget - 20.0) {
+      m.say("mapfw train: time budget reached at step " + std::to_string(m.step));
+      break;
+    }
+    if (m.step == calibration_start) calibration_t0 = Clock::now();
+    const double decay = m.decay_steps > 0 ? m.decay_steps : std::max<int64_t>(1, m.max_steps);
+    (void)decay;
+    if (m.decay_steps <= 0) m.decay_steps = std::max<int64_t>(m.max_steps, 1);
+    stats = step();
+    window_samples += m.cfg.effective_batch();
+    const bool last_step = m.max_steps > 0 && m.step >= m.max_steps;
+    if (m.step % m.cfg.log_every == 0 || last_step) {
+      const double rate = window_samples / std::max(1e-9, seconds_since(window_start));
+      std::string line = "step " + std::to_string(m.step) + "/" + (m.max_steps > 0 ? std::to_string(m.max_steps) : "?") +
+                         " | loss " + fmt(stats.loss) + " fast " + fmt(stats.fast) + " slow " + fmt(stats.slow) +
+                         " | acc " + fmt(stats.action_accuracy, 3) + " | lr " + fmt(stats.lr * 1e4, 3) +
+                         "e-4 | gnorm " + fmt(stats.grad_norm, 3) + " | " + fmt(rate, 1) + " samples/s";
+      if (m.device.is_cuda()) line += " " + fmt(rate * m.flops_per_sample / 1e12, 2) + " TFLOP/s";
+      line += " | seen " + std::to_string(m.samples) + " | " + clock_text(seconds_since(t0));
+      m.say(line);
+      window_start = Clock::now();
+      window_samples = 0;
+    }
+    const bool eval_now = (m.cfg.eval_every > 0 && m.step % m.cfg.eval_every == 0) || last_step;
+    if (eval_now && !m.val_batches.empty()) {
+      eval = evaluate();
+      have_eval = true;
+      m.say("eval step " + std::to_string(m.step) + " | loss " + fmt(eval.loss) + " fast " + fmt(eval.fast) +
+            " slow " + fmt(eval.slow) + " | action acc " + fmt(eval.action_accuracy, 3) + " balanced " +
+            fmt(eval.balanced_accuracy, 3) + " | ce cost " + fmt(eval.region_ce[0], 3) + " pos " +
+            fmt(eval.region_ce[1], 3) + " goal " + fmt(eval.region_ce[2], 3) + " hist " +
+            fmt(eval.region_ce[3], 3) + " greedy " + fmt(eval.region_ce[4], 3) + " | " +
+            std::to_string(eval.rows) + " held-out rows");
+      if (eval.loss < m.best_val) {
+        m.best_val = eval.loss;
+        save_checkpoint(best.string());
+        export_weights((out / "best.mfw").string());
+      }
+    }
+    if (m.metrics.is_open()) {
+      m.metrics << m.step << ',' << m.samples << ',' << fmt(seconds_since(t0), 1) << ',' << fmt(stats.loss, 5) << ','
+                << fmt(stats.fast, 5) << ',' << fmt(stats.slow, 5) << ',' << stats.lr << ',' << fmt(stats.grad_norm, 4)
+                << ',' << fmt(stats.samples_per_second, 2);
+      if (eval_now && have_eval) {
+        m.metrics << ',' << fmt(eval.loss, 5) << ',' << fmt(eval.fast, 5) << ',' << fmt(eval.slow, 5) << ','
+                  << fmt(eval.action_accuracy, 4) << ',' << fmt(eval.balanced_accuracy, 4) << '\n';
+      } else {
+        m.metrics << ",,,,,\n";
+      }
+    }
+    if (m.cfg.checkpoint_every > 0 && m.step % m.cfg.checkpoint_every == 0) save_checkpoint(last.string());
+  }
+  save_checkpoint(last.string());
+  summary.weights_path = (out / "model.mfw").string();
+  const std::string hash = export_weights(summary.weights_path);
+  summary.steps = m.step;
+  summary.samples = m.samples;
+  summary.last_loss = stats.loss;
+  summary.last_eval = eval;
+  summary.best_val_loss = m.best_val;
+  summary.seconds = seconds_since(t0);
+  summary.samples_per_second = (m.samples - start_samples) / std::max(1e-9, summary.seconds);
+  m.say("mapfw train: done, " + std::to_string(m.step) + " steps, " + std::to_string(m.samples) + " samples, " +
+        fmt(summary.samples_per_second, 1) + " samples/s; weights " + summary.weights_path + " (fnv1a64 " + hash + ")");
+  return summary;
+}
+
+}  // namespace mapfw::train
