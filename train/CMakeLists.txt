@@ -1,12 +1,33 @@
 # train: the MAPF-World trainer on libtorch's C++ frontend (SPEC §5). Optional: built
 # only where find_package(Torch) succeeds (Debian's libtorch-dev here; on a GPU machine
 # the libtorch inside the installed PyTorch, see scripts/train-gpu.sh).
-find_package(Torch QUIET)
+set(MAPFW_TORCH_PYTHON_DIR "" CACHE PATH
+    "torch package folder of an installed PyTorch, linked directly (when its CMake config needs a CUDA toolkit)")
+if(MAPFW_TORCH_PYTHON_DIR)
+  # The wheel's headers and shared libraries, without PyTorch's CMake config. libtorch_cuda
+  # registers the CUDA backend from static initialisers, so it is linked even though no
+  # symbol of it is referenced (--no-as-needed).
+  file(GLOB mapfw_torch_libs ${MAPFW_TORCH_PYTHON_DIR}/lib/libtorch.so ${MAPFW_TORCH_PYTHON_DIR}/lib/libtorch_cpu.so
+       ${MAPFW_TORCH_PYTHON_DIR}/lib/libtorch_cuda*.so ${MAPFW_TORCH_PYTHON_DIR}/lib/libc10.so
+       ${MAPFW_TORCH_PYTHON_DIR}/lib/libc10_cuda.so)
+  if(NOT mapfw_torch_libs)
+    message(FATAL_ERROR "MAPFW_TORCH_PYTHON_DIR=${MAPFW_TORCH_PYTHON_DIR} holds no lib/libtorch*.so")
+  endif()
+  add_library(mapfw_torch INTERFACE)
+  target_include_directories(mapfw_torch SYSTEM INTERFACE ${MAPFW_TORCH_PYTHON_DIR}/include
+                             ${MAPFW_TORCH_PYTHON_DIR}/include/torch/csrc/api/include)
+  target_link_libraries(mapfw_torch INTERFACE "-Wl,--no-as-needed" ${mapfw_torch_libs} "-Wl,--as-needed")
+  set(TORCH_LIBRARIES mapfw_torch)
+  set(Torch_FOUND TRUE)
+  set(Torch_VERSION "from ${MAPFW_TORCH_PYTHON_DIR}")
+else()
+  find_package(Torch QUIET)
+endif()
 if(NOT Torch_FOUND)
   message(STATUS "train: libtorch not found, the trainer (mapfw_train, mapfw train) is not built")
   return()
 endif()
-foreach(dep mapfw_model mapfw_dataset mapfw_tokens)
+foreach(dep mapfw_model mapfw_tokens)
   if(NOT TARGET ${dep})
     message(STATUS "train: ${dep} is not part of this build, the trainer is not built")
     return()
@@ -26,11 +47,18 @@ add_library(mapfw_train STATIC
   src/rows.cpp
   src/host_batch.cpp
   src/shard_source.cpp
-  src/stream_source.cpp
   src/options.cpp
   src/run_training.cpp)
 target_include_directories(mapfw_train PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mapfw_train PUBLIC mapfw_model mapfw_dataset mapfw_tokens mapfw_core ${TORCH_LIBRARIES})
+target_link_libraries(mapfw_train PUBLIC mapfw_model mapfw_tokens mapfw_core ${TORCH_LIBRARIES})
+# The online expert stream needs LaCAM* (mapfw_dataset = tokens + solvers).
+if(TARGET mapfw_dataset)
+  target_sources(mapfw_train PRIVATE src/stream_source.cpp)
+  target_link_libraries(mapfw_train PUBLIC mapfw_dataset)
+  target_compile_definitions(mapfw_train PUBLIC MAPFW_TRAIN_HAVE_STREAM=1)
+else()
+  message(STATUS "train: mapfw_dataset (LaCAM* rows) is not part of this build: training reads shards only")
+endif()
 # The app compiles `mapfw train` only when this target exists.
 target_compile_definitions(mapfw_train INTERFACE MAPFW_HAVE_TRAIN=1)
 if(MAPFW_TRAIN_AUTOCAST)

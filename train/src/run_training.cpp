@@ -6,7 +6,9 @@
 
 #include "mapfw/train/options.hpp"
 #include "mapfw/train/shard_source.hpp"
+#ifdef MAPFW_TRAIN_HAVE_STREAM
 #include "mapfw/train/stream_source.hpp"
+#endif
 #include "mapfw/train/trainer.hpp"
 
 namespace mapfw::train {
@@ -16,6 +18,7 @@ namespace {
 // Independent seeds for the parts of a run that draw random numbers.
 enum SeedTag : uint64_t { kTrainShardOrder = 1, kValShardOrder = 2, kMixOrder = 3, kTrainStream = 4, kValStream = 5 };
 
+#ifdef MAPFW_TRAIN_HAVE_STREAM
 std::vector<int> parse_agents(const std::string& text) {
   std::vector<int> agents;
   std::stringstream in(text);
@@ -58,6 +61,19 @@ tokens::StreamOptions stream_options(const TrainConfig& c, uint64_t seed) {
   o.shuffle_rows = static_cast<size_t>(std::max(0, c.stream_shuffle_rows));
   return o;
 }
+#endif
+
+// The online stream, or a clear refusal where this build has no expert (no solvers layer).
+std::unique_ptr<RowSource> make_stream(const TrainConfig& config, uint64_t seed, const std::string& name) {
+#ifdef MAPFW_TRAIN_HAVE_STREAM
+  return std::make_unique<StreamRowSource>(stream_options(config, seed), name);
+#else
+  (void)config;
+  (void)seed;
+  throw std::invalid_argument(name + " needs LaCAM* (mapfw_dataset), which this build lacks: pass --shards and "
+                              "--val-shards, with --stream-ratio 0");
+#endif
+}
 
 }  // namespace
 
@@ -70,7 +86,7 @@ TrainSummary run_training(const TrainConfig& config, std::ostream& log) {
     shard_rows = std::make_unique<ShardRowSource>(config.shards, Rng::derive(config.seed, kTrainShardOrder));
   }
   if (stream_ratio > 0) {
-    stream_rows = std::make_unique<StreamRowSource>(stream_options(config, Rng::derive(config.seed, kTrainStream)));
+    stream_rows = make_stream(config, Rng::derive(config.seed, kTrainStream), "online expert stream");
   }
   if (shard_rows && stream_rows) {
     train_rows = std::make_unique<MixedRowSource>(std::move(stream_rows), std::move(shard_rows), stream_ratio,
@@ -83,8 +99,7 @@ TrainSummary run_training(const TrainConfig& config, std::ostream& log) {
   } else {
     // Held-out maps: the same generators under another seed (maps and instances are
     // drawn from the seed), so no training map is among them.
-    val_rows = std::make_unique<StreamRowSource>(stream_options(config, Rng::derive(config.seed, kValStream)),
-                                                 "held-out stream maps");
+    val_rows = make_stream(config, Rng::derive(config.seed, kValStream), "held-out stream maps");
   }
   Trainer trainer(config, std::move(train_rows), std::move(val_rows), &log);
   return trainer.run();

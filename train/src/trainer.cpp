@@ -6,7 +6,11 @@
 #include <torch/torch.h>
 #include <torch/version.h>
 
+#include <dlfcn.h>
+#include <malloc.h>
+
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -33,6 +37,19 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 constexpr const char* kCheckpointFormat = "mapfw-train-checkpoint-1";
+
+// CPU training allocates the same large activations every step. glibc hands blocks above
+// its mmap threshold straight back to the kernel, so each step page-faults them in again
+// (measured: a third of the time in the kernel on a VM). Keeping them in the heap, and
+// giving OpenBLAS (not governed by torch::set_num_threads) the same thread count, removes
+// that and the spinning BLAS threads.
+void tune_cpu_runtime(int threads) {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 256 << 20);
+  using SetThreads = void (*)(int);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(threads);
+}
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -154,7 +171,10 @@ Trainer::Trainer(const TrainConfig& config, std::unique_ptr<RowSource> train_row
   m.train_rows = std::move(train_rows);
   if (!m.train_rows) throw std::invalid_argument("the trainer needs a source of training rows");
   if (config.micro_batch <= 0 || config.accumulation <= 0) throw std::invalid_argument("batch sizes must be positive");
-  if (m.device.is_cpu()) torch::set_num_threads(std::max(1, config.threads));
+  if (m.device.is_cpu()) {
+    torch::set_num_threads(std::max(1, config.threads));
+    tune_cpu_runtime(std::max(1, config.threads));
+  }
   const std::string& precision = config.precision;
   if (precision != "auto" && precision != "fp32" && precision != "bf16") {
     throw std::invalid_argument("precision must be auto, fp32 or bf16, not '" + precision + "'");
@@ -363,9 +383,16 @@ void Trainer::load_checkpoint(const std::string& path) {
   };
   m.step = read_int("step");
   m.samples = read_int("samples");
-  m.max_steps = read_int("max_steps");
-  m.decay_steps = read_int("decay_steps");
-  m.warmup_steps = read_int("warmup_steps");
+  const int64_t max_steps = read_int("max_steps"), decay_steps = read_int("decay_steps");
+  const int64_t warmup_steps = read_int("warmup_steps");
+  if (m.cfg.max_steps <= 0) {
+    // A schedule fitted to a time budget is kept; one given as --steps comes from the command line,
+    // so that a finished run can be extended.
+    m.max_steps = max_steps;
+    m.decay_steps = decay_steps;
+    m.warmup_steps = warmup_steps;
+    m.cfg.warmup_steps = warmup_steps;
+  }
   archive.read("best_val", value);
   m.best_val = value.toDouble();
   torch::Tensor rng;
@@ -380,7 +407,6 @@ void Trainer::load_checkpoint(const std::string& path) {
   archive.read("optimizer", optimizer_archive);
   m.net->load(model_archive);
   m.optimizer->load(optimizer_archive);
-  m.cfg.warmup_steps = m.warmup_steps;
   m.train_rows->restart_at(static_cast<uint64_t>(m.samples));
 }
 
@@ -398,6 +424,7 @@ std::string Trainer::export_weights(const std::string& path) {
 TrainSummary Trainer::run() {
   auto& m = *impl_;
   const auto t0 = Clock::now();
+  const std::clock_t cpu0 = std::clock();
   const fs::path out = m.cfg.out_dir.empty() ? fs::path(".") : fs::path(m.cfg.out_dir);
   const fs::path last = out / "last.ckpt", best = out / "best.ckpt";
   if (m.cfg.resume) {
@@ -496,8 +523,12 @@ TrainSummary Trainer::run() {
   summary.best_val_loss = m.best_val;
   summary.seconds = seconds_since(t0);
   summary.samples_per_second = (m.samples - start_samples) / std::max(1e-9, summary.seconds);
+  summary.cpu_seconds = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  // Per CPU-second too: on a shared machine the wall-clock rate says more about the neighbours.
   m.say("mapfw train: done, " + std::to_string(m.step) + " steps, " + std::to_string(m.samples) + " samples, " +
-        fmt(summary.samples_per_second, 1) + " samples/s; weights " + summary.weights_path + " (fnv1a64 " + hash + ")");
+        fmt(summary.samples_per_second, 1) + " samples/s wall, " +
+        fmt((m.samples - start_samples) / std::max(1e-9, summary.cpu_seconds), 1) +
+        " samples per process CPU-second; weights " + summary.weights_path + " (fnv1a64 " + hash + ")");
   return summary;
 }
 

@@ -37,6 +37,7 @@ struct TrainSummary {
   double best_val_loss = 0;
   double samples_per_second = 0;  // over the whole run
   double seconds = 0;
+  double cpu_seconds = 0;  // process CPU time (all threads, the stream's workers included)
   std::string weights_path;
   std::string device;
 };

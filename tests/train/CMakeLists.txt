@@ -1,0 +1,11 @@
+# The trainer's tests exist only where the trainer is built (libtorch found).
+if(NOT TARGET mapfw_train)
+  return()
+endif()
+mapfw_add_test(NAME train_model_test LABELS unit SOURCES model_test.cpp LIBS mapfw_train)
+mapfw_add_test(NAME train_trainer_test LABELS unit SOURCES trainer_test.cpp LIBS mapfw_train)
+mapfw_add_test(NAME train_cli_test LABELS e2e SOURCES cli_test.cpp LIBS mapfw_train)
+add_dependencies(train_cli_test mapfw-train)
+if(TARGET mapfw)
+  add_dependencies(train_cli_test mapfw)
+endif()

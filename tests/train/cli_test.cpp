@@ -1,0 +1,116 @@
+// End to end through the real binaries: `mapfw-train` (and `mapfw train` where the
+// app is built) on shard files, resume, and a refused corrupt shard.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "mapfw/model/weights.hpp"
+#include "mapfw/tokens/shard.hpp"
+#include "test_rows.hpp"
+
+namespace mapfw::train {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(MAPFW_BINARY_DIR) / "test-output" / "train-cli" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+void write_shard(const fs::path& path, size_t rows, uint64_t seed) {
+  tokens::ShardWriter writer(path.string(), 32);
+  tokens::ShardEpisode episode;
+  episode.instance = "cli/a1/s0";
+  episode.map_name = "cli";
+  episode.agents = 1;
+  const uint32_t e = writer.add_episode(episode);
+  const auto data = testing::random_rows(rows, seed);
+  for (size_t i = 0; i < data.size(); ++i) writer.add_row(data[i].obs, data[i].next, data[i].action, e, 0, i);
+  writer.close();
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int run(const std::string& command) {
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+const std::string kTrainer = std::string(MAPFW_BINARY_DIR) + "/train/mapfw-train";
+
+TEST(TrainCli, TrainsResumesAndExports) {
+  const auto dir = fresh_dir("run");
+  write_shard(dir / "train.mapfw", 200, 1);
+  write_shard(dir / "val.mapfw", 40, 2);
+  const std::string common = " --model tiny --shards " + (dir / "train.mapfw").string() + " --val-shards " +
+                             (dir / "val.mapfw").string() +
+                             " --micro-batch 8 --accumulation 2 --warmup 2 --eval-every 2 --eval-batches 2"
+                             " --log-every 1 --checkpoint-every 2 --dropout 0 --out " + (dir / "out").string();
+  ASSERT_EQ(run(kTrainer + common + " --steps 3 > " + (dir / "first.txt").string() + " 2>&1"), 0)
+      << read_text(dir / "first.txt");
+  const auto out = dir / "out";
+  for (const char* file : {"train.log", "metrics.csv", "last.ckpt", "best.ckpt", "best.mfw", "model.mfw"}) {
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  }
+  const auto log = read_text(out / "train.log");
+  EXPECT_NE(log.find("samples/s"), std::string::npos) << log;
+  EXPECT_NE(log.find("eval step 2"), std::string::npos) << log;
+  EXPECT_NE(log.find("action acc"), std::string::npos) << log;
+  EXPECT_EQ(model::read_weights((out / "model.mfw").string()).config(), model::ModelConfig::tiny());
+
+  ASSERT_EQ(run(kTrainer + common + " --steps 5 --resume > " + (dir / "second.txt").string() + " 2>&1"), 0)
+      << read_text(dir / "second.txt");
+  const auto resumed = read_text(out / "train.log");
+  EXPECT_NE(resumed.find("resumed"), std::string::npos);
+  EXPECT_NE(resumed.find("step 5/5"), std::string::npos) << resumed;
+  EXPECT_NE(model::read_weights((out / "model.mfw").string()).metadata.find("\"steps\":5"), std::string::npos);
+}
+
+TEST(TrainCli, CorruptShardAndBadOptionsFailClearly) {
+  const auto dir = fresh_dir("bad");
+  const auto shard = dir / "train.mapfw";
+  write_shard(shard, 100, 3);
+  fs::resize_file(shard, fs::file_size(shard) - 9);
+  const std::string common = " --model tiny --micro-batch 8 --accumulation 1 --steps 2 --out " + (dir / "out").string();
+  EXPECT_EQ(run(kTrainer + common + " --shards " + shard.string() + " --val-shards " + shard.string() + " > " +
+                (dir / "corrupt.txt").string() + " 2>&1"),
+            2);
+  EXPECT_NE(read_text(dir / "corrupt.txt").find("train.mapfw"), std::string::npos) << read_text(dir / "corrupt.txt");
+  EXPECT_NE(run(kTrainer + " --out x --model huge > " + (dir / "model.txt").string() + " 2>&1"), 0);
+  EXPECT_NE(read_text(dir / "model.txt").find("--model"), std::string::npos);
+  EXPECT_EQ(run(kTrainer + " --help > " + (dir / "help.txt").string()), 0);
+  EXPECT_NE(read_text(dir / "help.txt").find("--stream-ratio"), std::string::npos);
+}
+
+TEST(TrainCli, MapfwTrainCommandIsRegistered) {
+  const std::string app = std::string(MAPFW_BINARY_DIR) + "/app/mapfw";
+  if (!fs::exists(app)) GTEST_SKIP() << "the mapfw app is not part of this build";
+  const auto dir = fresh_dir("app");
+  ASSERT_EQ(run(app + " train --help > " + (dir / "help.txt").string()), 0);
+  EXPECT_NE(read_text(dir / "help.txt").find("--micro-batch"), std::string::npos);
+  write_shard(dir / "train.mapfw", 40, 4);
+  const auto shard = (dir / "train.mapfw").string();
+  ASSERT_EQ(run(app + " train --model tiny --shards " + shard + " --val-shards " + shard +
+                " --micro-batch 8 --accumulation 1 --steps 2 --eval-batches 1 --out " + (dir / "out").string() + " > " +
+                (dir / "run.txt").string() + " 2>&1"),
+            0)
+      << read_text(dir / "run.txt");
+  EXPECT_NE(read_text(dir / "run.txt").find("trained 2 steps"), std::string::npos) << read_text(dir / "run.txt");
+  EXPECT_TRUE(fs::exists(dir / "out" / "model.mfw"));
+}
+
+}  // namespace
+}  // namespace mapfw::train

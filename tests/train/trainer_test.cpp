@@ -1,0 +1,284 @@
+// The trainer through its torch-free interface: schedule, a step lowering the
+// loss, exact resume, export + engine load, and refusal of bad data.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "mapfw/core/errors.hpp"
+#include "mapfw/model/engine.hpp"
+#include "mapfw/model/weights.hpp"
+#include "mapfw/tokens/shard.hpp"
+#include "mapfw/train/host_batch.hpp"
+#include "mapfw/train/options.hpp"
+#include "mapfw/train/shard_source.hpp"
+#include "mapfw/train/trainer.hpp"
+#include "test_rows.hpp"
+
+namespace mapfw::train {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(MAPFW_BINARY_DIR) / "test-output" / "train" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TrainConfig tiny_config() {
+  TrainConfig c;
+  c.model_size = "tiny";
+  c.dropout = 0.0;
+  c.micro_batch = 8;
+  c.accumulation = 2;
+  c.warmup_steps = 0;
+  c.lr = 1e-3;
+  c.max_steps = 100;
+  c.threads = 1;
+  c.device = "cpu";
+  c.seed = 5;
+  return c;
+}
+
+std::unique_ptr<RowSource> memory_rows(size_t n, uint64_t seed) {
+  return std::make_unique<MemoryRowSource>(testing::random_rows(n, seed));
+}
+
+void write_shard(const std::string& path, const std::vector<Row>& rows, uint32_t block_rows = 16) {
+  tokens::ShardWriter writer(path, block_rows);
+  tokens::ShardEpisode episode;
+  episode.instance = "test/a1/s0";
+  episode.map_name = "test";
+  episode.agents = 1;
+  episode.steps = static_cast<uint32_t>(rows.size());
+  const uint32_t e = writer.add_episode(episode);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    writer.add_row(rows[i].obs, rows[i].next, rows[i].action, e, 0, static_cast<uint16_t>(i));
+  }
+  writer.close();
+}
+
+TEST(TrainSchedule, WarmupThenCosineToTheFloor) {
+  TrainConfig c;
+  c.lr = 6e-4;
+  c.min_lr = 6e-5;
+  c.warmup_steps = 100;
+  EXPECT_NEAR(learning_rate(c, 0, 1000), 6e-6, 1e-12);
+  EXPECT_NEAR(learning_rate(c, 49, 1000), 3e-4, 1e-12);
+  EXPECT_NEAR(learning_rate(c, 100, 1000), 6e-4, 1e-12);
+  EXPECT_NEAR(learning_rate(c, 550, 1000), 0.5 * (6e-4 + 6e-5), 1e-12);  // half way down the cosine
+  EXPECT_NEAR(learning_rate(c, 1000, 1000), 6e-5, 1e-12);
+  EXPECT_NEAR(learning_rate(c, 5000, 1000), 6e-5, 1e-12);
+  for (int64_t s = 101; s < 1000; ++s) EXPECT_LE(learning_rate(c, s, 1000), learning_rate(c, s - 1, 1000));
+}
+
+TEST(Trainer, OneStepLowersTheLossOnAFixedBatch) {
+  auto c = tiny_config();
+  c.accumulation = 1;
+  c.micro_batch = 16;
+  Trainer trainer(c, memory_rows(16, 1), nullptr, nullptr);  // 16 rows: every step sees the same batch
+  const double before = trainer.peek_loss();
+  const auto stats = trainer.step();
+  const double after = trainer.peek_loss();
+  EXPECT_EQ(stats.step, 1);
+  EXPECT_NEAR(stats.loss, before, 1e-4);  // no dropout: the step's loss is the peeked one
+  EXPECT_LT(after, before - 1e-3) << "before " << before << " after " << after;
+  EXPECT_GT(stats.grad_norm, 0.0);
+}
+
+TEST(Trainer, ResumeGivesTheSameNextLoss) {
+  const auto dir = fresh_dir("resume");
+  auto c = tiny_config();
+  c.dropout = 0.1;  // the dropout generator's state must travel with the checkpoint, too
+  c.out_dir = dir.string();
+  Trainer first(c, memory_rows(40, 2), nullptr, nullptr);
+  for (int i = 0; i < 3; ++i) first.step();
+  first.save_checkpoint((dir / "mid.ckpt").string());
+  const auto expected = first.step();
+
+  auto other = c;
+  other.seed = 999;  // another init: everything must come from the checkpoint
+  Trainer second(other, memory_rows(40, 2), nullptr, nullptr);
+  second.load_checkpoint((dir / "mid.ckpt").string());
+  EXPECT_EQ(second.steps_done(), 3);
+  EXPECT_EQ(second.samples_seen(), 3 * 16);
+  const auto resumed = second.step();
+  EXPECT_DOUBLE_EQ(resumed.loss, expected.loss);
+  EXPECT_DOUBLE_EQ(resumed.lr, expected.lr);
+  EXPECT_DOUBLE_EQ(resumed.grad_norm, expected.grad_norm);
+  EXPECT_DOUBLE_EQ(second.peek_loss(), first.peek_loss());
+}
+
+TEST(Trainer, CheckpointOfAnotherModelIsRefused) {
+  const auto dir = fresh_dir("ckpt-mismatch");
+  auto c = tiny_config();
+  Trainer tiny(c, memory_rows(8, 3), nullptr, nullptr);
+  tiny.save_checkpoint((dir / "tiny.ckpt").string());
+  auto s = c;
+  s.model_size = "small";
+  Trainer small(s, memory_rows(8, 3), nullptr, nullptr);
+  EXPECT_THROW(small.load_checkpoint((dir / "tiny.ckpt").string()), InputError);
+  std::ofstream((dir / "junk.ckpt").string()) << "not a checkpoint";
+  EXPECT_THROW(small.load_checkpoint((dir / "junk.ckpt").string()), InputError);
+}
+
+TEST(Trainer, ExportThenEngineLoadRoundTrip) {
+  const auto dir = fresh_dir("export");
+  auto c = tiny_config();
+  Trainer trainer(c, memory_rows(32, 4), nullptr, nullptr);
+  trainer.step();
+  trainer.step();
+  const auto path = (dir / "model.mfw").string();
+  const std::string hash = trainer.export_weights(path);
+
+  auto weights = std::make_shared<const model::Weights>(model::read_weights(path));
+  EXPECT_EQ(weights->content_hash(), hash);
+  EXPECT_EQ(weights->config(), model::ModelConfig::tiny());
+  EXPECT_NE(weights->metadata.find("\"steps\":2"), std::string::npos) << weights->metadata;
+
+  // A trainer started from the file exports the very same tensors.
+  auto again = c;
+  again.init_weights = path;
+  again.seed = 77;
+  Trainer reloaded(again, memory_rows(32, 4), nullptr, nullptr);
+  const auto path2 = (dir / "again.mfw").string();
+  reloaded.export_weights(path2);
+  const auto weights2 = model::read_weights(path2);
+  for (const auto& spec : weights->specs()) {
+    const auto a = weights->tensor(spec.name), b = weights2.tensor(spec.name);
+    ASSERT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << spec.name;
+  }
+
+  // The engine runs on the exported file and its actions follow the trained logits.
+  model::Engine engine(weights, {.threads = 1});
+  HostBatch host;
+  assemble_batch(testing::random_rows(4, 9), host);
+  std::vector<float> logits(4 * 5);
+  engine.fast(host.tokens, logits);
+  for (float v : logits) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(TrainData, OutOfVocabularyRowIsRefused) {
+  auto rows = testing::random_rows(4, 5);
+  rows[2].next[17] = 67;
+  HostBatch host;
+  try {
+    assemble_batch(rows, host, "rows.bin");
+    FAIL() << "token 67 was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("rows.bin"), std::string::npos) << what;
+    EXPECT_NE(what.find("row 2"), std::string::npos) << what;
+    EXPECT_NE(what.find("vocabulary"), std::string::npos) << what;
+  }
+  rows = testing::random_rows(4, 5);
+  rows[1].action = 5;
+  EXPECT_THROW(assemble_batch(rows, host), InputError);
+  // The trainer stops on such a row instead of training on it.
+  auto bad = testing::random_rows(16, 6);
+  bad[3].obs[0] = 90;
+  Trainer trainer(tiny_config(), std::make_unique<MemoryRowSource>(bad), nullptr, nullptr);
+  EXPECT_THROW(trainer.step(), InputError);
+}
+
+TEST(TrainData, ShardSourceReadsEveryRowOncePerEpochAndRestartsExactly) {
+  const auto dir = fresh_dir("shards");
+  const auto rows = testing::random_rows(100, 7);
+  write_shard((dir / "a.mapfw").string(), std::vector<Row>(rows.begin(), rows.begin() + 60));
+  write_shard((dir / "b.mapfw").string(), std::vector<Row>(rows.begin() + 60, rows.end()));
+  ShardRowSource source({dir.string()}, 11);
+  EXPECT_EQ(source.rows(), 100u);
+  std::vector<Row> epoch(100);
+  source.next(epoch);
+  std::map<std::pair<tokens::Observation, uint8_t>, int> seen;
+  for (const auto& r : epoch) ++seen[std::make_pair(r.obs, r.action)];
+  for (const auto& r : rows) {
+    const auto key = std::make_pair(r.obs, r.action);
+    EXPECT_EQ(seen[key], 1);
+  }
+  bool shuffled = false;
+  for (size_t i = 0; i < rows.size(); ++i) shuffled |= epoch[i].obs != rows[i].obs;
+  EXPECT_TRUE(shuffled);
+
+  // Continue into the next epoch, then replay from row 130 with a restarted source.
+  std::vector<Row> tail(70);
+  source.next(tail);
+  ShardRowSource restarted({dir.string()}, 11);
+  restarted.restart_at(130);
+  std::vector<Row> again(40);
+  restarted.next(again);
+  for (size_t i = 0; i < 40; ++i) EXPECT_EQ(again[i].obs, tail[30 + i].obs) << i;
+}
+
+TEST(TrainData, CorruptShardIsRefusedNamingTheFile) {
+  const auto dir = fresh_dir("corrupt");
+  const auto path = (dir / "bad.mapfw").string();
+  write_shard(path, testing::random_rows(64, 8), 16);
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(path) / 3));
+    f.put('\x7f');
+  }
+  try {
+    ShardRowSource source({path}, 1);
+    std::vector<Row> rows(64);
+    source.next(rows);
+    FAIL() << "a corrupt shard was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.mapfw"), std::string::npos) << e.what();
+  }
+  fs::resize_file(path, fs::file_size(path) / 2);
+  EXPECT_THROW(ShardRowSource({path}, 1), InputError);
+  EXPECT_THROW(ShardRowSource({(dir / "missing.mapfw").string()}, 1), InputError);
+}
+
+TEST(TrainData, MixedSourceFollowsTheRatioAndRestartsExactly) {
+  auto tagged = [](uint8_t action) {
+    std::vector<Row> rows(1);
+    rows[0].action = action;
+    return std::make_unique<MemoryRowSource>(rows);
+  };
+  MixedRowSource mix(tagged(1), tagged(2), 0.25, 3, 8);
+  std::vector<Row> rows(8000);
+  mix.next(rows);
+  double from_a = 0;
+  for (const auto& r : rows) from_a += r.action == 1;
+  EXPECT_NEAR(from_a / rows.size(), 0.25, 0.05);
+
+  // Memory sources with distinct rows: a restart reproduces the continuation.
+  MixedRowSource run(memory_rows(50, 1), memory_rows(50, 2), 0.5, 9, 4);
+  std::vector<Row> head(37), tail(20);
+  run.next(head);
+  run.next(tail);
+  MixedRowSource restarted(memory_rows(50, 1), memory_rows(50, 2), 0.5, 9, 4);
+  restarted.restart_at(37);
+  std::vector<Row> again(20);
+  restarted.next(again);
+  for (size_t i = 0; i < 20; ++i) EXPECT_EQ(again[i].obs, tail[i].obs) << i;
+}
+
+TEST(TrainOptions, ParseAndRefuse) {
+  TrainConfig c;
+  parse_train_args({"--out", "x", "--model=tiny", "--steps", "12", "--shards", "a,b", "--shards", "c", "--resume",
+                    "--lr", "1e-3"},
+                   c);
+  EXPECT_EQ(c.out_dir, "x");
+  EXPECT_EQ(c.model_size, "tiny");
+  EXPECT_EQ(c.max_steps, 12);
+  EXPECT_EQ(c.shards, (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_TRUE(c.resume);
+  EXPECT_DOUBLE_EQ(c.lr, 1e-3);
+  TrainConfig d;
+  EXPECT_THROW(parse_train_args({"--out", "x", "--bogus", "1"}, d), std::invalid_argument);
+  EXPECT_THROW(parse_train_args({"--out", "x", "--steps", "ten"}, d), std::invalid_argument);
+  EXPECT_THROW(parse_train_args({"--out", "x", "--model", "huge"}, d), std::invalid_argument);
+  EXPECT_THROW(parse_train_args({"--steps", "3"}, d), std::invalid_argument);  // no --out
+  EXPECT_NE(train_usage("mapfw-train").find("--micro-batch"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mapfw::train
