@@ -15,8 +15,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev                # tests, benchmarks
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev  # app
   libeigen3-dev                                             # model
+  python3-numpy                                             # tokens e2e test: the .npy export read by NumPy
   libtorch-dev libopenblas0-pthread                         # train (libtorch CPU)
-  libosmium2-dev libprotozero-dev libbz2-dev libexpat1-dev zlib1g-dev libpng-dev  # osm
+  libosmium2-dev libprotozero-dev libbz2-dev libexpat1-dev zlib1g-dev libpng-dev libssl-dev  # osm
   libsqlite3-dev sqlite3 libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
   prometheus-cpp-dev                                        # service
 )
@@ -40,7 +41,7 @@ case "$mode" in
   run)
     # The main job: a small evaluation on generated maps, success-rate table at the end.
     "$build_dir/app/mapfw" eval --family random --count 16 --seed 0 --agents 8,16,32 --max-steps 128 \
-      --solver greedy
+      --solver greedy,pibt,lacam --time-limit-ms 200
     ;;
   test)
     ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" --timeout 900
