@@ -1,48 +1,161 @@
-// LaCAM* driver: distance tables, one search per thread, result assembly.
+// LaCAM* driver: distance tables, one worker per thread, result assembly.
+//
+// Each worker runs a LaCAM* search until some solution is known. Then it
+// alternates short slices of the anytime LaCAM* search (which alone can prove
+// optimality, and improves slowly) with slices of LNS refinement on the best
+// plan known to all workers (which improves fast). The best plan is shared.
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
 #include <thread>
 
 #include "lacam_search.hpp"
+#include "lns_refiner.hpp"
+#include "mapfw/solvers/guidance.hpp"
 #include "mapfw/solvers/solvers.hpp"
 
 namespace mapfw {
+namespace {
+
+// Slice lengths of the anytime phase: 1/5 of the time for the search. With an
+// iteration limit (reproducible runs) slices are counted instead of timed.
+constexpr double kSearchSliceMs = 10.0;
+constexpr double kRefineSliceMs = 40.0;
+constexpr long kSearchSliceSteps = 100;
+constexpr long kRefineSliceRounds = 50;
+// Guide paths may use up to this share of the budget (lacam3 gives SUO half of
+// it, which is what makes it miss first solutions on big maps).
+constexpr double kGuidanceShare = 0.1;
+constexpr int kGuidancePasses = 6;
+
+struct Worker {
+  std::unique_ptr<Guidance> guidance;
+  std::unique_ptr<lacam::Search> search;
+  std::unique_ptr<lns::Refiner> refiner;
+  std::function<std::unique_ptr<Guidance>()> make_guidance;
+  std::function<std::unique_ptr<lacam::Search>(const Guidance*, int)> make_search;
+  lacam::Outcome outcome = lacam::Outcome::Running;
+  bool guided_restart = false;  // first an unguided search, then a guided one
+  long earlier_iterations = 0;   // of a search that was replaced
+  long refine_rounds = 0;
+  long iterations() const { return earlier_iterations + (search ? search->iterations() : 0); }
+};
+
+void build_guidance(Guidance& guidance, const SolveOptions& options, const Deadline& deadline) {
+  // Counted (reproducible) runs are not cut by the clock, except at the deadline.
+  const double until = options.max_iterations > 0
+                           ? deadline.limit_ms()
+                           : std::min(deadline.limit_ms(), deadline.elapsed_ms() + deadline.limit_ms() * kGuidanceShare);
+  guidance.build(deadline, until, kGuidancePasses);
+}
+
+void run_worker(Worker& w, const Instance& inst, const SolveOptions& options, const Deadline& deadline,
+                lacam::SharedIncumbent& shared) {
+  if (w.guidance) build_guidance(*w.guidance, options, deadline);
+  w.outcome = w.search->run(deadline.limit_ms(), true);
+  if (w.outcome == lacam::Outcome::Exhausted) shared.stop.store(true);
+  if (w.outcome != lacam::Outcome::Stopped || !options.anytime || shared.stop.load()) {
+    if (!options.anytime && w.search->found_goal()) shared.stop.store(true);
+    return;
+  }
+  if (w.guided_restart) {
+    // One thread: the quick unguided solution is in; now search again with
+    // guide paths, which gives much better plans on congested maps.
+    w.earlier_iterations += w.search->iterations();
+    w.search.reset();
+    w.guidance = w.make_guidance();
+    build_guidance(*w.guidance, options, deadline);
+    // The second search has time to spare: more PIBT samples per successor.
+    w.search = w.make_search(w.guidance.get(), inst.size() <= 2000 ? options.samples_after_first : 0);
+    w.search->set_grafting(false);  // find its own solution first
+    w.outcome = w.search->run(deadline.limit_ms(), true);
+    if (w.outcome == lacam::Outcome::Exhausted) shared.stop.store(true);
+    if (w.outcome != lacam::Outcome::Stopped) return;
+    w.search->set_grafting(true);
+  }
+  uint64_t seen = 0;
+  Solution plan;
+  while (!shared.stop.load() && !deadline.expired()) {
+    const bool counted = options.max_iterations > 0;
+    w.outcome = counted ? w.search->run(deadline.limit_ms(), false, kSearchSliceSteps)
+                        : w.search->run(deadline.elapsed_ms() + kSearchSliceMs, false);
+    if (w.outcome == lacam::Outcome::Exhausted) {
+      shared.stop.store(true);  // optimal (for sum-of-loss): nothing left to refine
+      return;
+    }
+    if (w.outcome != lacam::Outcome::Running) return;
+    // Continue from the best plan of all workers when it beats our own.
+    if (shared.fetch_if_newer(seen, plan) && (!w.refiner->loaded() || shared.best_value() < w.refiner->cost())) {
+      w.refiner->load(plan);
+    }
+    const double until = counted ? deadline.limit_ms() : deadline.elapsed_ms() + kRefineSliceMs;
+    bool improved = false;
+    for (long round = 0; deadline.elapsed_ms() < std::min(until, deadline.limit_ms()) && !shared.stop.load() &&
+                         (!counted || round < kRefineSliceRounds);
+         ++round) {
+      improved |= w.refiner->step();
+      ++w.refine_rounds;
+    }
+    if (improved) shared.offer(w.refiner->solution(), w.refiner->cost(), deadline.elapsed_ms(), false);
+  }
+}
+
+}  // namespace
 
 SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptions& options) {
-  const Deadline deadline(options.time_limit_ms);
+  const Deadline deadline(options.time_limit_ms, options.cpu_clock, std::max(1, options.threads));
   SolveResult result;
   const AgentDistances dist(grid, inst);
   const Adjacency adjacency(grid);
-  const long soc_lb = dist.soc_lower_bound(inst);
-  const int makespan_lb = dist.makespan_lower_bound(inst);
+  long soc_lb = 0;
+  int makespan_lb = 0;
+  if (!dist.lower_bounds(inst, deadline, soc_lb, makespan_lb)) {
+    finish_result(grid, inst, deadline.elapsed_ms(), 0, 0, result);  // budget spent on distances
+    return result;
+  }
 
   lacam::SharedIncumbent shared;
   const int threads = std::max(1, options.threads);
-  std::vector<std::unique_ptr<lacam::Search>> searches;
+  std::vector<Worker> workers(threads);
   for (int k = 0; k < threads; ++k) {
-    // Thread 0 uses the caller's seed, so one thread reproduces a single search.
+    // Worker 0 uses the caller's seed, so one thread reproduces a single search.
     const uint64_t seed = k == 0 ? options.seed : Rng::derive(options.seed, 1000 + k);
-    searches.push_back(std::make_unique<lacam::Search>(grid, inst, dist, adjacency, options, seed, deadline, shared));
+    Worker& w = workers[k];
+    w.make_guidance = [&, seed] { return std::make_unique<Guidance>(grid, inst, dist, adjacency, Rng::derive(seed, 55)); };
+    w.make_search = [&, seed](const Guidance* g, int samples) {
+      return std::make_unique<lacam::Search>(grid, inst, dist, adjacency, options, seed, deadline, shared, g, samples);
+    };
+    // Even workers search with guide paths, odd ones without (diversity). A
+    // single worker does both: unguided first (fast), then guided (better).
+    w.guided_restart = options.guidance && threads == 1;
+    if (options.guidance && k % 2 == 0 && !w.guided_restart) w.guidance = w.make_guidance();
+    w.search = w.make_search(w.guidance.get(), 0);
+    workers[k].refiner =
+        std::make_unique<lns::Refiner>(grid, inst, dist, adjacency, options.objective, Rng::derive(seed, 77));
   }
-  std::vector<lacam::Outcome> outcomes(threads, lacam::Outcome::Running);
-  auto run = [&](int k) {
-    outcomes[k] = searches[k]->run();
-    // A proof (optimal or infeasible) or the first solution of a non-anytime
-    // run ends every search.
-    if (outcomes[k] == lacam::Outcome::Exhausted || (!options.anytime && searches[k]->found_goal())) {
-      shared.stop.store(true);
-    }
-  };
   if (threads == 1) {
-    run(0);
+    run_worker(workers[0], inst, options, deadline, shared);
   } else {
     std::vector<std::thread> pool;
-    for (int k = 0; k < threads; ++k) pool.emplace_back(run, k);
+    for (int k = 0; k < threads; ++k) pool.emplace_back(run_worker, std::ref(workers[k]), std::cref(inst), std::cref(options),
+                                                        std::cref(deadline), std::ref(shared));
     for (auto& t : pool) t.join();
   }
 
+  if (std::getenv("MAPFW_SOLVER_DEBUG") != nullptr) {
+    for (const Worker& w : workers) {
+      std::fprintf(stderr,
+                   "lacam worker: guidance %d passes, %ld collisions; %ld search iterations, %ld refine rounds, "
+                   "%ld improving, refiner cost %ld; first solution %.1f ms\n",
+                   w.guidance ? w.guidance->passes() : 0, w.guidance ? w.guidance->collisions() : 0L,
+                   w.iterations(), w.refine_rounds, w.refiner->improvements(), w.refiner->cost(),
+                   shared.first_ms());
+    }
+  }
   bool exhausted = false;
-  for (int k = 0; k < threads; ++k) {
-    result.iterations += searches[k]->iterations();
-    exhausted = exhausted || outcomes[k] == lacam::Outcome::Exhausted;
+  for (const Worker& w : workers) {
+    result.iterations += w.iterations();
+    exhausted = exhausted || w.outcome == lacam::Outcome::Exhausted;
   }
   result.solution = shared.take();
   if (!result.solution.empty()) {
@@ -53,7 +166,7 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
     result.status = exhausted ? "no solution" : "timeout";
   }
   const double elapsed = deadline.elapsed_ms();
-  searches.clear();  // free the search graphs before validating
+  workers.clear();  // free the search graphs before validating
   finish_result(grid, inst, elapsed, soc_lb, makespan_lb, result);
   return result;
 }
