@@ -446,6 +446,7 @@ TrainSummary Trainer::run() {
   StepStats stats;
   EvalStats eval;
   bool have_eval = false;
+  int64_t eval_step = -1;
   while (true) {
     if (fit_to_budget && m.max_steps <= 0 && m.step == calibration_start + kCalibrationSteps) {
       // Steps that fit the time budget, measured on the steps so far (the first one, with its
@@ -466,8 +467,6 @@ TrainSummary Trainer::run() {
       break;
     }
     if (m.step == calibration_start) calibration_t0 = Clock::now();
-    const double decay = m.decay_steps > 0 ? m.decay_steps : std::max<int64_t>(1, m.max_steps);
-    (void)decay;
     if (m.decay_steps <= 0) m.decay_steps = std::max<int64_t>(m.max_steps, 1);
     stats = step();
     window_samples += m.cfg.effective_batch();
@@ -488,6 +487,7 @@ TrainSummary Trainer::run() {
     if (eval_now && !m.val_batches.empty()) {
       eval = evaluate();
       have_eval = true;
+      eval_step = m.step;
       m.say("eval step " + std::to_string(m.step) + " | loss " + fmt(eval.loss) + " fast " + fmt(eval.fast) +
             " slow " + fmt(eval.slow) + " | action acc " + fmt(eval.action_accuracy, 3) + " balanced " +
             fmt(eval.balanced_accuracy, 3) + " | ce cost " + fmt(eval.region_ce[0], 3) + " pos " +
@@ -512,6 +512,14 @@ TrainSummary Trainer::run() {
       }
     }
     if (m.cfg.checkpoint_every > 0 && m.step % m.cfg.checkpoint_every == 0) save_checkpoint(last.string());
+  }
+  if (!m.val_batches.empty() && (!have_eval || eval_step != m.step)) {
+    // Stopped by the time budget between evaluations: the final network is still evaluated.
+    eval = evaluate();
+    m.say("eval step " + std::to_string(m.step) + " (final) | loss " + fmt(eval.loss) + " fast " + fmt(eval.fast) +
+          " slow " + fmt(eval.slow) + " | action acc " + fmt(eval.action_accuracy, 3) + " balanced " +
+          fmt(eval.balanced_accuracy, 3) + " | " + std::to_string(eval.rows) + " held-out rows");
+    if (eval.loss < m.best_val) m.best_val = eval.loss;
   }
   save_checkpoint(last.string());
   summary.weights_path = (out / "model.mfw").string();
