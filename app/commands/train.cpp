@@ -1,46 +1,54 @@
-// mapfw train: trains MAPF-World (libtorch) and writes the engine's weight file.
-// Compiled only where the train layer exists (it needs libtorch); the options are
-// the train layer's one table (mapfw/train/options.hpp), shared with `mapfw-train`.
-#ifdef MAPFW_HAVE_TRAIN
-#include <iostream>
+// mapfw train: runs the trainer, the `mapfw-train` binary of the train layer, with the
+// same arguments. The trainer is a separate executable on purpose: libtorch and its
+// few hundred shared libraries carry so much static TLS that, linked into `mapfw`,
+// they made every thread with a small fixed stack fail to start (civetweb's metrics
+// server in `mapfw serve`), and they slowed the start of every other subcommand.
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "command_registry.hpp"
-#include "mapfw/train/options.hpp"
-#include "mapfw/train/trainer.hpp"
 
 namespace {
 
+namespace fs = std::filesystem;
+
+// The build tree's trainer when CMake knew it, else one next to this executable, else PATH.
+std::string trainer_path() {
+#ifdef MAPFW_TRAIN_BINARY
+  if (fs::exists(MAPFW_TRAIN_BINARY)) return MAPFW_TRAIN_BINARY;
+#endif
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec && fs::exists(self.parent_path() / "mapfw-train")) return (self.parent_path() / "mapfw-train").string();
+  return "mapfw-train";
+}
+
 void setup(CLI::App& root) {
-  auto config = std::make_shared<mapfw::train::TrainConfig>();
   auto* cmd = root.add_subcommand("train", "train MAPF-World (fast + world heads) on expert rows, export weights");
-  cmd->footer(
-      "Rows come from --shards (mapfw dataset generate), from the online LaCAM* stream, or a mix "
-      "(--stream-ratio). Writes <out>/train.log, metrics.csv, last.ckpt, best.ckpt, best.mfw and model.mfw. "
-      "See docs/training.md.");
-  for (auto& option : mapfw::train::train_options(*config)) {
-    const std::string flag = "--" + option.name;
-    if (option.flag) {
-      cmd->add_flag_callback(flag, [set = option.set] { set(""); }, option.help);
-    } else {
-      cmd->add_option_function<std::string>(flag, [set = option.set](const std::string& v) { set(v); }, option.help)
-          ->default_str(option.current());
-    }
-  }
-  cmd->callback([config] {
-    try {
-      const auto summary = mapfw::train::run_training(*config, std::cout);
-      std::cout << "trained " << summary.steps << " steps (" << summary.samples << " samples, "
-                << static_cast<long>(summary.samples_per_second) << " samples/s on " << summary.device
-                << "); held-out loss " << summary.last_eval.loss << ", action accuracy "
-                << summary.last_eval.action_accuracy << "; weights " << summary.weights_path << "\n";
-    } catch (const std::invalid_argument& e) {
-      throw mapfw::app::CommandFailed(std::string("train: ") + e.what(), 2);
-    }
+  cmd->footer("Runs the trainer (`mapfw-train`, built where libtorch is found) with these arguments; "
+              "`mapfw train --help` prints its options. See docs/training.md.");
+  cmd->prefix_command();        // every argument after `train` goes to the trainer untouched
+  cmd->set_help_flag();         // ... --help included
+  cmd->callback([cmd] {
+    const std::string trainer = trainer_path();
+    std::vector<std::string> args{trainer};
+    for (const auto& a : cmd->remaining()) args.push_back(a);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execvp(trainer.c_str(), argv.data());
+    throw mapfw::app::CommandFailed("train: cannot run the trainer '" + trainer + "': " + std::strerror(errno) +
+                                        " (it is built only where CMake finds libtorch, see docs/training.md)",
+                                    1);
   });
 }
 
 const bool registered = mapfw::app::register_command({"train", setup, 40});
 
 }  // namespace
-#endif

@@ -108,7 +108,7 @@ TEST(TrainCli, MapfwTrainCommandIsRegistered) {
                 (dir / "run.txt").string() + " 2>&1"),
             0)
       << read_text(dir / "run.txt");
-  EXPECT_NE(read_text(dir / "run.txt").find("trained 2 steps"), std::string::npos) << read_text(dir / "run.txt");
+  EXPECT_NE(read_text(dir / "run.txt").find(": 2 steps, "), std::string::npos) << read_text(dir / "run.txt");
   EXPECT_TRUE(fs::exists(dir / "out" / "model.mfw"));
 }
 
