@@ -1,6 +1,7 @@
 // mapfw train: runs the trainer, the `mapfw-train` binary of the train layer, with the
 // same arguments. The trainer is a separate executable on purpose: libtorch and its
-// few hundred shared libraries carry so much static TLS that, linked into `mapfw`,
+// 286 shared libraries carry about 106 KiB of static TLS (readelf: OpenBLAS 60 KiB,
+// glog 30 KiB) and, linked into `mapfw`,
 // they made every thread with a small fixed stack fail to start (civetweb's metrics
 // server in `mapfw serve`), and they slowed the start of every other subcommand.
 #include <unistd.h>
