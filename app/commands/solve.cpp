@@ -61,7 +61,7 @@ void run(const Options& o) {
   if (o.json) {
     std::cout << app::result_json(r).dump() << "\n";
   } else if (r.solved()) {
-    std::cout << "solved" << (r.optimal ? " (optimal for sum-of-loss)" : "") << ": SoC " << r.cost.soc << " (LB "
+    std::cout << "solved" << (!r.optimal ? "" : r.cost.soc == r.soc_lb ? " (optimal: SoC equals the lower bound)" : " (optimal for sum-of-loss)") << ": SoC " << r.cost.soc << " (LB "
               << r.soc_lb << "), makespan " << r.cost.makespan << " (LB " << r.makespan_lb << "), sum-of-loss "
               << r.cost.sum_of_loss << "; first solution " << r.time_first_ms << " ms, total " << r.time_total_ms
               << " ms, " << r.iterations << " iterations" << (o.out.empty() ? "" : "; plan in " + o.out) << "\n";

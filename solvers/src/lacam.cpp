@@ -115,6 +115,7 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
   }
 
   lacam::SharedIncumbent shared;
+  shared.set_lower_bound(soc_lb);  // Σ dist bounds both objectives from below
   const int threads = std::max(1, options.threads);
   std::vector<Worker> workers(threads);
   for (int k = 0; k < threads; ++k) {
@@ -160,7 +161,7 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
   result.solution = shared.take();
   if (!result.solution.empty()) {
     result.status = "solved";
-    result.optimal = exhausted;
+    result.optimal = exhausted || shared.reached_lower_bound();
     result.time_first_ms = shared.first_ms();
   } else {
     result.status = exhausted ? "no solution" : "timeout";

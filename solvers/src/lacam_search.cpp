@@ -19,6 +19,12 @@ void SharedIncumbent::offer(const Solution& plan, long objective_value, double e
   value_ = objective_value;
   from_search_ = from_search;
   version_.fetch_add(1, std::memory_order_acq_rel);
+  if (objective_value <= lower_bound_) {
+    // Small instances often reach the bound within milliseconds; the rest of
+    // the budget could not improve anything (data generation spends it otherwise).
+    reached_lower_bound_.store(true);
+    stop.store(true);
+  }
 }
 
 bool SharedIncumbent::fetch_if_newer(uint64_t& seen, Solution& out, bool only_search) const {

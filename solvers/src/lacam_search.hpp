@@ -35,6 +35,10 @@ class SharedIncumbent {
   double first_ms() const;
   Solution take();
 
+  // A plan whose objective equals this bound is optimal: offering it stops every worker.
+  void set_lower_bound(long bound) { lower_bound_ = bound; }
+  bool reached_lower_bound() const { return reached_lower_bound_.load(); }
+
   std::atomic<bool> stop{false};  // set when a search proves optimality or infeasibility
 
  private:
@@ -43,6 +47,8 @@ class SharedIncumbent {
   long value_ = -1;
   bool from_search_ = false;
   double first_ms_ = -1.0;
+  long lower_bound_ = -1;
+  std::atomic<bool> reached_lower_bound_{false};
   std::atomic<uint64_t> version_{0};
 };
 

@@ -26,7 +26,11 @@ void Priorities::advance(const Config& config, const std::vector<CellId>& goals)
 void Priorities::sorted_order(std::vector<int>& order) const {
   order.resize(values_.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return values_[a] > values_[b]; });
+  // Ties by index: the same order a stable sort gives, without its scratch
+  // buffer (one allocation per search node).
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return values_[a] != values_[b] ? values_[a] > values_[b] : a < b;
+  });
 }
 
 }  // namespace mapfw

@@ -18,7 +18,11 @@ void Reservations::grow(int horizon) {
 
 void Reservations::add(int agent, const Path& path) {
   grow(static_cast<int>(path.size()));
-  for (size_t t = 0; t < path.size(); ++t) occ_[static_cast<size_t>(path[t]) * horizon_ + t] = agent;
+  for (size_t t = 0; t < path.size(); ++t) {
+    int32_t& slot = occ_[static_cast<size_t>(path[t]) * horizon_ + t];
+    visits_[path[t]] += slot < 0;
+    slot = agent;
+  }
   parked_since_[path.back()] = static_cast<int>(path.size()) - 1;
   parked_agent_[path.back()] = agent;
 }
@@ -26,7 +30,10 @@ void Reservations::add(int agent, const Path& path) {
 void Reservations::remove(int agent, const Path& path) {
   for (size_t t = 0; t < path.size(); ++t) {
     int32_t& slot = occ_[static_cast<size_t>(path[t]) * horizon_ + t];
-    if (slot == agent) slot = -1;
+    if (slot == agent) {
+      slot = -1;
+      --visits_[path[t]];
+    }
   }
   if (parked_agent_[path.back()] == agent) {
     parked_since_[path.back()] = kNever;
@@ -36,6 +43,7 @@ void Reservations::remove(int agent, const Path& path) {
 
 int Reservations::free_forever_from(CellId v) const {
   if (parked_agent_[v] >= 0) return kNever;
+  if (visits_[v] == 0) return 0;
   const int32_t* row = occ_.data() + static_cast<size_t>(v) * horizon_;
   for (int t = horizon_ - 1; t >= 0; --t) {
     if (row[t] >= 0) return t + 1;
@@ -45,7 +53,7 @@ int Reservations::free_forever_from(CellId v) const {
 
 void Reservations::safe_intervals(CellId v, std::vector<std::pair<int, int>>& out) const {
   const int parked = parked_agent_[v] >= 0 ? parked_since_[v] : kNever;
-  const int limit = std::min(horizon_, parked);
+  const int limit = visits_[v] == 0 ? 0 : std::min(horizon_, parked);
   const int32_t* row = occ_.data() + static_cast<size_t>(v) * horizon_;
   int first = 0;
   for (int t = 0; t < limit; ++t) {

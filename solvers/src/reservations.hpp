@@ -16,7 +16,8 @@ using Path = std::vector<CellId>;  // path[t] for t = 0 .. arrival time
 
 class Reservations {
  public:
-  explicit Reservations(int cells) : cells_(cells), parked_since_(cells, kNever), parked_agent_(cells, -1) {}
+  explicit Reservations(int cells)
+      : cells_(cells), visits_(cells, 0), parked_since_(cells, kNever), parked_agent_(cells, -1) {}
   void add(int agent, const Path& path);
   void remove(int agent, const Path& path);
   // The agent at v at time t (-1 if none).
@@ -48,6 +49,9 @@ class Reservations {
   // Cell-major: a cell's times are contiguous, so its safe intervals are one
   // short scan. horizon_ entries per cell, -1 = free.
   std::vector<int32_t> occ_;
+  // Reserved times per cell: most cells of a big map are never visited, and
+  // their safe interval is known without scanning their row.
+  std::vector<int> visits_;
   std::vector<int> parked_since_, parked_agent_;
 };
 

@@ -146,6 +146,24 @@ TEST(Lacam, BudgetIsHonoured) {
   EXPECT_FALSE(r.optimal);
 }
 
+TEST(Lacam, StopsOnceThePlanMeetsTheLowerBound) {
+  // Agents whose shortest paths never meet: the first plan costs Σ dist, no
+  // budget can improve it, so the run ends long before its 60 s.
+  const Grid g = ascii_grid("......\n######\n......\n######\n......");
+  const Instance inst = make_inst(g, {{{0, 0}, {0, 5}}, {{2, 5}, {2, 0}}, {{4, 1}, {4, 3}}});
+  for (int threads : {1, 2}) {
+    SolveOptions opt;
+    opt.time_limit_ms = 60000;
+    opt.threads = threads;
+    const SolveResult r = solve_lacam(g, inst, opt);
+    expect_valid(g, inst, r);
+    ASSERT_TRUE(r.solved());
+    EXPECT_EQ(r.cost.soc, r.soc_lb);
+    EXPECT_TRUE(r.optimal);
+    EXPECT_LT(r.time_total_ms, 30000.0);
+  }
+}
+
 TEST(Lacam, TwoThreadsSolveAndShare) {
   const Grid g = generate_maze({}, 2).grid;
   const Instance inst = sample_instance(g, 24, 2);

@@ -45,7 +45,10 @@ struct SolveResult {
   // stuck for good), or "timeout" (budget spent without a solution).
   std::string status = "timeout";
   bool solved() const { return status == "solved"; }
-  bool optimal = false;  // LaCAM* exhausted its search after a solution (optimal for sum-of-loss)
+  // LaCAM*: the plan is optimal, either the search exhausted after a solution
+  // (optimal for sum-of-loss) or the plan's objective equals the lower bound
+  // (optimal for both; the run then stops early instead of using its budget).
+  bool optimal = false;
   Solution solution;     // solution[t][agent]; empty unless solved
   PlanCost cost;
   long soc_lb = 0;       // sum of BFS distances
