@@ -1,0 +1,52 @@
+// The committed checkpoint (models/tiny) through the real binary: it loads, its hash is the
+// one models/tiny/README.md names, and it has learnt something -- on four evaluation maps it
+// gets most agents home, where a freshly initialised network of the same size gets none.
+// (Thresholds are far from the measured values, 0.688 against 0.0, so numeric noise in the
+// engine cannot flip them; a broken weight file, loader or engine can.)
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+
+namespace {
+
+double mean_isr(const std::string& jsonl) {
+  std::ifstream in(jsonl);
+  double sum = 0;
+  int n = 0;
+  for (std::string line; std::getline(in, line);) {
+    sum += nlohmann::json::parse(line).at("isr").get<double>();
+    ++n;
+  }
+  EXPECT_EQ(n, 4) << jsonl;
+  return n ? sum / n : 0;
+}
+
+TEST(CommittedModel, TinyCheckpointBeatsAnUntrainedNetwork) {
+  const auto dir = mapfw::test::fresh_temp_dir("committed-model");
+  const std::string model = std::string(MAPFW_SOURCE_DIR) + "/models/tiny/model.mfw";
+  const std::string eval = "eval --family random --count 4 --seed 0 --agents 8 --max-steps 128 --threads 1 "
+                           "--solver mapfw-fast --out ";
+
+  const auto trained = mapfw::test::run_mapfw(eval + (dir / "trained.jsonl").string() + " --model " + model);
+  ASSERT_EQ(trained.code, 0) << trained.out;
+  const auto init = mapfw::test::run_mapfw("model init --config tiny --seed 0 -o " + (dir / "init.mfw").string());
+  ASSERT_EQ(init.code, 0) << init.out;
+  const auto untrained =
+      mapfw::test::run_mapfw(eval + (dir / "untrained.jsonl").string() + " --model " + (dir / "init.mfw").string());
+  ASSERT_EQ(untrained.code, 0) << untrained.out;
+
+  std::ifstream first((dir / "trained.jsonl").string());
+  std::string line;
+  ASSERT_TRUE(std::getline(first, line));
+  EXPECT_EQ(nlohmann::json::parse(line).at("model_hash"), "63935599b7a5ec02") << "models/tiny/README.md names this hash";
+
+  const double trained_isr = mean_isr((dir / "trained.jsonl").string());
+  const double untrained_isr = mean_isr((dir / "untrained.jsonl").string());
+  EXPECT_GE(trained_isr, 0.5);
+  EXPECT_LT(untrained_isr, 0.25);
+}
+
+}  // namespace
