@@ -6,6 +6,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include "cli_util.hpp"
+#include "mapfw/eval/solver_registry.hpp"
 #include "command_registry.hpp"
 #include "service_cli.hpp"
 
@@ -96,7 +97,7 @@ void run(const Options& o) {
       const auto uploaded = client.upload_model(o.model);
       // The model goes to every MAPF-World solver of the job.
       for (auto& s : *spec.mutable_solvers())
-        if (s.name().rfind("mapfw", 0) == 0) s.set_model_hash(uploaded.sha256());
+        if (mapfw::eval::solver_is_model(s.name())) s.set_model_hash(uploaded.sha256());
       std::cerr << "model " << o.model << ": sha256 " << uploaded.sha256() << (uploaded.already_present() ? " (already on the coordinator)" : " (uploaded)") << "\n";
     }
     const auto reply = client.submit(spec);

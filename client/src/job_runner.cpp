@@ -3,6 +3,8 @@
 #include <chrono>
 #include <thread>
 
+#include "mapfw/eval/solver_registry.hpp"
+
 namespace mapfw::client {
 
 std::vector<JobOutcome> run_jobs(Client& client, const std::vector<v1::JobSpec>& specs, const RunJobsOptions& options) {
@@ -20,7 +22,7 @@ std::vector<JobOutcome> submit_jobs(Client& client, const std::vector<v1::JobSpe
     jobs[i].spec = specs[i];
     if (!model_hash.empty())
       for (auto& s : *jobs[i].spec.mutable_solvers())
-        if (s.name().rfind("mapfw", 0) == 0) s.set_model_hash(model_hash);
+        if (mapfw::eval::solver_is_model(s.name())) s.set_model_hash(model_hash);
     jobs[i].job_id = client.submit(jobs[i].spec).job_id();
   }
   return jobs;

@@ -188,7 +188,7 @@ TEST_F(EvalThroughService, ModelSolverThroughWorkersEqualsTheInProcessRun) {
   auto [rc0, out0] = mapfw({"model", "init", "--config", "tiny", "--seed", "3", "-o", model}, "model.log");
   ASSERT_EQ(rc0, 0) << out0;
   const std::vector<std::string> job = {"eval", "--family", "random", "--count", "2", "--agents", "4", "--seeds", "0-1",
-                                        "--max-steps", "12", "--solver", "mapfw-fast", "--model", model};
+                                        "--max-steps", "12", "--solver", "mapfw-fast,slow:2", "--model", model};
   auto local_args = job, served_args = job;
   local_args.insert(local_args.end(), {"--out", (dir_ / "local.jsonl").string()});
   served_args.insert(served_args.end(), {"--workers", "1", "--out", (dir_ / "served.jsonl").string()});
@@ -197,7 +197,7 @@ TEST_F(EvalThroughService, ModelSolverThroughWorkersEqualsTheInProcessRun) {
   auto [rc2, out2] = mapfw(served_args, "served.log");
   ASSERT_EQ(rc2, 0) << out2;
   const auto expected = episodes_without_wall(dir_ / "local.jsonl");
-  ASSERT_EQ(expected.size(), 4u);
+  ASSERT_EQ(expected.size(), 8u);  // slow:2, the short spelling, needs the model too
   EXPECT_FALSE(expected[0]["model_hash"].get<std::string>().empty());
   EXPECT_EQ(episodes_without_wall(dir_ / "served.jsonl"), expected);
 }
