@@ -11,6 +11,7 @@
 
 #include "mapfw/model/weights.hpp"
 #include "mapfw/tokens/shard.hpp"
+#include "cli_runner.hpp"
 #include "test_rows.hpp"
 
 namespace mapfw::train {
@@ -18,23 +19,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(MAPFW_BINARY_DIR) / "test-output" / "train-cli" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return mapfw::test::fresh_temp_dir("train-cli-" + name); }
 
+// A shard of `rows` random rows (one episode) in blocks of 32.
 void write_shard(const fs::path& path, size_t rows, uint64_t seed) {
-  tokens::ShardWriter writer(path.string(), 32);
-  tokens::ShardEpisode episode;
-  episode.instance = "cli/a1/s0";
-  episode.map_name = "cli";
-  episode.agents = 1;
-  const uint32_t e = writer.add_episode(episode);
-  const auto data = testing::random_rows(rows, seed);
-  for (size_t i = 0; i < data.size(); ++i) writer.add_row(data[i].obs, data[i].next, data[i].action, e, 0, i);
-  writer.close();
+  testing::write_shard(path.string(), testing::random_rows(rows, seed), 32);
 }
 
 std::string read_text(const fs::path& path) {
@@ -99,16 +88,16 @@ TEST(TrainCli, MapfwTrainCommandIsRegistered) {
   const std::string app = std::string(MAPFW_BINARY_DIR) + "/app/mapfw";
   if (!fs::exists(app)) GTEST_SKIP() << "the mapfw app is not part of this build";
   const auto dir = fresh_dir("app");
-  ASSERT_EQ(run(app + " train --help > " + (dir / "help.txt").string()), 0);
-  EXPECT_NE(read_text(dir / "help.txt").find("--micro-batch"), std::string::npos);
+  const auto help = mapfw::test::run_mapfw("train --help");
+  ASSERT_EQ(help.code, 0) << help.out;
+  EXPECT_NE(help.out.find("--micro-batch"), std::string::npos);
   write_shard(dir / "train.mapfw", 40, 4);
   const auto shard = (dir / "train.mapfw").string();
-  ASSERT_EQ(run(app + " train --model tiny --shards " + shard + " --val-shards " + shard +
-                " --micro-batch 8 --accumulation 1 --steps 2 --eval-batches 1 --out " + (dir / "out").string() + " > " +
-                (dir / "run.txt").string() + " 2>&1"),
-            0)
-      << read_text(dir / "run.txt");
-  EXPECT_NE(read_text(dir / "run.txt").find(": 2 steps, "), std::string::npos) << read_text(dir / "run.txt");
+  const auto trained = mapfw::test::run_mapfw("train --model tiny --shards " + shard + " --val-shards " + shard +
+                                              " --micro-batch 8 --accumulation 1 --steps 2 --eval-batches 1 --out " +
+                                              (dir / "out").string());
+  ASSERT_EQ(trained.code, 0) << trained.out;
+  EXPECT_NE(trained.out.find(": 2 steps, "), std::string::npos) << trained.out;
   EXPECT_TRUE(fs::exists(dir / "out" / "model.mfw"));
 }
 

@@ -2,9 +2,11 @@
 // Rows for trainer tests: every field drawn inside its vocabulary range, so all
 // world-model regions are supervised; a few agent slots left empty (pads).
 #include <algorithm>
+#include <string>
 #include <vector>
 
 #include "mapfw/core/rng.hpp"
+#include "mapfw/tokens/shard.hpp"
 #include "mapfw/tokens/vocab.hpp"
 #include "mapfw/tokens/world_targets.hpp"
 #include "mapfw/train/rows.hpp"
@@ -56,6 +58,21 @@ inline std::vector<Row> random_rows(size_t n, uint64_t seed) {
     row.action = static_cast<uint8_t>(rng.below(5));
   }
   return rows;
+}
+
+// Writes `rows` as one single-agent episode to a shard file of `block_rows` rows per block.
+inline void write_shard(const std::string& path, const std::vector<Row>& rows, uint32_t block_rows = 16) {
+  tokens::ShardWriter writer(path, block_rows);
+  tokens::ShardEpisode episode;
+  episode.instance = "test/a1/s0";
+  episode.map_name = "test";
+  episode.agents = 1;
+  episode.steps = static_cast<uint32_t>(rows.size());
+  const uint32_t e = writer.add_episode(episode);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    writer.add_row(rows[i].obs, rows[i].next, rows[i].action, e, 0, static_cast<uint16_t>(i));
+  }
+  writer.close();
 }
 
 }  // namespace mapfw::train::testing

@@ -15,6 +15,7 @@
 #include "mapfw/train/options.hpp"
 #include "mapfw/train/shard_source.hpp"
 #include "mapfw/train/trainer.hpp"
+#include "cli_runner.hpp"
 #include "test_rows.hpp"
 
 namespace mapfw::train {
@@ -22,12 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(MAPFW_BINARY_DIR) / "test-output" / "train" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return mapfw::test::fresh_temp_dir("train-" + name); }
 
 TrainConfig tiny_config() {
   TrainConfig c;
@@ -48,19 +44,7 @@ std::unique_ptr<RowSource> memory_rows(size_t n, uint64_t seed) {
   return std::make_unique<MemoryRowSource>(testing::random_rows(n, seed));
 }
 
-void write_shard(const std::string& path, const std::vector<Row>& rows, uint32_t block_rows = 16) {
-  tokens::ShardWriter writer(path, block_rows);
-  tokens::ShardEpisode episode;
-  episode.instance = "test/a1/s0";
-  episode.map_name = "test";
-  episode.agents = 1;
-  episode.steps = static_cast<uint32_t>(rows.size());
-  const uint32_t e = writer.add_episode(episode);
-  for (size_t i = 0; i < rows.size(); ++i) {
-    writer.add_row(rows[i].obs, rows[i].next, rows[i].action, e, 0, static_cast<uint16_t>(i));
-  }
-  writer.close();
-}
+using testing::write_shard;
 
 TEST(TrainSchedule, WarmupThenCosineToTheFloor) {
   TrainConfig c;
