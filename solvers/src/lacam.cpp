@@ -37,7 +37,6 @@ struct Worker {
   lacam::Outcome outcome = lacam::Outcome::Running;
   bool guided_restart = false;  // first an unguided search, then a guided one
   long earlier_iterations = 0;   // of a search that was replaced
-  long refine_rounds = 0;
   long iterations() const { return earlier_iterations + (search ? search->iterations() : 0); }
 };
 
@@ -94,7 +93,6 @@ void run_worker(Worker& w, const Instance& inst, const SolveOptions& options, co
                          (!counted || round < kRefineSliceRounds);
          ++round) {
       improved |= w.refiner->step();
-      ++w.refine_rounds;
     }
     if (improved) shared.offer(w.refiner->solution(), w.refiner->cost(), deadline.elapsed_ms(), false);
   }
@@ -145,12 +143,14 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
 
   if (std::getenv("MAPFW_SOLVER_DEBUG") != nullptr) {
     for (const Worker& w : workers) {
+      const lns::RefinerStats& r = w.refiner->stats();
       std::fprintf(stderr,
-                   "lacam worker: guidance %d passes, %ld collisions; %ld search iterations, %ld refine rounds, "
-                   "%ld improving, refiner cost %ld; first solution %.1f ms\n",
+                   "lacam worker: guidance %d passes, %ld collisions; %ld search iterations, %ld refine rounds "
+                   "(%ld accepted, %ld improving), refiner cost %ld; SIPP %ld calls, %ld failed, %ld expansions "
+                   "(%ld in failed calls); first solution %.1f ms\n",
                    w.guidance ? w.guidance->passes() : 0, w.guidance ? w.guidance->collisions() : 0L,
-                   w.iterations(), w.refine_rounds, w.refiner->improvements(), w.refiner->cost(),
-                   shared.first_ms());
+                   w.iterations(), r.rounds, r.accepted, r.improved, w.refiner->cost(), r.plans, r.failed_plans,
+                   r.expansions, r.failed_expansions, shared.first_ms());
     }
   }
   bool exhausted = false;

@@ -123,14 +123,20 @@ bool Refiner::step() {
                                 ? static_cast<int>(std::min<long>(budget, Reservations::kNever - 1))
                                 : res_.horizon() + static_cast<int>(paths_[a].size()) + 64;
     fresh[s] = planner_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, kMaxExpansions);
+    ++stats_.plans;
+    stats_.expansions += planner_.last_expansions();
     if (fresh[s].empty()) {
+      ++stats_.failed_plans;
+      stats_.failed_expansions += planner_.last_expansions();
       ok = false;
       break;
     }
     res_.add(a, fresh[s]);
     new_cost += path_cost(a, fresh[s]);
   }
+  ++stats_.rounds;
   if (ok && new_cost <= old_cost) {
+    ++stats_.accepted;
     for (size_t s = 0; s < set.size(); ++s) {
       paths_[set[s]] = std::move(fresh[s]);
       costs_[set[s]] = path_cost(set[s], paths_[set[s]]);
@@ -144,7 +150,7 @@ bool Refiner::step() {
   }
   const double gain = ok && new_cost < old_cost ? static_cast<double>(old_cost - new_cost) : 0.0;
   weights_[method] = (1 - kReaction) * weights_[method] + kReaction * std::max(gain, 0.01);
-  improvements_ += gain > 0;
+  stats_.improved += gain > 0;
   return gain > 0;
 }
 

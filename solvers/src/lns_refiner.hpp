@@ -12,6 +12,13 @@
 
 namespace mapfw::lns {
 
+// Where the refiner's time goes (printed with MAPFW_SOLVER_DEBUG).
+struct RefinerStats {
+  long rounds = 0, accepted = 0, improved = 0;
+  long plans = 0, failed_plans = 0;  // SIPP calls, and those that found no path
+  long expansions = 0, failed_expansions = 0;
+};
+
 class Refiner {
  public:
   Refiner(const Grid& grid, const Instance& inst, const AgentDistances& dist, const Adjacency& adjacency,
@@ -22,7 +29,8 @@ class Refiner {
   // One destroy-and-repair round; true if the objective strictly improved.
   bool step();
   Solution solution() const;
-  long improvements() const { return improvements_; }
+  long improvements() const { return stats_.improved; }
+  const RefinerStats& stats() const { return stats_; }
 
  private:
   long path_cost(int agent, const Path& p) const;
@@ -41,7 +49,7 @@ class Refiner {
   std::vector<long> costs_;
   std::vector<int> lower_bounds_;
   long total_ = 0;
-  long improvements_ = 0;
+  RefinerStats stats_;
   double weights_[2] = {1.0, 1.0};  // adaptive choice between the two neighbourhoods
   std::vector<uint8_t> in_set_;
 };

@@ -1,27 +1,37 @@
 #include "reservations.hpp"
 
 #include <algorithm>
+#include <bit>
 
 namespace mapfw::lns {
 
 void Reservations::grow(int horizon) {
   if (horizon <= horizon_) return;
-  const int target = std::max(horizon, horizon_ + horizon_ / 4 + 8);
+  const int target = (std::max(horizon, horizon_ + horizon_ / 4 + 8) + 63) & ~63;
+  const int words = target / 64;
   std::vector<int32_t> wider(static_cast<size_t>(target) * cells_, -1);
+  std::vector<uint64_t> wider_busy(static_cast<size_t>(words) * cells_, 0);
   for (size_t v = 0; v < static_cast<size_t>(cells_); ++v) {
     std::copy_n(occ_.begin() + static_cast<std::ptrdiff_t>(v * horizon_), horizon_,
                 wider.begin() + static_cast<std::ptrdiff_t>(v * target));
+    std::copy_n(busy_.begin() + static_cast<std::ptrdiff_t>(v * words_), words_,
+                wider_busy.begin() + static_cast<std::ptrdiff_t>(v * words));
   }
   occ_.swap(wider);
+  busy_.swap(wider_busy);
   horizon_ = target;
+  words_ = words;
 }
 
 void Reservations::add(int agent, const Path& path) {
   grow(static_cast<int>(path.size()));
   for (size_t t = 0; t < path.size(); ++t) {
-    int32_t& slot = occ_[static_cast<size_t>(path[t]) * horizon_ + t];
-    visits_[path[t]] += slot < 0;
-    slot = agent;
+    const size_t v = path[t];
+    uint64_t& word = busy_[v * words_ + (t >> 6)];
+    const uint64_t bit = uint64_t{1} << (t & 63);
+    visits_[v] += (word & bit) == 0;
+    word |= bit;
+    occ_[v * horizon_ + t] = agent;
   }
   parked_since_[path.back()] = static_cast<int>(path.size()) - 1;
   parked_agent_[path.back()] = agent;
@@ -29,10 +39,14 @@ void Reservations::add(int agent, const Path& path) {
 
 void Reservations::remove(int agent, const Path& path) {
   for (size_t t = 0; t < path.size(); ++t) {
-    int32_t& slot = occ_[static_cast<size_t>(path[t]) * horizon_ + t];
-    if (slot == agent) {
+    const size_t v = path[t];
+    int32_t& slot = occ_[v * horizon_ + t];
+    uint64_t& word = busy_[v * words_ + (t >> 6)];
+    const uint64_t bit = uint64_t{1} << (t & 63);
+    if ((word & bit) && slot == agent) {
+      word &= ~bit;
       slot = -1;
-      --visits_[path[t]];
+      --visits_[v];
     }
   }
   if (parked_agent_[path.back()] == agent) {
@@ -44,22 +58,26 @@ void Reservations::remove(int agent, const Path& path) {
 int Reservations::free_forever_from(CellId v) const {
   if (parked_agent_[v] >= 0) return kNever;
   if (visits_[v] == 0) return 0;
-  const int32_t* row = occ_.data() + static_cast<size_t>(v) * horizon_;
-  for (int t = horizon_ - 1; t >= 0; --t) {
-    if (row[t] >= 0) return t + 1;
+  const uint64_t* row = busy_.data() + static_cast<size_t>(v) * words_;
+  for (int w = words_ - 1; w >= 0; --w) {
+    if (row[w] != 0) return w * 64 + (63 - std::countl_zero(row[w])) + 1;
   }
   return 0;
 }
 
 void Reservations::safe_intervals(CellId v, std::vector<std::pair<int, int>>& out) const {
   const int parked = parked_agent_[v] >= 0 ? parked_since_[v] : kNever;
-  const int limit = visits_[v] == 0 ? 0 : std::min(horizon_, parked);
-  const int32_t* row = occ_.data() + static_cast<size_t>(v) * horizon_;
   int first = 0;
-  for (int t = 0; t < limit; ++t) {
-    if (row[t] < 0) continue;
-    if (first < t) out.emplace_back(first, t - 1);
-    first = t + 1;
+  if (visits_[v] > 0) {
+    const uint64_t* row = busy_.data() + static_cast<size_t>(v) * words_;
+    for (int w = 0; w < words_; ++w) {
+      for (uint64_t bits = row[w]; bits != 0; bits &= bits - 1) {
+        const int t = w * 64 + std::countr_zero(bits);
+        if (t >= parked) break;
+        if (first < t) out.emplace_back(first, t - 1);
+        first = t + 1;
+      }
+    }
   }
   if (parked == kNever) {
     out.emplace_back(first, kNever);
@@ -83,6 +101,7 @@ int SafeIntervalPlanner::intervals_of(CellId v, const Reservations& res) {
 Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const AgentDistances& dist, const Reservations& res,
                                int max_arrival, long max_expansions) {
   constexpr int kNever = Reservations::kNever;
+  last_expansions_ = 0;
   const int earliest = res.free_forever_from(goal);
   if (earliest == kNever || res.agent_at(0, start) >= 0) return {};
   if (++generation_ == 0) {  // wrapped: forget every old stamp once
@@ -99,7 +118,8 @@ Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const Agent
   intervals_[start_interval].best = 0;
   nodes_.push_back({start, 0, -1});
   open_.push({bound(0, start), dist.get(agent, start), 0, 0, start_interval});
-  long expansions = 0;
+  long& expansions = last_expansions_;
+  expansions = 0;
   while (!open_.empty()) {
     const Entry e = open_.top();
     open_.pop();

@@ -22,10 +22,7 @@ class Reservations {
   void remove(int agent, const Path& path);
   // The agent at v at time t (-1 if none).
   int agent_at(int t, CellId v) const {
-    if (t < horizon_) {
-      const int a = occ_[static_cast<size_t>(v) * horizon_ + t];
-      if (a >= 0) return a;
-    }
+    if (t < horizon_ && busy(t, v)) return occ_[static_cast<size_t>(v) * horizon_ + t];
     return t >= parked_since_[v] ? parked_agent_[v] : -1;
   }
   // Moving u -> v between t and t+1 causes no vertex and no swap conflict.
@@ -43,11 +40,18 @@ class Reservations {
   static constexpr int kNever = 1 << 30;
 
  private:
+  bool busy(int t, CellId v) const {
+    return (busy_[static_cast<size_t>(v) * words_ + static_cast<size_t>(t >> 6)] >> (t & 63)) & 1u;
+  }
   void grow(int horizon);
   int cells_;
-  int horizon_ = 0;
-  // Cell-major: a cell's times are contiguous, so its safe intervals are one
-  // short scan. horizon_ entries per cell, -1 = free.
+  int horizon_ = 0;  // a multiple of 64
+  int words_ = 0;    // horizon_ / 64
+  // Cell-major: a cell's times are contiguous. busy_ has one bit per (cell,
+  // time), so a cell's safe intervals are a scan of a few words and most
+  // conflict checks stay in cache; occ_ (horizon_ ints per cell, read only
+  // where the bit is set) says which agent it is.
+  std::vector<uint64_t> busy_;
   std::vector<int32_t> occ_;
   // Reserved times per cell: most cells of a big map are never visited, and
   // their safe interval is known without scanning their row.
@@ -66,6 +70,7 @@ class SafeIntervalPlanner {
       : adj_(adjacency), stamp_(cells, 0), first_(cells, 0), count_(cells, 0) {}
   Path plan(int agent, CellId start, CellId goal, const AgentDistances& dist, const Reservations& res, int max_arrival,
             long max_expansions);
+  long last_expansions() const { return last_expansions_; }
 
  private:
   struct Interval {
@@ -95,6 +100,7 @@ class SafeIntervalPlanner {
   std::vector<uint32_t> stamp_;  // per cell: plan call that computed its intervals
   std::vector<int> first_, count_;
   uint32_t generation_ = 0;
+  long last_expansions_ = 0;
   std::vector<Interval> intervals_;
   std::vector<std::pair<int, int>> scratch_;
   std::vector<Node> nodes_;
