@@ -147,10 +147,10 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
       std::fprintf(stderr,
                    "lacam worker: guidance %d passes, %ld collisions; %ld search iterations, %ld refine rounds "
                    "(%ld accepted, %ld improving), refiner cost %ld; SIPP %ld calls, %ld failed, %ld expansions "
-                   "(%ld in failed calls); first solution %.1f ms\n",
+                   "(%ld in failed calls, %ld kept the old path); first solution %.1f ms\n",
                    w.guidance ? w.guidance->passes() : 0, w.guidance ? w.guidance->collisions() : 0L,
                    w.iterations(), r.rounds, r.accepted, r.improved, w.refiner->cost(), r.plans, r.failed_plans,
-                   r.expansions, r.failed_expansions, shared.first_ms());
+                   r.expansions, r.failed_expansions, r.kept_old, shared.first_ms());
     }
   }
   bool exhausted = false;

@@ -128,8 +128,15 @@ bool Refiner::step() {
     if (fresh[s].empty()) {
       ++stats_.failed_plans;
       stats_.failed_expansions += planner_.last_expansions();
-      ok = false;
-      break;
+      // No better path within the bound: the agent may keep its old one if the
+      // paths replanned so far left it free (often they do), and the rest of
+      // the neighbourhood can still gain.
+      if (!res_.fits(paths_[a])) {
+        ok = false;
+        break;
+      }
+      fresh[s] = paths_[a];
+      ++stats_.kept_old;
     }
     res_.add(a, fresh[s]);
     new_cost += path_cost(a, fresh[s]);

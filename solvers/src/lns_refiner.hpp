@@ -16,6 +16,7 @@ namespace mapfw::lns {
 struct RefinerStats {
   long rounds = 0, accepted = 0, improved = 0;
   long plans = 0, failed_plans = 0;  // SIPP calls, and those that found no path
+  long kept_old = 0;                 // failed calls whose agent kept its old path
   long expansions = 0, failed_expansions = 0;
 };
 

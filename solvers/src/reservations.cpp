@@ -65,6 +65,14 @@ int Reservations::free_forever_from(CellId v) const {
   return 0;
 }
 
+bool Reservations::fits(const Path& path) const {
+  if (agent_at(0, path[0]) >= 0) return false;
+  for (size_t t = 0; t + 1 < path.size(); ++t) {
+    if (!move_allowed(static_cast<int>(t), path[t], path[t + 1])) return false;
+  }
+  return free_forever_from(path.back()) <= static_cast<int>(path.size()) - 1;
+}
+
 void Reservations::safe_intervals(CellId v, std::vector<std::pair<int, int>>& out) const {
   const int parked = parked_agent_[v] >= 0 ? parked_since_[v] : kNever;
   int first = 0;

@@ -34,6 +34,8 @@ class Reservations {
   }
   // Earliest time from which v is never used again (kNever if someone parks there).
   int free_forever_from(CellId v) const;
+  // The path (ending parked on its last cell) conflicts with nobody reserved here.
+  bool fits(const Path& path) const;
   // Appends v's maximal free time ranges [first, last] (last = kNever: open-ended).
   void safe_intervals(CellId v, std::vector<std::pair<int, int>>& out) const;
   int horizon() const { return horizon_; }
