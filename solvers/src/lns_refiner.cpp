@@ -18,7 +18,7 @@ Refiner::Refiner(const Grid& grid, const Instance& inst, const AgentDistances& d
       objective_(objective),
       rng_(seed),
       n_(inst.size()),
-      res_(grid.size()),
+      res_(grid),
       planner_(adjacency, grid.size()),
       in_set_(inst.size(), 0) {
   lower_bounds_.resize(n_);

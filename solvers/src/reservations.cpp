@@ -10,15 +10,15 @@ void Reservations::grow(int horizon) {
   const int target = (std::max(horizon, horizon_ + horizon_ / 4 + 8) + 63) & ~63;
   const int words = target / 64;
   std::vector<int32_t> wider(static_cast<size_t>(target) * cells_, -1);
-  std::vector<uint64_t> wider_busy(static_cast<size_t>(words) * cells_, 0);
+  std::vector<uint64_t> wider_bits(static_cast<size_t>(words) * cells_ * kPlanes, 0);
   for (size_t v = 0; v < static_cast<size_t>(cells_); ++v) {
     std::copy_n(occ_.begin() + static_cast<std::ptrdiff_t>(v * horizon_), horizon_,
                 wider.begin() + static_cast<std::ptrdiff_t>(v * target));
-    std::copy_n(busy_.begin() + static_cast<std::ptrdiff_t>(v * words_), words_,
-                wider_busy.begin() + static_cast<std::ptrdiff_t>(v * words));
+    std::copy_n(bits_.begin() + static_cast<std::ptrdiff_t>(v * words_ * kPlanes), words_ * kPlanes,
+                wider_bits.begin() + static_cast<std::ptrdiff_t>(v * words * kPlanes));
   }
   occ_.swap(wider);
-  busy_.swap(wider_busy);
+  bits_.swap(wider_bits);
   horizon_ = target;
   words_ = words;
 }
@@ -26,12 +26,14 @@ void Reservations::grow(int horizon) {
 void Reservations::add(int agent, const Path& path) {
   grow(static_cast<int>(path.size()));
   for (size_t t = 0; t < path.size(); ++t) {
-    const size_t v = path[t];
-    uint64_t& word = busy_[v * words_ + (t >> 6)];
-    const uint64_t bit = uint64_t{1} << (t & 63);
-    visits_[v] += (word & bit) == 0;
-    word |= bit;
-    occ_[v * horizon_ + t] = agent;
+    const CellId v = path[t];
+    const int ti = static_cast<int>(t);
+    const uint64_t mask = uint64_t{1} << (t & 63);
+    uint64_t& busy = word(ti, v, kBusy);
+    visits_[v] += (busy & mask) == 0;
+    busy |= mask;
+    if (t + 1 < path.size() && path[t + 1] != v) word(ti, v, direction(v, path[t + 1])) |= mask;
+    occ_[static_cast<size_t>(v) * horizon_ + t] = agent;
   }
   parked_since_[path.back()] = static_cast<int>(path.size()) - 1;
   parked_agent_[path.back()] = agent;
@@ -39,12 +41,14 @@ void Reservations::add(int agent, const Path& path) {
 
 void Reservations::remove(int agent, const Path& path) {
   for (size_t t = 0; t < path.size(); ++t) {
-    const size_t v = path[t];
-    int32_t& slot = occ_[v * horizon_ + t];
-    uint64_t& word = busy_[v * words_ + (t >> 6)];
-    const uint64_t bit = uint64_t{1} << (t & 63);
-    if ((word & bit) && slot == agent) {
-      word &= ~bit;
+    const CellId v = path[t];
+    const int ti = static_cast<int>(t);
+    const uint64_t mask = uint64_t{1} << (t & 63);
+    int32_t& slot = occ_[static_cast<size_t>(v) * horizon_ + t];
+    uint64_t& busy = word(ti, v, kBusy);
+    if ((busy & mask) && slot == agent) {
+      busy &= ~mask;
+      for (int plane = 1; plane < kPlanes; ++plane) word(ti, v, plane) &= ~mask;
       slot = -1;
       --visits_[v];
     }
@@ -58,9 +62,10 @@ void Reservations::remove(int agent, const Path& path) {
 int Reservations::free_forever_from(CellId v) const {
   if (parked_agent_[v] >= 0) return kNever;
   if (visits_[v] == 0) return 0;
-  const uint64_t* row = busy_.data() + static_cast<size_t>(v) * words_;
+  const uint64_t* row = bits_.data() + static_cast<size_t>(v) * words_ * kPlanes;  // plane kBusy at stride kPlanes
   for (int w = words_ - 1; w >= 0; --w) {
-    if (row[w] != 0) return w * 64 + (63 - std::countl_zero(row[w])) + 1;
+    const uint64_t busy = row[static_cast<size_t>(w) * kPlanes + kBusy];
+    if (busy != 0) return w * 64 + (63 - std::countl_zero(busy)) + 1;
   }
   return 0;
 }
@@ -77,9 +82,9 @@ void Reservations::safe_intervals(CellId v, std::vector<std::pair<int, int>>& ou
   const int parked = parked_agent_[v] >= 0 ? parked_since_[v] : kNever;
   int first = 0;
   if (visits_[v] > 0) {
-    const uint64_t* row = busy_.data() + static_cast<size_t>(v) * words_;
+    const uint64_t* row = bits_.data() + static_cast<size_t>(v) * words_ * kPlanes;
     for (int w = 0; w < words_; ++w) {
-      for (uint64_t bits = row[w]; bits != 0; bits &= bits - 1) {
+      for (uint64_t bits = row[static_cast<size_t>(w) * kPlanes + kBusy]; bits != 0; bits &= bits - 1) {
         const int t = w * 64 + std::countr_zero(bits);
         if (t >= parked) break;
         if (first < t) out.emplace_back(first, t - 1);
@@ -148,7 +153,12 @@ Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const Agent
     for (const CellId* u = adj_.begin(n.v); u != adj_.end(n.v); ++u) {
       if (dist.get(agent, *u) == kUnreachable) continue;
       const int first_j = intervals_of(*u, res);
-      for (int j = first_j; j < first_j + count_[*u]; ++j) {
+      const auto end_j = intervals_.begin() + first_j + count_[*u];
+      // Skip the intervals over before we could get there (busy cells have many).
+      const int from_j = static_cast<int>(
+          std::partition_point(intervals_.begin() + first_j, end_j, [&](const Interval& iv) { return iv.last <= n.t; }) -
+          intervals_.begin());
+      for (int j = from_j; j < first_j + count_[*u]; ++j) {
         const Interval iv = intervals_[j];
         if (iv.first > latest_arrival) break;  // later intervals start even later
         int arrival = std::max(n.t + 1, iv.first);
@@ -156,11 +166,12 @@ Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const Agent
         // Vertex conflicts are excluded by the interval; swap conflicts depend on the time.
         while (arrival <= arrival_limit && !res.move_allowed(arrival - 1, n.v, *u)) ++arrival;
         if (arrival > arrival_limit || arrival >= intervals_[j].best) continue;
-        const int f = bound(arrival, *u);
+        const int h = dist.get(agent, *u);
+        const int f = std::max(arrival + h, earliest);
         if (f > max_arrival) continue;
         intervals_[j].best = arrival;
         nodes_.push_back({*u, arrival, e.node});
-        open_.push({f, dist.get(agent, *u), arrival, static_cast<int>(nodes_.size()) - 1, j});
+        open_.push({f, h, arrival, static_cast<int>(nodes_.size()) - 1, j});
       }
     }
   }

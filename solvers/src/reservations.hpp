@@ -16,21 +16,25 @@ using Path = std::vector<CellId>;  // path[t] for t = 0 .. arrival time
 
 class Reservations {
  public:
-  explicit Reservations(int cells)
-      : cells_(cells), visits_(cells, 0), parked_since_(cells, kNever), parked_agent_(cells, -1) {}
+  explicit Reservations(const Grid& grid)
+      : cells_(grid.size()),
+        cols_(grid.cols()),
+        visits_(grid.size(), 0),
+        parked_since_(grid.size(), kNever),
+        parked_agent_(grid.size(), -1) {}
   void add(int agent, const Path& path);
   void remove(int agent, const Path& path);
   // The agent at v at time t (-1 if none).
   int agent_at(int t, CellId v) const {
-    if (t < horizon_ && busy(t, v)) return occ_[static_cast<size_t>(v) * horizon_ + t];
+    if (t < horizon_ && bit(t, v, kBusy)) return occ_[static_cast<size_t>(v) * horizon_ + t];
     return t >= parked_since_[v] ? parked_agent_[v] : -1;
   }
-  // Moving u -> v between t and t+1 causes no vertex and no swap conflict.
+  bool occupied(int t, CellId v) const { return (t < horizon_ && bit(t, v, kBusy)) || t >= parked_since_[v]; }
+  // Moving u -> v between t and t+1 causes no vertex and no swap conflict
+  // (nobody at v at t+1, and nobody moving v -> u meanwhile).
   bool move_allowed(int t, CellId u, CellId v) const {
-    if (agent_at(t + 1, v) >= 0) return false;
-    if (u == v) return true;
-    const int b = agent_at(t, v);
-    return b < 0 || agent_at(t + 1, u) != b;
+    if (occupied(t + 1, v)) return false;
+    return u == v || t >= horizon_ || !bit(t, v, direction(v, u));
   }
   // Earliest time from which v is never used again (kNever if someone parks there).
   int free_forever_from(CellId v) const;
@@ -42,18 +46,30 @@ class Reservations {
   static constexpr int kNever = 1 << 30;
 
  private:
-  bool busy(int t, CellId v) const {
-    return (busy_[static_cast<size_t>(v) * words_ + static_cast<size_t>(t >> 6)] >> (t & 63)) & 1u;
+  // Bit planes per (cell, 64 time steps): kBusy = someone is there; plane
+  // 1 + d = the one there moves in direction d next (a swap check without
+  // looking up who it is).
+  static constexpr int kBusy = 0;
+  static constexpr int kPlanes = 5;
+  int direction(CellId from, CellId to) const {
+    const int diff = to - from;
+    return 1 + (diff == 1 ? 0 : diff == -1 ? 1 : diff == cols_ ? 2 : 3);
+  }
+  uint64_t& word(int t, CellId v, int plane) {
+    return bits_[(static_cast<size_t>(v) * words_ + static_cast<size_t>(t >> 6)) * kPlanes + plane];
+  }
+  bool bit(int t, CellId v, int plane) const {
+    return (bits_[(static_cast<size_t>(v) * words_ + static_cast<size_t>(t >> 6)) * kPlanes + plane] >> (t & 63)) & 1u;
   }
   void grow(int horizon);
-  int cells_;
+  int cells_, cols_;
   int horizon_ = 0;  // a multiple of 64
   int words_ = 0;    // horizon_ / 64
-  // Cell-major: a cell's times are contiguous. busy_ has one bit per (cell,
-  // time), so a cell's safe intervals are a scan of a few words and most
-  // conflict checks stay in cache; occ_ (horizon_ ints per cell, read only
-  // where the bit is set) says which agent it is.
-  std::vector<uint64_t> busy_;
+  // Cell-major: a cell's times are contiguous. bits_ holds the planes above,
+  // so a cell's safe intervals are a scan of a few words and conflict checks
+  // stay in cache; occ_ (horizon_ ints per cell, read only where the busy bit
+  // is set) says which agent it is.
+  std::vector<uint64_t> bits_;
   std::vector<int32_t> occ_;
   // Reserved times per cell: most cells of a big map are never visited, and
   // their safe interval is known without scanning their row.

@@ -74,7 +74,7 @@ TEST(SafeIntervalPlanner, MatchesBruteForceEarliestArrival) {
     const Grid grid = generate_random_map(params, seed).grid;
     const Adjacency adj(grid);
     Rng rng(seed * 7 + 1);
-    Reservations res(grid.size());
+    Reservations res(grid);
     random_traffic(grid, adj, 6 + static_cast<int>(seed % 10), 30, rng, res);
     std::vector<CellId> free_cells;
     for (CellId v = 0; v < grid.size(); ++v) {
@@ -107,7 +107,7 @@ TEST(SafeIntervalPlanner, MatchesBruteForceEarliestArrival) {
 TEST(SafeIntervalPlanner, BoundAndBudgetGiveUp) {
   const Grid grid = Grid::empty(1, 12);
   const Adjacency adj(grid);
-  Reservations res(grid.size());
+  Reservations res(grid);
   const Instance inst{{grid.id(0, 0)}, {grid.id(0, 11)}};
   const AgentDistances dist(grid, inst);
   SafeIntervalPlanner planner(adj, grid.size());
