@@ -21,6 +21,7 @@ namespace {
 // iteration limit (reproducible runs) slices are counted instead of timed.
 constexpr double kSearchSliceMs = 10.0;
 constexpr double kRefineSliceMs = 40.0;
+constexpr double kMaxRefineSliceMs = 320.0;
 constexpr long kSearchSliceSteps = 100;
 constexpr long kRefineSliceRounds = 50;
 // Guide paths may use up to this share of the budget (lacam3 gives SUO half of
@@ -49,7 +50,7 @@ void build_guidance(Guidance& guidance, const SolveOptions& options, const Deadl
 }
 
 void run_worker(Worker& w, const Instance& inst, const SolveOptions& options, const Deadline& deadline,
-                lacam::SharedIncumbent& shared) {
+                lacam::SharedIncumbent& shared, lns::Exchange* exchange) {
   if (w.guidance) build_guidance(*w.guidance, options, deadline);
   w.outcome = w.search->run(deadline.limit_ms(), true);
   if (w.outcome == lacam::Outcome::Exhausted) shared.stop.store(true);
@@ -72,8 +73,9 @@ void run_worker(Worker& w, const Instance& inst, const SolveOptions& options, co
     if (w.outcome != lacam::Outcome::Stopped) return;
     w.search->set_grafting(true);
   }
-  uint64_t seen = 0;
+  uint64_t seen_search = 0;
   Solution plan;
+  double refine_ms = kRefineSliceMs;
   while (!shared.stop.load() && !deadline.expired()) {
     const bool counted = options.max_iterations > 0;
     w.outcome = counted ? w.search->run(deadline.limit_ms(), false, kSearchSliceSteps)
@@ -83,16 +85,27 @@ void run_worker(Worker& w, const Instance& inst, const SolveOptions& options, co
       return;
     }
     if (w.outcome != lacam::Outcome::Running) return;
-    // Continue from the best plan of all workers when it beats our own.
-    if (shared.fetch_if_newer(seen, plan) && (!w.refiner->loaded() || shared.best_value() < w.refiner->cost())) {
-      w.refiner->load(plan);
+    // A search slice that found nothing better makes the next LNS slice longer:
+    // on big instances the search stops paying off after its first plans.
+    const long best = shared.best_value();
+    const bool search_found = shared.fetch_if_newer(seen_search, plan, true);
+    refine_ms = search_found ? kRefineSliceMs : std::min(2 * refine_ms, kMaxRefineSliceMs);
+    // A plan from a search that beats the refined one replaces it.
+    if (search_found && (!w.refiner->loaded() || best < w.refiner->cost())) {
+      if (exchange != nullptr) {
+        std::lock_guard lock(exchange->mutex());
+        exchange->rebase(plan, best);
+      } else {
+        w.refiner->load(plan);
+      }
     }
-    const double until = counted ? deadline.limit_ms() : deadline.elapsed_ms() + kRefineSliceMs;
+    const double until = counted ? deadline.limit_ms() : deadline.elapsed_ms() + refine_ms;
     bool improved = false;
     for (long round = 0; deadline.elapsed_ms() < std::min(until, deadline.limit_ms()) && !shared.stop.load() &&
                          (!counted || round < kRefineSliceRounds);
          ++round) {
       improved |= w.refiner->step();
+      if (!w.refiner->loaded()) break;  // no common plan yet
     }
     if (improved) shared.offer(w.refiner->solution(), w.refiner->cost(), deadline.elapsed_ms(), false);
   }
@@ -116,6 +129,7 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
   shared.set_lower_bound(soc_lb);  // Σ dist bounds both objectives from below
   const int threads = std::max(1, options.threads);
   std::vector<Worker> workers(threads);
+  lns::Exchange exchange(threads);
   for (int k = 0; k < threads; ++k) {
     // Worker 0 uses the caller's seed, so one thread reproduces a single search.
     const uint64_t seed = k == 0 ? options.seed : Rng::derive(options.seed, 1000 + k);
@@ -131,13 +145,16 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
     w.search = w.make_search(w.guidance.get(), 0);
     workers[k].refiner =
         std::make_unique<lns::Refiner>(grid, inst, dist, adjacency, options.objective, Rng::derive(seed, 77));
+    if (threads > 1) workers[k].refiner->attach(&exchange, k);
   }
   if (threads == 1) {
-    run_worker(workers[0], inst, options, deadline, shared);
+    run_worker(workers[0], inst, options, deadline, shared, nullptr);
   } else {
     std::vector<std::thread> pool;
-    for (int k = 0; k < threads; ++k) pool.emplace_back(run_worker, std::ref(workers[k]), std::cref(inst), std::cref(options),
-                                                        std::cref(deadline), std::ref(shared));
+    for (int k = 0; k < threads; ++k) {
+      pool.emplace_back(run_worker, std::ref(workers[k]), std::cref(inst), std::cref(options), std::cref(deadline),
+                        std::ref(shared), &exchange);
+    }
     for (auto& t : pool) t.join();
   }
 
@@ -147,10 +164,10 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
       std::fprintf(stderr,
                    "lacam worker: guidance %d passes, %ld collisions; %ld search iterations, %ld refine rounds "
                    "(%ld accepted, %ld improving), refiner cost %ld; SIPP %ld calls, %ld failed, %ld expansions "
-                   "(%ld in failed calls, %ld kept the old path); first solution %.1f ms\n",
+                   "(%ld in failed calls, %ld kept the old path); applied %ld of %ld others' rounds, %ld own lost, %ld rejoins; first solution %.1f ms\n",
                    w.guidance ? w.guidance->passes() : 0, w.guidance ? w.guidance->collisions() : 0L,
                    w.iterations(), r.rounds, r.accepted, r.improved, w.refiner->cost(), r.plans, r.failed_plans,
-                   r.expansions, r.failed_expansions, r.kept_old, shared.first_ms());
+                   r.expansions, r.failed_expansions, r.kept_old, r.adopted, r.offered, r.lost_races, r.rejoins, shared.first_ms());
     }
   }
   bool exhausted = false;

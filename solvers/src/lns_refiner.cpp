@@ -8,6 +8,7 @@ namespace {
 constexpr int kMaxNeighbourhood = 16;
 constexpr long kMaxExpansions = 20000;
 constexpr double kReaction = 0.1;  // how fast the neighbourhood weights adapt
+constexpr size_t kSnapshotEvery = 512;  // deltas between snapshots of the common plan
 }  // namespace
 
 Refiner::Refiner(const Grid& grid, const Instance& inst, const AgentDistances& dist, const Adjacency& adjacency,
@@ -92,8 +93,92 @@ void Refiner::pick_around_delayed(int k, std::vector<int>& out) {
   pick_random(k, out);  // fill up when the path met too few agents
 }
 
+bool Refiner::replace(const std::vector<int>& agents, const std::vector<Path>& paths, bool only_if_not_worse) {
+  long old_cost = 0, new_cost = 0;
+  for (int a : agents) {
+    old_cost += costs_[a];
+    res_.remove(a, paths_[a]);
+  }
+  size_t placed = 0;
+  for (; placed < agents.size(); ++placed) {
+    const Path& p = paths[placed];
+    if (!res_.fits(p)) break;
+    res_.add(agents[placed], p);
+    new_cost += path_cost(agents[placed], p);
+  }
+  if (placed == agents.size() && (!only_if_not_worse || new_cost <= old_cost)) {
+    for (size_t i = 0; i < placed; ++i) {
+      paths_[agents[i]] = paths[i];
+      costs_[agents[i]] = path_cost(agents[i], paths[i]);
+    }
+    total_ += new_cost - old_cost;
+    return true;
+  }
+  for (size_t i = 0; i < placed; ++i) res_.remove(agents[i], paths[i]);
+  for (int a : agents) res_.add(a, paths_[a]);
+  return false;
+}
+
+void Refiner::apply_others_locked(size_t until) {
+  for (size_t seq = seen_; seq < until; ++seq) {
+    const Delta& delta = exchange_->at(seq);
+    if (delta.author == id_) continue;  // applied when committed
+    ++stats_.offered;
+    // Fits: this copy equals the common plan just before this delta.
+    stats_.adopted += replace(delta.agents, delta.paths, false);
+  }
+  seen_ = until;
+  exchange_->seen(id_, seen_);
+}
+
+void Refiner::sync_locked() {
+  if (!exchange_->has_plan()) return;
+  if (epoch_ != exchange_->epoch()) {
+    load(exchange_->base());
+    epoch_ = exchange_->epoch();
+    seen_ = exchange_->base_seq();
+    ++stats_.rejoins;
+  }
+  apply_others_locked(exchange_->head());
+}
+
+bool Refiner::commit(const std::vector<int>& set, const std::vector<Path>& old_paths, long cost_change) {
+  if (exchange_ == nullptr) return true;
+  std::lock_guard lock(exchange_->mutex());
+  if (epoch_ != exchange_->epoch()) {
+    replace(set, old_paths, false);  // made on a plan that was replaced meanwhile
+    ++stats_.lost_races;
+    return false;
+  }
+  Delta mine{id_, set, {}, cost_change};
+  for (int a : set) mine.paths.push_back(paths_[a]);
+  if (seen_ < exchange_->head()) {
+    // Others committed during our round: back to the common plan, take
+    // theirs, then ours again if it still fits and is not worse.
+    replace(set, old_paths, false);
+    apply_others_locked(exchange_->head());
+    const long base = total_;
+    if (!replace(set, mine.paths, true)) {
+      ++stats_.lost_races;
+      return false;
+    }
+    mine.cost_change = total_ - base;
+  }
+  exchange_->publish(std::move(mine));
+  seen_ = exchange_->head();
+  exchange_->seen(id_, seen_);
+  if (exchange_->head() - exchange_->base_seq() >= kSnapshotEvery) exchange_->snapshot(solution());
+  return true;
+}
+
 bool Refiner::step() {
-  if (n_ == 0 || paths_.empty()) return false;
+  if (n_ == 0) return false;
+  if (exchange_ != nullptr) {
+    std::lock_guard lock(exchange_->mutex());
+    sync_locked();
+  }
+  if (paths_.empty()) return false;
+  const long start_total = total_;
   const int k = std::min(n_, 2 + static_cast<int>(rng_.below(kMaxNeighbourhood - 1)));
   const int method = rng_.uniform() * (weights_[0] + weights_[1]) < weights_[0] ? 0 : 1;
   std::vector<int> set;
@@ -142,23 +227,27 @@ bool Refiner::step() {
     new_cost += path_cost(a, fresh[s]);
   }
   ++stats_.rounds;
-  if (ok && new_cost <= old_cost) {
+  const bool accepted = ok && new_cost <= old_cost;
+  if (accepted) {
     ++stats_.accepted;
+    std::vector<Path> old_paths(set.size());
     for (size_t s = 0; s < set.size(); ++s) {
+      old_paths[s] = std::move(paths_[set[s]]);
       paths_[set[s]] = std::move(fresh[s]);
       costs_[set[s]] = path_cost(set[s], paths_[set[s]]);
     }
     total_ += new_cost - old_cost;
+    commit(set, old_paths, new_cost - old_cost);
   } else {
     for (size_t s = 0; s < set.size(); ++s) {
       if (!fresh[s].empty()) res_.remove(set[s], fresh[s]);
     }
     for (int a : set) res_.add(a, paths_[a]);
   }
-  const double gain = ok && new_cost < old_cost ? static_cast<double>(old_cost - new_cost) : 0.0;
+  const double gain = accepted && new_cost < old_cost ? static_cast<double>(old_cost - new_cost) : 0.0;
   weights_[method] = (1 - kReaction) * weights_[method] + kReaction * std::max(gain, 0.01);
   stats_.improved += gain > 0;
-  return gain > 0;
+  return total_ < start_total;
 }
 
 }  // namespace mapfw::lns

@@ -8,6 +8,7 @@
 
 #include "mapfw/core/rng.hpp"
 #include "mapfw/solvers/solve_types.hpp"
+#include "lns_exchange.hpp"
 #include "reservations.hpp"
 
 namespace mapfw::lns {
@@ -18,6 +19,9 @@ struct RefinerStats {
   long plans = 0, failed_plans = 0;  // SIPP calls, and those that found no path
   long kept_old = 0;                 // failed calls whose agent kept its old path
   long expansions = 0, failed_expansions = 0;
+  long adopted = 0, offered = 0;     // other refiners' rounds applied here / received
+  long lost_races = 0;               // own rounds dropped: they clashed with others' commits
+  long rejoins = 0;                  // loads of a new common plan
 };
 
 class Refiner {
@@ -27,7 +31,14 @@ class Refiner {
   void load(const Solution& plan);
   bool loaded() const { return !paths_.empty(); }
   long cost() const { return total_; }  // objective value of the current plan
-  // One destroy-and-repair round; true if the objective strictly improved.
+  // Refines the exchange's common plan together with the other refiners
+  // attached to it (see lns_exchange.hpp) instead of plans given by load().
+  void attach(Exchange* exchange, int id) {
+    exchange_ = exchange;
+    id_ = id;
+  }
+  // One destroy-and-repair round (after applying the other refiners' news);
+  // true if the objective strictly improved (by this round or by the news).
   bool step();
   Solution solution() const;
   long improvements() const { return stats_.improved; }
@@ -35,6 +46,15 @@ class Refiner {
 
  private:
   long path_cost(int agent, const Path& p) const;
+  // Gives `agents` the `paths` if they all fit (and, with only_if_not_worse,
+  // cost no more than the current ones); otherwise changes nothing.
+  bool replace(const std::vector<int>& agents, const std::vector<Path>& paths, bool only_if_not_worse);
+  // Brings this copy to the common plan (caller holds the exchange's mutex).
+  void sync_locked();
+  void apply_others_locked(size_t until);
+  // Publishes an accepted round (the set's paths now in paths_, the previous
+  // ones in old_paths); false if it clashed with a concurrent commit and was undone.
+  bool commit(const std::vector<int>& set, const std::vector<Path>& old_paths, long cost_change);
   void pick_random(int k, std::vector<int>& out);
   void pick_around_delayed(int k, std::vector<int>& out);
 
@@ -53,6 +73,10 @@ class Refiner {
   RefinerStats stats_;
   double weights_[2] = {1.0, 1.0};  // adaptive choice between the two neighbourhoods
   std::vector<uint8_t> in_set_;
+  Exchange* exchange_ = nullptr;
+  int id_ = 0;
+  uint64_t epoch_ = 0;  // of the common plan this copy follows (0: none yet)
+  size_t seen_ = 0;     // deltas before this sequence number are applied here
 };
 
 }  // namespace mapfw::lns
