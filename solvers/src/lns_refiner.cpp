@@ -171,12 +171,15 @@ bool Refiner::commit(const std::vector<int>& set, const std::vector<Path>& old_p
   return true;
 }
 
+void Refiner::sync() {
+  if (exchange_ == nullptr) return;
+  std::lock_guard lock(exchange_->mutex());
+  sync_locked();
+}
+
 bool Refiner::step() {
   if (n_ == 0) return false;
-  if (exchange_ != nullptr) {
-    std::lock_guard lock(exchange_->mutex());
-    sync_locked();
-  }
+  sync();
   if (paths_.empty()) return false;
   const long start_total = total_;
   const int k = std::min(n_, 2 + static_cast<int>(rng_.below(kMaxNeighbourhood - 1)));

@@ -37,6 +37,8 @@ class Refiner {
     exchange_ = exchange;
     id_ = id;
   }
+  // Brings this copy to the exchange's common plan (step() does it first).
+  void sync();
   // One destroy-and-repair round (after applying the other refiners' news);
   // true if the objective strictly improved (by this round or by the news).
   bool step();

@@ -1,0 +1,108 @@
+// The LNS refiner on its own and two refiners sharing one common plan through
+// an Exchange (the multi-threaded anytime phase): the objective never rises,
+// every plan stays valid, and after a final sync both copies are the same plan.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "lns_refiner.hpp"
+#include "mapfw/core/generators.hpp"
+#include "solver_test_util.hpp"
+
+namespace mapfw::lns {
+namespace {
+
+struct Congested {
+  Grid grid = generate_random_map({}, 5).grid;
+  Instance inst = sample_instance(grid, 60, 5);
+  Adjacency adj{grid};
+  AgentDistances dist{grid, inst};
+  Solution first;
+  Congested() {
+    SolveOptions opt;
+    opt.anytime = false;  // the plain LaCAM plan: plenty left to refine
+    opt.time_limit_ms = 5000;
+    const SolveResult r = solve_lacam(grid, inst, opt);
+    EXPECT_TRUE(r.solved());
+    first = r.solution;
+  }
+  void expect_valid(const Solution& plan) const {
+    const auto violations = validate_solution(grid, inst, plan);
+    EXPECT_TRUE(violations.empty()) << (violations.empty() ? "" : violations.front().message);
+  }
+};
+
+TEST(LnsRefiner, NeverWorseAndValid) {
+  const Congested c;
+  Refiner refiner(c.grid, c.inst, c.dist, c.adj, Objective::SumOfCosts, 3);
+  refiner.load(c.first);
+  const long start = refiner.cost();
+  EXPECT_EQ(start, plan_cost(c.inst, c.first).soc);
+  long previous = start;
+  for (int round = 0; round < 300; ++round) {
+    refiner.step();
+    ASSERT_LE(refiner.cost(), previous);
+    previous = refiner.cost();
+  }
+  const Solution plan = refiner.solution();
+  c.expect_valid(plan);
+  EXPECT_EQ(plan_cost(c.inst, plan).soc, refiner.cost());
+  EXPECT_LT(refiner.cost(), start);  // 60 agents on 20x20 with the first LaCAM plan: LNS finds gains
+}
+
+TEST(LnsRefiner, TwoRefinersShareOneCommonPlan) {
+  const Congested c;
+  Exchange exchange(2);
+  Refiner a(c.grid, c.inst, c.dist, c.adj, Objective::SumOfCosts, 11);
+  Refiner b(c.grid, c.inst, c.dist, c.adj, Objective::SumOfCosts, 12);
+  a.attach(&exchange, 0);
+  b.attach(&exchange, 1);
+  const long start = plan_cost(c.inst, c.first).soc;
+  {
+    std::lock_guard lock(exchange.mutex());
+    ASSERT_TRUE(exchange.rebase(c.first, start));
+  }
+  // Concurrent rounds: commits race, and each is re-checked against the other's.
+  auto work = [](Refiner* r) {
+    for (int round = 0; round < 100; ++round) r->step();
+  };
+  std::thread ta(work, &a), tb(work, &b);
+  ta.join();
+  tb.join();
+  a.sync();
+  b.sync();
+  const Solution pa = a.solution(), pb = b.solution();
+  c.expect_valid(pa);
+  EXPECT_EQ(pa, pb);
+  EXPECT_EQ(a.cost(), b.cost());
+  EXPECT_EQ(plan_cost(c.inst, pa).soc, a.cost());
+  EXPECT_LT(a.cost(), start);
+  {
+    std::lock_guard lock(exchange.mutex());
+    EXPECT_EQ(exchange.cost(), a.cost());
+  }
+  EXPECT_GT(a.stats().adopted + b.stats().adopted, 0);  // each took the other's rounds
+
+  // A plan from elsewhere (a search) starts a new epoch only if it is cheaper;
+  // then both copies rejoin it.
+  {
+    std::lock_guard lock(exchange.mutex());
+    EXPECT_FALSE(exchange.rebase(c.first, start));
+  }
+  Refiner other(c.grid, c.inst, c.dist, c.adj, Objective::SumOfCosts, 13);
+  other.load(c.first);
+  for (int round = 0; round < 3000 && other.cost() >= a.cost(); ++round) other.step();
+  ASSERT_LT(other.cost(), a.cost()) << "a separate chain should overtake within 3000 rounds";
+  {
+    std::lock_guard lock(exchange.mutex());
+    ASSERT_TRUE(exchange.rebase(other.solution(), other.cost()));
+  }
+  a.sync();
+  b.sync();
+  EXPECT_EQ(a.solution(), other.solution());
+  EXPECT_EQ(b.cost(), other.cost());
+  EXPECT_GE(a.stats().rejoins, 2);
+}
+
+}  // namespace
+}  // namespace mapfw::lns
