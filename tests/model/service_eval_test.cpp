@@ -116,4 +116,71 @@ TEST(ModelServiceEval, WorkersFetchTheModelByHashAndMatchTheInProcessEval) {
   EXPECT_EQ(got, expected);
 }
 
+// A damaged file in the worker's model cache, under the right hash's name (a
+// truncated copy, a full disk): the worker must notice, fetch the model again
+// and run the job with the real weights instead of failing or using garbage.
+TEST(ModelServiceEval, AWorkerRefetchesACachedModelThatDoesNotMatchItsHash) {
+  const fs::path dir = mapfw::test::scratch_dir("model-cache-damaged");
+  const std::string token_file = mapfw::test::write_token(dir);
+  const std::string model = (dir / "tiny.mapfw").string();
+  mapfw::model::Weights weights = mapfw::model::random_weights(mapfw::model::ModelConfig::preset("tiny"), 22);
+  mapfw::model::write_weights(model, weights);
+  const std::string sha = mapfw::service::sha256_file(model);
+  const fs::path cached = dir / "w1" / "models" / sha;
+  fs::create_directories(cached.parent_path());
+  {
+    const std::string bytes = file_bytes(model);
+    std::ofstream out(cached, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));  // truncated
+  }
+  ASSERT_NE(mapfw::service::sha256_file(cached.string()), sha);
+
+  mapfw::test::Process serve({mapfw::test::mapfw_binary(), "serve", "--db", (dir / "coordinator.sqlite").string(), "--port",
+                              "0", "--metrics-port", "0", "--token-file", token_file},
+                             (dir / "serve.log").string());
+  const auto port = serve.wait_for("listening on 127\\.0\\.0\\.1:([0-9]+)");
+  ASSERT_TRUE(port) << serve.output();
+  const std::string address = "127.0.0.1:" + *port;
+  mapfw::test::Process worker({mapfw::test::mapfw_binary(), "work", "--coordinator", address, "--token-file", token_file,
+                               "--name", "w1", "--cache-dir", (dir / "w1").string()},
+                              (dir / "w1.log").string());
+
+  mapfw::client::EvalJob job;
+  job.family = "random";
+  job.maps = mapfw::generate_family("random", 1, 7);
+  job.agents = {4};
+  job.seeds = {0};
+  job.solvers = {"mapfw-fast"};
+  job.horizon = 8;
+  mapfw::v1::JobSpec spec = mapfw::client::make_eval_spec(job);
+  mapfw::client::Client client({address, "test-secret-token", {}, 15000});
+  client.upload_model(model);
+  for (auto& s : *spec.mutable_solvers()) s.set_model_hash(sha);
+  const int64_t id = client.submit(spec).job_id();
+  mapfw::v1::JobStatus status;
+  for (int waited = 0; waited < 300000; waited += 100) {  // bounded: a hung job fails the test, not CI
+    status = client.get(id);
+    if (mapfw::client::job_finished(status.state())) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_EQ(status.state(), mapfw::v1::DONE) << status.DebugString() << worker.output();
+  const auto rows = client.results(id);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].model_hash(), sha);
+  mapfw::eval::EvalConfig config;  // the row must come from the real weights, not the damaged file
+  config.maps = job.maps;
+  config.agents = job.agents;
+  config.seeds = job.seeds;
+  config.sim.max_steps = job.horizon;
+  config.solver = "mapfw-fast";
+  config.options.model_path = model;
+  const auto expected = mapfw::eval::run_eval(config);
+  ASSERT_EQ(expected.size(), 1u);
+  EXPECT_EQ(metrics_text(rows[0].csr(), rows[0].isr(), rows[0].soc(), rows[0].makespan(), rows[0].steps()),
+            metrics_text(expected[0].metrics.csr, expected[0].metrics.isr, expected[0].metrics.soc,
+                         expected[0].metrics.makespan, expected[0].metrics.steps));
+  EXPECT_EQ(file_bytes(cached), file_bytes(model)) << "the damaged cache file was not replaced";
+  EXPECT_NE(worker.output().find("fetching it again"), std::string::npos) << worker.output();
+}
+
 }  // namespace

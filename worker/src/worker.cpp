@@ -9,11 +9,13 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <thread>
 #include <vector>
 
 #include "mapfw/proto/job_spec.hpp"
+#include "mapfw/proto/security.hpp"
 #include "mapfw/v1/service.grpc.pb.h"
 #include "mapfw/worker/datagen_runner.hpp"
 #include "mapfw/worker/shard_runner.hpp"
@@ -77,6 +79,7 @@ struct Worker::Impl {
   std::mutex jobs_mutex;
   std::map<int64_t, std::shared_ptr<JobCache>> jobs;
   std::mutex models_mutex;
+  std::set<std::string> verified_models;  // cached files this process has re-hashed
 
   mutable std::mutex stats_mutex;
   WorkerStats stats;
@@ -194,10 +197,21 @@ struct Worker::Impl {
   }
 
   // The local path of a model, fetched from the coordinator once and checked against its hash.
+  // A file already in the cache is re-hashed once per process before it is trusted: the cache
+  // is a plain folder that other processes, a full disk or a user may have left damaged.
   std::string model_path(const std::string& sha256) {
     std::lock_guard lock(models_mutex);
     const auto path = std::filesystem::path(options.cache_dir) / "models" / sha256;
-    if (std::filesystem::exists(path)) return path.string();
+    if (std::filesystem::exists(path)) {
+      if (verified_models.count(sha256)) return path.string();
+      const std::string on_disk = service::sha256_file(path.string());
+      if (on_disk == sha256) {
+        verified_models.insert(sha256);
+        return path.string();
+      }
+      log("cached model " + path.string() + " has hash " + on_disk.substr(0, 12) + ", not its name; fetching it again");
+      std::filesystem::remove(path);
+    }
     std::filesystem::create_directories(path.parent_path());
     v1::FetchModelRequest request;
     request.set_sha256(sha256);
@@ -222,6 +236,7 @@ struct Worker::Impl {
     const std::string got = hash.hex();
     if (got != sha256) throw std::runtime_error("model " + sha256 + " arrived with hash " + got);
     std::filesystem::rename(tmp, path);
+    verified_models.insert(sha256);
     log("fetched model " + sha256.substr(0, 12));
     return path.string();
   }
