@@ -6,6 +6,10 @@
 #include "command_registry.hpp"
 #include "mapfw/core/errors.hpp"
 
+namespace {
+constexpr int kUsageError = 2;
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App root{"mapfw: MAPF-World and LaCAM* for learning-based multi-agent path finding"};
   root.require_subcommand(1);
@@ -16,7 +20,9 @@ int main(int argc, char** argv) {
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return root.exit(e);
+    // CLI11 prints the message (or the help); its own codes (106, 109, ...) all
+    // mean "bad command line", which is 2 for every mapfw command (docs/service.md).
+    return root.exit(e) == static_cast<int>(CLI::ExitCodes::Success) ? 0 : kUsageError;
   } catch (const mapfw::app::CommandFailed& e) {
     std::cerr << "mapfw: " << e.what() << "\n";
     return e.exit_code;

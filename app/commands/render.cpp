@@ -1,5 +1,6 @@
 // mapfw render: one episode as an animated SVG or HTML page (agents, goals,
-// paths so far), from a map, an optional scenario and a solver.
+// paths so far), from a map, an optional scenario and a solver; for MAPF-World
+// Slow and Thinking also the world model's predicted next positions.
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -11,12 +12,13 @@
 #include "mapfw/core/scen_io.hpp"
 #include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/report/episode_svg.hpp"
+#include "mapfw/report/world_prediction.hpp"
 
 namespace {
 
 struct Options {
   std::string map, map_name, scen, solver = "greedy", out, model;
-  int agents = 16, max_steps = 128, time_limit_ms = 1000;
+  int agents = 16, max_steps = 128, time_limit_ms = 1000, threads = 1;
   uint64_t seed = 0;
   double seconds_per_step = 0.2;
   bool no_trails = false;
@@ -51,11 +53,20 @@ void run(const Options& o) {
   mapfw::eval::SolverOptions so;
   so.time_limit_ms = o.time_limit_ms;
   so.model_path = o.model;
+  so.threads = o.threads;
   auto policy = mapfw::eval::make_solver(o.solver, so);
   mapfw::SimConfig sim;
   sim.max_steps = o.max_steps;
   std::cerr << "render: running " << o.solver << " with " << instance.size() << " agents on " << map.name << "\n";
-  rp::EpisodeTrace trace = rp::record_episode(map.grid, instance, sim, *policy, o.seed);
+  // Slow and Thinking run the world head: show what it predicts (report/world_prediction.hpp).
+  const auto probe = rp::make_world_prediction_probe(*policy);
+  std::vector<rp::StepProbe*> probes;
+  if (probe) probes.push_back(probe.get());
+  const auto progress = [&](int t) {
+    if (t % 16 == 0 || t == o.max_steps) std::cerr << "\rrender: step " << t << " / " << o.max_steps << std::flush;
+  };
+  rp::EpisodeTrace trace = rp::record_episode(map.grid, instance, sim, *policy, o.seed, probes, progress);
+  std::cerr << "\n";
   trace.map_name = map.name;
   trace.solver = o.solver;
   rp::EpisodeSvgOptions options;
@@ -67,7 +78,13 @@ void run(const Options& o) {
   if (!out) throw mapfw::app::CommandFailed("--out: cannot write '" + o.out + "'");
   std::cout << o.solver << " on " << map.name << ": " << instance.size() << " agents, " << trace.steps() << " steps, CSR "
             << trace.metrics.csr << ", ISR " << trace.metrics.isr << ", SoC " << trace.metrics.soc << ", makespan "
-            << trace.metrics.makespan << "\nwrote " << o.out << " (" << text.size() / 1024 << " KiB)\n";
+            << trace.metrics.makespan << "\n";
+  for (const auto& overlay : trace.overlays) {
+    const rp::PredictionScore score = rp::score_overlay(trace, overlay);
+    std::cout << overlay.label << ": " << score.correct << " of " << score.predictions << " correct (accuracy "
+              << score.fraction() << ")\n";
+  }
+  std::cout << "wrote " << o.out << " (" << text.size() / 1024 << " KiB)\n";
 }
 
 const bool registered = mapfw::app::register_command({"render", [](CLI::App& root) {
@@ -80,6 +97,7 @@ const bool registered = mapfw::app::register_command({"render", [](CLI::App& roo
   cmd->add_option("--seed", opts->seed, "instance seed (without --scen) and solver seed");
   cmd->add_option("--solver", opts->solver, "solver name (see `mapfw eval --list-solvers`)");
   cmd->add_option("--model", opts->model, "weight file for MAPF-World solvers");
+  cmd->add_option("--threads", opts->threads, "threads of the MAPF-World inference engine")->check(CLI::PositiveNumber);
   cmd->add_option("--time-limit-ms", opts->time_limit_ms, "planning budget for centralised solvers");
   cmd->add_option("--max-steps", opts->max_steps, "episode horizon")->check(CLI::PositiveNumber);
   cmd->add_option("--seconds-per-step", opts->seconds_per_step, "animation speed")->check(CLI::PositiveNumber);

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mapfw/client/episode_rows.hpp"
+#include "mapfw/eval/text_table.hpp"
 
 namespace mapfw::client {
 namespace {
@@ -44,25 +45,7 @@ std::string format_table(const std::vector<report::FamilySummary>& groups) {
     for (const auto& g : f.rows)
       cells.push_back({f.family, g.solver, std::to_string(g.agents), std::to_string(g.episodes), pm(g.csr, 3), pm(g.isr, 3),
                        pm(g.soc, 1), pm(g.makespan, 1)});
-  std::vector<size_t> width(cells[0].size(), 0);
-  // Column widths in characters (the ± sign is one character, two bytes).
-  auto length = [](const std::string& s) {
-    size_t n = 0;
-    for (unsigned char c : s) n += (c & 0xC0) != 0x80;
-    return n;
-  };
-  for (const auto& row : cells)
-    for (size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], length(row[c]));
-  std::ostringstream out;
-  for (size_t r = 0; r < cells.size(); ++r) {
-    for (size_t c = 0; c < cells[r].size(); ++c) {
-      const size_t pad = width[c] - length(cells[r][c]);
-      if (c >= 2) out << std::string(pad, ' ') << cells[r][c];  // numbers right-aligned
-      else out << cells[r][c] << std::string(pad, ' ');
-      out << (c + 1 < cells[r].size() ? "  " : "\n");
-    }
-  }
-  return out.str();
+  return eval::format_text_table(cells, "ll");
 }
 
 std::string groups_csv(const std::vector<report::FamilySummary>& groups) { return report::summary_csv(groups); }

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "mapfw/core/instance.hpp"
+#include "mapfw/eval/text_table.hpp"
 
 namespace mapfw::eval {
 
@@ -134,18 +135,18 @@ std::vector<TableRow> aggregate(const std::vector<EpisodeRecord>& records) {
 }
 
 std::string format_table(const std::vector<TableRow>& rows) {
-  std::string out;
-  char line[256];
-  std::snprintf(line, sizeof line, "%-14s %6s %8s %15s %15s %19s %15s\n", "solver", "agents", "episodes", "CSR", "ISR", "SoC",
-                "makespan");
-  out += line;
+  const auto pm = [](const Summary& s, const char* format) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, format, s.mean, s.ci95);
+    return std::string(buf);
+  };
+  std::vector<std::vector<std::string>> cells = {{"solver", "agents", "episodes", "CSR", "ISR", "SoC", "makespan"}};
   for (const auto& r : rows) {
-    std::snprintf(line, sizeof line, "%-14s %6d %8d %7.3f ± %5.3f %7.3f ± %5.3f %9.1f ± %7.1f %7.1f ± %5.1f%s\n", r.solver.c_str(),
-                  r.agents, r.episodes, r.csr.mean, r.csr.ci95, r.isr.mean, r.isr.ci95, r.soc.mean, r.soc.ci95, r.makespan.mean,
-                  r.makespan.ci95, r.skipped ? ("  (" + std::to_string(r.skipped) + " skipped: instance not buildable)").c_str() : "");
-    out += line;
+    cells.push_back({r.solver, std::to_string(r.agents), std::to_string(r.episodes), pm(r.csr, "%.3f ± %.3f"),
+                     pm(r.isr, "%.3f ± %.3f"), pm(r.soc, "%.1f ± %.1f"), pm(r.makespan, "%.1f ± %.1f")});
+    if (r.skipped) cells.back().push_back("(" + std::to_string(r.skipped) + " skipped: instance not buildable)");
   }
-  return out;
+  return format_text_table(cells, "lrrrrrrl");
 }
 
 std::string episode_json(const EpisodeRecord& r) {

@@ -3,24 +3,17 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "episode_parts.hpp"
 #include "mapfw/report/svg_plot.hpp"
+#include "smil.hpp"
 
 namespace mapfw::report {
 
 namespace {
 
-// Appends ";v" (or "v" for the first value) to an SMIL value list.
-void add_value(std::string& list, size_t index, const std::string& v) {
-  if (index) list.push_back(';');
-  list += v;
-}
-
-// Distinct hues for many agents: golden-angle steps around the colour wheel.
-std::string agent_color(size_t i) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "hsl(%d,70%%,%d%%)", static_cast<int>(i * 137.508) % 360, 40 + static_cast<int>(i % 3) * 8);
-  return buf;
-}
+using smil::add_value;
+using smil::agent_color;
+using smil::animate;
 
 // Obstacles as one path of horizontal runs: far smaller than a rect per cell.
 std::string obstacle_path(const Grid& g) {
@@ -41,11 +34,6 @@ std::string obstacle_path(const Grid& g) {
   return d;
 }
 
-std::string animate(const char* attribute, const std::string& values, const std::string& dur) {
-  return "<animate attributeName=\"" + std::string(attribute) + "\" dur=\"" + dur + "\" values=\"" + values +
-         "\" repeatCount=\"indefinite\"/>";
-}
-
 }  // namespace
 
 std::string render_episode_svg(const EpisodeTrace& trace, const EpisodeSvgOptions& options) {
@@ -53,15 +41,16 @@ std::string render_episode_svg(const EpisodeTrace& trace, const EpisodeSvgOption
   const int agents = static_cast<int>(trace.goals.size());
   const int steps = std::max(1, trace.steps());
   const double scale = static_cast<double>(options.max_pixels) / std::max(g.rows(), g.cols());
+  const double height = g.rows() + legend_height(trace);  // the map, then the legend strip (if any)
   char dur_buf[32];
   std::snprintf(dur_buf, sizeof dur_buf, "%.3fs", steps * options.seconds_per_step);
   const std::string dur = dur_buf;
   char head[512];
   std::snprintf(head, sizeof head,
                 "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"episode\" data-agents=\"%d\" data-steps=\"%d\" "
-                "width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\">\n",
-                agents, trace.steps(), static_cast<int>(g.cols() * scale), static_cast<int>(g.rows() * scale),
-                g.cols(), g.rows());
+                "width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %s\">\n",
+                agents, trace.steps(), static_cast<int>(g.cols() * scale), static_cast<int>(height * scale), g.cols(),
+                smil::units(height).c_str());
   std::string svg = head;
   svg += "<title>" + xml_escape(trace.solver + " on " + trace.map_name + ", " + std::to_string(agents) + " agents, " +
                                 std::to_string(trace.steps()) + " steps, CSR " + format_number(trace.metrics.csr) +
@@ -107,23 +96,7 @@ std::string render_episode_svg(const EpisodeTrace& trace, const EpisodeSvgOption
     }
     svg += "</g>\n";
   }
-  for (const auto& overlay : trace.overlays) {
-    svg += "<g class=\"overlay\" data-label=\"" + xml_escape(overlay.label) + "\" fill=\"none\" stroke-width=\"0.1\">\n";
-    for (int a = 0; a < agents; ++a) {
-      std::string xs, ys, vis;
-      for (size_t t = 0; t < overlay.cells.size(); ++t) {
-        const CellId v = a < static_cast<int>(overlay.cells[t].size()) ? overlay.cells[t][a] : kNoCell;
-        const Cell c = v == kNoCell ? Cell{0, 0} : g.cell(v);
-        add_value(xs, t, std::to_string(c.col));
-        add_value(ys, t, std::to_string(c.row));
-        add_value(vis, t, v == kNoCell ? "hidden" : "visible");
-      }
-      svg += "<circle r=\"0.42\" stroke=\"" + agent_color(a) + "\">" + animate("cx", xs, dur) + animate("cy", ys, dur) +
-             "<animate attributeName=\"visibility\" calcMode=\"discrete\" dur=\"" + dur + "\" values=\"" + vis +
-             "\" repeatCount=\"indefinite\"/></circle>\n";
-    }
-    svg += "</g>\n";
-  }
+  for (const auto& overlay : trace.overlays) svg += prediction_layer_svg(trace, overlay, dur);
   svg += "<g class=\"agents\">\n";
   for (int a = 0; a < agents; ++a) {
     std::string xs, ys;
@@ -136,7 +109,7 @@ std::string render_episode_svg(const EpisodeTrace& trace, const EpisodeSvgOption
     svg += "<circle class=\"agent\" cx=\"" + std::to_string(c0.col) + "\" cy=\"" + std::to_string(c0.row) +
            "\" r=\"0.36\" fill=\"" + agent_color(a) + "\">" + animate("cx", xs, dur) + animate("cy", ys, dur) + "</circle>\n";
   }
-  svg += "</g>\n</g>\n</svg>\n";
+  svg += "</g>\n</g>\n" + legend_svg(trace, dur) + "</svg>\n";
   return svg;
 }
 
@@ -155,13 +128,19 @@ std::string render_episode_html(const EpisodeTrace& trace, const EpisodeSvgOptio
 })();
 </script>)",
                 trace.steps(), options.seconds_per_step);
+  std::string prediction_summary;
+  for (const auto& overlay : trace.overlays) {
+    const PredictionScore s = score_overlay(trace, overlay);
+    prediction_summary += "<br><span class=\"episode-score\">" + xml_escape(overlay.label) + ": " + std::to_string(s.correct) +
+                          " / " + std::to_string(s.predictions) + " correct (" + format_number(s.fraction()) + ")</span>";
+  }
   return "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" +
          xml_escape(trace.solver + " on " + trace.map_name) +
          "</title><style>body{font-family:sans-serif;margin:16px}#bar{margin:8px 0}</style></head><body>\n<h1 style=\"font-size:18px\">" +
          xml_escape(trace.solver + " on " + trace.map_name) + "</h1>\n<p>" + std::to_string(trace.goals.size()) + " agents, " +
          std::to_string(trace.steps()) + " steps, CSR " + format_number(trace.metrics.csr) + ", ISR " +
          format_number(trace.metrics.isr) + ", SoC " + std::to_string(trace.metrics.soc) + ", makespan " +
-         std::to_string(trace.metrics.makespan) + "</p>\n<div id=\"bar\"><button id=\"play\">pause</button> <input id=\"step\" type=\"range\" min=\"0\" max=\"" +
+         std::to_string(trace.metrics.makespan) + prediction_summary + "</p>\n<div id=\"bar\"><button id=\"play\">pause</button> <input id=\"step\" type=\"range\" min=\"0\" max=\"" +
          std::to_string(trace.steps()) + "\" value=\"0\" style=\"width:60%\"> <span id=\"label\"></span></div>\n" +
          render_episode_svg(trace, options) + script + "\n</body></html>\n";
 }

@@ -71,4 +71,21 @@ TEST(EvalCli, PublishedConfigRunsWithTheMapsGivenBeside) {
   EXPECT_NE(run.output.find("puzzles: 16 map(s) x 1 seed(s), horizon 128"), std::string::npos) << run.output;
 }
 
+// A bad command line exits 2 (docs/service.md), whatever CLI11's own code for
+// the error; asking for help or the version is not an error.
+TEST(EvalCli, UsageErrorsExitTwoAndHelpExitsZero) {
+  mapfw::test::TempDir dir;
+  const CliResult bogus = mapfw(dir, "eval --bogus");
+  EXPECT_EQ(bogus.rc, 2) << bogus.output;
+  EXPECT_NE(bogus.output.find("--bogus"), std::string::npos) << bogus.output;
+  const CliResult bad_value = mapfw(dir, "eval --max-steps many");  // CLI11's ConversionError
+  EXPECT_EQ(bad_value.rc, 2) << bad_value.output;
+  const CliResult no_command = mapfw(dir, "");  // CLI11's RequiredError
+  EXPECT_EQ(no_command.rc, 2) << no_command.output;
+  const CliResult help = mapfw(dir, "eval --help");
+  EXPECT_EQ(help.rc, 0) << help.output;
+  EXPECT_NE(help.output.find("--suite"), std::string::npos) << help.output;
+  EXPECT_EQ(mapfw(dir, "--version").rc, 0);
+}
+
 }  // namespace

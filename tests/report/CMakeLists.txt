@@ -1,4 +1,5 @@
-mapfw_add_test(NAME report_tests LABELS unit SOURCES results_test.cpp plot_test.cpp episode_render_test.cpp LIBS mapfw_report)
+mapfw_add_test(NAME report_tests LABELS unit SOURCES results_test.cpp plot_test.cpp episode_render_test.cpp world_prediction_test.cpp
+  LIBS mapfw_report)
 
 # The report and the episode animation rendered by a real browser (Debian
 # `chromium`, installed by scripts/setup.sh).
@@ -10,4 +11,10 @@ if(MAPFW_CHROMIUM AND PNG_FOUND AND TARGET mapfw)
   add_dependencies(report_browser_tests mapfw)
 else()
   message(WARNING "report_browser_tests left out: needs chromium (found: ${MAPFW_CHROMIUM}) and libpng")
+endif()
+
+# `mapfw render` with the committed tiny checkpoint (models/tiny).
+if(TARGET mapfw AND TARGET mapfw_model)
+  mapfw_add_test(NAME render_cli_tests LABELS e2e SOURCES render_cli_test.cpp)
+  add_dependencies(render_cli_tests mapfw)
 endif()

@@ -17,10 +17,11 @@ const std::string kShared = MAPFW_SHARED_DIR;
 class IntendedCellProbe final : public StepProbe {
  public:
   std::string label() const override { return "intended cell"; }
-  std::vector<CellId> observe(const Simulator& sim, const BatchPolicy&, const std::vector<Action>& chosen) override {
-    std::vector<CellId> out;
-    for (int a = 0; a < sim.num_agents(); ++a) out.push_back(sim.grid().move(sim.positions()[a], chosen[a]));
-    return out;
+  ProbeFrame observe(const Simulator& sim, const BatchPolicy&, const std::vector<Action>& chosen) override {
+    ProbeFrame frame;
+    for (int a = 0; a < sim.num_agents(); ++a) frame.cells.push_back(sim.grid().move(sim.positions()[a], chosen[a]));
+    frame.predictions = sim.num_agents();
+    return frame;
   }
 };
 
@@ -53,10 +54,80 @@ TEST(EpisodeTrace, ProbesFillOneOverlayFramePerStep) {
   const EpisodeTrace trace = record_episode(grid, inst, {}, *policy, 0, {&probe});
   ASSERT_EQ(trace.steps(), 8);  // a lone agent walks its shortest path
   ASSERT_EQ(trace.overlays.size(), 1u);
-  ASSERT_EQ(trace.overlays[0].cells.size(), 8u);
-  for (int t = 0; t < 8; ++t) EXPECT_EQ(trace.overlays[0].cells[t][0], trace.positions[t + 1][0]) << t;
+  ASSERT_EQ(trace.overlays[0].frames.size(), 8u);
+  for (int t = 0; t < 8; ++t) EXPECT_EQ(trace.overlays[0].frames[t].cells[0], trace.positions[t + 1][0]) << t;
+  const PredictionScore total = score_overlay(trace, trace.overlays[0]);
+  EXPECT_EQ(total.correct, 8);
+  EXPECT_EQ(total.predictions, 8);
   const std::string svg = render_episode_svg(trace);
   EXPECT_NE(svg.find("class=\"overlay\" data-label=\"intended cell\""), std::string::npos);
+}
+
+TEST(EpisodeTrace, ScoresCountPredictionsThatNameNoCellAsWrong) {
+  EpisodeTrace trace;
+  trace.positions = {{1, 2, 3}, {1, 5, 4}};
+  trace.overlays.push_back({"p", {ProbeFrame{{1, 6, kNoCell}, 3}}});
+  const PredictionScore s = score_frame(trace, trace.overlays[0], 0);
+  EXPECT_EQ(s.correct, 1);  // agent 0 stays and was predicted to; 1 went elsewhere; 2 named no cell
+  EXPECT_EQ(s.predictions, 3);
+  EXPECT_DOUBLE_EQ(s.fraction(), 1.0 / 3);
+  EXPECT_DOUBLE_EQ(PredictionScore{}.fraction(), 0.0);
+}
+
+// The SVG of a prediction overlay: per agent a ring whose discrete cx/cy lists
+// are the predicted cells (off the picture at -9 where there is none), a line
+// from the agent's cell to it, a legend, and per step a text with the step's
+// score that matches the frames.
+TEST(EpisodeSvg, DrawsPredictionsWithALegendAndPerStepScores) {
+  const Grid grid = Grid::empty(6, 6);
+  Instance inst;
+  inst.starts = {grid.id(0, 0), grid.id(5, 5)};
+  inst.goals = {grid.id(0, 4), grid.id(5, 1)};
+  auto policy = eval::make_solver("greedy", {});
+  IntendedCellProbe probe;
+  EpisodeTrace trace = record_episode(grid, inst, {}, *policy, 0, {&probe});
+  ASSERT_EQ(trace.steps(), 4);  // both walk their straight shortest paths
+  // Make step 1's prediction of agent 1 wrong, and step 2 a step without predictions.
+  trace.overlays[0].frames[1].cells[1] = grid.id(4, 4);
+  trace.overlays[0].frames[2] = {{kNoCell, kNoCell}, 0};
+  const std::string svg = render_episode_svg(trace);
+
+  const std::regex ring("<g class=\"prediction\" data-agent=\"(\\d+)\"[^>]*><path[^>]*><animate attributeName=\"d\" "
+                        "calcMode=\"discrete\"[^>]* values=\"([^\"]*)\"[^>]*/></path><circle[^>]*>"
+                        "<animate attributeName=\"cx\" calcMode=\"discrete\"[^>]* values=\"([^\"]*)\"");
+  int rings = 0;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), ring); it != std::sregex_iterator(); ++it, ++rings) {
+    const int a = std::stoi((*it)[1]);
+    std::string xs;
+    for (int t = 0; t < 4; ++t) {
+      const CellId v = trace.overlays[0].frames[t].cells[a];
+      xs += (t ? ";" : "") + (v == kNoCell ? std::string("-9") : std::to_string(grid.cell(v).col));
+    }
+    EXPECT_EQ((*it)[3].str(), xs) << "agent " << a;
+  }
+  EXPECT_EQ(rings, 2);
+  EXPECT_NE(svg.find("values=\"M0 0l1 0;M1 0l1 0;M0 0;"), std::string::npos) << "agent 0's predicted moves as lines";
+  EXPECT_NE(svg.find("<g class=\"legend\""), std::string::npos);
+  EXPECT_NE(svg.find(">intended cell</text>"), std::string::npos);
+  for (int t = 0; t < 4; ++t) {
+    const PredictionScore s = score_frame(trace, trace.overlays[0], t);
+    const std::string tag = "data-step=\"" + std::to_string(t) + "\" data-correct=\"" + std::to_string(s.correct) +
+                            "\" data-predictions=\"" + std::to_string(s.predictions) + "\"";
+    EXPECT_NE(svg.find(tag), std::string::npos) << tag;
+  }
+  EXPECT_EQ(score_frame(trace, trace.overlays[0], 1).correct, 1);
+  EXPECT_NE(svg.find("step 2: no world prediction at this step"), std::string::npos);
+  EXPECT_NE(svg.find("keyTimes=\"0;0.25;0.5\" values=\"hidden;visible;hidden\""), std::string::npos) << "step 1 shows during its step";
+  const PredictionScore total = score_overlay(trace, trace.overlays[0]);
+  EXPECT_EQ(total.predictions, 6);
+  EXPECT_EQ(total.correct, 5);
+  EXPECT_NE(svg.find("whole episode: 5 / 6 predictions correct (0.833)"), std::string::npos);
+  EXPECT_NE(render_episode_html(trace).find("intended cell: 5 / 6 correct (0.833)"), std::string::npos);
+  // Without overlays there is neither a legend strip nor prediction markup.
+  trace.overlays.clear();
+  const std::string plain = render_episode_svg(trace);
+  EXPECT_EQ(plain.find("class=\"legend\""), std::string::npos);
+  EXPECT_NE(plain.find("viewBox=\"0 0 6 6\""), std::string::npos);
 }
 
 TEST(EpisodeSvg, AnimatesEveryAgentThroughItsRecordedCells) {
@@ -88,9 +159,14 @@ TEST(EpisodeSvg, StaysSmallFor256AgentsOn64x64) {
   auto policy = eval::make_solver("greedy", {});
   SimConfig cfg;
   cfg.max_steps = 256;
-  const EpisodeTrace trace = record_episode(grid, inst, cfg, *policy, 0);
+  // A prediction for every agent at every step: more than Slow or Thinking make.
+  IntendedCellProbe probe;
+  const EpisodeTrace trace = record_episode(grid, inst, cfg, *policy, 0, {&probe});
   const std::string svg = render_episode_svg(trace);
-  EXPECT_LT(svg.size(), 3u << 20) << "steps " << trace.steps();
+  EXPECT_LT(svg.size(), 4u << 20) << "steps " << trace.steps();
+  EpisodeTrace without = trace;
+  without.overlays.clear();
+  EXPECT_LT(render_episode_svg(without).size(), 3u << 20) << "steps " << trace.steps();
   EXPECT_EQ(trace.goals.size(), 256u);
 }
 

@@ -37,6 +37,11 @@ class ModelPolicy final : public BatchPolicy {
   // predicted one). For tests and debugging.
   std::span<const uint8_t> last_input(int slot, int agent) const;
   bool last_input_was_real(int slot) const { return episodes_[slot].real_input; }
+  // The world head's logits (256 x 67) the last act() computed for one agent of
+  // episode `slot`: its prediction of the next observation, before decoding.
+  // Empty when that step ran no world head (Fast; the plain step of Slow and
+  // Thinking's cycles). Valid until the next act(). For renderers and tests.
+  std::span<const float> last_world_logits(int slot, int agent) const;
 
  private:
   struct Episode {

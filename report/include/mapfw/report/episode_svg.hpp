@@ -2,7 +2,10 @@
 // An episode as an animated SVG (SMIL: no script, opens in any browser) or as an
 // HTML page around the same SVG with play/pause and a step slider. Agents are
 // discs, goals small squares in the agent's colour, and each agent's path so far
-// a line that grows with it. Overlays (episode_trace.hpp) are drawn as rings.
+// a line that grows with it. Overlays (episode_trace.hpp, predicted next
+// positions) are hollow rings on the predicted cell with a thin line from the
+// agent's cell, one frame per step; a legend strip under the map names them and
+// shows each step's and the episode's count of correct predictions.
 #include <string>
 
 #include "mapfw/report/episode_trace.hpp"
