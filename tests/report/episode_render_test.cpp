@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <regex>
 
 #include "mapfw/core/instance.hpp"
@@ -101,7 +102,8 @@ TEST(EpisodeSvg, DrawsPredictionsWithALegendAndPerStepScores) {
     std::string xs;
     for (int t = 0; t < 4; ++t) {
       const CellId v = trace.overlays[0].frames[t].cells[a];
-      xs += (t ? ";" : "") + (v == kNoCell ? std::string("-9") : std::to_string(grid.cell(v).col));
+      if (t) xs += ';';
+      xs += v == kNoCell ? std::string("-9") : std::to_string(grid.cell(v).col);
     }
     EXPECT_EQ((*it)[3].str(), xs) << "agent " << a;
   }
@@ -143,8 +145,10 @@ TEST(EpisodeSvg, AnimatesEveryAgentThroughItsRecordedCells) {
   for (auto it = std::sregex_iterator(svg.begin(), svg.end(), agent); it != std::sregex_iterator(); ++it, ++a) {
     ASSERT_LT(a, trace.goals.size());
     std::string expected;
-    for (size_t t = 0; t < trace.positions.size(); ++t)
-      expected += (t ? ";" : "") + std::to_string(grid.cell(trace.positions[t][a]).col);
+    for (size_t t = 0; t < trace.positions.size(); ++t) {
+      if (t) expected += ';';
+      expected += std::to_string(grid.cell(trace.positions[t][a]).col);
+    }
     EXPECT_EQ((*it)[1].str(), expected) << "agent " << a;
   }
   EXPECT_EQ(a, trace.goals.size());
@@ -166,7 +170,10 @@ TEST(EpisodeSvg, StaysSmallFor256AgentsOn64x64) {
   EXPECT_LT(svg.size(), 4u << 20) << "steps " << trace.steps();
   EpisodeTrace without = trace;
   without.overlays.clear();
-  EXPECT_LT(render_episode_svg(without).size(), 3u << 20) << "steps " << trace.steps();
+  const size_t plain = render_episode_svg(without).size();
+  EXPECT_LT(plain, 3u << 20) << "steps " << trace.steps();
+  std::printf("256 agents, %d steps on 64x64: %zu KiB, %zu KiB with a prediction per agent and step\n", trace.steps(),
+              plain / 1024, svg.size() / 1024);
   EXPECT_EQ(trace.goals.size(), 256u);
 }
 
