@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <string>
 
+#include "test_files.hpp"
+
 namespace mapfw::test {
 
 struct CommandResult {
@@ -22,14 +24,6 @@ inline CommandResult run_mapfw(const std::string& args) {
   while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
   const int status = pclose(p);
   return {WEXITSTATUS(status), out};
-}
-
-// A fresh, empty temporary folder named after the test and this process.
-inline std::filesystem::path fresh_temp_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / (name + "-" + std::to_string(getpid()));
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
 }
 
 }  // namespace mapfw::test

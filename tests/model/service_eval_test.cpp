@@ -22,6 +22,7 @@
 #include "mapfw/model/weights.hpp"
 #include "mapfw/proto/security.hpp"
 #include "service/process.hpp"
+#include "test_files.hpp"
 
 namespace {
 
@@ -32,11 +33,6 @@ std::string metrics_text(double csr, double isr, long soc, int makespan, int ste
   std::ostringstream s;
   s << "csr " << csr << " isr " << isr << " soc " << soc << " makespan " << makespan << " steps " << steps;
   return s.str();
-}
-
-std::string file_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
 }
 
 TEST(ModelServiceEval, WorkersFetchTheModelByHashAndMatchTheInProcessEval) {
@@ -95,7 +91,7 @@ TEST(ModelServiceEval, WorkersFetchTheModelByHashAndMatchTheInProcessEval) {
     const fs::path cached = dir / name / "models" / sha;
     if (!fs::exists(cached)) continue;
     ++fetched;
-    EXPECT_EQ(file_bytes(cached), file_bytes(model)) << cached;
+    EXPECT_EQ(mapfw::test::read_file_bytes(cached), mapfw::test::read_file_bytes(model)) << cached;
   }
   EXPECT_GE(fetched, 1);
 
@@ -129,7 +125,7 @@ TEST(ModelServiceEval, AWorkerRefetchesACachedModelThatDoesNotMatchItsHash) {
   const fs::path cached = dir / "w1" / "models" / sha;
   fs::create_directories(cached.parent_path());
   {
-    const std::string bytes = file_bytes(model);
+    const std::string bytes = mapfw::test::read_file_bytes(model);
     std::ofstream out(cached, std::ios::binary);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));  // truncated
   }
@@ -179,7 +175,7 @@ TEST(ModelServiceEval, AWorkerRefetchesACachedModelThatDoesNotMatchItsHash) {
   EXPECT_EQ(metrics_text(rows[0].csr(), rows[0].isr(), rows[0].soc(), rows[0].makespan(), rows[0].steps()),
             metrics_text(expected[0].metrics.csr, expected[0].metrics.isr, expected[0].metrics.soc,
                          expected[0].metrics.makespan, expected[0].metrics.steps));
-  EXPECT_EQ(file_bytes(cached), file_bytes(model)) << "the damaged cache file was not replaced";
+  EXPECT_EQ(mapfw::test::read_file_bytes(cached), mapfw::test::read_file_bytes(model)) << "the damaged cache file was not replaced";
   EXPECT_NE(worker.output().find("fetching it again"), std::string::npos) << worker.output();
 }
 

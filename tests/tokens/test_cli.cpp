@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "test_files.hpp"
 #include "mapfw/core/instance.hpp"
 #include "mapfw/core/map_io.hpp"
 #include "mapfw/core/simulator.hpp"
@@ -42,24 +43,12 @@ Result mapfw_cli(const std::string& args) {
   return {WEXITSTATUS(status), out, err};
 }
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("mapfw-tokens-" + name + "-" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 const std::string kRandomMaps = std::string(MAPFW_SHARED_DIR) + "/data/maps/random/maps.yaml";
 
 }  // namespace
 
 TEST(TokensCli, JsonMatchesTheLibraryEncoder) {
-  const fs::path dir = temp_dir("json");
+  const fs::path dir = test::fresh_temp_dir("mapfw-tokens-json");
   {
     std::ofstream acts(dir / "actions.txt");
     acts << "1234012340123401\n4321043210432104\n0000111122223333\n";
@@ -102,7 +91,7 @@ TEST(TokensCli, JsonMatchesTheLibraryEncoder) {
 }
 
 TEST(TokensCli, ReplaysAPlanFile) {
-  const fs::path dir = temp_dir("plan");
+  const fs::path dir = test::fresh_temp_dir("mapfw-tokens-plan");
   const Result solve = mapfw_cli("solve --map " + kRandomMaps + " --agents 16 --seed 1 --first-only --out " +
                                  (dir / "plan.txt").string() + " --json");
   ASSERT_EQ(solve.code, 0) << solve.err;
@@ -125,7 +114,7 @@ TEST(TokensCli, ReplaysAPlanFile) {
 }
 
 TEST(DatasetCli, GenerateInspectExportAndResume) {
-  const fs::path dir = temp_dir("dataset");
+  const fs::path dir = test::fresh_temp_dir("mapfw-tokens-dataset");
   const std::string gen = "dataset gen --families random,mazes --maps 2 --seeds 1 --agents 8,16 --expert-ms 60000 "
                           "--expert-iterations 200 --instances-per-shard 3 --out ";
   const Result a = mapfw_cli(gen + (dir / "a").string() + " --threads 2");
@@ -140,7 +129,7 @@ TEST(DatasetCli, GenerateInspectExportAndResume) {
   const Result b = mapfw_cli(gen + (dir / "b").string() + " --threads 1");
   ASSERT_EQ(b.code, 0) << b.err;
   for (const char* f : {"shard-00000.mapfw", "shard-00001.mapfw", "shard-00002.mapfw"})
-    EXPECT_EQ(read_bytes(dir / "a" / f), read_bytes(dir / "b" / f)) << f;
+    EXPECT_EQ(test::read_file_bytes(dir / "a" / f), test::read_file_bytes(dir / "b" / f)) << f;
 
   // Resume: nothing left to do.
   const Result again = mapfw_cli(gen + (dir / "a").string() + " --threads 2");
@@ -183,7 +172,7 @@ TEST(DatasetCli, GenerateInspectExportAndResume) {
 
   // A damaged shard is refused with its name.
   const fs::path victim = dir / "a" / "shard-00001.mapfw";
-  std::string bytes = read_bytes(victim);
+  std::string bytes = test::read_file_bytes(victim);
   bytes[bytes.size() / 2] ^= 0x21;
   std::ofstream(victim, std::ios::binary | std::ios::trunc) << bytes;
   const Result corrupt = mapfw_cli("dataset inspect " + victim.string());

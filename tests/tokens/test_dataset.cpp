@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "test_files.hpp"
 #include "mapfw/core/generators.hpp"
 #include "mapfw/tokens/dataset.hpp"
 #include "mapfw/tokens/world_targets.hpp"
@@ -15,18 +16,6 @@ using namespace mapfw::tokens;
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::path(MAPFW_BINARY_DIR) / "test_tmp" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
 
 // Reproducible expert: the iteration cap, not the clock, ends the search.
 ExpertOptions fixed_expert() {
@@ -103,7 +92,7 @@ TEST(Dataset, GenerationIsDeterministicAndResumable) {
   opt.instances_per_shard = 3;
   opt.expert = fixed_expert();
   opt.block_rows = 64;
-  const fs::path a = temp_dir("gen_a"), b = temp_dir("gen_b");
+  const fs::path a = test::fresh_temp_dir("mapfw-tokens-gen_a"), b = test::fresh_temp_dir("mapfw-tokens-gen_b");
   opt.out_dir = a.string();
   const GenerateSummary sa = generate_dataset(maps, tasks, opt);
   opt.threads = 1;
@@ -115,13 +104,13 @@ TEST(Dataset, GenerationIsDeterministicAndResumable) {
   EXPECT_GT(sa.rows, 0u);
   EXPECT_EQ(sa.rows, sb.rows);
   for (size_t g = 0; g < sa.shards; ++g)
-    EXPECT_EQ(read_bytes(shard_path(a.string(), g)), read_bytes(shard_path(b.string(), g))) << "shard " << g;
+    EXPECT_EQ(test::read_file_bytes(shard_path(a.string(), g)), test::read_file_bytes(shard_path(b.string(), g))) << "shard " << g;
   // Provenance: the first shard holds tasks 0..2 in order.
   const ShardReader r0(shard_path(a.string(), 0));
   ASSERT_EQ(r0.episodes().size(), 3u);
   EXPECT_EQ(r0.episodes()[2].instance, instance_id(maps[0].name, 8, 0));
   // A re-run skips finished shards; a damaged one is regenerated identically.
-  const std::string good = read_bytes(shard_path(a.string(), 1));
+  const std::string good = test::read_file_bytes(shard_path(a.string(), 1));
   {
     std::ofstream out(shard_path(a.string(), 1), std::ios::binary | std::ios::trunc);
     out << good.substr(0, good.size() / 2);
@@ -130,7 +119,7 @@ TEST(Dataset, GenerationIsDeterministicAndResumable) {
   const GenerateSummary again = generate_dataset(maps, tasks, opt);
   EXPECT_EQ(again.shards_skipped, 2u);
   EXPECT_EQ(again.rows, sa.rows);
-  EXPECT_EQ(read_bytes(shard_path(a.string(), 1)), good);
+  EXPECT_EQ(test::read_file_bytes(shard_path(a.string(), 1)), good);
 }
 
 TEST(Dataset, StreamIsDeterministicWithAnyThreadCount) {

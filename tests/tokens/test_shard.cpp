@@ -7,6 +7,7 @@
 #include <iterator>
 #include <string>
 
+#include "test_files.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/rng.hpp"
 #include "mapfw/tokens/npy_export.hpp"
@@ -17,13 +18,6 @@ using namespace mapfw::tokens;
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::path(MAPFW_BINARY_DIR) / "test_tmp" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 ShardRows random_rows(size_t n, uint32_t episodes, uint64_t seed) {
   Rng rng(seed);
@@ -50,15 +44,6 @@ void write_shard(const fs::path& path, const ShardRows& rows, uint32_t block_row
   w.close();
 }
 
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-void write_bytes(const fs::path& p, const std::string& s) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << s;
-}
-
 bool same(const ShardRows& a, const ShardRows& b) {
   return a.obs == b.obs && a.next_obs == b.next_obs && a.action == b.action && a.episode == b.episode &&
          a.agent == b.agent && a.step == b.step;
@@ -67,7 +52,7 @@ bool same(const ShardRows& a, const ShardRows& b) {
 }  // namespace
 
 TEST(Shard, RoundTripOverSeveralBlocks) {
-  const fs::path dir = temp_dir("shard_roundtrip");
+  const fs::path dir = test::fresh_temp_dir("mapfw-tokens-shard_roundtrip");
   const ShardRows rows = random_rows(30, 2, 1);
   write_shard(dir / "a.shard", rows);
   ShardReader r((dir / "a.shard").string());
@@ -80,7 +65,7 @@ TEST(Shard, RoundTripOverSeveralBlocks) {
 }
 
 TEST(Shard, EmptyShardIsValid) {
-  const fs::path dir = temp_dir("shard_empty");
+  const fs::path dir = test::fresh_temp_dir("mapfw-tokens-shard_empty");
   write_shard(dir / "e.shard", ShardRows{});
   ShardReader r((dir / "e.shard").string());
   EXPECT_EQ(r.rows(), 0u);
@@ -89,7 +74,7 @@ TEST(Shard, EmptyShardIsValid) {
 }
 
 TEST(Shard, WriteIsAtomic) {
-  const fs::path dir = temp_dir("shard_atomic");
+  const fs::path dir = test::fresh_temp_dir("mapfw-tokens-shard_atomic");
   const fs::path path = dir / "b.shard";
   {
     ShardWriter w(path.string(), 4);
@@ -105,14 +90,14 @@ TEST(Shard, WriteIsAtomic) {
 }
 
 TEST(Shard, CorruptBlockIsRejected) {
-  const fs::path dir = temp_dir("shard_corrupt");
+  const fs::path dir = test::fresh_temp_dir("mapfw-tokens-shard_corrupt");
   const fs::path path = dir / "c.shard";
   write_shard(path, random_rows(30, 2, 3));
-  const std::string good = read_bytes(path);
+  const std::string good = test::read_file_bytes(path);
   // Flip one token byte in the middle of the blocks.
   std::string bad = good;
   bad[static_cast<size_t>(good.size() / 2)] ^= 0x5A;
-  write_bytes(path, bad);
+  test::write_file_bytes(path, bad);
   bool detected = false;
   try {
     ShardReader r(path.string());
@@ -126,12 +111,12 @@ TEST(Shard, CorruptBlockIsRejected) {
   // A flipped header byte (the row count) is caught when opening.
   bad = good;
   bad[16] ^= 0x01;
-  write_bytes(path, bad);
+  test::write_file_bytes(path, bad);
   EXPECT_THROW(ShardReader{path.string()}, InputError);
   // A wrong magic.
   bad = good;
   bad[0] = 'X';
-  write_bytes(path, bad);
+  test::write_file_bytes(path, bad);
   try {
     ShardReader r(path.string());
     FAIL() << "bad magic accepted";
@@ -141,16 +126,16 @@ TEST(Shard, CorruptBlockIsRejected) {
 }
 
 TEST(Shard, TruncationIsRejectedAtEveryLength) {
-  const fs::path dir = temp_dir("shard_truncated");
+  const fs::path dir = test::fresh_temp_dir("mapfw-tokens-shard_truncated");
   const fs::path path = dir / "t.shard";
   write_shard(path, random_rows(12, 2, 4), 5);
-  const std::string good = read_bytes(path);
+  const std::string good = test::read_file_bytes(path);
   // Every proper prefix must be rejected when opening (a few hundred lengths, stepping through the file).
   for (size_t len = 0; len < good.size(); len += 1 + len / 40) {
-    write_bytes(path, good.substr(0, len));
+    test::write_file_bytes(path, good.substr(0, len));
     EXPECT_THROW(ShardReader{path.string()}, InputError) << "prefix of " << len << " bytes accepted";
   }
-  write_bytes(path, good.substr(0, good.size() - 1));
+  test::write_file_bytes(path, good.substr(0, good.size() - 1));
   try {
     ShardReader r(path.string());
     FAIL() << "truncated shard accepted";
@@ -161,14 +146,14 @@ TEST(Shard, TruncationIsRejectedAtEveryLength) {
 }
 
 TEST(Shard, NpyExportConcatenatesShards) {
-  const fs::path dir = temp_dir("shard_npy");
+  const fs::path dir = test::fresh_temp_dir("mapfw-tokens-shard_npy");
   const ShardRows a = random_rows(10, 2, 5), b = random_rows(6, 2, 6);
   write_shard(dir / "a.shard", a, 4);
   write_shard(dir / "b.shard", b, 4);
   const NpyExportSummary s = export_npy({(dir / "a.shard").string(), (dir / "b.shard").string()}, (dir / "npy").string());
   EXPECT_EQ(s.rows, 16u);
   EXPECT_EQ(s.episodes, 4u);
-  const std::string obs = read_bytes(dir / "npy" / "obs.npy");
+  const std::string obs = test::read_file_bytes(dir / "npy" / "obs.npy");
   const std::string h = npy_header("|u1", {16, 256});
   EXPECT_EQ(h.size() % 64, 0u);
   ASSERT_EQ(obs.size(), h.size() + 16 * 256);
@@ -178,7 +163,7 @@ TEST(Shard, NpyExportConcatenatesShards) {
   EXPECT_TRUE(std::equal(a.obs.begin(), a.obs.end(), obs.begin() + h.size()));
   EXPECT_TRUE(std::equal(b.obs.begin(), b.obs.end(), obs.begin() + h.size() + a.obs.size()));
   // Episode indices of the second shard are offset by the first shard's 2 episodes.
-  const std::string ep = read_bytes(dir / "npy" / "episode.npy");
+  const std::string ep = test::read_file_bytes(dir / "npy" / "episode.npy");
   const size_t eh = npy_header("<u4", {16}).size();
   const auto at = [&](size_t r) {
     uint32_t v = 0;

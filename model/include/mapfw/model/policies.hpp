@@ -52,11 +52,11 @@ class ModelPolicy final : public BatchPolicy {
     int row = 0;                     // first row of its agents in this step's (world or fast) batch
     bool world = false;              // runs the world head this step (its rows are in the world batch)
     bool real_input = true;
-    std::vector<uint8_t> predicted;  // agents x 256: the last world prediction
+    std::vector<uint8_t> predicted{};  // agents x 256: the last world prediction
     bool has_prediction = false;
     // The shield's PIBT state (priorities carried between steps); on the heap
     // because it refers to its own members and episodes move.
-    std::unique_ptr<PibtStepper> shield;
+    std::unique_ptr<PibtStepper> shield{};
   };
 
   // Step t (since reset) of the mode's cycle; phase 0 acts on the real observation.
