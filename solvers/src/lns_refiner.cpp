@@ -39,6 +39,7 @@ void Refiner::load(const Solution& plan) {
   paths_.assign(n_, {});
   costs_.assign(n_, 0);
   total_ = 0;
+  res_.reserve(static_cast<int>(plan.size()));
   for (int i = 0; i < n_; ++i) {
     // The agent's path up to its last arrival; afterwards it rests on the goal.
     size_t arrive = plan.size() - 1;

@@ -14,8 +14,10 @@ void Reservations::grow(int horizon) {
   for (size_t v = 0; v < static_cast<size_t>(cells_); ++v) {
     std::copy_n(occ_.begin() + static_cast<std::ptrdiff_t>(v * horizon_), horizon_,
                 wider.begin() + static_cast<std::ptrdiff_t>(v * target));
-    std::copy_n(bits_.begin() + static_cast<std::ptrdiff_t>(v * words_ * kPlanes), words_ * kPlanes,
-                wider_bits.begin() + static_cast<std::ptrdiff_t>(v * words * kPlanes));
+    for (size_t plane = 0; plane < kPlanes; ++plane) {
+      std::copy_n(bits_.begin() + static_cast<std::ptrdiff_t>((v * kPlanes + plane) * words_), words_,
+                  wider_bits.begin() + static_cast<std::ptrdiff_t>((v * kPlanes + plane) * words));
+    }
   }
   occ_.swap(wider);
   bits_.swap(wider_bits);
@@ -62,9 +64,9 @@ void Reservations::remove(int agent, const Path& path) {
 int Reservations::free_forever_from(CellId v) const {
   if (parked_agent_[v] >= 0) return kNever;
   if (visits_[v] == 0) return 0;
-  const uint64_t* row = bits_.data() + static_cast<size_t>(v) * words_ * kPlanes;  // plane kBusy at stride kPlanes
+  const uint64_t* row = bits_.data() + (static_cast<size_t>(v) * kPlanes + kBusy) * words_;
   for (int w = words_ - 1; w >= 0; --w) {
-    const uint64_t busy = row[static_cast<size_t>(w) * kPlanes + kBusy];
+    const uint64_t busy = row[w];
     if (busy != 0) return w * 64 + (63 - std::countl_zero(busy)) + 1;
   }
   return 0;
@@ -82,9 +84,9 @@ void Reservations::safe_intervals(CellId v, std::vector<std::pair<int, int>>& ou
   const int parked = parked_agent_[v] >= 0 ? parked_since_[v] : kNever;
   int first = 0;
   if (visits_[v] > 0) {
-    const uint64_t* row = bits_.data() + static_cast<size_t>(v) * words_ * kPlanes;
+    const uint64_t* row = bits_.data() + (static_cast<size_t>(v) * kPlanes + kBusy) * words_;
     for (int w = 0; w < words_; ++w) {
-      for (uint64_t bits = row[static_cast<size_t>(w) * kPlanes + kBusy]; bits != 0; bits &= bits - 1) {
+      for (uint64_t bits = row[w]; bits != 0; bits &= bits - 1) {
         const int t = w * 64 + std::countr_zero(bits);
         if (t >= parked) break;
         if (first < t) out.emplace_back(first, t - 1);

@@ -43,12 +43,15 @@ class Reservations {
   // Appends v's maximal free time ranges [first, last] (last = kNever: open-ended).
   void safe_intervals(CellId v, std::vector<std::pair<int, int>>& out) const;
   int horizon() const { return horizon_; }
+  // Makes room for paths up to this length at once (instead of growing step by step).
+  void reserve(int horizon) { grow(horizon); }
   static constexpr int kNever = 1 << 30;
 
  private:
-  // Bit planes per (cell, 64 time steps): kBusy = someone is there; plane
-  // 1 + d = the one there moves in direction d next (a swap check without
-  // looking up who it is).
+  // Bit planes per cell, each words_ words over time: kBusy = someone is
+  // there; plane 1 + d = the one there moves in direction d next (a swap check
+  // without looking up who it is). A cell's busy row is one cache line for
+  // horizons up to 512.
   static constexpr int kBusy = 0;
   static constexpr int kPlanes = 5;
   int direction(CellId from, CellId to) const {
@@ -56,10 +59,10 @@ class Reservations {
     return 1 + (diff == 1 ? 0 : diff == -1 ? 1 : diff == cols_ ? 2 : 3);
   }
   uint64_t& word(int t, CellId v, int plane) {
-    return bits_[(static_cast<size_t>(v) * words_ + static_cast<size_t>(t >> 6)) * kPlanes + plane];
+    return bits_[(static_cast<size_t>(v) * kPlanes + plane) * words_ + static_cast<size_t>(t >> 6)];
   }
   bool bit(int t, CellId v, int plane) const {
-    return (bits_[(static_cast<size_t>(v) * words_ + static_cast<size_t>(t >> 6)) * kPlanes + plane] >> (t & 63)) & 1u;
+    return (bits_[(static_cast<size_t>(v) * kPlanes + plane) * words_ + static_cast<size_t>(t >> 6)] >> (t & 63)) & 1u;
   }
   void grow(int horizon);
   int cells_, cols_;

@@ -75,7 +75,8 @@ TEST(SafeIntervalPlanner, MatchesBruteForceEarliestArrival) {
     const Adjacency adj(grid);
     Rng rng(seed * 7 + 1);
     Reservations res(grid);
-    random_traffic(grid, adj, 6 + static_cast<int>(seed % 10), 30, rng, res);
+    // Walks of 30 to 150 steps: reservations over more than one 64-step word.
+    random_traffic(grid, adj, 6 + static_cast<int>(seed % 10), 30 + 60 * static_cast<int>(seed % 3), rng, res);
     std::vector<CellId> free_cells;
     for (CellId v = 0; v < grid.size(); ++v) {
       if (grid.is_free(v)) free_cells.push_back(v);
