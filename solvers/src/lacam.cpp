@@ -28,6 +28,8 @@ constexpr long kRefineSliceRounds = 50;
 // it, which is what makes it miss first solutions on big maps).
 constexpr double kGuidanceShare = 0.1;
 constexpr int kGuidancePasses = 6;
+// Share of the budget a guided search (threads > 1) spends on a plan of its own before it takes others'.
+constexpr double kGuidedAloneShare = 0.2;
 
 struct Worker {
   std::unique_ptr<Guidance> guidance;
@@ -52,7 +54,18 @@ void build_guidance(Guidance& guidance, const SolveOptions& options, const Deadl
 void run_worker(Worker& w, const Instance& inst, const SolveOptions& options, const Deadline& deadline,
                 lacam::SharedIncumbent& shared, lns::Exchange* exchange) {
   if (w.guidance) build_guidance(*w.guidance, options, deadline);
-  w.outcome = w.search->run(deadline.limit_ms(), true);
+  if (w.guidance && options.anytime && options.max_iterations == 0) {
+    // With several threads a guided search first looks for a plan of its own
+    // for a while: grafting the quick unguided plan would end its first phase
+    // before the guide paths pay off (on warehouse-10-20 with 1000 agents, 206k
+    // instead of 255k at the start of refinement).
+    w.search->set_grafting(false);
+    w.outcome = w.search->run(std::min(deadline.limit_ms(), deadline.elapsed_ms() + kGuidedAloneShare * deadline.limit_ms()), true);
+    w.search->set_grafting(true);
+    if (w.outcome == lacam::Outcome::Running) w.outcome = w.search->run(deadline.limit_ms(), true);
+  } else {
+    w.outcome = w.search->run(deadline.limit_ms(), true);
+  }
   if (w.outcome == lacam::Outcome::Exhausted) shared.stop.store(true);
   if (w.outcome != lacam::Outcome::Stopped || !options.anytime || shared.stop.load()) {
     if (!options.anytime && w.search->found_goal()) shared.stop.store(true);
@@ -168,6 +181,15 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
                    w.guidance ? w.guidance->passes() : 0, w.guidance ? w.guidance->collisions() : 0L,
                    w.iterations(), r.rounds, r.accepted, r.improved, w.refiner->cost(), r.plans, r.failed_plans,
                    r.expansions, r.failed_expansions, r.kept_old, r.adopted, r.offered, r.lost_races, r.rejoins, shared.first_ms());
+      auto print_weights = [](const char* name, const lns::AdaptiveChoice& c) {
+        std::fprintf(stderr, " %s", name);
+        for (double x : c.weights()) std::fprintf(stderr, " %.3g", x);
+      };
+      std::fprintf(stderr, "  weights:");
+      print_weights("kinds", w.refiner->methods());
+      print_weights("; sizes", w.refiner->sizes());
+      print_weights("; caps", w.refiner->caps());
+      std::fprintf(stderr, "\n");
     }
   }
   bool exhausted = false;

@@ -5,9 +5,11 @@
 namespace mapfw::lns {
 
 namespace {
-constexpr int kMaxNeighbourhood = 16;
-constexpr long kMaxExpansions = 20000;
-constexpr double kReaction = 0.1;  // how fast the neighbourhood weights adapt
+// Neighbourhood sizes by class, and SIPP expansion caps (options of the adaptive choices).
+constexpr int kSizeFrom[] = {2, 5, 9, 17};
+constexpr int kSizeTo[] = {4, 8, 16, 32};
+constexpr long kCaps[] = {2000, 6000, 20000};
+constexpr double kWorkPerPlan = 50.0;  // a SIPP call's set-up, in expansions
 constexpr size_t kSnapshotEvery = 512;  // deltas between snapshots of the common plan
 }  // namespace
 
@@ -21,7 +23,14 @@ Refiner::Refiner(const Grid& grid, const Instance& inst, const AgentDistances& d
       n_(inst.size()),
       res_(grid),
       planner_(adjacency, grid.size()),
-      in_set_(inst.size(), 0) {
+      in_set_(inst.size(), 0),
+      bfs_seen_(grid.size(), 0),
+      methods_(3),
+      sizes_(static_cast<int>(std::size(kSizeFrom))),
+      caps_(static_cast<int>(std::size(kCaps))) {
+  for (CellId v = 0; v < grid.size(); ++v) {
+    if (grid.is_free(v) && adjacency.degree(v) >= 3) intersections_.push_back(v);
+  }
   lower_bounds_.resize(n_);
   for (int i = 0; i < n_; ++i) lower_bounds_[i] = dist.get(i, inst.starts[i]);
 }
@@ -54,45 +63,6 @@ void Refiner::load(const Solution& plan) {
 }
 
 Solution Refiner::solution() const { return paths_to_solution(paths_); }
-
-void Refiner::pick_random(int k, std::vector<int>& out) {
-  while (static_cast<int>(out.size()) < k) {
-    const int a = static_cast<int>(rng_.below(n_));
-    if (!in_set_[a]) {
-      in_set_[a] = 1;
-      out.push_back(a);
-    }
-  }
-}
-
-void Refiner::pick_around_delayed(int k, std::vector<int>& out) {
-  // The most delayed of a few random agents, then whoever stands next to its
-  // path at the same time: those are the agents that made it wait or detour.
-  int worst = static_cast<int>(rng_.below(n_));
-  for (int s = 0; s < 8; ++s) {
-    const int a = static_cast<int>(rng_.below(n_));
-    if (costs_[a] - lower_bounds_[a] > costs_[worst] - lower_bounds_[worst]) worst = a;
-  }
-  in_set_[worst] = 1;
-  out.push_back(worst);
-  const Path& p = paths_[worst];
-  const int start = p.size() > 1 ? static_cast<int>(rng_.below(p.size())) : 0;
-  for (size_t step = 0; step < p.size() && static_cast<int>(out.size()) < k; ++step) {
-    const int t = static_cast<int>((start + step) % p.size());
-    auto visit = [&](CellId v) {
-      for (int dt = 0; dt <= 1 && static_cast<int>(out.size()) < k; ++dt) {
-        const int b = res_.agent_at(t + dt, v);
-        if (b >= 0 && !in_set_[b]) {
-          in_set_[b] = 1;
-          out.push_back(b);
-        }
-      }
-    };
-    visit(p[t]);
-    for (const CellId* u = adj_.begin(p[t]); u != adj_.end(p[t]); ++u) visit(*u);
-  }
-  pick_random(k, out);  // fill up when the path met too few agents
-}
 
 bool Refiner::replace(const std::vector<int>& agents, const std::vector<Path>& paths, bool only_if_not_worse) {
   long old_cost = 0, new_cost = 0;
@@ -183,17 +153,21 @@ bool Refiner::step() {
   sync();
   if (paths_.empty()) return false;
   const long start_total = total_;
-  const int k = std::min(n_, 2 + static_cast<int>(rng_.below(kMaxNeighbourhood - 1)));
-  const int method = rng_.uniform() * (weights_[0] + weights_[1]) < weights_[0] ? 0 : 1;
+  const int method = methods_.choose(rng_);
+  const int size_class = sizes_.choose(rng_);
+  const int cap_class = caps_.choose(rng_);
+  const int k = std::min(n_, kSizeFrom[size_class] + static_cast<int>(rng_.below(kSizeTo[size_class] - kSizeFrom[size_class] + 1)));
   std::vector<int> set;
-  if (method == 0) {
-    pick_random(k, set);
-  } else {
+  if (method == kAroundDelayed) {
     pick_around_delayed(k, set);
+  } else if (method == kAtIntersection) {
+    pick_at_intersection(k, set);
   }
+  pick_random(k, set);  // the random kind, and filling up the others
   for (int a : set) in_set_[a] = 0;
   rng_.shuffle(set);
 
+  const long expansions_before = stats_.expansions, plans_before = stats_.plans;
   long old_cost = 0, lb_rest = 0;
   for (int a : set) {
     old_cost += costs_[a];
@@ -211,7 +185,7 @@ bool Refiner::step() {
     const int max_arrival = objective_ == Objective::SumOfCosts
                                 ? static_cast<int>(std::min<long>(budget, Reservations::kNever - 1))
                                 : res_.horizon() + static_cast<int>(paths_[a].size()) + 64;
-    fresh[s] = planner_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, kMaxExpansions);
+    fresh[s] = planner_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, kCaps[cap_class]);
     ++stats_.plans;
     stats_.expansions += planner_.last_expansions();
     if (fresh[s].empty()) {
@@ -249,7 +223,13 @@ bool Refiner::step() {
     for (int a : set) res_.add(a, paths_[a]);
   }
   const double gain = accepted && new_cost < old_cost ? static_cast<double>(old_cost - new_cost) : 0.0;
-  weights_[method] = (1 - kReaction) * weights_[method] + kReaction * std::max(gain, 0.01);
+  // Improvement per unit of work: search expansions plus a fixed share per call.
+  const double work = static_cast<double>(stats_.expansions - expansions_before) +
+                      kWorkPerPlan * static_cast<double>(stats_.plans - plans_before);
+  const double reward = 1000.0 * gain / std::max(work, 1.0);
+  methods_.reward(method, reward);
+  sizes_.reward(size_class, reward);
+  caps_.reward(cap_class, reward);
   stats_.improved += gain > 0;
   return total_ < start_total;
 }

@@ -8,6 +8,7 @@
 
 #include "mapfw/core/rng.hpp"
 #include "mapfw/solvers/solve_types.hpp"
+#include "lns_adaptive.hpp"
 #include "lns_exchange.hpp"
 #include "reservations.hpp"
 
@@ -44,6 +45,10 @@ class Refiner {
   bool step();
   Solution solution() const;
   long improvements() const { return stats_.improved; }
+  // Current weights of the adaptive choices (for the debug line).
+  const AdaptiveChoice& methods() const { return methods_; }
+  const AdaptiveChoice& sizes() const { return sizes_; }
+  const AdaptiveChoice& caps() const { return caps_; }
   const RefinerStats& stats() const { return stats_; }
 
  private:
@@ -57,8 +62,12 @@ class Refiner {
   // Publishes an accepted round (the set's paths now in paths_, the previous
   // ones in old_paths); false if it clashed with a concurrent commit and was undone.
   bool commit(const std::vector<int>& set, const std::vector<Path>& old_paths, long cost_change);
+  // Neighbourhoods (lns_neighbourhoods.cpp); each adds agents to `out` up to k.
+  enum Method { kRandom = 0, kAroundDelayed = 1, kAtIntersection = 2 };
+  bool take(int agent, std::vector<int>& out);
   void pick_random(int k, std::vector<int>& out);
   void pick_around_delayed(int k, std::vector<int>& out);
+  void pick_at_intersection(int k, std::vector<int>& out);
 
   const Instance& inst_;
   const AgentDistances& dist_;
@@ -73,8 +82,12 @@ class Refiner {
   std::vector<int> lower_bounds_;
   long total_ = 0;
   RefinerStats stats_;
-  double weights_[2] = {1.0, 1.0};  // adaptive choice between the two neighbourhoods
   std::vector<uint8_t> in_set_;
+  std::vector<uint32_t> bfs_seen_;
+  AdaptiveChoice methods_, sizes_, caps_;
+  std::vector<CellId> intersections_;  // free cells with 3 or more neighbours
+  std::vector<CellId> bfs_queue_;
+  uint32_t bfs_stamp_ = 0;
   Exchange* exchange_ = nullptr;
   int id_ = 0;
   uint64_t epoch_ = 0;  // of the common plan this copy follows (0: none yet)

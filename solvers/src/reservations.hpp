@@ -2,6 +2,7 @@
 // Space-time occupancy of agent paths, for replanning a few agents around all
 // the others (the LNS refiner), and a safe-interval planner over it. A path
 // ends at its agent's goal, where the agent then stays forever ("parked").
+#include <bit>
 #include <cstdint>
 #include <queue>
 #include <utility>
@@ -38,6 +39,19 @@ class Reservations {
   }
   // Earliest time from which v is never used again (kNever if someone parks there).
   int free_forever_from(CellId v) const;
+  // Calls f(agent) for every reservation of v (an agent once per time step it is there).
+  template <class F>
+  void for_each_visitor(CellId v, F&& f) const {
+    if (visits_[v] > 0) {
+      const uint64_t* row = bits_.data() + (static_cast<size_t>(v) * kPlanes + kBusy) * words_;
+      for (int w = 0; w < words_; ++w) {
+        for (uint64_t bits = row[w]; bits != 0; bits &= bits - 1) {
+          f(occ_[static_cast<size_t>(v) * horizon_ + w * 64 + std::countr_zero(bits)]);
+        }
+      }
+    }
+    if (parked_agent_[v] >= 0) f(parked_agent_[v]);
+  }
   // The path (ending parked on its last cell) conflicts with nobody reserved here.
   bool fits(const Path& path) const;
   // Appends v's maximal free time ranges [first, last] (last = kNever: open-ended).
