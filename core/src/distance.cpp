@@ -1,89 +1,131 @@
 #include "mapfw/core/distance.hpp"
 
+#include <algorithm>
+#include <cstdlib>
 #include <map>
 #include <new>
 
+#include "table_arena.hpp"
+
 namespace mapfw {
 
-namespace {
-template <typename T>
-T* zeroed_array(size_t n) {
-  void* p = std::calloc(n == 0 ? 1 : n, sizeof(T));
-  if (p == nullptr) throw std::bad_alloc();
-  return static_cast<T*>(p);
+size_t DistanceTable::storage_bytes(const FreeCells& cells) {
+  // Every distance is below the number of free cells, so the narrow form holds d + 1.
+  const size_t n = static_cast<size_t>(cells.count()) + 1;  // + the sentinel entry
+  return n * (cells.count() < 0xFFFF ? sizeof(uint16_t) : sizeof(uint32_t));
 }
-}  // namespace
 
 DistanceTable::DistanceTable(std::shared_ptr<const Grid> grid, CellId goal)
-    : grid_(std::move(grid)), goal_(goal), narrow_(grid_->free_count() < 0xFFFF) {
-  // Every distance is below the number of free cells, so the narrow form holds d + 1.
-  const size_t cells = static_cast<size_t>(grid_->size());
-  if (narrow_) {
-    narrow_dist_.reset(zeroed_array<uint16_t>(cells));
-  } else {
-    wide_dist_.reset(zeroed_array<uint32_t>(cells));
-  }
-  if (grid_->is_free(goal_)) {
-    store(goal_, 1);
-    discovered_ = 1;
-    queue_.reserve(64);
-    queue_.push_back(goal_);
-  } else {
-    finished_ = true;
-  }
+    : cells_(std::make_shared<const FreeCells>(*grid)), goal_(goal), narrow_(cells_->count() < 0xFFFF) {
+  void* storage = std::calloc(std::max<size_t>(1, storage_bytes(*cells_)), 1);
+  if (storage == nullptr) throw std::bad_alloc();
+  owns_storage_ = true;
+  init(storage);
 }
 
-void DistanceTable::store(CellId v, uint32_t stored) const {
-  if (narrow_) {
-    std::atomic_ref<uint16_t>(narrow_dist_[v]).store(static_cast<uint16_t>(stored), std::memory_order_release);
-  } else {
-    std::atomic_ref<uint32_t>(wide_dist_[v]).store(stored, std::memory_order_release);
-  }
+DistanceTable::DistanceTable(std::shared_ptr<const FreeCells> cells, CellId goal, void* storage)
+    : cells_(std::move(cells)), goal_(goal), narrow_(cells_->count() < 0xFFFF) {
+  init(storage);
 }
 
-int DistanceTable::expand_until(CellId target) const {
-  // BFS with unit weights: a cell's distance is final when it is discovered, so
-  // values are published as soon as they are written and readers never lock.
-  if (target != kNoCell && !grid_->is_free(target)) return kUnreachable;  // no BFS ever reaches an obstacle
+DistanceTable::~DistanceTable() {
+  if (owns_storage_) std::free(narrow_ ? static_cast<void*>(narrow_dist_) : static_cast<void*>(wide_dist_));
+}
+
+void DistanceTable::init(void* storage) {
+  // The sentinel entry reads as known: the BFS never queues it.
+  if (narrow_) {
+    narrow_dist_ = static_cast<uint16_t*>(storage);
+    narrow_dist_[cells_->sentinel()] = 0xFFFF;
+  } else {
+    wide_dist_ = static_cast<uint32_t*>(storage);
+    wide_dist_[cells_->sentinel()] = 0xFFFFFFFF;
+  }
+  const int32_t g = goal_ >= 0 && goal_ < cells_->grid_size() ? cells_->index(goal_) : -1;
+  if (g < 0) {
+    finished_ = true;  // an obstacle: nothing is reachable
+    return;
+  }
+  if (narrow_) {
+    narrow_dist_[g] = 1;
+  } else {
+    wide_dist_[g] = 1;
+  }
+  discovered_ = 1;
+  queue_.reserve(64);
+  queue_.push_back(g);
+}
+
+int DistanceTable::expand_until(int32_t target) const {
   std::lock_guard lock(mutex_);
-  if (target != kNoCell && load(target) != kUnknown) return static_cast<int>(load(target)) - 1;  // by another thread
-  const Grid& g = *grid_;
-  while (head_ < queue_.size()) {
-    if (head_ >= 1024 && 2 * head_ >= queue_.size()) {
+  if (target >= 0 && load(target) != kUnknown) return static_cast<int>(load(target)) - 1;  // by another thread
+  if (finished_.load(std::memory_order_relaxed)) return kUnreachable;
+  return narrow_ ? expand(narrow_dist_, target) : expand(wide_dist_, target);
+}
+
+template <typename T>
+int DistanceTable::expand(T* dist, int32_t target) const {
+  // BFS with unit weights: a cell's distance is final when it is discovered, so
+  // it is published at once and readers never lock. An entry is the only thing
+  // it publishes, so relaxed stores suffice (and leave the loop to the
+  // optimiser); finished_ is released after all of them.
+  const auto entry = [dist](int32_t v) { return std::atomic_ref<T>(dist[v]); };
+  const FreeCells& cells = *cells_;
+  // The frontier in locals (written back below), so that it lives in registers.
+  std::vector<int32_t> queue;
+  queue.swap(queue_);
+  size_t head = head_;
+  size_t discovered = discovered_;
+  int found = -1;
+  while (head < queue.size()) {
+    if (head >= 1024 && 2 * head >= queue.size()) {
       // More than half of the queue is expanded: drop that part (amortised O(1)).
-      queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(head_));
-      head_ = 0;
+      queue.erase(queue.begin(), queue.begin() + static_cast<std::ptrdiff_t>(head));
+      head = 0;
     }
-    const CellId u = queue_[head_++];
-    const uint32_t next = load(u) + 1;
-    bool found = false;
-    for (int a = 1; a < kNumActions; ++a) {
-      const CellId v = g.move(u, static_cast<Action>(a));
-      if (v == kNoCell || load(v) != kUnknown) continue;
-      store(v, next);
-      queue_.push_back(v);
-      ++discovered_;
-      found |= v == target;
+    const int32_t u = queue[head++];
+    const T next = static_cast<T>(entry(u).load(std::memory_order_relaxed) + 1);
+    const int32_t* nb = cells.neighbors(u);
+    for (int k = 0; k < 4; ++k) {
+      const int32_t v = nb[k];
+      if (entry(v).load(std::memory_order_relaxed) != kUnknown) continue;
+      entry(v).store(next, std::memory_order_relaxed);
+      queue.push_back(v);
+      ++discovered;
+      if (v == target) found = static_cast<int>(next) - 1;
     }
-    if (found) return static_cast<int>(next) - 1;
+    if (found >= 0) break;
+  }
+  discovered_ = discovered;
+  if (found >= 0) {
+    queue.swap(queue_);
+    head_ = head;
+    return found;
   }
   // Exhausted: every cell still unknown is unreachable (get() reads that from finished_).
-  std::vector<CellId>().swap(queue_);
   head_ = 0;
   finished_.store(true, std::memory_order_release);
-  return target == kNoCell || load(target) == kUnknown ? kUnreachable : static_cast<int>(load(target)) - 1;
+  return target < 0 || load(target) == kUnknown ? kUnreachable : static_cast<int>(load(target)) - 1;
 }
 
 size_t DistanceTable::settled() const {
   std::lock_guard lock(mutex_);
-  if (finished_) return grid_->size();
+  if (finished_) return static_cast<size_t>(cells_->grid_size());
   return discovered_;
 }
+
+DistanceCache::DistanceCache(std::shared_ptr<const Grid> grid)
+    : grid_(std::move(grid)), cells_(std::make_shared<const FreeCells>(*grid_)), arena_(std::make_unique<TableArena>()) {}
+
+DistanceCache::~DistanceCache() = default;
 
 const DistanceTable& DistanceCache::table(CellId goal) {
   std::lock_guard lock(mutex_);
   auto& slot = tables_[goal];
-  if (!slot) slot = std::make_unique<DistanceTable>(grid_, goal);
+  if (!slot) {
+    void* storage = arena_->allocate(DistanceTable::storage_bytes(*cells_));
+    slot = std::make_unique<DistanceTable>(cells_, goal, storage);
+  }
   return *slot;
 }
 

@@ -109,8 +109,13 @@ long Search::edge_cost(const Config& a, const Config& b) const {
 }
 
 long Search::heuristic(const Config& c) const {
+  // One table per agent: a cache miss each on big instances, so prefetch ahead.
+  constexpr int kAhead = 8;
   long h = 0;
-  for (int i = 0; i < n_; ++i) h += dist_.get(i, c[i]);
+  for (int i = 0; i < n_; ++i) {
+    if (i + kAhead < n_) dist_.prefetch(i + kAhead, c[i + kAhead]);
+    h += dist_.get(i, c[i]);
+  }
   return h;
 }
 
@@ -123,26 +128,32 @@ HighNode* Search::find(const Config& c, uint64_t hash) const {
   return nullptr;
 }
 
-HighNode* Search::create(const Config& c, uint64_t hash, HighNode* parent) {
+HighNode* Search::create(const Config& c, uint64_t hash, HighNode* parent, long h) {
   static const LowNode kRoot{nullptr, -1, kNoCell, 0};
   HighNode& node = high_pool_.emplace_back();
   node.config = c;
   node.hash = hash;
-  node.h = heuristic(c);
-  Priorities priorities;
+  node.h = h >= 0 ? h : heuristic(c);
   if (parent == nullptr) {
-    priorities = Priorities(grid_, inst_, dist_);
+    Priorities priorities(grid_, inst_, dist_);
+    priorities.sorted_order(node.order);
+    node.priorities = std::move(priorities.values());
   } else {
+    // The parent's order is nearly the child's: a merge, not a sort.
+    Priorities priorities;
     priorities.values() = parent->priorities;
-    priorities.advance(c, inst_.goals);
+    node.order = parent->order;
+    priorities.advance(c, inst_.goals, node.order);
+    node.priorities = std::move(priorities.values());
   }
-  priorities.sorted_order(node.order);
-  node.priorities = std::move(priorities.values());
   node.low.push_back(&kRoot);
   if (parent != nullptr) {
     node.parent = parent;
-    node.g = parent->g + edge_cost(parent->config, c);
-    connect(parent, &node);
+    const int cost = static_cast<int>(edge_cost(parent->config, c));
+    node.g = parent->g + cost;
+    // A new node has no neighbours yet: no duplicate check (connect()).
+    parent->neighbors.emplace_back(&node, cost);
+    node.neighbors.emplace_back(parent, cost);
   }
   HighNode*& head = explored_[hash];
   node.same_hash = head;
@@ -175,16 +186,24 @@ const LowNode* Search::next_low_node(HighNode& node) {
   return low;
 }
 
-bool Search::generate(const HighNode& node, const LowNode& low, Config& out) {
+bool Search::generate(const HighNode& node, const LowNode& low, Config& out, long& out_h) {
   constrained_.assign(n_, kNoCell);
   for (const LowNode* l = &low; l != nullptr && l->agent >= 0; l = l->parent) constrained_[l->agent] = l->where;
+  out_h = -1;
+  if (pibts_.size() == 1) {
+    // One sample: nothing to compare; h is computed only if the successor is new.
+    out = constrained_;
+    return pibts_.front()->generate(node.config, out, node.order);
+  }
   long best = -1;
   for (auto& pibt : pibts_) {
     sample_ = constrained_;
     if (!pibt->generate(node.config, sample_, node.order)) continue;
-    const long score = edge_cost(node.config, sample_) + heuristic(sample_);
+    const long h = heuristic(sample_);
+    const long score = edge_cost(node.config, sample_) + h;
     if (best < 0 || score < best) {
       best = score;
+      out_h = h;
       out.swap(sample_);
     }
   }
@@ -307,13 +326,14 @@ Outcome Search::run(double until_ms, bool stop_at_goal, long max_steps) {
       remove_from_open(index);  // every successor has been generated
       continue;
     }
-    if (!generate(*node, *low, candidate_)) continue;
+    long candidate_h = -1;
+    if (!generate(*node, *low, candidate_, candidate_h)) continue;
     const uint64_t hash = hash_config(candidate_);
     if (HighNode* known = find(candidate_, hash)) {
       rewire(node, known);
       open_.push_back(goal_ != nullptr && rng_.uniform() < kRestart ? init_ : known);
     } else {
-      open_.push_back(create(candidate_, hash, node));
+      open_.push_back(create(candidate_, hash, node, candidate_h));
     }
   }
   return Outcome::Exhausted;

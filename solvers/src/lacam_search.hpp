@@ -94,9 +94,12 @@ class Search {
 
  private:
   HighNode* find(const Config& c, uint64_t hash) const;
-  HighNode* create(const Config& c, uint64_t hash, HighNode* parent);
+  // h < 0: computed here.
+  HighNode* create(const Config& c, uint64_t hash, HighNode* parent, long h = -1);
   const LowNode* next_low_node(HighNode& node);
-  bool generate(const HighNode& node, const LowNode& low, Config& out);
+  // The best of the PIBT samples under the low node's constraints; out_h is its
+  // h when the samples were scored, else -1.
+  bool generate(const HighNode& node, const LowNode& low, Config& out, long& out_h);
   void connect(HighNode* a, HighNode* b);
   void rewire(HighNode* from, HighNode* to);
   void on_goal_cost_changed();

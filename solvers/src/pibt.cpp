@@ -42,7 +42,12 @@ bool PibtStep::generate(const Config& from, Config& to, const std::vector<int>& 
     if (j != kNone && j != i && to[j] == from[i]) { ok = false; break; }
     occupied_next_[to[i]] = i;
   }
+  // Each agent reads its own table around its cell: on big instances a cache
+  // miss per agent, so the tables of agents a few places ahead are prefetched.
+  constexpr int kAhead = 4;
+  const bool reads_tables = action_scores_ == nullptr;
   for (int k = 0; k < n && ok; ++k) {
+    if (reads_tables && k + kAhead < n) prefetch_tables(order[k + kAhead], from, to);
     const int i = order[k];
     if (from[i] != kNoCell && to[i] == kNoCell && !plan_agent(i, from, to)) ok = false;
   }
@@ -54,6 +59,13 @@ bool PibtStep::generate(const Config& from, Config& to, const std::vector<int>& 
     if (to[i] != kNoCell) occupied_next_[to[i]] = kNone;
   }
   return ok;
+}
+
+void PibtStep::prefetch_tables(int i, const Config& from, const Config& to) const {
+  const CellId v = from[i];
+  if (v == kNoCell || to[i] != kNoCell) return;
+  dist_.prefetch(i, v);
+  for (const CellId* u = adj_.begin(v); u != adj_.end(v); ++u) dist_.prefetch(i, *u);
 }
 
 bool PibtStep::conflict_free(const Config& from, const Config& to) {
@@ -84,8 +96,11 @@ bool PibtStep::plan_agent(int i, const Config& from, Config& to) {
   const CellId v = from[i];
   std::array<CellId, 5> cand;
   std::array<float, 5> key;
-  int k_count = 0;
-  for (const CellId* u = adj_.begin(v); u != adj_.end(v); ++u) cand[k_count++] = *u;
+  // Four fixed-size copies (the adjacency pads with kNoCell) instead of a
+  // degree-long copy, which compiled to a slow `rep movs`.
+  const CellId* nb = adj_.begin(v);
+  for (int k = 0; k < 4; ++k) cand[k] = nb[k];
+  int k_count = adj_.degree(v);
   cand[k_count++] = v;
   if (action_scores_ != nullptr) {
     // Preferred first; the sort is stable, so equal scores keep the adjacency order.

@@ -3,7 +3,9 @@
 #include <thread>
 
 #include "mapfw/core/distance.hpp"
+#include "mapfw/core/free_cells.hpp"
 #include "mapfw/core/generators.hpp"
+#include "mapfw/core/instance.hpp"
 #include "test_util.hpp"
 
 namespace mapfw {
@@ -74,6 +76,51 @@ TEST(DistanceTable, UnreachableAndObstacles) {
   EXPECT_EQ(t.get(g.id(1, 1)), 2);
   EXPECT_EQ(t.get(g.id(0, 4)), kUnreachable);
   EXPECT_EQ(t.get(g.id(0, 2)), kUnreachable);
+}
+
+TEST(FreeCells, NumbersEveryFreeCellOnceWithItsNeighbours) {
+  const Grid g = generate_random_map({.min_side = 30, .max_side = 40}, 7).grid;
+  const FreeCells cells(g);
+  ASSERT_EQ(cells.count(), g.free_count());
+  std::vector<int> seen(cells.count(), 0);
+  for (CellId v = 0; v < g.size(); ++v) {
+    const int32_t d = cells.index(v);
+    if (!g.is_free(v)) {
+      EXPECT_EQ(d, -1) << v;
+      continue;
+    }
+    ASSERT_GE(d, 0);
+    ASSERT_LT(d, cells.count());
+    ++seen[d];
+    EXPECT_EQ(cells.cell(d), v);
+    std::array<CellId, 4> nb;
+    const int k = g.neighbors(v, nb);
+    for (int j = 0; j < 4; ++j) EXPECT_EQ(cells.neighbors(d)[j], j < k ? cells.index(nb[j]) : cells.sentinel()) << v;
+  }
+  for (int s : seen) EXPECT_EQ(s, 1);
+}
+
+// A private cache with enough tables of a big map that its storage arena moves
+// on to huge-page chunks. The BFSs are resumed round-robin, so a table writing
+// outside its slice would show in a neighbour's distances.
+TEST(DistanceCache, ManyTablesFromTheArenaMatchFullBfs) {
+  const Grid g = generate_random_map({.min_side = 150, .max_side = 150}, 5).grid;
+  DistanceCache cache(std::make_shared<const Grid>(g));
+  const Instance inst = sample_instance(g, 150, 3);  // 150 tables of ~40 KB: past the 4 MiB chunks
+  std::vector<const DistanceTable*> tables;
+  for (CellId goal : inst.goals) tables.push_back(&cache.table(goal));
+  EXPECT_EQ(cache.tables(), inst.goals.size());
+  for (int radius = 1; radius < 400; radius += 37) {
+    for (size_t i = 0; i < tables.size(); ++i) {
+      // Any cell: a query resumes that table's BFS up to the cell's distance.
+      const CellId v = inst.starts[(i + static_cast<size_t>(radius)) % inst.starts.size()];
+      tables[i]->get(v);
+    }
+  }
+  for (size_t i = 0; i < tables.size(); ++i) {
+    const auto ref = full_bfs(g, inst.goals[i]);
+    for (CellId v = 0; v < g.size(); ++v) ASSERT_EQ(tables[i]->get(v), ref[v]) << "table " << i << " cell " << v;
+  }
 }
 
 TEST(DistanceCache, SharedPerGridAndThreadSafe) {

@@ -5,68 +5,87 @@
 // the simulator's metrics, the solvers and the tokenizer.
 #include <atomic>
 #include <cstdint>
-#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <mutex>
 #include <unordered_map>
 #include <vector>
 
+#include "mapfw/core/free_cells.hpp"
 #include "mapfw/core/grid.hpp"
 
 namespace mapfw {
 
 inline constexpr int kUnreachable = std::numeric_limits<int>::max();
 
+class TableArena;
+
 class DistanceTable {
  public:
+  // A table with its own storage (tests, one-off queries).
   DistanceTable(std::shared_ptr<const Grid> grid, CellId goal);
+  // A table in `storage`: zeroed, storage_bytes(cells) long, outliving the table (DistanceCache's arena).
+  DistanceTable(std::shared_ptr<const FreeCells> cells, CellId goal, void* storage);
+  ~DistanceTable();
   DistanceTable(const DistanceTable&) = delete;
   DistanceTable& operator=(const DistanceTable&) = delete;
 
   CellId goal() const { return goal_; }
-  // Distance from v to the goal (kUnreachable for obstacles and other components).
-  // Thread-safe: settled cells are read without a lock.
+  // Distance from v (a cell of the grid) to the goal (kUnreachable for
+  // obstacles and other components). Thread-safe: settled cells are read without a lock.
   int get(CellId v) const {
-    const uint32_t stored = load(v);
+    const int32_t d = cells_->index(v);
+    if (d < 0) return kUnreachable;
+    const uint32_t stored = load(d);
     if (stored != kUnknown) return static_cast<int>(stored) - 1;
-    if (finished_.load(std::memory_order_acquire)) return kUnreachable;
-    return expand_until(v);
+    if (finished_.load(std::memory_order_acquire)) {
+      // The BFS may have reached v between the two loads: look again.
+      const uint32_t last = load(d);
+      return last != kUnknown ? static_cast<int>(last) - 1 : kUnreachable;
+    }
+    return expand_until(d);
+  }
+  // A hint that get(v) comes soon: starts loading v's entry (hot loops over many
+  // agents' tables prefetch a few agents ahead).
+  void prefetch(CellId v) const {
+    const int32_t d = cells_->index(v);
+    if (d >= 0) __builtin_prefetch(narrow_ ? static_cast<const void*>(narrow_dist_ + d) : static_cast<const void*>(wide_dist_ + d));
   }
   // Finishes the BFS (e.g. before timing-sensitive work).
-  void complete() const { expand_until(kNoCell); }
+  void complete() const { expand_until(-1); }
   // Number of cells whose distance is known so far.
   size_t settled() const;
-  // Bytes of storage per cell: 2 on maps with fewer than 65,535 free cells, else 4.
+  // Bytes of storage per free cell: 2 on maps with fewer than 65,535 free cells, else 4.
   int bytes_per_cell() const { return narrow_ ? 2 : 4; }
+  static size_t storage_bytes(const FreeCells& cells);
 
  private:
-  // A cell stores distance + 1, and 0 while unknown: storage comes zeroed from
-  // calloc, whose large blocks are fresh pages the kernel maps only when a BFS
-  // first writes them, so parts of the map no query reached cost no memory.
+  // An entry holds distance + 1, and 0 while unknown, so storage starts as
+  // zeroed memory whose pages the kernel maps only when a BFS first writes them.
   static constexpr uint32_t kUnknown = 0;
-  struct FreeDeleter {
-    void operator()(void* p) const { std::free(p); }
-  };
-  uint32_t load(CellId v) const {
-    if (narrow_) return std::atomic_ref<uint16_t>(narrow_dist_[v]).load(std::memory_order_acquire);
-    return std::atomic_ref<uint32_t>(wide_dist_[v]).load(std::memory_order_acquire);
+  // Relaxed: an entry publishes nothing but itself.
+  uint32_t load(int32_t d) const {
+    if (narrow_) return std::atomic_ref<uint16_t>(narrow_dist_[d]).load(std::memory_order_relaxed);
+    return std::atomic_ref<uint32_t>(wide_dist_[d]).load(std::memory_order_relaxed);
   }
-  void store(CellId v, uint32_t stored) const;
-  int expand_until(CellId target) const;
+  void init(void* storage);
+  // Expands until dense cell `target` is reached (-1: to the end); returns its distance.
+  int expand_until(int32_t target) const;
+  template <typename T>
+  int expand(T* dist, int32_t target) const;
 
-  std::shared_ptr<const Grid> grid_;
+  std::shared_ptr<const FreeCells> cells_;
   CellId goal_;
-  // Written under mutex_, read lock-free through std::atomic_ref: a cell's entry
-  // changes once, from kUnknown to its final value. One of the two is allocated:
-  // 16-bit entries whenever every distance fits (10,000 tables on a 164x340
-  // warehouse: 1.1 GB instead of 2.2 GB).
+  // Indexed by dense free-cell id (FreeCells). Written under mutex_, read
+  // lock-free through std::atomic_ref: an entry changes once, from kUnknown to
+  // its final value. 16-bit entries whenever every distance fits.
   bool narrow_;
-  std::unique_ptr<uint16_t[], FreeDeleter> narrow_dist_;
-  std::unique_ptr<uint32_t[], FreeDeleter> wide_dist_;
-  // BFS frontier: queue_[head_..] is still to expand; the expanded prefix is
-  // dropped now and then, so the queue holds about one frontier, not the map.
-  mutable std::vector<CellId> queue_;
+  bool owns_storage_ = false;
+  uint16_t* narrow_dist_ = nullptr;
+  uint32_t* wide_dist_ = nullptr;
+  // BFS frontier (dense ids): queue_[head_..] is still to expand; the expanded
+  // prefix is dropped now and then, so the queue holds about one frontier, not the map.
+  mutable std::vector<int32_t> queue_;
   mutable size_t head_ = 0;
   mutable size_t discovered_ = 0;
   mutable std::atomic<bool> finished_{false};
@@ -76,9 +95,11 @@ class DistanceTable {
 // All distance tables of one map. Thread-safe.
 class DistanceCache {
  public:
-  explicit DistanceCache(std::shared_ptr<const Grid> grid) : grid_(std::move(grid)) {}
+  explicit DistanceCache(std::shared_ptr<const Grid> grid);
+  ~DistanceCache();
   const Grid& grid() const { return *grid_; }
   const std::shared_ptr<const Grid>& grid_ptr() const { return grid_; }
+  const FreeCells& free_cells() const { return *cells_; }
   const DistanceTable& table(CellId goal);
   size_t tables() const;
 
@@ -88,7 +109,9 @@ class DistanceCache {
 
  private:
   std::shared_ptr<const Grid> grid_;
+  std::shared_ptr<const FreeCells> cells_;
   mutable std::mutex mutex_;
+  std::unique_ptr<TableArena> arena_;  // the tables' storage; declared first, destroyed last
   std::unordered_map<CellId, std::unique_ptr<DistanceTable>> tables_;
 };
 

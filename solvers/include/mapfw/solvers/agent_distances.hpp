@@ -16,6 +16,8 @@ class AgentDistances {
   AgentDistances(const Grid& grid, const Instance& inst);
   // BFS distance from cell v to agent i's goal (kUnreachable if none).
   int get(int agent, CellId v) const { return tables_[agent]->get(v); }
+  // Starts loading agent's entry for v (see DistanceTable::prefetch).
+  void prefetch(int agent, CellId v) const { tables_[agent]->prefetch(v); }
   int agents() const { return static_cast<int>(tables_.size()); }
   // Σ and max over agents of dist(start, goal): the usual lower bounds.
   long soc_lower_bound(const Instance& inst) const;

@@ -59,6 +59,7 @@ class PibtStep {
   // counting dead ends held by an agent resting on its goal. `exit` gets one of them.
   int exits(CellId v, CellId from, CellId& exit) const;
   bool conflict_free(const Config& from, const Config& to);
+  void prefetch_tables(int i, const Config& from, const Config& to) const;
 
   const Grid& grid_;
   const Adjacency& adj_;

@@ -20,8 +20,13 @@ class Priorities {
   std::vector<double>& values() { return values_; }
   // Agents by decreasing priority.
   void sorted_order(std::vector<int>& order) const;
+  // advance(), and `order` (the sorted order before it) becomes the sorted order
+  // after it, the same as sorted_order() gives, in O(N + m log m) for m agents
+  // that reached their goals instead of a full sort (LaCAM* does this per node).
+  void advance(const Config& config, const std::vector<CellId>& goals, std::vector<int>& order);
 
  private:
+  bool before(int a, int b) const;  // a has the higher priority
   std::vector<double> values_;
 };
 
