@@ -37,6 +37,11 @@ class ModelPolicy final : public BatchPolicy {
   // predicted one). For tests and debugging.
   std::span<const uint8_t> last_input(int slot, int agent) const;
   bool last_input_was_real(int slot) const { return episodes_[slot].real_input; }
+  // The world head's logits (256 x 67) the last act() computed for one agent of
+  // episode `slot`: its prediction of the next observation, before decoding.
+  // Empty when that step ran no world head (Fast; the plain step of Slow and
+  // Thinking's cycles). Valid until the next act(). For renderers and tests.
+  std::span<const float> last_world_logits(int slot, int agent) const;
 
  private:
   struct Episode {
@@ -47,11 +52,11 @@ class ModelPolicy final : public BatchPolicy {
     int row = 0;                     // first row of its agents in this step's (world or fast) batch
     bool world = false;              // runs the world head this step (its rows are in the world batch)
     bool real_input = true;
-    std::vector<uint8_t> predicted;  // agents x 256: the last world prediction
+    std::vector<uint8_t> predicted{};  // agents x 256: the last world prediction
     bool has_prediction = false;
     // The shield's PIBT state (priorities carried between steps); on the heap
     // because it refers to its own members and episodes move.
-    std::unique_ptr<PibtStepper> shield;
+    std::unique_ptr<PibtStepper> shield{};
   };
 
   // Step t (since reset) of the mode's cycle; phase 0 acts on the real observation.
