@@ -1,27 +1,39 @@
 #include "reservations.hpp"
 
 #include <algorithm>
+#include <bit>
 
 namespace mapfw::lns {
 
 void Reservations::grow(int horizon) {
   if (horizon <= horizon_) return;
-  const int target = std::max(horizon, horizon_ + horizon_ / 4 + 8);
+  const int target = (std::max(horizon, horizon_ + horizon_ / 4 + 8) + 63) & ~63;
+  const int words = target / 64;
   std::vector<int32_t> wider(static_cast<size_t>(target) * cells_, -1);
+  std::vector<uint64_t> wider_bits(static_cast<size_t>(words) * cells_ * kPlanes, 0);
   for (size_t v = 0; v < static_cast<size_t>(cells_); ++v) {
     std::copy_n(occ_.begin() + static_cast<std::ptrdiff_t>(v * horizon_), horizon_,
                 wider.begin() + static_cast<std::ptrdiff_t>(v * target));
+    std::copy_n(bits_.begin() + static_cast<std::ptrdiff_t>(v * words_ * kPlanes), words_ * kPlanes,
+                wider_bits.begin() + static_cast<std::ptrdiff_t>(v * words * kPlanes));
   }
   occ_.swap(wider);
+  bits_.swap(wider_bits);
   horizon_ = target;
+  words_ = words;
 }
 
 void Reservations::add(int agent, const Path& path) {
   grow(static_cast<int>(path.size()));
   for (size_t t = 0; t < path.size(); ++t) {
-    int32_t& slot = occ_[static_cast<size_t>(path[t]) * horizon_ + t];
-    visits_[path[t]] += slot < 0;
-    slot = agent;
+    const CellId v = path[t];
+    const int ti = static_cast<int>(t);
+    const uint64_t mask = uint64_t{1} << (t & 63);
+    uint64_t& busy = word(ti, v, kBusy);
+    visits_[v] += (busy & mask) == 0;
+    busy |= mask;
+    if (t + 1 < path.size() && path[t + 1] != v) word(ti, v, direction(v, path[t + 1])) |= mask;
+    occ_[static_cast<size_t>(v) * horizon_ + t] = agent;
   }
   parked_since_[path.back()] = static_cast<int>(path.size()) - 1;
   parked_agent_[path.back()] = agent;
@@ -29,10 +41,16 @@ void Reservations::add(int agent, const Path& path) {
 
 void Reservations::remove(int agent, const Path& path) {
   for (size_t t = 0; t < path.size(); ++t) {
-    int32_t& slot = occ_[static_cast<size_t>(path[t]) * horizon_ + t];
-    if (slot == agent) {
+    const CellId v = path[t];
+    const int ti = static_cast<int>(t);
+    const uint64_t mask = uint64_t{1} << (t & 63);
+    int32_t& slot = occ_[static_cast<size_t>(v) * horizon_ + t];
+    uint64_t& busy = word(ti, v, kBusy);
+    if ((busy & mask) && slot == agent) {
+      busy &= ~mask;
+      for (int plane = 1; plane < kPlanes; ++plane) word(ti, v, plane) &= ~mask;
       slot = -1;
-      --visits_[path[t]];
+      --visits_[v];
     }
   }
   if (parked_agent_[path.back()] == agent) {
@@ -44,22 +62,35 @@ void Reservations::remove(int agent, const Path& path) {
 int Reservations::free_forever_from(CellId v) const {
   if (parked_agent_[v] >= 0) return kNever;
   if (visits_[v] == 0) return 0;
-  const int32_t* row = occ_.data() + static_cast<size_t>(v) * horizon_;
-  for (int t = horizon_ - 1; t >= 0; --t) {
-    if (row[t] >= 0) return t + 1;
+  const uint64_t* row = bits_.data() + static_cast<size_t>(v) * words_ * kPlanes;  // plane kBusy at stride kPlanes
+  for (int w = words_ - 1; w >= 0; --w) {
+    const uint64_t busy = row[static_cast<size_t>(w) * kPlanes + kBusy];
+    if (busy != 0) return w * 64 + (63 - std::countl_zero(busy)) + 1;
   }
   return 0;
 }
 
+bool Reservations::fits(const Path& path) const {
+  if (agent_at(0, path[0]) >= 0) return false;
+  for (size_t t = 0; t + 1 < path.size(); ++t) {
+    if (!move_allowed(static_cast<int>(t), path[t], path[t + 1])) return false;
+  }
+  return free_forever_from(path.back()) <= static_cast<int>(path.size()) - 1;
+}
+
 void Reservations::safe_intervals(CellId v, std::vector<std::pair<int, int>>& out) const {
   const int parked = parked_agent_[v] >= 0 ? parked_since_[v] : kNever;
-  const int limit = visits_[v] == 0 ? 0 : std::min(horizon_, parked);
-  const int32_t* row = occ_.data() + static_cast<size_t>(v) * horizon_;
   int first = 0;
-  for (int t = 0; t < limit; ++t) {
-    if (row[t] < 0) continue;
-    if (first < t) out.emplace_back(first, t - 1);
-    first = t + 1;
+  if (visits_[v] > 0) {
+    const uint64_t* row = bits_.data() + static_cast<size_t>(v) * words_ * kPlanes;
+    for (int w = 0; w < words_; ++w) {
+      for (uint64_t bits = row[static_cast<size_t>(w) * kPlanes + kBusy]; bits != 0; bits &= bits - 1) {
+        const int t = w * 64 + std::countr_zero(bits);
+        if (t >= parked) break;
+        if (first < t) out.emplace_back(first, t - 1);
+        first = t + 1;
+      }
+    }
   }
   if (parked == kNever) {
     out.emplace_back(first, kNever);
@@ -83,6 +114,7 @@ int SafeIntervalPlanner::intervals_of(CellId v, const Reservations& res) {
 Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const AgentDistances& dist, const Reservations& res,
                                int max_arrival, long max_expansions) {
   constexpr int kNever = Reservations::kNever;
+  last_expansions_ = 0;
   const int earliest = res.free_forever_from(goal);
   if (earliest == kNever || res.agent_at(0, start) >= 0) return {};
   if (++generation_ == 0) {  // wrapped: forget every old stamp once
@@ -99,7 +131,8 @@ Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const Agent
   intervals_[start_interval].best = 0;
   nodes_.push_back({start, 0, -1});
   open_.push({bound(0, start), dist.get(agent, start), 0, 0, start_interval});
-  long expansions = 0;
+  long& expansions = last_expansions_;
+  expansions = 0;
   while (!open_.empty()) {
     const Entry e = open_.top();
     open_.pop();
@@ -120,7 +153,12 @@ Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const Agent
     for (const CellId* u = adj_.begin(n.v); u != adj_.end(n.v); ++u) {
       if (dist.get(agent, *u) == kUnreachable) continue;
       const int first_j = intervals_of(*u, res);
-      for (int j = first_j; j < first_j + count_[*u]; ++j) {
+      const auto end_j = intervals_.begin() + first_j + count_[*u];
+      // Skip the intervals over before we could get there (busy cells have many).
+      const int from_j = static_cast<int>(
+          std::partition_point(intervals_.begin() + first_j, end_j, [&](const Interval& iv) { return iv.last <= n.t; }) -
+          intervals_.begin());
+      for (int j = from_j; j < first_j + count_[*u]; ++j) {
         const Interval iv = intervals_[j];
         if (iv.first > latest_arrival) break;  // later intervals start even later
         int arrival = std::max(n.t + 1, iv.first);
@@ -128,11 +166,12 @@ Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const Agent
         // Vertex conflicts are excluded by the interval; swap conflicts depend on the time.
         while (arrival <= arrival_limit && !res.move_allowed(arrival - 1, n.v, *u)) ++arrival;
         if (arrival > arrival_limit || arrival >= intervals_[j].best) continue;
-        const int f = bound(arrival, *u);
+        const int h = dist.get(agent, *u);
+        const int f = std::max(arrival + h, earliest);
         if (f > max_arrival) continue;
         intervals_[j].best = arrival;
         nodes_.push_back({*u, arrival, e.node});
-        open_.push({f, dist.get(agent, *u), arrival, static_cast<int>(nodes_.size()) - 1, j});
+        open_.push({f, h, arrival, static_cast<int>(nodes_.size()) - 1, j});
       }
     }
   }
