@@ -63,6 +63,10 @@ int DistanceTable::expand_until(int32_t target) const {
   return narrow_ ? expand(narrow_dist_, target) : expand(wide_dist_, target);
 }
 
+namespace {
+constexpr size_t kPrefetchAhead = 8;  // queue entries
+}  // namespace
+
 template <typename T>
 int DistanceTable::expand(T* dist, int32_t target) const {
   // BFS with unit weights: a cell's distance is final when it is discovered, so
@@ -82,6 +86,12 @@ int DistanceTable::expand(T* dist, int32_t target) const {
       // More than half of the queue is expanded: drop that part (amortised O(1)).
       queue.erase(queue.begin(), queue.begin() + static_cast<std::ptrdiff_t>(head));
       head = 0;
+    }
+    if (head + kPrefetchAhead < queue.size()) {
+      // A table is fresh memory the BFS wave touches line by line: without
+      // this, most of the loop waits for neighbours' entries.
+      const int32_t* ahead = cells.neighbors(queue[head + kPrefetchAhead]);
+      for (int k = 0; k < 4; ++k) __builtin_prefetch(dist + ahead[k], 1);
     }
     const int32_t u = queue[head++];
     const T next = static_cast<T>(entry(u).load(std::memory_order_relaxed) + 1);
