@@ -102,6 +102,14 @@ bool PibtStep::plan_agent(int i, const Config& from, Config& to) {
   for (int k = 0; k < 4; ++k) cand[k] = nb[k];
   int k_count = adj_.degree(v);
   cand[k_count++] = v;
+  if (action_scores_ == nullptr) {
+    // Agents on my candidate cells may be planned next, by priority
+    // inheritance: start loading their tables while mine are sorted.
+    for (int k = 0; k + 1 < k_count; ++k) {
+      const int j = occupied_now_[cand[k]];
+      if (j != kNone) prefetch_tables(j, from, to);
+    }
+  }
   if (action_scores_ != nullptr) {
     // Preferred first; the sort is stable, so equal scores keep the adjacency order.
     const float* score = action_scores_ + static_cast<size_t>(i) * 5;
