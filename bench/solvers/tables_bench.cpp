@@ -8,6 +8,7 @@
 // first solution), then PIBT-like reads (an agent's cell and its neighbours in
 // its own table, agents in random order: the cache misses of PibtStep).
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <array>
 #include <cstdlib>
@@ -80,13 +81,15 @@ long pibt_like_reads(const Grid& g, const Work& w, const std::vector<const Table
 // Every iteration must start on memory no earlier iteration touched, as a
 // solver's first solution does (freed tables would otherwise come back warm
 // from malloc's free lists): everything stays allocated until the benchmark
-// ends, and the iteration count is fixed.
+// ends, the iteration count is fixed, and each benchmark first hands the
+// memory earlier benchmarks freed back to the kernel (malloc_trim).
 constexpr int kRounds = 4;
 
 void previous_layout_baseline(benchmark::State& state, const std::string& map) {
   const Grid& g = map_named(map);
   const Work w = make_work(g, static_cast<int>(state.range(0)));
   std::vector<std::unique_ptr<GridIndexedTable>> owned;
+  malloc_trim(0);
   for (auto _ : state) {
     std::vector<const GridIndexedTable*> tables;
     for (CellId goal : w.inst.goals) tables.push_back(owned.emplace_back(std::make_unique<GridIndexedTable>(g, goal)).get());
@@ -98,6 +101,7 @@ void dense_tiled_arena(benchmark::State& state, const std::string& map) {
   const Grid& g = map_named(map);
   const Work w = make_work(g, static_cast<int>(state.range(0)));
   std::vector<std::unique_ptr<DistanceCache>> caches;
+  malloc_trim(0);
   for (auto _ : state) {
     // A private cache per iteration (not the process-wide one).
     DistanceCache& cache = *caches.emplace_back(std::make_unique<DistanceCache>(std::make_shared<const Grid>(g)));
