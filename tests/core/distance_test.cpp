@@ -106,7 +106,7 @@ TEST(FreeCells, NumbersEveryFreeCellOnceWithItsNeighbours) {
 TEST(DistanceCache, ManyTablesFromTheArenaMatchFullBfs) {
   const Grid g = generate_random_map({.min_side = 150, .max_side = 150}, 5).grid;
   DistanceCache cache(std::make_shared<const Grid>(g));
-  const Instance inst = sample_instance(g, 150, 3);  // 150 tables of ~40 KB: past the 4 MiB chunks
+  const Instance inst = sample_instance(g, 250, 3);  // 250 tables of 31-40 KB: into the huge-page chunks (from 4 MiB on)
   std::vector<const DistanceTable*> tables;
   for (CellId goal : inst.goals) tables.push_back(&cache.table(goal));
   EXPECT_EQ(cache.tables(), inst.goals.size());
