@@ -1,6 +1,7 @@
 #include "mapfw/solvers/pibt.hpp"
 
 #include <algorithm>
+#include <bit>
 
 #include "mapfw/solvers/guidance.hpp"
 
@@ -95,7 +96,6 @@ bool PibtStep::conflict_free(const Config& from, const Config& to) {
 bool PibtStep::plan_agent(int i, const Config& from, Config& to) {
   const CellId v = from[i];
   std::array<CellId, 5> cand;
-  std::array<float, 5> key;
   // Four fixed-size copies (the adjacency pads with kNoCell) instead of a
   // degree-long copy, which compiled to a slow `rep movs`.
   const CellId* nb = adj_.begin(v);
@@ -113,18 +113,16 @@ bool PibtStep::plan_agent(int i, const Config& from, Config& to) {
   if (action_scores_ != nullptr) {
     // Preferred first; the sort is stable, so equal scores keep the adjacency order.
     const float* score = action_scores_ + static_cast<size_t>(i) * 5;
+    std::array<float, 5> key;
     for (int k = 0; k < k_count; ++k) key[k] = -score[grid_.action_between(v, cand[k])];
+    for (int a = 1; a < k_count; ++a) {
+      for (int b = a; b > 0 && key[b] < key[b - 1]; --b) {
+        std::swap(key[b], key[b - 1]);
+        std::swap(cand[b], cand[b - 1]);
+      }
+    }
   } else {
-    for (int k = 0; k < k_count; ++k) {
-      key[k] = static_cast<float>(dist_.get(i, cand[k])) + static_cast<float>(rng_.uniform());
-    }
-  }
-  // Insertion sort by key: at most five items.
-  for (int a = 1; a < k_count; ++a) {
-    for (int b = a; b > 0 && key[b] < key[b - 1]; --b) {
-      std::swap(key[b], key[b - 1]);
-      std::swap(cand[b], cand[b - 1]);
-    }
+    sort_by_distance(i, cand, k_count);
   }
   if (guidance_ != nullptr) {
     const CellId want = guidance_->next(i, v);
@@ -158,6 +156,31 @@ bool PibtStep::plan_agent(int i, const Config& from, Config& to) {
   occupied_next_[v] = i;
   to[i] = v;
   return false;
+}
+
+void PibtStep::sort_by_distance(int i, std::array<CellId, 5>& cand, int count) {
+  // Key: distance + a random tie-breaker, never negative, so its bit pattern
+  // orders like the float. Each candidate becomes (key bits, position) and a
+  // branchless 9-comparator network sorts the five: the order of a stable sort
+  // by key, without the insertion sort's mispredicted branches. Absent slots
+  // sort last. Random numbers are drawn in candidate order, as before.
+  std::array<uint64_t, 5> packed;
+  for (int k = 0; k < 5; ++k) {
+    uint32_t bits = 0xFFFFFFFFu;
+    if (k < count) {
+      bits = std::bit_cast<uint32_t>(static_cast<float>(dist_.get(i, cand[k])) + static_cast<float>(rng_.uniform()));
+    }
+    packed[k] = (static_cast<uint64_t>(bits) << 3) | static_cast<uint64_t>(k);
+  }
+  const auto exchange = [&packed](int a, int b) {
+    const uint64_t lo = std::min(packed[a], packed[b]), hi = std::max(packed[a], packed[b]);
+    packed[a] = lo;
+    packed[b] = hi;
+  };
+  exchange(0, 1), exchange(3, 4), exchange(2, 4), exchange(2, 3), exchange(0, 3);
+  exchange(0, 2), exchange(1, 4), exchange(1, 3), exchange(1, 2);
+  const std::array<CellId, 5> unsorted = cand;
+  for (int k = 0; k < count; ++k) cand[k] = unsorted[packed[k] & 7];
 }
 
 int PibtStep::exits(CellId v, CellId from, CellId& exit) const {

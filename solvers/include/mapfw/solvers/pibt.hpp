@@ -52,6 +52,8 @@ class PibtStep {
  private:
   static constexpr int32_t kNone = -1;
   bool plan_agent(int i, const Config& from, Config& to);
+  // Orders the first `count` candidates by distance to agent i's goal plus a random tie-breaker.
+  void sort_by_distance(int i, std::array<CellId, 5>& cand, int count);
   int swap_partner(int i, const std::array<CellId, 5>& cand, const Config& from, const Config& to) const;
   bool swap_required(int pusher, int puller, CellId v_pusher, CellId v_puller) const;
   bool swap_possible(CellId v_pusher, CellId v_puller) const;
