@@ -28,6 +28,7 @@ SolveResult solve_pibt(const Grid& grid, const Instance& inst, const SolveOption
 
   Solution plan{inst.starts};
   std::vector<int> order;
+  priorities.sorted_order(order);
   Config next(inst.size());
   auto all_on_goal = [&](const Config& c) { return c == inst.goals; };
   result.status = "no solution";
@@ -37,11 +38,10 @@ SolveResult solve_pibt(const Grid& grid, const Instance& inst, const SolveOption
       break;
     }
     if (static_cast<int>(plan.size()) > max_steps) break;
-    priorities.sorted_order(order);
     std::fill(next.begin(), next.end(), kNoCell);
     if (!step.generate(plan.back(), next, order)) break;  // cannot happen without constraints
     plan.push_back(next);
-    priorities.advance(next, inst.goals);
+    priorities.advance(next, inst.goals, order);  // the next step's order, by a merge
     ++result.iterations;
   }
   if (all_on_goal(plan.back())) {
