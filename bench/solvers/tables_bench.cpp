@@ -1,7 +1,8 @@
 // Distance-table layout, the cost that dominates LaCAM*'s first solution for
 // many agents on big maps. Each figure has its baseline in the same run: the
 // previous layout (one calloc per goal, indexed by grid cell, BFS through
-// Grid::move), written out here as it was, against core's DistanceCache (free
+// Grid::move; its storage and BFS loop written out here, without the locking
+// and laziness both share), against core's DistanceCache (free
 // cells numbered densely tile by tile, tables carved from a huge-page arena).
 //   build/bench/solvers/tables_bench
 // Both run the same work: all tables of N goals to the end (the BFS share of a

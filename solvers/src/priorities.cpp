@@ -40,8 +40,8 @@ void Priorities::advance(const Config& config, const std::vector<CellId>& goals,
   // the first group, and agents on their goals with a value already below 1
   // keep theirs, so only agents that just dropped to their fraction need a
   // place: they are sorted and merged in.
-  if (std::find(config.begin(), config.end(), kNoCell) != config.end()) {
-    advance(config, goals);  // an absent agent keeps its value: no shortcut
+  if (order.size() != values_.size() || std::find(config.begin(), config.end(), kNoCell) != config.end()) {
+    advance(config, goals);  // no usable order, or an absent agent keeps its value: no shortcut
     sorted_order(order);
     return;
   }
