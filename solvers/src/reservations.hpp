@@ -2,6 +2,7 @@
 // Space-time occupancy of agent paths, for replanning a few agents around all
 // the others (the LNS refiner), and a safe-interval planner over it. A path
 // ends at its agent's goal, where the agent then stays forever ("parked").
+#include <bit>
 #include <cstdint>
 #include <queue>
 #include <utility>
@@ -38,17 +39,33 @@ class Reservations {
   }
   // Earliest time from which v is never used again (kNever if someone parks there).
   int free_forever_from(CellId v) const;
+  // Calls f(agent) for every reservation of v (an agent once per time step it is there).
+  template <class F>
+  void for_each_visitor(CellId v, F&& f) const {
+    if (visits_[v] > 0) {
+      const uint64_t* row = bits_.data() + (static_cast<size_t>(v) * kPlanes + kBusy) * words_;
+      for (int w = 0; w < words_; ++w) {
+        for (uint64_t bits = row[w]; bits != 0; bits &= bits - 1) {
+          f(occ_[static_cast<size_t>(v) * horizon_ + w * 64 + std::countr_zero(bits)]);
+        }
+      }
+    }
+    if (parked_agent_[v] >= 0) f(parked_agent_[v]);
+  }
   // The path (ending parked on its last cell) conflicts with nobody reserved here.
   bool fits(const Path& path) const;
   // Appends v's maximal free time ranges [first, last] (last = kNever: open-ended).
   void safe_intervals(CellId v, std::vector<std::pair<int, int>>& out) const;
   int horizon() const { return horizon_; }
+  // Makes room for paths up to this length at once (instead of growing step by step).
+  void reserve(int horizon) { grow(horizon); }
   static constexpr int kNever = 1 << 30;
 
  private:
-  // Bit planes per (cell, 64 time steps): kBusy = someone is there; plane
-  // 1 + d = the one there moves in direction d next (a swap check without
-  // looking up who it is).
+  // Bit planes per cell, each words_ words over time: kBusy = someone is
+  // there; plane 1 + d = the one there moves in direction d next (a swap check
+  // without looking up who it is). A cell's busy row is one cache line for
+  // horizons up to 512.
   static constexpr int kBusy = 0;
   static constexpr int kPlanes = 5;
   int direction(CellId from, CellId to) const {
@@ -56,10 +73,10 @@ class Reservations {
     return 1 + (diff == 1 ? 0 : diff == -1 ? 1 : diff == cols_ ? 2 : 3);
   }
   uint64_t& word(int t, CellId v, int plane) {
-    return bits_[(static_cast<size_t>(v) * words_ + static_cast<size_t>(t >> 6)) * kPlanes + plane];
+    return bits_[(static_cast<size_t>(v) * kPlanes + plane) * words_ + static_cast<size_t>(t >> 6)];
   }
   bool bit(int t, CellId v, int plane) const {
-    return (bits_[(static_cast<size_t>(v) * words_ + static_cast<size_t>(t >> 6)) * kPlanes + plane] >> (t & 63)) & 1u;
+    return (bits_[(static_cast<size_t>(v) * kPlanes + plane) * words_ + static_cast<size_t>(t >> 6)] >> (t & 63)) & 1u;
   }
   void grow(int horizon);
   int cells_, cols_;
