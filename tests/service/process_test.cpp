@@ -150,7 +150,9 @@ TEST_F(Service, ThreeWorkerProcessesMatchTheInProcessEvaluation) {
 }
 
 TEST_F(Service, WorkerKilledWhileHoldingALeaseIsRedoneElsewhere) {
-  auto server = serve(1200);
+  // Leases long enough that a loaded machine's late heartbeat does not expire the
+  // rescuer's lease too; the test waits for the doomed worker's lease to run out.
+  auto server = serve(3000);
   auto slow = work("doomed", 40);
   const auto spec = mapfw::test::generated_job("random", 2, {8}, 10, {mapfw::test::stepwise_solver()}, 10);  // 20 episodes, 2 shards
   const int64_t job = client().submit(spec).job_id();
@@ -159,7 +161,7 @@ TEST_F(Service, WorkerKilledWhileHoldingALeaseIsRedoneElsewhere) {
   slow->kill_now();  // SIGKILL mid-shard: no give-back, no result
   auto rescuer = work("rescuer");
   const auto done = wait_job(job, [](const v1::JobStatus& s) { return mapfw::client::job_finished(s.state()); });
-  ASSERT_EQ(done.state(), v1::DONE);
+  ASSERT_EQ(done.state(), v1::DONE) << done.DebugString() << rescuer->output() << server->output();
   bool expired = false;
   for (const auto& e : done.errors()) expired |= e.find("lease expired") != std::string::npos;
   EXPECT_TRUE(expired) << "the killed worker's lease should have expired";

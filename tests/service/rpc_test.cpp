@@ -302,9 +302,13 @@ TEST(CoordinatorTls, ServesTlsWhenGivenACertificate) {
   o.tls.key_file = key;
   mapfw::server::Server server(o);
   const std::string address = "127.0.0.1:" + std::to_string(server.port());
-  mapfw::client::ClientOptions secure{address, kToken, {}, 5000};
+  mapfw::client::ClientOptions secure{address, kToken, {}, 30000};  // a TLS handshake on a loaded machine
   secure.tls.ca_file = cert;
-  EXPECT_TRUE(mapfw::client::Client(secure).list().empty());
+  try {
+    EXPECT_TRUE(mapfw::client::Client(secure).list().empty());
+  } catch (const mapfw::client::RpcError& e) {
+    FAIL() << "a client trusting the certificate was refused: " << e.what();
+  }
   try {
     mapfw::client::Client({address, kToken, {}, 2000}).list();
     ADD_FAILURE() << "a plaintext client got through a TLS coordinator";
