@@ -28,11 +28,18 @@ class AdaptiveChoice {
     }
     return static_cast<int>(weights_.size()) - 1;
   }
-  void reward(int option, double value) { weights_[option] = (1 - reaction_) * weights_[option] + reaction_ * value; }
+  // A weight that earns nothing decays geometrically; on a long plateau (thousands of
+  // rounds without a gain, e.g. 10 s on a small instance) it would sink into subnormal
+  // doubles, where the ratios between options are lost and arithmetic is slow. Held at
+  // kMinWeight instead: options that all earn nothing end up equally likely.
+  void reward(int option, double value) {
+    weights_[option] = std::max(kMinWeight, (1 - reaction_) * weights_[option] + reaction_ * value);
+  }
   const std::vector<double>& weights() const { return weights_; }
 
  private:
   static constexpr double kFloorShare = 0.02;
+  static constexpr double kMinWeight = 1e-30;
   std::vector<double> weights_;
   double reaction_;
 };

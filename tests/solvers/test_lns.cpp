@@ -3,7 +3,10 @@
 // every plan stays valid, and after a final sync both copies are the same plan.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <thread>
+
+#include "lns_adaptive.hpp"
 
 #include "lns_refiner.hpp"
 #include "mapfw/core/generators.hpp"
@@ -31,6 +34,22 @@ struct Congested {
     EXPECT_TRUE(violations.empty()) << (violations.empty() ? "" : violations.front().message);
   }
 };
+
+// On a long plateau every reward is 0; the weights must stay normal doubles (no
+// subnormal decay) and an option that pays again must win the choice back.
+TEST(AdaptiveChoice, ThousandsOfZeroRewardsLeaveNormalWeightsAndRecover) {
+  AdaptiveChoice choice(3);
+  Rng rng(1);
+  for (int round = 0; round < 30000; ++round) choice.reward(choice.choose(rng), 0.0);
+  for (double w : choice.weights()) {
+    EXPECT_EQ(std::fpclassify(w), FP_NORMAL) << w;
+    EXPECT_GT(w, 0.0);
+  }
+  for (int round = 0; round < 50; ++round) choice.reward(1, 5.0);
+  int picked_one = 0;
+  for (int draw = 0; draw < 1000; ++draw) picked_one += choice.choose(rng) == 1;
+  EXPECT_GT(picked_one, 900);
+}
 
 TEST(LnsRefiner, NeverWorseAndValid) {
   const Congested c;
