@@ -30,6 +30,14 @@ constexpr double kGuidanceShare = 0.1;
 constexpr int kGuidancePasses = 6;
 // Share of the budget a guided search (threads > 1) spends on a plan of its own before it takes others'.
 constexpr double kGuidedAloneShare = 0.2;
+// Small instances (the paper's training distribution: 16-32 agents on 17-21
+// cells a side) with one thread: an unguided and a guided search race for the
+// first plan, and the search slices of the anytime phase are short (on these
+// instances the LNS makes nearly every gain after the first plans).
+constexpr int kSmallMaxAgents = 64;
+constexpr long kRaceSliceSteps = 32;  // iterations of each search's first turn (~1 ms)
+constexpr double kSmallSearchSliceMs = 2.0;
+constexpr double kSmallRefineSliceMs = 80.0;
 
 struct Worker {
   std::unique_ptr<Guidance> guidance;
@@ -39,6 +47,8 @@ struct Worker {
   std::function<std::unique_ptr<lacam::Search>(const Guidance*, int)> make_search;
   lacam::Outcome outcome = lacam::Outcome::Running;
   bool guided_restart = false;  // first an unguided search, then a guided one
+  bool small = false;           // one thread, few agents: short search slices
+  bool race = false;            // an unguided and a guided search race for the first plan (small, guidance on)
   long earlier_iterations = 0;   // of a search that was replaced
   long iterations() const { return earlier_iterations + (search ? search->iterations() : 0); }
 };
@@ -51,10 +61,46 @@ void build_guidance(Guidance& guidance, const SolveOptions& options, const Deadl
   guidance.build(deadline, until, kGuidancePasses);
 }
 
+// Small instances, one thread: the unguided and the guided search take turns
+// until one of them has a plan (each turn twice as many iterations as the one
+// before; counted, so that a run stays reproducible where it was before);
+// the winner goes on into the anytime phase and the other is dropped. Neither
+// is reliably the faster one: on 32-agent mazes the unguided search needed
+// 70-100 ms on one instance where the guided one needed 5 ms, and the guided
+// one found nothing in 1 s on a random map that the unguided one solved in 2 ms.
+lacam::Outcome race_for_first_plan(Worker& w, const SolveOptions& options, const Deadline& deadline) {
+  std::unique_ptr<lacam::Search> guided;
+  long slice_steps = kRaceSliceSteps;
+  for (bool guided_turn = false;; guided_turn = !guided_turn) {
+    if (guided_turn && !guided) {
+      w.guidance = w.make_guidance();
+      // A small map's passes take well under a millisecond: no clock cut, so first-only runs stay reproducible.
+      w.guidance->build(deadline, deadline.limit_ms(), kGuidancePasses);
+      guided = w.make_search(w.guidance.get(), 0);
+    }
+    lacam::Search& search = guided_turn ? *guided : *w.search;
+    const lacam::Outcome outcome = search.run(deadline.limit_ms(), true, slice_steps);
+    if (outcome != lacam::Outcome::Running) {
+      if (guided_turn) {
+        w.earlier_iterations += w.search->iterations();
+        w.search = std::move(guided);
+      } else if (guided) {
+        w.earlier_iterations += guided->iterations();
+        guided.reset();
+        w.guidance.reset();  // only the dropped search used it
+      }
+      return outcome;
+    }
+    if (guided_turn) slice_steps *= 2;
+  }
+}
+
 void run_worker(Worker& w, const Instance& inst, const SolveOptions& options, const Deadline& deadline,
                 lacam::SharedIncumbent& shared, lns::Exchange* exchange) {
   if (w.guidance) build_guidance(*w.guidance, options, deadline);
-  if (w.guidance && options.anytime && options.max_iterations == 0) {
+  if (w.race) {
+    w.outcome = race_for_first_plan(w, options, deadline);
+  } else if (w.guidance && options.anytime && options.max_iterations == 0) {
     // With several threads a guided search first looks for a plan of its own
     // for a while: grafting the quick unguided plan would end its first phase
     // before the guide paths pay off (on warehouse-10-20 with 1000 agents, 206k
@@ -80,19 +126,28 @@ void run_worker(Worker& w, const Instance& inst, const SolveOptions& options, co
     build_guidance(*w.guidance, options, deadline);
     // The second search has time to spare: more PIBT samples per successor.
     w.search = w.make_search(w.guidance.get(), inst.size() <= 2000 ? options.samples_after_first : 0);
-    w.search->set_grafting(false);  // find its own solution first
-    w.outcome = w.search->run(deadline.limit_ms(), true);
+    // It looks for a solution of its own first, for a while: some instances it
+    // does not solve at all (a 32-agent random map: nothing in 1 s), and then
+    // it takes the unguided plan instead of leaving no time to refine it.
+    w.search->set_grafting(false);
+    const double alone_until = options.max_iterations > 0
+                                   ? deadline.limit_ms()
+                                   : std::min(deadline.limit_ms(), deadline.elapsed_ms() + kGuidedAloneShare * deadline.limit_ms());
+    w.outcome = w.search->run(alone_until, true);
+    w.search->set_grafting(true);
+    if (w.outcome == lacam::Outcome::Running) w.outcome = w.search->run(deadline.limit_ms(), true);
     if (w.outcome == lacam::Outcome::Exhausted) shared.stop.store(true);
     if (w.outcome != lacam::Outcome::Stopped) return;
-    w.search->set_grafting(true);
   }
   uint64_t seen_search = 0;
   Solution plan;
-  double refine_ms = kRefineSliceMs;
+  const double search_ms = w.small ? kSmallSearchSliceMs : kSearchSliceMs;
+  const double first_refine_ms = w.small ? kSmallRefineSliceMs : kRefineSliceMs;
+  double refine_ms = first_refine_ms;
   while (!shared.stop.load() && !deadline.expired()) {
     const bool counted = options.max_iterations > 0;
     w.outcome = counted ? w.search->run(deadline.limit_ms(), false, kSearchSliceSteps)
-                        : w.search->run(deadline.elapsed_ms() + kSearchSliceMs, false);
+                        : w.search->run(deadline.elapsed_ms() + search_ms, false);
     if (w.outcome == lacam::Outcome::Exhausted) {
       shared.stop.store(true);  // optimal (for sum-of-loss): nothing left to refine
       return;
@@ -102,7 +157,7 @@ void run_worker(Worker& w, const Instance& inst, const SolveOptions& options, co
     // on big instances the search stops paying off after its first plans.
     const long best = shared.best_value();
     const bool search_found = shared.fetch_if_newer(seen_search, plan, true);
-    refine_ms = search_found ? kRefineSliceMs : std::min(2 * refine_ms, kMaxRefineSliceMs);
+    refine_ms = search_found ? first_refine_ms : std::min(2 * refine_ms, kMaxRefineSliceMs);
     // A plan from a search that beats the refined one replaces it.
     if (search_found && (!w.refiner->loaded() || best < w.refiner->cost())) {
       if (exchange != nullptr) {
@@ -153,8 +208,11 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
     };
     // Even workers search with guide paths, odd ones without (diversity). A
     // single worker does both: unguided first (fast), then guided (better).
-    w.guided_restart = options.guidance && threads == 1;
-    if (options.guidance && k % 2 == 0 && !w.guided_restart) w.guidance = w.make_guidance();
+    // Small instances race the two searches instead.
+    w.small = threads == 1 && inst.size() <= kSmallMaxAgents;
+    w.race = w.small && options.guidance;
+    w.guided_restart = options.guidance && threads == 1 && !w.race;
+    if (options.guidance && k % 2 == 0 && threads > 1) w.guidance = w.make_guidance();
     w.search = w.make_search(w.guidance.get(), 0);
     workers[k].refiner =
         std::make_unique<lns::Refiner>(grid, inst, dist, adjacency, options.objective, Rng::derive(seed, 77));

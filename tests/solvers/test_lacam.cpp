@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <string>
+#include <utility>
 
 #include "mapfw/core/generators.hpp"
+#include "mapfw/core/instance.hpp"
 #include "mapfw/core/map_io.hpp"
 #include "solver_test_util.hpp"
 
@@ -174,6 +177,34 @@ TEST(Lacam, TwoThreadsSolveAndShare) {
   ASSERT_TRUE(r.solved());
   expect_valid(g, inst, r);
   EXPECT_GT(r.iterations, 0);
+}
+
+// One thread on a small instance: an unguided and a guided search take turns
+// (counted iterations) until one has a plan. On the maze of seed 5 the unguided
+// search alone needs thousands of iterations, the guided one a few hundred; on
+// the random map of seed 44 it is the other way round (the guided one found
+// nothing in 1 s). The race must be close to the faster one on both.
+TEST(Lacam, SmallInstancesRaceTheUnguidedAndTheGuidedSearch) {
+  for (const auto& [family, seed] : {std::pair<const char*, uint64_t>{"mazes", 5}, {"random", 44}}) {
+    const MapSpec map = generate_family(family, 1, seed).front();
+    const Instance inst = make_instance(map, 32, seed);
+    SolveOptions opt;
+    opt.time_limit_ms = 60000;
+    opt.anytime = false;
+    opt.seed = seed;
+    const SolveResult race = solve_lacam(map.grid, inst, opt);
+    opt.guidance = false;  // no race: the unguided search alone
+    const SolveResult unguided = solve_lacam(map.grid, inst, opt);
+    ASSERT_TRUE(race.solved()) << family;
+    ASSERT_TRUE(unguided.solved()) << family;
+    expect_valid(map.grid, inst, race);
+    if (std::string(family) == "mazes") {
+      EXPECT_LT(4 * race.iterations, unguided.iterations) << "race " << race.iterations << ", unguided " << unguided.iterations;
+    } else {
+      // Both searches' turns double: the race costs at most about 4x the winner's own iterations.
+      EXPECT_LE(race.iterations, 4 * unguided.iterations + 64) << "race " << race.iterations << ", unguided " << unguided.iterations;
+    }
+  }
 }
 
 TEST(Lacam, SolvesTrainingDistribution) {
