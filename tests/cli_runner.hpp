@@ -1,5 +1,5 @@
 #pragma once
-// Runs the built `mapfw` binary as a user would (shared by the CLI tests of every layer).
+// Runs a command or the built `mapfw` binary as a user would (shared by the CLI tests of every layer).
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,18 +12,44 @@
 namespace mapfw::test {
 
 struct CommandResult {
-  int code;
-  std::string out;  // stdout and stderr together
+  int code;         // the exit status; 128 + signal when the shell itself was killed
+  std::string out;  // stdout (and stderr, unless captured apart)
+  std::string err;  // stderr when captured apart, else empty
 };
 
-inline CommandResult run_mapfw(const std::string& args) {
-  const std::string cmd = std::string(MAPFW_BINARY_DIR) + "/app/mapfw " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
+// The exit code of a wait status, so that a crash never reads as success.
+inline int exit_code_of(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
+// Runs `shell_command` through /bin/sh; stdout and stderr together in `out`.
+inline CommandResult run_command(const std::string& shell_command) {
+  FILE* p = popen((shell_command + " 2>&1").c_str(), "r");
+  if (p == nullptr) return {-1, "popen failed: " + shell_command, {}};
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  return {exit_code_of(pclose(p)), out, {}};
+}
+
+inline std::string mapfw_binary() { return std::string(MAPFW_BINARY_DIR) + "/app/mapfw"; }
+
+inline CommandResult run_mapfw(const std::string& args) { return run_command(mapfw_binary() + " " + args); }
+
+// Runs `mapfw args` with stdout in `out` and stderr in `err` (tests that parse stdout).
+inline CommandResult run_mapfw_split(const std::string& args) {
+  const auto err_file = std::filesystem::temp_directory_path() / ("mapfw-cli-" + std::to_string(getpid()) + ".err");
+  FILE* p = popen((mapfw_binary() + " " + args + " 2>" + err_file.string()).c_str(), "r");
+  if (p == nullptr) return {-1, {}, "popen failed: mapfw " + args};
   std::string out;
   char buf[4096];
   while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
   const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
+  std::string err = read_file_bytes(err_file);
+  std::filesystem::remove(err_file);
+  return {exit_code_of(status), out, err};
 }
 
 }  // namespace mapfw::test

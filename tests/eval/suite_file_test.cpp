@@ -3,7 +3,7 @@
 
 #include "mapfw/core/generators.hpp"
 #include "mapfw/eval/suite.hpp"
-#include "temp_dir.hpp"
+#include "test_files.hpp"
 
 namespace mapfw::eval {
 namespace {

@@ -1,32 +1,19 @@
 #pragma once
 // Helpers shared by the OSM tests: data paths, temporary folders, probing cells by coordinates.
-#include <unistd.h>
-
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 
 #include "mapfw/osm/generator.hpp"
+#include "test_files.hpp"
 
 namespace osm_test {
 
 inline std::string data(const std::string& name) { return std::string(MAPFW_SHARED_DIR) + "/data/osm/" + name; }
 
-// A fresh folder under the build tree, removed first if a previous run left it.
-// The process id keeps test cases that CTest runs in parallel apart.
-inline std::string fresh_dir(const std::string& name) {
-  const std::filesystem::path p =
-      std::filesystem::path(MAPFW_BINARY_DIR) / "test_tmp" / "osm" / (name + "_" + std::to_string(getpid()));
-  std::filesystem::remove_all(p);
-  std::filesystem::create_directories(p);
-  return p.string();
-}
+// A fresh folder (removed first if a previous run left it; the process id keeps test cases that
+// CTest runs in parallel apart).
+inline std::string fresh_dir(const std::string& name) { return mapfw::test::fresh_temp_dir("osm-" + name).string(); }
 
-inline std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+inline std::string slurp(const std::string& path) { return mapfw::test::read_file_bytes(path); }
 
 // The drawn (not cleaned) value of the region cell holding lon/lat: 1 free, 0 blocked, -1 outside.
 inline int drawn_value(const mapfw::osm::TileGenerator& g, double lon, double lat) {

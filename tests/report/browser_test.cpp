@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "mapfw/report/results.hpp"
-#include "../eval/temp_dir.hpp"
+#include "test_files.hpp"
 
 namespace mapfw::report {
 namespace {

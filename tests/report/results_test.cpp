@@ -6,7 +6,7 @@
 #include "mapfw/eval/suite.hpp"
 #include "mapfw/report/html_report.hpp"
 #include "mapfw/report/results.hpp"
-#include "../eval/temp_dir.hpp"
+#include "test_files.hpp"
 
 namespace mapfw::report {
 namespace {

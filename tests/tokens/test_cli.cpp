@@ -3,16 +3,13 @@
 // dataset commands against each other and (for the .npy export) against NumPy.
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
-#include "test_files.hpp"
+#include "cli_runner.hpp"
 #include "mapfw/core/instance.hpp"
 #include "mapfw/core/map_io.hpp"
 #include "mapfw/core/simulator.hpp"
@@ -23,25 +20,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
+using test::CommandResult;
 // Runs `mapfw args`, stdout and stderr captured separately.
-Result mapfw_cli(const std::string& args) {
-  const fs::path err_file = fs::temp_directory_path() / ("mapfw-tokens-cli-" + std::to_string(getpid()) + ".err");
-  const std::string cmd = std::string(MAPFW_BINARY_DIR) + "/app/mapfw " + args + " 2>" + err_file.string();
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  std::ifstream in(err_file);
-  std::string err((std::istreambuf_iterator<char>(in)), {});
-  fs::remove(err_file);
-  return {WEXITSTATUS(status), out, err};
-}
+CommandResult mapfw_cli(const std::string& args) { return test::run_mapfw_split(args); }
 
 const std::string kRandomMaps = std::string(MAPFW_SHARED_DIR) + "/data/maps/random/maps.yaml";
 
@@ -53,7 +34,7 @@ TEST(TokensCli, JsonMatchesTheLibraryEncoder) {
     std::ofstream acts(dir / "actions.txt");
     acts << "1234012340123401\n4321043210432104\n0000111122223333\n";
   }
-  const Result r = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --agent 3 --step 3 --actions " +
+  const CommandResult r = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --agent 3 --step 3 --actions " +
                              (dir / "actions.txt").string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -81,24 +62,24 @@ TEST(TokensCli, JsonMatchesTheLibraryEncoder) {
   EXPECT_EQ(shown.front(), 3);
 
   // The text view and clear errors.
-  const Result text = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --agent 3");
+  const CommandResult text = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --agent 3");
   EXPECT_EQ(text.code, 0) << text.err;
   EXPECT_NE(text.out.find("cost-to-go"), std::string::npos);
   EXPECT_NE(text.out.find("A: pos (0,0)"), std::string::npos) << text.out;
-  const Result bad = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --agent 40");
+  const CommandResult bad = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --agent 40");
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.err.find("--agent"), std::string::npos) << bad.err;
 }
 
 TEST(TokensCli, ReplaysAPlanFile) {
   const fs::path dir = test::fresh_temp_dir("mapfw-tokens-plan");
-  const Result solve = mapfw_cli("solve --map " + kRandomMaps + " --agents 16 --seed 1 --first-only --out " +
+  const CommandResult solve = mapfw_cli("solve --map " + kRandomMaps + " --agents 16 --seed 1 --first-only --out " +
                                  (dir / "plan.txt").string() + " --json");
   ASSERT_EQ(solve.code, 0) << solve.err;
   const int makespan = nlohmann::json::parse(solve.out)["makespan"];
   // At the end of the plan every agent stands on its goal: goal offset (0,0), greedy bits 0000.
   for (int agent : {0, 7, 15}) {
-    const Result r = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --plan " + (dir / "plan.txt").string() +
+    const CommandResult r = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --plan " + (dir / "plan.txt").string() +
                                " --step " + std::to_string(makespan) + " --agent " + std::to_string(agent) + " --json");
     ASSERT_EQ(r.code, 0) << r.err;
     const auto t = nlohmann::json::parse(r.out)["tokens"].get<std::vector<int>>();
@@ -106,7 +87,7 @@ TEST(TokensCli, ReplaysAPlanFile) {
     EXPECT_EQ(t[tokens::block_pos(0, tokens::kOffGoalCol)], tokens::kTokValueZero) << agent;
     EXPECT_EQ(t[tokens::block_pos(0, tokens::kOffGreedy)], tokens::kTokGreedyBase) << agent;
   }
-  const Result beyond = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --plan " +
+  const CommandResult beyond = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --plan " +
                                   (dir / "plan.txt").string() + " --step " + std::to_string(makespan + 1));
   EXPECT_NE(beyond.code, 0);
   EXPECT_NE(beyond.err.find("beyond"), std::string::npos) << beyond.err;
@@ -117,7 +98,7 @@ TEST(DatasetCli, GenerateInspectExportAndResume) {
   const fs::path dir = test::fresh_temp_dir("mapfw-tokens-dataset");
   const std::string gen = "dataset gen --families random,mazes --maps 2 --seeds 1 --agents 8,16 --expert-ms 60000 "
                           "--expert-iterations 200 --instances-per-shard 3 --out ";
-  const Result a = mapfw_cli(gen + (dir / "a").string() + " --threads 2");
+  const CommandResult a = mapfw_cli(gen + (dir / "a").string() + " --threads 2");
   ASSERT_EQ(a.code, 0) << a.err;
   const auto ja = nlohmann::json::parse(a.out);
   EXPECT_EQ(ja["instances"], 8);
@@ -126,13 +107,13 @@ TEST(DatasetCli, GenerateInspectExportAndResume) {
   EXPECT_NE(a.err.find("rows/s"), std::string::npos) << a.err;  // progress with a rate
 
   // Same inputs, other thread count: identical shard bytes.
-  const Result b = mapfw_cli(gen + (dir / "b").string() + " --threads 1");
+  const CommandResult b = mapfw_cli(gen + (dir / "b").string() + " --threads 1");
   ASSERT_EQ(b.code, 0) << b.err;
   for (const char* f : {"shard-00000.mapfw", "shard-00001.mapfw", "shard-00002.mapfw"})
     EXPECT_EQ(test::read_file_bytes(dir / "a" / f), test::read_file_bytes(dir / "b" / f)) << f;
 
   // Resume: nothing left to do.
-  const Result again = mapfw_cli(gen + (dir / "a").string() + " --threads 2");
+  const CommandResult again = mapfw_cli(gen + (dir / "a").string() + " --threads 2");
   ASSERT_EQ(again.code, 0) << again.err;
   const auto jr = nlohmann::json::parse(again.out);
   EXPECT_EQ(jr["shards_skipped"], 3);
@@ -142,7 +123,7 @@ TEST(DatasetCli, GenerateInspectExportAndResume) {
   // Inspect: counts add up.
   long rows = 0;
   for (const char* f : {"shard-00000.mapfw", "shard-00001.mapfw", "shard-00002.mapfw"}) {
-    const Result ins = mapfw_cli("dataset inspect --json " + (dir / "a" / f).string());
+    const CommandResult ins = mapfw_cli("dataset inspect --json " + (dir / "a" / f).string());
     ASSERT_EQ(ins.code, 0) << ins.err;
     const auto ji = nlohmann::json::parse(ins.out);
     long hist = 0;
@@ -151,31 +132,29 @@ TEST(DatasetCli, GenerateInspectExportAndResume) {
     rows += ji["rows"].get<long>();
   }
   EXPECT_EQ(rows, ja["rows"].get<long>());
-  const Result text = mapfw_cli("dataset inspect --rows 1 " + (dir / "a" / "shard-00000.mapfw").string());
+  const CommandResult text = mapfw_cli("dataset inspect --rows 1 " + (dir / "a" / "shard-00000.mapfw").string());
   EXPECT_EQ(text.code, 0);
   EXPECT_NE(text.out.find("CRC verified"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("row 0: episode 0"), std::string::npos) << text.out;
 
   // Export, then NumPy reads it back (python3-numpy is in scripts/setup.sh).
-  const Result ex = mapfw_cli("dataset export --format npy --out " + (dir / "npy").string() + " " + (dir / "a").string());
+  const CommandResult ex = mapfw_cli("dataset export --format npy --out " + (dir / "npy").string() + " " + (dir / "a").string());
   ASSERT_EQ(ex.code, 0) << ex.err;
   const std::string check =
       "/usr/bin/python3 -c \"import numpy as np; d='" + (dir / "npy").string() +
       "/'; o=np.load(d+'obs.npy'); n=np.load(d+'next_obs.npy'); a=np.load(d+'action.npy'); "
       "assert o.shape==(" + std::to_string(rows) + ",256) and o.dtype==np.uint8 and a.shape==(" + std::to_string(rows) +
       ",); assert ((n[:,129].astype(int)-45)==a).all(); print('numpy ok')\"";
-  FILE* p = popen(check.c_str(), "r");
-  char buf[256] = {0};
-  const size_t got = fread(buf, 1, sizeof buf - 1, p);
-  EXPECT_EQ(pclose(p), 0);
-  EXPECT_EQ(std::string(buf, got), "numpy ok\n");
+  const CommandResult numpy = test::run_command(check);
+  EXPECT_EQ(numpy.code, 0) << numpy.out;
+  EXPECT_EQ(numpy.out, "numpy ok\n");
 
   // A damaged shard is refused with its name.
   const fs::path victim = dir / "a" / "shard-00001.mapfw";
   std::string bytes = test::read_file_bytes(victim);
   bytes[bytes.size() / 2] ^= 0x21;
   std::ofstream(victim, std::ios::binary | std::ios::trunc) << bytes;
-  const Result corrupt = mapfw_cli("dataset inspect " + victim.string());
+  const CommandResult corrupt = mapfw_cli("dataset inspect " + victim.string());
   EXPECT_NE(corrupt.code, 0);
   EXPECT_NE(corrupt.err.find("shard-00001.mapfw"), std::string::npos) << corrupt.err;
   fs::remove_all(dir);

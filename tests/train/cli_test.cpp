@@ -2,12 +2,7 @@
 // app is built) on shard files, resume, and a refused corrupt shard.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "mapfw/model/weights.hpp"
 #include "mapfw/tokens/shard.hpp"
@@ -26,17 +21,10 @@ void write_shard(const fs::path& path, size_t rows, uint64_t seed) {
   testing::write_shard(path.string(), testing::random_rows(rows, seed), 32);
 }
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read_text(const fs::path& path) { return mapfw::test::read_file_bytes(path); }
 
-int run(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using mapfw::test::CommandResult;
+using mapfw::test::run_command;
 
 const std::string kTrainer = std::string(MAPFW_BINARY_DIR) + "/train/mapfw-train";
 
@@ -48,8 +36,8 @@ TEST(TrainCli, TrainsResumesAndExports) {
                              (dir / "val.mapfw").string() +
                              " --micro-batch 8 --accumulation 2 --warmup 2 --eval-every 2 --eval-batches 2"
                              " --log-every 1 --checkpoint-every 2 --dropout 0 --out " + (dir / "out").string();
-  ASSERT_EQ(run(kTrainer + common + " --steps 3 > " + (dir / "first.txt").string() + " 2>&1"), 0)
-      << read_text(dir / "first.txt");
+  const CommandResult first = run_command(kTrainer + common + " --steps 3");
+  ASSERT_EQ(first.code, 0) << first.out;
   const auto out = dir / "out";
   for (const char* file : {"train.log", "metrics.csv", "last.ckpt", "best.ckpt", "best.mfw", "model.mfw"}) {
     EXPECT_TRUE(fs::exists(out / file)) << file;
@@ -60,8 +48,8 @@ TEST(TrainCli, TrainsResumesAndExports) {
   EXPECT_NE(log.find("action acc"), std::string::npos) << log;
   EXPECT_EQ(model::read_weights((out / "model.mfw").string()).config(), model::ModelConfig::tiny());
 
-  ASSERT_EQ(run(kTrainer + common + " --steps 5 --resume > " + (dir / "second.txt").string() + " 2>&1"), 0)
-      << read_text(dir / "second.txt");
+  const CommandResult second = run_command(kTrainer + common + " --steps 5 --resume");
+  ASSERT_EQ(second.code, 0) << second.out;
   const auto resumed = read_text(out / "train.log");
   EXPECT_NE(resumed.find("resumed"), std::string::npos);
   EXPECT_NE(resumed.find("step 5/5"), std::string::npos) << resumed;
@@ -74,14 +62,15 @@ TEST(TrainCli, CorruptShardAndBadOptionsFailClearly) {
   write_shard(shard, 100, 3);
   fs::resize_file(shard, fs::file_size(shard) - 9);
   const std::string common = " --model tiny --micro-batch 8 --accumulation 1 --steps 2 --out " + (dir / "out").string();
-  EXPECT_EQ(run(kTrainer + common + " --shards " + shard.string() + " --val-shards " + shard.string() + " > " +
-                (dir / "corrupt.txt").string() + " 2>&1"),
-            2);
-  EXPECT_NE(read_text(dir / "corrupt.txt").find("train.mapfw"), std::string::npos) << read_text(dir / "corrupt.txt");
-  EXPECT_NE(run(kTrainer + " --out x --model huge > " + (dir / "model.txt").string() + " 2>&1"), 0);
-  EXPECT_NE(read_text(dir / "model.txt").find("--model"), std::string::npos);
-  EXPECT_EQ(run(kTrainer + " --help > " + (dir / "help.txt").string()), 0);
-  EXPECT_NE(read_text(dir / "help.txt").find("--stream-ratio"), std::string::npos);
+  const CommandResult corrupt = run_command(kTrainer + common + " --shards " + shard.string() + " --val-shards " + shard.string());
+  EXPECT_EQ(corrupt.code, 2) << corrupt.out;
+  EXPECT_NE(corrupt.out.find("train.mapfw"), std::string::npos) << corrupt.out;
+  const CommandResult huge = run_command(kTrainer + " --out x --model huge");
+  EXPECT_NE(huge.code, 0);
+  EXPECT_NE(huge.out.find("--model"), std::string::npos) << huge.out;
+  const CommandResult help = run_command(kTrainer + " --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("--stream-ratio"), std::string::npos) << help.out;
 }
 
 TEST(TrainCli, MapfwTrainCommandIsRegistered) {
