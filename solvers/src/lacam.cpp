@@ -158,6 +158,7 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
     w.search = w.make_search(w.guidance.get(), 0);
     workers[k].refiner =
         std::make_unique<lns::Refiner>(grid, inst, dist, adjacency, options.objective, Rng::derive(seed, 77));
+    workers[k].refiner->set_deadline(&deadline);
     if (threads > 1) workers[k].refiner->attach(&exchange, k);
   }
   if (threads == 1) {
@@ -177,10 +178,10 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
       std::fprintf(stderr,
                    "lacam worker: guidance %d passes, %ld collisions; %ld search iterations, %ld refine rounds "
                    "(%ld accepted, %ld improving), refiner cost %ld; SIPP %ld calls, %ld failed, %ld expansions "
-                   "(%ld in failed calls, %ld kept the old path); applied %ld of %ld others' rounds, %ld own lost, %ld rejoins; first solution %.1f ms\n",
+                   "(%ld in failed calls, %ld kept the old path); applied %ld of %ld others' rounds, %ld own lost, %ld rejoins, %ld cut at the deadline; first solution %.1f ms\n",
                    w.guidance ? w.guidance->passes() : 0, w.guidance ? w.guidance->collisions() : 0L,
                    w.iterations(), r.rounds, r.accepted, r.improved, w.refiner->cost(), r.plans, r.failed_plans,
-                   r.expansions, r.failed_expansions, r.kept_old, r.adopted, r.offered, r.lost_races, r.rejoins, shared.first_ms());
+                   r.expansions, r.failed_expansions, r.kept_old, r.adopted, r.offered, r.lost_races, r.rejoins, r.timed_out, shared.first_ms());
       auto print_weights = [](const char* name, const lns::AdaptiveChoice& c) {
         std::fprintf(stderr, " %s", name);
         for (double x : c.weights()) std::fprintf(stderr, " %.3g", x);

@@ -177,17 +177,28 @@ bool Refiner::step() {
   std::vector<Path> fresh(set.size());
   long new_cost = 0;
   bool ok = true;
+  bool timed_out = false;
   for (size_t s = 0; s < set.size() && ok; ++s) {
     const int a = set[s];
+    if (deadline_ != nullptr && deadline_->expired()) {
+      timed_out = true;
+      ok = false;
+      break;
+    }
     lb_rest -= lower_bounds_[a];
     // Sum of costs: the arrival time is the cost, so the remaining budget bounds the search.
     const long budget = old_cost - new_cost - lb_rest;
     const int max_arrival = objective_ == Objective::SumOfCosts
                                 ? static_cast<int>(std::min<long>(budget, Reservations::kNever - 1))
                                 : res_.horizon() + static_cast<int>(paths_[a].size()) + 64;
-    fresh[s] = planner_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, kCaps[cap_class]);
+    fresh[s] = planner_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, kCaps[cap_class], deadline_);
     ++stats_.plans;
     stats_.expansions += planner_.last_expansions();
+    if (planner_.timed_out()) {
+      timed_out = true;
+      ok = false;
+      break;
+    }
     if (fresh[s].empty()) {
       ++stats_.failed_plans;
       stats_.failed_expansions += planner_.last_expansions();
@@ -205,6 +216,7 @@ bool Refiner::step() {
     new_cost += path_cost(a, fresh[s]);
   }
   ++stats_.rounds;
+  stats_.timed_out += timed_out;
   const bool accepted = ok && new_cost <= old_cost;
   if (accepted) {
     ++stats_.accepted;

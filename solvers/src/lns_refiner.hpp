@@ -22,6 +22,7 @@ struct RefinerStats {
   long expansions = 0, failed_expansions = 0;
   long adopted = 0, offered = 0;     // other refiners' rounds applied here / received
   long lost_races = 0;               // own rounds dropped: they clashed with others' commits
+  long timed_out = 0;                // rounds dropped at the deadline
   long rejoins = 0;                  // loads of a new common plan
 };
 
@@ -38,6 +39,9 @@ class Refiner {
     exchange_ = exchange;
     id_ = id;
   }
+  // Rounds stop when this deadline passes (checked inside SIPP too): the round
+  // in progress is dropped and the agents keep their old paths.
+  void set_deadline(const Deadline* deadline) { deadline_ = deadline; }
   // Brings this copy to the exchange's common plan (step() does it first).
   void sync();
   // One destroy-and-repair round (after applying the other refiners' news);
@@ -89,6 +93,7 @@ class Refiner {
   std::vector<CellId> bfs_queue_;
   uint32_t bfs_stamp_ = 0;
   Exchange* exchange_ = nullptr;
+  const Deadline* deadline_ = nullptr;
   int id_ = 0;
   uint64_t epoch_ = 0;  // of the common plan this copy follows (0: none yet)
   size_t seen_ = 0;     // deltas before this sequence number are applied here

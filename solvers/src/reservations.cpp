@@ -114,9 +114,10 @@ int SafeIntervalPlanner::intervals_of(CellId v, const Reservations& res) {
 }
 
 Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const AgentDistances& dist, const Reservations& res,
-                               int max_arrival, long max_expansions) {
+                               int max_arrival, long max_expansions, const Deadline* deadline) {
   constexpr int kNever = Reservations::kNever;
   last_expansions_ = 0;
+  timed_out_ = false;
   const int earliest = res.free_forever_from(goal);
   if (earliest == kNever || res.agent_at(0, start) >= 0) return {};
   if (++generation_ == 0) {  // wrapped: forget every old stamp once
@@ -151,6 +152,10 @@ Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const Agent
       return path;
     }
     if (++expansions > max_expansions) return {};
+    if (deadline != nullptr && expansions % kDeadlineEvery == 0 && deadline->expired()) {
+      timed_out_ = true;
+      return {};
+    }
     const int latest_arrival = last == kNever ? kNever : last + 1;
     for (const CellId* u = adj_.begin(n.v); u != adj_.end(n.v); ++u) {
       if (dist.get(agent, *u) == kUnreachable) continue;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mapfw/solvers/agent_distances.hpp"
+#include "mapfw/solvers/deadline.hpp"
 #include "mapfw/solvers/pibt.hpp"
 
 namespace mapfw::lns {
@@ -98,14 +99,19 @@ class Reservations {
 // earliest arrival in each interval, which dominates later arrivals because the
 // agent may wait inside the interval. Minimises the arrival time after which
 // the agent rests on its goal; swap conflicts are checked per departure time.
-// Returns an empty path if none arrives by max_arrival within the expansion budget.
+// Returns an empty path if none arrives by max_arrival within the expansion budget,
+// or if the deadline (when given) passes: it is read every kDeadlineEvery expansions,
+// so one call overruns it by at most that many (a fraction of a millisecond).
 class SafeIntervalPlanner {
  public:
   explicit SafeIntervalPlanner(const Adjacency& adjacency, int cells)
       : adj_(adjacency), stamp_(cells, 0), first_(cells, 0), count_(cells, 0) {}
   Path plan(int agent, CellId start, CellId goal, const AgentDistances& dist, const Reservations& res, int max_arrival,
-            long max_expansions);
+            long max_expansions, const Deadline* deadline = nullptr);
   long last_expansions() const { return last_expansions_; }
+  // The last plan() call stopped because the deadline had passed.
+  bool timed_out() const { return timed_out_; }
+  static constexpr long kDeadlineEvery = 512;
 
  private:
   struct Interval {
@@ -136,6 +142,7 @@ class SafeIntervalPlanner {
   std::vector<int> first_, count_;
   uint32_t generation_ = 0;
   long last_expansions_ = 0;
+  bool timed_out_ = false;
   std::vector<Interval> intervals_;
   std::vector<std::pair<int, int>> scratch_;
   std::vector<Node> nodes_;

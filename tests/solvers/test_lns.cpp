@@ -69,6 +69,30 @@ TEST(LnsRefiner, NeverWorseAndValid) {
   EXPECT_LT(refiner.cost(), start);  // 60 agents on 20x20 with the first LaCAM plan: LNS finds gains
 }
 
+// At the deadline a round gives up before it changes anything: same plan, same
+// cost, still valid (the refiner may be asked for it right after).
+TEST(LnsRefiner, RoundsAtAnExpiredDeadlineChangeNothing) {
+  const Congested c;
+  Refiner refiner(c.grid, c.inst, c.dist, c.adj, Objective::SumOfCosts, 3);
+  refiner.load(c.first);
+  const Deadline expired(0.0);
+  refiner.set_deadline(&expired);
+  const Solution before = refiner.solution();
+  const long cost = refiner.cost();
+  for (int round = 0; round < 20; ++round) EXPECT_FALSE(refiner.step());
+  EXPECT_EQ(refiner.stats().timed_out, 20);
+  EXPECT_EQ(refiner.stats().accepted, 0);
+  EXPECT_EQ(refiner.cost(), cost);
+  EXPECT_EQ(refiner.solution(), before);
+  c.expect_valid(refiner.solution());
+  // Without the deadline the same refiner improves the plan (its copy was left intact).
+  refiner.set_deadline(nullptr);
+  for (int round = 0; round < 300; ++round) refiner.step();
+  EXPECT_LT(refiner.cost(), cost);
+  c.expect_valid(refiner.solution());
+  EXPECT_EQ(plan_cost(c.inst, refiner.solution()).soc, refiner.cost());
+}
+
 TEST(LnsRefiner, TwoRefinersShareOneCommonPlan) {
   const Congested c;
   Exchange exchange(2);

@@ -120,5 +120,28 @@ TEST(SafeIntervalPlanner, BoundAndBudgetGiveUp) {
   EXPECT_TRUE(planner.plan(0, inst.starts[0], inst.goals[0], dist, res, 100, 1000).empty());
 }
 
+// A search longer than the deadline's check interval stops when the deadline has
+// passed and says so; without the deadline the same query runs to its end.
+TEST(SafeIntervalPlanner, ExpiredDeadlineStopsTheSearch) {
+  const Grid grid = Grid::empty(40, 40);
+  const Adjacency adj(grid);
+  Reservations res(grid);
+  // The goal's two neighbours are parked on: unreachable, found out only after
+  // the search has swept the whole map (about 1,600 states).
+  res.add(1, Path{grid.id(39, 38)});
+  res.add(2, Path{grid.id(38, 39)});
+  const Instance inst{{grid.id(0, 0)}, {grid.id(39, 39)}};
+  const AgentDistances dist(grid, inst);
+  SafeIntervalPlanner planner(adj, grid.size());
+  const Deadline expired(0.0);
+  ASSERT_TRUE(expired.expired());
+  EXPECT_TRUE(planner.plan(0, inst.starts[0], inst.goals[0], dist, res, 1000, 1'000'000, &expired).empty());
+  EXPECT_TRUE(planner.timed_out());
+  EXPECT_EQ(planner.last_expansions(), SafeIntervalPlanner::kDeadlineEvery);
+  EXPECT_TRUE(planner.plan(0, inst.starts[0], inst.goals[0], dist, res, 1000, 1'000'000).empty());
+  EXPECT_FALSE(planner.timed_out());
+  EXPECT_GT(planner.last_expansions(), 1500);
+}
+
 }  // namespace
 }  // namespace mapfw::lns
