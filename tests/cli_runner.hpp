@@ -1,12 +1,12 @@
 #pragma once
 // Runs a command or the built `mapfw` binary as a user would (shared by the CLI tests of every layer).
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
+#include "process.hpp"
 #include "test_files.hpp"
 
 namespace mapfw::test {
@@ -17,15 +17,8 @@ struct CommandResult {
   std::string err;  // stderr when captured apart, else empty
 };
 
-// The exit code of a wait status, so that a crash never reads as success.
-inline int exit_code_of(int status) {
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return -1;
-}
-
 // Runs `shell_command` through /bin/sh; stdout and stderr together in `out`.
-inline CommandResult run_command(const std::string& shell_command) {
+inline CommandResult run_shell(const std::string& shell_command) {
   FILE* p = popen((shell_command + " 2>&1").c_str(), "r");
   if (p == nullptr) return {-1, "popen failed: " + shell_command, {}};
   std::string out;
@@ -34,9 +27,7 @@ inline CommandResult run_command(const std::string& shell_command) {
   return {exit_code_of(pclose(p)), out, {}};
 }
 
-inline std::string mapfw_binary() { return std::string(MAPFW_BINARY_DIR) + "/app/mapfw"; }
-
-inline CommandResult run_mapfw(const std::string& args) { return run_command(mapfw_binary() + " " + args); }
+inline CommandResult run_mapfw(const std::string& args) { return run_shell(mapfw_binary() + " " + args); }
 
 // Runs `mapfw args` with stdout in `out` and stderr in `err` (tests that parse stdout).
 inline CommandResult run_mapfw_split(const std::string& args) {

@@ -21,7 +21,7 @@
 #include "mapfw/eval/runner.hpp"
 #include "mapfw/model/weights.hpp"
 #include "mapfw/proto/security.hpp"
-#include "service/process.hpp"
+#include "process.hpp"
 #include "test_files.hpp"
 
 namespace {

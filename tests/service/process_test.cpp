@@ -188,7 +188,9 @@ TEST_F(Service, CoordinatorKilledMidJobRestartsOnTheSameFileLosingAndRepeatingNo
 
 TEST_F(Service, SigtermGivesTheLeaseBackAtOnce) {
   auto server = serve(30000);  // long leases: only the give-back can free the shard quickly
-  auto worker = work("leaving", 50);
+  // 300 ms after each of the shard's 10 episodes: SIGTERM lands mid-shard even when polling the
+  // job's status is slow on a loaded machine (with 50 ms the shard was sometimes done first).
+  auto worker = work("leaving", 300);
   const auto spec = mapfw::test::generated_job("random", 1, {8}, 10, {mapfw::test::stepwise_solver()}, 10);
   const int64_t job = client().submit(spec).job_id();
   ASSERT_GT(wait_job(job, [](const v1::JobStatus& s) { return s.shards_leased() > 0; }).shards_leased(), 0);

@@ -145,7 +145,7 @@ TEST(DatasetCli, GenerateInspectExportAndResume) {
       "/'; o=np.load(d+'obs.npy'); n=np.load(d+'next_obs.npy'); a=np.load(d+'action.npy'); "
       "assert o.shape==(" + std::to_string(rows) + ",256) and o.dtype==np.uint8 and a.shape==(" + std::to_string(rows) +
       ",); assert ((n[:,129].astype(int)-45)==a).all(); print('numpy ok')\"";
-  const CommandResult numpy = test::run_command(check);
+  const CommandResult numpy = test::run_shell(check);
   EXPECT_EQ(numpy.code, 0) << numpy.out;
   EXPECT_EQ(numpy.out, "numpy ok\n");
 

@@ -24,7 +24,7 @@ void write_shard(const fs::path& path, size_t rows, uint64_t seed) {
 std::string read_text(const fs::path& path) { return mapfw::test::read_file_bytes(path); }
 
 using mapfw::test::CommandResult;
-using mapfw::test::run_command;
+using mapfw::test::run_shell;
 
 const std::string kTrainer = std::string(MAPFW_BINARY_DIR) + "/train/mapfw-train";
 
@@ -36,7 +36,7 @@ TEST(TrainCli, TrainsResumesAndExports) {
                              (dir / "val.mapfw").string() +
                              " --micro-batch 8 --accumulation 2 --warmup 2 --eval-every 2 --eval-batches 2"
                              " --log-every 1 --checkpoint-every 2 --dropout 0 --out " + (dir / "out").string();
-  const CommandResult first = run_command(kTrainer + common + " --steps 3");
+  const CommandResult first = run_shell(kTrainer + common + " --steps 3");
   ASSERT_EQ(first.code, 0) << first.out;
   const auto out = dir / "out";
   for (const char* file : {"train.log", "metrics.csv", "last.ckpt", "best.ckpt", "best.mfw", "model.mfw"}) {
@@ -48,7 +48,7 @@ TEST(TrainCli, TrainsResumesAndExports) {
   EXPECT_NE(log.find("action acc"), std::string::npos) << log;
   EXPECT_EQ(model::read_weights((out / "model.mfw").string()).config(), model::ModelConfig::tiny());
 
-  const CommandResult second = run_command(kTrainer + common + " --steps 5 --resume");
+  const CommandResult second = run_shell(kTrainer + common + " --steps 5 --resume");
   ASSERT_EQ(second.code, 0) << second.out;
   const auto resumed = read_text(out / "train.log");
   EXPECT_NE(resumed.find("resumed"), std::string::npos);
@@ -62,13 +62,13 @@ TEST(TrainCli, CorruptShardAndBadOptionsFailClearly) {
   write_shard(shard, 100, 3);
   fs::resize_file(shard, fs::file_size(shard) - 9);
   const std::string common = " --model tiny --micro-batch 8 --accumulation 1 --steps 2 --out " + (dir / "out").string();
-  const CommandResult corrupt = run_command(kTrainer + common + " --shards " + shard.string() + " --val-shards " + shard.string());
+  const CommandResult corrupt = run_shell(kTrainer + common + " --shards " + shard.string() + " --val-shards " + shard.string());
   EXPECT_EQ(corrupt.code, 2) << corrupt.out;
   EXPECT_NE(corrupt.out.find("train.mapfw"), std::string::npos) << corrupt.out;
-  const CommandResult huge = run_command(kTrainer + " --out x --model huge");
+  const CommandResult huge = run_shell(kTrainer + " --out x --model huge");
   EXPECT_NE(huge.code, 0);
   EXPECT_NE(huge.out.find("--model"), std::string::npos) << huge.out;
-  const CommandResult help = run_command(kTrainer + " --help");
+  const CommandResult help = run_shell(kTrainer + " --help");
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("--stream-ratio"), std::string::npos) << help.out;
 }

@@ -1,6 +1,6 @@
 #pragma once
-// Real child processes for the service tests: `mapfw serve` / `mapfw work`
-// started with posix_spawn, their output in a file, stopped by signal.
+// Real child processes for the tests: `mapfw serve` / `mapfw work` and other
+// commands started with posix_spawn, their output in a file, stopped by signal.
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -23,6 +23,13 @@ extern char** environ;
 namespace mapfw::test {
 
 inline std::string mapfw_binary() { return std::string(MAPFW_BINARY_DIR) + "/app/mapfw"; }
+
+// The exit code of a wait status, so that a crash never reads as success.
+inline int exit_code_of(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
 
 class Process {
  public:
@@ -72,7 +79,7 @@ class Process {
       int status = 0;
       if (waitpid(pid_, &status, WNOHANG) == pid_) {
         pid_ = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        return exit_code_of(status);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
