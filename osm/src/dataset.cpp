@@ -105,6 +105,27 @@ void write_yaml_from_files(const std::string& path, const std::vector<std::strin
   if (!out) throw std::runtime_error(path + ": cannot write");
 }
 
+// Makes every tile in row-major order, reporting progress. A kept tile is handed to
+// on_kept(index, record, tile) while it is in memory; afterwards only its record stays.
+template <typename OnKept>
+std::vector<TileRecord> make_all_tiles(const TileGenerator& generator, const Progress& progress, OnKept&& on_kept) {
+  std::vector<TileRecord> records;
+  const int total = generator.tile_count();
+  int kept = 0;
+  Grid tile;
+  for (int iy = 0; iy < generator.tiles_y(); ++iy)
+    for (int ix = 0; ix < generator.tiles_x(); ++ix) {
+      TileRecord record = generator.make_tile(ix, iy, tile);
+      if (record.kept()) {
+        on_kept(records.size(), record, tile);
+        ++kept;
+      }
+      records.push_back(std::move(record));
+      if (progress) progress(static_cast<int>(records.size()), total, kept);
+    }
+  return records;
+}
+
 }  // namespace
 
 void write_attributed_maps_yaml(const std::vector<MapSpec>& maps, const std::string& path) {
@@ -173,19 +194,12 @@ DatasetSummary write_dataset(const std::string& input, const GenerateOptions& op
     if (entry.path().extension() == ".map") fs::remove(entry.path());
 
   // Pass over every tile: kept ones go to disk at once, only measures stay.
+  summary.tiles = make_all_tiles(generator, progress, [&](size_t, const TileRecord& record, const Grid& tile) {
+    write_movingai_map(tile, maps_dir + "/" + record.name + ".map");
+  });
   const int total = generator.tile_count();
-  int kept = 0;
-  Grid tile;
-  for (int iy = 0; iy < generator.tiles_y(); ++iy)
-    for (int ix = 0; ix < generator.tiles_x(); ++ix) {
-      TileRecord record = generator.make_tile(ix, iy, tile);
-      if (record.kept()) {
-        write_movingai_map(tile, maps_dir + "/" + record.name + ".map");
-        ++kept;
-      }
-      summary.tiles.push_back(std::move(record));
-      if (progress) progress(static_cast<int>(summary.tiles.size()), total, kept);
-    }
+  const int kept = static_cast<int>(
+      std::count_if(summary.tiles.begin(), summary.tiles.end(), [](const TileRecord& t) { return t.kept(); }));
 
   const std::vector<size_t> chosen = select_tiles(summary.tiles, output.max_tiles, options.tile, options.stride);
   std::vector<uint8_t> is_selected(summary.tiles.size(), 0);
@@ -260,23 +274,10 @@ std::vector<MapSpec> european_suite_maps(const std::string& input, const Generat
                                          int max_tiles, const Progress& progress) {
   const FeatureSet features = read_features(input, options.read);
   const TileGenerator generator(features, options);
-  std::vector<TileRecord> records;
-  std::vector<Grid> small;  // size x size maps of kept tiles, so memory stays small
-  const int total = generator.tile_count();
-  int kept = 0;
-  Grid tile;
-  for (int iy = 0; iy < generator.tiles_y(); ++iy)
-    for (int ix = 0; ix < generator.tiles_x(); ++ix) {
-      TileRecord record = generator.make_tile(ix, iy, tile);
-      if (record.kept()) {
-        small.push_back(downsample_connected(tile, size, size));
-        ++kept;
-      } else {
-        small.emplace_back();
-      }
-      records.push_back(std::move(record));
-      if (progress) progress(static_cast<int>(records.size()), total, kept);
-    }
+  std::vector<Grid> small(generator.tile_count());  // size x size maps of kept tiles, so memory stays small
+  std::vector<TileRecord> records = make_all_tiles(generator, progress, [&](size_t i, const TileRecord&, const Grid& tile) {
+    small[i] = downsample_connected(tile, size, size);
+  });
   std::vector<MapSpec> maps;
   for (size_t i : select_tiles(records, max_tiles, options.tile, options.stride)) {
     MapSpec spec;
