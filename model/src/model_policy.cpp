@@ -180,6 +180,13 @@ std::span<const float> ModelPolicy::last_world_logits(int slot, int agent) const
   return {world_logits_.data() + (static_cast<size_t>(e.row) + agent) * kWorldRow, kWorldRow};
 }
 
+std::span<const uint8_t> ModelPolicy::last_prediction(int slot, int agent) const {
+  const Episode& e = episodes_.at(slot);
+  if (agent < 0 || agent >= e.agents) throw std::out_of_range("model policy: no agent " + std::to_string(agent));
+  if (!e.world) return {};
+  return {e.predicted.data() + static_cast<size_t>(agent) * kSeq, kSeq};
+}
+
 void SingleEpisodeModelPolicy::reset(const Simulator& sim, uint64_t seed) {
   const Simulator* sims[] = {&sim};
   const uint64_t seeds[] = {seed};

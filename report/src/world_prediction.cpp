@@ -13,7 +13,8 @@ namespace {
 
 class WorldPredictionProbe final : public StepProbe {
  public:
-  explicit WorldPredictionProbe(const model::ModelPolicy& policy) : policy_(policy) {}
+  explicit WorldPredictionProbe(const model::ModelPolicy& policy)
+      : policy_(policy), thinking_(policy.spec().mode == model::Mode::Thinking) {}
   std::string label() const override { return "predicted next position (world model)"; }
 
   ProbeFrame observe(const Simulator& sim, const BatchPolicy& policy, const std::vector<Action>&) override {
@@ -25,13 +26,20 @@ class WorldPredictionProbe final : public StepProbe {
       const std::span<const float> logits = policy_.last_world_logits(0, a);
       if (logits.empty()) continue;  // a step without the world head: no prediction
       ++frame.predictions;
-      frame.cells[a] = decode_predicted_next_cell(sim.grid(), sim.positions()[a], logits);
+      // Thinking acts on the observation it decoded (with +sample a sample, not the
+      // argmax): show that one. Slow decodes only the neighbours' greedy bits, so its
+      // own next action is read off the logits.
+      frame.cells[a] = thinking_
+                           ? cell_after_token(sim.grid(), sim.positions()[a],
+                                              policy_.last_prediction(0, a)[tokens::kOwnLastActionPos])
+                           : decode_predicted_next_cell(sim.grid(), sim.positions()[a], logits);
     }
     return frame;
   }
 
  private:
   const model::ModelPolicy& policy_;
+  const bool thinking_;
 };
 
 }  // namespace
@@ -45,6 +53,11 @@ CellId decode_predicted_next_cell(const Grid& grid, CellId position, std::span<c
   const int token = history.begin + model::pick(world_logits.subspan(static_cast<size_t>(kOwnLastActionPos) * kVocabSize +
                                                                         history.begin, history.size),
                                                 nullptr);
+  return cell_after_token(grid, position, token);
+}
+
+CellId cell_after_token(const Grid& grid, CellId position, int token) {
+  using namespace mapfw::tokens;
   if (!is_action_token(static_cast<Token>(token))) return kNoCell;  // `n`: no action, never the newest token of o_{t+1}
   return grid.move(position, static_cast<Action>(token - kTokActionBase));  // kNoCell into an obstacle or off the map
 }

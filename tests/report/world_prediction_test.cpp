@@ -10,6 +10,7 @@
 #include "mapfw/core/map_io.hpp"
 #include "mapfw/core/simulator.hpp"
 #include "mapfw/eval/solver_registry.hpp"
+#include "mapfw/model/policies.hpp"
 #include "mapfw/report/world_prediction.hpp"
 #include "mapfw/tokens/encoder.hpp"
 #include "mapfw/tokens/vocab.hpp"
@@ -121,6 +122,60 @@ TEST(WorldPrediction, ProbeFramesFollowTheModesCycles) {
       EXPECT_LE(s.correct, s.predictions);
     }
     EXPECT_GT(decoded, 0) << solver;
+  }
+}
+
+// Records, per step, the argmax cell of the world logits and the cell named by the
+// observation the policy decoded (Thinking acts on that one).
+class ArgmaxAndDecodedProbe final : public StepProbe {
+ public:
+  std::string label() const override { return "test"; }
+  ProbeFrame observe(const Simulator& sim, const BatchPolicy& policy, const std::vector<Action>&) override {
+    const auto& model = dynamic_cast<const model::ModelPolicy&>(policy);
+    ProbeFrame frame;
+    frame.cells.assign(static_cast<size_t>(sim.num_agents()), kNoCell);
+    std::vector<CellId> argmax(frame.cells);
+    for (int a = 0; a < sim.num_agents(); ++a) {
+      const auto logits = model.last_world_logits(0, a);
+      if (logits.empty()) continue;
+      ++frame.predictions;
+      argmax[a] = decode_predicted_next_cell(sim.grid(), sim.positions()[a], logits);
+      frame.cells[a] = cell_after_token(sim.grid(), sim.positions()[a], model.last_prediction(0, a)[kOwnLastActionPos]);
+    }
+    argmax_frames.push_back(std::move(argmax));
+    return frame;
+  }
+  std::vector<std::vector<CellId>> argmax_frames;
+};
+
+// Thinking acts on the observation it decoded; with +sample that is a sample, and the
+// overlay must show it, not the argmax. Without sampling both are the same.
+TEST(WorldPrediction, ThinkingShowsTheObservationItActsOnAlsoWhenSampling) {
+  const Grid grid = read_movingai_map(std::string(MAPFW_SHARED_DIR) + "/data/maps/movingai/random-32-32-10.map");
+  const Instance inst = sample_instance(grid, 16, 5);
+  eval::SolverOptions o;
+  o.model_path = std::string(MAPFW_SOURCE_DIR) + "/models/tiny/model.mfw";
+  SimConfig cfg;
+  cfg.max_steps = 24;
+  for (const char* solver : {"mapfw-think2", "mapfw-think2+sample"}) {
+    auto policy = eval::make_solver(solver, o);
+    auto shown = make_world_prediction_probe(*policy);
+    ArgmaxAndDecodedProbe reference;
+    const EpisodeTrace trace = record_episode(grid, inst, cfg, *policy, 7, {shown.get(), &reference});
+    ASSERT_EQ(trace.overlays.size(), 2u);
+    int predictions = 0, sampled_away_from_argmax = 0;
+    for (int t = 0; t < trace.steps(); ++t) {
+      EXPECT_EQ(trace.overlays[0].frames[t].cells, trace.overlays[1].frames[t].cells) << solver << " t=" << t;
+      predictions += trace.overlays[0].frames[t].predictions;
+      for (size_t a = 0; a < reference.argmax_frames[t].size(); ++a)
+        sampled_away_from_argmax += reference.argmax_frames[t][a] != trace.overlays[1].frames[t].cells[a];
+    }
+    EXPECT_GT(predictions, 0) << solver;
+    if (std::string(solver).ends_with("+sample")) {
+      EXPECT_GT(sampled_away_from_argmax, 0) << "the tiny model's samples should sometimes differ from its argmax";
+    } else {
+      EXPECT_EQ(sampled_away_from_argmax, 0);
+    }
   }
 }
 

@@ -42,6 +42,11 @@ class ModelPolicy final : public BatchPolicy {
   // Empty when that step ran no world head (Fast; the plain step of Slow and
   // Thinking's cycles). Valid until the next act(). For renderers and tests.
   std::span<const float> last_world_logits(int slot, int agent) const;
+  // The next observation the last act() decoded from those logits for one agent, as the
+  // next step uses it: for Thinking the whole observation it will act on (argmax, or with
+  // +sample the sample it drew); for Slow only the neighbours' greedy bits are predicted
+  // (the rest is the input). Empty when that step ran no world head. Valid until the next act().
+  std::span<const uint8_t> last_prediction(int slot, int agent) const;
 
  private:
   struct Episode {
