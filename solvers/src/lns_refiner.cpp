@@ -25,7 +25,7 @@ Refiner::Refiner(const Grid& grid, const Instance& inst, const AgentDistances& d
       planner_(adjacency, grid.size()),
       in_set_(inst.size(), 0),
       bfs_seen_(grid.size(), 0),
-      methods_(3),
+      methods_(kMethods),
       sizes_(static_cast<int>(std::size(kSizeFrom))),
       caps_(static_cast<int>(std::size(kCaps))) {
   for (CellId v = 0; v < grid.size(); ++v) {
@@ -162,10 +162,17 @@ bool Refiner::step() {
     pick_around_delayed(k, set);
   } else if (method == kAtIntersection) {
     pick_at_intersection(k, set);
+  } else if (method == kGoalBlockers) {
+    pick_goal_blockers(k, set);
   }
   pick_random(k, set);  // the random kind, and filling up the others
   for (int a : set) in_set_[a] = 0;
+  // The most delayed first (ties in random order): it has the most to gain and
+  // is replanned with the whole neighbourhood out of its way; the others fit
+  // around it. Random order was worse on lak303d (302k against 296-301k, 8 s on
+  // one thread from the same plan).
   rng_.shuffle(set);
+  std::stable_sort(set.begin(), set.end(), [&](int x, int y) { return delay(x) > delay(y); });
 
   const long expansions_before = stats_.expansions, plans_before = stats_.plans;
   long old_cost = 0, lb_rest = 0;
@@ -202,6 +209,15 @@ bool Refiner::step() {
     if (fresh[s].empty()) {
       ++stats_.failed_plans;
       stats_.failed_expansions += planner_.last_expansions();
+      // The first (most delayed) agent had the whole neighbourhood out of its
+      // way: if even it finds nothing within the cap, the round is given up
+      // before the others' calls (on lak303d 296k against 298k, 8 s on one
+      // thread from the same plan, mean of 4 seeds).
+      if (s == 0) {
+        ok = false;
+        ++stats_.cut_short;
+        break;
+      }
       // No better path within the bound: the agent may keep its old one if the
       // paths replanned so far left it free (often they do), and the rest of
       // the neighbourhood can still gain.
@@ -214,6 +230,12 @@ bool Refiner::step() {
     }
     res_.add(a, fresh[s]);
     new_cost += path_cost(a, fresh[s]);
+    if (old_cost - new_cost - lb_rest < 0) {
+      // Even at their lower bounds the rest could not make up for it.
+      ok = false;
+      ++stats_.cut_short;
+      break;
+    }
   }
   ++stats_.rounds;
   stats_.timed_out += timed_out;

@@ -23,6 +23,7 @@ struct RefinerStats {
   long adopted = 0, offered = 0;     // other refiners' rounds applied here / received
   long lost_races = 0;               // own rounds dropped: they clashed with others' commits
   long timed_out = 0;                // rounds dropped at the deadline
+  long cut_short = 0;                // rounds given up early: their bound could not be met
   long rejoins = 0;                  // loads of a new common plan
 };
 
@@ -57,6 +58,7 @@ class Refiner {
 
  private:
   long path_cost(int agent, const Path& p) const;
+  long delay(int agent) const { return costs_[agent] - lower_bounds_[agent]; }
   // Gives `agents` the `paths` if they all fit (and, with only_if_not_worse,
   // cost no more than the current ones); otherwise changes nothing.
   bool replace(const std::vector<int>& agents, const std::vector<Path>& paths, bool only_if_not_worse);
@@ -67,11 +69,12 @@ class Refiner {
   // ones in old_paths); false if it clashed with a concurrent commit and was undone.
   bool commit(const std::vector<int>& set, const std::vector<Path>& old_paths, long cost_change);
   // Neighbourhoods (lns_neighbourhoods.cpp); each adds agents to `out` up to k.
-  enum Method { kRandom = 0, kAroundDelayed = 1, kAtIntersection = 2 };
+  enum Method { kRandom = 0, kAroundDelayed = 1, kAtIntersection = 2, kGoalBlockers = 3, kMethods = 4 };
   bool take(int agent, std::vector<int>& out);
   void pick_random(int k, std::vector<int>& out);
   void pick_around_delayed(int k, std::vector<int>& out);
   void pick_at_intersection(int k, std::vector<int>& out);
+  void pick_goal_blockers(int k, std::vector<int>& out);  // lns_goal_blockers.cpp
 
   const Instance& inst_;
   const AgentDistances& dist_;
@@ -91,6 +94,7 @@ class Refiner {
   AdaptiveChoice methods_, sizes_, caps_;
   std::vector<CellId> intersections_;  // free cells with 3 or more neighbours
   std::vector<CellId> bfs_queue_;
+  std::vector<std::pair<int, int>> visits_scratch_;  // (time, agent)
   uint32_t bfs_stamp_ = 0;
   Exchange* exchange_ = nullptr;
   const Deadline* deadline_ = nullptr;

@@ -38,6 +38,9 @@ class Reservations {
     if (occupied(t + 1, v)) return false;
     return u == v || t >= horizon_ || !bit(t, v, direction(v, u));
   }
+  // The swap half of move_allowed: nobody moves v -> u between t and t+1 (for a
+  // move into a safe interval of v, where the vertex half holds by construction).
+  bool no_swap(int t, CellId u, CellId v) const { return t >= horizon_ || !bit(t, v, direction(v, u)); }
   // Earliest time from which v is never used again (kNever if someone parks there).
   int free_forever_from(CellId v) const;
   // Calls f(agent) for every reservation of v (an agent once per time step it is there).
@@ -52,6 +55,19 @@ class Reservations {
       }
     }
     if (parked_agent_[v] >= 0) f(parked_agent_[v]);
+  }
+  // Calls f(t, agent) for every reservation of v before the horizon, in time order
+  // (the agent parked there from the end of its path on included once, at that time).
+  template <class F>
+  void for_each_visit(CellId v, F&& f) const {
+    if (visits_[v] == 0) return;
+    const uint64_t* row = bits_.data() + (static_cast<size_t>(v) * kPlanes + kBusy) * words_;
+    for (int w = 0; w < words_; ++w) {
+      for (uint64_t bits = row[w]; bits != 0; bits &= bits - 1) {
+        const int t = w * 64 + std::countr_zero(bits);
+        f(t, occ_[static_cast<size_t>(v) * horizon_ + t]);
+      }
+    }
   }
   // The path (ending parked on its last cell) conflicts with nobody reserved here.
   bool fits(const Path& path) const;
