@@ -153,7 +153,11 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
     };
     // Even workers search with guide paths, odd ones without (diversity). A
     // single worker does both: unguided first (fast), then guided (better).
-    w.guided_restart = options.guidance && threads == 1;
+    // So does worker 1 with threads: its refinement of the quick unguided plan
+    // is overtaken by worker 0's guided plan anyway, and the better of two
+    // guided plans is a better start (lak303d, 1000 agents, 2 threads: SoC
+    // median 278k of 6 runs against 284k of 10).
+    w.guided_restart = options.guidance && (threads == 1 || k == 1);
     if (options.guidance && k % 2 == 0 && !w.guided_restart) w.guidance = w.make_guidance();
     w.search = w.make_search(w.guidance.get(), 0);
     workers[k].refiner =
@@ -178,10 +182,10 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
       std::fprintf(stderr,
                    "lacam worker: guidance %d passes, %ld collisions; %ld search iterations, %ld refine rounds "
                    "(%ld accepted, %ld improving), refiner cost %ld; SIPP %ld calls, %ld failed, %ld expansions "
-                   "(%ld in failed calls, %ld kept the old path); applied %ld of %ld others' rounds, %ld own lost, %ld rejoins, %ld cut at the deadline; first solution %.1f ms\n",
+                   "(%ld in failed calls, %ld kept the old path); applied %ld of %ld others' rounds, %ld own lost, %ld rejoins, %ld cut at the deadline, %ld given up early; first solution %.1f ms\n",
                    w.guidance ? w.guidance->passes() : 0, w.guidance ? w.guidance->collisions() : 0L,
                    w.iterations(), r.rounds, r.accepted, r.improved, w.refiner->cost(), r.plans, r.failed_plans,
-                   r.expansions, r.failed_expansions, r.kept_old, r.adopted, r.offered, r.lost_races, r.rejoins, r.timed_out, shared.first_ms());
+                   r.expansions, r.failed_expansions, r.kept_old, r.adopted, r.offered, r.lost_races, r.rejoins, r.timed_out, r.cut_short, shared.first_ms());
       auto print_weights = [](const char* name, const lns::AdaptiveChoice& c) {
         std::fprintf(stderr, " %s", name);
         for (double x : c.weights()) std::fprintf(stderr, " %.3g", x);
