@@ -120,7 +120,7 @@ int SafeIntervalPlanner::intervals_of(CellId v, const Reservations& res) {
     res.safe_intervals(v, scratch_);
     first_[v] = static_cast<int>(intervals_.size());
     count_[v] = static_cast<int>(scratch_.size());
-    for (const auto& [first, last] : scratch_) intervals_.push_back({first, last, Reservations::kNever});
+    for (const auto& [first, last] : scratch_) intervals_.push_back({first, last, Reservations::kNever, 0, 0});
   }
   return first_[v];
 }
@@ -192,7 +192,15 @@ Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const Agent
         // Vertex conflicts are excluded by the interval. A swap needs somebody on
         // *u at arrival - 1, which the interval excludes unless we enter at its
         // very start: only then is the direction bit read (a cache miss, mostly).
-        if (arrival == iv.first && !res.no_swap(arrival - 1, n.v, *u)) ++arrival;
+        if (arrival == iv.first) {
+          const uint8_t d = static_cast<uint8_t>(1u << res.direction_index(*u, n.v));
+          Interval& entry = intervals_[j];
+          if ((entry.swap_known & d) == 0) {
+            entry.swap_known |= d;
+            if (!res.no_swap(arrival - 1, n.v, *u)) entry.swap_blocked |= d;
+          }
+          if (entry.swap_blocked & d) ++arrival;
+        }
         if (arrival > arrival_limit || arrival >= iv.best) continue;
         const int f = std::max(arrival + h, earliest);
         if (f > max_arrival) continue;
