@@ -84,26 +84,14 @@ void Reservations::safe_intervals(CellId v, std::vector<std::pair<int, int>>& ou
   const int parked = parked_agent_[v] >= 0 ? parked_since_[v] : kNever;
   int first = 0;
   if (visits_[v] > 0) {
-    // Run by run (an agent waiting somewhere sets a run of bits): the first
-    // busy time from `first` on, then the first free time after it.
     const uint64_t* row = bits_.data() + (static_cast<size_t>(v) * kPlanes + kBusy) * words_;
-    const int words = words_;
-    auto next = [&](int from, uint64_t flip) {
-      int w = from >> 6;
-      if (w >= words) return words * 64;
-      uint64_t bits = (row[w] ^ flip) & (~uint64_t{0} << (from & 63));
-      while (bits == 0) {
-        if (++w == words) return words * 64;
-        bits = row[w] ^ flip;
+    for (int w = 0; w < words_; ++w) {
+      for (uint64_t bits = row[w]; bits != 0; bits &= bits - 1) {
+        const int t = w * 64 + std::countr_zero(bits);
+        if (t >= parked) break;
+        if (first < t) out.emplace_back(first, t - 1);
+        first = t + 1;
       }
-      return w * 64 + std::countr_zero(bits);
-    };
-    const int stop = std::min(parked, words * 64);
-    for (;;) {
-      const int busy_from = next(first, 0);
-      if (busy_from >= stop) break;
-      if (first < busy_from) out.emplace_back(first, busy_from - 1);
-      first = next(busy_from, ~uint64_t{0});
     }
   }
   if (parked == kNever) {
@@ -120,7 +108,7 @@ int SafeIntervalPlanner::intervals_of(CellId v, const Reservations& res) {
     res.safe_intervals(v, scratch_);
     first_[v] = static_cast<int>(intervals_.size());
     count_[v] = static_cast<int>(scratch_.size());
-    for (const auto& [first, last] : scratch_) intervals_.push_back({first, last, Reservations::kNever, 0, 0});
+    for (const auto& [first, last] : scratch_) intervals_.push_back({first, last, Reservations::kNever});
   }
   return first_[v];
 }
@@ -173,35 +161,19 @@ Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const Agent
       const int h = dist.get(agent, *u);
       if (h == kUnreachable) continue;
       const int first_j = intervals_of(*u, res);
-      const int end_j = first_j + count_[*u];
-      // Skip the intervals over before we could get there (busy cells have many:
-      // binary search there, a short scan where there are few).
-      int from_j = first_j;
-      if (end_j - first_j > 8) {
-        from_j = static_cast<int>(std::partition_point(intervals_.begin() + first_j, intervals_.begin() + end_j,
-                                                       [&](const Interval& iv) { return iv.last <= n.t; }) -
-                                  intervals_.begin());
-      } else {
-        while (from_j < end_j && intervals_[from_j].last <= n.t) ++from_j;
-      }
-      for (int j = from_j; j < end_j; ++j) {
+      const auto end_j = intervals_.begin() + first_j + count_[*u];
+      // Skip the intervals over before we could get there (busy cells have many).
+      const int from_j = static_cast<int>(
+          std::partition_point(intervals_.begin() + first_j, end_j, [&](const Interval& iv) { return iv.last <= n.t; }) -
+          intervals_.begin());
+      for (int j = from_j; j < first_j + count_[*u]; ++j) {
         const Interval iv = intervals_[j];
         if (iv.first > latest_arrival) break;  // later intervals start even later
         int arrival = std::max(n.t + 1, iv.first);
         const int arrival_limit = std::min(latest_arrival, iv.last);
-        // Vertex conflicts are excluded by the interval. A swap needs somebody on
-        // *u at arrival - 1, which the interval excludes unless we enter at its
-        // very start: only then is the direction bit read (a cache miss, mostly).
-        if (arrival == iv.first) {
-          const uint8_t d = static_cast<uint8_t>(1u << res.direction_index(*u, n.v));
-          Interval& entry = intervals_[j];
-          if ((entry.swap_known & d) == 0) {
-            entry.swap_known |= d;
-            if (!res.no_swap(arrival - 1, n.v, *u)) entry.swap_blocked |= d;
-          }
-          if (entry.swap_blocked & d) ++arrival;
-        }
-        if (arrival > arrival_limit || arrival >= iv.best) continue;
+        // Vertex conflicts are excluded by the interval; swap conflicts depend on the time.
+        while (arrival <= arrival_limit && !res.move_allowed(arrival - 1, n.v, *u)) ++arrival;
+        if (arrival > arrival_limit || arrival >= intervals_[j].best) continue;
         const int f = std::max(arrival + h, earliest);
         if (f > max_arrival) continue;
         intervals_[j].best = arrival;

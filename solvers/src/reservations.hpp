@@ -38,11 +38,6 @@ class Reservations {
     if (occupied(t + 1, v)) return false;
     return u == v || t >= horizon_ || !bit(t, v, direction(v, u));
   }
-  // The swap half of move_allowed: nobody moves v -> u between t and t+1 (for a
-  // move into a safe interval of v, where the vertex half holds by construction).
-  bool no_swap(int t, CellId u, CellId v) const { return t >= horizon_ || !bit(t, v, direction(v, u)); }
-  // 0..3: which of the four neighbours of `from` `to` is (the direction planes' order).
-  int direction_index(CellId from, CellId to) const { return direction(from, to) - 1; }
   // Earliest time from which v is never used again (kNever if someone parks there).
   int free_forever_from(CellId v) const;
   // Calls f(agent) for every reservation of v (an agent once per time step it is there).
@@ -135,11 +130,6 @@ class SafeIntervalPlanner {
   struct Interval {
     int first, last;  // inclusive; last = kNever for the open-ended one
     int best;         // earliest arrival found so far (kNever: none)
-    // Entering at `first` from the neighbour in direction d swaps with the
-    // cell's previous occupant: bit d of `swap_blocked`, read once per call
-    // and direction (bit d of `swap_known`), as the same entries are tried from
-    // many predecessor states and each read is a likely cache miss.
-    uint8_t swap_known = 0, swap_blocked = 0;
   };
   struct Node {
     CellId v;
