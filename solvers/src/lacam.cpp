@@ -252,6 +252,7 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
       print_weights("kinds", w.refiner->methods());
       print_weights("; sizes", w.refiner->sizes());
       print_weights("; caps", w.refiner->caps());
+      print_weights("; orders", w.refiner->orders());
       std::fprintf(stderr, "\n");
     }
   }

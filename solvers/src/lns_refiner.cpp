@@ -27,7 +27,8 @@ Refiner::Refiner(const Grid& grid, const Instance& inst, const AgentDistances& d
       bfs_seen_(grid.size(), 0),
       methods_(kMethods),
       sizes_(static_cast<int>(std::size(kSizeFrom))),
-      caps_(static_cast<int>(std::size(kCaps))) {
+      caps_(static_cast<int>(std::size(kCaps))),
+      orders_(2) {
   for (CellId v = 0; v < grid.size(); ++v) {
     if (grid.is_free(v) && adjacency.degree(v) >= 3) intersections_.push_back(v);
   }
@@ -156,6 +157,7 @@ bool Refiner::step() {
   const int method = methods_.choose(rng_);
   const int size_class = sizes_.choose(rng_);
   const int cap_class = caps_.choose(rng_);
+  const int order = orders_.choose(rng_);
   const int k = std::min(n_, kSizeFrom[size_class] + static_cast<int>(rng_.below(kSizeTo[size_class] - kSizeFrom[size_class] + 1)));
   std::vector<int> set;
   if (method == kAroundDelayed) {
@@ -167,12 +169,16 @@ bool Refiner::step() {
   }
   pick_random(k, set);  // the random kind, and filling up the others
   for (int a : set) in_set_[a] = 0;
-  // The most delayed first (ties in random order): it has the most to gain and
-  // is replanned with the whole neighbourhood out of its way; the others fit
-  // around it. Random order was worse on lak303d (302k against 296-301k, 8 s on
-  // one thread from the same plan).
+  // Random order, or the most delayed first (ties in random order): it has the
+  // most to gain and is replanned with the whole neighbourhood out of its way.
+  // Which pays depends on the map (adaptive): on lak303d delay order (302k
+  // against 296-301k, 8 s on one thread from the same plan), on
+  // random-32-32-10 with 400 agents and one thread random order (11.2-11.3k
+  // against 11.8-11.9k after 10 s: a fixed order repeats itself).
   rng_.shuffle(set);
-  std::stable_sort(set.begin(), set.end(), [&](int x, int y) { return delay(x) > delay(y); });
+  if (order == kMostDelayedFirst) {
+    std::stable_sort(set.begin(), set.end(), [&](int x, int y) { return delay(x) > delay(y); });
+  }
 
   const long expansions_before = stats_.expansions, plans_before = stats_.plans;
   long old_cost = 0, lb_rest = 0;
@@ -264,6 +270,7 @@ bool Refiner::step() {
   methods_.reward(method, reward);
   sizes_.reward(size_class, reward);
   caps_.reward(cap_class, reward);
+  orders_.reward(order, reward);
   stats_.improved += gain > 0;
   return total_ < start_total;
 }

@@ -54,6 +54,7 @@ class Refiner {
   const AdaptiveChoice& methods() const { return methods_; }
   const AdaptiveChoice& sizes() const { return sizes_; }
   const AdaptiveChoice& caps() const { return caps_; }
+  const AdaptiveChoice& orders() const { return orders_; }  // random, most delayed first
   const RefinerStats& stats() const { return stats_; }
 
  private:
@@ -69,6 +70,7 @@ class Refiner {
   // ones in old_paths); false if it clashed with a concurrent commit and was undone.
   bool commit(const std::vector<int>& set, const std::vector<Path>& old_paths, long cost_change);
   // Neighbourhoods (lns_neighbourhoods.cpp); each adds agents to `out` up to k.
+  enum Order { kRandomOrder = 0, kMostDelayedFirst = 1 };
   enum Method { kRandom = 0, kAroundDelayed = 1, kAtIntersection = 2, kGoalBlockers = 3, kMethods = 4 };
   bool take(int agent, std::vector<int>& out);
   void pick_random(int k, std::vector<int>& out);
@@ -91,7 +93,7 @@ class Refiner {
   RefinerStats stats_;
   std::vector<uint8_t> in_set_;
   std::vector<uint32_t> bfs_seen_;
-  AdaptiveChoice methods_, sizes_, caps_;
+  AdaptiveChoice methods_, sizes_, caps_, orders_;
   std::vector<CellId> intersections_;  // free cells with 3 or more neighbours
   std::vector<CellId> bfs_queue_;
   std::vector<std::pair<int, int>> visits_scratch_;  // (time, agent)
