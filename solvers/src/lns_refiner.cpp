@@ -25,9 +25,10 @@ Refiner::Refiner(const Grid& grid, const Instance& inst, const AgentDistances& d
       planner_(adjacency, grid.size()),
       in_set_(inst.size(), 0),
       bfs_seen_(grid.size(), 0),
-      methods_(3),
+      methods_(kMethods),
       sizes_(static_cast<int>(std::size(kSizeFrom))),
-      caps_(static_cast<int>(std::size(kCaps))) {
+      caps_(static_cast<int>(std::size(kCaps))),
+      orders_(2) {
   for (CellId v = 0; v < grid.size(); ++v) {
     if (grid.is_free(v) && adjacency.degree(v) >= 3) intersections_.push_back(v);
   }
@@ -156,16 +157,28 @@ bool Refiner::step() {
   const int method = methods_.choose(rng_);
   const int size_class = sizes_.choose(rng_);
   const int cap_class = caps_.choose(rng_);
+  const int order = orders_.choose(rng_);
   const int k = std::min(n_, kSizeFrom[size_class] + static_cast<int>(rng_.below(kSizeTo[size_class] - kSizeFrom[size_class] + 1)));
   std::vector<int> set;
   if (method == kAroundDelayed) {
     pick_around_delayed(k, set);
   } else if (method == kAtIntersection) {
     pick_at_intersection(k, set);
+  } else if (method == kGoalBlockers) {
+    pick_goal_blockers(k, set);
   }
   pick_random(k, set);  // the random kind, and filling up the others
   for (int a : set) in_set_[a] = 0;
+  // Random order, or the most delayed first (ties in random order): it has the
+  // most to gain and is replanned with the whole neighbourhood out of its way.
+  // Which pays depends on the map (adaptive): on lak303d delay order (302k
+  // against 296-301k, 8 s on one thread from the same plan), on
+  // random-32-32-10 with 400 agents and one thread random order (11.2-11.3k
+  // against 11.8-11.9k after 10 s: a fixed order repeats itself).
   rng_.shuffle(set);
+  if (order == kMostDelayedFirst) {
+    std::stable_sort(set.begin(), set.end(), [&](int x, int y) { return delay(x) > delay(y); });
+  }
 
   const long expansions_before = stats_.expansions, plans_before = stats_.plans;
   long old_cost = 0, lb_rest = 0;
@@ -202,6 +215,15 @@ bool Refiner::step() {
     if (fresh[s].empty()) {
       ++stats_.failed_plans;
       stats_.failed_expansions += planner_.last_expansions();
+      // The first (most delayed) agent had the whole neighbourhood out of its
+      // way: if even it finds nothing within the cap, the round is given up
+      // before the others' calls (on lak303d 296k against 298k, 8 s on one
+      // thread from the same plan, mean of 4 seeds).
+      if (s == 0) {
+        ok = false;
+        ++stats_.cut_short;
+        break;
+      }
       // No better path within the bound: the agent may keep its old one if the
       // paths replanned so far left it free (often they do), and the rest of
       // the neighbourhood can still gain.
@@ -214,6 +236,12 @@ bool Refiner::step() {
     }
     res_.add(a, fresh[s]);
     new_cost += path_cost(a, fresh[s]);
+    if (old_cost - new_cost - lb_rest < 0) {
+      // Even at their lower bounds the rest could not make up for it.
+      ok = false;
+      ++stats_.cut_short;
+      break;
+    }
   }
   ++stats_.rounds;
   stats_.timed_out += timed_out;
@@ -242,6 +270,7 @@ bool Refiner::step() {
   methods_.reward(method, reward);
   sizes_.reward(size_class, reward);
   caps_.reward(cap_class, reward);
+  orders_.reward(order, reward);
   stats_.improved += gain > 0;
   return total_ < start_total;
 }

@@ -158,7 +158,8 @@ Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const Agent
     }
     const int latest_arrival = last == kNever ? kNever : last + 1;
     for (const CellId* u = adj_.begin(n.v); u != adj_.end(n.v); ++u) {
-      if (dist.get(agent, *u) == kUnreachable) continue;
+      const int h = dist.get(agent, *u);
+      if (h == kUnreachable) continue;
       const int first_j = intervals_of(*u, res);
       const auto end_j = intervals_.begin() + first_j + count_[*u];
       // Skip the intervals over before we could get there (busy cells have many).
@@ -173,7 +174,6 @@ Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const Agent
         // Vertex conflicts are excluded by the interval; swap conflicts depend on the time.
         while (arrival <= arrival_limit && !res.move_allowed(arrival - 1, n.v, *u)) ++arrival;
         if (arrival > arrival_limit || arrival >= intervals_[j].best) continue;
-        const int h = dist.get(agent, *u);
         const int f = std::max(arrival + h, earliest);
         if (f > max_arrival) continue;
         intervals_[j].best = arrival;
