@@ -17,9 +17,9 @@ struct CommandResult {
   std::string err;  // stderr when captured apart, else empty
 };
 
-// Runs `shell_command` through /bin/sh; stdout and stderr together in `out`.
-inline CommandResult run_shell(const std::string& shell_command) {
-  FILE* p = popen((shell_command + " 2>&1").c_str(), "r");
+// Runs `shell_command` through /bin/sh as given; its stdout in `out`.
+inline CommandResult stdout_of(const std::string& shell_command) {
+  FILE* p = popen(shell_command.c_str(), "r");
   if (p == nullptr) return {-1, "popen failed: " + shell_command, {}};
   std::string out;
   char buf[4096];
@@ -27,20 +27,18 @@ inline CommandResult run_shell(const std::string& shell_command) {
   return {exit_code_of(pclose(p)), out, {}};
 }
 
+// Runs `shell_command` through /bin/sh; stdout and stderr together in `out`.
+inline CommandResult run_shell(const std::string& shell_command) { return stdout_of(shell_command + " 2>&1"); }
+
 inline CommandResult run_mapfw(const std::string& args) { return run_shell(mapfw_binary() + " " + args); }
 
 // Runs `mapfw args` with stdout in `out` and stderr in `err` (tests that parse stdout).
 inline CommandResult run_mapfw_split(const std::string& args) {
   const auto err_file = std::filesystem::temp_directory_path() / ("mapfw-cli-" + std::to_string(getpid()) + ".err");
-  FILE* p = popen((mapfw_binary() + " " + args + " 2>" + err_file.string()).c_str(), "r");
-  if (p == nullptr) return {-1, {}, "popen failed: mapfw " + args};
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  std::string err = read_file_bytes(err_file);
+  CommandResult r = stdout_of(mapfw_binary() + " " + args + " 2>" + err_file.string());
+  r.err = read_file_bytes(err_file);
   std::filesystem::remove(err_file);
-  return {exit_code_of(status), out, err};
+  return r;
 }
 
 }  // namespace mapfw::test

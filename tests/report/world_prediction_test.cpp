@@ -38,6 +38,17 @@ std::vector<float> own_action_logits(Token token) {
   return logits;
 }
 
+// The committed tiny checkpoint: a real world head to read.
+eval::SolverOptions tiny_model() {
+  eval::SolverOptions o;
+  o.model_path = std::string(MAPFW_SOURCE_DIR) + "/models/tiny/model.mfw";
+  return o;
+}
+
+Grid random_32_map() {
+  return read_movingai_map(std::string(MAPFW_SHARED_DIR) + "/data/maps/movingai/random-32-32-10.map");
+}
+
 TEST(WorldPrediction, DecodesTheOwnNewestActionIntoACell) {
   // . . .
   // . @ #      the agent at (1, 1); an obstacle to its right
@@ -83,8 +94,7 @@ TEST(WorldPrediction, AnExactPredictionOfTheNextObservationGivesTheRealNextCells
 
 TEST(WorldPrediction, ProbesOnlyPoliciesWithAWorldHead) {
   EXPECT_EQ(make_world_prediction_probe(*eval::make_solver("greedy", {})), nullptr);
-  eval::SolverOptions o;
-  o.model_path = std::string(MAPFW_SOURCE_DIR) + "/models/tiny/model.mfw";
+  const eval::SolverOptions o = tiny_model();
   EXPECT_EQ(make_world_prediction_probe(*eval::make_solver("mapfw-fast", o)), nullptr);
   EXPECT_NE(make_world_prediction_probe(*eval::make_solver("mapfw-slow2", o)), nullptr);
   EXPECT_NE(make_world_prediction_probe(*eval::make_solver("mapfw-think2", o)), nullptr);
@@ -93,10 +103,9 @@ TEST(WorldPrediction, ProbesOnlyPoliciesWithAWorldHead) {
 // Slow(2) runs the world head in phases 0 and 1 of its 3-step cycle, Thinking(2)
 // in phase 0 of its 2-step cycle: a prediction for every agent exactly then.
 TEST(WorldPrediction, ProbeFramesFollowTheModesCycles) {
-  const Grid grid = read_movingai_map(std::string(MAPFW_SHARED_DIR) + "/data/maps/movingai/random-32-32-10.map");
+  const Grid grid = random_32_map();
   const Instance inst = sample_instance(grid, 12, 3);
-  eval::SolverOptions o;
-  o.model_path = std::string(MAPFW_SOURCE_DIR) + "/models/tiny/model.mfw";
+  const eval::SolverOptions o = tiny_model();
   SimConfig cfg;
   cfg.max_steps = 12;
   for (const auto& [solver, cycle, world_phases] : {std::tuple{"mapfw-slow2", 3, 2}, std::tuple{"mapfw-think2", 2, 1}}) {
@@ -151,10 +160,9 @@ class ArgmaxAndDecodedProbe final : public StepProbe {
 // Thinking acts on the observation it decoded; with +sample that is a sample, and the
 // overlay must show it, not the argmax. Without sampling both are the same.
 TEST(WorldPrediction, ThinkingShowsTheObservationItActsOnAlsoWhenSampling) {
-  const Grid grid = read_movingai_map(std::string(MAPFW_SHARED_DIR) + "/data/maps/movingai/random-32-32-10.map");
+  const Grid grid = random_32_map();
   const Instance inst = sample_instance(grid, 16, 5);
-  eval::SolverOptions o;
-  o.model_path = std::string(MAPFW_SOURCE_DIR) + "/models/tiny/model.mfw";
+  const eval::SolverOptions o = tiny_model();
   SimConfig cfg;
   cfg.max_steps = 24;
   for (const char* solver : {"mapfw-think2", "mapfw-think2+sample"}) {

@@ -21,8 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 using test::CommandResult;
-// Runs `mapfw args`, stdout and stderr captured separately.
-CommandResult mapfw_cli(const std::string& args) { return test::run_mapfw_split(args); }
+using test::run_mapfw_split;  // stdout and stderr apart: the tests parse stdout
 
 const std::string kRandomMaps = std::string(MAPFW_SHARED_DIR) + "/data/maps/random/maps.yaml";
 
@@ -34,7 +33,7 @@ TEST(TokensCli, JsonMatchesTheLibraryEncoder) {
     std::ofstream acts(dir / "actions.txt");
     acts << "1234012340123401\n4321043210432104\n0000111122223333\n";
   }
-  const CommandResult r = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --agent 3 --step 3 --actions " +
+  const CommandResult r = run_mapfw_split("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --agent 3 --step 3 --actions " +
                              (dir / "actions.txt").string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -62,24 +61,24 @@ TEST(TokensCli, JsonMatchesTheLibraryEncoder) {
   EXPECT_EQ(shown.front(), 3);
 
   // The text view and clear errors.
-  const CommandResult text = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --agent 3");
+  const CommandResult text = run_mapfw_split("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --agent 3");
   EXPECT_EQ(text.code, 0) << text.err;
   EXPECT_NE(text.out.find("cost-to-go"), std::string::npos);
   EXPECT_NE(text.out.find("A: pos (0,0)"), std::string::npos) << text.out;
-  const CommandResult bad = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --agent 40");
+  const CommandResult bad = run_mapfw_split("tokens --map " + kRandomMaps + " --agents 16 --agent 40");
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.err.find("--agent"), std::string::npos) << bad.err;
 }
 
 TEST(TokensCli, ReplaysAPlanFile) {
   const fs::path dir = test::fresh_temp_dir("mapfw-tokens-plan");
-  const CommandResult solve = mapfw_cli("solve --map " + kRandomMaps + " --agents 16 --seed 1 --first-only --out " +
+  const CommandResult solve = run_mapfw_split("solve --map " + kRandomMaps + " --agents 16 --seed 1 --first-only --out " +
                                  (dir / "plan.txt").string() + " --json");
   ASSERT_EQ(solve.code, 0) << solve.err;
   const int makespan = nlohmann::json::parse(solve.out)["makespan"];
   // At the end of the plan every agent stands on its goal: goal offset (0,0), greedy bits 0000.
   for (int agent : {0, 7, 15}) {
-    const CommandResult r = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --plan " + (dir / "plan.txt").string() +
+    const CommandResult r = run_mapfw_split("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --plan " + (dir / "plan.txt").string() +
                                " --step " + std::to_string(makespan) + " --agent " + std::to_string(agent) + " --json");
     ASSERT_EQ(r.code, 0) << r.err;
     const auto t = nlohmann::json::parse(r.out)["tokens"].get<std::vector<int>>();
@@ -87,7 +86,7 @@ TEST(TokensCli, ReplaysAPlanFile) {
     EXPECT_EQ(t[tokens::block_pos(0, tokens::kOffGoalCol)], tokens::kTokValueZero) << agent;
     EXPECT_EQ(t[tokens::block_pos(0, tokens::kOffGreedy)], tokens::kTokGreedyBase) << agent;
   }
-  const CommandResult beyond = mapfw_cli("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --plan " +
+  const CommandResult beyond = run_mapfw_split("tokens --map " + kRandomMaps + " --agents 16 --seed 1 --plan " +
                                   (dir / "plan.txt").string() + " --step " + std::to_string(makespan + 1));
   EXPECT_NE(beyond.code, 0);
   EXPECT_NE(beyond.err.find("beyond"), std::string::npos) << beyond.err;
@@ -98,7 +97,7 @@ TEST(DatasetCli, GenerateInspectExportAndResume) {
   const fs::path dir = test::fresh_temp_dir("mapfw-tokens-dataset");
   const std::string gen = "dataset gen --families random,mazes --maps 2 --seeds 1 --agents 8,16 --expert-ms 60000 "
                           "--expert-iterations 200 --instances-per-shard 3 --out ";
-  const CommandResult a = mapfw_cli(gen + (dir / "a").string() + " --threads 2");
+  const CommandResult a = run_mapfw_split(gen + (dir / "a").string() + " --threads 2");
   ASSERT_EQ(a.code, 0) << a.err;
   const auto ja = nlohmann::json::parse(a.out);
   EXPECT_EQ(ja["instances"], 8);
@@ -107,13 +106,13 @@ TEST(DatasetCli, GenerateInspectExportAndResume) {
   EXPECT_NE(a.err.find("rows/s"), std::string::npos) << a.err;  // progress with a rate
 
   // Same inputs, other thread count: identical shard bytes.
-  const CommandResult b = mapfw_cli(gen + (dir / "b").string() + " --threads 1");
+  const CommandResult b = run_mapfw_split(gen + (dir / "b").string() + " --threads 1");
   ASSERT_EQ(b.code, 0) << b.err;
   for (const char* f : {"shard-00000.mapfw", "shard-00001.mapfw", "shard-00002.mapfw"})
     EXPECT_EQ(test::read_file_bytes(dir / "a" / f), test::read_file_bytes(dir / "b" / f)) << f;
 
   // Resume: nothing left to do.
-  const CommandResult again = mapfw_cli(gen + (dir / "a").string() + " --threads 2");
+  const CommandResult again = run_mapfw_split(gen + (dir / "a").string() + " --threads 2");
   ASSERT_EQ(again.code, 0) << again.err;
   const auto jr = nlohmann::json::parse(again.out);
   EXPECT_EQ(jr["shards_skipped"], 3);
@@ -123,7 +122,7 @@ TEST(DatasetCli, GenerateInspectExportAndResume) {
   // Inspect: counts add up.
   long rows = 0;
   for (const char* f : {"shard-00000.mapfw", "shard-00001.mapfw", "shard-00002.mapfw"}) {
-    const CommandResult ins = mapfw_cli("dataset inspect --json " + (dir / "a" / f).string());
+    const CommandResult ins = run_mapfw_split("dataset inspect --json " + (dir / "a" / f).string());
     ASSERT_EQ(ins.code, 0) << ins.err;
     const auto ji = nlohmann::json::parse(ins.out);
     long hist = 0;
@@ -132,13 +131,13 @@ TEST(DatasetCli, GenerateInspectExportAndResume) {
     rows += ji["rows"].get<long>();
   }
   EXPECT_EQ(rows, ja["rows"].get<long>());
-  const CommandResult text = mapfw_cli("dataset inspect --rows 1 " + (dir / "a" / "shard-00000.mapfw").string());
+  const CommandResult text = run_mapfw_split("dataset inspect --rows 1 " + (dir / "a" / "shard-00000.mapfw").string());
   EXPECT_EQ(text.code, 0);
   EXPECT_NE(text.out.find("CRC verified"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("row 0: episode 0"), std::string::npos) << text.out;
 
   // Export, then NumPy reads it back (python3-numpy is in scripts/setup.sh).
-  const CommandResult ex = mapfw_cli("dataset export --format npy --out " + (dir / "npy").string() + " " + (dir / "a").string());
+  const CommandResult ex = run_mapfw_split("dataset export --format npy --out " + (dir / "npy").string() + " " + (dir / "a").string());
   ASSERT_EQ(ex.code, 0) << ex.err;
   const std::string check =
       "/usr/bin/python3 -c \"import numpy as np; d='" + (dir / "npy").string() +
@@ -154,7 +153,7 @@ TEST(DatasetCli, GenerateInspectExportAndResume) {
   std::string bytes = test::read_file_bytes(victim);
   bytes[bytes.size() / 2] ^= 0x21;
   std::ofstream(victim, std::ios::binary | std::ios::trunc) << bytes;
-  const CommandResult corrupt = mapfw_cli("dataset inspect " + victim.string());
+  const CommandResult corrupt = run_mapfw_split("dataset inspect " + victim.string());
   EXPECT_NE(corrupt.code, 0);
   EXPECT_NE(corrupt.err.find("shard-00001.mapfw"), std::string::npos) << corrupt.err;
   fs::remove_all(dir);

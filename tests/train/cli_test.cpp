@@ -21,9 +21,8 @@ void write_shard(const fs::path& path, size_t rows, uint64_t seed) {
   testing::write_shard(path.string(), testing::random_rows(rows, seed), 32);
 }
 
-std::string read_text(const fs::path& path) { return mapfw::test::read_file_bytes(path); }
-
 using mapfw::test::CommandResult;
+using mapfw::test::read_file_bytes;
 using mapfw::test::run_shell;
 
 const std::string kTrainer = std::string(MAPFW_BINARY_DIR) + "/train/mapfw-train";
@@ -42,7 +41,7 @@ TEST(TrainCli, TrainsResumesAndExports) {
   for (const char* file : {"train.log", "metrics.csv", "last.ckpt", "best.ckpt", "best.mfw", "model.mfw"}) {
     EXPECT_TRUE(fs::exists(out / file)) << file;
   }
-  const auto log = read_text(out / "train.log");
+  const auto log = read_file_bytes(out / "train.log");
   EXPECT_NE(log.find("samples/s"), std::string::npos) << log;
   EXPECT_NE(log.find("eval step 2"), std::string::npos) << log;
   EXPECT_NE(log.find("action acc"), std::string::npos) << log;
@@ -50,7 +49,7 @@ TEST(TrainCli, TrainsResumesAndExports) {
 
   const CommandResult second = run_shell(kTrainer + common + " --steps 5 --resume");
   ASSERT_EQ(second.code, 0) << second.out;
-  const auto resumed = read_text(out / "train.log");
+  const auto resumed = read_file_bytes(out / "train.log");
   EXPECT_NE(resumed.find("resumed"), std::string::npos);
   EXPECT_NE(resumed.find("step 5/5"), std::string::npos) << resumed;
   EXPECT_NE(model::read_weights((out / "model.mfw").string()).metadata.find("\"steps\":5"), std::string::npos);
