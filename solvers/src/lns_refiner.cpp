@@ -215,10 +215,10 @@ bool Refiner::step() {
     if (fresh[s].empty()) {
       ++stats_.failed_plans;
       stats_.failed_expansions += planner_.last_expansions();
-      // The first (most delayed) agent had the whole neighbourhood out of its
-      // way: if even it finds nothing within the cap, the round is given up
-      // before the others' calls (on lak303d 296k against 298k, 8 s on one
-      // thread from the same plan, mean of 4 seeds).
+      // The first agent (the most delayed one in delay order) had the whole
+      // neighbourhood out of its way: if even it finds nothing within the cap,
+      // the round is given up before the others' calls (on lak303d 296k
+      // against 298k, 8 s on one thread from the same plan, mean of 4 seeds).
       if (s == 0) {
         ok = false;
         ++stats_.cut_short;
