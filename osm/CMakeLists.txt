@@ -1,6 +1,7 @@
 # mapfw_osm: the real-world map generator (SPEC §9). libosmium is header-only;
 # it needs zlib, bzip2 and expat for reading .osm/.osm.bz2/.osm.pbf, and threads
-# for its pbf decoder. libpng writes previews, OpenSSL hashes the input file.
+# for its pbf decoder. libpng writes previews; OpenSSL is the SHA-256 (sha256.hpp) that names the
+# input file here and, reused by the layers above, model files and shard files.
 find_package(ZLIB REQUIRED)
 find_package(BZip2 REQUIRED)
 find_package(EXPAT REQUIRED)

@@ -1,9 +1,8 @@
 # proto: the service protocol (mapfw/v1/service.proto). All generated code lives in
 # this one library so protoc output is compiled once; it also holds the protocol's
-# plain helpers (job spec validation and episode enumeration, tokens, hashes, channels).
+# plain helpers (job spec validation and episode enumeration, tokens, channels).
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
-find_package(OpenSSL REQUIRED)
 find_program(MAPFW_GRPC_CPP_PLUGIN grpc_cpp_plugin REQUIRED)
 
 set(proto_src ${CMAKE_CURRENT_SOURCE_DIR}/mapfw/v1/service.proto)
@@ -28,5 +27,4 @@ add_library(mapfw_proto STATIC ${gen_files} ${MAPFW_PROTO_SOURCES})
 target_include_directories(mapfw_proto PUBLIC ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Generated code is not ours to warn about.
 set_source_files_properties(${gen_files} PROPERTIES COMPILE_OPTIONS "-w")
-target_link_libraries(mapfw_proto PUBLIC gRPC::grpc++ protobuf::libprotobuf mapfw_core
-                                  PRIVATE OpenSSL::Crypto)
+target_link_libraries(mapfw_proto PUBLIC gRPC::grpc++ protobuf::libprotobuf mapfw_core)

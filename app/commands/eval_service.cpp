@@ -132,8 +132,6 @@ EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vec
   });
   progress.finish();
 
-  eval::SolverOptions model_options;
-  model_options.model_path = o.model;
   for (size_t f = 0; f < jobs.size(); ++f) {
     const auto& job = jobs[f];
     if (job.status.state() != v1::DONE) {
@@ -145,11 +143,9 @@ EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vec
     const int horizon = suite.families[f].sim.max_steps;
     auto& records = run.families.emplace_back();
     for (const auto& row : client::in_eval_order(service::with_defaults(job.spec), job.rows)) {
-      auto record = client::to_episode_record(row, horizon);
-      // Service rows name a model by the SHA-256 that distributed it; the
-      // in-process eval names it by the weight file's own content hash.
-      if (!record.model_hash.empty()) record.model_hash = eval::solver_model_hash(record.solver, model_options);
-      records.push_back({suite.name, suite.families[f].name, std::move(record)});
+      // The row's model_hash is the SHA-256 the model was uploaded by, the same
+      // name the in-process run records (eval::model_identity): kept as it is.
+      records.push_back({suite.name, suite.families[f].name, client::to_episode_record(row, horizon)});
     }
   }
   return run;

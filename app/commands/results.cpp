@@ -34,7 +34,7 @@ void run(const Options& o) {
     out << text;
     if (!out) throw mapfw::app::CommandFailed(o.output + ": cannot write", 1);
   }
-  std::cerr << "job " << id << ": " << rows.size() << " episode row(s)\n";
+  std::cerr << "job " << id << ": " << rows.size() << " episode row(s)\n" << mc::model_name_warning(rows);
 }
 
 const bool registered = mapfw::app::register_command({"results", [](CLI::App& root) {

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "mapfw/client/episode_rows.hpp"
 #include "mapfw/eval/text_table.hpp"
+#include "mapfw/osm/sha256.hpp"
 
 namespace mapfw::client {
 namespace {
@@ -81,6 +83,23 @@ std::string rows_json(const std::vector<v1::EpisodeRow>& rows) {
                    {"isr", r.isr()}, {"soc", r.soc()}, {"makespan", r.makespan()}, {"steps", r.steps()},
                    {"wall_ms", r.wall_ms()}});
   return out.dump(1) + "\n";
+}
+
+std::string model_name_warning(const std::vector<v1::EpisodeRow>& rows) {
+  std::map<std::string, int> others;  // model_hash -> rows
+  for (const auto& r : rows)
+    if (!r.model_hash().empty() && !osm::is_sha256_hex(r.model_hash())) ++others[r.model_hash()];
+  if (others.empty()) return "";
+  int count = 0;
+  std::string names;
+  for (const auto& [name, n] : others) {
+    count += n;
+    names += (names.empty() ? "" : ", ") + name + " (" + std::to_string(n) + ")";
+  }
+  return "warning: " + std::to_string(count) + " row(s) name their model by something other than a SHA-256: " + names +
+         ". A model's name is the SHA-256 of its weight file; a 16-hex-digit value is the FNV-1a checksum older "
+         "in-process evaluations recorded (`mapfw model info FILE` prints both), so a query by SHA-256 misses these "
+         "rows. They are left as they are.\n";
 }
 
 }  // namespace mapfw::client

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -38,10 +40,13 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
     threads = 1;
     batch = std::max<size_t>(batch, 64);
   }
+  // The solvers are built first, so the model hash is read while they hold their
+  // engine: the name recorded is that of the bytes they run on.
+  std::vector<std::unique_ptr<BatchPolicy>> solvers;
+  for (int t = 0; t < threads; ++t) solvers.push_back(make_solver(config.solver, options));
   const std::string model_hash = solver_model_hash(config.solver, options);
-  auto worker = [&] {
+  auto worker = [&](BatchPolicy& solver) {
     try {
-      auto solver = make_solver(config.solver, options);
       std::vector<Simulator> sims;
       std::vector<uint64_t> seeds;
       std::vector<size_t> index;
@@ -72,7 +77,7 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
           }
         }
         if (!sims.empty()) {
-          const auto metrics = run_episodes(sims, *solver, seeds);
+          const auto metrics = run_episodes(sims, solver, seeds);
           for (size_t j = 0; j < index.size(); ++j) records[index[j]].metrics = metrics[j];
         }
         const size_t finished = done.fetch_add(end - begin) + (end - begin);
@@ -88,8 +93,8 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, std::ref(*solvers[t]));
+  worker(*solvers[0]);
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
   return records;

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "mapfw/eval/greedy_policy.hpp"
+#include "mapfw/osm/sha256.hpp"
 #if MAPFW_SOLVERS_AVAILABLE
 #include "mapfw/solvers/pibt_policy.hpp"
 #endif
@@ -28,20 +29,34 @@ struct Entry {
 std::unique_ptr<BatchPolicy> per_episode(PolicyFactory f) { return std::make_unique<PerEpisodeBatch>(std::move(f)); }
 
 #if MAPFW_MODEL_AVAILABLE
+// A loaded weight file and its identity, hashed over the very bytes the engine
+// was built from (read_weights keeps the file), so a file replaced while an
+// evaluation runs cannot give its rows another model's name.
+struct LoadedModel {
+  std::shared_ptr<model::Engine> engine;
+  std::string identity;
+};
+
 // One engine per (weight file, threads) in the process: every batch of an
-// evaluation shares the loaded weights.
-std::shared_ptr<model::Engine> engine_for(const SolverOptions& o) {
+// evaluation shares the loaded weights, and the hash is computed once per load.
+LoadedModel model_for(const SolverOptions& o) {
   static std::mutex mutex;
-  static std::map<std::pair<std::string, int>, std::weak_ptr<model::Engine>> cache;
+  struct Slot {
+    std::weak_ptr<model::Engine> engine;
+    std::string identity;
+  };
+  static std::map<std::pair<std::string, int>, Slot> cache;
   std::lock_guard lock(mutex);
-  auto& slot = cache[{o.model_path, o.threads}];
-  if (auto e = slot.lock()) return e;
+  Slot& slot = cache[{o.model_path, o.threads}];
+  if (auto e = slot.engine.lock()) return {e, slot.identity};
   model::EngineOptions eo;
   eo.threads = o.threads;
   auto e = model::load_engine(o.model_path, eo);
-  slot = e;
-  return e;
+  slot = {e, model_identity(e->weights().file_bytes())};
+  return {e, slot.identity};
 }
+
+std::shared_ptr<model::Engine> engine_for(const SolverOptions& o) { return model_for(o).engine; }
 #endif
 
 const std::vector<Entry>& entries() {
@@ -102,9 +117,11 @@ std::string canonical_solver_name(const std::string& name) {
   return name;
 }
 
+std::string model_identity(std::string_view weight_file_bytes) { return osm::sha256_hex(weight_file_bytes); }
+
 std::string solver_model_hash(const std::string& name, const SolverOptions& options) {
 #if MAPFW_MODEL_AVAILABLE
-  if (model::is_model_solver(name) && !options.model_path.empty()) return engine_for(options)->model_hash();
+  if (model::is_model_solver(name) && !options.model_path.empty()) return model_for(options).identity;
 #endif
   return "";
 }

@@ -176,6 +176,8 @@ std::span<const float> Weights::tensor(std::string_view name) const {
 
 const TensorSpec& Weights::spec(std::string_view name) const { return specs_[index_of(name)]; }
 
+std::string_view Weights::file_bytes() const { return {reinterpret_cast<const char*>(storage_.data()), file_size_}; }
+
 int64_t Weights::parameter_count() const {
   int64_t n = 0;
   for (const TensorSpec& t : specs_) n += t.numel();
@@ -239,8 +241,9 @@ std::string write_weights(const std::string& path, Weights& weights) {
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) throw InputError(path, 0, "cannot rename " + tmp + ": " + ec.message());
-  weights.content_hash_ = hex64(hash);
-  return weights.content_hash_;
+  weights.checksum_ = hex64(hash);
+  weights.file_size_ = 0;  // storage_ no longer mirrors a file (it may never have)
+  return weights.checksum_;
 }
 
 Weights read_weights(const std::string& path) {
@@ -273,12 +276,12 @@ Weights read_weights(const std::string& path) {
                                   " data + 8 hash bytes (truncated or corrupt)");
   r.size = header_bytes;
 
-  // The content hash first: a flipped byte anywhere is reported as corruption.
+  // The checksum first: a flipped byte anywhere is reported as corruption.
   uint64_t stored_hash;
   std::memcpy(&stored_hash, bytes + header_bytes + data_bytes, sizeof stored_hash);
   const uint64_t hash = fnv1a64(bytes, header_bytes + data_bytes);
   if (hash != stored_hash)
-    throw InputError(path, 0, "content hash mismatch (stored " + hex64(stored_hash) + ", computed " + hex64(hash) +
+    throw InputError(path, 0, "checksum mismatch (stored " + hex64(stored_hash) + ", computed " + hex64(hash) +
                                   "): the file is corrupt");
 
   wts.config_ = get_config(r);
@@ -310,7 +313,8 @@ Weights read_weights(const std::string& path) {
       throw InputError(path, 0, "tensor " + name + ": offset " + std::to_string(offset) + " outside the data region");
     wts.offsets_.push_back(data_begin + offset / sizeof(float));
   }
-  wts.content_hash_ = hex64(hash);
+  wts.file_size_ = file_bytes;
+  wts.checksum_ = hex64(hash);
   return wts;
 }
 

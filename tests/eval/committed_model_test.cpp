@@ -41,7 +41,9 @@ TEST(CommittedModel, TinyCheckpointBeatsAnUntrainedNetwork) {
   std::ifstream first((dir / "trained.jsonl").string());
   std::string line;
   ASSERT_TRUE(std::getline(first, line));
-  EXPECT_EQ(nlohmann::json::parse(line).at("model_hash"), "63935599b7a5ec02") << "models/tiny/README.md names this hash";
+  EXPECT_EQ(nlohmann::json::parse(line).at("model_hash"),
+            "a3c3977c02fe35913c3f9598ffe0ad8b8568c3db4b75e005d6a41555689bd533")
+      << "models/tiny/README.md names the model by this SHA-256";
 
   const double trained_isr = mean_isr((dir / "trained.jsonl").string());
   const double untrained_isr = mean_isr((dir / "untrained.jsonl").string());

@@ -27,19 +27,28 @@ TEST(ModelCli, InitInfoAndEvalWithEveryMode) {
   const std::string file = (d / "tiny.mapfw").string();
   CommandResult r = run("model init --config tiny --seed 3 -o " + file);
   ASSERT_EQ(r.code, 0) << r.out;
-  const std::string hash = mapfw::model::read_weights(file).content_hash();
-  EXPECT_NE(r.out.find(hash), std::string::npos) << r.out;
+  // The model's name is the SHA-256 of the file (as sha256sum prints it); the
+  // FNV-1a checksum inside the file is shown by `info` only, as a checksum.
+  const CommandResult sum = test::run_shell("sha256sum " + file);
+  ASSERT_EQ(sum.code, 0) << sum.out;
+  const std::string hash = sum.out.substr(0, 64);
+  const std::string checksum = mapfw::model::read_weights(file).checksum();
+  EXPECT_NE(r.out.find("sha256 " + hash), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find(checksum), std::string::npos) << r.out;
   r = run("model info " + file);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("178115"), std::string::npos) << r.out;  // tiny's parameter count
-  EXPECT_NE(r.out.find(hash), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("sha256      " + hash), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("checksum    " + checksum), std::string::npos) << r.out;
 
   r = run("eval --family random --count 2 --seed 0 --agents 4 --max-steps 12 --threads 1 --model " + file +
           " --solver mapfw-fast,slow:2,thinking:2+sample --json");
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* name : {"mapfw-fast", "mapfw-slow2", "mapfw-think2+sample"})
     EXPECT_NE(r.out.find(name), std::string::npos) << name << "\n" << r.out;
-  EXPECT_NE(r.out.find(hash), std::string::npos) << "the model hash is recorded with the episodes\n" << r.out;
+  EXPECT_NE(r.out.find("\"model_hash\":\"" + hash + "\""), std::string::npos)
+      << "the model's SHA-256 is recorded with the episodes\n" << r.out;
+  EXPECT_EQ(r.out.find(checksum), std::string::npos) << "the checksum names no episode\n" << r.out;
 }
 
 TEST(ModelCli, ShieldedSolverIsRegisteredUnderItsOwnName) {
@@ -64,7 +73,7 @@ TEST(ModelCli, BadWeightFilesAndMissingModelFailClearly) {
   CommandResult r = run("eval --family random --count 1 --agents 2 --max-steps 4 --solver mapfw-fast");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.out.find("--model"), std::string::npos) << r.out;
-  // Flip one byte in the middle of the data: the content hash catches it.
+  // Flip one byte in the middle of the data: the checksum catches it.
   {
     std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
     f.seekp(static_cast<std::streamoff>(fs::file_size(file) / 2));
@@ -72,7 +81,7 @@ TEST(ModelCli, BadWeightFilesAndMissingModelFailClearly) {
   }
   r = run("eval --family random --count 1 --agents 2 --max-steps 4 --solver mapfw-fast --model " + file);
   EXPECT_NE(r.code, 0);
-  EXPECT_NE(r.out.find("content hash mismatch"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("checksum mismatch"), std::string::npos) << r.out;
   r = run("model info " + file);
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.out.find(file), std::string::npos) << r.out;

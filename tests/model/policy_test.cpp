@@ -59,7 +59,6 @@ class ScriptedNetwork final : public Network {
         }
       }
   }
-  std::string model_hash() const override { return "scripted"; }
 
  private:
   void fill_actions(std::span<float> logits) {

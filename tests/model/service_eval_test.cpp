@@ -20,7 +20,7 @@
 #include "mapfw/core/generators.hpp"
 #include "mapfw/eval/runner.hpp"
 #include "mapfw/model/weights.hpp"
-#include "mapfw/proto/security.hpp"
+#include "mapfw/osm/sha256.hpp"
 #include "process.hpp"
 #include "test_files.hpp"
 
@@ -43,7 +43,7 @@ ModelFile write_random_model(const fs::path& dir, uint64_t seed) {
   const std::string path = (dir / "tiny.mapfw").string();
   mapfw::model::Weights weights = mapfw::model::random_weights(mapfw::model::ModelConfig::preset("tiny"), seed);
   mapfw::model::write_weights(path, weights);
-  return {path, mapfw::service::sha256_file(path)};
+  return {path, mapfw::osm::sha256_file(path).sha256_hex};
 }
 
 std::unique_ptr<mapfw::test::Process> start_coordinator(const fs::path& dir, const std::string& token_file) {
@@ -95,8 +95,9 @@ std::map<Key, std::string> rows_by_episode(const std::vector<mapfw::v1::EpisodeR
   return got;
 }
 
-// The same episodes run by eval::run_eval in this process with the model file.
-std::map<Key, std::string> in_process_by_episode(const mapfw::client::EvalJob& job, const std::string& model) {
+// The same episodes run by eval::run_eval in this process with the model file;
+// every record must name the model as the service does, by the file's SHA-256.
+std::map<Key, std::string> in_process_by_episode(const mapfw::client::EvalJob& job, const ModelFile& model) {
   std::map<Key, std::string> expected;
   for (const std::string& solver : job.solvers) {
     mapfw::eval::EvalConfig config;
@@ -105,9 +106,10 @@ std::map<Key, std::string> in_process_by_episode(const mapfw::client::EvalJob& j
     config.seeds = job.seeds;
     config.sim.max_steps = job.horizon;
     config.solver = solver;
-    config.options.model_path = model;
+    config.options.model_path = model.path;
     for (const auto& r : mapfw::eval::run_eval(config)) {
       EXPECT_EQ(r.error, "");
+      EXPECT_EQ(r.model_hash, model.sha) << r.solver;
       expected[{r.solver, r.map_name, r.agents, r.seed}] =
           metrics_text(r.metrics.csr, r.metrics.isr, r.metrics.soc, r.metrics.makespan, r.metrics.steps);
     }
@@ -151,7 +153,7 @@ TEST(ModelServiceEval, WorkersFetchTheModelByHashAndMatchTheInProcessEval) {
   }
   EXPECT_GE(fetched, 1);
 
-  EXPECT_EQ(got, in_process_by_episode(job, model.path));
+  EXPECT_EQ(got, in_process_by_episode(job, model));
 }
 
 // A damaged file in the worker's model cache, under the right hash's name (a
@@ -165,7 +167,7 @@ TEST(ModelServiceEval, AWorkerRefetchesACachedModelThatDoesNotMatchItsHash) {
   fs::create_directories(cached.parent_path());
   const std::string bytes = mapfw::test::read_file_bytes(model.path);
   mapfw::test::write_file_bytes(cached, bytes.substr(0, bytes.size() / 2));  // truncated
-  ASSERT_NE(mapfw::service::sha256_file(cached.string()), model.sha);
+  ASSERT_NE(mapfw::osm::sha256_file(cached.string()).sha256_hex, model.sha);
 
   const auto serve = start_coordinator(dir, token_file);
   const std::string address = coordinator_address(*serve);
@@ -185,7 +187,7 @@ TEST(ModelServiceEval, AWorkerRefetchesACachedModelThatDoesNotMatchItsHash) {
   const auto rows = client.results(id);
   ASSERT_EQ(rows.size(), 1u);
   // The row must come from the real weights, not the damaged file.
-  EXPECT_EQ(rows_by_episode(rows, model.sha), in_process_by_episode(job, model.path));
+  EXPECT_EQ(rows_by_episode(rows, model.sha), in_process_by_episode(job, model));
   EXPECT_EQ(mapfw::test::read_file_bytes(cached), bytes) << "the damaged cache file was not replaced";
   EXPECT_NE(worker->output().find("fetching it again"), std::string::npos) << worker->output();
 }

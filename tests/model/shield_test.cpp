@@ -31,7 +31,6 @@ class PresetNetwork final : public Network {
     fill(logits);
     std::fill(world.begin(), world.end(), 0.0f);
   }
-  std::string model_hash() const override { return "preset"; }
 
  private:
   void fill(std::span<float> logits) {

@@ -91,11 +91,11 @@ TEST(WeightFile, RoundTripKeepsEveryValueAndTheHash) {
   const std::string path = temp_path("roundtrip.mapfw");
   const std::string hash = write_weights(path, w);
   EXPECT_EQ(hash.size(), 16u);
-  EXPECT_EQ(w.content_hash(), hash);
+  EXPECT_EQ(w.checksum(), hash);
   const Weights r = read_weights(path);
   EXPECT_EQ(r.config(), w.config());
   EXPECT_EQ(r.metadata, w.metadata);
-  EXPECT_EQ(r.content_hash(), hash);
+  EXPECT_EQ(r.checksum(), hash);
   for (const TensorSpec& t : w.specs()) {
     const std::span<const float> a = w.tensor(t.name), b = r.tensor(t.name);
     ASSERT_EQ(a.size(), b.size());
@@ -103,6 +103,20 @@ TEST(WeightFile, RoundTripKeepsEveryValueAndTheHash) {
   }
   // The data region is 64-byte aligned in the file.
   EXPECT_EQ(reinterpret_cast<uintptr_t>(r.tensor("fast.pos_emb").data()) % 16, 0u);
+}
+
+// What the model's name (the SHA-256, computed in eval) is hashed over: every
+// byte of the file as read; nothing for weights that were only written.
+TEST(WeightFile, FileBytesAreTheFileAsRead) {
+  Weights w = random_weights(ModelConfig::tiny(), 8);
+  const std::string path = temp_path("file-bytes.mapfw");
+  write_weights(path, w);
+  EXPECT_TRUE(w.file_bytes().empty());
+  std::ifstream in(path, std::ios::binary);
+  const std::string on_disk((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const Weights r = read_weights(path);
+  EXPECT_EQ(r.file_bytes().size(), on_disk.size());
+  EXPECT_TRUE(r.file_bytes() == on_disk);
 }
 
 TEST(WeightFile, RandomInitIsDeterministicBySeed) {
@@ -127,7 +141,7 @@ TEST(WeightFile, FlippedByteIsReportedAsCorruption) {
   bytes[bytes.size() / 2] ^= 0x10;
   dump(path, bytes);
   const std::string err = error_of(path);
-  EXPECT_NE(err.find("content hash mismatch"), std::string::npos) << err;
+  EXPECT_NE(err.find("checksum mismatch"), std::string::npos) << err;
   EXPECT_NE(err.find(path), std::string::npos) << err;
 }
 

@@ -15,6 +15,8 @@
 #include <sstream>
 #include <thread>
 
+#include "cli_runner.hpp"
+#include "mapfw/storage/sqlite.hpp"
 #include "process.hpp"
 #include "service_test_util.hpp"
 
@@ -182,24 +184,41 @@ TEST_F(EvalThroughService, CoordinatorModeEqualsTheInProcessRun) {
 }
 
 // A MAPF-World solver: the weight file is uploaded once, fetched by the worker
-// by its SHA-256, and the rows name the model as the in-process run does.
+// by its SHA-256, and every row names the model by that one identity: the
+// in-process JSON lines, the service's JSON lines and the rows of its results
+// database all carry the SHA-256 of the file's bytes, as `sha256sum` computes it.
 TEST_F(EvalThroughService, ModelSolverThroughWorkersEqualsTheInProcessRun) {
   const std::string model = (dir_ / "tiny.mfw").string();
   auto [rc0, out0] = mapfw({"model", "init", "--config", "tiny", "--seed", "3", "-o", model}, "model.log");
   ASSERT_EQ(rc0, 0) << out0;
+  const auto sum = mapfw::test::run_shell("sha256sum " + model);  // independent of our code
+  ASSERT_EQ(sum.code, 0) << sum.out;
+  const std::string sha256 = sum.out.substr(0, sum.out.find(' '));
+  ASSERT_EQ(sha256.size(), 64u) << sum.out;
+  EXPECT_NE(out0.find(sha256), std::string::npos) << "model init names the file by its SHA-256\n" << out0;
+
   const std::vector<std::string> job = {"eval", "--family", "random", "--count", "2", "--agents", "4", "--seeds", "0-1",
                                         "--max-steps", "12", "--solver", "mapfw-fast,slow:2", "--model", model};
+  const auto db = dir_ / "served.sqlite";
   auto local_args = job, served_args = job;
   local_args.insert(local_args.end(), {"--out", (dir_ / "local.jsonl").string()});
-  served_args.insert(served_args.end(), {"--workers", "1", "--out", (dir_ / "served.jsonl").string()});
+  served_args.insert(served_args.end(), {"--workers", "1", "--db", db.string(), "--out", (dir_ / "served.jsonl").string()});
   auto [rc1, out1] = mapfw(local_args, "local.log");
   ASSERT_EQ(rc1, 0) << out1;
   auto [rc2, out2] = mapfw(served_args, "served.log");
   ASSERT_EQ(rc2, 0) << out2;
   const auto expected = episodes_without_wall(dir_ / "local.jsonl");
   ASSERT_EQ(expected.size(), 8u);  // slow:2, the short spelling, needs the model too
-  EXPECT_FALSE(expected[0]["model_hash"].get<std::string>().empty());
+  for (const auto& row : expected) EXPECT_EQ(row["model_hash"], sha256) << row.dump();
   EXPECT_EQ(episodes_without_wall(dir_ / "served.jsonl"), expected);
+
+  // The results database as the coordinator wrote it (what `mapfw results` and SQL read).
+  mapfw::storage::Database sql(db.string());
+  auto st = sql.prepare("SELECT model_hash, COUNT(*) FROM episodes GROUP BY model_hash");
+  ASSERT_TRUE(st.step());
+  EXPECT_EQ(st.text(0), sha256);
+  EXPECT_EQ(st.int64(1), 8);
+  EXPECT_FALSE(st.step()) << "one model, one name";
 }
 
 // Pids of the `mapfw work` processes an embedded `mapfw eval` (pid `parent`)

@@ -38,6 +38,23 @@ TEST(ResultsTable, GroupsByFamilySolverAndAgents) {
   EXPECT_NE(table.find("0.500 ± "), std::string::npos);
 }
 
+// Rows named by the old FNV-1a checksum are reported (a query by SHA-256 would
+// miss them), rows named by a SHA-256 and rows without a model are not.
+TEST(ResultsTable, WarnsAboutRowsNotNamedBySha256) {
+  auto rows = sample_rows();
+  const std::string sha256(64, 'a');
+  rows[0].set_model_hash(sha256);
+  EXPECT_EQ(mapfw::client::model_name_warning(rows), "");
+  rows[1].set_model_hash("63935599b7a5ec02");
+  rows[2].set_model_hash("63935599b7a5ec02");
+  rows[3].set_model_hash(std::string(64, 'A'));  // not what sha256sum prints
+  const std::string warning = mapfw::client::model_name_warning(rows);
+  EXPECT_NE(warning.find("3 row(s)"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("63935599b7a5ec02 (2)"), std::string::npos) << warning;
+  EXPECT_NE(warning.find(std::string(64, 'A') + " (1)"), std::string::npos) << warning;
+  EXPECT_EQ(warning.find(sha256), std::string::npos) << warning;
+}
+
 TEST(ResultsTable, CsvAndJsonCarryEveryRow) {
   const auto rows = sample_rows();
   const std::string csv = mapfw::client::rows_csv(rows);

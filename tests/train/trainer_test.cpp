@@ -120,7 +120,7 @@ TEST(Trainer, ExportThenEngineLoadRoundTrip) {
   const std::string hash = trainer.export_weights(path);
 
   auto weights = std::make_shared<const model::Weights>(model::read_weights(path));
-  EXPECT_EQ(weights->content_hash(), hash);
+  EXPECT_EQ(weights->checksum(), hash);
   EXPECT_EQ(weights->config(), model::ModelConfig::tiny());
   EXPECT_NE(weights->metadata.find("\"steps\":2"), std::string::npos) << weights->metadata;
 

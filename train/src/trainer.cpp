@@ -523,7 +523,7 @@ TrainSummary Trainer::run() {
   }
   save_checkpoint(last.string());
   summary.weights_path = (out / "model.mfw").string();
-  const std::string hash = export_weights(summary.weights_path);
+  export_weights(summary.weights_path);
   summary.steps = m.step;
   summary.samples = m.samples;
   summary.last_loss = stats.loss;
@@ -536,7 +536,8 @@ TrainSummary Trainer::run() {
   m.say("mapfw train: done, " + std::to_string(m.step) + " steps, " + std::to_string(m.samples) + " samples, " +
         fmt(summary.samples_per_second, 1) + " samples/s wall, " +
         fmt((m.samples - start_samples) / std::max(1e-9, summary.cpu_seconds), 1) +
-        " samples per process CPU-second; weights " + summary.weights_path + " (fnv1a64 " + hash + ")");
+        " samples per process CPU-second; weights " + summary.weights_path +
+        " (results name a model by its file's SHA-256: sha256sum, or mapfw model info)");
   return summary;
 }
 

@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "mapfw/osm/sha256.hpp"
 #include "mapfw/proto/job_spec.hpp"
 #include "mapfw/proto/security.hpp"
 #include "mapfw/v1/service.grpc.pb.h"
@@ -204,7 +205,7 @@ struct Worker::Impl {
     const auto path = std::filesystem::path(options.cache_dir) / "models" / sha256;
     if (std::filesystem::exists(path)) {
       if (verified_models.count(sha256)) return path.string();
-      const std::string on_disk = service::sha256_file(path.string());
+      const std::string on_disk = osm::sha256_file(path.string()).sha256_hex;
       if (on_disk == sha256) {
         verified_models.insert(sha256);
         return path.string();
@@ -218,7 +219,7 @@ struct Worker::Impl {
     grpc::ClientContext context;
     service::prepare_call(context, options.token, std::chrono::minutes(10));
     auto reader = stub->FetchModel(&context, request);
-    service::Sha256 hash;
+    osm::Sha256 hash;
     // One partial file per process: workers on one machine share the cache, and
     // two fetching the same model must not write into (or rename) each other's file.
     const std::string tmp = path.string() + ".part." + std::to_string(::getpid());
@@ -267,7 +268,7 @@ struct Worker::Impl {
       trailer.mutable_trailer()->set_row_count(static_cast<int64_t>(rows.size()));
       if (file) {
         trailer.mutable_trailer()->set_file_size(static_cast<int64_t>(file->bytes.size()));
-        trailer.mutable_trailer()->set_file_sha256(service::sha256_hex(file->bytes));
+        trailer.mutable_trailer()->set_file_sha256(osm::sha256_hex(file->bytes));
       }
       ok = writer->Write(trailer);
     }

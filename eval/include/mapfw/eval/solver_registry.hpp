@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mapfw/core/policy.hpp"
@@ -33,7 +34,14 @@ std::unique_ptr<BatchPolicy> make_solver(const std::string& name, const SolverOp
 bool solver_is_model(const std::string& name);
 // The name recorded with results ("slow:2" -> "mapfw-slow2").
 std::string canonical_solver_name(const std::string& name);
-// Content hash of the weights a solver uses ("" for solvers without a model).
+// A MAPF-World model's name in every result row, report, JSON line and log: the
+// SHA-256 (64 lowercase hex digits) of its weight file's bytes -- the identity the
+// service uploads, fetches and caches it by, and what `sha256sum FILE` prints.
+// (The FNV-1a checksum inside the file is an integrity check, not a name.)
+std::string model_identity(std::string_view weight_file_bytes);
+// model_identity of the weight file a solver's engine runs on ("" for solvers
+// without a model). Computed once per loaded engine, over the bytes it was built
+// from; called while the solver lives, it names exactly what the solver runs.
 std::string solver_model_hash(const std::string& name, const SolverOptions& options);
 
 }  // namespace mapfw::eval

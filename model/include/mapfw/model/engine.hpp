@@ -37,7 +37,6 @@ class Engine final : public Network {
   // batch x 256 x vocab, the predicted next observation position by position.
   void hybrid(std::span<const uint8_t> tokens, std::span<const float> sre, std::span<float> action_logits,
               std::span<float> world_logits) override;
-  std::string model_hash() const override { return weights().content_hash(); }
 
   // Floating-point operations of one observation (multiply + add = 2), counting
   // the matrix products only: the figure the benchmarks turn into FLOP/s.

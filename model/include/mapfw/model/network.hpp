@@ -4,7 +4,6 @@
 // implementation; tests script their own to check the policies' bookkeeping.
 #include <cstdint>
 #include <span>
-#include <string>
 
 namespace mapfw::model {
 
@@ -16,8 +15,6 @@ class Network {
   // Also world_logits: batch x 256 x 67 for the predicted next observation; sre: batch x 256 x 3.
   virtual void hybrid(std::span<const uint8_t> tokens, std::span<const float> sre, std::span<float> action_logits,
                       std::span<float> world_logits) = 0;
-  // Identifies the weights in results (the weight file's content hash).
-  virtual std::string model_hash() const = 0;
 };
 
 }  // namespace mapfw::model

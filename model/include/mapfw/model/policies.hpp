@@ -30,7 +30,6 @@ class ModelPolicy final : public BatchPolicy {
 
   const PolicySpec& spec() const { return spec_; }
   std::string solver_name() const { return spec_.solver_name(); }
-  std::string model_hash() const { return network_->model_hash(); }
 
   // What the last act() fed the network for one agent: the 256 tokens, and
   // whether they were the real observation (else Slow's injected or Thinking's

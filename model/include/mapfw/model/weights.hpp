@@ -1,8 +1,11 @@
 #pragma once
 // The MAPF-World weight file (format in docs/weights.md): magic, version,
 // config, metadata, tensor table, 64-byte aligned little-endian float32 data
-// and an FNV-1a 64 content hash over everything before it. C++ standard
-// library only, so the trainer (train/) can write files through this header.
+// and an FNV-1a 64 checksum over everything before it. C++ standard library
+// only, so the trainer (train/) can write files through this header.
+// The checksum guards the file against damage; it is not the model's name. A
+// model is named, in results and logs, by the SHA-256 of its weight file,
+// computed above this layer (eval) over file_bytes() (docs/weights.md).
 #include <cstdint>
 #include <span>
 #include <string>
@@ -43,9 +46,16 @@ class Weights {
   // Free text stored with the weights (e.g. the trainer's JSON: steps, loss, data).
   std::string metadata;
 
-  // FNV-1a 64 of the file these weights were read from or last written to,
-  // 16 hex digits; empty for weights never read or written. Recorded with results.
-  const std::string& content_hash() const { return content_hash_; }
+  // The file's FNV-1a 64 checksum (16 hex digits) of the file these weights were
+  // read from or last written to; empty for weights never read or written. An
+  // integrity check, not the model's identity (that is the file's SHA-256).
+  const std::string& checksum() const { return checksum_; }
+
+  // Every byte of the file these weights were read from (read_weights keeps the
+  // whole file), so the model's identity can be computed over exactly the bytes
+  // the engine runs on; empty for weights that were not read from a file or were
+  // written since. (Writing through tensor() changes these bytes too.)
+  std::string_view file_bytes() const;
 
  private:
   friend Weights read_weights(const std::string& path);
@@ -58,15 +68,16 @@ class Weights {
   std::vector<size_t> offsets_;  // float index of each tensor in storage_
   // The tensors; after read_weights it is the whole file (read in one call).
   std::vector<float> storage_;
-  std::string content_hash_;
+  size_t file_size_ = 0;  // bytes of the file in storage_ (read_weights only)
+  std::string checksum_;
 };
 
 // Reads and checks a weight file: magic, version, config, the tensor table
-// against tensor_specs(config) (names and shapes), sizes, and the content hash.
+// against tensor_specs(config) (names and shapes), sizes, and the checksum.
 // Throws mapfw::InputError naming the file and the field on any mismatch.
 Weights read_weights(const std::string& path);
 
-// Writes atomically (temporary file + rename); returns and records the content hash.
+// Writes atomically (temporary file + rename); returns and records the checksum.
 std::string write_weights(const std::string& path, Weights& weights);
 
 // GPT-2 style initialisation, deterministic by seed: Linear and embedding
@@ -74,7 +85,7 @@ std::string write_weights(const std::string& path, Weights& weights);
 // biases small uniform, norm weights 1. For tests and as a trainer start.
 Weights random_weights(const ModelConfig& config, uint64_t seed);
 
-// FNV-1a 64 over bytes (the weight-file content hash).
+// FNV-1a 64 over bytes (the weight file's checksum).
 uint64_t fnv1a64(const void* data, size_t bytes, uint64_t h = 0xcbf29ce484222325ull);
 
 }  // namespace mapfw::model

@@ -1,7 +1,8 @@
 #pragma once
-// The shared secret every RPC carries, content hashes, and the TLS set-up of
-// channels and servers. A token is read from a file or an environment variable,
-// never from the command line (it would show in `ps`).
+// The shared secret every RPC carries and the TLS set-up of channels and servers.
+// A token is read from a file or an environment variable, never from the command
+// line (it would show in `ps`). Content hashes (models, shard files) are SHA-256
+// from mapfw/osm/sha256.hpp, the project's one implementation.
 #include <chrono>
 #include <memory>
 #include <string>
@@ -20,22 +21,6 @@ std::string load_token(const std::string& token_file);
 
 // Constant-time check of the request's bearer token.
 bool token_matches(const grpc::ServerContext& context, const std::string& token);
-
-// Incremental SHA-256 (OpenSSL), hex digests: content hashes of models and shard files.
-class Sha256 {
- public:
-  Sha256();
-  ~Sha256();
-  Sha256(const Sha256&) = delete;
-  Sha256& operator=(const Sha256&) = delete;
-  void update(std::string_view data);
-  std::string hex();  // finishes the hash
-
- private:
-  void* ctx_;
-};
-std::string sha256_hex(std::string_view data);
-std::string sha256_file(const std::string& path);
 
 // TLS: with cert+key the server speaks TLS; with a CA file a client verifies the server.
 struct TlsFiles {

@@ -65,7 +65,7 @@ class Trainer {
 
   void save_checkpoint(const std::string& path);
   void load_checkpoint(const std::string& path);
-  // Writes the engine's weight file; returns its content hash.
+  // Writes the engine's weight file; returns its FNV-1a checksum (model::Weights::checksum).
   std::string export_weights(const std::string& path);
 
   int64_t steps_done() const;
