@@ -1,0 +1,467 @@
+// mapfw bench training: short-budget quality on the paper's training distribution (issue 3, goal 3).
+// Runs `BINARY solve --family F --seed S --agents N --solver lacam --time-limit-ms T --cpu-clock --json`
+// (one thread) for every binary, family, seed and both budgets, as child processes, K at a time, the
+// binaries alternating job by job so that machine noise hits all of them alike. Prints one JSON line per
+// (binary, family), then a table: Σ SoC at both budgets, the short budget's excess over the long one,
+// instances within 2 %, the worst instance, and the short Σ as a ratio to the first binary's.
+// Runs that fail or find no plan are listed and make the exit code 1.
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "child_process.hpp"
+#include "cli_util.hpp"
+#include "solve_common.hpp"
+
+namespace {
+
+using mapfw::InputError;
+using mapfw::app::CommandFailed;
+using nlohmann::json;
+
+struct Options {
+  std::vector<std::string> binaries;  // NAME=PATH
+  std::string families = "random,mazes", seeds = "0-15", budgets = "100,10000", raw, reuse;
+  int agents = 32, jobs = 2;
+  bool per_instance = false;
+};
+
+struct Binary {
+  std::string name, path;
+};
+
+// The command line, checked: every error names the option.
+struct Plan {
+  std::vector<Binary> binaries;
+  std::vector<std::string> families;
+  std::vector<int> seeds;
+  int short_ms = 0, long_ms = 0;
+};
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(text);
+  while (std::getline(in, part, sep)) parts.push_back(part);
+  if (!text.empty() && text.back() == sep) parts.emplace_back();
+  return parts;
+}
+
+int positive_int(const std::string& text) {
+  size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    return -1;
+  }
+  return used == text.size() && v > 0 ? v : -1;
+}
+
+Plan check_options(const Options& o) {
+  Plan plan;
+  const std::vector<std::string> specs = o.binaries.empty()
+      ? std::vector<std::string>{"this=" + std::filesystem::read_symlink("/proc/self/exe").string()}
+      : o.binaries;
+  std::set<std::string> names;
+  for (const auto& spec : specs) {
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
+      throw InputError("--binary", 0, "expected NAME=PATH, got '" + spec + "'");
+    Binary b{spec.substr(0, eq), spec.substr(eq + 1)};
+    if (!names.insert(b.name).second) throw InputError("--binary", 0, "the name '" + b.name + "' is given twice");
+    if (!mapfw::app::is_executable_file(b.path))
+      throw InputError("--binary", 0, b.name + "=" + b.path + ": '" + b.path + "' is not an executable file");
+    plan.binaries.push_back(b);
+  }
+  const auto& known = mapfw::generator_families();
+  for (const auto& f : split(o.families, ',')) {
+    if (std::find(known.begin(), known.end(), f) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw InputError("--families", 0, "unknown family '" + f + "' (known: " + list + ")");
+    }
+    if (std::find(plan.families.begin(), plan.families.end(), f) != plan.families.end())
+      throw InputError("--families", 0, "'" + f + "' is given twice");
+    plan.families.push_back(f);
+  }
+  plan.seeds = mapfw::app::parse_int_list(o.seeds, "--seeds");
+  for (size_t k = 0; k < plan.seeds.size(); ++k) {
+    if (plan.seeds[k] < 0) throw InputError("--seeds", 0, "seeds are non-negative, got " + std::to_string(plan.seeds[k]));
+    if (std::find(plan.seeds.begin(), plan.seeds.begin() + k, plan.seeds[k]) != plan.seeds.begin() + k)
+      throw InputError("--seeds", 0, "seed " + std::to_string(plan.seeds[k]) + " is given twice");
+  }
+  const auto budgets = split(o.budgets, ',');
+  if (budgets.size() == 2) {
+    plan.short_ms = positive_int(budgets[0]);
+    plan.long_ms = positive_int(budgets[1]);
+  }
+  if (plan.short_ms <= 0 || plan.long_ms <= plan.short_ms)
+    throw InputError("--budgets", 0, "expected SHORT,LONG: two positive integers (ms) with SHORT < LONG, got '" +
+                                         o.budgets + "'");
+  if (o.agents <= 0) throw InputError("--agents", 0, "must be a positive number of agents");
+  return plan;
+}
+
+struct Job {
+  size_t binary;
+  std::string family;
+  int seed, budget_ms;
+};
+using RunKey = std::tuple<std::string, std::string, int, int>;  // binary name, family, seed, budget
+
+// One solver run as the report sees it.
+struct Run {
+  enum Status { Solved, Unsolved, Failed } status = Failed;
+  long soc = 0;
+  std::string problem;  // why it is not Solved
+  json raw;             // the --raw line
+};
+
+const char* status_name(Run::Status s) { return s == Run::Solved ? "solved" : s == Run::Unsolved ? "unsolved" : "failed"; }
+
+std::string last_line(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  return last;
+}
+
+// `mapfw solve --json` prints one object and exits 0 with a plan, 1 without one; anything else is a failure.
+Run classify(const mapfw::app::ChildResult& child) {
+  Run run;
+  const std::string err = last_line(child.err);
+  json result = json::parse(last_line(child.out), nullptr, false);
+  const bool has_json = result.is_object() && result.contains("solved") && result["solved"].is_boolean();
+  if (child.timed_out) {
+    run.problem = "killed after " + std::to_string(static_cast<long>(child.wall_ms / 1000)) + " s (wall clock)";
+  } else if (!has_json) {
+    run.problem = "exit " + std::to_string(child.exit_code) + ", no JSON result" + (err.empty() ? "" : ": " + err);
+  } else if (result["solved"].get<bool>()) {
+    if (child.exit_code == 0 && result.contains("soc") && result["soc"].is_number_integer() && result["soc"] > 0) {
+      run.status = Run::Solved;
+      run.soc = result["soc"].get<long>();
+    } else {
+      run.problem = "exit " + std::to_string(child.exit_code) + " with solved=true and soc " +
+                    (result.contains("soc") ? result["soc"].dump() : "missing");
+    }
+  } else if (child.exit_code == 1) {
+    run.status = Run::Unsolved;
+    run.problem = err.empty() ? "no solution" : err;
+  } else {
+    run.problem = "exit " + std::to_string(child.exit_code) + " with solved=false" + (err.empty() ? "" : ": " + err);
+  }
+  run.raw = json{{"status", status_name(run.status)}, {"exit_code", child.exit_code}, {"wall_ms", child.wall_ms},
+                 {"result", has_json ? result : json(nullptr)}};
+  if (!run.problem.empty()) run.raw["problem"] = run.problem;
+  return run;
+}
+
+// Runs of an earlier --raw file (same binary names, same agent count) instead of running them again.
+std::map<RunKey, Run> read_reuse(const std::string& path, int agents) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open --reuse file");
+  std::map<RunKey, Run> runs;
+  std::string text;
+  for (int line = 1; std::getline(in, text); ++line) {
+    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const json j = json::parse(text, nullptr, false);
+    try {
+      if (!j.is_object()) throw std::runtime_error("not a JSON object");
+      if (j.at("agents").get<int>() != agents) continue;
+      Run run;
+      run.raw = j;
+      const json& result = j.at("result");
+      const std::string status = j.contains("status") ? j["status"].get<std::string>()
+                                 : result.is_object() && result.value("solved", false) ? "solved"
+                                                                                       : "unsolved";
+      if (status == "solved") {
+        run.status = Run::Solved;
+        run.soc = result.at("soc").get<long>();
+      } else {
+        run.status = status == "unsolved" ? Run::Unsolved : Run::Failed;
+        run.problem = j.value("problem", status) + " (reused)";
+      }
+      runs[{j.at("binary").get<std::string>(), j.at("family").get<std::string>(), j.at("seed").get<int>(),
+            j.at("budget_ms").get<int>()}] = run;
+    } catch (const std::exception& e) {
+      throw InputError(path, line, std::string("expected a --raw line {binary, family, seed, agents, budget_ms, result}: ") +
+                                       e.what());
+    }
+  }
+  return runs;
+}
+
+std::string thousands(long v) {
+  std::string digits = std::to_string(std::labs(v)), out;
+  for (size_t k = 0; k < digits.size(); ++k) {
+    if (k > 0 && (digits.size() - k) % 3 == 0) out += ',';
+    out += digits[k];
+  }
+  return (v < 0 ? "-" : "") + out;
+}
+
+std::string fixed(double v, int decimals, bool sign = false) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, sign ? "%+.*f" : "%.*f", decimals, v);
+  return buf;
+}
+
+std::string duration_text(double seconds) {
+  const long s = std::lround(seconds);
+  return s >= 60 ? std::to_string(s / 60) + " min " + std::to_string(s % 60) + " s" : std::to_string(s) + " s";
+}
+
+// Runs every job not yet in `runs`, `jobs` children at a time; progress on stderr, --raw lines as they end.
+void run_jobs(const Plan& plan, const Options& o, const std::vector<Job>& todo, std::map<RunKey, Run>& runs,
+              std::ofstream* raw) {
+  // Jobs take about their budget (CPU clock) plus start-up: the ETA weighs them so.
+  auto weight = [](const Job& j) { return j.budget_ms + 50.0; };
+  double total_weight = 0, done_weight = 0;
+  for (const auto& j : todo) total_weight += weight(j);
+  std::atomic<size_t> next{0};
+  std::mutex mutex;
+  size_t done = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    for (size_t k; (k = next++) < todo.size();) {
+      const Job& job = todo[k];
+      const Binary& bin = plan.binaries[job.binary];
+      const std::vector<std::string> argv = {bin.path, "solve", "--family", job.family, "--seed", std::to_string(job.seed),
+                                             "--agents", std::to_string(o.agents), "--solver", "lacam",
+                                             "--time-limit-ms", std::to_string(job.budget_ms), "--cpu-clock", "--json"};
+      Run run;
+      try {
+        // Generous: a CPU-clock budget takes longer on a loaded machine; this only catches a hung child.
+        run = classify(mapfw::app::run_child(argv, 120 + 30 * job.budget_ms / 1000.0));
+      } catch (const std::exception& e) {
+        run.problem = e.what();
+        run.raw = json{{"status", "failed"}, {"problem", run.problem}, {"result", nullptr}};
+      }
+      run.raw["binary"] = bin.name;
+      run.raw["family"] = job.family;
+      run.raw["seed"] = job.seed;
+      run.raw["agents"] = o.agents;
+      run.raw["budget_ms"] = job.budget_ms;
+      const std::lock_guard<std::mutex> lock(mutex);
+      ++done;
+      done_weight += weight(job);
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::fprintf(stderr, "[%zu/%zu] %s %s seed %d, %d ms: %s; ETA %s\n", done, todo.size(), bin.name.c_str(),
+                   job.family.c_str(), job.seed, job.budget_ms,
+                   run.status == Run::Solved ? ("SoC " + std::to_string(run.soc)).c_str()
+                                             : (std::string(status_name(run.status)) + ": " + run.problem).c_str(),
+                   duration_text(elapsed * (total_weight - done_weight) / done_weight).c_str());
+      if (raw) *raw << run.raw.dump() << std::endl;
+      runs[{bin.name, job.family, job.seed, job.budget_ms}] = std::move(run);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < std::min<int>(o.jobs, static_cast<int>(todo.size())); ++t) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+}
+
+// One (binary, family) row of the report.
+struct Row {
+  std::string binary, family;
+  int instances = 0, solved_short = 0, solved_long = 0, solved_both = 0, within = 0, worst_seed = -1;
+  long soc_short = 0, soc_long = 0;  // over the instances solved at both budgets
+  double worst_excess = 0;
+  std::optional<double> vs_baseline;  // Σ short / the first binary's, over instances both solved at both budgets
+};
+
+void report(const Plan& plan, const Options& o, const std::map<RunKey, Run>& runs) {
+  const int S = plan.short_ms, L = plan.long_ms;
+  auto solved = [&](const std::string& b, const std::string& f, int seed, int t) {
+    return runs.at({b, f, seed, t}).status == Run::Solved;
+  };
+  auto soc = [&](const std::string& b, const std::string& f, int seed, int t) { return runs.at({b, f, seed, t}).soc; };
+  auto solved_both = [&](const std::string& b, const std::string& f, int seed) {
+    return solved(b, f, seed, S) && solved(b, f, seed, L);
+  };
+  std::vector<Row> rows;
+  for (const auto& bin : plan.binaries) {
+    const std::string& base = plan.binaries.front().name;
+    for (const auto& f : plan.families) {
+      Row row;
+      row.binary = bin.name;
+      row.family = f;
+      long mine = 0, theirs = 0;
+      for (int seed : plan.seeds) {
+        ++row.instances;
+        row.solved_short += solved(bin.name, f, seed, S);
+        row.solved_long += solved(bin.name, f, seed, L);
+        if (!solved_both(bin.name, f, seed)) continue;
+        ++row.solved_both;
+        const long a = soc(bin.name, f, seed, S), b = soc(bin.name, f, seed, L);
+        row.soc_short += a;
+        row.soc_long += b;
+        const double excess = static_cast<double>(a) / b - 1;
+        row.within += excess <= 0.02;
+        if (row.worst_seed < 0 || excess > row.worst_excess) {
+          row.worst_excess = excess;
+          row.worst_seed = seed;
+        }
+        if (solved_both(base, f, seed)) {
+          mine += a;
+          theirs += soc(base, f, seed, S);
+        }
+      }
+      if (theirs > 0) row.vs_baseline = static_cast<double>(mine) / theirs;
+      rows.push_back(row);
+    }
+  }
+
+  for (const auto& r : rows) {
+    json j{{"binary", r.binary},
+           {"family", r.family},
+           {"agents", o.agents},
+           {"seeds", plan.seeds},
+           {"short_ms", S},
+           {"long_ms", L},
+           {"clock", "cpu"},
+           {"instances", r.instances},
+           {"solved_short", r.solved_short},
+           {"solved_long", r.solved_long},
+           {"solved_both", r.solved_both},
+           {"soc_short", r.soc_short},
+           {"soc_long", r.soc_long},
+           {"excess_pct", r.soc_long > 0 ? json(100.0 * r.soc_short / r.soc_long - 100) : json(nullptr)},
+           {"within_2pct", r.within},
+           {"worst_excess_pct", r.worst_seed >= 0 ? json(100 * r.worst_excess) : json(nullptr)},
+           {"worst_seed", r.worst_seed >= 0 ? json(r.worst_seed) : json(nullptr)},
+           {"short_vs_baseline", r.vs_baseline ? json(*r.vs_baseline) : json(nullptr)}};
+    std::cout << j.dump() << "\n";
+  }
+
+  const std::string s_label = std::to_string(S) + " ms", l_label = std::to_string(L) + " ms";
+  std::cout << "\n" << o.agents << " agents, seeds " << o.seeds << ", SoC after " << s_label << " vs " << l_label
+            << " (--cpu-clock, one thread, " << o.jobs << " processes at a time); baseline: "
+            << plan.binaries.front().name << "\n"
+            << "| binary | family | solved | Σ SoC " << s_label << " | Σ SoC " << l_label << " | excess | within 2 % | worst | "
+            << "Σ " << s_label << " / baseline |\n"
+            << "|---|---|---|---|---|---|---|---|---|\n";
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const Row& r = rows[k];
+    std::cout << "| " << r.binary << " | " << r.family << " | " << r.solved_both << "/" << r.instances << " | "
+              << thousands(r.soc_short) << " | " << thousands(r.soc_long) << " | "
+              << (r.soc_long > 0 ? fixed(100.0 * r.soc_short / r.soc_long - 100, 2, true) + " %" : "-") << " | "
+              << r.within << "/" << r.instances << " | "
+              << (r.worst_seed >= 0 ? fixed(100 * r.worst_excess, 1, true) + " % (seed " + std::to_string(r.worst_seed) + ")"
+                                    : "-")
+              << " | " << (r.vs_baseline ? fixed(*r.vs_baseline, 4) : "-") << " |\n";
+    if (k + 1 == rows.size() || rows[k + 1].binary != r.binary) {  // the binary's last family: its total
+      int solved_all = 0, within_all = 0, n_all = 0;
+      for (const Row& x : rows)
+        if (x.binary == r.binary) solved_all += x.solved_both, within_all += x.within, n_all += x.instances;
+      std::cout << "| " << r.binary << " | all | " << solved_all << "/" << n_all << " | | | | " << within_all << "/"
+                << n_all << " | | |\n";
+    }
+  }
+
+  if (o.per_instance) {
+    std::cout << "\n| binary | family | seed | SoC " << s_label << " | SoC " << l_label << " | excess |\n"
+              << "|---|---|---|---|---|---|\n";
+    auto cell = [&](const Run& run) { return run.status == Run::Solved ? std::to_string(run.soc) : status_name(run.status); };
+    for (const auto& bin : plan.binaries)
+      for (const auto& f : plan.families)
+        for (int seed : plan.seeds) {
+          const Run &a = runs.at({bin.name, f, seed, S}), &b = runs.at({bin.name, f, seed, L});
+          std::cout << "| " << bin.name << " | " << f << " | " << seed << " | " << cell(a) << " | " << cell(b) << " | "
+                    << (solved_both(bin.name, f, seed) ? fixed(100.0 * a.soc / b.soc - 100, 1, true) + " %" : "-")
+                    << " |\n";
+        }
+  }
+
+  int bad = 0;
+  for (const auto& [key, run] : runs) {
+    if (run.status == Run::Solved) continue;
+    const auto& [b, f, seed, t] = key;
+    if (bad++ == 0) std::cout << "\n";
+    std::cout << (run.status == Run::Unsolved ? "not solved: " : "failed: ") << b << " " << f << " seed " << seed
+              << " at " << t << " ms: " << run.problem << "\n";
+  }
+  std::cout.flush();
+  if (bad > 0)
+    throw CommandFailed(std::to_string(bad) + " of " + std::to_string(2 * rows.size() * plan.seeds.size()) +
+                        " runs failed or found no plan (listed above)");
+}
+
+void run(const Options& o) {
+  const Plan plan = check_options(o);
+  std::unique_ptr<std::ofstream> raw;
+  if (!o.raw.empty()) {
+    raw = std::make_unique<std::ofstream>(o.raw);
+    if (!*raw) throw InputError("--raw", 0, "cannot write " + o.raw);
+  }
+  // Only the runs this command line asks for count; a --reuse file may hold more.
+  std::map<RunKey, Run> runs;
+  if (!o.reuse.empty()) {
+    for (auto& [key, run] : read_reuse(o.reuse, o.agents)) {
+      const auto& [b, f, seed, t] = key;
+      const bool wanted =
+          std::any_of(plan.binaries.begin(), plan.binaries.end(), [&](const Binary& x) { return x.name == b; }) &&
+          std::find(plan.families.begin(), plan.families.end(), f) != plan.families.end() &&
+          std::find(plan.seeds.begin(), plan.seeds.end(), seed) != plan.seeds.end() &&
+          (t == plan.short_ms || t == plan.long_ms);
+      if (!wanted) continue;
+      if (raw) *raw << run.raw.dump() << "\n";
+      runs.emplace(key, std::move(run));
+    }
+  }
+  // Long runs first (they dominate the wall time, and the ETA is then pessimistic, not optimistic);
+  // the binaries alternate job by job.
+  std::vector<Job> todo;
+  for (int t : {plan.long_ms, plan.short_ms})
+    for (const auto& f : plan.families)
+      for (int seed : plan.seeds)
+        for (size_t b = 0; b < plan.binaries.size(); ++b)
+          if (!runs.count({plan.binaries[b].name, f, seed, t})) todo.push_back({b, f, seed, t});
+  std::fprintf(stderr, "bench training: %zu runs (%zu binaries x %zu families x %zu seeds x 2 budgets%s), %d at a time\n",
+               todo.size(), plan.binaries.size(), plan.families.size(), plan.seeds.size(),
+               runs.empty() ? "" : (", " + std::to_string(runs.size()) + " reused from " + o.reuse).c_str(), o.jobs);
+  run_jobs(plan, o, todo, runs, raw.get());
+  report(plan, o, runs);
+}
+
+const bool registered = mapfw::app::register_command({"bench-training", [](CLI::App& root) {
+  // `bench` is a group other commands add to as well (bench_solve.cpp): reuse it if it exists.
+  CLI::App* bench = nullptr;
+  for (CLI::App* sub : root.get_subcommands([](CLI::App* a) { return a->get_name() == "bench"; })) bench = sub;
+  if (bench == nullptr) {
+    bench = root.add_subcommand("bench", "Benchmarks (`mapfw bench <what> --help`)");
+    bench->require_subcommand(1);
+  }
+  auto o = std::make_shared<Options>();
+  auto* cmd = bench->add_subcommand(
+      "training",
+      "Short-budget SoC on the training distribution (issue 3, goal 3): `mapfw solve` children at two budgets, "
+      "JSON line per binary and family, then a table; exit 1 if a run fails or finds no plan");
+  cmd->add_option("--binary", o->binaries,
+                  "NAME=PATH of a mapfw binary to run, repeatable (the first is the baseline); default: this mapfw");
+  cmd->add_option("--families", o->families, "comma list of map families")->capture_default_str();
+  cmd->add_option("--seeds", o->seeds, "seeds (map, instance and solver), e.g. 0-15 or 0,3,7")->capture_default_str();
+  cmd->add_option("--agents", o->agents, "agents per instance")->capture_default_str();
+  cmd->add_option("--budgets", o->budgets, "SHORT,LONG budgets in ms of CPU time")->capture_default_str();
+  cmd->add_option("--jobs", o->jobs, "solver processes at a time (one thread each)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--raw", o->raw, "write one JSON line per run (binary, family, seed, agents, budget_ms, result) here");
+  cmd->add_option("--reuse", o->reuse, "take the runs found in this --raw file (same binary names) instead of running them")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--per-instance", o->per_instance, "also print every instance's SoC at both budgets");
+  cmd->callback([o] { run(*o); });
+}, 91});
+
+}  // namespace
