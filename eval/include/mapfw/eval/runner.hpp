@@ -22,7 +22,7 @@ struct EpisodeTask {
 
 struct EpisodeRecord {
   std::string solver;
-  std::string model_hash;  // weight file hash of MAPF-World solvers, else empty
+  std::string model_hash;  // MAPF-World solvers: the SHA-256 of the weight file (model_identity); else empty
   std::string map_name;
   uint64_t map_hash = 0;
   int agents = 0;
