@@ -1,9 +1,10 @@
 // mapfw bench training: short-budget quality on the paper's training distribution (issue 3, goal 3).
 // Runs `BINARY solve --family F --seed S --agents N --solver lacam --time-limit-ms T --cpu-clock --json`
-// (one thread) for every binary, family, seed and both budgets, as child processes, K at a time, the
-// binaries alternating job by job so that machine noise hits all of them alike. Prints one JSON line per
-// (binary, family), then a table: Σ SoC at both budgets, the short budget's excess over the long one,
-// instances within 2 %, the worst instance, and the short Σ as a ratio to the first binary's.
+// (one thread) for every binary, family, agent count, seed and both budgets, as child processes, K at a time,
+// the binaries alternating job by job so that machine noise hits all of them alike. Prints one JSON line per
+// row, then a table, per binary: one row per (family, agent count), one per family over all agent counts (when
+// there are several) and one over everything ("all"): Σ SoC at both budgets, the short budget's excess over
+// the long one, instances within 2 %, the worst instance, and the short Σ as a ratio to the first binary's.
 // Runs that fail or find no plan are listed and make the exit code 1.
 #include <atomic>
 #include <chrono>
@@ -31,8 +32,8 @@ using nlohmann::json;
 
 struct Options {
   std::vector<std::string> binaries;  // NAME=PATH
-  std::string families = "random,mazes", seeds = "0-15", budgets = "100,10000", raw, reuse;
-  int agents = 32, jobs = 2;
+  std::string families = "random,mazes", seeds = "0-15", agents = "32", budgets = "100,10000", raw, reuse;
+  int jobs = 2;
   bool per_instance = false;
 };
 
@@ -44,7 +45,7 @@ struct Binary {
 struct Plan {
   std::vector<Binary> binaries;
   std::vector<std::string> families;
-  std::vector<int> seeds;
+  std::vector<int> seeds, agents;
   int short_ms = 0, long_ms = 0;
 };
 
@@ -109,16 +110,32 @@ Plan check_options(const Options& o) {
   if (plan.short_ms <= 0 || plan.long_ms <= plan.short_ms)
     throw InputError("--budgets", 0, "expected SHORT,LONG: two positive integers (ms) with SHORT < LONG, got '" +
                                          o.budgets + "'");
-  if (o.agents <= 0) throw InputError("--agents", 0, "must be a positive number of agents");
+  plan.agents = mapfw::app::parse_int_list(o.agents, "--agents");
+  for (size_t k = 0; k < plan.agents.size(); ++k) {
+    if (plan.agents[k] <= 0)
+      throw InputError("--agents", 0, "agent counts are positive, got " + std::to_string(plan.agents[k]));
+    if (std::find(plan.agents.begin(), plan.agents.begin() + k, plan.agents[k]) != plan.agents.begin() + k)
+      throw InputError("--agents", 0, std::to_string(plan.agents[k]) + " agents is given twice");
+  }
   return plan;
 }
 
+// One instance of the distribution; each is solved by every binary at both budgets.
+struct Instance {
+  std::string family;
+  int agents, seed;
+};
+
 struct Job {
   size_t binary;
-  std::string family;
-  int seed, budget_ms;
+  Instance instance;
+  int budget_ms;
 };
-using RunKey = std::tuple<std::string, std::string, int, int>;  // binary name, family, seed, budget
+using RunKey = std::tuple<std::string, std::string, int, int, int>;  // binary name, family, agents, seed, budget
+
+RunKey key_of(const std::string& binary, const Instance& i, int budget_ms) {
+  return {binary, i.family, i.agents, i.seed, budget_ms};
+}
 
 // One solver run as the report sees it.
 struct Run {
@@ -168,8 +185,19 @@ Run classify(const mapfw::app::ChildResult& child) {
   return run;
 }
 
-// Runs of an earlier --raw file (same binary names, same agent count) instead of running them again.
-std::map<RunKey, Run> read_reuse(const std::string& path, int agents) {
+// The agent count of a --raw line: its own "agents" field (every line written since agent lists exist has it),
+// else the solve result's, else the command line's single --agents value.
+int agents_of_raw_line(const json& j, const std::vector<int>& agents, const std::string& path, int line) {
+  if (j.contains("agents")) return j["agents"].get<int>();
+  if (j.contains("result") && j["result"].is_object() && j["result"].contains("agents"))
+    return j["result"]["agents"].get<int>();
+  if (agents.size() == 1) return agents.front();
+  throw InputError(path, line, "the line has no \"agents\" field and --agents names " + std::to_string(agents.size()) +
+                                   " counts: cannot tell which run it is (reuse it with a single --agents value)");
+}
+
+// Runs of an earlier --raw file (same binary names) instead of running them again.
+std::map<RunKey, Run> read_reuse(const std::string& path, const std::vector<int>& agents) {
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "cannot open --reuse file");
   std::map<RunKey, Run> runs;
@@ -177,9 +205,9 @@ std::map<RunKey, Run> read_reuse(const std::string& path, int agents) {
   for (int line = 1; std::getline(in, text); ++line) {
     if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
     const json j = json::parse(text, nullptr, false);
+    if (!j.is_object()) throw InputError(path, line, "expected a --raw line (a JSON object), got '" + text.substr(0, 60) + "'");
+    const int n = agents_of_raw_line(j, agents, path, line);
     try {
-      if (!j.is_object()) throw std::runtime_error("not a JSON object");
-      if (j.at("agents").get<int>() != agents) continue;
       Run run;
       run.raw = j;
       const json& result = j.at("result");
@@ -193,7 +221,8 @@ std::map<RunKey, Run> read_reuse(const std::string& path, int agents) {
         run.status = status == "unsolved" ? Run::Unsolved : Run::Failed;
         run.problem = j.value("problem", status) + " (reused)";
       }
-      runs[{j.at("binary").get<std::string>(), j.at("family").get<std::string>(), j.at("seed").get<int>(),
+      run.raw["agents"] = n;
+      runs[{j.at("binary").get<std::string>(), j.at("family").get<std::string>(), n, j.at("seed").get<int>(),
             j.at("budget_ms").get<int>()}] = run;
     } catch (const std::exception& e) {
       throw InputError(path, line, std::string("expected a --raw line {binary, family, seed, agents, budget_ms, result}: ") +
@@ -238,8 +267,9 @@ void run_jobs(const Plan& plan, const Options& o, const std::vector<Job>& todo, 
     for (size_t k; (k = next++) < todo.size();) {
       const Job& job = todo[k];
       const Binary& bin = plan.binaries[job.binary];
-      const std::vector<std::string> argv = {bin.path, "solve", "--family", job.family, "--seed", std::to_string(job.seed),
-                                             "--agents", std::to_string(o.agents), "--solver", "lacam",
+      const Instance& in = job.instance;
+      const std::vector<std::string> argv = {bin.path, "solve", "--family", in.family, "--seed", std::to_string(in.seed),
+                                             "--agents", std::to_string(in.agents), "--solver", "lacam",
                                              "--time-limit-ms", std::to_string(job.budget_ms), "--cpu-clock", "--json"};
       Run run;
       try {
@@ -250,21 +280,21 @@ void run_jobs(const Plan& plan, const Options& o, const std::vector<Job>& todo, 
         run.raw = json{{"status", "failed"}, {"problem", run.problem}, {"result", nullptr}};
       }
       run.raw["binary"] = bin.name;
-      run.raw["family"] = job.family;
-      run.raw["seed"] = job.seed;
-      run.raw["agents"] = o.agents;
+      run.raw["family"] = in.family;
+      run.raw["seed"] = in.seed;
+      run.raw["agents"] = in.agents;
       run.raw["budget_ms"] = job.budget_ms;
       const std::lock_guard<std::mutex> lock(mutex);
       ++done;
       done_weight += weight(job);
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::fprintf(stderr, "[%zu/%zu] %s %s seed %d, %d ms: %s; ETA %s\n", done, todo.size(), bin.name.c_str(),
-                   job.family.c_str(), job.seed, job.budget_ms,
+      std::fprintf(stderr, "[%zu/%zu] %s %s %d agents seed %d, %d ms: %s; ETA %s\n", done, todo.size(),
+                   bin.name.c_str(), in.family.c_str(), in.agents, in.seed, job.budget_ms,
                    run.status == Run::Solved ? ("SoC " + std::to_string(run.soc)).c_str()
                                              : (std::string(status_name(run.status)) + ": " + run.problem).c_str(),
                    duration_text(elapsed * (total_weight - done_weight) / done_weight).c_str());
       if (raw) *raw << run.raw.dump() << std::endl;
-      runs[{bin.name, job.family, job.seed, job.budget_ms}] = std::move(run);
+      runs[key_of(bin.name, in, job.budget_ms)] = std::move(run);
     }
   };
   std::vector<std::thread> threads;
@@ -272,129 +302,180 @@ void run_jobs(const Plan& plan, const Options& o, const std::vector<Job>& todo, 
   for (auto& t : threads) t.join();
 }
 
-// One (binary, family) row of the report.
+// One row of the report: a set of instances as one binary solved them.
 struct Row {
-  std::string binary, family;
-  int instances = 0, solved_short = 0, solved_long = 0, solved_both = 0, within = 0, worst_seed = -1;
+  enum Kind { Cell, Family, All } kind = Cell;
+  std::string binary, family;  // family "all" for the All row
+  std::vector<int> agents;     // one count for a Cell row, every count for the aggregates
+  int instances = 0, solved_short = 0, solved_long = 0, solved_both = 0, within = 0;
   long soc_short = 0, soc_long = 0;  // over the instances solved at both budgets
+  std::optional<Instance> worst;     // the instance with the largest excess
   double worst_excess = 0;
   std::optional<double> vs_baseline;  // Σ short / the first binary's, over instances both solved at both budgets
 };
 
-void report(const Plan& plan, const Options& o, const std::map<RunKey, Run>& runs) {
+const char* kind_name(Row::Kind k) { return k == Row::Cell ? "cell" : k == Row::Family ? "family" : "all"; }
+
+// Every row is summed straight from the runs of its instances (not from other rows), so the table and the
+// JSON lines of the aggregates can be checked against the cells.
+Row summarize(const Plan& plan, const std::map<RunKey, Run>& runs, const std::string& binary,
+              const std::vector<Instance>& instances) {
   const int S = plan.short_ms, L = plan.long_ms;
-  auto solved = [&](const std::string& b, const std::string& f, int seed, int t) {
-    return runs.at({b, f, seed, t}).status == Run::Solved;
-  };
-  auto soc = [&](const std::string& b, const std::string& f, int seed, int t) { return runs.at({b, f, seed, t}).soc; };
-  auto solved_both = [&](const std::string& b, const std::string& f, int seed) {
-    return solved(b, f, seed, S) && solved(b, f, seed, L);
-  };
+  const std::string& base = plan.binaries.front().name;
+  auto run = [&](const std::string& b, const Instance& i, int t) -> const Run& { return runs.at(key_of(b, i, t)); };
+  auto solved = [&](const std::string& b, const Instance& i, int t) { return run(b, i, t).status == Run::Solved; };
+  auto solved_both = [&](const std::string& b, const Instance& i) { return solved(b, i, S) && solved(b, i, L); };
+  Row row;
+  row.binary = binary;
+  long mine = 0, theirs = 0;
+  for (const Instance& i : instances) {
+    ++row.instances;
+    row.solved_short += solved(binary, i, S);
+    row.solved_long += solved(binary, i, L);
+    if (!solved_both(binary, i)) continue;
+    ++row.solved_both;
+    const long a = run(binary, i, S).soc, b = run(binary, i, L).soc;
+    row.soc_short += a;
+    row.soc_long += b;
+    const double excess = static_cast<double>(a) / b - 1;
+    row.within += excess <= 0.02;
+    if (!row.worst || excess > row.worst_excess) {
+      row.worst_excess = excess;
+      row.worst = i;
+    }
+    if (solved_both(base, i)) {
+      mine += a;
+      theirs += run(base, i, S).soc;
+    }
+  }
+  if (theirs > 0) row.vs_baseline = static_cast<double>(mine) / theirs;
+  return row;
+}
+
+// Per binary: a Cell row per (family, agents), a Family row per family when there are several agent counts
+// (with one count it would repeat the cell), and the All row.
+std::vector<Row> build_rows(const Plan& plan, const std::map<RunKey, Run>& runs) {
   std::vector<Row> rows;
   for (const auto& bin : plan.binaries) {
-    const std::string& base = plan.binaries.front().name;
+    std::vector<Instance> everything;
     for (const auto& f : plan.families) {
-      Row row;
-      row.binary = bin.name;
-      row.family = f;
-      long mine = 0, theirs = 0;
-      for (int seed : plan.seeds) {
-        ++row.instances;
-        row.solved_short += solved(bin.name, f, seed, S);
-        row.solved_long += solved(bin.name, f, seed, L);
-        if (!solved_both(bin.name, f, seed)) continue;
-        ++row.solved_both;
-        const long a = soc(bin.name, f, seed, S), b = soc(bin.name, f, seed, L);
-        row.soc_short += a;
-        row.soc_long += b;
-        const double excess = static_cast<double>(a) / b - 1;
-        row.within += excess <= 0.02;
-        if (row.worst_seed < 0 || excess > row.worst_excess) {
-          row.worst_excess = excess;
-          row.worst_seed = seed;
-        }
-        if (solved_both(base, f, seed)) {
-          mine += a;
-          theirs += soc(base, f, seed, S);
-        }
+      std::vector<Instance> family;
+      for (int n : plan.agents) {
+        std::vector<Instance> cell;
+        for (int seed : plan.seeds) cell.push_back({f, n, seed});
+        Row row = summarize(plan, runs, bin.name, cell);
+        row.family = f;
+        row.agents = {n};
+        rows.push_back(row);
+        family.insert(family.end(), cell.begin(), cell.end());
       }
-      if (theirs > 0) row.vs_baseline = static_cast<double>(mine) / theirs;
-      rows.push_back(row);
+      if (plan.agents.size() > 1) {
+        Row row = summarize(plan, runs, bin.name, family);
+        row.kind = Row::Family;
+        row.family = f;
+        row.agents = plan.agents;
+        rows.push_back(row);
+      }
+      everything.insert(everything.end(), family.begin(), family.end());
     }
+    Row row = summarize(plan, runs, bin.name, everything);
+    row.kind = Row::All;
+    row.family = "all";
+    row.agents = plan.agents;
+    rows.push_back(row);
   }
+  return rows;
+}
 
-  for (const auto& r : rows) {
-    json j{{"binary", r.binary},
-           {"family", r.family},
-           {"agents", o.agents},
-           {"seeds", plan.seeds},
-           {"short_ms", S},
-           {"long_ms", L},
-           {"clock", "cpu"},
-           {"instances", r.instances},
-           {"solved_short", r.solved_short},
-           {"solved_long", r.solved_long},
-           {"solved_both", r.solved_both},
-           {"soc_short", r.soc_short},
-           {"soc_long", r.soc_long},
-           {"excess_pct", r.soc_long > 0 ? json(100.0 * r.soc_short / r.soc_long - 100) : json(nullptr)},
-           {"within_2pct", r.within},
-           {"worst_excess_pct", r.worst_seed >= 0 ? json(100 * r.worst_excess) : json(nullptr)},
-           {"worst_seed", r.worst_seed >= 0 ? json(r.worst_seed) : json(nullptr)},
-           {"short_vs_baseline", r.vs_baseline ? json(*r.vs_baseline) : json(nullptr)}};
-    std::cout << j.dump() << "\n";
-  }
+std::string join(const std::vector<int>& values) {
+  std::string out;
+  for (int v : values) out += (out.empty() ? "" : ",") + std::to_string(v);
+  return out;
+}
+
+json row_json(const Plan& plan, const Row& r) {
+  const bool has_worst = r.worst.has_value();
+  return json{{"binary", r.binary},
+              {"row", kind_name(r.kind)},
+              {"family", r.family},
+              {"agents", r.kind == Row::Cell ? json(r.agents.front()) : json(r.agents)},
+              {"seeds", plan.seeds},
+              {"short_ms", plan.short_ms},
+              {"long_ms", plan.long_ms},
+              {"clock", "cpu"},
+              {"instances", r.instances},
+              {"solved_short", r.solved_short},
+              {"solved_long", r.solved_long},
+              {"solved_both", r.solved_both},
+              {"soc_short", r.soc_short},
+              {"soc_long", r.soc_long},
+              {"excess_pct", r.soc_long > 0 ? json(100.0 * r.soc_short / r.soc_long - 100) : json(nullptr)},
+              {"within_2pct", r.within},
+              {"worst_excess_pct", has_worst ? json(100 * r.worst_excess) : json(nullptr)},
+              {"worst_family", has_worst ? json(r.worst->family) : json(nullptr)},
+              {"worst_agents", has_worst ? json(r.worst->agents) : json(nullptr)},
+              {"worst_seed", has_worst ? json(r.worst->seed) : json(nullptr)},
+              {"short_vs_baseline", r.vs_baseline ? json(*r.vs_baseline) : json(nullptr)}};
+}
+
+// "+4.2 % (seed 7)", naming the family and agent count too where the row spans several.
+std::string worst_text(const Row& r) {
+  if (!r.worst) return "-";
+  std::string where = r.kind == Row::All ? r.worst->family + ", " : "";
+  if (r.agents.size() > 1) where += std::to_string(r.worst->agents) + " agents, ";
+  return fixed(100 * r.worst_excess, 1, true) + " % (" + where + "seed " + std::to_string(r.worst->seed) + ")";
+}
+
+void report(const Plan& plan, const Options& o, const std::map<RunKey, Run>& runs) {
+  const int S = plan.short_ms, L = plan.long_ms;
+  const std::vector<Row> rows = build_rows(plan, runs);
+  for (const auto& r : rows) std::cout << row_json(plan, r).dump() << "\n";
 
   const std::string s_label = std::to_string(S) + " ms", l_label = std::to_string(L) + " ms";
-  std::cout << "\n" << o.agents << " agents, seeds " << o.seeds << ", SoC after " << s_label << " vs " << l_label
+  std::cout << "\n" << join(plan.agents) << " agents, seeds " << o.seeds << ", SoC after " << s_label << " vs " << l_label
             << " (--cpu-clock, one thread, " << o.jobs << " processes at a time); baseline: "
             << plan.binaries.front().name << "\n"
-            << "| binary | family | solved | Σ SoC " << s_label << " | Σ SoC " << l_label << " | excess | within 2 % | worst | "
-            << "Σ " << s_label << " / baseline |\n"
-            << "|---|---|---|---|---|---|---|---|---|\n";
-  for (size_t k = 0; k < rows.size(); ++k) {
-    const Row& r = rows[k];
-    std::cout << "| " << r.binary << " | " << r.family << " | " << r.solved_both << "/" << r.instances << " | "
-              << thousands(r.soc_short) << " | " << thousands(r.soc_long) << " | "
+            << "| binary | family | agents | solved | Σ SoC " << s_label << " | Σ SoC " << l_label
+            << " | excess | within 2 % | worst | Σ " << s_label << " / baseline |\n"
+            << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const Row& r : rows) {
+    std::cout << "| " << r.binary << " | " << r.family << " | " << join(r.agents) << " | " << r.solved_both << "/"
+              << r.instances << " | " << thousands(r.soc_short) << " | " << thousands(r.soc_long) << " | "
               << (r.soc_long > 0 ? fixed(100.0 * r.soc_short / r.soc_long - 100, 2, true) + " %" : "-") << " | "
-              << r.within << "/" << r.instances << " | "
-              << (r.worst_seed >= 0 ? fixed(100 * r.worst_excess, 1, true) + " % (seed " + std::to_string(r.worst_seed) + ")"
-                                    : "-")
-              << " | " << (r.vs_baseline ? fixed(*r.vs_baseline, 4) : "-") << " |\n";
-    if (k + 1 == rows.size() || rows[k + 1].binary != r.binary) {  // the binary's last family: its total
-      int solved_all = 0, within_all = 0, n_all = 0;
-      for (const Row& x : rows)
-        if (x.binary == r.binary) solved_all += x.solved_both, within_all += x.within, n_all += x.instances;
-      std::cout << "| " << r.binary << " | all | " << solved_all << "/" << n_all << " | | | | " << within_all << "/"
-                << n_all << " | | |\n";
-    }
+              << r.within << "/" << r.instances << " | " << worst_text(r) << " | "
+              << (r.vs_baseline ? fixed(*r.vs_baseline, 4) : "-") << " |\n";
   }
 
+  auto solved_both = [&](const std::string& b, const Instance& i) {
+    return runs.at(key_of(b, i, S)).status == Run::Solved && runs.at(key_of(b, i, L)).status == Run::Solved;
+  };
   if (o.per_instance) {
-    std::cout << "\n| binary | family | seed | SoC " << s_label << " | SoC " << l_label << " | excess |\n"
-              << "|---|---|---|---|---|---|\n";
+    std::cout << "\n| binary | family | agents | seed | SoC " << s_label << " | SoC " << l_label << " | excess |\n"
+              << "|---|---|---|---|---|---|---|\n";
     auto cell = [&](const Run& run) { return run.status == Run::Solved ? std::to_string(run.soc) : status_name(run.status); };
     for (const auto& bin : plan.binaries)
       for (const auto& f : plan.families)
-        for (int seed : plan.seeds) {
-          const Run &a = runs.at({bin.name, f, seed, S}), &b = runs.at({bin.name, f, seed, L});
-          std::cout << "| " << bin.name << " | " << f << " | " << seed << " | " << cell(a) << " | " << cell(b) << " | "
-                    << (solved_both(bin.name, f, seed) ? fixed(100.0 * a.soc / b.soc - 100, 1, true) + " %" : "-")
-                    << " |\n";
-        }
+        for (int n : plan.agents)
+          for (int seed : plan.seeds) {
+            const Instance i{f, n, seed};
+            const Run &a = runs.at(key_of(bin.name, i, S)), &b = runs.at(key_of(bin.name, i, L));
+            std::cout << "| " << bin.name << " | " << f << " | " << n << " | " << seed << " | " << cell(a) << " | "
+                      << cell(b) << " | "
+                      << (solved_both(bin.name, i) ? fixed(100.0 * a.soc / b.soc - 100, 1, true) + " %" : "-") << " |\n";
+          }
   }
 
   int bad = 0;
   for (const auto& [key, run] : runs) {
     if (run.status == Run::Solved) continue;
-    const auto& [b, f, seed, t] = key;
+    const auto& [b, f, n, seed, t] = key;
     if (bad++ == 0) std::cout << "\n";
-    std::cout << (run.status == Run::Unsolved ? "not solved: " : "failed: ") << b << " " << f << " seed " << seed
-              << " at " << t << " ms: " << run.problem << "\n";
+    std::cout << (run.status == Run::Unsolved ? "not solved: " : "failed: ") << b << " " << f << " " << n
+              << " agents seed " << seed << " at " << t << " ms: " << run.problem << "\n";
   }
   std::cout.flush();
   if (bad > 0)
-    throw CommandFailed(std::to_string(bad) + " of " + std::to_string(2 * rows.size() * plan.seeds.size()) +
+    throw CommandFailed(std::to_string(bad) + " of " + std::to_string(runs.size()) +
                         " runs failed or found no plan (listed above)");
 }
 
@@ -408,11 +489,12 @@ void run(const Options& o) {
   // Only the runs this command line asks for count; a --reuse file may hold more.
   std::map<RunKey, Run> runs;
   if (!o.reuse.empty()) {
-    for (auto& [key, run] : read_reuse(o.reuse, o.agents)) {
-      const auto& [b, f, seed, t] = key;
+    for (auto& [key, run] : read_reuse(o.reuse, plan.agents)) {
+      const auto& [b, f, n, seed, t] = key;
       const bool wanted =
           std::any_of(plan.binaries.begin(), plan.binaries.end(), [&](const Binary& x) { return x.name == b; }) &&
           std::find(plan.families.begin(), plan.families.end(), f) != plan.families.end() &&
+          std::find(plan.agents.begin(), plan.agents.end(), n) != plan.agents.end() &&
           std::find(plan.seeds.begin(), plan.seeds.end(), seed) != plan.seeds.end() &&
           (t == plan.short_ms || t == plan.long_ms);
       if (!wanted) continue;
@@ -425,11 +507,14 @@ void run(const Options& o) {
   std::vector<Job> todo;
   for (int t : {plan.long_ms, plan.short_ms})
     for (const auto& f : plan.families)
-      for (int seed : plan.seeds)
-        for (size_t b = 0; b < plan.binaries.size(); ++b)
-          if (!runs.count({plan.binaries[b].name, f, seed, t})) todo.push_back({b, f, seed, t});
-  std::fprintf(stderr, "bench training: %zu runs (%zu binaries x %zu families x %zu seeds x 2 budgets%s), %d at a time\n",
-               todo.size(), plan.binaries.size(), plan.families.size(), plan.seeds.size(),
+      for (int n : plan.agents)
+        for (int seed : plan.seeds)
+          for (size_t b = 0; b < plan.binaries.size(); ++b)
+            if (!runs.count(key_of(plan.binaries[b].name, {f, n, seed}, t))) todo.push_back({b, {f, n, seed}, t});
+  std::fprintf(stderr,
+               "bench training: %zu runs (%zu binaries x %zu families x %zu agent counts x %zu seeds x 2 budgets%s), "
+               "%d at a time\n",
+               todo.size(), plan.binaries.size(), plan.families.size(), plan.agents.size(), plan.seeds.size(),
                runs.empty() ? "" : (", " + std::to_string(runs.size()) + " reused from " + o.reuse).c_str(), o.jobs);
   run_jobs(plan, o, todo, runs, raw.get());
   report(plan, o, runs);
@@ -447,18 +532,18 @@ const bool registered = mapfw::app::register_command({"bench-training", [](CLI::
   auto* cmd = bench->add_subcommand(
       "training",
       "Short-budget SoC on the training distribution (issue 3, goal 3): `mapfw solve` children at two budgets, "
-      "JSON line per binary and family, then a table; exit 1 if a run fails or finds no plan");
+      "JSON line per row (binary x family x agents, family totals, all), then a table; exit 1 if a run fails or finds no plan");
   cmd->add_option("--binary", o->binaries,
                   "NAME=PATH of a mapfw binary to run, repeatable (the first is the baseline); default: this mapfw");
   cmd->add_option("--families", o->families, "comma list of map families")->capture_default_str();
   cmd->add_option("--seeds", o->seeds, "seeds (map, instance and solver), e.g. 0-15 or 0,3,7")->capture_default_str();
-  cmd->add_option("--agents", o->agents, "agents per instance")->capture_default_str();
+  cmd->add_option("--agents", o->agents, "agents per instance: one count or a list, e.g. 16,24,32")->capture_default_str();
   cmd->add_option("--budgets", o->budgets, "SHORT,LONG budgets in ms of CPU time")->capture_default_str();
   cmd->add_option("--jobs", o->jobs, "solver processes at a time (one thread each)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
-  cmd->add_option("--raw", o->raw, "write one JSON line per run (binary, family, seed, agents, budget_ms, result) here");
-  cmd->add_option("--reuse", o->reuse, "take the runs found in this --raw file (same binary names) instead of running them")
+  cmd->add_option("--raw", o->raw, "write one JSON line per run (binary, family, agents, seed, budget_ms, result) here");
+  cmd->add_option("--reuse", o->reuse, "take the runs found in this --raw file (same binary names; runs of other agent counts, seeds, budgets are left out) instead of running them")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--per-instance", o->per_instance, "also print every instance's SoC at both budgets");
   cmd->callback([o] { run(*o); });
