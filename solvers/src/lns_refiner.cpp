@@ -191,13 +191,13 @@ bool Refiner::step() {
   long new_cost = 0;
   bool ok = true;
   bool timed_out = false;
+  // The deadline is read here once, and inside SIPP every few hundred expansions.
+  if (deadline_ != nullptr && deadline_->expired()) {
+    timed_out = true;
+    ok = false;
+  }
   for (size_t s = 0; s < set.size() && ok; ++s) {
     const int a = set[s];
-    if (deadline_ != nullptr && deadline_->expired()) {
-      timed_out = true;
-      ok = false;
-      break;
-    }
     lb_rest -= lower_bounds_[a];
     // Sum of costs: the arrival time is the cost, so the remaining budget bounds the search.
     const long budget = old_cost - new_cost - lb_rest;

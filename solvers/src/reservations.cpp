@@ -152,9 +152,14 @@ Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const Agent
       return path;
     }
     if (++expansions > max_expansions) return {};
-    if (deadline != nullptr && expansions % kDeadlineEvery == 0 && deadline->expired()) {
-      timed_out_ = true;
-      return {};
+    // Counted across calls: a round of many short calls reads the clock as
+    // rarely as one long call (with --cpu-clock each read is a system call).
+    if (deadline != nullptr && ++unchecked_ >= kDeadlineEvery) {
+      unchecked_ = 0;
+      if (deadline->expired()) {
+        timed_out_ = true;
+        return {};
+      }
     }
     const int latest_arrival = last == kNever ? kNever : last + 1;
     for (const CellId* u = adj_.begin(n.v); u != adj_.end(n.v); ++u) {

@@ -114,7 +114,8 @@ class Reservations {
 // the agent rests on its goal; swap conflicts are checked per departure time.
 // Returns an empty path if none arrives by max_arrival within the expansion budget,
 // or if the deadline (when given) passes: it is read every kDeadlineEvery expansions,
-// so one call overruns it by at most that many (a fraction of a millisecond).
+// counted over all calls, so a call overruns it by at most that many (a fraction
+// of a millisecond) and a caller need not read the clock between calls.
 class SafeIntervalPlanner {
  public:
   explicit SafeIntervalPlanner(const Adjacency& adjacency, int cells)
@@ -155,6 +156,7 @@ class SafeIntervalPlanner {
   std::vector<int> first_, count_;
   uint32_t generation_ = 0;
   long last_expansions_ = 0;
+  long unchecked_ = 0;  // expansions since the deadline was last read
   bool timed_out_ = false;
   std::vector<Interval> intervals_;
   std::vector<std::pair<int, int>> scratch_;
