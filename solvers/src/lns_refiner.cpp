@@ -23,6 +23,7 @@ Refiner::Refiner(const Grid& grid, const Instance& inst, const AgentDistances& d
       n_(inst.size()),
       res_(grid),
       planner_(adjacency, grid.size()),
+      layered_(grid),
       in_set_(inst.size(), 0),
       bfs_seen_(grid.size(), 0),
       methods_(kMethods),
@@ -204,17 +205,27 @@ bool Refiner::step() {
     const int max_arrival = objective_ == Objective::SumOfCosts
                                 ? static_cast<int>(std::min<long>(budget, Reservations::kNever - 1))
                                 : res_.horizon() + static_cast<int>(paths_[a].size()) + 64;
-    fresh[s] = planner_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, kCaps[cap_class], deadline_);
+    // Small maps: the layered planner (same arrival, no expansion cap; its
+    // time steps count as the work), else SIPP.
+    const bool layered = res_.layered();
+    long work = 0;
+    if (layered) {
+      fresh[s] = layered_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, deadline_);
+      work = layered_.last_steps();
+    } else {
+      fresh[s] = planner_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, kCaps[cap_class], deadline_);
+      work = planner_.last_expansions();
+    }
     ++stats_.plans;
-    stats_.expansions += planner_.last_expansions();
-    if (planner_.timed_out()) {
+    stats_.expansions += work;
+    if (layered ? layered_.timed_out() : planner_.timed_out()) {
       timed_out = true;
       ok = false;
       break;
     }
     if (fresh[s].empty()) {
       ++stats_.failed_plans;
-      stats_.failed_expansions += planner_.last_expansions();
+      stats_.failed_expansions += work;
       // The first agent (the most delayed one in delay order) had the whole
       // neighbourhood out of its way: if even it finds nothing within the cap,
       // the round is given up before the others' calls (on lak303d 296k

@@ -9,6 +9,7 @@
 #include "mapfw/core/rng.hpp"
 #include "mapfw/solvers/solve_types.hpp"
 #include "lns_adaptive.hpp"
+#include "layered_planner.hpp"
 #include "lns_exchange.hpp"
 #include "reservations.hpp"
 
@@ -86,6 +87,7 @@ class Refiner {
   int n_;
   Reservations res_;
   SafeIntervalPlanner planner_;
+  LayeredPlanner layered_;  // used instead of SIPP on small maps (res_.layered())
   std::vector<Path> paths_;
   std::vector<long> costs_;
   std::vector<int> lower_bounds_;

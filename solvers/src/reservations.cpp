@@ -21,6 +21,14 @@ void Reservations::grow(int horizon) {
   }
   occ_.swap(wider);
   bits_.swap(wider_bits);
+  if (layered()) {
+    // The new steps are past every reserved path's end: all those agents are parked.
+    layers_.resize(static_cast<size_t>(target) * kPlanes * layer_words_, 0);
+    for (int t = horizon_; t < target; ++t) {
+      std::copy(parked_layer_.begin(), parked_layer_.end(),
+                layers_.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(t) * kPlanes * layer_words_));
+    }
+  }
   horizon_ = target;
   words_ = words;
 }
@@ -36,9 +44,17 @@ void Reservations::add(int agent, const Path& path) {
     busy |= mask;
     if (t + 1 < path.size() && path[t + 1] != v) word(ti, v, direction(v, path[t + 1])) |= mask;
     occ_[static_cast<size_t>(v) * horizon_ + t] = agent;
+    if (layered()) {
+      set_layer_bit(ti, kBusy, v, true);
+      if (t + 1 < path.size() && path[t + 1] != v) set_layer_bit(ti, direction(v, path[t + 1]), v, true);
+    }
   }
   parked_since_[path.back()] = static_cast<int>(path.size()) - 1;
   parked_agent_[path.back()] = agent;
+  if (layered()) {
+    for (int t = static_cast<int>(path.size()); t < horizon_; ++t) set_layer_bit(t, kBusy, path.back(), true);
+    parked_layer_[static_cast<size_t>(path.back() >> 6)] |= uint64_t{1} << (path.back() & 63);
+  }
 }
 
 void Reservations::remove(int agent, const Path& path) {
@@ -53,11 +69,18 @@ void Reservations::remove(int agent, const Path& path) {
       for (int plane = 1; plane < kPlanes; ++plane) word(ti, v, plane) &= ~mask;
       slot = -1;
       --visits_[v];
+      if (layered()) {
+        for (int plane = 0; plane < kPlanes; ++plane) set_layer_bit(ti, plane, v, false);
+      }
     }
   }
   if (parked_agent_[path.back()] == agent) {
     parked_since_[path.back()] = kNever;
     parked_agent_[path.back()] = -1;
+    if (layered()) {
+      for (int t = static_cast<int>(path.size()); t < horizon_; ++t) set_layer_bit(t, kBusy, path.back(), false);
+      parked_layer_[static_cast<size_t>(path.back() >> 6)] &= ~(uint64_t{1} << (path.back() & 63));
+    }
   }
 }
 

@@ -21,9 +21,12 @@ class Reservations {
   explicit Reservations(const Grid& grid)
       : cells_(grid.size()),
         cols_(grid.cols()),
+        layer_words_(grid.size() <= kLayeredMaxCells && grid.cols() >= 2 ? (grid.size() + 63) / 64 : 0),
         visits_(grid.size(), 0),
         parked_since_(grid.size(), kNever),
-        parked_agent_(grid.size(), -1) {}
+        parked_agent_(grid.size(), -1),
+        parked_layer_(layer_words_, 0),
+        quiet_layer_(layer_words_, 0) {}
   void add(int agent, const Path& path);
   void remove(int agent, const Path& path);
   // The agent at v at time t (-1 if none).
@@ -71,6 +74,19 @@ class Reservations {
   // Appends v's maximal free time ranges [first, last] (last = kNever: open-ended).
   void safe_intervals(CellId v, std::vector<std::pair<int, int>>& out) const;
   int horizon() const { return horizon_; }
+  // Small maps also keep a time-major copy for the layered planner
+  // (layered_planner.hpp): per time step one bitset over the cells for
+  // "somebody is here" (parked agents included) and one per move direction
+  // (plane 1 + d: the one here moves that way next, d as in move_plane()).
+  static constexpr int kLayeredMaxCells = 1024;
+  bool layered() const { return layer_words_ > 0; }
+  int layer_words() const { return layer_words_; }
+  const uint64_t* layer(int t, int plane) const {
+    if (t < horizon_) return layers_.data() + (static_cast<size_t>(t) * kPlanes + plane) * layer_words_;
+    return plane == kBusy ? parked_layer_.data() : quiet_layer_.data();  // everyone has arrived
+  }
+  // Plane of a move by one cell: east (+1), west (-1), south (+cols), north (-cols).
+  static constexpr int kBusyPlane = 0, kEast = 1, kWest = 2, kSouth = 3, kNorth = 4;
   // Makes room for paths up to this length at once (instead of growing step by step).
   void reserve(int horizon) { grow(horizon); }
   static constexpr int kNever = 1 << 30;
@@ -93,7 +109,13 @@ class Reservations {
     return (bits_[(static_cast<size_t>(v) * kPlanes + plane) * words_ + static_cast<size_t>(t >> 6)] >> (t & 63)) & 1u;
   }
   void grow(int horizon);
+  void set_layer_bit(int t, int plane, CellId v, bool on) {
+    uint64_t& w = layers_[(static_cast<size_t>(t) * kPlanes + plane) * layer_words_ + static_cast<size_t>(v >> 6)];
+    const uint64_t mask = uint64_t{1} << (v & 63);
+    w = on ? (w | mask) : (w & ~mask);
+  }
   int cells_, cols_;
+  int layer_words_;  // 0: no time-major copy (big map)
   int horizon_ = 0;  // a multiple of 64
   int words_ = 0;    // horizon_ / 64
   // Cell-major: a cell's times are contiguous. bits_ holds the planes above,
@@ -106,6 +128,10 @@ class Reservations {
   // their safe interval is known without scanning their row.
   std::vector<int> visits_;
   std::vector<int> parked_since_, parked_agent_;
+  // Time-major copy (small maps): horizon_ x kPlanes bitsets of layer_words_ words;
+  // beyond the horizon every reserved agent is parked (parked_layer_) and nobody moves.
+  std::vector<uint64_t> layers_;
+  std::vector<uint64_t> parked_layer_, quiet_layer_;
 };
 
 // SIPP (Phillips & Likhachev 2011): A* over (cell, safe interval) with the

@@ -1,4 +1,5 @@
-// The LNS refiner's single-agent planner (SIPP over Reservations) against a
+// The LNS refiner's single-agent planners (SIPP over Reservations, and the
+// layered planner of small maps) against a
 // brute-force breadth-first search over the time-expanded graph: the same
 // earliest arrival after which the agent can rest on its goal for good, and a
 // path that respects every reservation.
@@ -6,6 +7,7 @@
 
 #include "mapfw/core/generators.hpp"
 #include "mapfw/core/rng.hpp"
+#include "layered_planner.hpp"
 #include "reservations.hpp"
 
 namespace mapfw::lns {
@@ -65,18 +67,36 @@ int brute_force_arrival(const Grid& grid, const Adjacency& adj, const Reservatio
   return -1;
 }
 
+// A returned path starts and ends right, moves to neighbours only, respects
+// every reservation and rests on the goal once nobody passes it any more.
+void expect_fits(const Grid& grid, const Reservations& res, const Path& path, CellId start, CellId goal) {
+  ASSERT_FALSE(path.empty());
+  EXPECT_EQ(path.front(), start);
+  EXPECT_EQ(path.back(), goal);
+  EXPECT_GE(static_cast<int>(path.size()) - 1, res.free_forever_from(goal));
+  for (size_t t = 0; t + 1 < path.size(); ++t) {
+    EXPECT_TRUE(path[t] == path[t + 1] || grid.action_between(path[t], path[t + 1]) > 0) << "not adjacent at " << t;
+    EXPECT_TRUE(res.move_allowed(static_cast<int>(t), path[t], path[t + 1])) << "conflict at " << t;
+  }
+}
+
+// Both planners (SIPP, and the layered one of small maps) against the brute
+// force, on random maps (1-2 words per layer) and on a wide corridor map
+// (70 columns: moves north/south shift a layer by more than a word).
 TEST(SafeIntervalPlanner, MatchesBruteForceEarliestArrival) {
   int solved = 0;
-  for (uint64_t seed = 0; seed < 60; ++seed) {
+  for (uint64_t seed = 0; seed < 66; ++seed) {
     RandomMapParams params;
     params.min_side = 6;
     params.max_side = 10;
-    const Grid grid = generate_random_map(params, seed).grid;
+    const Grid grid = seed < 60 ? generate_random_map(params, seed).grid : Grid::empty(3 + seed % 3, 70);
     const Adjacency adj(grid);
     Rng rng(seed * 7 + 1);
     Reservations res(grid);
+    ASSERT_TRUE(res.layered());
     // Walks of 30 to 150 steps: reservations over more than one 64-step word.
-    random_traffic(grid, adj, 6 + static_cast<int>(seed % 10), 30 + 60 * static_cast<int>(seed % 3), rng, res);
+    const std::vector<Path> traffic =
+        random_traffic(grid, adj, 6 + static_cast<int>(seed % 10), 30 + 60 * static_cast<int>(seed % 3), rng, res);
     std::vector<CellId> free_cells;
     for (CellId v = 0; v < grid.size(); ++v) {
       if (grid.is_free(v)) free_cells.push_back(v);
@@ -88,17 +108,25 @@ TEST(SafeIntervalPlanner, MatchesBruteForceEarliestArrival) {
       const Instance inst{{start}, {goal}};
       const AgentDistances dist(grid, inst);
       SafeIntervalPlanner planner(adj, grid.size());
+      LayeredPlanner layered(grid);
       const int expected = brute_force_arrival(grid, adj, res, start, goal, 400);
       const Path path = planner.plan(0, start, goal, dist, res, 400, 1'000'000);
       ASSERT_EQ(path.empty() ? -1 : static_cast<int>(path.size()) - 1, expected) << "seed " << seed << " query " << q;
+      const Path by_layers = layered.plan(0, start, goal, dist, res, 400);
+      ASSERT_EQ(by_layers.empty() ? -1 : static_cast<int>(by_layers.size()) - 1, expected)
+          << "layered, seed " << seed << " query " << q;
       if (path.empty()) continue;
       ++solved;
-      EXPECT_EQ(path.front(), start);
-      EXPECT_EQ(path.back(), goal);
-      EXPECT_GE(static_cast<int>(path.size()) - 1, res.free_forever_from(goal));
-      for (size_t t = 0; t + 1 < path.size(); ++t) {
-        EXPECT_TRUE(path[t] == path[t + 1] || grid.action_between(path[t], path[t + 1]) > 0) << "not adjacent at " << t;
-        EXPECT_TRUE(res.move_allowed(static_cast<int>(t), path[t], path[t + 1])) << "conflict at " << t;
+      expect_fits(grid, res, path, start, goal);
+      expect_fits(grid, res, by_layers, start, goal);
+      // The bound: one step less finds nothing.
+      EXPECT_TRUE(layered.plan(0, start, goal, dist, res, expected - 1).empty());
+    }
+    // Taking the traffic away again leaves the time-major copy empty.
+    for (size_t a = 0; a < traffic.size(); ++a) res.remove(static_cast<int>(a) + 1, traffic[a]);
+    for (int t = 0; t <= res.horizon(); ++t) {
+      for (int plane = 0; plane <= Reservations::kNorth; ++plane) {
+        for (int w = 0; w < res.layer_words(); ++w) ASSERT_EQ(res.layer(t, plane)[w], 0u) << "t " << t << " plane " << plane;
       }
     }
   }
