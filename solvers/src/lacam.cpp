@@ -24,6 +24,7 @@ constexpr double kRefineSliceMs = 40.0;
 constexpr double kMaxRefineSliceMs = 320.0;
 constexpr long kSearchSliceSteps = 100;
 constexpr long kRefineSliceRounds = 50;
+constexpr long kClockEveryRounds = 4;
 // Guide paths may use up to this share of the budget (lacam3 gives SUO half of
 // it, which is what makes it miss first solutions on big maps).
 constexpr double kGuidanceShare = 0.1;
@@ -169,7 +170,11 @@ void run_worker(Worker& w, const Instance& inst, const SolveOptions& options, co
     }
     const double until = counted ? deadline.limit_ms() : deadline.elapsed_ms() + refine_ms;
     bool improved = false;
-    for (long round = 0; deadline.elapsed_ms() < std::min(until, deadline.limit_ms()) && !shared.stop.load() &&
+    // The slice's end is read every kClockEveryRounds rounds: with --cpu-clock a
+    // read is a system call, and a round on a small map takes only ~20 us. The
+    // budget itself is kept by the refiner, whose rounds past it change nothing.
+    const double slice_end = std::min(until, deadline.limit_ms());
+    for (long round = 0; (round % kClockEveryRounds != 0 || deadline.elapsed_ms() < slice_end) && !shared.stop.load() &&
                          (!counted || round < kRefineSliceRounds);
          ++round) {
       improved |= w.refiner->step();

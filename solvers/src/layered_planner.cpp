@@ -1,6 +1,8 @@
 #include "layered_planner.hpp"
 
 #include <algorithm>
+#include <array>
+#include <utility>
 #include <stdexcept>
 
 namespace mapfw::lns {
@@ -8,23 +10,76 @@ namespace mapfw::lns {
 namespace {
 constexpr int kMaxWords = (Reservations::kLayeredMaxCells + 63) / 64;
 
-// Multi-word shifts of a bitset over cells: bit b moves to b + s (up) or b - s (down).
-void shift_up(const uint64_t* src, uint64_t* dst, int words, int s) {
+// Multi-word shifts of a bitset over cells: bit b moves to b + s (up) or b - s
+// (down). W is a template argument so that the loops unroll.
+template <int W>
+void shift_up(const uint64_t* src, uint64_t* dst, int s) {
   const int q = s / 64, r = s % 64;
-  for (int i = words - 1; i >= 0; --i) {
+  for (int i = W - 1; i >= 0; --i) {
     const uint64_t hi = i - q >= 0 ? src[i - q] << r : 0;
     const uint64_t lo = r != 0 && i - q - 1 >= 0 ? src[i - q - 1] >> (64 - r) : 0;
     dst[i] = hi | lo;
   }
 }
-void shift_down(const uint64_t* src, uint64_t* dst, int words, int s) {
+template <int W>
+void shift_down(const uint64_t* src, uint64_t* dst, int s) {
   const int q = s / 64, r = s % 64;
-  for (int i = 0; i < words; ++i) {
-    const uint64_t lo = i + q < words ? src[i + q] >> r : 0;
-    const uint64_t hi = r != 0 && i + q + 1 < words ? src[i + q + 1] << (64 - r) : 0;
+  for (int i = 0; i < W; ++i) {
+    const uint64_t lo = i + q < W ? src[i + q] >> r : 0;
+    const uint64_t hi = r != 0 && i + q + 1 < W ? src[i + q + 1] << (64 - r) : 0;
     dst[i] = lo | hi;
   }
 }
+
+struct StepMasks {
+  const uint64_t* free;
+  const uint64_t* not_last_col;
+  const uint64_t* not_first_col;
+  int cols;
+};
+
+// next = the cells reachable at t + 1 from `cur` (the cells reachable at t):
+// wait, or move one cell unless the one at the target moves back (a swap);
+// nobody else at the cell at t + 1; within `near` when given. Returns the OR
+// of next's words (0: nowhere to go).
+template <int W>
+uint64_t step_layer(const uint64_t* cur, uint64_t* next, const Reservations& res, int t, const StepMasks& m,
+                    const uint64_t* near) {
+  uint64_t a[W], b[W], acc[W];
+  for (int i = 0; i < W; ++i) acc[i] = cur[i];
+  shift_down<W>(res.layer(t, Reservations::kWest), a, 1);
+  for (int i = 0; i < W; ++i) a[i] = cur[i] & m.not_last_col[i] & ~a[i];
+  shift_up<W>(a, b, 1);
+  for (int i = 0; i < W; ++i) acc[i] |= b[i];
+  shift_up<W>(res.layer(t, Reservations::kEast), a, 1);
+  for (int i = 0; i < W; ++i) a[i] = cur[i] & m.not_first_col[i] & ~a[i];
+  shift_down<W>(a, b, 1);
+  for (int i = 0; i < W; ++i) acc[i] |= b[i];
+  shift_down<W>(res.layer(t, Reservations::kNorth), a, m.cols);
+  for (int i = 0; i < W; ++i) a[i] = cur[i] & ~a[i];
+  shift_up<W>(a, b, m.cols);
+  for (int i = 0; i < W; ++i) acc[i] |= b[i];
+  shift_up<W>(res.layer(t, Reservations::kSouth), a, m.cols);
+  for (int i = 0; i < W; ++i) a[i] = cur[i] & ~a[i];
+  shift_down<W>(a, b, m.cols);
+  const uint64_t* busy = res.layer(t + 1, Reservations::kBusyPlane);
+  uint64_t any = 0;
+  for (int i = 0; i < W; ++i) {
+    uint64_t x = (acc[i] | b[i]) & m.free[i] & ~busy[i];
+    if (near != nullptr) x &= near[i];
+    next[i] = x;
+    any |= x;
+  }
+  return any;
+}
+
+using StepFn = uint64_t (*)(const uint64_t*, uint64_t*, const Reservations&, int, const StepMasks&, const uint64_t*);
+template <int... Ws>
+constexpr auto make_steps(std::integer_sequence<int, Ws...>) {
+  return std::array<StepFn, sizeof...(Ws)>{{&step_layer<Ws + 1>...}};
+}
+constexpr auto kSteps = make_steps(std::make_integer_sequence<int, kMaxWords>{});  // kSteps[W - 1]
+
 bool has(const uint64_t* bits, CellId v) { return (bits[v >> 6] >> (v & 63)) & 1u; }
 }  // namespace
 
@@ -85,7 +140,8 @@ Path LayeredPlanner::plan(int agent, CellId start, CellId goal, const AgentDista
   if (reach_.size() < static_cast<size_t>(max_arrival + 1) * W) reach_.resize(static_cast<size_t>(max_arrival + 1) * W);
   std::fill(reach_.begin(), reach_.begin() + W, 0);
   reach_[start >> 6] |= uint64_t{1} << (start & 63);
-  uint64_t a[kMaxWords], b[kMaxWords];
+  const StepFn step = kSteps[W - 1];
+  const StepMasks step_masks{free_.data(), not_last_col_.data(), not_first_col_.data(), cols_};
   int arrival = -1;
   for (int t = 0;; ++t) {
     const uint64_t* cur = reach_.data() + static_cast<size_t>(t) * W;
@@ -103,33 +159,10 @@ Path LayeredPlanner::plan(int agent, CellId start, CellId goal, const AgentDista
       }
     }
     uint64_t* next = reach_.data() + static_cast<size_t>(t + 1) * W;
-    std::copy(cur, cur + W, next);  // wait
-    // A move from c in direction d is a swap if the one at c + d moves back to c.
-    shift_down(res.layer(t, Reservations::kWest), a, W, 1);
-    for (int i = 0; i < W; ++i) a[i] = cur[i] & not_last_col_[i] & ~a[i];
-    shift_up(a, b, W, 1);
-    for (int i = 0; i < W; ++i) next[i] |= b[i];
-    shift_up(res.layer(t, Reservations::kEast), a, W, 1);
-    for (int i = 0; i < W; ++i) a[i] = cur[i] & not_first_col_[i] & ~a[i];
-    shift_down(a, b, W, 1);
-    for (int i = 0; i < W; ++i) next[i] |= b[i];
-    shift_down(res.layer(t, Reservations::kNorth), a, W, cols_);
-    for (int i = 0; i < W; ++i) a[i] = cur[i] & ~a[i];
-    shift_up(a, b, W, cols_);
-    for (int i = 0; i < W; ++i) next[i] |= b[i];
-    shift_up(res.layer(t, Reservations::kSouth), a, W, cols_);
-    for (int i = 0; i < W; ++i) a[i] = cur[i] & ~a[i];
-    shift_down(a, b, W, cols_);
-    // Nobody else there at t + 1, and still able to reach the goal by max_arrival.
-    const uint64_t* busy = res.layer(t + 1, Reservations::kBusyPlane);
+    // Still able to reach the goal by max_arrival from there.
     const int left = max_arrival - (t + 1);
     const uint64_t* near = left < levels ? masks.data() + static_cast<size_t>(left) * W : nullptr;
-    uint64_t any = 0;
-    for (int i = 0; i < W; ++i) {
-      next[i] = (next[i] | b[i]) & free_[i] & ~busy[i];
-      if (near != nullptr) next[i] &= near[i];
-      any |= next[i];
-    }
+    const uint64_t any = step(cur, next, res, t, step_masks, near);
     if (any == 0) break;
   }
   if (arrival < 0) return {};
