@@ -23,6 +23,7 @@ Refiner::Refiner(const Grid& grid, const Instance& inst, const AgentDistances& d
       n_(inst.size()),
       res_(grid),
       planner_(adjacency, grid.size()),
+      layered_(grid),
       in_set_(inst.size(), 0),
       bfs_seen_(grid.size(), 0),
       methods_(kMethods),
@@ -191,30 +192,40 @@ bool Refiner::step() {
   long new_cost = 0;
   bool ok = true;
   bool timed_out = false;
+  // The deadline is read here once, and inside SIPP every few hundred expansions.
+  if (deadline_ != nullptr && deadline_->expired()) {
+    timed_out = true;
+    ok = false;
+  }
   for (size_t s = 0; s < set.size() && ok; ++s) {
     const int a = set[s];
-    if (deadline_ != nullptr && deadline_->expired()) {
-      timed_out = true;
-      ok = false;
-      break;
-    }
     lb_rest -= lower_bounds_[a];
     // Sum of costs: the arrival time is the cost, so the remaining budget bounds the search.
     const long budget = old_cost - new_cost - lb_rest;
     const int max_arrival = objective_ == Objective::SumOfCosts
                                 ? static_cast<int>(std::min<long>(budget, Reservations::kNever - 1))
                                 : res_.horizon() + static_cast<int>(paths_[a].size()) + 64;
-    fresh[s] = planner_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, kCaps[cap_class], deadline_);
+    // Small maps: the layered planner (same arrival, no expansion cap; its
+    // time steps count as the work), else SIPP.
+    const bool layered = res_.layered();
+    long work = 0;
+    if (layered) {
+      fresh[s] = layered_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, deadline_);
+      work = layered_.last_steps();
+    } else {
+      fresh[s] = planner_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, kCaps[cap_class], deadline_);
+      work = planner_.last_expansions();
+    }
     ++stats_.plans;
-    stats_.expansions += planner_.last_expansions();
-    if (planner_.timed_out()) {
+    stats_.expansions += work;
+    if (layered ? layered_.timed_out() : planner_.timed_out()) {
       timed_out = true;
       ok = false;
       break;
     }
     if (fresh[s].empty()) {
       ++stats_.failed_plans;
-      stats_.failed_expansions += planner_.last_expansions();
+      stats_.failed_expansions += work;
       // The first agent (the most delayed one in delay order) had the whole
       // neighbourhood out of its way: if even it finds nothing within the cap,
       // the round is given up before the others' calls (on lak303d 296k
