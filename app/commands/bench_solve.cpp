@@ -1,9 +1,14 @@
 // mapfw bench solve: run a list of solver benchmarks, one JSON line per row and a table.
 // List file: one row per line, `#` starts a comment, fields separated by spaces:
 //   MAP SCEN AGENTS TIME_LIMIT_MS THREADS [SOLVER] [SEED]
-// SCEN "-" samples the instance by SEED; relative paths are read from the list's folder.
+// SCEN "-" samples the instance by SEED; relative paths are read from the list's folder. Every line is
+// checked (fields whole, files present) before the first row runs; a bad one is an InputError naming the
+// list file and line (exit 2).
+#include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -21,6 +26,53 @@ struct Row {
   int line = 0;
 };
 
+// List fields are read whole ("10x" is an error, not 10): a bad field throws an InputError naming the list
+// file, the line and the field.
+struct FieldReader {
+  const std::string& path;
+  int line;
+
+  [[noreturn]] void fail(const std::string& field, const std::string& expected, const std::string& text) const {
+    throw mapfw::InputError(path, line, field + ": expected " + expected + ", got '" + text + "'");
+  }
+  int positive_int(const std::string& text, const std::string& field) const {
+    size_t used = 0;
+    long v = 0;
+    try {
+      v = std::stol(text, &used);
+    } catch (const std::exception&) {
+      fail(field, "a positive integer", text);
+    }
+    if (used != text.size() || v <= 0 || v > std::numeric_limits<int>::max()) fail(field, "a positive integer", text);
+    return static_cast<int>(v);
+  }
+  double positive_number(const std::string& text, const std::string& field) const {
+    size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(text, &used);
+    } catch (const std::exception&) {
+      fail(field, "a positive number", text);
+    }
+    if (used != text.size() || !(v > 0) || !std::isfinite(v)) fail(field, "a positive number", text);
+    return v;
+  }
+  uint64_t seed(const std::string& text) const {
+    size_t used = 0;
+    uint64_t v = 0;
+    if (text.empty() || !std::isdigit(static_cast<unsigned char>(text[0]))) fail("SEED", "a non-negative integer", text);
+    try {
+      v = std::stoull(text, &used);
+    } catch (const std::exception&) {
+      fail("SEED", "a non-negative integer", text);
+    }
+    if (used != text.size()) fail("SEED", "a non-negative integer", text);
+    return v;
+  }
+};
+
+constexpr const char* kLineFormat = "MAP SCEN AGENTS TIME_LIMIT_MS THREADS [SOLVER] [SEED]";
+
 std::vector<Row> read_rows(const std::string& path, const std::string& default_solver) {
   std::ifstream in(path);
   if (!in) throw mapfw::InputError(path, 0, "cannot open list file");
@@ -32,17 +84,27 @@ std::vector<Row> read_rows(const std::string& path, const std::string& default_s
   std::string text;
   for (int line = 1; std::getline(in, text); ++line) {
     if (const auto hash = text.find('#'); hash != std::string::npos) text.resize(hash);
-    std::istringstream fields(text);
+    std::istringstream words(text);
+    std::vector<std::string> f;
+    for (std::string w; words >> w;) f.push_back(w);
+    if (f.empty()) continue;  // blank or comment
+    if (f.size() < 5 || f.size() > 7)
+      throw mapfw::InputError(path, line, "expected " + std::string(kLineFormat) + ", got " + std::to_string(f.size()) +
+                                              " field(s)");
     Row row;
     row.line = line;
-    if (!(fields >> row.map)) continue;  // blank or comment
-    if (!(fields >> row.scen >> row.agents >> row.time_limit_ms >> row.threads)) {
-      throw mapfw::InputError(path, line, "expected MAP SCEN AGENTS TIME_LIMIT_MS THREADS [SOLVER] [SEED]");
-    }
-    if (!(fields >> row.solver)) row.solver = default_solver;
-    fields >> row.seed;
-    row.map = resolve(row.map);
-    row.scen = row.scen == "-" ? "" : resolve(row.scen);
+    row.map = resolve(f[0]);
+    row.scen = f[1] == "-" ? "" : resolve(f[1]);
+    const FieldReader read{path, line};
+    row.agents = read.positive_int(f[2], "AGENTS");
+    row.time_limit_ms = read.positive_number(f[3], "TIME_LIMIT_MS");
+    row.threads = read.positive_int(f[4], "THREADS");
+    row.solver = f.size() > 5 ? f[5] : default_solver;
+    if (row.solver != "lacam" && row.solver != "pibt") read.fail("SOLVER", "lacam or pibt", row.solver);
+    if (f.size() > 6) row.seed = read.seed(f[6]);
+    for (const std::string* file : {&row.map, &row.scen})
+      if (!file->empty() && !std::filesystem::is_regular_file(*file))
+        throw mapfw::InputError(path, line, (file == &row.map ? "MAP" : "SCEN") + std::string(": no such file '") + *file + "'");
     rows.push_back(row);
   }
   if (rows.empty()) throw mapfw::InputError(path, 0, "no benchmark rows");
@@ -67,7 +129,13 @@ void run(const std::string& list, const std::string& default_solver, bool cpu_cl
     src.scen = row.scen;
     src.agents = row.agents;
     src.seed = row.seed;
-    const app::Problem p = app::load_problem(src);
+    // The map or scenario file itself may be bad (e.g. fewer agents than asked): say which list line names it.
+    app::Problem p;
+    try {
+      p = app::load_problem(src);
+    } catch (const InputError& e) {
+      throw InputError(list, row.line, e.what());
+    }
     SolveOptions opt;
     opt.time_limit_ms = row.time_limit_ms;
     opt.threads = row.threads;
