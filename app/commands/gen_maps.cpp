@@ -1,21 +1,24 @@
-// mapfw gen-maps: write generated maps as DIR/maps.yaml plus one MovingAI .map per map.
+// mapfw gen-maps: write generated maps as DIR/maps.yaml plus one MovingAI .map per map, or one MovingAI
+// warehouse map (`--movingai-warehouse C,R,L,H,W`) as DIR/warehouse-C-R-L-H-W.map.
 #include <filesystem>
 #include <iostream>
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
+#include "mapfw/core/errors.hpp"
 #include "mapfw/core/generators.hpp"
 #include "mapfw/core/map_io.hpp"
+#include "mapfw/core/movingai_warehouse.hpp"
 
 namespace {
 
 struct Options {
-  std::string family, out;
+  std::string family, movingai_warehouse, out;
   int count = 16;
   uint64_t seed = 0;
 };
 
-void run(const Options& o) {
+void write_family(const Options& o) {
   auto maps = mapfw::app::load_or_generate_maps("", o.family, o.count, o.seed);
   std::filesystem::create_directories(o.out);
   for (const auto& m : maps) mapfw::write_movingai_map(m.grid, (std::filesystem::path(o.out) / (m.name + ".map")).string());
@@ -26,14 +29,47 @@ void run(const Options& o) {
             << (cells ? static_cast<double>(free) / cells : 0.0) << "\n";
 }
 
+void write_movingai_warehouse(const Options& o) {
+  const std::vector<int> n = mapfw::app::parse_int_list(o.movingai_warehouse, "--movingai-warehouse");
+  if (n.size() != 5)
+    throw mapfw::InputError("--movingai-warehouse", 0,
+                            "expected C,R,L,H,W (shelf columns, shelf rows, shelf length, shelf height, corridor "
+                            "width), got '" + o.movingai_warehouse + "'");
+  const mapfw::MovingAIWarehouseParams params{n[0], n[1], n[2], n[3], n[4]};
+  mapfw::Grid grid;
+  try {
+    grid = mapfw::generate_movingai_warehouse(params);
+  } catch (const std::invalid_argument& e) {
+    throw mapfw::InputError("--movingai-warehouse", 0, e.what());
+  }
+  std::filesystem::create_directories(o.out);
+  const std::string path = (std::filesystem::path(o.out) / (mapfw::movingai_warehouse_name(params) + ".map")).string();
+  mapfw::write_movingai_map(grid, path, 'T');  // MovingAI's warehouse files mark shelves and border with T
+  std::cout << "wrote " << path << " (" << grid.rows() << " x " << grid.cols() << ", " << grid.free_count()
+            << " free cells)\n";
+}
+
 const bool registered = mapfw::app::register_command({"gen-maps", [](CLI::App& root) {
   auto opts = std::make_shared<Options>();
-  auto* cmd = root.add_subcommand("gen-maps", "Generate maps of a family (random, mazes, warehouse, puzzles, empty)");
-  cmd->add_option("--family", opts->family, "map family")->required();
-  cmd->add_option("--count", opts->count, "number of maps (seeds seed..seed+count-1)")->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", opts->seed, "first seed");
+  auto* cmd = root.add_subcommand(
+      "gen-maps", "Generate maps of a family (random, mazes, warehouse, puzzles, empty), or one MovingAI warehouse map");
+  auto* family = cmd->add_option("--family", opts->family, "map family");
+  auto* warehouse = cmd->add_option(
+      "--movingai-warehouse", opts->movingai_warehouse,
+      "C,R,L,H,W: write MovingAI's warehouse-C-R-L-H-W.map (e.g. 20,40,10,2,2; not the POGEMA-style "
+      "`--family warehouse`)");
+  family->excludes(warehouse);
+  // A MovingAI warehouse is one map and has no seed.
+  warehouse->excludes(
+      cmd->add_option("--count", opts->count, "number of maps (seeds seed..seed+count-1)")->check(CLI::PositiveNumber));
+  warehouse->excludes(cmd->add_option("--seed", opts->seed, "first seed"));
   cmd->add_option("--out", opts->out, "output directory")->required();
-  cmd->callback([opts] { run(*opts); });
+  cmd->callback([opts, family, warehouse] {
+    if (family->count() == 0 && warehouse->count() == 0)
+      throw mapfw::app::CommandFailed("give --family NAME or --movingai-warehouse C,R,L,H,W", 2);
+    if (warehouse->count() > 0) write_movingai_warehouse(*opts);
+    else write_family(*opts);
+  });
 }, 20});
 
 }  // namespace

@@ -94,18 +94,18 @@ Grid read_movingai_map(const std::string& path) {
   return parse_movingai_map(in, path);
 }
 
-void write_movingai_map(const Grid& grid, std::ostream& out) {
+void write_movingai_map(const Grid& grid, std::ostream& out, char obstacle) {
   out << "type octile\nheight " << grid.rows() << "\nwidth " << grid.cols() << "\nmap\n";
   std::string row(grid.cols(), '.');
   for (int r = 0; r < grid.rows(); ++r) {
-    for (int c = 0; c < grid.cols(); ++c) row[c] = grid.is_free(r, c) ? '.' : '@';
+    for (int c = 0; c < grid.cols(); ++c) row[c] = grid.is_free(r, c) ? '.' : obstacle;
     out << row << '\n';
   }
 }
 
-void write_movingai_map(const Grid& grid, const std::string& path) {
+void write_movingai_map(const Grid& grid, const std::string& path, char obstacle) {
   auto out = open_output(path);
-  write_movingai_map(grid, out);
+  write_movingai_map(grid, out, obstacle);
 }
 
 // ---------------------------------------------------------------- POGEMA ASCII

@@ -13,8 +13,9 @@ namespace mapfw {
 // MovingAI: `.`, `G`, `S` free; `@`, `O`, `T`, `W` blocked (W is impassable from terrain).
 Grid parse_movingai_map(std::istream& in, const std::string& source);
 Grid read_movingai_map(const std::string& path);
-void write_movingai_map(const Grid& grid, std::ostream& out);
-void write_movingai_map(const Grid& grid, const std::string& path);
+// Obstacles are written as `obstacle` (`@`; MovingAI's warehouse maps use `T`).
+void write_movingai_map(const Grid& grid, std::ostream& out, char obstacle = '@');
+void write_movingai_map(const Grid& grid, const std::string& path, char obstacle = '@');
 
 // POGEMA ASCII: rows split on whitespace; `.` free, `#` obstacle, `@` start-only,
 // `$` target-only, `!` in neither pool, a-z fixed starts, A-Z fixed targets.
