@@ -66,6 +66,24 @@ void Refiner::load(const Solution& plan) {
 
 Solution Refiner::solution() const { return paths_to_solution(paths_); }
 
+Path Refiner::plan_agent(int agent, int max_arrival, long cap, long& work, bool& timed_out) {
+  // Small maps: the layered planner (same arrival, no expansion cap; its time
+  // steps count as the work), else SIPP.
+  Path path;
+  if (res_.layered()) {
+    path = layered_.plan(agent, inst_.starts[agent], inst_.goals[agent], dist_, res_, max_arrival, deadline_);
+    work = layered_.last_steps();
+    timed_out = layered_.timed_out();
+  } else {
+    path = planner_.plan(agent, inst_.starts[agent], inst_.goals[agent], dist_, res_, max_arrival, cap, deadline_);
+    work = planner_.last_expansions();
+    timed_out = planner_.timed_out();
+  }
+  ++stats_.plans;
+  stats_.expansions += work;
+  return path;
+}
+
 bool Refiner::replace(const std::vector<int>& agents, const std::vector<Path>& paths, bool only_if_not_worse) {
   long old_cost = 0, new_cost = 0;
   for (int a : agents) {
@@ -205,20 +223,10 @@ bool Refiner::step() {
     const int max_arrival = objective_ == Objective::SumOfCosts
                                 ? static_cast<int>(std::min<long>(budget, Reservations::kNever - 1))
                                 : res_.horizon() + static_cast<int>(paths_[a].size()) + 64;
-    // Small maps: the layered planner (same arrival, no expansion cap; its
-    // time steps count as the work), else SIPP.
-    const bool layered = res_.layered();
     long work = 0;
-    if (layered) {
-      fresh[s] = layered_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, deadline_);
-      work = layered_.last_steps();
-    } else {
-      fresh[s] = planner_.plan(a, inst_.starts[a], inst_.goals[a], dist_, res_, max_arrival, kCaps[cap_class], deadline_);
-      work = planner_.last_expansions();
-    }
-    ++stats_.plans;
-    stats_.expansions += work;
-    if (layered ? layered_.timed_out() : planner_.timed_out()) {
+    bool out_of_time = false;
+    fresh[s] = plan_agent(a, max_arrival, kCaps[cap_class], work, out_of_time);
+    if (out_of_time) {
       timed_out = true;
       ok = false;
       break;

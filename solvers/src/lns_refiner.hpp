@@ -60,6 +60,10 @@ class Refiner {
 
  private:
   long path_cost(int agent, const Path& p) const;
+  // One agent's best path around everybody reserved, arriving by max_arrival
+  // (SIPP with the expansion cap, or on small maps the layered planner);
+  // `work` gets its expansions or steps.
+  Path plan_agent(int agent, int max_arrival, long cap, long& work, bool& timed_out);
   long delay(int agent) const { return costs_[agent] - lower_bounds_[agent]; }
   // Gives `agents` the `paths` if they all fit (and, with only_if_not_worse,
   // cost no more than the current ones); otherwise changes nothing.
