@@ -15,13 +15,21 @@
 namespace mapfw::lns {
 namespace {
 
+RandomMapParams sides(int side) {
+  RandomMapParams params;
+  if (side > 0) params.min_side = params.max_side = side;
+  return params;
+}
+
 struct Congested {
-  Grid grid = generate_random_map({}, 5).grid;
-  Instance inst = sample_instance(grid, 60, 5);
+  Grid grid;
+  Instance inst;
   Adjacency adj{grid};
   AgentDistances dist{grid, inst};
   Solution first;
-  Congested() {
+  // side 0: a map of the training distribution (17-21 a side).
+  explicit Congested(int side = 0, int agents = 60)
+      : grid(generate_random_map(sides(side), 5).grid), inst(sample_instance(grid, agents, 5)) {
     SolveOptions opt;
     opt.anytime = false;  // the plain LaCAM plan: plenty left to refine
     opt.time_limit_ms = 5000;
@@ -51,8 +59,13 @@ TEST(AdaptiveChoice, ThousandsOfZeroRewardsLeaveNormalWeightsAndRecover) {
   EXPECT_GT(picked_one, 900);
 }
 
-TEST(LnsRefiner, NeverWorseAndValid) {
-  const Congested c;
+// On small maps the refiner plans with the layered planner, on bigger ones
+// with SIPP (Reservations::layered() tells which): both must keep this.
+class LnsRefinerOnMaps : public testing::TestWithParam<int> {};
+
+TEST_P(LnsRefinerOnMaps, NeverWorseAndValid) {
+  const Congested c(GetParam(), GetParam() == 0 ? 60 : 150);
+  EXPECT_EQ(Reservations(c.grid).layered(), c.grid.size() <= Reservations::kLayeredMaxCells);
   Refiner refiner(c.grid, c.inst, c.dist, c.adj, Objective::SumOfCosts, 3);
   refiner.load(c.first);
   const long start = refiner.cost();
@@ -66,8 +79,11 @@ TEST(LnsRefiner, NeverWorseAndValid) {
   const Solution plan = refiner.solution();
   c.expect_valid(plan);
   EXPECT_EQ(plan_cost(c.inst, plan).soc, refiner.cost());
-  EXPECT_LT(refiner.cost(), start);  // 60 agents on 20x20 with the first LaCAM plan: LNS finds gains
+  EXPECT_LT(refiner.cost(), start);  // many agents on a small map with the first LaCAM plan: LNS finds gains
 }
+
+// 0: 17-21 a side (layered planner); 36: 1296 cells (SIPP).
+INSTANTIATE_TEST_SUITE_P(SmallAndBig, LnsRefinerOnMaps, testing::Values(0, 36));
 
 // At the deadline a round gives up before it changes anything: same plan, same
 // cost, still valid (the refiner may be asked for it right after).
