@@ -70,7 +70,8 @@ void Reservations::remove(int agent, const Path& path) {
       slot = -1;
       --visits_[v];
       if (layered()) {
-        for (int plane = 0; plane < kPlanes; ++plane) set_layer_bit(ti, plane, v, false);
+        set_layer_bit(ti, kBusy, v, false);
+        if (t + 1 < path.size() && path[t + 1] != v) set_layer_bit(ti, direction(v, path[t + 1]), v, false);
       }
     }
   }
