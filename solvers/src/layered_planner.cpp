@@ -62,7 +62,7 @@ uint64_t step_layer(const uint64_t* cur, uint64_t* next, const Reservations& res
   shift_up<W>(res.layer(t, Reservations::kSouth), a, m.cols);
   for (int i = 0; i < W; ++i) a[i] = cur[i] & ~a[i];
   shift_down<W>(a, b, m.cols);
-  const uint64_t* busy = res.layer(t + 1, Reservations::kBusyPlane);
+  const uint64_t* busy = res.layer(t + 1, Reservations::kBusy);
   uint64_t any = 0;
   for (int i = 0; i < W; ++i) {
     uint64_t x = (acc[i] | b[i]) & m.free[i] & ~busy[i];
@@ -105,18 +105,19 @@ const std::vector<uint64_t>& LayeredPlanner::within(int agent, const AgentDistan
   }
   std::vector<uint64_t>& masks = within_[agent];
   if (within_levels_[agent] < 0) {
-    int far = 0;
-    for (CellId v = 0; v < cells_; ++v) {
-      const int d = has(free_.data(), v) ? dist.get(agent, v) : kUnreachable;
-      if (d != kUnreachable) far = std::max(far, d);
-    }
-    masks.assign(static_cast<size_t>(far + 1) * words_, 0);
+    // Each cell at its own distance, then level k gets every level below it.
+    masks.clear();
     for (CellId v = 0; v < cells_; ++v) {
       const int d = has(free_.data(), v) ? dist.get(agent, v) : kUnreachable;
       if (d == kUnreachable) continue;
-      for (int k = d; k <= far; ++k) masks[static_cast<size_t>(k) * words_ + (v >> 6)] |= uint64_t{1} << (v & 63);
+      if (masks.size() < static_cast<size_t>(d + 1) * words_) masks.resize(static_cast<size_t>(d + 1) * words_, 0);
+      masks[static_cast<size_t>(d) * words_ + (v >> 6)] |= uint64_t{1} << (v & 63);
     }
-    within_levels_[agent] = far + 1;
+    const size_t levels_found = masks.size() / words_;
+    for (size_t k = 1; k < levels_found; ++k) {
+      for (int i = 0; i < words_; ++i) masks[k * words_ + i] |= masks[(k - 1) * words_ + i];
+    }
+    within_levels_[agent] = static_cast<int>(levels_found);
   }
   levels = within_levels_[agent];
   return masks;

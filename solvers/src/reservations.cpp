@@ -42,11 +42,13 @@ void Reservations::add(int agent, const Path& path) {
     uint64_t& busy = word(ti, v, kBusy);
     visits_[v] += (busy & mask) == 0;
     busy |= mask;
-    if (t + 1 < path.size() && path[t + 1] != v) word(ti, v, direction(v, path[t + 1])) |= mask;
+    const bool moves = t + 1 < path.size() && path[t + 1] != v;
+    const int plane = moves ? direction(v, path[t + 1]) : kBusy;
+    if (moves) word(ti, v, plane) |= mask;
     occ_[static_cast<size_t>(v) * horizon_ + t] = agent;
     if (layered()) {
       set_layer_bit(ti, kBusy, v, true);
-      if (t + 1 < path.size() && path[t + 1] != v) set_layer_bit(ti, direction(v, path[t + 1]), v, true);
+      if (moves) set_layer_bit(ti, plane, v, true);
     }
   }
   parked_since_[path.back()] = static_cast<int>(path.size()) - 1;

@@ -74,10 +74,13 @@ class Reservations {
   // Appends v's maximal free time ranges [first, last] (last = kNever: open-ended).
   void safe_intervals(CellId v, std::vector<std::pair<int, int>>& out) const;
   int horizon() const { return horizon_; }
+  // The bit planes, in both layouts: kBusy = somebody is here; a direction
+  // plane = the one here moves that way next: east (+1), west (-1), south
+  // (+cols), north (-cols).
+  static constexpr int kBusy = 0, kEast = 1, kWest = 2, kSouth = 3, kNorth = 4;
   // Small maps also keep a time-major copy for the layered planner
-  // (layered_planner.hpp): per time step one bitset over the cells for
-  // "somebody is here" (parked agents included) and one per move direction
-  // (plane 1 + d: the one here moves that way next, d as in move_plane()).
+  // (layered_planner.hpp): per time step one bitset over the cells per plane,
+  // parked agents included in kBusy.
   static constexpr int kLayeredMaxCells = 1024;
   bool layered() const { return layer_words_ > 0; }
   int layer_words() const { return layer_words_; }
@@ -85,22 +88,18 @@ class Reservations {
     if (t < horizon_) return layers_.data() + (static_cast<size_t>(t) * kPlanes + plane) * layer_words_;
     return plane == kBusy ? parked_layer_.data() : quiet_layer_.data();  // everyone has arrived
   }
-  // Plane of a move by one cell: east (+1), west (-1), south (+cols), north (-cols).
-  static constexpr int kBusyPlane = 0, kEast = 1, kWest = 2, kSouth = 3, kNorth = 4;
   // Makes room for paths up to this length at once (instead of growing step by step).
   void reserve(int horizon) { grow(horizon); }
   static constexpr int kNever = 1 << 30;
 
  private:
-  // Bit planes per cell, each words_ words over time: kBusy = someone is
-  // there; plane 1 + d = the one there moves in direction d next (a swap check
-  // without looking up who it is). A cell's busy row is one cache line for
-  // horizons up to 512.
-  static constexpr int kBusy = 0;
+  // Bit planes per cell, each words_ words over time (the direction planes
+  // give a swap check without looking up who it is). A cell's busy row is one
+  // cache line for horizons up to 512.
   static constexpr int kPlanes = 5;
   int direction(CellId from, CellId to) const {
     const int diff = to - from;
-    return 1 + (diff == 1 ? 0 : diff == -1 ? 1 : diff == cols_ ? 2 : 3);
+    return diff == 1 ? kEast : diff == -1 ? kWest : diff == cols_ ? kSouth : kNorth;
   }
   uint64_t& word(int t, CellId v, int plane) {
     return bits_[(static_cast<size_t>(v) * kPlanes + plane) * words_ + static_cast<size_t>(t >> 6)];
