@@ -12,4 +12,11 @@ bool register_command(CommandSpec spec) {
   return true;
 }
 
+CLI::App& command_group(CLI::App& root, const std::string& name, const std::string& description) {
+  for (CLI::App* sub : root.get_subcommands([&](CLI::App* a) { return a->get_name() == name; })) return *sub;
+  CLI::App* group = root.add_subcommand(name, description);
+  group->require_subcommand(1);
+  return *group;
+}
+
 }  // namespace mapfw::app

@@ -19,6 +19,11 @@ struct CommandSpec {
 bool register_command(CommandSpec spec);
 std::vector<CommandSpec>& registered_commands();
 
+// A subcommand that groups others (e.g. `bench`: `bench solve`, `bench training`):
+// the one already added to `root` under `name`, else a new one that requires a
+// subcommand. Commands registering into one group call this with the same name.
+CLI::App& command_group(CLI::App& root, const std::string& name, const std::string& description);
+
 // Thrown by a command to end with a message and a non-zero exit code.
 struct CommandFailed : std::runtime_error {
   explicit CommandFailed(const std::string& message, int code = 1) : std::runtime_error(message), exit_code(code) {}

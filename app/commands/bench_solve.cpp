@@ -175,13 +175,7 @@ void run(const std::string& list, const std::string& default_solver, bool cpu_cl
 }
 
 const bool registered = mapfw::app::register_command({"bench-solve", [](CLI::App& root) {
-  // `bench` is a group other layers may add to as well: reuse it if it exists.
-  CLI::App* bench = nullptr;
-  for (CLI::App* sub : root.get_subcommands([](CLI::App* a) { return a->get_name() == "bench"; })) bench = sub;
-  if (bench == nullptr) {
-    bench = root.add_subcommand("bench", "Benchmarks (`mapfw bench <what> --help`)");
-    bench->require_subcommand(1);
-  }
+  CLI::App* bench = &mapfw::app::command_group(root, "bench", "Benchmarks (`mapfw bench <what> --help`)");
   auto list = std::make_shared<std::string>();
   auto solver = std::make_shared<std::string>("lacam");
   auto* cmd = bench->add_subcommand("solve", "Run a list of solver benchmarks: JSON line per row, then a table");

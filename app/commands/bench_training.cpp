@@ -521,13 +521,7 @@ void run(const Options& o) {
 }
 
 const bool registered = mapfw::app::register_command({"bench-training", [](CLI::App& root) {
-  // `bench` is a group other commands add to as well (bench_solve.cpp): reuse it if it exists.
-  CLI::App* bench = nullptr;
-  for (CLI::App* sub : root.get_subcommands([](CLI::App* a) { return a->get_name() == "bench"; })) bench = sub;
-  if (bench == nullptr) {
-    bench = root.add_subcommand("bench", "Benchmarks (`mapfw bench <what> --help`)");
-    bench->require_subcommand(1);
-  }
+  CLI::App* bench = &mapfw::app::command_group(root, "bench", "Benchmarks (`mapfw bench <what> --help`)");
   auto o = std::make_shared<Options>();
   auto* cmd = bench->add_subcommand(
       "training",
