@@ -13,28 +13,42 @@
 
 namespace mapfw::app {
 
+namespace {
+template <class Read>
+auto whole(const std::string& text, Read read) -> std::optional<decltype(read(text, nullptr))> {
+  size_t used = 0;
+  try {
+    const auto v = read(text, &used);
+    if (used == text.size()) return v;
+  } catch (const std::exception&) {  // not a number, or out of range
+  }
+  return std::nullopt;
+}
+}  // namespace
+
+std::optional<int> whole_int(const std::string& text) {
+  return whole(text, [](const std::string& t, size_t* used) { return std::stoi(t, used); });
+}
+std::optional<double> whole_double(const std::string& text) {
+  return whole(text, [](const std::string& t, size_t* used) { return std::stod(t, used); });
+}
+std::optional<uint64_t> whole_uint64(const std::string& text) {
+  return whole(text, [](const std::string& t, size_t* used) { return static_cast<uint64_t>(std::stoull(t, used)); });
+}
+
 std::vector<int> parse_int_list(const std::string& text, const std::string& what) {
   std::vector<int> out;
   size_t pos = 0;
   while (pos <= text.size()) {
     const size_t comma = text.find(',', pos);
     const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    try {
-      size_t used = 0;
-      const size_t dash = item.find('-', 1);
-      if (dash != std::string::npos) {
-        const int lo = std::stoi(item.substr(0, dash), &used);
-        if (used != dash) throw std::invalid_argument(item);
-        const int hi = std::stoi(item.substr(dash + 1), &used);
-        if (used != item.size() - dash - 1 || hi < lo) throw std::invalid_argument(item);
-        for (int v = lo; v <= hi; ++v) out.push_back(v);
-      } else {
-        out.push_back(std::stoi(item, &used));
-        if (used != item.size()) throw std::invalid_argument(item);
-      }
-    } catch (const std::exception&) {
+    const size_t dash = item.find('-', 1);
+    const std::optional<int> lo = whole_int(dash == std::string::npos ? item : item.substr(0, dash));
+    const std::optional<int> hi = dash == std::string::npos ? lo : whole_int(item.substr(dash + 1));
+    if (!lo || !hi || *hi < *lo) {
       throw CommandFailed(what + ": '" + item + "' is not an integer or range (expected e.g. 8,16,32 or 0-9)", 2);
     }
+    for (int v = *lo; v <= *hi; ++v) out.push_back(v);
     if (comma == std::string::npos) break;
     pos = comma + 1;
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the subcommands: comma lists, progress lines, map loading.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,12 @@
 #include "mapfw/core/map_spec.hpp"
 
 namespace mapfw::app {
+
+// The whole of `text` as a number by std::stoi / std::stod / std::stoull's rules, or
+// nothing when it is not one, has characters after it, or does not fit the type.
+std::optional<int> whole_int(const std::string& text);
+std::optional<double> whole_double(const std::string& text);
+std::optional<uint64_t> whole_uint64(const std::string& text);
 
 // "8,16,32" -> {8, 16, 32}; "0-3" ranges allowed ("0-3,7" -> {0,1,2,3,7}). Throws CommandFailed naming `what`.
 std::vector<int> parse_int_list(const std::string& text, const std::string& what);

@@ -8,12 +8,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
+#include "cli_util.hpp"
 #include "solve_common.hpp"
 
 namespace {
@@ -36,38 +37,21 @@ struct FieldReader {
     throw mapfw::InputError(path, line, field + ": expected " + expected + ", got '" + text + "'");
   }
   int positive_int(const std::string& text, const std::string& field) const {
-    size_t used = 0;
-    long v = 0;
-    try {
-      v = std::stol(text, &used);
-    } catch (const std::exception&) {
-      fail(field, "a positive integer", text);
-    }
-    if (used != text.size() || v <= 0 || v > std::numeric_limits<int>::max()) fail(field, "a positive integer", text);
-    return static_cast<int>(v);
+    const std::optional<int> v = mapfw::app::whole_int(text);
+    if (!v || *v <= 0) fail(field, "a positive integer", text);
+    return *v;
   }
   double positive_number(const std::string& text, const std::string& field) const {
-    size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(text, &used);
-    } catch (const std::exception&) {
-      fail(field, "a positive number", text);
-    }
-    if (used != text.size() || !(v > 0) || !std::isfinite(v)) fail(field, "a positive number", text);
-    return v;
+    const std::optional<double> v = mapfw::app::whole_double(text);
+    if (!v || !(*v > 0) || !std::isfinite(*v)) fail(field, "a positive number", text);
+    return *v;
   }
   uint64_t seed(const std::string& text) const {
-    size_t used = 0;
-    uint64_t v = 0;
-    if (text.empty() || !std::isdigit(static_cast<unsigned char>(text[0]))) fail("SEED", "a non-negative integer", text);
-    try {
-      v = std::stoull(text, &used);
-    } catch (const std::exception&) {
-      fail("SEED", "a non-negative integer", text);
-    }
-    if (used != text.size()) fail("SEED", "a non-negative integer", text);
-    return v;
+    // A digit first: std::stoull would read "-1" as 2^64 - 1.
+    const std::optional<uint64_t> v =
+        !text.empty() && std::isdigit(static_cast<unsigned char>(text[0])) ? mapfw::app::whole_uint64(text) : std::nullopt;
+    if (!v) fail("SEED", "a non-negative integer", text);
+    return *v;
   }
 };
 

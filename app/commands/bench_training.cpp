@@ -59,14 +59,8 @@ std::vector<std::string> split(const std::string& text, char sep) {
 }
 
 int positive_int(const std::string& text) {
-  size_t used = 0;
-  int v = 0;
-  try {
-    v = std::stoi(text, &used);
-  } catch (const std::exception&) {
-    return -1;
-  }
-  return used == text.size() && v > 0 ? v : -1;
+  const std::optional<int> v = mapfw::app::whole_int(text);
+  return v && *v > 0 ? *v : -1;
 }
 
 Plan check_options(const Options& o) {
