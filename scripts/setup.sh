@@ -16,6 +16,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev  # app
   libeigen3-dev                                             # model
   python3-numpy                                             # tokens e2e test: the .npy export read by NumPy
+  nodejs                                                    # arrow e2e test: apache-arrow (npm) reads our Arrow files
   libtorch-dev libopenblas0-pthread                         # train (libtorch CPU)
   libosmium2-dev libprotozero-dev libbz2-dev libexpat1-dev zlib1g-dev libpng-dev libssl-dev  # osm
   libsqlite3-dev sqlite3 libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc openssl
@@ -48,6 +49,13 @@ case "$mode" in
       --solver greedy,pibt,lacam --time-limit-ms 200 --workers 2 --db "$build_dir/main-job.sqlite"
     ;;
   test)
+    # A real Arrow reader for the Arrow export test (tests/arrow/node_reader_test.cpp), from
+    # the npm registry into an ignored folder of the checkout; pinned, installed once.
+    arrow_js="$here/.cache/node"
+    if [ ! -f "$arrow_js/node_modules/apache-arrow/package.json" ]; then
+      npm install --prefix "$arrow_js" --no-audit --no-fund apache-arrow@21.2.0 ||
+        echo "setup: npm install apache-arrow failed: the Arrow reader test will be skipped" >&2
+    fi
     ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" --timeout 900
     ;;
   *)

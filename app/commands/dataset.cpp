@@ -1,9 +1,11 @@
 // mapfw dataset generate|inspect|export: the expert data pipeline (SPEC §6,
 // docs/shards.md). generate runs LaCAM* on our own training distribution and
 // writes resumable shard files; inspect checks and summarises a shard; export
-// writes NumPy arrays for PyTorch users.
+// writes NumPy arrays or the Arrow datasets of the field's trainers.
 #include <algorithm>
 #include <array>
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
@@ -12,6 +14,7 @@
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
+#include "mapfw/arrow/datasets.hpp"
 #include "mapfw/core/generators.hpp"
 #include "mapfw/core/map_io.hpp"
 #include "mapfw/tokens/dataset.hpp"
@@ -165,8 +168,65 @@ std::vector<std::string> shard_files(const std::vector<std::string>& inputs) {
   return files;
 }
 
+struct ExportArgs {
+  std::vector<std::string> inputs;
+  std::string out, format = "npy", schema = "mapf-world";
+  uint64_t rows_per_file = 0;
+  bool drop_remainder = false;
+};
+
+void export_command(const ExportArgs& a) {
+  const auto files = shard_files(a.inputs);
+  const auto start = std::chrono::steady_clock::now();
+  const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  if (a.format == "npy") {
+    const tk::NpyExportSummary s = tk::export_npy(files, a.out);
+    std::cerr << "export: " << s.rows << " rows, " << s.episodes << " episodes from " << files.size() << " shards -> "
+              << a.out << "\n";
+    std::cout << nlohmann::json({{"rows", s.rows}, {"episodes", s.episodes}, {"files", s.files}, {"wall_s", seconds()}}).dump()
+              << "\n";
+    return;
+  }
+  namespace ar = mapfw::arrow;
+  ar::ArrowExportOptions o;
+  o.schema = ar::parse_dataset_schema(a.schema);
+  o.out_dir = a.out;
+  o.rows_per_file = a.rows_per_file;
+  o.drop_remainder = a.drop_remainder;
+  o.command = "mapfw dataset export --format arrow --schema " + a.schema + " --out " + a.out;
+  for (const auto& in : a.inputs) o.command += " " + in;
+  mapfw::app::ProgressLine line("export");
+  o.progress = [&](uint64_t done, uint64_t total) {
+    char rate[64];
+    const double s = seconds();
+    std::snprintf(rate, sizeof rate, "rows, %.0f rows/s", s > 0 ? done / s : 0.0);
+    line.update(static_cast<size_t>(done), static_cast<size_t>(total), rate);
+  };
+  const ar::ArrowExportSummary s = ar::export_arrow(files, o);
+  line.finish();
+  const double wall = seconds();
+  std::cerr << "export: " << s.rows << " rows (" << s.episodes << " episodes, " << files.size() << " shards) -> "
+            << s.files.size() << " " << a.schema << " Arrow files of up to " << s.rows_per_file << " rows in " << a.out
+            << ", " << wall << " s";
+  if (s.rows_dropped) std::cerr << "; " << s.rows_dropped << " rows left out (--drop-remainder)";
+  std::cerr << "\n";
+  if (o.schema == ar::DatasetSchema::MapfGpt && !a.drop_remainder && s.rows % s.rows_per_file != 0 && s.files.size() > 1)
+    std::cerr << "export: note: the last file is shorter; MAPF-GPT's loader sizes its buffers by the first file "
+                 "(rerun with --drop-remainder for equal files)\n";
+  std::cout << nlohmann::json({{"rows", s.rows},
+                               {"rows_dropped", s.rows_dropped},
+                               {"episodes", s.episodes},
+                               {"files", s.files.size()},
+                               {"bytes", s.bytes},
+                               {"schema", a.schema},
+                               {"wall_s", wall},
+                               {"rows_per_s", wall > 0 ? s.rows / wall : 0.0}})
+                   .dump()
+            << "\n";
+}
+
 const bool registered = mapfw::app::register_command({"dataset", [](CLI::App& root) {
-  auto* cmd = root.add_subcommand("dataset", "Expert dataset: generate shards with LaCAM*, inspect them, export to NumPy");
+  auto* cmd = root.add_subcommand("dataset", "Expert dataset: generate shards with LaCAM*, inspect them, export to NumPy or Arrow");
   cmd->require_subcommand(1);
 
   auto g = std::make_shared<GenerateArgs>();
@@ -197,20 +257,20 @@ const bool registered = mapfw::app::register_command({"dataset", [](CLI::App& ro
   ins->add_flag("--json", *json, "print one JSON object with the counts");
   ins->callback([path, show, json] { inspect(*path, *show, *json); });
 
-  auto inputs = std::make_shared<std::vector<std::string>>();
-  auto out = std::make_shared<std::string>();
-  auto format = std::make_shared<std::string>("npy");
-  auto* exp = cmd->add_subcommand("export", "Concatenate shards into NumPy .npy columns (obs, next_obs, action, ...)");
-  exp->add_option("inputs", *inputs, "shard files or directories of shards")->required();
-  exp->add_option("--format", *format, "output format")->check(CLI::IsMember({"npy"}))->capture_default_str();
-  exp->add_option("--out", *out, "output directory")->required();
-  exp->callback([inputs, out, format] {  // the captures keep the bound option variables alive
-    const auto files = shard_files(*inputs);
-    const tk::NpyExportSummary s = tk::export_npy(files, *out);
-    std::cerr << "export: " << s.rows << " rows, " << s.episodes << " episodes from " << files.size() << " shards -> "
-              << *out << "\n";
-    std::cout << nlohmann::json({{"rows", s.rows}, {"episodes", s.episodes}, {"files", s.files}}).dump() << "\n";
-  });
+  auto ex = std::make_shared<ExportArgs>();
+  auto* exp = cmd->add_subcommand("export", "Shards to NumPy .npy columns or to Arrow IPC datasets (MAPF-World, MAPF-GPT)");
+  exp->add_option("inputs", ex->inputs, "shard files or directories of shards")->required();
+  exp->add_option("--format", ex->format, "npy | arrow")->check(CLI::IsMember({"npy", "arrow"}))->capture_default_str();
+  exp->add_option("--schema", ex->schema,
+                  "arrow: mapf-world (the release's train-NNNNN.arrow + train.json) | mapf-gpt (input_tensors, gt_actions)")
+      ->check(CLI::IsMember({"mapf-world", "mapf-gpt"}))
+      ->capture_default_str();
+  exp->add_option("--rows-per-file", ex->rows_per_file, "arrow: rows per .arrow file (default 10000 for mapf-world, 2097152 for mapf-gpt)")
+      ->check(CLI::PositiveNumber);
+  exp->add_flag("--drop-remainder", ex->drop_remainder,
+                "arrow: leave out the rows that would make the last file shorter (MAPF-GPT's loader needs equal files)");
+  exp->add_option("--out", ex->out, "output directory")->required();
+  exp->callback([ex] { export_command(*ex); });
 }, 30});
 
 }  // namespace

@@ -1,0 +1,31 @@
+#pragma once
+// A small strict JSON reader (RFC 8259 values; numbers as double) and a string
+// escaper, for the manifests of Arrow datasets: this layer builds with nothing
+// but C++20, so no JSON library is at hand on a bare trainer machine.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mapfw::arrow::json {
+
+struct Value {
+  enum class Type { Null, Bool, Number, String, Array, Object } type = Type::Null;
+  bool boolean = false;
+  double number = 0;
+  std::string string;
+  std::vector<Value> array;
+  std::map<std::string, Value> object;
+  const Value* find(const std::string& key) const {
+    const auto it = object.find(key);
+    return it == object.end() ? nullptr : &it->second;
+  }
+};
+
+// Parses a whole document; throws mapfw::InputError(source, line, message).
+Value parse(const std::string& text, const std::string& source);
+
+// `s` as a JSON string literal, quotes included.
+std::string quote(const std::string& s);
+
+}  // namespace mapfw::arrow::json
