@@ -35,7 +35,7 @@ if(NOT Torch_FOUND)
   message(STATUS "train: libtorch not found, the trainer (mapfw_train, mapfw train) is not built")
   return()
 endif()
-foreach(dep mapfw_model mapfw_tokens)
+foreach(dep mapfw_model mapfw_tokens mapfw_arrow)
   if(NOT TARGET ${dep})
     message(STATUS "train: ${dep} is not part of this build, the trainer is not built")
     return()
@@ -55,10 +55,11 @@ add_library(mapfw_train STATIC
   src/rows.cpp
   src/host_batch.cpp
   src/shard_source.cpp
+  src/row_files.cpp
   src/options.cpp
   src/run_training.cpp)
 target_include_directories(mapfw_train PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mapfw_train PUBLIC mapfw_model mapfw_tokens mapfw_core ${TORCH_LIBRARIES})
+target_link_libraries(mapfw_train PUBLIC mapfw_model mapfw_arrow mapfw_tokens mapfw_core ${TORCH_LIBRARIES})
 # The online expert stream needs LaCAM* (mapfw_dataset = tokens + solvers).
 if(TARGET mapfw_dataset)
   target_sources(mapfw_train PRIVATE src/stream_source.cpp)

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 
+#include "mapfw/arrow/datasets.hpp"
 #include "mapfw/model/weights.hpp"
 #include "mapfw/tokens/shard.hpp"
 #include "cli_runner.hpp"
@@ -53,6 +55,51 @@ TEST(TrainCli, TrainsResumesAndExports) {
   EXPECT_NE(resumed.find("resumed"), std::string::npos);
   EXPECT_NE(resumed.find("step 5/5"), std::string::npos) << resumed;
   EXPECT_NE(model::read_weights((out / "model.mfw").string()).metadata.find("\"steps\":5"), std::string::npos);
+}
+
+// metrics.csv without its clock columns (seconds, samples_per_s).
+std::vector<std::string> metrics_without_clock(const fs::path& path) {
+  std::vector<std::string> lines;
+  std::istringstream in(read_file_bytes(path));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::istringstream cols(line);
+    for (std::string cell; std::getline(cols, cell, ',');) cells.push_back(cell);
+    std::string kept;
+    for (size_t c = 0; c < cells.size(); ++c)
+      if (c != 2 && c != 8) kept += cells[c] + ",";
+    lines.push_back(kept);
+  }
+  return lines;
+}
+
+TEST(TrainCli, ArrowDatasetTrainsAsItsShards) {
+  // The same rows as shards (blocks of 32) and as a MAPF-World Arrow export (files of
+  // 32): the trainer sees the same rows in the same order, so every logged loss,
+  // learning rate, gradient norm and validation figure is the same.
+  const auto dir = fresh_dir("arrow");
+  write_shard(dir / "train.mapfw", 200, 3);
+  write_shard(dir / "val.mapfw", 64, 4);
+  for (const char* name : {"train", "val"}) {
+    arrow::ArrowExportOptions o;
+    o.out_dir = (dir / (std::string(name) + "-arrow")).string();
+    o.rows_per_file = 32;
+    arrow::export_arrow({(dir / (std::string(name) + ".mapfw")).string()}, o);
+  }
+  const std::string common = " --model tiny --micro-batch 8 --accumulation 2 --warmup 1 --eval-every 2 --eval-batches 2"
+                             " --log-every 1 --checkpoint-every 100 --dropout 0 --threads 1 --steps 4";
+  const CommandResult shards = run_shell(kTrainer + common + " --shards " + (dir / "train.mapfw").string() +
+                                         " --val-shards " + (dir / "val.mapfw").string() + " --out " + (dir / "a").string());
+  ASSERT_EQ(shards.code, 0) << shards.out;
+  const CommandResult arrow = run_shell(kTrainer + common + " --shards " + (dir / "train-arrow").string() +
+                                        " --val-shards " + (dir / "val-arrow" / "train.json").string() + " --out " +
+                                        (dir / "b").string());
+  ASSERT_EQ(arrow.code, 0) << arrow.out;
+  EXPECT_NE(read_file_bytes(dir / "b" / "train.log").find("7 Arrow file(s), 200 rows"), std::string::npos)
+      << read_file_bytes(dir / "b" / "train.log");
+  const auto a = metrics_without_clock(dir / "a" / "metrics.csv"), b = metrics_without_clock(dir / "b" / "metrics.csv");
+  ASSERT_EQ(a.size(), 5u);  // header + 4 steps
+  EXPECT_EQ(a, b);
 }
 
 TEST(TrainCli, CorruptShardAndBadOptionsFailClearly) {

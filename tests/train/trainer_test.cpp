@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 
+#include "mapfw/arrow/datasets.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/model/engine.hpp"
 #include "mapfw/model/weights.hpp"
@@ -196,6 +197,54 @@ TEST(TrainData, ShardSourceReadsEveryRowOncePerEpochAndRestartsExactly) {
   std::vector<Row> again(40);
   restarted.next(again);
   for (size_t i = 0; i < 40; ++i) EXPECT_EQ(again[i].obs, tail[30 + i].obs) << i;
+}
+
+TEST(TrainData, ArrowExportFeedsTheSameRowsAsItsShards) {
+  // Blocks of 16 rows in the shards, files of 16 rows in the Arrow export: the same
+  // blocks, so the same seeded order, row for row, across epochs and after a restart.
+  const auto dir = fresh_dir("arrow");
+  const auto rows = testing::random_rows(100, 9);
+  write_shard((dir / "a.mapfw").string(), std::vector<Row>(rows.begin(), rows.begin() + 64));
+  write_shard((dir / "b.mapfw").string(), std::vector<Row>(rows.begin() + 64, rows.end()));
+  arrow::ArrowExportOptions o;
+  o.out_dir = (dir / "arrow").string();
+  o.rows_per_file = 16;
+  ASSERT_EQ(arrow::export_arrow({(dir / "a.mapfw").string(), (dir / "b.mapfw").string()}, o).files.size(), 7u);
+  ShardRowSource from_shards({(dir / "a.mapfw").string(), (dir / "b.mapfw").string()}, 3);
+  ShardRowSource from_arrow({o.out_dir}, 3);  // the folder: its train.json
+  EXPECT_EQ(from_arrow.rows(), 100u);
+  EXPECT_EQ(from_arrow.describe(), "0 shard file(s), 7 Arrow file(s), 100 rows");
+  std::vector<Row> a(250), b(250);
+  from_shards.next(a);
+  from_arrow.next(b);
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].obs, b[i].obs) << i;
+    ASSERT_EQ(a[i].next, b[i].next) << i;
+    ASSERT_EQ(a[i].action, b[i].action) << i;
+  }
+  ShardRowSource restarted({o.out_dir + "/train.json"}, 3);
+  restarted.restart_at(170);
+  std::vector<Row> again(80);
+  restarted.next(again);
+  for (size_t i = 0; i < again.size(); ++i) ASSERT_EQ(again[i].obs, a[170 + i].obs) << i;
+}
+
+TEST(TrainData, BadArrowInputIsRefusedNamingTheFile) {
+  const auto dir = fresh_dir("arrow-bad");
+  write_shard((dir / "a.mapfw").string(), testing::random_rows(20, 10));
+  arrow::ArrowExportOptions o;
+  o.schema = arrow::DatasetSchema::MapfGpt;  // no next_obs: not trainable
+  o.out_dir = (dir / "gpt").string();
+  arrow::export_arrow({(dir / "a.mapfw").string()}, o);
+  try {
+    ShardRowSource source({o.out_dir}, 1);
+    FAIL() << "a MAPF-GPT dataset was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("chunk_0_part_00000.arrow"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no next_obs"), std::string::npos) << e.what();
+  }
+  fs::create_directories(dir / "empty");
+  EXPECT_THROW(ShardRowSource({(dir / "empty").string()}, 1), InputError);
 }
 
 TEST(TrainData, CorruptShardIsRefusedNamingTheFile) {

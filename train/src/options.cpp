@@ -67,8 +67,10 @@ std::vector<TrainOption> train_options(TrainConfig& c) {
       text("model", c.model_size, "network size: tiny | small | base"),
       text("init", c.init_weights, "start from this weight file (.mfw) instead of a fresh init"),
       number("dropout", c.dropout, "dropout while training"),
-      list("shards", c.shards, "training shard files or folders of .mapfw shard files (comma-separated, repeatable)"),
-      list("val-shards", c.val_shards, "held-out shard files or folders; default: held-out maps from the stream"),
+      list("shards", c.shards,
+           "training rows: shard files, MAPF-World Arrow datasets (train.json, .arrow) or folders of either "
+           "(comma-separated, repeatable)"),
+      list("val-shards", c.val_shards, "held-out rows, as --shards; default: held-out maps from the stream"),
       number("stream-ratio", c.stream_ratio,
              "share of rows from the online expert stream (0..1); default 1 without --shards, else 0"),
       number("stream-threads", c.stream_threads, "expert-data threads for the stream; 0: every hardware thread"),

@@ -1,44 +1,19 @@
-// Seeded, restartable reading of shard files, block by block.
+// Seeded, restartable reading of stored row files (shards, Arrow), block by block.
 #include "mapfw/train/shard_source.hpp"
 
 #include <algorithm>
-#include <filesystem>
 #include <numeric>
 
 #include "mapfw/core/errors.hpp"
 
 namespace mapfw::train {
 
-namespace fs = std::filesystem;
-
-std::vector<std::string> expand_shard_paths(const std::vector<std::string>& paths) {
-  std::vector<std::string> files;
-  for (const auto& path : paths) {
-    if (fs::is_directory(path)) {
-      std::vector<std::string> inside;
-      for (const auto& entry : fs::directory_iterator(path)) {
-        if (entry.is_regular_file() && entry.path().extension() == ".mapfw") inside.push_back(entry.path().string());
-      }
-      if (inside.empty()) throw InputError(path, 0, "folder holds no .mapfw shard files");
-      std::sort(inside.begin(), inside.end());
-      files.insert(files.end(), inside.begin(), inside.end());
-    } else if (fs::exists(path)) {
-      files.push_back(path);
-    } else {
-      throw InputError(path, 0, "no such shard file or folder");
-    }
-  }
-  return files;
-}
-
-ShardRowSource::ShardRowSource(const std::vector<std::string>& paths, uint64_t seed) : seed_(seed) {
-  for (const auto& file : expand_shard_paths(paths)) {
-    readers_.push_back(std::make_unique<tokens::ShardReader>(file));
-    const auto& reader = *readers_.back();
-    for (size_t b = 0; b < reader.blocks(); ++b) {
-      const uint64_t first = static_cast<uint64_t>(b) * reader.block_rows();
-      const uint64_t rows = std::min<uint64_t>(reader.block_rows(), reader.rows() - first);
-      if (rows > 0) blocks_.push_back({readers_.size() - 1, b, rows});
+ShardRowSource::ShardRowSource(const std::vector<std::string>& paths, uint64_t seed)
+    : files_(open_row_files(paths)), seed_(seed) {
+  for (size_t f = 0; f < files_.size(); ++f) {
+    for (size_t b = 0; b < files_[f]->blocks(); ++b) {
+      const uint64_t rows = files_[f]->block_size(b);
+      if (rows > 0) blocks_.push_back({f, b, rows});
       total_rows_ += rows;
     }
   }
@@ -59,9 +34,9 @@ void ShardRowSource::enter_epoch(uint64_t epoch) {
 
 void ShardRowSource::load_block() {
   const auto& ref = blocks_[order_[order_pos_]];
-  block_rows_ = readers_[ref.file]->read_block(ref.block);  // CRC and content checked by the reader
+  block_rows_ = files_[ref.file]->read_block(ref.block);  // CRC or value ranges checked by the reader
   if (block_rows_.size() != ref.rows) {
-    throw InputError(readers_[ref.file]->path(), 0,
+    throw InputError(files_[ref.file]->path(), 0,
                      "block " + std::to_string(ref.block) + " holds " + std::to_string(block_rows_.size()) +
                          " rows, the index says " + std::to_string(ref.rows));
   }
@@ -100,7 +75,11 @@ void ShardRowSource::restart_at(uint64_t rows_consumed) {
 }
 
 std::string ShardRowSource::describe() const {
-  return std::to_string(readers_.size()) + " shard file(s), " + std::to_string(total_rows_) + " rows";
+  size_t arrow = 0;
+  for (const auto& f : files_) arrow += f->is_arrow();
+  std::string s = std::to_string(files_.size() - arrow) + " shard file(s), ";
+  if (arrow) s += std::to_string(arrow) + " Arrow file(s), ";
+  return s + std::to_string(total_rows_) + " rows";
 }
 
 }  // namespace mapfw::train

@@ -1,23 +1,21 @@
 #pragma once
-// Training rows from stored shard files (mapfw::tokens::ShardReader, docs/shards.md),
-// in a seeded order: every epoch shuffles the blocks of all files, and the rows
-// inside each block. Only one block is in memory at a time.
+// Training rows from stored files (our shards, docs/shards.md, or MAPF-World Arrow
+// datasets, docs/interop.md; see row_files.hpp), in a seeded order: every epoch
+// shuffles the blocks of all files, and the rows inside each block. Only one
+// block is in memory at a time.
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "mapfw/tokens/shard.hpp"
+#include "mapfw/train/row_files.hpp"
 #include "mapfw/train/rows.hpp"
 
 namespace mapfw::train {
 
-// Files as given, folders expanded to the *.mapfw shard files inside them (sorted).
-// Throws mapfw::InputError naming a path that does not exist or a folder with no shards.
-std::vector<std::string> expand_shard_paths(const std::vector<std::string>& paths);
-
 class ShardRowSource : public RowSource {
  public:
-  // Opens (and checks the headers of) every file; throws mapfw::InputError.
+  // Opens (and checks the headers of) every file open_row_files finds; throws mapfw::InputError.
   ShardRowSource(const std::vector<std::string>& paths, uint64_t seed);
   void next(std::span<Row> out) override;
   void restart_at(uint64_t rows_consumed) override;
@@ -33,7 +31,7 @@ class ShardRowSource : public RowSource {
   void enter_epoch(uint64_t epoch);
   void load_block();
 
-  std::vector<std::unique_ptr<tokens::ShardReader>> readers_;
+  std::vector<std::unique_ptr<RowFile>> files_;
   std::vector<BlockRef> blocks_;
   uint64_t seed_, total_rows_ = 0;
   // Position: epoch, index into the epoch's block order, row inside the block.
