@@ -1,11 +1,13 @@
 // The exported Arrow datasets read by a real Arrow implementation: the
 // apache-arrow npm package under node (installed by `scripts/setup.sh test`
 // into .cache/node). Schema, row count and every value against the shard rows.
+// And the other way: a file that package writes, read by our reader.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 
 #include <nlohmann/json.hpp>
 
@@ -45,6 +47,7 @@ nlohmann::json read_with_node(const fs::path& dataset, const fs::path& expected,
   const auto r = test::stdout_of("node " + std::string(MAPFW_SOURCE_DIR) + "/tests/arrow/read_arrow.cjs " + node_modules() +
                                  " " + dataset.string() + " " + expected.string() + " " + schema);
   EXPECT_EQ(r.code, 0) << r.out;
+  std::cout << "apache-arrow read: " << r.out;  // the record of what the reader saw, in the test log
   return nlohmann::json::parse(r.out);
 }
 
@@ -128,4 +131,25 @@ TEST_F(NodeArrowReader, ReadsManyBatchesPerFile) {
   EXPECT_EQ(j["batches"], nlohmann::json({3}));
   EXPECT_EQ(j["rows"], 21000);
   EXPECT_EQ(j["mismatches"], 0) << j["first_mismatch"];
+}
+
+TEST_F(NodeArrowReader, OurReaderReadsAFileTheArrowPackageWrote) {
+  // The release's files come from another writer (pyarrow); apache-arrow's stands in for it.
+  const fs::path dataset = dir_.file("js");
+  fs::create_directories(dataset);
+  write_expected(dir_.file("js.bin"), all_, true);
+  const auto w = test::stdout_of("node " + std::string(MAPFW_SOURCE_DIR) + "/tests/arrow/write_arrow.cjs " + node_modules() +
+                                 " " + dir_.file("js.bin") + " " + (dataset / "train-00000.arrow").string() + " 10000");
+  ASSERT_EQ(w.code, 0) << w.out;
+  std::ofstream(dataset / "train.json") << R"({"split": "train", "files": ["train-00000.arrow"], "rows": 21000})";
+  const auto files = arrow::world_dataset_files(dataset.string());
+  ASSERT_EQ(files.size(), 1u);
+  const arrow::WorldArrowFile file(files[0]);
+  ASSERT_EQ(file.batches(), 3u);  // 10,000 + 10,000 + 1,000
+  tokens::ShardRows got;
+  for (size_t b = 0; b < file.batches(); ++b) got.append(file.read_batch(b));
+  ASSERT_EQ(got.size(), all_.size());
+  EXPECT_TRUE(got.obs == all_.obs);
+  EXPECT_TRUE(got.next_obs == all_.next_obs);
+  EXPECT_TRUE(got.action == all_.action);
 }

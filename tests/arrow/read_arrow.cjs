@@ -7,7 +7,7 @@
 const fs = require('fs');
 const path = require('path');
 const [modules, dir, expectedPath, schema] = process.argv.slice(2);
-const arrow = require(path.join(modules, 'apache-arrow'));
+const arrow = require(path.resolve(modules, 'apache-arrow'));
 
 const world = schema === 'mapf-world';
 const rowBytes = world ? 513 : 257;
