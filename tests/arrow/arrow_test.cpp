@@ -129,9 +129,15 @@ TEST(ArrowIpc, TruncatedAndCorruptFilesAreRefusedNamingTheFile) {
   }
   const std::string good = test::read_file_bytes(path);
   const std::string bad = dir.file("bad.arrow");
+  // Removed before each rewrite: truncating a file in place makes ext4 flush it to disk
+  // first (auto_da_alloc), which costs seconds over hundreds of rewrites.
+  const auto rewrite = [&](const std::string& bytes) {
+    fs::remove(bad);
+    test::write_file_bytes(bad, bytes);
+  };
   // Every truncation: an InputError naming the file, never a crash or a silent read.
   for (size_t len = 0; len < good.size(); len += 5) {
-    test::write_file_bytes(bad, good.substr(0, len));
+    rewrite(good.substr(0, len));
     const std::string e = error_of([&] {
       const WorldArrowFile f(bad);
       for (size_t b = 0; b < f.batches(); ++b) f.read_batch(b);
@@ -143,7 +149,7 @@ TEST(ArrowIpc, TruncatedAndCorruptFilesAreRefusedNamingTheFile) {
   for (size_t at = 0; at < good.size(); at += 7) {
     std::string damaged = good;
     damaged[at] = static_cast<char>(damaged[at] ^ 0x5A);
-    test::write_file_bytes(bad, damaged);
+    rewrite(damaged);
     const std::string e = error_of([&] {
       const WorldArrowFile f(bad);
       for (size_t b = 0; b < f.batches(); ++b) f.read_batch(b);
@@ -154,7 +160,7 @@ TEST(ArrowIpc, TruncatedAndCorruptFilesAreRefusedNamingTheFile) {
     }
   }
   EXPECT_GT(refused, 0);
-  test::write_file_bytes(bad, "PAR1 not arrow at all, just text");
+  rewrite("PAR1 not arrow at all, just text");
   EXPECT_NE(error_of([&] { FileReader r(bad); }).find("not an Arrow IPC file"), std::string::npos);
 }
 
