@@ -1,7 +1,10 @@
 // mapfw serve: the coordinator (gRPC Jobs + Work services, SQLite state,
-// Prometheus metrics). Runs until SIGTERM/SIGINT.
+// Prometheus metrics, grpc.health.v1). Runs until SIGTERM/SIGINT, then drains:
+// health NOT_SERVING and no new leases for --drain-ms while results still land.
+#include <chrono>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include "command_registry.hpp"
 #include "mapfw/eval/solver_registry.hpp"
@@ -15,6 +18,7 @@ struct Options {
   int port = 50051, metrics_port = 9464;
   bool no_metrics = false;
   int lease_ms = 30000, heartbeat_ms = 5000;
+  int drain_ms = 0;
 };
 
 void run(const Options& o) {
@@ -33,10 +37,19 @@ void run(const Options& o) {
   std::unique_ptr<mapfw::server::Server> server;
   std::mutex mutex;
   bool stop_requested = false;
-  sc::on_termination([&] {
-    std::lock_guard lock(mutex);
+  const int drain_ms = o.drain_ms;
+  sc::on_termination([&, drain_ms] {
+    std::unique_lock lock(mutex);
     stop_requested = true;
-    if (server) server->shutdown();
+    if (!server) return;
+    if (drain_ms > 0) {
+      server->drain();
+      std::cout << "mapfw serve: draining for " << drain_ms << " ms (health NOT_SERVING, no new leases)" << std::endl;
+      lock.unlock();
+      std::this_thread::sleep_for(std::chrono::milliseconds(drain_ms));
+      lock.lock();
+    }
+    server->shutdown();
   });
   {
     auto created = std::make_unique<mapfw::server::Server>(so);
@@ -67,6 +80,10 @@ const bool registered = mapfw::app::register_command({"serve", [](CLI::App& root
       ->check(CLI::PositiveNumber);
   cmd->add_option("--heartbeat-ms", o->heartbeat_ms, "heartbeat interval the workers are told to use")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--drain-ms", o->drain_ms,
+                  "on SIGTERM, report NOT_SERVING and hand out no new leases for this long before stopping, "
+                  "so results in flight still land (0: stop at once)")
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([o] { run(*o); });
 }, 60});
 

@@ -53,6 +53,9 @@ Server::Server(ServerOptions options) {
   absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   impl_ = std::make_unique<Impl>(std::move(options));
   auto& o = impl_->state.options;
+  // The standard health service, answered by gRPC itself (and outside the
+  // token check: Kubernetes' and grpc_health_probe's probes carry no token).
+  grpc::EnableDefaultHealthCheckService(true);
   grpc::ServerBuilder builder;
   builder.AddListeningPort(o.address, service::server_credentials(o.tls), &impl_->port);
   builder.SetMaxReceiveMessageSize(o.max_message_bytes);
@@ -66,6 +69,7 @@ Server::Server(ServerOptions options) {
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, 32);
   impl_->server = builder.BuildAndStart();
   if (!impl_->server || impl_->port == 0) throw std::runtime_error("cannot listen on " + o.address);
+  if (auto* health = impl_->server->GetHealthCheckService()) health->SetServingStatus(true);
   if (!o.metrics_address.empty()) impl_->state.metrics.serve(o.metrics_address);
   impl_->reaper = std::thread([this] { impl_->reap(); });
 }
@@ -77,12 +81,21 @@ int Server::metrics_port() const { return impl_->state.metrics.port(); }
 
 void Server::wait() { impl_->server->Wait(); }
 
+void Server::drain() {
+  // LeaseShard hands out nothing once `draining` is set; the rest keeps working.
+  if (impl_->state.draining.exchange(true)) return;
+  if (auto* health = impl_->server->GetHealthCheckService()) health->SetServingStatus(false);
+}
+
+bool Server::draining() const { return impl_->state.draining; }
+
 void Server::shutdown() {
   {
     std::lock_guard lock(impl_->mutex);
     if (impl_->shut) return;
     impl_->shut = true;
   }
+  drain();
   impl_->state.stopping = true;
   impl_->wake.notify_all();
   impl_->server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));

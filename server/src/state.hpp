@@ -18,7 +18,8 @@ struct State {
   ServerOptions options;
   storage::Store store;
   CoordinatorMetrics metrics;
-  std::atomic<bool> stopping{false};
+  std::atomic<bool> draining{false};  // no new leases (Server::drain); everything else still served
+  std::atomic<bool> stopping{false};  // shutting down: long calls (WatchJob) end
 
   static int64_t now_ms() {
     return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())

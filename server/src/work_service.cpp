@@ -63,7 +63,7 @@ grpc::Status WorkService::LeaseShard(grpc::ServerContext* context, const v1::Lea
   return handle(state_, context, "LeaseShard", [&]() -> grpc::Status {
     const int64_t now = State::now_ms();
     if (!touch_worker_on_lease(request->worker_id(), now)) return unknown_worker(request->worker_id());
-    if (state_.stopping) {
+    if (state_.draining || state_.stopping) {
       reply->set_retry_after_ms(kIdleRetryMs);
       return grpc::Status::OK;
     }

@@ -29,3 +29,7 @@ if(TARGET mapfw_dataset)
     LIBS mapfw_client mapfw_storage mapfw_dataset nlohmann_json::nlohmann_json)
   add_dependencies(service_datagen_test mapfw)
 endif()
+mapfw_add_test(NAME service_health_test LABELS e2e
+  SOURCES health_test.cpp
+  LIBS mapfw_client mapfw_server)
+add_dependencies(service_health_test mapfw)

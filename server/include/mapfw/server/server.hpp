@@ -1,5 +1,6 @@
 #pragma once
 // The coordinator: the Jobs service for users, the Work service for workers,
+// the standard health service (grpc.health.v1, no token: probes carry none),
 // a lease reaper, and a Prometheus pull endpoint, all over one SQLite store.
 // Everything it knows is in the store, so a restarted coordinator on the same
 // file carries on where the killed one stopped.
@@ -39,6 +40,12 @@ class Server {
   int metrics_port() const;  // 0 without an endpoint
   // Blocks until shutdown() is called (from another thread or a signal handler thread).
   void wait();
+  // Stops accepting work: no new leases, and the health service reports
+  // NOT_SERVING (so a load balancer or Kubernetes takes the coordinator out of
+  // rotation), while heartbeats, results and status calls are still served.
+  void drain();
+  bool draining() const;
+  // drain(), then stop serving (in-flight calls get a short grace period).
   void shutdown();
 
  private:
