@@ -12,7 +12,13 @@ services:
       context: .
       dockerfile: deploy/Dockerfile
     command: ["serve", "--db", "/data/mapfw.sqlite", "--bind", "0.0.0.0", "--port", "50051",
-              "--metrics-port", "9464", "--token-file", "/run/secrets/mapfw_token"]
+              "--metrics-port", "9464", "--token-file", "/run/secrets/mapfw_token", "--drain-ms", "5000"]
+    # grpc.health.v1: SERVING while it accepts work, NOT_SERVING while it drains.
+    healthcheck:
+      test: ["CMD", "/usr/local/bin/mapfw", "health", "--coordinator", "127.0.0.1:50051", "--quiet"]
+      interval: 10s
+      timeout: 5s
+      start_period: 60s
     volumes:
       - coordinator-data:/data
     secrets:
@@ -21,6 +27,7 @@ services:
       - "127.0.0.1:50051:50051"
     restart: unless-stopped
     stop_signal: SIGTERM
+    stop_grace_period: 30s      # --drain-ms, then the coordinator stops
 
   worker:
     image: mapfw:latest
@@ -33,7 +40,8 @@ services:
     secrets:
       - mapfw_token
     depends_on:
-      - coordinator
+      coordinator:
+        condition: service_healthy
     restart: unless-stopped
     stop_signal: SIGTERM        # a worker gives its lease back and exits
     stop_grace_period: 30s

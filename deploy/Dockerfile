@@ -1,6 +1,7 @@
-# mapfw image for the coordinator and the workers (docker-compose.yml), from
+# mapfw image for the coordinator and the workers (docker-compose.yml, deploy/k8s), from
 # Debian 12 packages only. One stage: the build tools stay in the image, which
-# keeps the runtime libraries exactly those the build linked against.
+# keeps the runtime libraries exactly those the build linked against. sqlite3:
+# online backups of the coordinator's database (docs/deploy.md).
 #   docker build -f deploy/Dockerfile -t mapfw:latest .
 FROM debian:12
 
@@ -10,7 +11,7 @@ RUN apt-get update -q \
       cmake g++ ninja-build pkg-config ca-certificates \
       libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev libeigen3-dev \
       libosmium2-dev libprotozero-dev libbz2-dev libexpat1-dev zlib1g-dev libpng-dev \
-      libsqlite3-dev libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc \
+      libsqlite3-dev sqlite3 libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc \
       prometheus-cpp-dev libssl-dev \
  && rm -rf /var/lib/apt/lists/*
 

@@ -33,3 +33,8 @@ mapfw_add_test(NAME service_health_test LABELS e2e
   SOURCES health_test.cpp
   LIBS mapfw_client mapfw_server)
 add_dependencies(service_health_test mapfw)
+# deploy/k8s rendered and checked; the containers' command lines run for real.
+mapfw_add_test(NAME service_k8s_test LABELS e2e
+  SOURCES k8s_test.cpp
+  LIBS yaml-cpp)
+add_dependencies(service_k8s_test mapfw)

@@ -43,6 +43,14 @@ TEST(Deploy, ComposeFileDescribesAScalableStackWithSecrets) {
     EXPECT_EQ(services[name]["build"]["dockerfile"].as<std::string>(), "deploy/Dockerfile");
   }
   EXPECT_TRUE(compose["secrets"]["mapfw_token"]["file"]);
+  // The coordinator's health check is the health subcommand on its own gRPC port; workers wait for it.
+  const YAML::Node check = services["coordinator"]["healthcheck"]["test"];
+  ASSERT_TRUE(check) << "the coordinator needs a health check";
+  EXPECT_EQ(check[0].as<std::string>(), "CMD");
+  EXPECT_EQ(check[1].as<std::string>(), "/usr/local/bin/mapfw");
+  EXPECT_EQ(check[2].as<std::string>(), "health");
+  EXPECT_EQ(flag_value(check, "--coordinator"), "127.0.0.1:" + flag_value(services["coordinator"]["command"], "--port"));
+  EXPECT_EQ(worker["depends_on"]["coordinator"]["condition"].as<std::string>(), "service_healthy");
   EXPECT_TRUE(std::filesystem::exists(kSource + "/deploy/Dockerfile"));
 
   const YAML::Node prometheus = YAML::LoadFile(kSource + "/deploy/prometheus.yml");
