@@ -1,5 +1,8 @@
 #include "mapfw/worker/datagen_runner.hpp"
 
+#include <unistd.h>
+
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -22,9 +25,22 @@ DatagenOutput run_datagen_shard(const ShardWork& work, int64_t job_id, const std
     const auto key = service::episode_key(spec, e);
     tasks.push_back({key.map, key.agents, key.seed});
   }
-  const auto dir = std::filesystem::path(scratch_dir) / ("job-" + std::to_string(job_id) + "-shard-" +
-                                                        std::to_string(work.shard_index));
-  std::filesystem::remove_all(dir);  // a file left by an earlier, interrupted attempt is not reused
+  // One folder per run: workers on one machine share the cache folder, and a
+  // shard whose lease expired may still be running in one worker while
+  // another (or another thread) runs it again; a shared name let each delete
+  // or read the other's half-written file.
+  static std::atomic<uint64_t> runs{0};
+  const auto dir = std::filesystem::path(scratch_dir) /
+                   ("job-" + std::to_string(job_id) + "-shard-" + std::to_string(work.shard_index) + "-pid-" +
+                    std::to_string(::getpid()) + "-" + std::to_string(runs++));
+  std::filesystem::remove_all(dir);  // a folder left by an earlier process with this pid is not reused
+  struct Cleanup {
+    std::filesystem::path dir;
+    ~Cleanup() {
+      std::error_code ignored;
+      std::filesystem::remove_all(dir, ignored);
+    }
+  } cleanup{dir};
   tokens::GenerateOptions options;
   options.out_dir = dir.string();
   options.threads = 1;
@@ -41,7 +57,6 @@ DatagenOutput run_datagen_shard(const ShardWork& work, int64_t job_id, const std
   out.bytes = service::read_file_bytes(summary.shard_paths.front());
   out.rows = static_cast<int64_t>(summary.rows);
   out.solved = static_cast<int64_t>(summary.solved);
-  std::filesystem::remove_all(dir);
   return out;
 }
 
