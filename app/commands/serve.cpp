@@ -38,18 +38,22 @@ void run(const Options& o) {
   std::mutex mutex;
   bool stop_requested = false;
   const int drain_ms = o.drain_ms;
+  // The lock only guards `server` itself: after shutdown() returns, run() may
+  // end (and its locals go) at once, so the signal thread touches none of them then.
   sc::on_termination([&, drain_ms] {
-    std::unique_lock lock(mutex);
-    stop_requested = true;
-    if (!server) return;
-    if (drain_ms > 0) {
-      server->drain();
-      std::cout << "mapfw serve: draining for " << drain_ms << " ms (health NOT_SERVING, no new leases)" << std::endl;
-      lock.unlock();
-      std::this_thread::sleep_for(std::chrono::milliseconds(drain_ms));
-      lock.lock();
+    mapfw::server::Server* s = nullptr;
+    {
+      std::lock_guard lock(mutex);
+      stop_requested = true;
+      s = server.get();
     }
-    server->shutdown();
+    if (!s) return;
+    if (drain_ms > 0) {
+      s->drain();
+      std::cout << "mapfw serve: draining for " << drain_ms << " ms (health NOT_SERVING, no new leases)" << std::endl;
+      std::this_thread::sleep_for(std::chrono::milliseconds(drain_ms));
+    }
+    s->shutdown();
   });
   {
     auto created = std::make_unique<mapfw::server::Server>(so);

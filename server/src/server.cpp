@@ -3,6 +3,7 @@
 #include <absl/synchronization/mutex.h>
 
 #include <condition_variable>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -24,6 +25,9 @@ struct Server::Impl {
   std::mutex mutex;
   std::condition_variable wake;
   bool shut = false;
+  // A second caller of shutdown() (the main thread after wait() returned,
+  // while a signal thread is still stopping it) waits for the first to finish.
+  std::once_flag shutdown_once;
 
   // Expired leases go back to the queue without waiting for a worker to ask.
   void reap() {
@@ -90,16 +94,17 @@ void Server::drain() {
 bool Server::draining() const { return impl_->state.draining; }
 
 void Server::shutdown() {
-  {
-    std::lock_guard lock(impl_->mutex);
-    if (impl_->shut) return;
-    impl_->shut = true;
-  }
-  drain();
-  impl_->state.stopping = true;
-  impl_->wake.notify_all();
-  impl_->server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
-  if (impl_->reaper.joinable()) impl_->reaper.join();
+  std::call_once(impl_->shutdown_once, [this] {
+    {
+      std::lock_guard lock(impl_->mutex);
+      impl_->shut = true;
+    }
+    drain();
+    impl_->state.stopping = true;
+    impl_->wake.notify_all();
+    impl_->server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+    if (impl_->reaper.joinable()) impl_->reaper.join();
+  });
 }
 
 }  // namespace mapfw::server

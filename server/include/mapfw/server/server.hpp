@@ -46,6 +46,7 @@ class Server {
   void drain();
   bool draining() const;
   // drain(), then stop serving (in-flight calls get a short grace period).
+  // Thread-safe; every caller returns once the server has stopped.
   void shutdown();
 
  private:
