@@ -23,6 +23,9 @@ packages=(
   prometheus-cpp-dev libabsl-dev                            # service (absl: the coordinator tunes gRPC's mutexes)
   chromium                                                  # report (headless render test)
 )
+# Debian's nodejs comes without npm (a package of its own); NodeSource's nodejs, which some
+# images carry, ships npm inside it and conflicts with Debian's npm package.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
