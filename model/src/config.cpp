@@ -30,16 +30,34 @@ ModelConfig ModelConfig::preset(const std::string& name) {
   throw std::invalid_argument("unknown model preset '" + name + "' (expected tiny, small or base)");
 }
 
+ModelConfig ModelConfig::fast_only() const {
+  ModelConfig c = *this;
+  c.world = false;
+  c.world_layers = 0;
+  c.world_heads = 0;
+  c.sre = tokens::SreConvention::Paper;
+  return c;
+}
+
 void ModelConfig::validate() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument("model config: " + what); };
   if (vocab < kFastActionLogits) fail("vocab must be at least " + std::to_string(kFastActionLogits));
+  if (vocab > kMaxWidth) fail("vocab " + std::to_string(vocab) + " exceeds " + std::to_string(kMaxWidth));
   if (seq_len != kReadoutPosition + 1) fail("seq_len must be " + std::to_string(kReadoutPosition + 1));
   if (d_model <= 0 || mlp_ratio <= 0) fail("d_model and mlp_ratio must be positive");
+  if (d_model > kMaxWidth) fail("d_model " + std::to_string(d_model) + " exceeds " + std::to_string(kMaxWidth));
+  if (mlp_ratio > kMaxMlpRatio) fail("mlp_ratio " + std::to_string(mlp_ratio) + " exceeds " + std::to_string(kMaxMlpRatio));
   if (backbone_layers < 1 || world_layers < 0) fail("need at least one backbone layer");
+  if (backbone_layers > kMaxLayers || world_layers > kMaxLayers)
+    fail("more than " + std::to_string(kMaxLayers) + " layers");
   if (backbone_heads <= 0 || d_model % backbone_heads != 0) fail("backbone_heads must divide d_model");
+  if (!(ln_eps > 0) || !(rms_eps > 0) || !(rope_base > 1)) fail("eps must be > 0 and rope_base > 1");
+  if (!world) {
+    if (world_layers != 0 || world_heads != 0) fail("a fast-only model has world_layers = world_heads = 0");
+    return;
+  }
   if (world_heads <= 0 || d_model % world_heads != 0) fail("world_heads must divide d_model");
   if (world_head_dim() % 2 != 0) fail("world head dimension must be even (RoPE rotates pairs)");
-  if (!(ln_eps > 0) || !(rms_eps > 0) || !(rope_base > 1)) fail("eps must be > 0 and rope_base > 1");
 }
 
 int64_t ModelConfig::fast_parameter_count() const {
@@ -49,6 +67,7 @@ int64_t ModelConfig::fast_parameter_count() const {
 }
 
 int64_t ModelConfig::parameter_count() const {
+  if (!world) return fast_parameter_count();
   const int64_t d = d_model, r = mlp_ratio;
   const int64_t block = 2 * d + (3 * d * d + 3 * d) + (d * d + d) + (r * d * d + r * d) + (r * d * d + d);
   const int64_t world = int64_t{vocab} * d + (3 * d + d) + world_layers * block + d + (int64_t{vocab} * d + vocab);
@@ -56,9 +75,12 @@ int64_t ModelConfig::parameter_count() const {
 }
 
 std::string ModelConfig::describe() const {
+  const std::string w = world ? std::to_string(world_layers) + "x" + std::to_string(world_heads) +
+                                    (sre == tokens::SreConvention::Release ? " (release SRE)" : "")
+                              : std::string("none");
   return "d" + std::to_string(d_model) + " backbone " + std::to_string(backbone_layers) + "x" +
-         std::to_string(backbone_heads) + " world " + std::to_string(world_layers) + "x" +
-         std::to_string(world_heads) + " vocab " + std::to_string(vocab) + " seq " + std::to_string(seq_len);
+         std::to_string(backbone_heads) + " world " + w + " vocab " + std::to_string(vocab) + " seq " +
+         std::to_string(seq_len);
 }
 
 }  // namespace mapfw::model

@@ -43,6 +43,14 @@ ConstVec vec(const Weights& w, const std::string& name) {
   return ConstVec(t.data(), static_cast<Eigen::Index>(t.size()));
 }
 
+// The world tensors of a fast-only model are absent: empty maps, never read.
+ConstMat mat_if(const Weights& w, const std::string& name) {
+  return w.has(name) ? mat(w, name) : ConstMat(nullptr, 0, 0);
+}
+ConstVec vec_if(const Weights& w, const std::string& name) {
+  return w.has(name) ? vec(w, name) : ConstVec(nullptr, 0);
+}
+
 // One thread's scratch, sized for a full tile at construction.
 struct Workspace {
   RowMat x, h, qkv, att, hidden, scores, rope_tmp;
@@ -71,6 +79,7 @@ struct Engine::Impl {
   std::shared_ptr<const Weights> weights;
   ModelConfig c;
   int tile;
+  // The world tensors are bound only when the model has them (null maps otherwise).
   ConstMat fast_tok, fast_pos, world_tok, sre_w, head_w;
   ConstVec fast_ln_f, sre_b, norm_f, head_b;
   std::vector<BackboneBlock> backbone;
@@ -88,14 +97,14 @@ struct Engine::Impl {
         tile(std::max(1, o.max_tile)),
         fast_tok(mat(*weights, "fast.tok_emb")),
         fast_pos(mat(*weights, "fast.pos_emb")),
-        world_tok(mat(*weights, "world.tok_emb")),
-        sre_w(mat(*weights, "world.sre.weight")),
-        head_w(mat(*weights, "world.head.weight")),
+        world_tok(mat_if(*weights, "world.tok_emb")),
+        sre_w(mat_if(*weights, "world.sre.weight")),
+        head_w(mat_if(*weights, "world.head.weight")),
         fast_ln_f(vec(*weights, "fast.ln_f.weight")),
-        sre_b(vec(*weights, "world.sre.bias")),
-        norm_f(vec(*weights, "world.norm_f.weight")),
-        head_b(vec(*weights, "world.head.bias")),
-        rope(c.seq_len, c.world_head_dim(), c.rope_base),
+        sre_b(vec_if(*weights, "world.sre.bias")),
+        norm_f(vec_if(*weights, "world.norm_f.weight")),
+        head_b(vec_if(*weights, "world.head.bias")),
+        rope(c.world ? Rope(c.seq_len, c.world_head_dim(), c.rope_base) : Rope()),
         pool(o.threads > 0 ? o.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()))) {
     const Weights& wt = *weights;
     for (int i = 0; i < c.backbone_layers; ++i) {
@@ -283,9 +292,14 @@ void Engine::fast(std::span<const uint8_t> tokens, std::span<float> action_logit
   });
 }
 
+bool Engine::has_world_head() const { return impl_->c.world; }
+tokens::SreConvention Engine::sre_convention() const { return impl_->c.sre; }
+
 void Engine::hybrid(std::span<const uint8_t> tokens, std::span<const float> sre, std::span<float> action_logits,
                     std::span<float> world_logits) {
   Impl& m = *impl_;
+  if (!m.c.world)
+    throw std::invalid_argument("engine: the model has no world head (a fast-only model): only the Fast modes run it");
   const int batch = m.check_batch(tokens);
   const size_t positions = static_cast<size_t>(batch) * m.c.seq_len;
   check_size("sre", sre.size(), positions * kSreFeatures);
@@ -317,6 +331,7 @@ double Engine::fast_flops(const ModelConfig& c) {
 }
 
 double Engine::world_flops(const ModelConfig& c) {
+  if (!c.world) return 0;
   const double L = c.seq_len, d = c.d_model;
   return (c.backbone_layers + c.world_layers) * block_flops(c) + 2 * L * d * c.vocab;
 }

@@ -39,6 +39,8 @@ ModelPolicy::ModelPolicy(PolicySpec spec, std::shared_ptr<Network> network)
   if (!network_) throw std::invalid_argument("model policy: no network");
   if (spec_.mode != Mode::Fast && spec_.horizon < 1)
     throw std::invalid_argument("model policy: horizon must be at least 1");
+  if (spec_.needs_world_head() && !network_->has_world_head())
+    throw std::invalid_argument(no_world_head_message(spec_.solver_name()));
 }
 
 int ModelPolicy::phase(int t) const {
@@ -114,7 +116,8 @@ void ModelPolicy::act(std::span<const Simulator* const> sims, std::span<const in
     if (e.world)
       for (int i = 0; i < e.agents; ++i)
         tokens::sre_features(in.subspan(i * kSeq, kSeq),
-                             std::span<float>(sre_).subspan((e.row + i) * kSeq * tokens::kSreDims, kSeq * tokens::kSreDims));
+                             std::span<float>(sre_).subspan((e.row + i) * kSeq * tokens::kSreDims, kSeq * tokens::kSreDims),
+                             network_->sre_convention());
   }
 
   // 3. One pass per kind of row.

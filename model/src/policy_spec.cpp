@@ -18,6 +18,16 @@ std::string PolicySpec::solver_name() const {
   return s;
 }
 
+bool PolicySpec::needs_world_head() const {
+  return mode == Mode::Slow || (mode == Mode::Thinking && horizon >= 2);
+}
+
+std::string no_world_head_message(const std::string& solver) {
+  return "solver '" + solver +
+         "' needs the world head, but the model has no world head (a fast-only model, e.g. an imported "
+         "MAPF-GPT checkpoint): only mapfw-fast and mapfw-fast+shield run it";
+}
+
 PolicySpec PolicySpec::parse(std::string_view solver) {
   const std::string full(solver);
   auto fail = [&](const std::string& why) {

@@ -22,6 +22,15 @@ namespace {
 
 constexpr size_t kAlign = 64;   // data region and every tensor start on a 64-byte boundary
 constexpr uint32_t kDtypeF32 = 1;
+// Version 2's flags word (after rope_base). Zero means what version 1 means, and
+// such files are still written as version 1 (readable by older builds).
+constexpr uint32_t kFlagFastOnly = 1u << 0;    // no world branch
+constexpr uint32_t kFlagReleaseSre = 1u << 1;  // SRE offsets 4..9 = position (tokens::SreConvention::Release)
+constexpr uint32_t kKnownFlags = kFlagFastOnly | kFlagReleaseSre;
+
+uint32_t flags_of(const ModelConfig& c) {
+  return (c.world ? 0u : kFlagFastOnly) | (c.sre == tokens::SreConvention::Release ? kFlagReleaseSre : 0u);
+}
 
 size_t align_up(size_t n) { return (n + kAlign - 1) / kAlign * kAlign; }
 
@@ -75,6 +84,7 @@ void put_config(ByteWriter& w, const ModelConfig& c) {
   w.put<float>(c.ln_eps);
   w.put<float>(c.rms_eps);
   w.put<float>(c.rope_base);
+  if (const uint32_t flags = flags_of(c)) w.put<uint32_t>(flags);  // version 2 only
 }
 
 ModelConfig get_config(ByteReader& r) {
@@ -91,6 +101,14 @@ ModelConfig get_config(ByteReader& r) {
   c.rms_eps = r.get<float>("config.rms_eps");
   c.rope_base = r.get<float>("config.rope_base");
   return c;
+}
+
+void get_flags(ByteReader& r, ModelConfig& c) {
+  const uint32_t flags = r.get<uint32_t>("config.flags");
+  if (flags & ~kKnownFlags)
+    throw InputError(r.path, 0, "config.flags " + std::to_string(flags) + " has bits this build does not know");
+  c.world = !(flags & kFlagFastOnly);
+  c.sre = flags & kFlagReleaseSre ? tokens::SreConvention::Release : tokens::SreConvention::Paper;
 }
 
 std::string hex64(uint64_t h) {
@@ -122,6 +140,7 @@ std::vector<TensorSpec> tensor_specs(const ModelConfig& c) {
     s.push_back({p + "mlp.fc.weight", {h, d}});
     s.push_back({p + "mlp.proj.weight", {d, h}});
   }
+  if (!c.world) return s;  // a fast-only model ends here
   s.push_back({"world.tok_emb", {v, d}});
   s.push_back({"world.sre.weight", {d, kSreFeatures}});
   s.push_back({"world.sre.bias", {d}});
@@ -197,7 +216,7 @@ std::string write_weights(const std::string& path, Weights& weights) {
   // Header: everything up to the data region, padded to the alignment.
   ByteWriter w;
   w.bytes.insert(w.bytes.end(), std::begin(kWeightMagic), std::end(kWeightMagic));
-  w.put<uint32_t>(kWeightVersion);
+  w.put<uint32_t>(flags_of(weights.config_) ? kWeightVersion : 1u);
   w.put<uint32_t>(kDtypeF32);
   const size_t sizes_at = w.bytes.size();
   w.put<uint64_t>(0);  // header bytes, patched below
@@ -254,23 +273,37 @@ Weights read_weights(const std::string& path) {
   // The whole file in one read, into float storage so the tensors need no copy.
   Weights wts;
   wts.storage_.resize((file_bytes + sizeof(float) - 1) / sizeof(float));
-  const char* bytes = reinterpret_cast<const char*>(wts.storage_.data());
   in.read(reinterpret_cast<char*>(wts.storage_.data()), static_cast<std::streamsize>(file_bytes));
   if (!in) throw InputError(path, 0, "cannot read " + std::to_string(file_bytes) + " bytes");
+  parse_weights(wts, file_bytes, path);
+  return wts;
+}
+
+Weights weights_from_bytes(std::string_view file, const std::string& source) {
+  Weights wts;
+  wts.storage_.resize((file.size() + sizeof(float) - 1) / sizeof(float));
+  std::memcpy(wts.storage_.data(), file.data(), file.size());
+  parse_weights(wts, file.size(), source);
+  return wts;
+}
+
+void parse_weights(Weights& wts, size_t file_bytes, const std::string& path) {
+  const char* bytes = reinterpret_cast<const char*>(wts.storage_.data());
 
   if (file_bytes < sizeof kWeightMagic || std::memcmp(bytes, kWeightMagic, sizeof kWeightMagic) != 0)
     throw InputError(path, 0, "not a mapfw weight file (bad magic)");
   ByteReader r{bytes, file_bytes, sizeof kWeightMagic, path};
   const uint32_t version = r.get<uint32_t>("version");
-  if (version != kWeightVersion)
-    throw InputError(path, 0, "weight file version " + std::to_string(version) + " is not supported (this build reads version " +
+  if (version != 1 && version != kWeightVersion)
+    throw InputError(path, 0, "weight file version " + std::to_string(version) + " is not supported (this build reads versions 1 and " +
                                   std::to_string(kWeightVersion) + ")");
   const uint32_t dtype = r.get<uint32_t>("dtype");
   if (dtype != kDtypeF32) throw InputError(path, 0, "dtype " + std::to_string(dtype) + " is not supported (1 = float32)");
   const uint64_t header_bytes = r.get<uint64_t>("header_bytes");
   const uint64_t data_bytes = r.get<uint64_t>("data_bytes");
-  if (header_bytes % kAlign != 0 || data_bytes % kAlign != 0 || header_bytes > file_bytes ||
-      file_bytes != header_bytes + data_bytes + sizeof(uint64_t))
+  // Compared without sums that could wrap (two huge sizes must not add up to the file's length).
+  if (header_bytes % kAlign != 0 || data_bytes % kAlign != 0 || file_bytes < sizeof(uint64_t) ||
+      header_bytes > file_bytes - sizeof(uint64_t) || data_bytes != file_bytes - sizeof(uint64_t) - header_bytes)
     throw InputError(path, 0, "file is " + std::to_string(file_bytes) + " bytes but the header declares " +
                                   std::to_string(header_bytes) + " header + " + std::to_string(data_bytes) +
                                   " data + 8 hash bytes (truncated or corrupt)");
@@ -285,11 +318,20 @@ Weights read_weights(const std::string& path) {
                                   "): the file is corrupt");
 
   wts.config_ = get_config(r);
+  if (version >= 2) get_flags(r, wts.config_);
   try {
     wts.config_.validate();
   } catch (const std::invalid_argument& e) {
     throw InputError(path, 0, e.what());
   }
+  // The parameters the config needs must fit in the data region before the
+  // table is built or anything is allocated for them (validate() bounds every
+  // size, so the count below is exact in 64 bits).
+  const uint64_t parameter_bytes = static_cast<uint64_t>(wts.config_.parameter_count()) * sizeof(float);
+  if (parameter_bytes > data_bytes)
+    throw InputError(path, 0, "config " + wts.config_.describe() + " needs " + std::to_string(parameter_bytes) +
+                                  " bytes of parameters, more than the file's data region of " +
+                                  std::to_string(data_bytes) + " bytes");
   wts.metadata = r.get_string("metadata", header_bytes);
   wts.specs_ = tensor_specs(wts.config_);
   const uint32_t count = r.get<uint32_t>("tensor_count");
@@ -309,13 +351,13 @@ Weights read_weights(const std::string& path) {
       throw InputError(path, 0, "tensor " + name + " has shape " + shape_text(shape) + ", expected " +
                                     shape_text(expected.shape));
     const uint64_t offset = r.get<uint64_t>("tensor offset");
-    if (offset % kAlign != 0 || offset + static_cast<uint64_t>(expected.numel()) * sizeof(float) > data_bytes)
+    const uint64_t bytes = static_cast<uint64_t>(expected.numel()) * sizeof(float);
+    if (offset % kAlign != 0 || offset > data_bytes || bytes > data_bytes - offset)  // no offset + bytes: it could wrap
       throw InputError(path, 0, "tensor " + name + ": offset " + std::to_string(offset) + " outside the data region");
     wts.offsets_.push_back(data_begin + offset / sizeof(float));
   }
   wts.file_size_ = file_bytes;
   wts.checksum_ = hex64(hash);
-  return wts;
 }
 
 Weights random_weights(const ModelConfig& config, uint64_t seed) {

@@ -155,7 +155,7 @@ TEST(WeightFile, VersionMismatchIsNamed) {
   rehash(bytes);
   dump(path, bytes);
   const std::string err = error_of(path);
-  EXPECT_NE(err.find("version 2 is not supported"), std::string::npos) << err;
+  EXPECT_NE(err.find("version 3 is not supported"), std::string::npos) << err;
 }
 
 TEST(WeightFile, BadMagicTruncationAndMissingFile) {
@@ -179,9 +179,9 @@ TEST(WeightFile, ConfigThatDisagreesWithTheTableIsRejected) {
   write_weights(path, w);
   auto bytes = slurp(path);
   // config starts after magic(8) version(4) dtype(4) header_bytes(8) data_bytes(8);
-  // field 5 is world_layers: claim 2 world blocks where the table has 1.
-  const uint32_t two = 2;
-  std::memcpy(bytes.data() + 32 + 5 * 4, &two, 4);
+  // field 5 is world_layers: claim no world blocks where the table has 1.
+  const uint32_t none = 0;
+  std::memcpy(bytes.data() + 32 + 5 * 4, &none, 4);
   rehash(bytes);
   dump(path, bytes);
   const std::string err = error_of(path);
@@ -193,4 +193,120 @@ TEST(WeightFile, ConfigThatDisagreesWithTheTableIsRejected) {
   rehash(bytes);
   dump(path, bytes);
   EXPECT_NE(error_of(path).find("model config"), std::string::npos) << error_of(path);
+}
+
+// ---- hostile headers: each refused by a check that did not exist before ----------
+
+namespace {
+
+// Byte position of tensor `index`'s offset field in a version-1 file's table.
+size_t offset_field(const std::vector<char>& b, size_t index) {
+  auto u32 = [&](size_t at) {
+    uint32_t v;
+    std::memcpy(&v, b.data() + at, 4);
+    return v;
+  };
+  size_t p = 76;
+  p += 4 + u32(p);  // metadata
+  p += 4;           // tensor_count
+  for (size_t i = 0;; ++i) {
+    p += 4 + u32(p);           // name
+    const uint32_t ndim = u32(p);
+    p += 4 + 8 * size_t{ndim};  // dims
+    if (i == index) return p;
+    p += 8;
+  }
+}
+
+std::vector<char> tiny_file(const std::string& path) {
+  Weights w = random_weights(ModelConfig::tiny(), 5);
+  write_weights(path, w);
+  return slurp(path);
+}
+
+}  // namespace
+
+TEST(WeightFile, TensorOffsetNearTwoTo64IsRefused) {
+  // offset + size wrapped past 2^64 to a small number and passed the bounds check,
+  // and the engine then read outside the file.
+  const std::string path = temp_path("offset.mapfw");
+  auto bytes = tiny_file(path);
+  const uint64_t near_top = ~uint64_t{0} - 63;  // 64-byte aligned, 2^64 - 64
+  std::memcpy(bytes.data() + offset_field(bytes, 2), &near_top, 8);
+  rehash(bytes);
+  dump(path, bytes);
+  const std::string err = error_of(path);
+  EXPECT_NE(err.find("tensor fast.ln_f.weight: offset 18446744073709551552 outside the data region"), std::string::npos)
+      << err;
+}
+
+TEST(WeightFile, WidthTimesMlpRatioIsCheckedIn64Bits) {
+  // d_model 2^20 x mlp_ratio 2^12 is 2^32: it wrapped to 0 in an int.
+  const std::string path = temp_path("product.mapfw");
+  auto bytes = tiny_file(path);
+  const uint32_t d = 1u << 20, ratio = 1u << 12;
+  std::memcpy(bytes.data() + 32 + 2 * 4, &d, 4);
+  std::memcpy(bytes.data() + 32 + 7 * 4, &ratio, 4);
+  rehash(bytes);
+  dump(path, bytes);
+  const std::string err = error_of(path);
+  EXPECT_NE(err.find("d_model 1048576 exceeds 65536"), std::string::npos) << err;
+  EXPECT_THROW(([] {
+                 ModelConfig c = ModelConfig::tiny();
+                 c.mlp_ratio = 1 << 12;
+                 c.validate();
+               }()),
+               std::invalid_argument);
+}
+
+TEST(WeightFile, ConfigLargerThanTheFileIsRefusedBeforeAnyAllocation) {
+  // 4096 backbone blocks of width 65536 in a 700 KB file: refused on the sizes
+  // alone, before a tensor table of the claimed size is built.
+  const std::string path = temp_path("huge.mapfw");
+  auto bytes = tiny_file(path);
+  const uint32_t layers = 4096, d = 65536, heads = 2;
+  std::memcpy(bytes.data() + 32 + 2 * 4, &d, 4);
+  std::memcpy(bytes.data() + 32 + 3 * 4, &layers, 4);
+  std::memcpy(bytes.data() + 32 + 4 * 4, &heads, 4);
+  rehash(bytes);
+  dump(path, bytes);
+  const std::string err = error_of(path);
+  EXPECT_NE(err.find("bytes of parameters, more than the file's data region"), std::string::npos) << err;
+}
+
+TEST(WeightFile, FastOnlyModelsAreVersion2AndOurModelsStayVersion1) {
+  const ModelConfig fast = ModelConfig::small().fast_only();
+  EXPECT_EQ(Weights(fast).parameter_count(), ModelConfig::small().fast_parameter_count());
+  EXPECT_FALSE(Weights(fast).has("world.tok_emb"));
+  Weights w = random_weights(fast, 4);
+  const std::string path = temp_path("fast-only.mapfw");
+  write_weights(path, w);
+  auto bytes = slurp(path);
+  uint32_t version;
+  std::memcpy(&version, bytes.data() + 8, 4);
+  EXPECT_EQ(version, 2u);
+  const Weights r = read_weights(path);
+  EXPECT_EQ(r.config(), fast);
+  EXPECT_FALSE(r.config().world);
+  EXPECT_NE(r.config().describe().find("world none"), std::string::npos) << r.config().describe();
+  // The release's SRE convention is a flag of version 2 too; our own models keep version 1.
+  ModelConfig release = ModelConfig::tiny();
+  release.sre = mapfw::tokens::SreConvention::Release;
+  Weights rw = random_weights(release, 4);
+  write_weights(path, rw);
+  EXPECT_EQ(read_weights(path).config().sre, mapfw::tokens::SreConvention::Release);
+  Weights ours = random_weights(ModelConfig::tiny(), 4);
+  write_weights(path, ours);
+  bytes = slurp(path);
+  std::memcpy(&version, bytes.data() + 8, 4);
+  EXPECT_EQ(version, 1u);
+  // An unknown flag bit is refused by name.
+  Weights again = random_weights(fast, 4);
+  write_weights(path, again);
+  bytes = slurp(path);
+  const uint32_t flags = 1u << 7 | 1u;
+  std::memcpy(bytes.data() + 76, &flags, 4);
+  rehash(bytes);
+  dump(path, bytes);
+  EXPECT_NE(error_of(path).find("config.flags 129"), std::string::npos) << error_of(path);
 }

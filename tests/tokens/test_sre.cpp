@@ -65,6 +65,27 @@ TEST(Sre, AgentBlockUsesPositionGoalAndDisplacement) {
   EXPECT_TRUE(sre_applies(kPadsBegin - 1));
 }
 
+// The authors' release feeds offsets 4..9 the agent's position (imported release
+// checkpoints were trained on that); the rest is the same.
+TEST(Sre, ReleaseConventionUsesThePositionAtHistoryAndGreedyOffsets) {
+  Observation obs = all_pads();
+  const int b = block_pos(1, 0);
+  obs[b + kOffRelRow] = value_token(2);
+  obs[b + kOffRelCol] = value_token(-1);
+  obs[b + kOffGoalRow] = value_token(3);
+  obs[b + kOffGoalCol] = value_token(4);
+  std::vector<float> paper(kSeqLen * kSreDims), release(kSeqLen * kSreDims);
+  sre_features(obs, paper);
+  sre_features(obs, release, SreConvention::Release);
+  for (int off = kOffHistory; off <= kOffGreedy; ++off)  // position (2, -1)
+    expect_triple(release, b + off, std::sqrt(5.0), -1 / std::sqrt(5.0), 2 / std::sqrt(5.0));
+  for (int p = 0; p < kSeqLen; ++p) {
+    const int off = p >= kWindowCells && p < kPadsBegin ? (p - kWindowCells) % kBlockSize : -1;
+    if (off >= kOffHistory) continue;
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(paper[p * 3 + k], release[p * 3 + k]) << p;
+  }
+}
+
 TEST(Sre, RejectsBadInput) {
   Observation obs = all_pads();
   std::vector<float> out(kSeqLen * kSreDims);

@@ -44,7 +44,7 @@ void put(std::span<float> out, int position, const Polar& p) {
 
 }  // namespace
 
-void sre_features(std::span<const uint8_t> tokens, std::span<float> out) {
+void sre_features(std::span<const uint8_t> tokens, std::span<float> out, SreConvention convention) {
   if (tokens.size() != static_cast<size_t>(kSeqLen))
     throw std::invalid_argument("sre_features: expected 256 tokens, got " + std::to_string(tokens.size()));
   if (out.size() != static_cast<size_t>(kSeqLen * kSreDims))
@@ -61,7 +61,8 @@ void sre_features(std::span<const uint8_t> tokens, std::span<float> out) {
     const int base = block_pos(slot, 0);
     const float pr = coord(tokens[base + kOffRelRow]), pc = coord(tokens[base + kOffRelCol]);
     const float gr = coord(tokens[base + kOffGoalRow]), gc = coord(tokens[base + kOffGoalCol]);
-    const Polar pos = polar(pr, pc), goal = polar(gr, gc), disp = polar(gr - pr, gc - pc);
+    const Polar pos = polar(pr, pc), goal = polar(gr, gc);
+    const Polar disp = convention == SreConvention::Release ? pos : polar(gr - pr, gc - pc);
     put(out, base + kOffRelRow, pos);
     put(out, base + kOffRelCol, pos);
     put(out, base + kOffGoalRow, goal);

@@ -35,8 +35,11 @@ class Engine final : public Network {
   // Fast and world path on the same observations. sre: batch x 256 x 3 SRE
   // features (tokens::sre_features); action_logits: batch x 5; world_logits:
   // batch x 256 x vocab, the predicted next observation position by position.
+  // Throws std::invalid_argument for a fast-only model (no world head).
   void hybrid(std::span<const uint8_t> tokens, std::span<const float> sre, std::span<float> action_logits,
               std::span<float> world_logits) override;
+  bool has_world_head() const override;
+  tokens::SreConvention sre_convention() const override;
 
   // Floating-point operations of one observation (multiply + add = 2), counting
   // the matrix products only: the figure the benchmarks turn into FLOP/s.

@@ -24,12 +24,19 @@ struct PolicySpec {
   bool sample = false;  // seeded sampling; argmax otherwise
   bool shield = false;  // PIBT collision shield over the action preferences
 
+  // Whether the mode ever runs the world head (Slow, Thinking with H >= 2): a
+  // fast-only model (no world head) cannot run it.
+  bool needs_world_head() const;
   // The canonical name recorded with results, e.g. "mapfw-slow2+sample", "mapfw-fast+shield".
   std::string solver_name() const;
   // Throws std::invalid_argument naming the bad part of the name.
   static PolicySpec parse(std::string_view solver);
   friend bool operator==(const PolicySpec&, const PolicySpec&) = default;
 };
+
+// The refusal of a mode that needs the world head on a fast-only model (one
+// wording for the engine's callers, the CLI and the coordinator).
+std::string no_world_head_message(const std::string& solver);
 
 // True for names parse() accepts (so an eval front end can route them here).
 bool is_model_solver(std::string_view solver);

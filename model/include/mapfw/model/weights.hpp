@@ -17,7 +17,9 @@
 namespace mapfw::model {
 
 inline constexpr char kWeightMagic[8] = {'M', 'A', 'P', 'F', 'W', 'W', 'T', '\n'};
-inline constexpr uint32_t kWeightVersion = 1;
+// The newest version this build reads and writes; version 1 files (every model
+// with a world branch and our SRE) are read, and still written as version 1.
+inline constexpr uint32_t kWeightVersion = 2;
 
 struct TensorSpec {
   std::string name;
@@ -59,6 +61,11 @@ class Weights {
 
  private:
   friend Weights read_weights(const std::string& path);
+// The same checks over a weight file's bytes held in memory (e.g. an uploaded
+// model); errors name `source`.
+Weights weights_from_bytes(std::string_view file, const std::string& source);
+  friend Weights weights_from_bytes(std::string_view file, const std::string& source);
+  friend void parse_weights(Weights& w, size_t file_bytes, const std::string& source);
   friend std::string write_weights(const std::string& path, Weights& weights);
   Weights() = default;
   size_t index_of(std::string_view name) const;
@@ -76,6 +83,9 @@ class Weights {
 // against tensor_specs(config) (names and shapes), sizes, and the checksum.
 // Throws mapfw::InputError naming the file and the field on any mismatch.
 Weights read_weights(const std::string& path);
+// The same checks over a weight file's bytes held in memory (e.g. an uploaded
+// model); errors name `source`.
+Weights weights_from_bytes(std::string_view file, const std::string& source);
 
 // Writes atomically (temporary file + rename); returns and records the checksum.
 std::string write_weights(const std::string& path, Weights& weights);

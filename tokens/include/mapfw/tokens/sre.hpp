@@ -20,9 +20,15 @@ namespace mapfw::tokens {
 
 inline constexpr int kSreDims = 3;
 
+// The vector of agent-block offsets 4..9: Paper = the displacement above (what
+// our models are trained with); Release = the agent's relative position, as the
+// authors' release computes it (what its checkpoints were trained with).
+enum class SreConvention : uint8_t { Paper = 0, Release = 1 };
+
 // tokens: 256 ids; out: 256*3 floats, row-major [position][r, sin, cos].
 // Throws std::invalid_argument on wrong sizes or ids >= 67.
-void sre_features(std::span<const uint8_t> tokens, std::span<float> out);
+void sre_features(std::span<const uint8_t> tokens, std::span<float> out,
+                  SreConvention convention = SreConvention::Paper);
 
 // Whether position p receives an SRE embedding at all (false on the pads).
 constexpr bool sre_applies(int position) { return position < 251; }
