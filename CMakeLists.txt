@@ -3,7 +3,7 @@ project(mapfw VERSION 0.1.0 LANGUAGES CXX)
 
 # mapfw: learning-based multi-agent path finding (MAPF-World), see README.md and docs/.
 # Layers (SPEC §2), each depending only on the ones listed before it:
-#   core -> solvers -> tokens -> model -> train (optional, libtorch) -> osm (libosmium)
+#   core -> solvers -> tokens -> model -> interop (checkpoints) -> train (optional, libtorch) -> osm (libosmium)
 #   -> eval -> report -> storage/server/worker/client (the service) -> app (the `mapfw` binary)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -26,9 +26,9 @@ find_package(Threads REQUIRED)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 # Every layer folder with a CMakeLists.txt is added in dependency order.
-set(MAPFW_LAYERS core solvers tokens model train osm eval report proto storage server worker client app)
+set(MAPFW_LAYERS core solvers tokens model interop train osm eval report proto storage server worker client app)
 if(MAPFW_LEAN)
-  set(MAPFW_LAYERS core solvers tokens model train)
+  set(MAPFW_LAYERS core solvers tokens model interop train)
 endif()
 foreach(layer IN LISTS MAPFW_LAYERS)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt")

@@ -1,0 +1,203 @@
+// STORED-only ZIP reading and writing (zip_store.hpp). Field offsets follow the
+// ZIP application note (APPNOTE 6.3): local header 0x04034b50, central directory
+// entry 0x02014b50, end of central directory 0x06054b50 and its ZIP64 forms.
+#include "mapfw/interop/zip_store.hpp"
+
+#include <array>
+#include <cstring>
+#include <limits>
+
+#include "mapfw/core/errors.hpp"
+
+namespace mapfw::interop {
+
+namespace {
+
+constexpr uint32_t kLocalSig = 0x04034b50, kCentralSig = 0x02014b50, kEndSig = 0x06054b50;
+constexpr uint32_t kZip64EndSig = 0x06064b50, kZip64LocatorSig = 0x07064b50;
+constexpr uint64_t kAlign = 64;
+
+const std::array<uint32_t, 256>& crc_table() {
+  static const std::array<uint32_t, 256> t = [] {
+    std::array<uint32_t, 256> table{};
+    for (uint32_t i = 0; i < 256; ++i) {
+      uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      table[i] = c;
+    }
+    return table;
+  }();
+  return t;
+}
+
+// Little-endian reads inside [0, size), each checked (no pos + n that could wrap).
+struct Cursor {
+  const std::string& bytes;
+  const std::string& source;
+  bool fits(uint64_t pos, uint64_t n) const { return pos <= bytes.size() && n <= bytes.size() - pos; }
+  template <class T>
+  T get(uint64_t pos, const char* what) const {
+    if (!fits(pos, sizeof(T))) throw InputError(source, 0, std::string("not a checkpoint: ZIP ") + what + " lies outside the file");
+    T v;
+    std::memcpy(&v, bytes.data() + pos, sizeof(T));
+    return v;
+  }
+};
+
+template <class T>
+void put(std::string& out, T v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+}  // namespace
+
+uint32_t crc32(std::string_view bytes, uint32_t crc) {
+  const auto& t = crc_table();
+  crc = ~crc;
+  for (unsigned char b : bytes) crc = t[(crc ^ b) & 0xff] ^ (crc >> 8);
+  return ~crc;
+}
+
+ZipReader::ZipReader(std::string bytes, std::string source) : bytes_(std::move(bytes)), source_(std::move(source)) {
+  const Cursor c{bytes_, source_};
+  auto fail = [&](const std::string& what) { throw InputError(source_, 0, "not a checkpoint: " + what); };
+  if (bytes_.size() < 22) fail("too short for a ZIP archive (" + std::to_string(bytes_.size()) + " bytes)");
+  // The end record sits in the last 22 + 65535 (comment) bytes.
+  uint64_t end = std::numeric_limits<uint64_t>::max();
+  const uint64_t lowest = bytes_.size() > 22 + 65535 ? bytes_.size() - 22 - 65535 : 0;
+  for (uint64_t p = bytes_.size() - 22 + 1; p-- > lowest;)
+    if (c.get<uint32_t>(p, "end record") == kEndSig) {
+      end = p;
+      break;
+    }
+  if (end == std::numeric_limits<uint64_t>::max()) fail("no ZIP end-of-central-directory record (torch.save writes a ZIP archive)");
+  uint64_t count = c.get<uint16_t>(end + 10, "end record");
+  uint64_t cd_size = c.get<uint32_t>(end + 12, "end record");
+  uint64_t cd_offset = c.get<uint32_t>(end + 16, "end record");
+  if (end >= 20 && c.get<uint32_t>(end - 20, "ZIP64 locator") == kZip64LocatorSig) {
+    const uint64_t z = c.get<uint64_t>(end - 20 + 8, "ZIP64 locator");
+    if (c.get<uint32_t>(z, "ZIP64 end record") != kZip64EndSig) fail("bad ZIP64 end record");
+    count = c.get<uint64_t>(z + 32, "ZIP64 end record");
+    cd_size = c.get<uint64_t>(z + 40, "ZIP64 end record");
+    cd_offset = c.get<uint64_t>(z + 48, "ZIP64 end record");
+  }
+  if (!c.fits(cd_offset, cd_size)) fail("the central directory lies outside the file");
+  if (count > cd_size / 46) fail("the central directory claims " + std::to_string(count) + " entries in " + std::to_string(cd_size) + " bytes");
+  entries_.reserve(count);
+  uint64_t p = cd_offset;
+  for (uint64_t i = 0; i < count; ++i) {
+    if (c.get<uint32_t>(p, "central directory") != kCentralSig) fail("bad central directory entry " + std::to_string(i));
+    const uint16_t method = c.get<uint16_t>(p + 10, "central directory");
+    const uint32_t crc = c.get<uint32_t>(p + 16, "central directory");
+    uint64_t csize = c.get<uint32_t>(p + 20, "central directory");
+    uint64_t usize = c.get<uint32_t>(p + 24, "central directory");
+    const uint16_t name_len = c.get<uint16_t>(p + 28, "central directory");
+    const uint16_t extra_len = c.get<uint16_t>(p + 30, "central directory");
+    const uint16_t comment_len = c.get<uint16_t>(p + 32, "central directory");
+    uint64_t header = c.get<uint32_t>(p + 42, "central directory");
+    if (!c.fits(p + 46, uint64_t{name_len} + extra_len + comment_len)) fail("central directory entry " + std::to_string(i) + " is truncated");
+    ZipEntry e;
+    e.name.assign(bytes_.data() + p + 46, name_len);
+    // ZIP64 extra field (id 1): the 64-bit values of the fields set to 0xffffffff, in order.
+    for (uint64_t x = p + 46 + name_len, xe = x + extra_len; x + 4 <= xe;) {
+      const uint16_t id = c.get<uint16_t>(x, "extra field"), n = c.get<uint16_t>(x + 2, "extra field");
+      if (n > xe - x - 4) fail("entry " + e.name + ": bad extra field");
+      if (id == 1) {
+        uint64_t q = x + 4;
+        auto next = [&](uint64_t& field) {
+          if (field != 0xffffffffu) return;
+          if (q + 8 > x + 4 + n) fail("entry " + e.name + ": short ZIP64 field");
+          field = c.get<uint64_t>(q, "ZIP64 field");
+          q += 8;
+        };
+        next(usize);
+        next(csize);
+        next(header);
+      }
+      x += 4 + n;
+    }
+    if (method != 0)
+      fail("entry " + e.name + " is compressed (method " + std::to_string(method) +
+           "); torch.save stores entries uncompressed, and only such archives are read");
+    if (csize != usize) fail("entry " + e.name + ": stored size " + std::to_string(csize) + " != size " + std::to_string(usize));
+    if (c.get<uint32_t>(header, "local header") != kLocalSig) fail("entry " + e.name + ": bad local header");
+    const uint64_t data = header + 30 + c.get<uint16_t>(header + 26, "local header") + c.get<uint16_t>(header + 28, "local header");
+    if (!c.fits(data, usize)) fail("entry " + e.name + " (" + std::to_string(usize) + " bytes) lies outside the file");
+    e.data_offset = data;
+    e.size = usize;
+    if (crc32(this->data(e)) != crc) fail("entry " + e.name + ": CRC-32 mismatch (the file is corrupt)");
+    entries_.push_back(std::move(e));
+    p += 46 + uint64_t{name_len} + extra_len + comment_len;
+  }
+}
+
+const ZipEntry* ZipReader::find(std::string_view name) const {
+  for (const ZipEntry& e : entries_)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+void ZipWriter::add(const std::string& name, std::string_view data) {
+  if (data.size() >= 0xffffffffu || out_.size() >= 0xffffffffu)
+    throw std::length_error("checkpoint export: archives of 4 GiB or more are not written (entry " + name + ")");
+  const uint64_t header = out_.size();
+  const uint32_t crc = crc32(data);
+  // Pad the extra field so that the data starts on a 64-byte boundary.
+  uint64_t pad = (kAlign - (header + 30 + name.size() + 4) % kAlign) % kAlign;
+  put<uint32_t>(out_, kLocalSig);
+  put<uint16_t>(out_, 20);  // version needed
+  put<uint16_t>(out_, 0);   // flags
+  put<uint16_t>(out_, 0);   // STORED
+  put<uint16_t>(out_, 0);   // time
+  put<uint16_t>(out_, 0x21);  // date: 1980-01-01
+  put<uint32_t>(out_, crc);
+  put<uint32_t>(out_, static_cast<uint32_t>(data.size()));
+  put<uint32_t>(out_, static_cast<uint32_t>(data.size()));
+  put<uint16_t>(out_, static_cast<uint16_t>(name.size()));
+  put<uint16_t>(out_, static_cast<uint16_t>(4 + pad));
+  out_ += name;
+  put<uint16_t>(out_, 0x4246);  // "FB": padding, the id torch's writer uses
+  put<uint16_t>(out_, static_cast<uint16_t>(pad));
+  out_.append(pad, 'Z');
+  out_.append(data);
+  central_.push_back({name, crc, data.size(), header});
+}
+
+std::string ZipWriter::finish() {
+  const uint64_t cd_offset = out_.size();
+  for (const Central& e : central_) {
+    put<uint32_t>(out_, kCentralSig);
+    put<uint16_t>(out_, 20);  // made by
+    put<uint16_t>(out_, 20);  // needed
+    put<uint16_t>(out_, 0);
+    put<uint16_t>(out_, 0);
+    put<uint16_t>(out_, 0);
+    put<uint16_t>(out_, 0x21);
+    put<uint32_t>(out_, e.crc);
+    put<uint32_t>(out_, static_cast<uint32_t>(e.size));
+    put<uint32_t>(out_, static_cast<uint32_t>(e.size));
+    put<uint16_t>(out_, static_cast<uint16_t>(e.name.size()));
+    put<uint16_t>(out_, 0);  // extra
+    put<uint16_t>(out_, 0);  // comment
+    put<uint16_t>(out_, 0);  // disk
+    put<uint16_t>(out_, 0);  // internal attributes
+    put<uint32_t>(out_, 0);  // external attributes
+    put<uint32_t>(out_, static_cast<uint32_t>(e.header_offset));
+    out_ += e.name;
+  }
+  const uint64_t cd_size = out_.size() - cd_offset;
+  if (out_.size() >= 0xffffffffu || central_.size() >= 0xffff)
+    throw std::length_error("checkpoint export: archive too large for a plain ZIP end record");
+  put<uint32_t>(out_, kEndSig);
+  put<uint16_t>(out_, 0);
+  put<uint16_t>(out_, 0);
+  put<uint16_t>(out_, static_cast<uint16_t>(central_.size()));
+  put<uint16_t>(out_, static_cast<uint16_t>(central_.size()));
+  put<uint32_t>(out_, static_cast<uint32_t>(cd_size));
+  put<uint32_t>(out_, static_cast<uint32_t>(cd_offset));
+  put<uint16_t>(out_, 0);
+  central_.clear();
+  return std::move(out_);
+}
+
+}  // namespace mapfw::interop
