@@ -29,6 +29,7 @@ void run(const Options& o) {
   so.lease_ms = o.lease_ms;
   so.heartbeat_ms = o.heartbeat_ms;
   so.solver_known = [](const std::string& name) { return mapfw::eval::solver_exists(name); };
+  so.solver_model_problem = mapfw::eval::solver_model_problem;
   // Signals are blocked before gRPC starts its threads, then handled on one thread.
   std::unique_ptr<mapfw::server::Server> server;
   std::mutex mutex;

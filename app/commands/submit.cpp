@@ -91,6 +91,13 @@ void run(const Options& o) {
   } else {
     spec = spec_from_flags(o);
   }
+  if (!o.model.empty()) {
+    // Refused here, before anything is uploaded, as the coordinator would refuse it.
+    const std::string bytes = mapfw::service::read_file_bytes(o.model);
+    for (const auto& s : spec.solvers())
+      if (const std::string problem = mapfw::eval::solver_model_problem(s.name(), bytes); !problem.empty())
+        throw mapfw::app::CommandFailed("--model " + o.model + ": " + problem, 2);
+  }
   auto client = sc::connect(o.connection);
   sc::with_rpc_errors([&] {
     if (!o.model.empty()) {

@@ -146,6 +146,7 @@ EmbeddedResult run_embedded(const std::vector<v1::JobSpec>& specs, const Embedde
   so.lease_ms = options.lease_ms;
   so.heartbeat_ms = options.heartbeat_ms;
   so.solver_known = options.solver_known ? options.solver_known : [](const std::string& n) { return eval::solver_exists(n); };
+  so.solver_model_problem = eval::solver_model_problem;
   server::Server server(so);
   const std::string address = "127.0.0.1:" + std::to_string(server.port());
   Client client({address, token, {}, 15000});

@@ -3,6 +3,7 @@
 #include <functional>
 #include <stdexcept>
 
+#include "mapfw/core/errors.hpp"
 #include "mapfw/eval/greedy_policy.hpp"
 #include "mapfw/osm/sha256.hpp"
 #if MAPFW_SOLVERS_AVAILABLE
@@ -118,6 +119,20 @@ std::string canonical_solver_name(const std::string& name) {
 }
 
 std::string model_identity(std::string_view weight_file_bytes) { return osm::sha256_hex(weight_file_bytes); }
+
+std::string solver_model_problem(const std::string& solver, std::string_view weight_file_bytes) {
+#if MAPFW_MODEL_AVAILABLE
+  if (!model::is_model_solver(solver)) return "";
+  const model::PolicySpec spec = model::PolicySpec::parse(solver);
+  try {
+    const model::Weights w = model::weights_from_bytes(weight_file_bytes, "model");
+    if (spec.needs_world_head() && !w.config().world) return model::no_world_head_message(spec.solver_name());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+#endif
+  return "";
+}
 
 std::string solver_model_hash(const std::string& name, const SolverOptions& options) {
 #if MAPFW_MODEL_AVAILABLE

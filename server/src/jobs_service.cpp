@@ -29,6 +29,12 @@ grpc::Status JobsService::SubmitJob(grpc::ServerContext* context, const v1::Subm
       if (!hash.empty() && !state_.store.has_model(hash))
         return {grpc::StatusCode::INVALID_ARGUMENT,
                 "solvers[" + std::to_string(i) + "].model_hash: no uploaded model " + hash + " (upload it first)"};
+      if (!hash.empty() && state_.options.solver_model_problem) {
+        const auto bytes = state_.store.model(hash);
+        const std::string problem = bytes ? state_.options.solver_model_problem(spec.solvers(i).name(), *bytes) : "";
+        if (!problem.empty())
+          return {grpc::StatusCode::INVALID_ARGUMENT, "solvers[" + std::to_string(i) + "] (model " + hash + "): " + problem};
+      }
     }
     const int64_t episodes = service::episode_count(spec, maps.maps.size());
     std::vector<storage::NewShard> shards;

@@ -21,6 +21,7 @@
 #include "mapfw/eval/runner.hpp"
 #include "mapfw/model/weights.hpp"
 #include "mapfw/osm/sha256.hpp"
+#include "cli_runner.hpp"
 #include "process.hpp"
 #include "test_files.hpp"
 
@@ -190,6 +191,80 @@ TEST(ModelServiceEval, AWorkerRefetchesACachedModelThatDoesNotMatchItsHash) {
   EXPECT_EQ(rows_by_episode(rows, model.sha), in_process_by_episode(job, model));
   EXPECT_EQ(mapfw::test::read_file_bytes(cached), bytes) << "the damaged cache file was not replaced";
   EXPECT_NE(worker->output().find("fetching it again"), std::string::npos) << worker->output();
+}
+
+// A job mixing our own model and an imported MAPF-GPT checkpoint (a fast-only
+// model), each solver naming its model by hash: the workers run both, every row
+// names the model it ran, and each model's rows equal its in-process eval. A mode
+// that needs the world head on the imported model is refused at submission.
+TEST(ModelServiceEval, AMixedJobOfOurModelAndAnImportedCheckpointRunsThroughWorkers) {
+  const fs::path dir = mapfw::test::scratch_dir("model-service-mixed");
+  const std::string token_file = mapfw::test::write_token(dir);
+  const ModelFile ours = write_random_model(dir, 23);
+  // The imported model: a MAPF-GPT checkpoint (as `model export` writes it, from
+  // another random network) brought in by `mapfw model import`.
+  const std::string gpt = (dir / "gpt.mapfw").string(), ckpt = (dir / "gpt.pt").string(),
+                    imported_path = (dir / "imported.mfw").string();
+  {
+    mapfw::model::Weights w = mapfw::model::random_weights(mapfw::model::ModelConfig::tiny().fast_only(), 24);
+    mapfw::model::write_weights(gpt, w);
+  }
+  auto r = mapfw::test::run_mapfw("model export --to mapf-gpt " + gpt + " --out " + ckpt);
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = mapfw::test::run_mapfw("model import --from mapf-gpt " + ckpt + " --out " + imported_path + " --name gpt-tiny");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const ModelFile imported{imported_path, mapfw::osm::sha256_file(imported_path).sha256_hex};
+  EXPECT_NE(r.out.find("sha256 " + imported.sha), std::string::npos) << r.out;
+
+  const auto serve = start_coordinator(dir, token_file);
+  const std::string address = coordinator_address(*serve);
+  ASSERT_FALSE(address.empty()) << serve->output();
+  std::vector<std::unique_ptr<mapfw::test::Process>> workers;
+  for (const char* name : {"w1", "w2"}) workers.push_back(start_worker(dir, address, token_file, name));
+  mapfw::client::Client client({address, "test-secret-token", {}, 15000});
+
+  mapfw::client::EvalJob job;
+  job.family = "random";
+  job.maps = mapfw::generate_family("random", 2, 9);
+  job.agents = {6};
+  job.seeds = {0, 1};
+  job.solvers = {"mapfw-fast", "mapfw-slow2", "mapfw-fast", "mapfw-fast+shield"};
+  job.horizon = 12;
+  job.shard_size = 2;
+  mapfw::v1::JobSpec spec = mapfw::client::make_eval_spec(job);
+  ASSERT_EQ(client.upload_model(ours.path).sha256(), ours.sha);
+  ASSERT_EQ(client.upload_model(imported.path).sha256(), imported.sha);
+  const std::string hashes[] = {ours.sha, ours.sha, imported.sha, imported.sha};
+  for (int i = 0; i < spec.solvers_size(); ++i) spec.mutable_solvers(i)->set_model_hash(hashes[i]);
+
+  // Slow on the model without a world head: refused before anything is queued.
+  mapfw::v1::JobSpec bad = spec;
+  bad.mutable_solvers(1)->set_model_hash(imported.sha);
+  try {
+    client.submit(bad);
+    ADD_FAILURE() << "a Slow solver on a fast-only model was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("has no world head"), std::string::npos) << e.what();
+  }
+
+  const int64_t id = client.submit(spec).job_id();
+  mapfw::v1::JobStatus status;
+  for (int waited = 0; waited < 300000 && !mapfw::client::job_finished(status.state()); waited += 100) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    status = client.get(id);
+  }
+  ASSERT_EQ(status.state(), mapfw::v1::DONE) << status.DebugString() << workers[0]->output() << workers[1]->output();
+  const auto rows = client.results(id);
+  ASSERT_EQ(rows.size(), 16u);
+  std::vector<mapfw::v1::EpisodeRow> ours_rows, imported_rows;
+  for (const auto& row : rows) (row.model_hash() == ours.sha ? ours_rows : imported_rows).push_back(row);
+  ASSERT_EQ(ours_rows.size(), 8u);
+  ASSERT_EQ(imported_rows.size(), 8u);
+  mapfw::client::EvalJob ours_job = job, imported_job = job;
+  ours_job.solvers = {"mapfw-fast", "mapfw-slow2"};
+  imported_job.solvers = {"mapfw-fast", "mapfw-fast+shield"};
+  EXPECT_EQ(rows_by_episode(ours_rows, ours.sha), in_process_by_episode(ours_job, ours));
+  EXPECT_EQ(rows_by_episode(imported_rows, imported.sha), in_process_by_episode(imported_job, imported));
 }
 
 }  // namespace

@@ -32,6 +32,11 @@ std::unique_ptr<BatchPolicy> make_solver(const std::string& name, const SolverOp
 // MAPF-World solvers batch every agent of every episode into one forward pass
 // and run multi-threaded themselves: the runner gives them one large batch.
 bool solver_is_model(const std::string& name);
+// Why `solver` cannot run the model in `weight_file_bytes` ("" when it can, or
+// when the solver has no model): the weight file is not valid, or the solver's
+// mode needs the world head and the model has none (a fast-only model). What
+// `mapfw submit` and the coordinator check before a job is queued.
+std::string solver_model_problem(const std::string& solver, std::string_view weight_file_bytes);
 // The name recorded with results ("slow:2" -> "mapfw-slow2").
 std::string canonical_solver_name(const std::string& name);
 // A MAPF-World model's name in every result row, report, JSON line and log: the

@@ -25,6 +25,9 @@ struct ServerOptions {
   int64_t max_shard_file_bytes = int64_t{1} << 30;
   // Decides whether a solver name is runnable by the workers (empty: accept any name).
   std::function<bool(const std::string&)> solver_known;
+  // Why a solver cannot run an uploaded model ("" when it can; e.g. Slow on a
+  // model without a world head), checked at SubmitJob (empty: not checked).
+  std::function<std::string(const std::string& solver, const std::string& model_bytes)> solver_model_problem;
 };
 
 class Server {
