@@ -4,6 +4,7 @@
 // run (docs/model.md, "Performance").
 //   build/bench/model/model_bench                      # small, batch 256, both cores
 //   MAPFW_BENCH_BATCH=64 MAPFW_BENCH_CONFIG=tiny build/bench/model/model_bench
+//   MAPFW_BENCH_CONFIG=gpt-85m build/bench/model/model_bench   # MAPF-GPT's shapes (fast-only): gpt-2m, gpt-6m, gpt-85m
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
@@ -22,6 +23,7 @@
 #include "mapfw/core/simulator.hpp"
 #include "mapfw/model/engine.hpp"
 #include "mapfw/model/policies.hpp"
+#include "bench_config.hpp"
 
 using namespace mapfw::model;
 
@@ -35,7 +37,7 @@ int env_int(const char* name, int fallback) {
 }
 
 struct Setup {
-  ModelConfig config = ModelConfig::preset(std::getenv("MAPFW_BENCH_CONFIG") ? std::getenv("MAPFW_BENCH_CONFIG") : "small");
+  ModelConfig config = mapfw::bench::bench_config();
   int batch = env_int("MAPFW_BENCH_BATCH", 256);
   int threads = env_int("MAPFW_BENCH_THREADS", std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
   int tile = env_int("MAPFW_BENCH_TILE", 8);
@@ -85,6 +87,7 @@ void BM_EngineFast(benchmark::State& state) {
 // Slow(2)'s cycle of three steps: two joint fast+world passes, one fast pass.
 void BM_EngineSlow2Cycle(benchmark::State& state) {
   Setup& s = setup();
+  if (!s.config.world) return state.SkipWithError("a fast-only model has no world head");
   const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     s.engine->hybrid(s.tokens, s.sre, s.actions, s.world);
@@ -179,6 +182,7 @@ void BM_PlainGemmFastShapes(benchmark::State& state) {
 // iteration = one simulator step of all 8 episodes; episodes are restarted when done.
 void BM_PolicySlow2Steps(benchmark::State& state) {
   Setup& s = setup();
+  if (!s.config.world) return state.SkipWithError("a fast-only model has no world head");
   const auto maps = mapfw::generate_family("random", 8, 0);
   const int agents = s.batch / static_cast<int>(maps.size());
   std::vector<mapfw::Simulator> sims;
@@ -222,6 +226,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& r : runs) {
+      if (r.error_occurred) continue;
       gflops_[r.benchmark_name()] = r.counters.at("GFLOP/s");
       decisions_[r.benchmark_name()] = r.counters.at("decisions/s");
       cpu_gflops_[r.benchmark_name()] = r.counters.at("GFLOP/cpu-s");

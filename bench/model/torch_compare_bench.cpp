@@ -5,6 +5,7 @@
 // implementations give the same logits. Built only where the trainer (libtorch)
 // is part of the build (docs/model.md, "Performance").
 //   build/bench/model/model_torch_bench     # small, batch 256, both cores (MAPFW_BENCH_* as model_bench)
+//   MAPFW_BENCH_CONFIG=gpt-6m build/bench/model/model_torch_bench   # MAPF-GPT's shapes: the fast path only
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
@@ -19,6 +20,7 @@
 #include <string>
 #include <thread>
 
+#include "bench_config.hpp"
 #include "mapfw/model/engine.hpp"
 #include "mapfw/train/net.hpp"
 #include "mapfw/train/weight_transfer.hpp"
@@ -39,8 +41,7 @@ double process_cpu_seconds() {
 }
 
 struct Setup {
-  model::ModelConfig config =
-      model::ModelConfig::preset(std::getenv("MAPFW_BENCH_CONFIG") ? std::getenv("MAPFW_BENCH_CONFIG") : "small");
+  model::ModelConfig config = bench::bench_config();
   int batch = env_int("MAPFW_BENCH_BATCH", 256);
   int threads = env_int("MAPFW_BENCH_THREADS", std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
   std::shared_ptr<const model::Weights> weights;
@@ -52,10 +53,24 @@ struct Setup {
   double fast_diff = -1, world_diff = -1;  // largest |engine - libtorch| over the batch
 
   Setup() {
-    weights = std::make_shared<const model::Weights>(model::random_weights(config, 1));
+    // The trainer's network always has a world branch: a fast-only model is compared
+    // through a network with no world blocks whose fast path holds the same tensors.
+    model::ModelConfig torch_config = config;
+    if (!config.world) {
+      torch_config.world = true;
+      torch_config.world_layers = 0;
+      torch_config.world_heads = config.backbone_heads;
+    }
+    const model::Weights full = model::random_weights(torch_config, 1);
+    model::Weights ours(config);
+    for (const auto& spec : ours.specs()) {
+      const auto from = full.tensor(spec.name);
+      std::copy(from.begin(), from.end(), ours.tensor(spec.name).begin());
+    }
+    weights = std::make_shared<const model::Weights>(std::move(ours));
     engine = std::make_shared<model::Engine>(weights, model::EngineOptions{.threads = threads});
-    net = train::MapfWorldNet(config);
-    train::load_weights(net, *weights, "random weights");
+    net = train::MapfWorldNet(torch_config);
+    train::load_weights(net, full, "random weights");
     net->eval();
     torch::set_num_threads(threads);
     tokens.resize(static_cast<size_t>(batch) * 256);
@@ -72,6 +87,12 @@ struct Setup {
   // Same weights, same observations: both implementations must give the same logits.
   void check_agreement() {
     torch::InferenceMode guard;
+    if (!config.world) {
+      engine->fast(tokens, actions);
+      const auto ours_fast = torch::from_blob(actions.data(), {batch, 5}, torch::kFloat32);
+      fast_diff = (net->forward_fast(tokens_tensor) - ours_fast).abs().max().item<double>();
+      return;
+    }
     engine->hybrid(tokens, sre, actions, world);
     const train::NetOutput out = net->forward_joint(tokens_tensor, sre_tensor);
     const auto ours_fast = torch::from_blob(actions.data(), {batch, 5}, torch::kFloat32);
@@ -111,6 +132,7 @@ void BM_TorchFast(benchmark::State& state) {
 // Slow(2)'s cycle of three decisions: two joint fast+world passes, one fast pass.
 void BM_EngineSlow2Cycle(benchmark::State& state) {
   Setup& s = setup();
+  if (!s.config.world) return state.SkipWithError("a fast-only model has no world head");
   const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     s.engine->hybrid(s.tokens, s.sre, s.actions, s.world);
@@ -122,6 +144,7 @@ void BM_EngineSlow2Cycle(benchmark::State& state) {
 
 void BM_TorchSlow2Cycle(benchmark::State& state) {
   Setup& s = setup();
+  if (!s.config.world) return state.SkipWithError("a fast-only model has no world head");
   torch::InferenceMode guard;
   const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
@@ -139,6 +162,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& r : runs) {
+      if (r.error_occurred) continue;
       const std::string name = r.benchmark_name().substr(0, r.benchmark_name().find('/'));
       wall_[name] = r.counters.at("decisions/s");
       cpu_[name] = r.counters.at("decisions/cpu-s");

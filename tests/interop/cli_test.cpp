@@ -71,7 +71,7 @@ TEST(InteropCli, ImportExportAndForwardAgreeWithTheEngine) {
   for (int i = 0; i < 6; ++i)
     tokens::sre_features(std::span(tokens).subspan(i * 256, 256), std::span(sre).subspan(i * 768, 768));
   engine->hybrid(tokens, sre, fast, world);
-  r = test::run_mapfw_split("model forward --model " + d.file("back.mfw") + " --tokens " + d.file("obs.txt") + " --world --json");
+  r = test::run_mapfw_split("model forward --model " + d.file("back.mfw") + " --tokens " + d.file("obs.txt") + " --world --json --threads 1");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto got_fast = numbers_after(r.out, "fast"), got_world = numbers_after(r.out, "world_argmax");
   ASSERT_EQ(got_fast.size(), 6u) << r.out;
@@ -85,8 +85,9 @@ TEST(InteropCli, ImportExportAndForwardAgreeWithTheEngine) {
       EXPECT_EQ(got_world[i][p], std::max_element(row, row + 67) - row);
     }
   }
-  // The fast-only import gives the same fast logits as ours (its fast path, bit for bit).
-  r = test::run_mapfw_split("model forward --model " + d.file("gpt.mfw") + " --tokens " + d.file("obs.txt") + " --json");
+  // The fast-only import gives the same fast logits as ours (its fast path, bit for bit;
+  // one thread in both, so that the products are tiled alike).
+  r = test::run_mapfw_split("model forward --model " + d.file("gpt.mfw") + " --tokens " + d.file("obs.txt") + " --json --threads 1");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto gpt_fast = numbers_after(r.out, "fast");
   ASSERT_EQ(gpt_fast.size(), 6u);
@@ -140,14 +141,14 @@ TEST(InteropCli, FastOnlyModelsRunFastAndRefuseTheWorldModes) {
     EXPECT_NE(r.out.find("the model has no world head"), std::string::npos) << solver << "\n" << r.out;
   }
   write_tokens(d.file("obs.txt"), 1);
-  r = run_mapfw("model forward --model " + g + " --tokens " + d.file("obs.txt") + " --world --json");
+  r = run_mapfw("model forward --model " + g + " --tokens " + d.file("obs.txt") + " --world --json --threads 1");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("no world head"), std::string::npos) << r.out;
   r = run_mapfw("model export --to mapf-world " + g + " --out " + d.file("w.pt"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("no world head"), std::string::npos) << r.out;
   // `mapfw submit` refuses before it connects (no coordinator is running here).
-  r = run_mapfw("submit --coordinator 127.0.0.1:1 --token-file /dev/null --family random --count 1 --agents 4 --solver slow:2 --model " + g);
+  r = run_mapfw("submit --coordinator 127.0.0.1:1 --token-file /dev/null --family random --count 1 --agents 4 --solver mapfw-slow2 --model " + g);
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("has no world head"), std::string::npos) << r.out;
 }
