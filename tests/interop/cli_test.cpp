@@ -140,6 +140,15 @@ TEST(InteropCli, FastOnlyModelsRunFastAndRefuseTheWorldModes) {
     EXPECT_NE(r.code, 0) << solver;
     EXPECT_NE(r.out.find("the model has no world head"), std::string::npos) << solver << "\n" << r.out;
   }
+  // The render overlay shows the world head's predictions (Slow, Thinking): refused too.
+  std::string grid = "type octile\nheight 8\nwidth 8\nmap\n";
+  for (int row = 0; row < 8; ++row) grid += "........\n";
+  const std::string map = d.write("open.map", grid);
+  r = run_mapfw("render --map " + map + " --agents 4 --solver thinking:2 --max-steps 4 --model " + g + " --out " + d.file("e.svg"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("the model has no world head"), std::string::npos) << r.out;
+  r = run_mapfw("render --map " + map + " --agents 4 --solver mapfw-fast --max-steps 4 --model " + g + " --out " + d.file("f.svg"));
+  EXPECT_EQ(r.code, 0) << r.out;
   write_tokens(d.file("obs.txt"), 1);
   r = run_mapfw("model forward --model " + g + " --tokens " + d.file("obs.txt") + " --world --json --threads 1");
   EXPECT_EQ(r.code, 2);
