@@ -245,9 +245,11 @@ class RatioReporter : public benchmark::ConsoleReporter {
     const double fast = find(decisions_, "BM_EngineFast"), slow = find(decisions_, "BM_EngineSlow2Cycle");
     const double fast_gf = find(gflops_, "BM_EngineFast"), gemm_gf = find(gflops_, "BM_PlainGemmFastShapes");
     std::printf("engine fast path:  %8.1f decisions/s  %7.1f GFLOP/s\n", fast, fast_gf);
-    std::printf("engine Slow(2):    %8.1f decisions/s\n", slow);
-    std::printf("policy Slow(2) on 8 episodes (encoder + simulator included): %.1f decisions/s\n",
-                find(decisions_, "BM_PolicySlow2Steps"));
+    if (s.config.world) {
+      std::printf("engine Slow(2):    %8.1f decisions/s\n", slow);
+      std::printf("policy Slow(2) on 8 episodes (encoder + simulator included): %.1f decisions/s\n",
+                  find(decisions_, "BM_PolicySlow2Steps"));
+    }
     std::printf("plain Eigen GEMM, same shapes: %7.1f GFLOP/s -> engine reaches %.0f %% of it\n", gemm_gf,
                 gemm_gf > 0 ? 100.0 * fast_gf / gemm_gf : 0.0);
     // The same per CPU second of the process (robust to other load on the machine).

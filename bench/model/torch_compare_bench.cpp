@@ -173,7 +173,10 @@ class RatioReporter : public benchmark::ConsoleReporter {
     const Setup& s = setup();
     std::printf("\nconfig %s, batch %d, %d threads (libtorch %d intra-op threads)\n", s.config.describe().c_str(),
                 s.batch, s.threads, torch::get_num_threads());
-    std::printf("max |engine - libtorch| logits: fast %.2e, world %.2e\n", s.fast_diff, s.world_diff);
+    if (s.config.world)
+      std::printf("max |engine - libtorch| logits: fast %.2e, world %.2e\n", s.fast_diff, s.world_diff);
+    else
+      std::printf("max |engine - libtorch| logits: fast %.2e (a fast-only model: no world head)\n", s.fast_diff);
     line("fast path", "BM_EngineFast", "BM_TorchFast");
     line("Slow(2)  ", "BM_EngineSlow2Cycle", "BM_TorchSlow2Cycle");
   }
