@@ -16,6 +16,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev  # app
   libeigen3-dev                                             # model
   python3-numpy                                             # tokens e2e test: the .npy export read by NumPy
+  python3-torch                                             # interop tests: PyTorch reference networks and torch.load of our exports
   nodejs                                                    # arrow e2e test: apache-arrow (npm) reads our Arrow files
   libtorch-dev libopenblas0-pthread                         # train (libtorch CPU)
   libosmium2-dev libprotozero-dev libbz2-dev libexpat1-dev zlib1g-dev libpng-dev libssl-dev  # osm
@@ -23,6 +24,9 @@ packages=(
   prometheus-cpp-dev libabsl-dev                            # service (absl: the coordinator tunes gRPC's mutexes)
   chromium                                                  # report (headless render test)
 )
+# Debian's nodejs comes without npm (a package of its own); NodeSource's nodejs, which some
+# images carry, ships npm inside it and conflicts with Debian's npm package.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -43,10 +47,13 @@ case "$mode" in
   run)
     # The main job: a small evaluation on generated maps through the embedded service (a
     # coordinator on loopback and 2 worker processes; results kept in build/main-job.sqlite),
-    # success-rate table at the end.
+    # success-rate table at the end. The committed checkpoint (models/tiny) runs in its Fast and
+    # Slow(2) modes beside greedy, PIBT and LaCAM*; the model is uploaded to the coordinator and
+    # named in every row by its SHA-256.
     rm -f "$build_dir/main-job.sqlite" "$build_dir/main-job.sqlite-wal" "$build_dir/main-job.sqlite-shm"
     "$build_dir/app/mapfw" eval --family random --count 16 --seed 0 --agents 8,16,32 --max-steps 128 \
-      --solver greedy,pibt,lacam --time-limit-ms 200 --workers 2 --db "$build_dir/main-job.sqlite"
+      --solver greedy,pibt,lacam,mapfw-fast,mapfw-slow2 --model models/tiny/model.mfw \
+      --time-limit-ms 200 --workers 2 --db "$build_dir/main-job.sqlite"
     ;;
   test)
     # A real Arrow reader for the Arrow export test (tests/arrow/node_reader_test.cpp), from

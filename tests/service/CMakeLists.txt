@@ -29,3 +29,17 @@ if(TARGET mapfw_dataset)
     LIBS mapfw_client mapfw_storage mapfw_dataset nlohmann_json::nlohmann_json)
   add_dependencies(service_datagen_test mapfw)
 endif()
+mapfw_add_test(NAME service_health_test LABELS e2e
+  SOURCES health_test.cpp
+  LIBS mapfw_client mapfw_server)
+add_dependencies(service_health_test mapfw)
+# deploy/k8s rendered and checked; the containers' command lines run for real.
+mapfw_add_test(NAME service_k8s_test LABELS e2e
+  SOURCES k8s_test.cpp
+  LIBS yaml-cpp)
+add_dependencies(service_k8s_test mapfw)
+# A short soak under faults: `mapfw bench soak` with kills and coordinator restarts.
+mapfw_add_test(NAME service_soak_test LABELS fault
+  SOURCES soak_test.cpp
+  LIBS mapfw_storage mapfw_proto nlohmann_json::nlohmann_json)
+add_dependencies(service_soak_test mapfw)
