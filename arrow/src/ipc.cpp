@@ -26,7 +26,10 @@ enum BatchSlot : uint16_t { kBatchLength = 0, kBatchNodes = 1, kBatchBuffers = 2
 enum FooterSlot : uint16_t { kFooterVersion = 0, kFooterSchema = 1, kFooterDictionaries = 2, kFooterRecordBatches = 3 };
 constexpr char kMagic[6] = {'A', 'R', 'R', 'O', 'W', '1'};
 constexpr uint32_t kContinuation = 0xFFFFFFFFu;
-constexpr int kMaxDepth = 32;  // nested types deeper than this are refused (hostile files)
+constexpr int kMaxDepth = 32;      // nested types deeper than this are refused (hostile files)
+constexpr int kMaxFields = 4096;   // as are schemas of more fields, counting children: offsets in a
+                                   // hostile footer can share child tables, so a small file could
+                                   // otherwise describe an exponentially large tree
 
 uint64_t pad8(uint64_t n) { return (n + 7) / 8 * 8; }
 
@@ -87,9 +90,10 @@ Builder::Writer schema_writer(const Schema& schema) {
 
 // ---- reading helpers ---------------------------------------------------------
 
-Field read_field(const fb::Table& t, int depth) {
+Field read_field(const fb::Table& t, int depth, int& budget) {
   const fb::Buffer& buf = t.buffer();
   if (depth > kMaxDepth) buf.fail("schema nested deeper than " + std::to_string(kMaxDepth) + " levels");
+  if (--budget < 0) buf.fail("schema of more than " + std::to_string(kMaxFields) + " fields");
   Field f;
   f.name = t.string(kFieldName).value_or("");
   f.nullable = t.u8(kFieldNullable) != 0;
@@ -118,7 +122,7 @@ Field read_field(const fb::Table& t, int depth) {
     f.other = "type #" + std::to_string(type);
   }
   const fb::Vector kids = t.vector(kFieldChildren);
-  for (uint32_t i = 0; i < kids.size(); ++i) f.children.push_back(read_field(kids.table(i), depth + 1));
+  for (uint32_t i = 0; i < kids.size(); ++i) f.children.push_back(read_field(kids.table(i), depth + 1, budget));
   if ((f.kind == TypeKind::List || f.kind == TypeKind::FixedSizeList) && f.children.size() != 1)
     buf.fail("list column '" + f.name + "' has " + std::to_string(f.children.size()) + " children, not 1");
   return f;
@@ -340,7 +344,8 @@ FileReader::FileReader(std::string path) : path_(std::move(path)) {
   if (!schema) fbuf.fail("no schema");
   if (schema->i16(kSchemaEndianness) != 0) fbuf.fail("big-endian data is not supported");
   const fb::Vector fields = schema->vector(kSchemaFields);
-  for (uint32_t i = 0; i < fields.size(); ++i) schema_.push_back(read_field(fields.table(i), 0));
+  int budget = kMaxFields;
+  for (uint32_t i = 0; i < fields.size(); ++i) schema_.push_back(read_field(fields.table(i), 0, budget));
   if (root.vector(kFooterDictionaries).size() > 0) fbuf.fail("dictionary batches are not supported");
   const fb::Vector blocks = root.vector(kFooterRecordBatches);
   for (uint32_t i = 0; i < blocks.size(); ++i) {

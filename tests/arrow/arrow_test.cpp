@@ -185,6 +185,24 @@ TEST(ArrowIpc, OutOfRangeTokensAndForeignSchemasAreRefused) {
   EXPECT_NE(e.find("gpt.arrow"), std::string::npos) << e;
 }
 
+TEST(ArrowIpc, SchemasOfThousandsOfFieldsAreRefused) {
+  test::TempDir dir;
+  Schema wide;
+  for (int i = 0; i < 5000; ++i) wide.push_back(int8_field("c" + std::to_string(i)));
+  {
+    FileWriter w(dir.file("wide.arrow"), wide);
+    w.close();
+  }
+  const std::string e = error_of([&] { FileReader r(dir.file("wide.arrow")); });
+  EXPECT_NE(e.find("wide.arrow: footer: schema of more than 4096 fields"), std::string::npos) << e;
+  wide.resize(4000);
+  {
+    FileWriter w(dir.file("ok.arrow"), wide);
+    w.close();
+  }
+  EXPECT_EQ(FileReader(dir.file("ok.arrow")).schema().size(), 4000u);
+}
+
 TEST(ArrowExport, MapfWorldLayoutHoldsTheShardRows) {
   test::TempDir dir;
   const tokens::ShardRows a = test::random_shard_rows(1234, 3, 4), b = test::random_shard_rows(777, 2, 5);
