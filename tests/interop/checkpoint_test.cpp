@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -27,19 +29,29 @@ using interop::CheckpointFormat;
 
 const std::string kScript = std::string(MAPFW_SOURCE_DIR) + "/tests/interop/torch_reference.py";
 
-// One folder of reference checkpoints and logits for the whole suite (Python runs once).
+// One folder of reference checkpoints and logits for every test of this file. CTest runs
+// each test in its own process, so the folder is kept in the build tree, named after the
+// script's contents, and made once: generated under a temporary name, then renamed (a
+// process that loses the race uses the winner's, which is the same: the script is seeded).
 class Checkpoints : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new test::TempDir();
-    generated_ = test::run_shell("/usr/bin/python3 " + kScript + " generate " + dir_->path());
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    dir_ = nullptr;
+    const std::string script = test::read_file_bytes(kScript);
+    char tag[32];
+    std::snprintf(tag, sizeof tag, "%016zx", std::hash<std::string>{}(script));
+    dir_ = (fs::path(MAPFW_BINARY_DIR) / "tests" / "interop" / ("reference-" + std::string(tag))).string();
+    if (fs::exists(fs::path(dir_) / "refusals.tsv")) return;
+    const std::string tmp = dir_ + ".tmp-" + std::to_string(getpid());
+    fs::remove_all(tmp);
+    fs::create_directories(tmp);
+    generated_ = test::run_shell("/usr/bin/python3 " + kScript + " generate " + tmp);
+    if (generated_.code != 0) return;
+    std::error_code ec;
+    fs::rename(tmp, dir_, ec);
+    if (ec) fs::remove_all(tmp);  // another process made it first
   }
   void SetUp() override { ASSERT_EQ(generated_.code, 0) << generated_.out; }
-  static std::string file(const std::string& name) { return dir_->file(name); }
+  static std::string file(const std::string& name) { return (fs::path(dir_) / name).string(); }
 
   static std::vector<double> doubles(const std::string& name) {
     std::ifstream in(file(name), std::ios::binary | std::ios::ate);
@@ -49,11 +61,11 @@ class Checkpoints : public ::testing::Test {
     return v;
   }
 
-  static test::TempDir* dir_;
+  static std::string dir_;
   static test::CommandResult generated_;
 };
-test::TempDir* Checkpoints::dir_ = nullptr;
-test::CommandResult Checkpoints::generated_{};
+std::string Checkpoints::dir_;
+test::CommandResult Checkpoints::generated_{0, {}, {}};
 
 struct Case {
   std::string format, shape;
@@ -188,6 +200,10 @@ TEST_F(Checkpoints, EveryRefusalNamesTheTensorOrField) {
 }
 
 TEST_F(Checkpoints, ExportThenImportGivesTheSameTensorsAndTorchLoadsTheExports) {
+  const test::TempDir out_dir;  // the exports, beside links to the reference logits and tokens
+  for (const auto& entry : fs::directory_iterator(dir_))
+    if (entry.path().extension() == ".f64" || entry.path().filename() == "tokens.txt")
+      fs::create_symlink(entry.path(), fs::path(out_dir.path()) / entry.path().filename());
   for (const Case& c : kCases) {
     if (c.compiled) continue;
     SCOPED_TRACE(stem(c));
@@ -196,15 +212,15 @@ TEST_F(Checkpoints, ExportThenImportGivesTheSameTensorsAndTorchLoadsTheExports) 
     const auto format = interop::parse_checkpoint_format(c.format);
     const model::Weights first = interop::import_checkpoint(file(stem(c) + ".pt"), format, o).weights;
     // Through the weight file, as `mapfw model import` then `export` would go.
-    const std::string mfw = file(stem(c) + ".mfw");
+    const std::string mfw = out_dir.file(stem(c) + ".mfw");
     model::Weights written = first;
     model::write_weights(mfw, written);
     const model::Weights loaded = model::read_weights(mfw);
     std::vector<CheckpointFormat> targets = {format};
     if (format == CheckpointFormat::MapfWorld) targets.push_back(CheckpointFormat::MapfGpt);  // its fast path alone
     for (CheckpointFormat to : targets) {
-      const std::string out = file("export-" + std::string(interop::checkpoint_format_name(to)) + "-" + c.shape +
-                                   (to == format ? "" : "-from-world") + ".pt");
+      const std::string out = out_dir.file("export-" + std::string(interop::checkpoint_format_name(to)) + "-" + c.shape +
+                                           (to == format ? "" : "-from-world") + ".pt");
       interop::export_checkpoint(loaded, to, out);
       const model::Weights back = interop::import_checkpoint(out, to).weights;  // no --backbone-heads: the export records them
       const model::ModelConfig want = to == format ? loaded.config() : loaded.config().fast_only();
@@ -216,13 +232,13 @@ TEST_F(Checkpoints, ExportThenImportGivesTheSameTensorsAndTorchLoadsTheExports) 
   }
   const auto fast_only = interop::import_checkpoint(file("mapf-gpt-tiny.pt"), CheckpointFormat::MapfGpt).weights;
   try {
-    interop::export_checkpoint(fast_only, CheckpointFormat::MapfWorld, file("never.pt"));
+    interop::export_checkpoint(fast_only, CheckpointFormat::MapfWorld, out_dir.file("never.pt"));
     ADD_FAILURE() << "a fast-only model was exported to the release's format";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no world head"), std::string::npos) << e.what();
   }
-  EXPECT_FALSE(fs::exists(file("never.pt")));
-  const auto r = test::run_shell("/usr/bin/python3 " + kScript + " verify " + dir_->path());
+  EXPECT_FALSE(fs::exists(out_dir.file("never.pt")));
+  const auto r = test::run_shell("/usr/bin/python3 " + kScript + " verify " + out_dir.path());
   std::cout << r.out;
   EXPECT_EQ(r.code, 0) << r.out;
 }
