@@ -21,6 +21,24 @@ option(MAPFW_BUILD_BENCH "Build the Google Benchmark programs" ON)
 # package registry can build.
 option(MAPFW_LEAN "Build only the std/Eigen layers (no service, no app)" OFF)
 
+# The sanitizer build (scripts/fuzz.sh, CI; docs/fuzzing.md): AddressSanitizer and
+# UndefinedBehaviorSanitizer in every layer, any report fatal. MAPFW_FUZZ adds
+# libFuzzer's coverage instrumentation everywhere and the fuzz targets (clang only).
+option(MAPFW_SANITIZE "Build with ASan + UBSan (every finding aborts)" OFF)
+option(MAPFW_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; implies MAPFW_SANITIZE)" OFF)
+if(MAPFW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MAPFW_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(MAPFW_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(MAPFW_SANITIZE)
+  set(mapfw_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${mapfw_sanitize_flags})
+  add_link_options(${mapfw_sanitize_flags})
+endif()
+
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)

@@ -3,7 +3,9 @@
 # main job (`run`) or the test suite (`test`). Safe to re-run: apt-get is only
 # called when a package is missing.
 #   scripts/setup.sh run    # build + small embedded evaluation, prints a success-rate table
-#   scripts/setup.sh test   # build + every CTest suite
+#   scripts/setup.sh test   # build + every CTest suite; in CI (CI=true) or with
+#                           # MAPFW_SANITIZE_CHECKS=1 also the unit suite under
+#                           # ASan + UBSan and every fuzz target for a bounded time
 set -euo pipefail
 mode="${1:-run}"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -22,6 +24,7 @@ packages=(
   libsqlite3-dev sqlite3 libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc openssl
   prometheus-cpp-dev libabsl-dev                            # service (absl: the coordinator tunes gRPC's mutexes)
   chromium                                                  # report (headless render test)
+  clang libclang-rt-dev                                     # sanitizer build and libFuzzer (scripts/fuzz.sh)
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -60,6 +63,18 @@ case "$mode" in
         echo "setup: npm install apache-arrow failed: the Arrow reader test will be skipped" >&2
     fi
     ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" --timeout 900
+    if [ "${CI:-}" = true ] || [ "${MAPFW_SANITIZE_CHECKS:-0}" = 1 ]; then
+      # The same code under ASan + UBSan (clang, its own build folder, no trainer:
+      # libtorch is not instrumented): the fast unit suite, then every fuzz target
+      # for MAPFW_FUZZ_SECONDS each (docs/fuzzing.md).
+      fuzz_dir="${MAPFW_FUZZ_BUILD_DIR:-build-fuzz}"
+      cmake -S . -B "$fuzz_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+        -DMAPFW_FUZZ=ON -DMAPFW_BUILD_BENCH=OFF -DCMAKE_DISABLE_FIND_PACKAGE_Torch=ON
+      cmake --build "$fuzz_dir" -j"$(nproc)"
+      ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+        ctest --test-dir "$fuzz_dir" -L unit --output-on-failure -j"$(nproc)" --timeout 900
+      MAPFW_FUZZ_BUILD_DIR="$fuzz_dir" scripts/fuzz.sh "${MAPFW_FUZZ_SECONDS:-30}"
+    fi
     ;;
   *)
     echo "usage: scripts/setup.sh run|test" >&2
