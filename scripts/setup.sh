@@ -18,6 +18,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev  # app
   libeigen3-dev                                             # model
   python3-numpy                                             # tokens e2e test: the .npy export read by NumPy
+  python3-torch                                             # interop tests: PyTorch reference networks and torch.load of our exports
   nodejs                                                    # arrow e2e test: apache-arrow (npm) reads our Arrow files
   libtorch-dev libopenblas0-pthread                         # train (libtorch CPU)
   libosmium2-dev libprotozero-dev libbz2-dev libexpat1-dev zlib1g-dev libpng-dev libssl-dev  # osm
@@ -26,6 +27,9 @@ packages=(
   chromium                                                  # report (headless render test)
   clang libclang-rt-dev                                     # sanitizer build and libFuzzer (scripts/fuzz.sh)
 )
+# Debian's nodejs comes without npm (a package of its own); NodeSource's nodejs, which some
+# images carry, ships npm inside it and conflicts with Debian's npm package.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
