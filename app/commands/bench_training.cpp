@@ -485,8 +485,10 @@ void run(const Options& o) {
   if (!o.reuse.empty()) {
     for (auto& [key, run] : read_reuse(o.reuse, plan.agents)) {
       const auto& [b, f, n, seed, t] = key;
+      const auto& binary_name = b;  // clang 14 cannot capture a structured binding in a lambda
       const bool wanted =
-          std::any_of(plan.binaries.begin(), plan.binaries.end(), [&](const Binary& x) { return x.name == b; }) &&
+          std::any_of(plan.binaries.begin(), plan.binaries.end(),
+                      [&](const Binary& x) { return x.name == binary_name; }) &&
           std::find(plan.families.begin(), plan.families.end(), f) != plan.families.end() &&
           std::find(plan.agents.begin(), plan.agents.end(), n) != plan.agents.end() &&
           std::find(plan.seeds.begin(), plan.seeds.end(), seed) != plan.seeds.end() &&
