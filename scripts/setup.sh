@@ -15,7 +15,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev                # tests, benchmarks
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev  # app
   libeigen3-dev                                             # model
-  python3-numpy                                             # tokens e2e test: the .npy export read by NumPy
+  python3-yaml                                              # instance test: POGEMA's procedure in Python reads maps.yaml
+  python3-numpy                                             # numpy Generator + tokens .npy tests (numpy run at test time)
   libtorch-dev libopenblas0-pthread                         # train (libtorch CPU)
   libosmium2-dev libprotozero-dev libbz2-dev libexpat1-dev zlib1g-dev libpng-dev libssl-dev  # osm
   libsqlite3-dev sqlite3 libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc openssl

@@ -6,7 +6,7 @@
 
 #include "mapfw/core/distance.hpp"
 #include "mapfw/core/errors.hpp"
-#include "mapfw/core/rng.hpp"
+#include "mapfw/core/numpy_random.hpp"
 
 namespace mapfw {
 
@@ -17,11 +17,15 @@ std::string where(const Grid& g, CellId v) {
 }
 }  // namespace
 
-Instance sample_instance(const Grid& grid, int agents, uint64_t seed) {
-  // One pass over a seeded shuffle of the free cells. A cell becomes the goal of
-  // the open agent of its component if there is one, otherwise a new start if
-  // the component still has two unreserved cells. The first k agents depend only
-  // on a prefix of the walk, which makes instances nested by seed.
+Instance sample_instance(const Grid& grid, int agents, uint64_t seed, const std::string& map_name) {
+  // POGEMA's generate_positions_and_targets_fast and placing, draw for draw:
+  // the free cells in row-major order, shuffled once by numpy's
+  // default_rng(seed); one pass over them. A cell becomes the goal of the open
+  // agent of its component if there is one, otherwise a new start while fewer
+  // than `agents` starts exist and the component still has two unreserved
+  // cells. The first k agents depend only on a prefix of the walk, which makes
+  // instances nested by seed. Component labels only group cells, so ours need
+  // not be numbered as POGEMA's are.
   if (agents < 0) throw std::invalid_argument("sample_instance: negative agent count");
   const auto& comp = grid.components();
   int num_comp = 0;
@@ -34,7 +38,7 @@ Instance sample_instance(const Grid& grid, int agents, uint64_t seed) {
       cells.push_back(v);
       ++unreserved[comp[v]];
     }
-  Rng rng(seed);
+  numpy::Generator rng(seed);
   rng.shuffle(cells);
   std::vector<int> open_agent(num_comp, -1);
   Instance inst;
@@ -56,19 +60,26 @@ Instance sample_instance(const Grid& grid, int agents, uint64_t seed) {
     }
   }
   if (goals_done < agents)
-    throw std::invalid_argument("cannot place " + std::to_string(agents) + " agents: the map's components have room for " +
-                                std::to_string(goals_done));
+    throw std::invalid_argument("map '" + map_name + "': POGEMA's placement cannot put " + std::to_string(agents) +
+                                " agents on it with seed " + std::to_string(seed) + " (its components have room for " +
+                                std::to_string(goals_done) + ")");
   return inst;
 }
 
 Instance sample_from_pools(const MapSpec& map, int agents, uint64_t seed) {
+  // POGEMA's generate_from_possible_positions: one default_rng(seed) shuffles
+  // the start pool, then the target pool (both in row-major order), and the
+  // first `agents` of each are taken. No connectivity check, as in POGEMA.
   std::vector<CellId> starts = map.start_pool, targets = map.target_pool;
+  if (agents < 0) throw std::invalid_argument("sample_from_pools: negative agent count");
   if (static_cast<int>(starts.size()) < agents || static_cast<int>(targets.size()) < agents)
-    throw std::invalid_argument("map '" + map.name + "' has " + std::to_string(starts.size()) + " start and " +
-                                std::to_string(targets.size()) + " target cells, fewer than " + std::to_string(agents) + " agents");
-  Rng start_rng(seed), target_rng(Rng::derive(seed, 1));
-  start_rng.shuffle(starts);
-  target_rng.shuffle(targets);
+    throw std::invalid_argument("map '" + map.name + "': POGEMA cannot place " + std::to_string(agents) +
+                                " agents on it with seed " + std::to_string(seed) + ": it has " +
+                                std::to_string(starts.size()) + " start and " + std::to_string(targets.size()) +
+                                " target cells");
+  numpy::Generator rng(seed);
+  rng.shuffle(starts);
+  rng.shuffle(targets);
   Instance inst;
   inst.starts.assign(starts.begin(), starts.begin() + agents);
   inst.goals.assign(targets.begin(), targets.begin() + agents);
@@ -77,6 +88,7 @@ Instance sample_from_pools(const MapSpec& map, int agents, uint64_t seed) {
 
 Instance make_instance(const MapSpec& map, int agents, uint64_t seed) {
   if (!map.fixed_starts.empty()) {
+    // POGEMA keeps the first num_agents of agents_xy/targets_xy; no draw.
     if (agents > static_cast<int>(map.fixed_starts.size()))
       throw std::invalid_argument("map '" + map.name + "' fixes " + std::to_string(map.fixed_starts.size()) + " agents, " +
                                   std::to_string(agents) + " requested");
@@ -86,7 +98,7 @@ Instance make_instance(const MapSpec& map, int agents, uint64_t seed) {
     return inst;
   }
   if (map.has_pools) return sample_from_pools(map, agents, seed);
-  return sample_instance(map.grid, agents, seed);
+  return sample_instance(map.grid, agents, seed, map.name);
 }
 
 Instance instance_from_scen(const Grid& grid, const std::vector<ScenEntry>& scen, int agents, const std::string& source) {

@@ -180,27 +180,34 @@ TEST(Lacam, TwoThreadsSolveAndShare) {
 }
 
 // One thread on a small instance: an unguided and a guided search take turns
-// (counted iterations) until one has a plan. On the maze of seed 5 the unguided
-// search alone needs thousands of iterations, the guided one a few hundred; on
-// the random map of seed 44 it is the other way round (the guided one found
-// nothing in 1 s). The race must be close to the faster one on both.
+// (counted iterations) until one has a plan. On the maze of seed 42 with 48
+// agents the unguided search alone needs over 14,000 iterations, the race about
+// 740 (the guided search wins); on the maze of seed 35 with 32 agents it is the
+// other way round (unguided about 240, the race about twice that). The race
+// must be close to the faster one on both. (Instances as POGEMA draws them.)
 TEST(Lacam, SmallInstancesRaceTheUnguidedAndTheGuidedSearch) {
-  for (const auto& [family, seed] : {std::pair<const char*, uint64_t>{"mazes", 5}, {"random", 44}}) {
-    const MapSpec map = generate_family(family, 1, seed).front();
-    const Instance inst = make_instance(map, 32, seed);
+  struct Case {
+    uint64_t seed;
+    int agents;
+    bool guided_wins;
+  };
+  for (const Case c : {Case{42, 48, true}, Case{35, 32, false}}) {
+    const MapSpec map = generate_family("mazes", 1, c.seed).front();
+    const Instance inst = make_instance(map, c.agents, c.seed);
     SolveOptions opt;
     opt.time_limit_ms = 60000;
     opt.anytime = false;
-    opt.seed = seed;
+    opt.seed = c.seed;
     const SolveResult race = solve_lacam(map.grid, inst, opt);
     opt.guidance = false;  // no race: the unguided search alone
     const SolveResult unguided = solve_lacam(map.grid, inst, opt);
-    ASSERT_TRUE(race.solved()) << family;
-    ASSERT_TRUE(unguided.solved()) << family;
+    ASSERT_TRUE(race.solved()) << c.seed;
+    ASSERT_TRUE(unguided.solved()) << c.seed;
     expect_valid(map.grid, inst, race);
-    if (std::string(family) == "mazes") {
+    if (c.guided_wins) {
       EXPECT_LT(4 * race.iterations, unguided.iterations) << "race " << race.iterations << ", unguided " << unguided.iterations;
     } else {
+      EXPECT_GT(race.iterations, unguided.iterations) << "the unguided search should win here";
       // Both searches' turns double: the race costs at most about 4x the winner's own iterations.
       EXPECT_LE(race.iterations, 4 * unguided.iterations + 64) << "race " << race.iterations << ", unguided " << unguided.iterations;
     }
