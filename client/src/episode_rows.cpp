@@ -15,6 +15,8 @@ eval::EpisodeRecord to_episode_record(const v1::EpisodeRow& row, int max_steps) 
   e.agents = row.agents();
   e.seed = row.seed();
   e.max_steps = max_steps;
+  // A row from a worker built before the field existed: the old scheme.
+  e.instance_scheme = row.instance_scheme().empty() ? kLegacyInstanceScheme : row.instance_scheme();
   e.metrics.csr = row.csr();
   e.metrics.isr = row.isr();
   e.metrics.soc = row.soc();

@@ -30,6 +30,11 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
+// A row's instance scheme; empty (a worker older than the field) is the old one.
+std::string scheme_of(const v1::EpisodeRow& r) {
+  return r.instance_scheme().empty() ? std::string(kLegacyInstanceScheme) : r.instance_scheme();
+}
+
 }  // namespace
 
 std::vector<report::FamilySummary> group_results(const std::vector<v1::EpisodeRow>& rows) {
@@ -57,7 +62,8 @@ std::string groups_json(const std::vector<report::FamilySummary>& groups) {
   auto summary = [](const Summary& s) { return nlohmann::json{{"mean", s.mean}, {"ci95", s.ci95}}; };
   for (const auto& f : groups)
     for (const auto& g : f.rows)
-      out.push_back({{"family", f.family}, {"solver", g.solver}, {"agents", g.agents}, {"episodes", g.episodes},
+      out.push_back({{"family", f.family}, {"solver", g.solver}, {"instance_scheme", g.instance_scheme},
+                     {"agents", g.agents}, {"episodes", g.episodes},
                      {"csr", summary(g.csr)}, {"isr", summary(g.isr)}, {"soc", summary(g.soc)},
                      {"makespan", summary(g.makespan)}});
   return out.dump(2) + "\n";
@@ -65,12 +71,13 @@ std::string groups_json(const std::vector<report::FamilySummary>& groups) {
 
 std::string rows_csv(const std::vector<v1::EpisodeRow>& rows) {
   std::ostringstream out;
-  out << "episode,shard,family,map,map_hash,solver,model_hash,agents,seed,csr,isr,soc,makespan,steps,wall_ms\n";
+  out << "episode,shard,family,map,map_hash,solver,model_hash,agents,seed,csr,isr,soc,makespan,steps,wall_ms,"
+         "instance_scheme\n";
   for (const auto& r : rows)
     out << r.episode_index() << ',' << r.shard_index() << ',' << csv_field(r.family()) << ',' << csv_field(r.map_name())
         << ',' << r.map_hash() << ',' << csv_field(r.solver()) << ',' << r.model_hash() << ',' << r.agents() << ','
         << r.seed() << ',' << r.csr() << ',' << fixed(r.isr(), 6) << ',' << r.soc() << ',' << r.makespan() << ','
-        << r.steps() << ',' << fixed(r.wall_ms(), 3) << '\n';
+        << r.steps() << ',' << fixed(r.wall_ms(), 3) << ',' << scheme_of(r) << '\n';
   return out.str();
 }
 
@@ -81,7 +88,7 @@ std::string rows_json(const std::vector<v1::EpisodeRow>& rows) {
                    {"map", r.map_name()}, {"map_hash", r.map_hash()}, {"solver", r.solver()},
                    {"model_hash", r.model_hash()}, {"agents", r.agents()}, {"seed", r.seed()}, {"csr", r.csr()},
                    {"isr", r.isr()}, {"soc", r.soc()}, {"makespan", r.makespan()}, {"steps", r.steps()},
-                   {"wall_ms", r.wall_ms()}});
+                   {"wall_ms", r.wall_ms()}, {"instance_scheme", scheme_of(r)}});
   return out.dump(1) + "\n";
 }
 

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 
 #include "mapfw/core/instance.hpp"
 #include "mapfw/eval/text_table.hpp"
@@ -109,9 +110,9 @@ std::vector<TableRow> aggregate(const std::vector<EpisodeRecord>& records) {
     std::vector<double> csr, isr, soc, makespan, wall;
     int skipped = 0;
   };
-  std::map<std::pair<std::string, int>, Acc> groups;
+  std::map<std::tuple<std::string, std::string, int>, Acc> groups;
   for (const auto& r : records) {
-    Acc& a = groups[{r.solver, r.agents}];
+    Acc& a = groups[{r.solver, r.instance_scheme, r.agents}];
     if (!r.error.empty()) {
       ++a.skipped;
       continue;
@@ -125,8 +126,9 @@ std::vector<TableRow> aggregate(const std::vector<EpisodeRecord>& records) {
   std::vector<TableRow> rows;
   for (const auto& [key, a] : groups) {
     TableRow row;
-    row.solver = key.first;
-    row.agents = key.second;
+    row.solver = std::get<0>(key);
+    row.instance_scheme = std::get<1>(key);
+    row.agents = std::get<2>(key);
     row.episodes = static_cast<int>(a.csr.size());
     row.skipped = a.skipped;
     row.csr = summarize(a.csr);
@@ -147,7 +149,10 @@ std::string format_table(const std::vector<TableRow>& rows) {
   };
   std::vector<std::vector<std::string>> cells = {{"solver", "agents", "episodes", "CSR", "ISR", "SoC", "makespan"}};
   for (const auto& r : rows) {
-    cells.push_back({r.solver, std::to_string(r.agents), std::to_string(r.episodes), pm(r.csr, "%.3f ± %.3f"),
+    // Rows of another instance scheme say so, so that they are not read as
+    // the same episodes.
+    const std::string solver = r.instance_scheme == kInstanceScheme ? r.solver : r.solver + " [" + r.instance_scheme + "]";
+    cells.push_back({solver, std::to_string(r.agents), std::to_string(r.episodes), pm(r.csr, "%.3f ± %.3f"),
                      pm(r.isr, "%.3f ± %.3f"), pm(r.soc, "%.1f ± %.1f"), pm(r.makespan, "%.1f ± %.1f")});
     if (r.skipped) cells.back().push_back("(" + std::to_string(r.skipped) + " skipped: instance not buildable)");
   }
@@ -163,9 +168,10 @@ std::string episode_json(const EpisodeRecord& r) {
   char buf[768];
   std::snprintf(buf, sizeof buf,
                 "{\"solver\":\"%s\",\"map\":\"%s\",\"map_hash\":\"%016llx\",\"agents\":%d,\"seed\":%llu,\"max_steps\":%d,"
-                "\"csr\":%g,\"isr\":%g,\"soc\":%ld,\"makespan\":%d,\"steps\":%d,\"wall_ms\":%.3f,\"model_hash\":\"%s\"%s}",
+                "\"instance_scheme\":\"%s\",\"csr\":%g,\"isr\":%g,\"soc\":%ld,\"makespan\":%d,\"steps\":%d,\"wall_ms\":%.3f,"
+                "\"model_hash\":\"%s\"%s}",
                 r.solver.c_str(), name.c_str(), static_cast<unsigned long long>(r.map_hash), r.agents,
-                static_cast<unsigned long long>(r.seed), r.max_steps, r.metrics.csr, r.metrics.isr, r.metrics.soc,
+                static_cast<unsigned long long>(r.seed), r.max_steps, r.instance_scheme.c_str(), r.metrics.csr, r.metrics.isr, r.metrics.soc,
                 r.metrics.makespan, r.metrics.steps, r.metrics.wall_ms, r.model_hash.c_str(), r.error.empty() ? "" : ",\"skipped\":true");
   return buf;
 }

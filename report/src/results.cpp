@@ -74,6 +74,9 @@ std::vector<ResultRow> parse_results_jsonl(std::istream& in, const std::string& 
     e.metrics.makespan = field<int>(j, "makespan", source, line);
     e.metrics.steps = field<int>(j, "steps", source, line);
     e.metrics.wall_ms = field<double>(j, "wall_ms", source, line);
+    // Rows written before instances were drawn POGEMA's way have no scheme.
+    const std::string scheme = optional_string(j, "instance_scheme");
+    e.instance_scheme = scheme.empty() ? kLegacyInstanceScheme : scheme;
     if (j.value("skipped", false)) e.error = "skipped";
     rows.push_back(std::move(r));
   }
@@ -99,7 +102,10 @@ std::vector<FamilySummary> summarize_results(const std::vector<ResultRow>& rows)
     FamilySummary f;
     f.family = name;
     f.rows = eval::aggregate(by_family[name]);
-    for (const auto& row : f.rows) {
+    for (auto& row : f.rows) {
+      // Another scheme's episodes are other instances: they get their own
+      // solver label (own line, own colour), never a shared average.
+      if (row.instance_scheme != kInstanceScheme) row.solver += " [" + row.instance_scheme + "]";
       if (std::find(f.solvers.begin(), f.solvers.end(), row.solver) == f.solvers.end()) f.solvers.push_back(row.solver);
       if (std::find(f.agents.begin(), f.agents.end(), row.agents) == f.agents.end()) f.agents.push_back(row.agents);
     }
@@ -112,27 +118,30 @@ std::vector<FamilySummary> summarize_results(const std::vector<ResultRow>& rows)
 
 std::string summary_csv(const std::vector<FamilySummary>& families) {
   std::string out =
-      "family,solver,agents,episodes,skipped,csr,csr_ci95,isr,isr_ci95,soc,soc_ci95,makespan,makespan_ci95,wall_ms,wall_ms_ci95\n";
+      "family,solver,agents,episodes,skipped,csr,csr_ci95,isr,isr_ci95,soc,soc_ci95,makespan,makespan_ci95,wall_ms,wall_ms_ci95,"
+      "instance_scheme\n";
   char buf[512];
   for (const auto& f : families)
     for (const auto& r : f.rows) {
-      std::snprintf(buf, sizeof buf, ",%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f\n", r.agents, r.episodes,
+      std::snprintf(buf, sizeof buf, ",%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,", r.agents, r.episodes,
                     r.skipped, r.csr.mean, r.csr.ci95, r.isr.mean, r.isr.ci95, r.soc.mean, r.soc.ci95, r.makespan.mean,
                     r.makespan.ci95, r.wall_ms.mean, r.wall_ms.ci95);
-      out += csv_field(f.family) + "," + csv_field(r.solver) + buf;
+      out += csv_field(f.family) + "," + csv_field(r.solver) + buf + csv_field(r.instance_scheme) + "\n";
     }
   return out;
 }
 
 std::string episodes_csv(const std::vector<ResultRow>& rows) {
-  std::string out = "suite,family,solver,map,map_hash,agents,seed,max_steps,csr,isr,soc,makespan,steps,wall_ms,skipped\n";
+  std::string out =
+      "suite,family,solver,map,map_hash,agents,seed,max_steps,csr,isr,soc,makespan,steps,wall_ms,skipped,instance_scheme\n";
   char buf[512];
   for (const auto& r : rows) {
     const eval::EpisodeRecord& e = r.episode;
-    std::snprintf(buf, sizeof buf, ",%016llx,%d,%llu,%d,%g,%g,%ld,%d,%d,%.3f,%d\n", static_cast<unsigned long long>(e.map_hash),
+    std::snprintf(buf, sizeof buf, ",%016llx,%d,%llu,%d,%g,%g,%ld,%d,%d,%.3f,%d,", static_cast<unsigned long long>(e.map_hash),
                   e.agents, static_cast<unsigned long long>(e.seed), e.max_steps, e.metrics.csr, e.metrics.isr, e.metrics.soc,
                   e.metrics.makespan, e.metrics.steps, e.metrics.wall_ms, e.error.empty() ? 0 : 1);
-    out += csv_field(r.suite) + "," + csv_field(r.family) + "," + csv_field(e.solver) + "," + csv_field(e.map_name) + buf;
+    out += csv_field(r.suite) + "," + csv_field(r.family) + "," + csv_field(e.solver) + "," + csv_field(e.map_name) + buf +
+           csv_field(e.instance_scheme) + "\n";
   }
   return out;
 }

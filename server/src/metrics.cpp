@@ -76,7 +76,8 @@ class StoreCollector : public prometheus::Collectable {
     MetricFamily episodes{"mapfw_episodes", "Stored episodes by job, family, solver and agent count", MetricType::Gauge, {}};
     for (const auto& r : store_.success_rates()) {
       std::vector<ClientMetric::Label> labels = {
-          {"job", std::to_string(r.job_id)}, {"family", r.family}, {"solver", r.solver}, {"agents", std::to_string(r.agents)}};
+          {"job", std::to_string(r.job_id)}, {"family", r.family}, {"solver", r.solver},
+          {"agents", std::to_string(r.agents)}, {"instance_scheme", r.instance_scheme}};
       rate.metric.push_back(gauge(r.csr_mean, labels));
       isr.metric.push_back(gauge(r.isr_mean, labels));
       episodes.metric.push_back(gauge(static_cast<double>(r.episodes), labels));

@@ -89,6 +89,9 @@ CREATE TABLE models(
 CREATE TABLE counters(name TEXT PRIMARY KEY, value INTEGER NOT NULL);
 CREATE INDEX episodes_by_group ON episodes(job_id, family, solver, agents);
 )sql"},
+      {3, "episodes name the draws that built their instance; older rows used our own shuffle", R"sql(
+ALTER TABLE episodes ADD COLUMN instance_scheme TEXT NOT NULL DEFAULT 'mapfw-xoshiro';
+)sql"},
   };
   return all;
 }

@@ -6,6 +6,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "mapfw/core/instance.hpp"
 #include "mapfw/storage/migrations.hpp"
 
 namespace mapfw::storage {
@@ -332,13 +333,16 @@ CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id,
 
   auto insert = db_.prepare(
       "INSERT INTO episodes(job_id, episode_index, shard_index, attempt, worker_id, solver, model_hash, family, map_name, "
-      "map_hash, agents, seed, csr, isr, soc, makespan, steps, wall_ms) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+      "map_hash, agents, seed, csr, isr, soc, makespan, steps, wall_ms, instance_scheme) "
+      "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   for (const auto& r : rows) {
     insert.bind(1, ref.job_id()).bind(2, r.episode_index()).bind(3, ref.shard_index()).bind(4, ref.attempt());
     insert.bind(5, worker_id).bind(6, r.solver()).bind(7, r.model_hash()).bind(8, r.family()).bind(9, r.map_name());
     insert.bind(10, r.map_hash()).bind(11, r.agents()).bind(12, static_cast<int64_t>(r.seed()));
     insert.bind(13, r.csr()).bind(14, r.isr()).bind(15, static_cast<int64_t>(r.soc())).bind(16, r.makespan());
     insert.bind(17, r.steps()).bind(18, r.wall_ms());
+    // A worker built before the field existed sends none: it drew the old way.
+    insert.bind(19, r.instance_scheme().empty() ? std::string(kLegacyInstanceScheme) : r.instance_scheme());
     insert.run();
   }
   if (file) {
@@ -395,7 +399,8 @@ std::vector<v1::EpisodeRow> Store::rows_after(int64_t job_id, int64_t after, int
   std::lock_guard lock(mutex_);
   auto st = db_.prepare(
       "SELECT episode_index, shard_index, solver, model_hash, family, map_name, map_hash, agents, seed, csr, isr, soc, "
-      "makespan, steps, wall_ms FROM episodes WHERE job_id=? AND episode_index>? ORDER BY episode_index LIMIT ?");
+      "makespan, steps, wall_ms, instance_scheme FROM episodes WHERE job_id=? AND episode_index>? ORDER BY episode_index "
+      "LIMIT ?");
   st.bind(1, job_id).bind(2, after).bind(3, static_cast<int64_t>(limit));
   std::vector<v1::EpisodeRow> out;
   while (st.step()) {
@@ -415,6 +420,7 @@ std::vector<v1::EpisodeRow> Store::rows_after(int64_t job_id, int64_t after, int
     r.set_makespan(static_cast<int32_t>(st.int64(12)));
     r.set_steps(static_cast<int32_t>(st.int64(13)));
     r.set_wall_ms(st.real(14));
+    r.set_instance_scheme(st.text(15));
   }
   return out;
 }
@@ -484,10 +490,11 @@ std::vector<SuccessRate> Store::success_rates() {
   std::lock_guard lock(mutex_);
   std::vector<SuccessRate> out;
   auto st = db_.prepare(
-      "SELECT job_id, family, solver, agents, COUNT(*), AVG(csr), AVG(isr) FROM episodes "
-      "GROUP BY job_id, family, solver, agents ORDER BY job_id, family, solver, agents");
+      "SELECT job_id, family, solver, agents, COUNT(*), AVG(csr), AVG(isr), instance_scheme FROM episodes "
+      "GROUP BY job_id, family, solver, agents, instance_scheme ORDER BY job_id, family, solver, agents, instance_scheme");
   while (st.step())
-    out.push_back({st.int64(0), st.text(1), st.text(2), static_cast<int>(st.int64(3)), st.int64(4), st.real(5), st.real(6)});
+    out.push_back({st.int64(0), st.text(1), st.text(2), static_cast<int>(st.int64(3)), st.int64(4), st.real(5), st.real(6),
+                   st.text(7)});
   return out;
 }
 

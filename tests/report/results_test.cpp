@@ -94,6 +94,30 @@ TEST(Results, SummaryGroupsByFamilyInOrderThenSolverAndAgents) {
   EXPECT_EQ(std::count(episodes.begin(), episodes.end(), '\n'), 5);
 }
 
+TEST(Results, InstanceSchemesAreNeverAveragedTogether) {
+  // A line written before the field existed (no instance_scheme) and a new one,
+  // same family, solver and agents: two rows, the old one labelled.
+  const eval::SuiteRecord now = record("random", "pibt", 8, 1.0, 100);
+  std::string old_line = eval::suite_record_json(record("random", "pibt", 8, 0.0, 1024));
+  const std::string field = "\"instance_scheme\":\"pogema-numpy\",";
+  ASSERT_NE(old_line.find(field), std::string::npos) << old_line;
+  old_line.erase(old_line.find(field), field.size());
+  std::stringstream in(eval::suite_record_json(now) + "\n" + old_line + "\n");
+  const auto rows = parse_results_jsonl(in, "r.jsonl");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].episode.instance_scheme, "pogema-numpy");
+  EXPECT_EQ(rows[1].episode.instance_scheme, "mapfw-xoshiro");
+  const auto fams = summarize_results(rows);
+  ASSERT_EQ(fams.size(), 1u);
+  ASSERT_EQ(fams[0].rows.size(), 2u);
+  EXPECT_EQ(fams[0].solvers, (std::vector<std::string>{"pibt", "pibt [mapfw-xoshiro]"}));
+  for (const auto& r : fams[0].rows) EXPECT_EQ(r.episodes, 1);
+  const std::string csv = summary_csv(fams);
+  EXPECT_NE(csv.find(",pogema-numpy\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",mapfw-xoshiro\n"), std::string::npos) << csv;
+  EXPECT_NE(episodes_csv(rows).find(",mapfw-xoshiro\n"), std::string::npos);
+}
+
 TEST(Report, WritesHtmlWithThreePlotsPerFamilyAndTheCsvFiles) {
   std::vector<ResultRow> rows;
   for (int n : {4, 8})

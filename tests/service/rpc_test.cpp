@@ -278,7 +278,7 @@ TEST_F(Coordinator, InProcessWorkersFinishAJobWithTheInProcessResults) {
   EXPECT_NE(metrics.find("mapfw_shards{job=\"" + std::to_string(job) + "\",state=\"completed\"} 5"), std::string::npos)
       << metrics;
   EXPECT_NE(metrics.find("mapfw_success_rate{job=\"" + std::to_string(job) +
-                         "\",family=\"mazes\",solver=\"greedy\",agents=\"4\"}"),
+                         "\",family=\"mazes\",solver=\"greedy\",agents=\"4\",instance_scheme=\"pogema-numpy\"}"),
             std::string::npos);
   EXPECT_NE(metrics.find("mapfw_rows_stored 24"), std::string::npos);
   EXPECT_NE(metrics.find("mapfw_workers_live 2"), std::string::npos);

@@ -202,6 +202,44 @@ TEST(Migrations, FreshFileReachesTheLatestVersionAndOldFilesAreUpgraded) {
   EXPECT_EQ(store.counter("x"), 2);
 }
 
+TEST(Store, RowsKeepTheirInstanceSchemeAndGroupsNeverMixSchemes) {
+  Store store(fresh_db("scheme"));
+  const int64_t job = store.create_job(eval_spec(), "random", 3, {{0, 3}}, 0);
+  const int64_t w = store.register_worker("w", 1, 0);
+  auto a = store.lease_next(w, 0, 100);
+  auto rows = rows_for(0, 3);
+  rows[0].set_instance_scheme("pogema-numpy");
+  rows[1].set_instance_scheme("pogema-numpy");  // rows[2]: a worker built before the field sends none
+  ASSERT_EQ(store.complete_shard(a->ref, w, rows, std::nullopt, 1).outcome, CompleteOutcome::Accepted);
+  const auto back = store.rows_after(job, -1, 10);
+  ASSERT_EQ(back.size(), 3u);
+  EXPECT_EQ(back[0].instance_scheme(), "pogema-numpy");
+  EXPECT_EQ(back[2].instance_scheme(), "mapfw-xoshiro");
+  const auto groups = store.success_rates();
+  ASSERT_EQ(groups.size(), 2u);  // same job, family, solver and agents; two schemes
+  EXPECT_EQ(groups[0].instance_scheme, "mapfw-xoshiro");
+  EXPECT_EQ(groups[0].episodes, 1);
+  EXPECT_EQ(groups[1].instance_scheme, "pogema-numpy");
+  EXPECT_EQ(groups[1].episodes, 2);
+}
+
+TEST(Migrations, RowsStoredBeforeTheSchemeColumnReadAsTheOldScheme) {
+  const std::string path = fresh_db("old-rows");
+  {
+    mapfw::storage::Database db(path);
+    mapfw::storage::migrate(db, 2);
+    db.exec(
+        "INSERT INTO episodes(job_id, episode_index, shard_index, attempt, worker_id, solver, model_hash, family, "
+        "map_name, map_hash, agents, seed, csr, isr, soc, makespan, steps, wall_ms) "
+        "VALUES(1, 0, 0, 1, 1, 'pibt', '', 'random', 'm', '00', 8, 0, 1, 1, 10, 5, 5, 1.5)");
+  }
+  Store store(path);
+  const auto rows = store.rows_after(1, -1, 10);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].solver(), "pibt");
+  EXPECT_EQ(rows[0].instance_scheme(), "mapfw-xoshiro");
+}
+
 TEST(Migrations, RefusesAFileFromANewerBuild) {
   const std::string path = fresh_db("newer");
   {

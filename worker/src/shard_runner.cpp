@@ -81,6 +81,7 @@ std::vector<v1::EpisodeRow> run_eval_shard(const ShardWork& work, const ModelLoc
         r.set_makespan(rec.metrics.makespan);
         r.set_steps(rec.metrics.steps);
         r.set_wall_ms(rec.metrics.wall_ms);
+        r.set_instance_scheme(rec.instance_scheme);
         if (pause_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms));
         if (abort && abort->load() && k + 1 < episodes.size()) return rows;  // partial: the caller gives it back
       }

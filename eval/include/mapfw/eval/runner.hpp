@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "mapfw/core/instance.hpp"
 #include "mapfw/core/map_spec.hpp"
 #include "mapfw/core/metrics.hpp"
 #include "mapfw/core/simulator.hpp"
@@ -28,6 +29,9 @@ struct EpisodeRecord {
   int agents = 0;
   uint64_t seed = 0;
   int max_steps = 0;
+  // The draws that built the instance (core's kInstanceScheme); rows read back
+  // without the field carry kLegacyInstanceScheme.
+  std::string instance_scheme = kInstanceScheme;
   EpisodeMetrics metrics;
   std::string error;  // non-empty when the instance could not be built (the episode did not run)
 };
@@ -54,12 +58,14 @@ std::vector<EpisodeRecord> run_eval(const EvalConfig& config, const Progress& pr
 
 struct TableRow {
   std::string solver;
+  std::string instance_scheme = kInstanceScheme;
   int agents = 0;
   int episodes = 0;
   int skipped = 0;
   Summary csr, isr, soc, makespan, wall_ms;
 };
-// One row per (solver, agent count), sorted by solver then agents.
+// One row per (solver, instance scheme, agent count), sorted in that order:
+// episodes of different instance schemes are never averaged together.
 std::vector<TableRow> aggregate(const std::vector<EpisodeRecord>& records);
 std::string format_table(const std::vector<TableRow>& rows);
 // One JSON object (single line) per episode.

@@ -29,9 +29,10 @@ struct FamilySummary {
 // Families in order of first appearance.
 std::vector<FamilySummary> summarize_results(const std::vector<ResultRow>& rows);
 
-// family,solver,agents,episodes,skipped,csr,csr_ci95,isr,isr_ci95,soc,soc_ci95,makespan,makespan_ci95,wall_ms,wall_ms_ci95
+// family,solver,agents,episodes,skipped,csr,csr_ci95,isr,isr_ci95,soc,soc_ci95,makespan,makespan_ci95,wall_ms,wall_ms_ci95,
+// instance_scheme (a solver whose rows are of another scheme than core's kInstanceScheme is labelled "NAME [scheme]")
 std::string summary_csv(const std::vector<FamilySummary>& families);
-// suite,family,solver,map,map_hash,agents,seed,max_steps,csr,isr,soc,makespan,steps,wall_ms,skipped
+// suite,family,solver,map,map_hash,agents,seed,max_steps,csr,isr,soc,makespan,steps,wall_ms,skipped,instance_scheme
 std::string episodes_csv(const std::vector<ResultRow>& rows);
 
 }  // namespace mapfw::report

@@ -55,6 +55,7 @@ struct SuccessRate {
   int agents;
   int64_t episodes;
   double csr_mean, isr_mean;
+  std::string instance_scheme;  // groups of different schemes are never averaged together
 };
 struct WorkerInfo {
   int64_t id;
