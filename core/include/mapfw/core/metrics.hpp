@@ -11,7 +11,9 @@ struct EpisodeMetrics {
   long soc = 0;        // sum over agents of the step after which it stayed on its goal; failed = steps
   int makespan = 0;    // max of the same
   int steps = 0;       // steps taken
-  double wall_ms = 0;  // wall time of the episode, including the policy
+  // The episode's own time: its planning (policy reset and acts) and stepping.
+  // Episodes run in a batch are not charged for each other (see run_episodes).
+  double wall_ms = 0;
 };
 
 struct Summary {

@@ -33,6 +33,15 @@ class BatchPolicy {
   // all of them not done; actions[k] is for slots[k].
   virtual void act(std::span<const Simulator* const> sims, std::span<const int> slots,
                    std::span<std::vector<Action>> actions) = 0;
+  // Milliseconds this policy has spent on episode `slot` of the current batch
+  // (its reset and every act for it), when its calls can tell the episodes
+  // apart; negative when each call serves the whole batch at once (a model's
+  // shared forward pass), and run_episodes then charges each episode an equal
+  // share of every call it took part in.
+  virtual double episode_policy_ms(int slot) const {
+    (void)slot;
+    return -1.0;
+  }
 };
 
 using PolicyFactory = std::function<std::unique_ptr<Policy>()>;
@@ -44,15 +53,20 @@ class PerEpisodeBatch final : public BatchPolicy {
   void reset(std::span<const Simulator* const> sims, std::span<const uint64_t> seeds) override;
   void act(std::span<const Simulator* const> sims, std::span<const int> slots,
            std::span<std::vector<Action>> actions) override;
+  double episode_policy_ms(int slot) const override { return policy_ms_.at(slot); }
 
  private:
   PolicyFactory factory_;
   std::vector<std::unique_ptr<Policy>> policies_;
+  std::vector<double> policy_ms_;  // per episode: its own policy's reset + acts
 };
 
-// Runs one episode to its end; fills wall_ms.
+// Runs one episode to its end; fills wall_ms (its planning and stepping).
 EpisodeMetrics run_episode(Simulator& sim, Policy& policy, uint64_t seed);
 // Runs several episodes in lock-step until each is done; metrics in input order.
+// Each episode's wall_ms is its own time: its planning (episode_policy_ms, or
+// its share of the batch's shared calls) plus stepping its simulator, not the
+// batch's elapsed time.
 std::vector<EpisodeMetrics> run_episodes(std::vector<Simulator>& sims, BatchPolicy& policy,
                                          std::span<const uint64_t> seeds);
 
