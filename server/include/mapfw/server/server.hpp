@@ -1,5 +1,6 @@
 #pragma once
 // The coordinator: the Jobs service for users, the Work service for workers,
+// the standard health service (grpc.health.v1, no token: probes carry none),
 // a lease reaper, and a Prometheus pull endpoint, all over one SQLite store.
 // Everything it knows is in the store, so a restarted coordinator on the same
 // file carries on where the killed one stopped.
@@ -25,6 +26,9 @@ struct ServerOptions {
   int64_t max_shard_file_bytes = int64_t{1} << 30;
   // Decides whether a solver name is runnable by the workers (empty: accept any name).
   std::function<bool(const std::string&)> solver_known;
+  // Why a solver cannot run an uploaded model ("" when it can; e.g. Slow on a
+  // model without a world head), checked at SubmitJob (empty: not checked).
+  std::function<std::string(const std::string& solver, const std::string& model_bytes)> solver_model_problem;
 };
 
 class Server {
@@ -39,6 +43,13 @@ class Server {
   int metrics_port() const;  // 0 without an endpoint
   // Blocks until shutdown() is called (from another thread or a signal handler thread).
   void wait();
+  // Stops accepting work: no new leases, and the health service reports
+  // NOT_SERVING (so a load balancer or Kubernetes takes the coordinator out of
+  // rotation), while heartbeats, results and status calls are still served.
+  void drain();
+  bool draining() const;
+  // drain(), then stop serving (in-flight calls get a short grace period).
+  // Thread-safe; every caller returns once the server has stopped.
   void shutdown();
 
  private:
