@@ -17,7 +17,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev                # tests, benchmarks
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libspdlog-dev  # app
   libeigen3-dev                                             # model
-  python3-numpy                                             # tokens e2e test: the .npy export read by NumPy
+  python3-yaml                                              # instance test: POGEMA's procedure in Python reads maps.yaml
+  python3-numpy                                             # numpy Generator + tokens .npy tests (numpy run at test time)
   python3-torch                                             # interop tests: PyTorch reference networks and torch.load of our exports
   nodejs                                                    # arrow e2e test: apache-arrow (npm) reads our Arrow files
   libtorch-dev libopenblas0-pthread                         # train (libtorch CPU)
