@@ -57,7 +57,8 @@ add_library(mapfw_train STATIC
   src/shard_source.cpp
   src/row_files.cpp
   src/options.cpp
-  src/run_training.cpp)
+  src/run_training.cpp
+  src/bench.cpp)
 target_include_directories(mapfw_train PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapfw_train PUBLIC mapfw_model mapfw_arrow mapfw_tokens mapfw_core ${TORCH_LIBRARIES})
 # The online expert stream needs LaCAM* (mapfw_dataset = tokens + solvers).

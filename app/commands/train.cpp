@@ -30,26 +30,46 @@ std::string trainer_path() {
   return "mapfw-train";
 }
 
+// Replaces this process with the trainer binary, `args` after its name.
+[[noreturn]] void exec_trainer(const std::vector<std::string>& rest) {
+  const std::string trainer = trainer_path();
+  std::vector<std::string> args{trainer};
+  for (const auto& a : rest) args.push_back(a);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  ::execvp(trainer.c_str(), argv.data());
+  throw mapfw::app::CommandFailed("train: cannot run the trainer '" + trainer + "': " + std::strerror(errno) +
+                                      " (it is built only where CMake finds libtorch, see docs/training.md)",
+                                  1);
+}
+
 void setup(CLI::App& root) {
   auto* cmd = root.add_subcommand("train", "train MAPF-World (fast + world heads) on expert rows, export weights");
   cmd->footer("Runs the trainer (`mapfw-train`, built where libtorch is found) with these arguments; "
               "`mapfw train --help` prints its options. See docs/training.md.");
   cmd->prefix_command();        // every argument after `train` goes to the trainer untouched
   cmd->set_help_flag();         // ... --help included
+  cmd->callback([cmd] { exec_trainer(cmd->remaining()); });
+}
+
+// mapfw bench train: the trainer's throughput benchmark, `mapfw-train bench` with these arguments.
+void setup_bench(CLI::App& root) {
+  CLI::App* bench = &mapfw::app::command_group(root, "bench", "Benchmarks (`mapfw bench <what> --help`)");
+  auto* cmd = bench->add_subcommand("train", "trainer throughput: samples per CPU-second and per wall-second, "
+                                             "old vs new settings, on tiny and small");
+  cmd->footer("Runs `mapfw-train bench` with these arguments; `mapfw bench train --help` prints its options. "
+              "See docs/training.md.");
+  cmd->prefix_command();
+  cmd->set_help_flag();
   cmd->callback([cmd] {
-    const std::string trainer = trainer_path();
-    std::vector<std::string> args{trainer};
-    for (const auto& a : cmd->remaining()) args.push_back(a);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execvp(trainer.c_str(), argv.data());
-    throw mapfw::app::CommandFailed("train: cannot run the trainer '" + trainer + "': " + std::strerror(errno) +
-                                        " (it is built only where CMake finds libtorch, see docs/training.md)",
-                                    1);
+    std::vector<std::string> rest{"bench"};
+    for (const auto& a : cmd->remaining()) rest.push_back(a);
+    exec_trainer(rest);
   });
 }
 
 const bool registered = mapfw::app::register_command({"train", setup, 40});
+const bool registered_bench = mapfw::app::register_command({"bench-train", setup_bench, 91});
 
 }  // namespace

@@ -74,6 +74,22 @@ TEST(TrainNet, JointForwardEqualsTheTwoPaths) {
   EXPECT_EQ(joint.world_logits.sizes().vec(), (std::vector<int64_t>{3, 256, 67}));
 }
 
+TEST(TrainNet, LastPositionBlockEqualsTheFullBlockThere) {
+  // The fast path's last backbone block computes position 255 alone; with gradients, too.
+  const auto config = ModelConfig::tiny();
+  torch::manual_seed(3);
+  BackboneBlock block(config, 0.0);
+  auto x = torch::randn({2, config.seq_len, config.d_model}, torch::requires_grad());
+  auto full = block->forward(x).select(1, config.seq_len - 1);
+  auto last = block->forward_last(x);
+  ASSERT_EQ(last.sizes().vec(), (std::vector<int64_t>{2, 1, config.d_model}));
+  EXPECT_LT((full - last.squeeze(1)).abs().max().item<float>(), 1e-5);
+  auto g_full = torch::autograd::grad({full.sum()}, {x})[0];
+  auto g_last = torch::autograd::grad({last.sum()}, {x})[0];
+  EXPECT_LT((g_full - g_last).abs().max().item<float>(), 1e-5);
+  EXPECT_GT(g_last.abs().max().item<float>(), 1e-3);
+}
+
 // Runs the same weights through the torch network and the Eigen engine.
 void expect_parity(MapfWorldNet& net, const std::shared_ptr<const model::Weights>& weights, uint64_t seed) {
   torch::NoGradGuard no_grad;

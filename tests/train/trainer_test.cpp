@@ -6,12 +6,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include "mapfw/arrow/datasets.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/model/engine.hpp"
 #include "mapfw/model/weights.hpp"
 #include "mapfw/tokens/shard.hpp"
+#include "mapfw/train/bench.hpp"
 #include "mapfw/train/host_batch.hpp"
 #include "mapfw/train/options.hpp"
 #include "mapfw/train/shard_source.hpp"
@@ -96,6 +98,84 @@ TEST(Trainer, ResumeGivesTheSameNextLoss) {
   EXPECT_DOUBLE_EQ(resumed.lr, expected.lr);
   EXPECT_DOUBLE_EQ(resumed.grad_norm, expected.grad_norm);
   EXPECT_DOUBLE_EQ(second.peek_loss(), first.peek_loss());
+}
+
+TEST(Trainer, AccumulatedMicroBatchesEqualOneLargeBatch) {
+  // Two micro-batches of 8 accumulated against one batch of 16 over the same 16 rows. The
+  // slow loss is a token-weighted mean per micro-batch, so the two are the same function
+  // only when both halves hold the same rows: an 8-row source cycled gives exactly that.
+  auto small = tiny_config();
+  small.micro_batch = 8;
+  small.accumulation = 2;
+  auto large = small;
+  large.micro_batch = 16;
+  large.accumulation = 1;
+  Trainer accumulated(small, memory_rows(8, 12), nullptr, nullptr);
+  Trainer whole(large, memory_rows(8, 12), nullptr, nullptr);
+  for (int i = 0; i < 2; ++i) {
+    const auto a = accumulated.step(), b = whole.step();
+    EXPECT_NEAR(a.loss, b.loss, 1e-5 * b.loss) << "step " << i;
+    EXPECT_NEAR(a.grad_norm, b.grad_norm, 1e-4 * b.grad_norm) << "step " << i;
+    EXPECT_DOUBLE_EQ(a.action_accuracy, b.action_accuracy) << "step " << i;
+  }
+  EXPECT_EQ(accumulated.samples_seen(), whole.samples_seen());
+  EXPECT_NEAR(accumulated.peek_loss(), whole.peek_loss(), 1e-5 * whole.peek_loss());
+}
+
+TEST(Trainer, CpuBf16AutocastTrainsLikeFp32) {
+  // bf16 matrix products on the CPU: the loss of the same batch agrees with fp32 to bf16's
+  // resolution, a step still lowers it, and the weights (hence the export) stay float32.
+  auto c = tiny_config();
+  c.accumulation = 1;
+  c.micro_batch = 16;
+  auto b = c;
+  b.precision = "bf16";
+  Trainer fp32(c, memory_rows(16, 13), nullptr, nullptr);
+  Trainer bf16(b, memory_rows(16, 13), nullptr, nullptr);
+  const double before32 = fp32.peek_loss(), before16 = bf16.peek_loss();
+  EXPECT_NEAR(before16, before32, 0.02 * before32);
+  const auto step = bf16.step();
+  EXPECT_NEAR(step.loss, before16, 1e-6 * before16);
+  EXPECT_LT(bf16.peek_loss(), before16 - 1e-3);
+  EXPECT_GT(step.phases.forward, 0.0);
+  EXPECT_GT(step.phases.backward, 0.0);
+  EXPECT_GT(step.phases.optimizer, 0.0);
+  EXPECT_DOUBLE_EQ(bf16.phase_seconds().total(), step.phases.total());
+  const auto dir = fresh_dir("bf16-export");
+  bf16.export_weights((dir / "m.mfw").string());
+  EXPECT_EQ(model::read_weights((dir / "m.mfw").string()).config(), model::ModelConfig::tiny());
+}
+
+TEST(TrainBench, PrintsEverySettingWithItsRatio) {
+  TrainBenchOptions o;
+  o.models = {"tiny"};
+  o.samples = 8;  // one optimizer step per setting
+  o.rounds = 1;
+  o.settings = {parse_bench_setting("a:--micro-batch 8 --precision fp32"),
+                parse_bench_setting("b:--micro-batch 4 --accumulation 2 --precision bf16")};
+  std::ostringstream out;
+  const auto rows = run_train_bench(o, testing::random_rows(16, 14), out);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].setting, "a");
+  EXPECT_EQ(rows[1].setting, "b");
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.samples, 8);
+    EXPECT_GT(r.cpu_seconds, 0.0);
+    EXPECT_GT(r.phases.forward, 0.0);
+  }
+  const std::string text = out.str();
+  EXPECT_NE(text.find("model tiny"), std::string::npos) << text;
+  EXPECT_NE(text.find("CPU ratio"), std::string::npos) << text;
+  EXPECT_NE(text.find("1.00x"), std::string::npos) << text;  // the first setting against itself
+  EXPECT_NE(text.find("--accumulation 2"), std::string::npos) << text;
+  try {
+    parse_bench_setting("c:--micro-bats 8");
+    FAIL() << "an unknown option was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("setting 'c'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--micro-bats"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_bench_setting("no colon"), std::invalid_argument);
 }
 
 TEST(Trainer, CheckpointOfAnotherModelIsRefused) {

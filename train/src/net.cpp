@@ -25,8 +25,11 @@ torch::Tensor attention(const torch::Tensor& q, const torch::Tensor& k, const to
   // Fused kernels (flash / memory-efficient) where the installed PyTorch has them.
   return at::scaled_dot_product_attention(q, k, v, {}, training ? dropout : 0.0);
 #else
+  // The 1/sqrt(hd) scale goes on q ([B, H, T, hd]) rather than on the scores ([B, H, T, T], T = 256
+  // is 8x hd in `tiny`): the same function up to rounding, one pass over the largest tensor fewer in
+  // the forward and in the backward pass.
   const double scale = 1.0 / std::sqrt(static_cast<double>(q.size(-1)));
-  auto weights = torch::softmax(torch::matmul(q, k.transpose(-2, -1)) * scale, -1);
+  auto weights = torch::softmax(torch::matmul(q * scale, k.transpose(-2, -1)), -1);
   weights = torch::dropout(weights, dropout, training);
   return torch::matmul(weights, v);
 #endif
@@ -89,6 +92,23 @@ torch::Tensor SelfAttentionImpl::forward(const torch::Tensor& x) {
   return torch::dropout(proj(y), dropout_, is_training());
 }
 
+torch::Tensor SelfAttentionImpl::forward_last(const torch::Tensor& x) {
+  const int64_t batch = x.size(0), length = x.size(1), dim = x.size(2);
+  auto packed = qkv(x).view({batch, length, 3, heads_, head_dim_});
+  auto q = packed.select(2, 0).narrow(1, length - 1, 1).transpose(1, 2);  // [B, H, 1, hd]
+  auto k = packed.select(2, 1).transpose(1, 2);                           // [B, H, T, hd]
+  auto v = packed.select(2, 2).transpose(1, 2);
+  if (rope_) {
+    auto cos = rope_cos_.narrow(0, 0, length);
+    auto sin = rope_sin_.narrow(0, 0, length);
+    q = (q * cos.narrow(0, length - 1, 1) + rotate_half(q) * sin.narrow(0, length - 1, 1)).to(v.scalar_type());
+    k = (k * cos + rotate_half(k) * sin).to(v.scalar_type());
+  }
+  auto y = attention(q, k, v, dropout_, is_training());
+  y = y.transpose(1, 2).reshape({batch, 1, dim});
+  return torch::dropout(proj(y), dropout_, is_training());
+}
+
 MlpImpl::MlpImpl(int64_t dim, int64_t hidden, bool bias, double dropout) : dropout_(dropout) {
   fc = register_module("fc", torch::nn::Linear(torch::nn::LinearOptions(dim, hidden).bias(bias)));
   proj = register_module("proj", torch::nn::Linear(torch::nn::LinearOptions(hidden, dim).bias(bias)));
@@ -109,6 +129,12 @@ BackboneBlockImpl::BackboneBlockImpl(const model::ModelConfig& c, double dropout
 
 torch::Tensor BackboneBlockImpl::forward(const torch::Tensor& x) {
   auto h = x + attn(ln1(x));
+  return h + mlp(ln2(h));
+}
+
+torch::Tensor BackboneBlockImpl::forward_last(const torch::Tensor& x) {
+  const int64_t length = x.size(1);
+  auto h = x.narrow(1, length - 1, 1) + attn->forward_last(ln1(x));
   return h + mlp(ln2(h));
 }
 
@@ -203,8 +229,14 @@ torch::Tensor MapfWorldNetImpl::run_backbone(torch::Tensor x) {
   return x;
 }
 
+torch::Tensor MapfWorldNetImpl::run_backbone_last(torch::Tensor x) {
+  const auto layers = static_cast<int64_t>(backbone->size());
+  for (int64_t i = 0; i + 1 < layers; ++i) x = backbone[i]->as<BackboneBlockImpl>()->forward(x);
+  return layers > 0 ? backbone[layers - 1]->as<BackboneBlockImpl>()->forward_last(x) : x.narrow(1, x.size(1) - 1, 1);
+}
+
 torch::Tensor MapfWorldNetImpl::fast_head(const torch::Tensor& x) {
-  auto last = fast->ln_f(x.select(1, config_.seq_len - 1));  // [B, D]
+  auto last = fast->ln_f(x.select(1, x.size(1) - 1));  // [B, D]: the last position
   return torch::matmul(last, fast->tok_emb.t()).narrow(1, 0, 5);
 }
 
@@ -214,7 +246,7 @@ torch::Tensor MapfWorldNetImpl::world_head(torch::Tensor x) {
 }
 
 torch::Tensor MapfWorldNetImpl::forward_fast(const torch::Tensor& tokens) {
-  return fast_head(run_backbone(fast_embed(tokens)));
+  return fast_head(run_backbone_last(fast_embed(tokens)));
 }
 
 torch::Tensor MapfWorldNetImpl::forward_world(const torch::Tensor& tokens, const torch::Tensor& sre) {
@@ -222,9 +254,19 @@ torch::Tensor MapfWorldNetImpl::forward_world(const torch::Tensor& tokens, const
 }
 
 NetOutput MapfWorldNetImpl::forward_joint(const torch::Tensor& tokens, const torch::Tensor& sre) {
+  // Both inputs through the backbone as one batch, except its last block: there the world
+  // rows need every position and the fast rows only the last one (forward_last).
   const int64_t batch = tokens.size(0);
-  auto x = run_backbone(torch::cat({fast_embed(tokens), world_embed(tokens, sre)}, 0));
-  return {fast_head(x.narrow(0, 0, batch)), world_head(x.narrow(0, batch, batch))};
+  auto x = torch::cat({fast_embed(tokens), world_embed(tokens, sre)}, 0);
+  const auto layers = static_cast<int64_t>(backbone->size());
+  for (int64_t i = 0; i + 1 < layers; ++i) x = backbone[i]->as<BackboneBlockImpl>()->forward(x);
+  auto fast_rows = x.narrow(0, 0, batch), world_rows = x.narrow(0, batch, batch);
+  if (layers > 0) {
+    const auto last = backbone[layers - 1]->as<BackboneBlockImpl>();
+    fast_rows = last->forward_last(fast_rows);
+    world_rows = last->forward(world_rows);
+  }
+  return {fast_head(fast_rows), world_head(world_rows)};
 }
 
 ParamCount count_parameters(MapfWorldNet& net) {

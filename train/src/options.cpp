@@ -96,7 +96,8 @@ std::vector<TrainOption> train_options(TrainConfig& c) {
       number("minutes", c.minutes, "wall-clock budget in minutes; 0: none"),
       text("device", c.device, "auto | cpu | cuda | cuda:N"),
       number("threads", c.threads, "torch threads on the CPU"),
-      text("precision", c.precision, "auto (bf16 autocast on CUDA) | fp32 | bf16"),
+      text("precision", c.precision,
+           "auto (bf16 autocast on CUDA, fp32 on the CPU) | fp32 | bf16 (autocast on CUDA or the CPU)"),
       number("seed", c.seed, "seed of the init, dropout, data order and stream"),
       number("log-every", c.log_every, "steps between progress lines"),
       number("eval-every", c.eval_every, "steps between validations"),
@@ -134,7 +135,8 @@ std::string train_usage(const std::string& program) {
   TrainConfig defaults;
   std::ostringstream out;
   out << "usage: " << program << " --out DIR [options]\n"
-      << "Trains MAPF-World (fast + world heads) and writes the engine's weight file.\n\noptions:\n";
+      << "Trains MAPF-World (fast + world heads) and writes the engine's weight file.\n"
+      << "(" << program << " bench --help: the trainer's throughput benchmark.)\n\noptions:\n";
   for (const auto& o : train_options(defaults)) {
     std::string head = "  --" + o.name + (o.flag ? "" : " V");
     if (head.size() < 28) head.resize(28, ' ');

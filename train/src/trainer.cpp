@@ -42,9 +42,12 @@ constexpr const char* kCheckpointFormat = "mapfw-train-checkpoint-1";
 // its mmap threshold straight back to the kernel, so each step page-faults them in again
 // (measured: a third of the time in the kernel on a VM). Keeping them in the heap, and
 // giving OpenBLAS (not governed by torch::set_num_threads) the same thread count, removes
-// that and the spinning BLAS threads.
+// that and the spinning BLAS threads. The mmap threshold cannot be raised above 32 MiB, and
+// one attention matrix of `tiny` at micro-batch 32 is already 33.5 MiB (64 joint rows x 2
+// heads x 256 x 256 floats), so mmap is switched off altogether (M_MMAP_MAX 0).
 void tune_cpu_runtime(int threads) {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum
+  mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_TOP_PAD, 256 << 20);
   using SetThreads = void (*)(int);
@@ -75,6 +78,29 @@ void set_cuda_autocast(bool on) {
   if (!on) at::autocast::clear_cache();
 #else
   if (on) throw std::runtime_error("this build has no bf16 autocast (MAPFW_TRAIN_AUTOCAST off); use --precision fp32");
+#endif
+}
+
+// bf16 autocast on the CPU: matrix products (Linear, attention) in bf16 through oneDNN, which
+// uses AVX512_BF16 dot products where the CPU has them; norms, softmax inputs of the loss and
+// the loss itself stay float32 (net.cpp, objective.cpp), the weights and AdamW state float32.
+void set_cpu_autocast(bool on) {
+#if TORCH_VERSION_MAJOR > 2 || (TORCH_VERSION_MAJOR == 2 && TORCH_VERSION_MINOR >= 4)
+  at::autocast::set_autocast_dtype(at::kCPU, at::kBFloat16);
+  at::autocast::set_autocast_enabled(at::kCPU, on);
+#else
+  at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
+  at::autocast::set_cpu_enabled(on);
+#endif
+  if (!on) at::autocast::clear_cache();
+}
+
+// Whether this CPU has native bf16 dot products (else oneDNN emulates them, slower than fp32).
+bool cpu_has_native_bf16() {
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 11
+  return __builtin_cpu_supports("avx512bf16");
+#else
+  return false;
 #endif
 }
 
@@ -109,6 +135,12 @@ std::string clock_text(double seconds) {
 
 }  // namespace
 
+std::string PhaseSeconds::shares() const {
+  const double t = std::max(1e-12, total());
+  return "data " + fmt(100 * data / t, 1) + "% forward " + fmt(100 * forward / t, 1) + "% backward " +
+         fmt(100 * backward / t, 1) + "% optimizer " + fmt(100 * optimizer / t, 1) + "%";
+}
+
 double learning_rate(const TrainConfig& c, int64_t step, int64_t decay_steps) {
   if (c.warmup_steps > 0 && step < c.warmup_steps) return c.lr * static_cast<double>(step + 1) / c.warmup_steps;
   if (step >= decay_steps) return c.min_lr;
@@ -120,7 +152,8 @@ double learning_rate(const TrainConfig& c, int64_t step, int64_t decay_steps) {
 struct Trainer::Impl {
   TrainConfig cfg;
   torch::Device device;
-  bool autocast = false;
+  bool autocast = false;      // bf16 autocast on CUDA
+  bool cpu_autocast = false;  // bf16 autocast on the CPU
   MapfWorldNet net{nullptr};
   std::unique_ptr<torch::optim::AdamW> optimizer;
   std::unique_ptr<Objective> objective;
@@ -133,6 +166,7 @@ struct Trainer::Impl {
   int64_t max_steps = 0, decay_steps = 0, warmup_steps = 0;
   double best_val = std::numeric_limits<double>::infinity();
   double flops_per_sample = 0;  // forward + backward (3x forward) of both paths
+  PhaseSeconds phases;          // summed over the steps of this process
   std::vector<Row> rows;
   HostBatch host;
 
@@ -153,7 +187,9 @@ struct Trainer::Impl {
 
   LossTerms forward(const DeviceBatch& batch) {
     if (autocast) set_cuda_autocast(true);
+    if (cpu_autocast) set_cpu_autocast(true);
     auto out = net->forward_joint(batch.tokens, batch.sre);
+    if (cpu_autocast) set_cpu_autocast(false);
     if (autocast) set_cuda_autocast(false);
     return (*objective)(out, batch);
   }
@@ -183,7 +219,7 @@ Trainer::Trainer(const TrainConfig& config, std::unique_ptr<RowSource> train_row
 #if !defined(MAPFW_TRAIN_AUTOCAST)
   if (precision == "auto") m.autocast = false;
 #endif
-  if (precision == "bf16" && !m.device.is_cuda()) throw std::invalid_argument("bf16 autocast needs a CUDA device");
+  m.cpu_autocast = m.device.is_cpu() && precision == "bf16";
   if (m.device.is_cuda()) {
     // TF32 matrix products where bf16 is off: same range as fp32, much faster on Ampere and later.
     at::globalContext().setAllowTF32CuBLAS(true);
@@ -236,7 +272,12 @@ Trainer::Trainer(const TrainConfig& config, std::unique_ptr<RowSource> train_row
   const auto count = count_parameters(m.net);
   m.say("mapfw train: model " + config.model_size + " (" + model_config.describe() + "), " +
         std::to_string(count.total) + " parameters (fast path " + std::to_string(count.fast_path) + "), device " +
-        device_name() + (m.autocast ? " bf16 autocast" : " fp32") + ", weighting " + std::string(weighting.name));
+        device_name() + (m.autocast || m.cpu_autocast ? " bf16 autocast" : " fp32") + ", weighting " +
+        std::string(weighting.name));
+  if (m.cpu_autocast && !cpu_has_native_bf16()) {
+    m.say("mapfw train: warning: this CPU has no AVX512_BF16; bf16 matrix products are emulated and likely "
+          "slower than --precision fp32");
+  }
   m.say("mapfw train: data " + m.train_rows->describe() + (val_rows ? "; validation " + val_rows->describe() : "") +
         "; effective batch " + std::to_string(config.effective_batch()) + " (" + std::to_string(config.micro_batch) +
         " x " + std::to_string(config.accumulation) + ")");
@@ -246,6 +287,7 @@ Trainer::~Trainer() = default;
 
 int64_t Trainer::steps_done() const { return impl_->step; }
 int64_t Trainer::samples_seen() const { return impl_->samples; }
+PhaseSeconds Trainer::phase_seconds() const { return impl_->phases; }
 std::string Trainer::device_name() const {
   return impl_->device.is_cuda() ? "cuda:" + std::to_string(std::max<int>(0, impl_->device.index())) : "cpu";
 }
@@ -259,11 +301,22 @@ StepStats Trainer::step() {
   m.optimizer->zero_grad();
   StepStats stats;
   double correct = 0;
+  // Phase times: on the CPU every torch call is synchronous, so the wall clock between them
+  // is the phase's time; on CUDA kernels run asynchronously and the split is only indicative.
+  auto mark = Clock::now();
+  const auto lap = [&mark](double& phase) {
+    const auto now = Clock::now();
+    phase += std::chrono::duration<double>(now - mark).count();
+    mark = now;
+  };
   for (int micro = 0; micro < m.cfg.accumulation; ++micro) {
     auto batch = m.next_batch();
+    lap(stats.phases.data);
     auto terms = m.forward(batch);
-    (terms.total / m.cfg.accumulation).backward();
     stats.loss += terms.total.item<double>() / m.cfg.accumulation;
+    lap(stats.phases.forward);
+    (terms.total / m.cfg.accumulation).backward();
+    lap(stats.phases.backward);
     stats.fast += terms.fast.item<double>() / m.cfg.accumulation;
     stats.slow += terms.slow.item<double>() / m.cfg.accumulation;
     correct += terms.correct.item<double>();
@@ -272,6 +325,8 @@ StepStats Trainer::step() {
   stats.grad_norm = m.cfg.grad_clip > 0 ? torch::nn::utils::clip_grad_norm_(m.net->parameters(), m.cfg.grad_clip)
                                         : 0.0;
   m.optimizer->step();
+  lap(stats.phases.optimizer);
+  m.phases += stats.phases;
   ++m.step;
   stats.step = m.step;
   stats.lr = lr;
@@ -532,12 +587,14 @@ TrainSummary Trainer::run() {
   summary.seconds = seconds_since(t0);
   summary.samples_per_second = (m.samples - start_samples) / std::max(1e-9, summary.seconds);
   summary.cpu_seconds = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  summary.phases = m.phases;
   // Per CPU-second too: on a shared machine the wall-clock rate says more about the neighbours.
   m.say("mapfw train: done, " + std::to_string(m.step) + " steps, " + std::to_string(m.samples) + " samples, " +
         fmt(summary.samples_per_second, 1) + " samples/s wall, " +
         fmt((m.samples - start_samples) / std::max(1e-9, summary.cpu_seconds), 1) +
         " samples per process CPU-second; weights " + summary.weights_path +
         " (results name a model by its file's SHA-256: sha256sum, or mapfw model info)");
+  m.say("mapfw train: step time " + m.phases.shares() + " of " + fmt(m.phases.total(), 1) + " s");
   return summary;
 }
 

@@ -45,6 +45,8 @@ class SelfAttentionImpl : public torch::nn::Module {
   SelfAttentionImpl(int64_t dim, int64_t heads, bool bias, bool rope, int64_t seq_len, double rope_base,
                     double dropout);
   torch::Tensor forward(const torch::Tensor& x);
+  // The output at the last position only ([B, 1, D]): its query against every key and value.
+  torch::Tensor forward_last(const torch::Tensor& x);
   torch::nn::Linear qkv{nullptr}, proj{nullptr};
 
  private:
@@ -71,6 +73,10 @@ class BackboneBlockImpl : public torch::nn::Module {
  public:
   BackboneBlockImpl(const model::ModelConfig& config, double dropout);
   torch::Tensor forward(const torch::Tensor& x);
+  // forward(x) at the last position only ([B, 1, D]), for a last block whose other outputs
+  // nobody reads (the fast head reads position 255 alone): the same function, at 1/T of
+  // the attention, projection and MLP work.
+  torch::Tensor forward_last(const torch::Tensor& x);
   LayerNormNoBias ln1{nullptr}, ln2{nullptr};
   SelfAttention attn{nullptr};
   Mlp mlp{nullptr};
@@ -138,6 +144,8 @@ class MapfWorldNetImpl : public torch::nn::Module {
   torch::Tensor fast_embed(const torch::Tensor& tokens);
   torch::Tensor world_embed(const torch::Tensor& tokens, const torch::Tensor& sre);
   torch::Tensor run_backbone(torch::Tensor x);
+  // The backbone where only the last position of the output is read ([B, 1, D]).
+  torch::Tensor run_backbone_last(torch::Tensor x);
   torch::Tensor fast_head(const torch::Tensor& x);
   torch::Tensor world_head(torch::Tensor x);
 

@@ -44,7 +44,7 @@ struct TrainConfig {
   double minutes = 0;           // wall-clock budget; 0: none
   std::string device = "auto";  // auto | cpu | cuda | cuda:N
   int threads = 1;              // torch intra-op threads on the CPU
-  std::string precision = "auto";  // auto (bf16 autocast on CUDA) | fp32 | bf16
+  std::string precision = "auto";  // auto (bf16 autocast on CUDA, fp32 on the CPU) | fp32 | bf16
   uint64_t seed = 1337;
   int64_t log_every = 10;
   int64_t eval_every = 500;

@@ -14,12 +14,30 @@
 
 namespace mapfw::train {
 
+// Wall seconds of the parts of optimizer steps: reading rows and building the batch
+// (data), forward pass with the loss (forward), backward pass (backward), gradient
+// clipping and the AdamW update (optimizer).
+struct PhaseSeconds {
+  double data = 0, forward = 0, backward = 0, optimizer = 0;
+  double total() const { return data + forward + backward + optimizer; }
+  PhaseSeconds& operator+=(const PhaseSeconds& o) {
+    data += o.data;
+    forward += o.forward;
+    backward += o.backward;
+    optimizer += o.optimizer;
+    return *this;
+  }
+  // "data 1.2% forward 35.0% backward 60.1% optimizer 3.7%"
+  std::string shares() const;
+};
+
 struct StepStats {
   int64_t step = 0;  // optimizer steps done after this one
   double loss = 0, fast = 0, slow = 0;
   double lr = 0, grad_norm = 0;
   double action_accuracy = 0;
   double samples_per_second = 0;  // of this step, data wait included
+  PhaseSeconds phases;
 };
 
 struct EvalStats {
@@ -38,6 +56,7 @@ struct TrainSummary {
   double samples_per_second = 0;  // over the whole run
   double seconds = 0;
   double cpu_seconds = 0;  // process CPU time (all threads, the stream's workers included)
+  PhaseSeconds phases;     // of this process's steps
   std::string weights_path;
   std::string device;
 };
@@ -69,6 +88,8 @@ class Trainer {
   std::string export_weights(const std::string& path);
 
   int64_t steps_done() const;
+  // Phase times summed over the steps this object ran.
+  PhaseSeconds phase_seconds() const;
   int64_t samples_seen() const;
   std::string device_name() const;
 
