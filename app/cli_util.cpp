@@ -91,6 +91,32 @@ std::vector<MapSpec> load_or_generate_maps(const std::string& maps_path, const s
   }
 }
 
+std::vector<MapSpec> training_maps(const std::string& maps_file, const std::string& families, int count, uint64_t seed) {
+  std::vector<MapSpec> maps;
+  if (!maps_file.empty()) {
+    maps = load_maps(maps_file);
+    if (count > 0 && static_cast<int>(maps.size()) > count) maps.resize(count);
+  } else {
+    size_t pos = 0;
+    while (pos <= families.size()) {
+      const size_t comma = families.find(',', pos);
+      const std::string family = families.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+      if (!family.empty()) {
+        try {
+          auto fam = generate_family(family, count, seed);
+          maps.insert(maps.end(), fam.begin(), fam.end());
+        } catch (const std::invalid_argument& e) {
+          throw CommandFailed(std::string("--families: ") + e.what(), 2);
+        }
+      }
+      if (comma == std::string::npos) break;
+      pos = comma + 1;
+    }
+  }
+  if (maps.empty()) throw CommandFailed("no maps to generate from", 2);
+  return maps;
+}
+
 std::vector<std::vector<Action>> read_joint_actions(const std::string& path, int agents) {
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "cannot open file");

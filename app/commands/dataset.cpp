@@ -28,19 +28,6 @@ using mapfw::app::CommandFailed;
 namespace tk = mapfw::tokens;
 namespace fs = std::filesystem;
 
-std::vector<std::string> split_commas(const std::string& text) {
-  std::vector<std::string> out;
-  size_t pos = 0;
-  while (pos <= text.size()) {
-    const size_t comma = text.find(',', pos);
-    const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    if (!item.empty()) out.push_back(item);
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
-  }
-  return out;
-}
-
 // ---- generate ----------------------------------------------------------------
 
 struct GenerateArgs {
@@ -52,21 +39,7 @@ struct GenerateArgs {
 };
 
 void generate(const GenerateArgs& a) {
-  std::vector<mapfw::MapSpec> maps;
-  if (!a.maps_file.empty()) {
-    maps = mapfw::load_maps(a.maps_file);
-    if (a.maps > 0 && static_cast<int>(maps.size()) > a.maps) maps.resize(a.maps);
-  } else {
-    for (const auto& family : split_commas(a.families)) {
-      try {
-        auto fam = mapfw::generate_family(family, a.maps, a.map_seed);
-        maps.insert(maps.end(), fam.begin(), fam.end());
-      } catch (const std::invalid_argument& e) {
-        throw CommandFailed(std::string("--families: ") + e.what(), 2);
-      }
-    }
-  }
-  if (maps.empty()) throw CommandFailed("no maps to generate from", 2);
+  const std::vector<mapfw::MapSpec> maps = mapfw::app::training_maps(a.maps_file, a.families, a.maps, a.map_seed);
   const std::vector<int> agents = mapfw::app::parse_int_list(a.agents, "--agents");
   std::vector<uint64_t> seeds;
   for (int s = 0; s < a.seeds; ++s) seeds.push_back(static_cast<uint64_t>(s));
@@ -226,8 +199,9 @@ void export_command(const ExportArgs& a) {
 }
 
 const bool registered = mapfw::app::register_command({"dataset", [](CLI::App& root) {
-  auto* cmd = root.add_subcommand("dataset", "Expert dataset: generate shards with LaCAM*, inspect them, export to NumPy or Arrow");
-  cmd->require_subcommand(1);
+  auto* cmd = &mapfw::app::command_group(root, "dataset",
+                                         "Expert dataset: generate shards with LaCAM* (plain or on-policy), inspect them, "
+                                         "export to NumPy or Arrow");
 
   auto g = std::make_shared<GenerateArgs>();
   auto* gen = cmd->add_subcommand("generate", "Solve instances with LaCAM* and write rows (o_t, o_t+1, a_t) to shard files");

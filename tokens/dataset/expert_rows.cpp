@@ -1,4 +1,5 @@
 // One expert episode -> rows: solve, validate, replay, encode.
+#include <algorithm>
 #include <stdexcept>
 
 #include "mapfw/core/distance.hpp"
@@ -12,6 +13,37 @@ namespace mapfw::tokens {
 
 std::string instance_id(const std::string& map_name, int agents, uint64_t seed) {
   return map_name + "/a" + std::to_string(agents) + "/s" + std::to_string(seed);
+}
+
+std::string append_plan_rows(Simulator& sim, ObservationEncoder& enc, const Solution& plan, int steps,
+                             uint32_t episode, ShardRows& out) {
+  const Grid& grid = sim.grid();
+  const int n = sim.num_agents();
+  if (enc.t() != sim.t() || enc.num_agents() != n)
+    throw std::logic_error("append_plan_rows: the encoder is not at the simulator's step");
+  if (plan.empty() || plan.front() != sim.positions())
+    return "the plan does not start at the simulator's positions";
+  steps = std::min(steps, static_cast<int>(plan.size()) - 1);
+  std::vector<uint8_t> cur(static_cast<size_t>(n) * kSeqLen), next(cur.size());
+  enc.encode_all(cur);
+  std::vector<Action> actions(n);
+  out.reserve(out.size() + static_cast<size_t>(n) * std::max(steps, 0));
+  for (int k = 0; k < steps && !sim.done(); ++k) {
+    const int t = sim.t();
+    for (int i = 0; i < n; ++i) actions[i] = static_cast<Action>(grid.action_between(plan[k][i], plan[k + 1][i]));
+    const std::vector<Action>& executed = sim.step(actions);
+    for (int i = 0; i < n; ++i)
+      if (executed[i] != actions[i] || sim.positions()[i] != plan[k + 1][i])
+        return "replay: the simulator reverted agent " + std::to_string(i) + "'s move at step " + std::to_string(t);
+    enc.step(sim);
+    enc.encode_all(next);
+    for (int i = 0; i < n; ++i)
+      out.add({cur.data() + static_cast<size_t>(i) * kSeqLen, kSeqLen},
+              {next.data() + static_cast<size_t>(i) * kSeqLen, kSeqLen}, actions[i], episode,
+              static_cast<uint16_t>(i), static_cast<uint16_t>(t));
+    cur.swap(next);
+  }
+  return "";
 }
 
 EpisodeRows rows_from_plan(const Grid& grid, const Instance& inst, const Solution& sol, int horizon,
@@ -28,32 +60,16 @@ EpisodeRows rows_from_plan(const Grid& grid, const Instance& inst, const Solutio
     out.status = "plan of " + std::to_string(plan_steps) + " steps exceeds the horizon of " + std::to_string(horizon);
     return out;
   }
-  const int n = inst.size();
   Simulator sim(grid, inst, SimConfig{OnTarget::Nothing, horizon});
   ObservationEncoder enc(grid);
   enc.reset(sim);
-  std::vector<uint8_t> cur(static_cast<size_t>(n) * kSeqLen), next(cur.size());
-  enc.encode_all(cur);
-  std::vector<Action> actions(n);
-  out.rows.reserve(static_cast<size_t>(n) * plan_steps);
-  int t = 0;
-  for (; t < plan_steps && !sim.done(); ++t) {
-    for (int i = 0; i < n; ++i) actions[i] = static_cast<Action>(grid.action_between(sol[t][i], sol[t + 1][i]));
-    const std::vector<Action>& executed = sim.step(actions);
-    for (int i = 0; i < n; ++i)
-      if (executed[i] != actions[i] || sim.positions()[i] != sol[t + 1][i]) {
-        out.status = "replay: the simulator reverted agent " + std::to_string(i) + "'s move at step " + std::to_string(t);
-        out.rows.clear();
-        return out;
-      }
-    enc.step(sim);
-    enc.encode_all(next);
-    for (int i = 0; i < n; ++i)
-      out.rows.add({cur.data() + static_cast<size_t>(i) * kSeqLen, kSeqLen},
-                   {next.data() + static_cast<size_t>(i) * kSeqLen, kSeqLen}, actions[i], 0,
-                   static_cast<uint16_t>(i), static_cast<uint16_t>(t));
-    cur.swap(next);
+  out.status = append_plan_rows(sim, enc, sol, plan_steps, 0, out.rows);
+  if (!out.status.empty()) {
+    out.rows.clear();
+    return out;
   }
+  const int n = inst.size();
+  const int t = sim.t();
   if (!sim.all_on_goal()) {
     out.status = "replay: not every agent is on its goal at the end (CSR 0)";
     out.rows.clear();

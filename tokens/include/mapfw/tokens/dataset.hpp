@@ -17,6 +17,8 @@
 #include "mapfw/core/map_spec.hpp"
 #include "mapfw/core/plan.hpp"
 #include "mapfw/core/rng.hpp"
+#include "mapfw/core/simulator.hpp"
+#include "mapfw/tokens/encoder.hpp"
 #include "mapfw/tokens/shard.hpp"
 
 namespace mapfw::tokens {
@@ -35,6 +37,15 @@ struct EpisodeRows {
   double expert_ms = 0;
 };
 
+// Rows of the first `steps` steps of `plan` (plan[0] = the simulator's current
+// positions) from wherever the simulator stands, the encoder (at the same step)
+// carried along: one row per agent and step, agent-minor, with the given
+// episode index and the simulator's step t. Both advance with the plan. Returns
+// "" or why the replay stopped (a move the simulator reverted); the rows of the
+// steps before stay in `out`. Used from t = 0 (expert episodes) and from states
+// a model reached (on-policy rows, ddg.hpp).
+std::string append_plan_rows(Simulator& sim, ObservationEncoder& enc, const Solution& plan, int steps,
+                             uint32_t episode, ShardRows& out);
 // Rows of any plan: validated, replayed step by step in the simulator (every
 // move must execute, CSR = 1 within `horizon`), encoded with the observation
 // encoder. status says why a plan was rejected.
