@@ -87,3 +87,37 @@ TEST(ModelCli, BadWeightFilesAndMissingModelFailClearly) {
   EXPECT_NE(r.out.find(file), std::string::npos) << r.out;
 }
 }  // namespace mapfw
+
+namespace mapfw {
+
+TEST(ModelCli, DatasetDdgWritesShardsTheInspectorReadsAndRefusesBadInput) {
+  const fs::path d = temp_dir("ddg");
+  const std::string tiny = std::string(MAPFW_SOURCE_DIR) + "/models/tiny/model.mfw";
+  const std::string common = " --families random --maps 1 --agents 16 --steps 32 --probe-every 8 --label-steps 8"
+                             " --probe-ms 60000 --label-ms 60000 --expert-iterations 100 --threads 1";
+  CommandResult r = test::run_mapfw_split("dataset ddg --model " + tiny + common + " --out " + (d / "ok").string());
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.err.find("instances rolled out"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("\"divergences_per_instance\""), std::string::npos) << r.out;
+  const CommandResult ins = run("dataset inspect " + (d / "ok" / "shard-00000.mapfw").string() + " --json");
+  ASSERT_EQ(ins.code, 0) << ins.out;
+  EXPECT_NE(ins.out.find("\"episodes\":1"), std::string::npos) << "tiny fails 16 agents in 32 steps here\n" << ins.out;
+
+  // The same folder again: it holds shards already.
+  r = run("dataset ddg --model " + tiny + common + " --out " + (d / "ok").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("already holds shard files"), std::string::npos) << r.out;
+  // A weight file that is not there, and one that is not a weight file: named, exit 2.
+  for (const std::string& bad : {(d / "missing.mfw").string(), tiny.substr(0, tiny.size() - 9) + "train.log"}) {
+    r = run("dataset ddg --model " + bad + common + " --out " + (d / "bad").string());
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("--model: " + bad), std::string::npos) << r.out;
+  }
+  EXPECT_FALSE(fs::exists(d / "bad")) << "nothing is written before the model loads";
+  // An instance the map cannot hold.
+  r = run("dataset ddg --model " + tiny + " --families puzzles --maps 1 --agents 40 --out " + (d / "big").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("40"), std::string::npos) << r.out;
+}
+
+}  // namespace mapfw
