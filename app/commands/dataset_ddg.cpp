@@ -65,16 +65,19 @@ void run(DdgArgs& a) {
   static const char* names[5] = {"wait", "up", "down", "left", "right"};
   std::cerr << "ddg: " << s.instances << " instances rolled out (" << s.model_solved << " solved by the model";
   if (s.instances_skipped) std::cerr << ", " << s.instances_skipped << " not started: --total-expert-s spent";
-  std::cerr << "), " << s.divergences << " divergence points (" << s.divergences_per_instance() << " per instance)\n"
+  std::cerr << "), " << s.divergences_found << " divergence points found (" << s.divergences_per_instance()
+            << " per instance), " << s.divergences << " labelled\n"
             << "ddg: rows: " << s.rows_labelled << " labelled, " << s.rows_duplicate << " duplicates, " << s.rows_capped
             << " over the per-action cap, " << s.rows_kept << " kept:";
   for (int k = 0; k < 5; ++k) std::cerr << " " << names[k] << " " << s.rows_per_action[k];
-  std::cerr << "\nddg: " << s.shards << " shards in " << a.o.out_dir << "; expert " << s.expert_s << " s, CPU "
+  std::cerr << "\nddg: " << s.shards << " shards in " << a.o.out_dir << "; rollouts " << s.rollout_s << " s, expert "
+            << s.expert_s << " s, CPU "
             << s.cpu_s << " s (" << s.rows_per_cpu_s() << " rows per CPU second), wall " << s.wall_s << " s\n";
   if (s.rows_kept == 0) std::cerr << "ddg: note: no rows: the model went wrong nowhere the probes could see\n";
   std::cout << nlohmann::json({{"instances", s.instances},
                                {"instances_skipped", s.instances_skipped},
                                {"model_solved", s.model_solved},
+                               {"divergences_found", s.divergences_found},
                                {"divergences", s.divergences},
                                {"divergences_per_instance", s.divergences_per_instance()},
                                {"rows_labelled", s.rows_labelled},
@@ -83,6 +86,7 @@ void run(DdgArgs& a) {
                                {"rows", s.rows_kept},
                                {"rows_per_action", s.rows_per_action},
                                {"shards", s.shards},
+                               {"rollout_s", s.rollout_s},
                                {"expert_s", s.expert_s},
                                {"cpu_s", s.cpu_s},
                                {"wall_s", s.wall_s},

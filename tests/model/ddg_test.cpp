@@ -151,6 +151,8 @@ TEST(Ddg, RowsAreTheExpertPlanFromTheStatesTheModelReached) {
   const DdgInstanceResult& r = x.result;
   ASSERT_FALSE(r.divergence_t.empty()) << "tiny fails 16 agents on this map; a divergence is expected";
   ASSERT_EQ(r.plans.size(), r.divergence_t.size());
+  EXPECT_EQ(r.divergence_t.size(), 1u);  // the default: the largest jump only
+  EXPECT_GE(r.divergences_found, 1);
   ASSERT_GT(r.rows.size(), 0u);
   size_t checked_first = 0;
   for (size_t row = 0; row < r.rows.size(); ++row) {
@@ -229,6 +231,8 @@ TEST(Ddg, ShardsAreDeterministicDeduplicatedAndCapped) {
   ASSERT_GT(s[0].rows_kept, 0u);
   EXPECT_EQ(s[0].rows_kept + s[0].rows_duplicate, s[0].rows_labelled);
   EXPECT_EQ(s[0].divergences, s[1].divergences);
+  EXPECT_GE(s[0].divergences_found, s[0].divergences);
+  EXPECT_LE(s[0].divergences, 2u * 2u);  // at most --divergences per instance
   ASSERT_EQ(s[0].shard_paths.size(), 1u);
   EXPECT_EQ(test::read_file_bytes(s[0].shard_paths[0]), test::read_file_bytes(s[1].shard_paths[0]));
 

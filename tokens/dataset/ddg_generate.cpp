@@ -89,7 +89,9 @@ DdgSummary generate_ddg(const std::vector<MapSpec>& maps, const std::vector<Data
       batch.push_back(instances[k]);
       seeds.push_back(tasks[k].seed);
     }
+    const auto rollout_start = std::chrono::steady_clock::now();
     const std::vector<Rollout> rollouts = rollout_episodes(grids, batch, seeds, policy, options);
+    summary.rollout_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - rollout_start).count();
 
     // Labels in parallel: each instance's result depends on nothing but its rollout.
     std::vector<DdgInstanceResult> results(end - begin);
@@ -144,6 +146,7 @@ DdgSummary generate_ddg(const std::vector<MapSpec>& maps, const std::vector<Data
       }
       ++summary.instances;
       summary.model_solved += res.model_solved ? 1 : 0;
+      summary.divergences_found += static_cast<size_t>(res.divergences_found);
       summary.divergences += res.divergence_t.size();
       summary.rows_labelled += res.rows.size();
       summary.rows_kept += kept.size();

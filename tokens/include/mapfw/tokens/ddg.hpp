@@ -29,8 +29,8 @@ namespace mapfw::tokens {
 struct DdgOptions {
   int horizon = 128;          // model rollout length (steps)
   int probe_every = 16;       // a LaCAM* probe at t = 0, P, 2P, ... and at the rollout's last state
-  double probe_ms = 200;      // LaCAM* budget of one probe
-  double label_ms = 1000;     // LaCAM* budget of the plan the rows come from
+  double probe_ms = 50;       // LaCAM* budget of one probe
+  double label_ms = 300;      // LaCAM* budget of the plan the rows come from
   long expert_iterations = 0; // > 0: also cap every LaCAM* run (reproducible runs)
   int min_jump = 3;           // a segment diverges when the projected makespan grows by more
   int max_divergences = 1;    // per instance: the largest jumps first (DDG: 1)
@@ -51,6 +51,7 @@ struct DdgInstanceResult {
   int model_steps = 0;
   std::vector<int> probe_t;         // probe times
   std::vector<int> probe_makespan;  // the expert's remaining makespan there; -1: the probe found no plan
+  int divergences_found = 0;        // segments that diverge (find_divergences without the per-instance limit)
   std::vector<int> divergence_t;    // the labelled states, by decreasing jump
   std::vector<int> jumps;           // their jumps in projected makespan
   std::vector<Solution> plans;      // the expert's plan from each labelled state (rows: its first label_steps steps)
@@ -70,15 +71,17 @@ struct DdgSummary {
   size_t instances = 0;            // rolled out
   size_t instances_skipped = 0;    // not started: the total expert budget was spent
   size_t model_solved = 0;
-  size_t divergences = 0;
+  size_t divergences_found = 0;    // divergent segments, before the per-instance limit
+  size_t divergences = 0;          // labelled
   uint64_t rows_labelled = 0;      // before deduplication and caps
   uint64_t rows_duplicate = 0, rows_capped = 0, rows_kept = 0;
   std::array<uint64_t, 5> rows_per_action{};  // kept
   size_t shards = 0;
   double expert_s = 0;             // LaCAM* time, summed over instances
+  double rollout_s = 0;            // wall time of the rollouts (the policy's forward passes and the simulators)
   double wall_s = 0, cpu_s = 0;    // cpu_s: process CPU time of the run (rollout included)
   double rows_per_cpu_s() const { return cpu_s > 0 ? rows_kept / cpu_s : 0.0; }
-  double divergences_per_instance() const { return instances ? static_cast<double>(divergences) / instances : 0.0; }
+  double divergences_per_instance() const { return instances ? static_cast<double>(divergences_found) / instances : 0.0; }
   std::vector<std::string> shard_paths;
 };
 
