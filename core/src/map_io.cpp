@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "mapfw/core/atomic_file.hpp"
 #include "mapfw/core/errors.hpp"
 
 namespace mapfw {
@@ -19,10 +20,12 @@ std::ifstream open_input(const std::string& path) {
   return in;
 }
 
-std::ofstream open_output(const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path, 0, "cannot open file for writing");
-  return out;
+// Writers format into memory and replace the file atomically: a reader never sees half a map.
+template <class Format>
+void write_output(const std::string& path, Format&& format) {
+  std::ostringstream out;
+  format(out);
+  write_file_atomically(path, out.view());
 }
 
 std::string trim(std::string_view s) {
@@ -104,8 +107,7 @@ void write_movingai_map(const Grid& grid, std::ostream& out, char obstacle) {
 }
 
 void write_movingai_map(const Grid& grid, const std::string& path, char obstacle) {
-  auto out = open_output(path);
-  write_movingai_map(grid, out, obstacle);
+  write_output(path, [&](std::ostream& out) { write_movingai_map(grid, out, obstacle); });
 }
 
 // ---------------------------------------------------------------- POGEMA ASCII
@@ -292,8 +294,7 @@ void write_maps_yaml(const std::vector<MapSpec>& maps, std::ostream& out) {
 }
 
 void write_maps_yaml(const std::vector<MapSpec>& maps, const std::string& path) {
-  auto out = open_output(path);
-  write_maps_yaml(maps, out);
+  write_output(path, [&](std::ostream& out) { write_maps_yaml(maps, out); });
 }
 
 std::vector<MapSpec> load_maps(const std::string& path) {

@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "mapfw/core/atomic_file.hpp"
 #include "mapfw/core/errors.hpp"
 
 namespace mapfw {
@@ -81,9 +82,9 @@ void write_scen(const std::vector<ScenEntry>& entries, std::ostream& out) {
 }
 
 void write_scen(const std::vector<ScenEntry>& entries, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path, 0, "cannot open file for writing");
+  std::ostringstream out;
   write_scen(entries, out);
+  write_file_atomically(path, out.view());  // a reader never sees half a scenario
 }
 
 }  // namespace mapfw

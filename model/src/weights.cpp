@@ -10,6 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "mapfw/core/atomic_file.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/rng.hpp"
 
@@ -228,19 +229,11 @@ std::string write_weights(const std::string& path, Weights& weights) {
   }
   const uint64_t hash = fnv1a64(data.data(), data.size(), fnv1a64(w.bytes.data(), w.bytes.size()));
 
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, 0, "cannot open for writing");
-    out.write(w.bytes.data(), static_cast<std::streamsize>(w.bytes.size()));
-    out.write(data.data(), static_cast<std::streamsize>(data.size()));
-    out.write(reinterpret_cast<const char*>(&hash), sizeof hash);
-    out.flush();
-    if (!out) throw InputError(path, 0, "write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(path, 0, "cannot rename " + tmp + ": " + ec.message());
+  AtomicFile out(path);
+  out.write(w.bytes.data(), w.bytes.size());
+  out.write(data.data(), data.size());
+  out.write(&hash, sizeof hash);
+  out.commit();
   weights.checksum_ = hex64(hash);
   weights.file_size_ = 0;  // storage_ no longer mirrors a file (it may never have)
   return weights.checksum_;

@@ -6,9 +6,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "mapfw/core/atomic_file.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/map_io.hpp"
 #include "mapfw/osm/downsample.hpp"
@@ -80,11 +82,7 @@ void write_preview(const std::vector<Grid>& maps, const std::string& path, const
   write_png(image, path, {{"Copyright", kAttribution}, {"Source", kAttributionUrl}, {"Description", description}});
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw std::runtime_error(path + ": cannot write");
-}
+void write_text(const std::string& path, const std::string& text) { write_file_atomically(path, text); }
 
 // maps.yaml opens with the attribution as a YAML comment, then the maps one by
 // one, read back from their .map files so memory holds a single map at a time.
@@ -92,7 +90,7 @@ void write_attribution_comment(std::ostream& out) { out << "# " << kAttribution 
 
 void write_yaml_from_files(const std::string& path, const std::vector<std::string>& names, const std::string& maps_dir,
                            int downsample) {
-  std::ofstream out(path, std::ios::binary);
+  std::ostringstream out;
   write_attribution_comment(out);
   for (const std::string& name : names) {
     Grid grid = read_movingai_map(maps_dir + "/" + name + ".map");
@@ -102,7 +100,7 @@ void write_yaml_from_files(const std::string& path, const std::vector<std::strin
     spec.grid = std::move(grid);
     write_maps_yaml(std::vector<MapSpec>{std::move(spec)}, out);
   }
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  write_file_atomically(path, out.view());
 }
 
 // Makes every tile in row-major order, reporting progress. A kept tile is handed to
@@ -129,10 +127,10 @@ std::vector<TileRecord> make_all_tiles(const TileGenerator& generator, const Pro
 }  // namespace
 
 void write_attributed_maps_yaml(const std::vector<MapSpec>& maps, const std::string& path) {
-  std::ofstream out(path, std::ios::binary);
+  std::ostringstream out;
   write_attribution_comment(out);
   write_maps_yaml(maps, out);
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  write_file_atomically(path, out.view());
 }
 
 std::vector<size_t> select_tiles(const std::vector<TileRecord>& tiles, int max_tiles, int tile, int stride) {

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "mapfw/core/atomic_file.hpp"
 #include "mapfw/report/svg_plot.hpp"
 
 namespace mapfw::report {
@@ -70,11 +71,7 @@ table{border-collapse:collapse;margin-top:12px;font-size:13px}
 th,td{border:1px solid #ccc;padding:3px 8px;text-align:right}th{background:#f3f3f3}
 td:first-child{text-align:left}.ci{color:#777;font-size:11px}.meta{color:#555;font-size:13px})";
 
-void write_file(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  if (!out) throw std::runtime_error(path.string() + ": cannot write the file");
-}
+void write_file(const std::filesystem::path& path, const std::string& text) { write_file_atomically(path, text); }
 
 }  // namespace
 

@@ -6,6 +6,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "mapfw/core/atomic_file.hpp"
 #include "mapfw/storage/migrations.hpp"
 
 namespace mapfw::storage {
@@ -17,19 +18,6 @@ constexpr int kPending = v1::PENDING, kLeased = v1::LEASED, kCompleted = v1::COM
 int64_t wall_now_ms() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
-}
-
-// Writes a file so that it is either absent or whole: temporary name, fsync, rename.
-void write_file_atomically(const std::filesystem::path& path, const std::string& data) {
-  std::filesystem::create_directories(path.parent_path());
-  const auto tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(data.data(), static_cast<std::streamsize>(data.size()));
-    out.flush();
-    if (!out) throw std::runtime_error(tmp + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
 }
 
 }  // namespace
@@ -344,7 +332,9 @@ CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id,
   if (file) {
     const std::string relative = "job-" + std::to_string(ref.job_id()) + "/shard-" + std::to_string(ref.shard_index()) +
                                  "-" + std::filesystem::path(file->name).filename().string();
-    write_file_atomically(std::filesystem::path(files_dir()) / relative, file->data);
+    const auto path = std::filesystem::path(files_dir()) / relative;
+    std::filesystem::create_directories(path.parent_path());
+    write_file_atomically(path, file->data);
     auto st = db_.prepare(
         "INSERT OR REPLACE INTO shard_files(job_id, shard_index, name, path, size, sha256) VALUES(?,?,?,?,?,?)");
     st.bind(1, ref.job_id()).bind(2, ref.shard_index()).bind(3, file->name).bind(4, relative);

@@ -81,10 +81,10 @@ TEST(Shard, WriteIsAtomic) {
     w.add_episode(some_episodes()[0]);
     w.add_rows(random_rows(9, 1, 2));
     EXPECT_FALSE(fs::exists(path));  // nothing visible before close()
-    EXPECT_TRUE(fs::exists(path.string() + ".tmp"));
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);  // the temporary file
   }  // destroyed without close(): abandoned
   EXPECT_FALSE(fs::exists(path));
-  EXPECT_FALSE(fs::exists(path.string() + ".tmp"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 0);  // and it is gone
   ShardWriter w(path.string());
   EXPECT_THROW(w.add_row(Observation{}, Observation{}, 0, 0, 0, 0), std::invalid_argument);  // no episode 0 yet
 }

@@ -2,48 +2,41 @@
 #include "mapfw/tokens/npy_export.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <memory>
 
-#include "mapfw/core/errors.hpp"
+#include "mapfw/core/atomic_file.hpp"
 #include "mapfw/tokens/shard.hpp"
 
 namespace mapfw::tokens {
 namespace {
 
 // One output column: header first (the total row count is known from the
-// shard headers), then the data block by block; renamed into place at the end.
+// shard headers), then the data block by block; committed (fsync, rename) at the end.
 class NpyColumn {
  public:
   NpyColumn(const std::filesystem::path& path, const std::string& descr, const std::vector<uint64_t>& shape)
-      : path_(path), tmp_(path.string() + ".tmp"), out_(tmp_, std::ios::binary | std::ios::trunc) {
-    if (!out_) throw InputError(path_.string(), 0, "cannot create file");
-    const std::string h = npy_header(descr, shape);
-    out_.write(h.data(), static_cast<std::streamsize>(h.size()));
+      : out_(path) {
+    out_.write(npy_header(descr, shape));
   }
   template <class T>
   void write(const std::vector<T>& v) {
     if constexpr (sizeof(T) == 1) {
-      out_.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size()));
+      out_.write(v.data(), v.size());
     } else {
       // Little-endian explicitly, whatever the host.
       std::vector<uint8_t> bytes(v.size() * sizeof(T));
       for (size_t i = 0; i < v.size(); ++i)
         for (size_t k = 0; k < sizeof(T); ++k) bytes[i * sizeof(T) + k] = static_cast<uint8_t>(v[i] >> (8 * k));
-      out_.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+      out_.write(bytes.data(), bytes.size());
     }
   }
   std::string finish() {
-    out_.close();
-    if (!out_) throw InputError(path_.string(), 0, "write failed (disk full?)");
-    std::filesystem::rename(tmp_, path_);
-    return path_.string();
+    out_.commit();
+    return out_.path().string();
   }
 
  private:
-  std::filesystem::path path_;
-  std::string tmp_;
-  std::ofstream out_;
+  AtomicFile out_;
 };
 
 std::string json_string(const std::string& s) {
@@ -114,12 +107,7 @@ NpyExportSummary export_npy(const std::vector<std::string>& shard_paths, const s
   episodes_json += "\n]\n";
   for (NpyColumn* c : {&obs, &next, &action, &episode, &agent, &step}) summary.files.push_back(c->finish());
   const auto json_path = dir / "episodes.json";
-  {
-    std::ofstream out(json_path.string() + ".tmp");
-    out << episodes_json;
-    if (!out) throw InputError(json_path.string(), 0, "write failed");
-  }
-  std::filesystem::rename(json_path.string() + ".tmp", json_path);
+  write_file_atomically(json_path, episodes_json);
   summary.files.push_back(json_path.string());
   return summary;
 }

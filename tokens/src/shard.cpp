@@ -8,11 +8,6 @@
 #include "mapfw/core/errors.hpp"
 #include "mapfw/tokens/crc32.hpp"
 
-#if __has_include(<unistd.h>)
-#include <fcntl.h>
-#include <unistd.h>
-#define MAPFW_HAVE_FSYNC 1
-#endif
 
 namespace mapfw::tokens {
 namespace {
@@ -125,18 +120,6 @@ Bytes header_bytes(uint64_t rows, uint32_t block_rows, uint32_t blocks, uint32_t
   return h;
 }
 
-void sync_file(const std::string& path) {
-#ifdef MAPFW_HAVE_FSYNC
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-#else
-  (void)path;
-#endif
-}
-
 }  // namespace
 
 // ---- rows -------------------------------------------------------------------
@@ -174,25 +157,16 @@ void ShardRows::append(const ShardRows& other, uint32_t episode_offset) {
 // ---- writer -----------------------------------------------------------------
 
 ShardWriter::ShardWriter(std::string path, uint32_t block_rows)
-    : path_(std::move(path)), tmp_path_(path_ + ".tmp"), block_rows_(std::max<uint32_t>(block_rows, 1)) {
-  out_.open(tmp_path_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw InputError(path_, 0, "cannot create shard file " + tmp_path_);
+    : path_(std::move(path)), block_rows_(std::max<uint32_t>(block_rows, 1)), out_(path_) {
   write_header();  // placeholder counts, rewritten by close()
   pending_.reserve(block_rows_);
-}
-
-ShardWriter::~ShardWriter() {
-  if (!closed_) {
-    out_.close();
-    std::error_code ec;
-    std::filesystem::remove(tmp_path_, ec);
-  }
 }
 
 void ShardWriter::write_header() {
   const Bytes h = header_bytes(rows_, block_rows_, static_cast<uint32_t>(block_offsets_.size()),
                                static_cast<uint32_t>(episodes_.size()));
-  out_.write(reinterpret_cast<const char*>(h.data.data()), static_cast<std::streamsize>(h.data.size()));
+  if (out_.size() == 0) out_.write(h.data.data(), h.data.size());
+  else out_.write_at(0, h.data.data(), h.data.size());  // same size: only the counts differ
 }
 
 uint32_t ShardWriter::add_episode(const ShardEpisode& e) {
@@ -227,16 +201,15 @@ void ShardWriter::flush_block() {
   for (uint16_t a : pending_.agent) b.u16(a);
   for (uint16_t s : pending_.step) b.u16(s);
   b.crc();
-  block_offsets_.push_back(static_cast<uint64_t>(out_.tellp()));
-  out_.write(reinterpret_cast<const char*>(b.data.data()), static_cast<std::streamsize>(b.data.size()));
-  if (!out_) throw InputError(path_, 0, "write failed (disk full?)");
+  block_offsets_.push_back(out_.size());
+  out_.write(b.data.data(), b.data.size());
   pending_.clear();
 }
 
 void ShardWriter::close() {
   if (closed_) return;
   flush_block();
-  const uint64_t episodes_offset = static_cast<uint64_t>(out_.tellp());
+  const uint64_t episodes_offset = out_.size();
   Bytes e;
   e.u32(static_cast<uint32_t>(episodes_.size()));
   for (const ShardEpisode& ep : episodes_) {
@@ -249,12 +222,12 @@ void ShardWriter::close() {
     e.u64(static_cast<uint64_t>(ep.soc));
   }
   e.crc();
-  out_.write(reinterpret_cast<const char*>(e.data.data()), static_cast<std::streamsize>(e.data.size()));
-  const uint64_t index_offset = static_cast<uint64_t>(out_.tellp());
+  out_.write(e.data.data(), e.data.size());
+  const uint64_t index_offset = out_.size();
   Bytes idx;
   for (uint64_t off : block_offsets_) idx.u64(off);
   idx.crc();
-  out_.write(reinterpret_cast<const char*>(idx.data.data()), static_cast<std::streamsize>(idx.data.size()));
+  out_.write(idx.data.data(), idx.data.size());
   Bytes f;
   f.u64(episodes_offset);
   f.u64(index_offset);
@@ -262,15 +235,9 @@ void ShardWriter::close() {
   f.u32(static_cast<uint32_t>(block_offsets_.size()));
   f.crc();
   f.raw(kShardEndMagic, 8);
-  out_.write(reinterpret_cast<const char*>(f.data.data()), static_cast<std::streamsize>(f.data.size()));
-  out_.seekp(0);
+  out_.write(f.data.data(), f.data.size());
   write_header();
-  out_.close();
-  if (!out_) throw InputError(path_, 0, "write failed (disk full?)");
-  sync_file(tmp_path_);
-  std::error_code ec;
-  std::filesystem::rename(tmp_path_, path_, ec);
-  if (ec) throw InputError(path_, 0, "cannot rename " + tmp_path_ + ": " + ec.message());
+  out_.commit();
   closed_ = true;
 }
 

@@ -20,6 +20,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "mapfw/core/atomic_file.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/model/engine.hpp"
 #include "mapfw/model/weights.hpp"
@@ -354,9 +355,10 @@ void Trainer::save_checkpoint(const std::string& path) {
   m.optimizer->save(optimizer_archive);
   archive.write("model", model_archive);
   archive.write("optimizer", optimizer_archive);
-  const std::string tmp = path + ".tmp";
-  archive.save_to(tmp);
-  fs::rename(tmp, path);  // atomic: a crash leaves the previous checkpoint intact
+  // Atomic: a crash or full disk leaves the previous checkpoint intact and no temporary file.
+  AtomicFile out(path);
+  archive.save_to(out.temp_path().string());
+  out.commit();
 }
 
 void Trainer::load_checkpoint(const std::string& path) {

@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "mapfw/core/atomic_file.hpp"
 #include "mapfw/osm/sha256.hpp"
 #include "mapfw/proto/job_spec.hpp"
 #include "mapfw/proto/security.hpp"
@@ -220,23 +221,20 @@ struct Worker::Impl {
     service::prepare_call(context, options.token, std::chrono::minutes(10));
     auto reader = stub->FetchModel(&context, request);
     osm::Sha256 hash;
-    // One partial file per process: workers on one machine share the cache, and
-    // two fetching the same model must not write into (or rename) each other's file.
-    const std::string tmp = path.string() + ".part." + std::to_string(::getpid());
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      v1::ModelChunk chunk;
-      while (reader->Read(&chunk)) {
-        out.write(chunk.data().data(), static_cast<std::streamsize>(chunk.data().size()));
-        hash.update(chunk.data());
-      }
-      if (!out) throw std::runtime_error(tmp + ": write failed");
+    // A temporary file of its own (created exclusively) per fetch: workers on one machine share
+    // the cache, and two fetching the same model must not write into each other's file. It is
+    // renamed into place only once the hash matches, and removed on any failure.
+    AtomicFile out(path);
+    v1::ModelChunk chunk;
+    while (reader->Read(&chunk)) {
+      out.write(chunk.data().data(), chunk.data().size());
+      hash.update(chunk.data());
     }
     const auto status = reader->Finish();
     if (!status.ok()) throw std::runtime_error("fetching model " + sha256 + ": " + status.error_message());
     const std::string got = hash.hex();
     if (got != sha256) throw std::runtime_error("model " + sha256 + " arrived with hash " + got);
-    std::filesystem::rename(tmp, path);
+    out.commit();
     verified_models.insert(sha256);
     log("fetched model " + sha256.substr(0, 12));
     return path.string();

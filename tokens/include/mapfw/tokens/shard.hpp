@@ -1,8 +1,8 @@
 #pragma once
 // Dataset shard files (docs/shards.md): rows (o_t, o_{t+1}, a_t) with their
 // provenance, in CRC-checked column-major blocks, plus an episode table. The
-// writer writes a temporary file and renames it into place on close(), so a
-// shard is either complete or absent; the reader rejects a truncated or
+// writer writes through mapfw::AtomicFile (temporary file, fsync, rename on
+// close()), so a shard is either complete or absent; the reader rejects a truncated or
 // corrupt file with an InputError naming the file and what is wrong.
 #include <cstdint>
 #include <fstream>
@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "mapfw/core/atomic_file.hpp"
 #include "mapfw/tokens/vocab.hpp"
 
 namespace mapfw::tokens {
@@ -48,9 +49,9 @@ struct ShardRows {
 
 class ShardWriter {
  public:
-  // Writes to `path` + ".tmp" until close(). Throws InputError if it cannot be created.
+  // Writes to a temporary file beside `path` until close(). Throws mapfw::WriteError if it cannot be created.
   explicit ShardWriter(std::string path, uint32_t block_rows = kDefaultBlockRows);
-  ~ShardWriter();  // without close(): removes the temporary file, `path` untouched
+  ~ShardWriter() = default;  // without close(): the temporary file is removed, `path` untouched
   ShardWriter(const ShardWriter&) = delete;
   ShardWriter& operator=(const ShardWriter&) = delete;
 
@@ -60,7 +61,7 @@ class ShardWriter {
                uint16_t agent, uint16_t step);
   void add_rows(const ShardRows& rows);
   // Flushes the last block, writes the episode table, block index and footer,
-  // syncs, and renames the temporary file to `path`.
+  // and commits the file (fsync, rename to `path`, fsync of its folder).
   void close();
   uint64_t rows() const { return rows_; }
 
@@ -68,9 +69,9 @@ class ShardWriter {
   void flush_block();
   void write_header();
 
-  std::string path_, tmp_path_;
+  std::string path_;
   uint32_t block_rows_;
-  std::ofstream out_;
+  AtomicFile out_;
   ShardRows pending_;
   std::vector<ShardEpisode> episodes_;
   std::vector<uint64_t> block_offsets_;
