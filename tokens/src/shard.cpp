@@ -22,6 +22,8 @@ constexpr Column kColumns[] = {{"obs", 1, kSeqLen}, {"next_obs", 1, kSeqLen}, {"
                                {"episode", 4, 1},   {"agent", 2, 1},          {"step", 2, 1}};
 constexpr size_t kRowBytes = kSeqLen * 2 + 1 + 4 + 2 + 2;
 constexpr size_t kFooterBytes = 40;
+// An episode record: two u16-length strings, map hash, seed, agents, steps, soc.
+constexpr size_t kMinEpisodeBytes = 2 + 2 + 8 + 8 + 4 + 4 + 8;
 
 class Bytes {
  public:
@@ -290,8 +292,10 @@ ShardReader::ShardReader(std::string path) : path_(std::move(path)) {
   f.check_crc();
   if (footer_rows != rows_ || footer_blocks != blocks)
     f.fail("row or block count differs from the header (corrupt file)");
-  if (episodes_offset < header_size || index_offset < episodes_offset ||
-      index_offset + blocks * 8ull + 4 + kFooterBytes != file_size_)
+  // The offsets come from the file: compared without sums that could wrap around 2^64.
+  const uint64_t index_bytes = blocks * 8ull + 4;  // at most 2^35: no wrap
+  if (episodes_offset < header_size || index_offset < episodes_offset || index_offset > file_size_ ||
+      file_size_ - index_offset != index_bytes + kFooterBytes)
     f.fail("section offsets do not fit the file size (truncated or corrupt file)");
 
   // Episode table.
@@ -299,6 +303,11 @@ ShardReader::ShardReader(std::string path) : path_(std::move(path)) {
   Cursor e(path_, ep_bytes, "episode table");
   const uint32_t count = e.u32();
   if (count != episodes) e.fail("holds " + std::to_string(count) + " episodes, header says " + std::to_string(episodes));
+  // Each record takes at least kMinEpisodeBytes (empty names): a count the table's bytes cannot
+  // hold is refused before anything is sized from it.
+  if (ep_bytes.size() < 8 || count > (ep_bytes.size() - 8) / kMinEpisodeBytes)
+    e.fail(std::to_string(count) + " episodes cannot fit in " + std::to_string(ep_bytes.size()) +
+           " bytes (corrupt file)");
   episodes_.resize(count);
   for (ShardEpisode& ep : episodes_) {
     ep.instance = e.str16();
@@ -347,6 +356,9 @@ ShardRows ShardReader::read_block(size_t b) const {
     end = 0;
     for (int i = 0; i < 8; ++i) end |= static_cast<uint64_t>(foot[i]) << (8 * i);
   }
+  // The constructor checked these offsets; a file replaced or grown since then must not size a buffer.
+  if (end < begin || end > file_size_)
+    throw InputError(path_, 0, "block " + std::to_string(b) + ": offsets changed since the shard was opened");
   const std::vector<uint8_t> data = read_range(in, path_, begin, end - begin, "block");
   const std::string what = "block " + std::to_string(b);
   Cursor c(path_, data, what.c_str());
