@@ -14,10 +14,19 @@ uint64_t fnv1a(uint64_t h, const void* data, size_t n) {
   }
   return h;
 }
+// rows x cols in 64 bits, refused when it cannot be numbered by a CellId.
+size_t checked_cells(int rows, int cols) {
+  const int64_t cells = static_cast<int64_t>(rows) * cols;
+  if (rows < 0 || cols < 0 || cells > kMaxGridCells)
+    throw std::invalid_argument("Grid: " + std::to_string(rows) + " x " + std::to_string(cols) + " = " +
+                                std::to_string(cells) + " cells, more than the " + std::to_string(kMaxGridCells) +
+                                " cell ids");
+  return static_cast<size_t>(cells);
+}
 }  // namespace
 
 Grid::Grid(int rows, int cols, std::vector<uint8_t> free) : rows_(rows), cols_(cols), free_(std::move(free)) {
-  if (rows < 0 || cols < 0 || free_.size() != static_cast<size_t>(rows) * static_cast<size_t>(cols))
+  if (free_.size() != checked_cells(rows, cols))
     throw std::invalid_argument("Grid: cell mask does not match rows x cols");
   for (auto& f : free_) f = f ? 1 : 0;
   moves_.assign(static_cast<size_t>(size()) * kNumActions, kNoCell);
@@ -39,7 +48,7 @@ Grid::Grid(int rows, int cols, std::vector<uint8_t> free) : rows_(rows), cols_(c
 }
 
 Grid Grid::empty(int rows, int cols) {
-  return Grid(rows, cols, std::vector<uint8_t>(static_cast<size_t>(rows) * cols, 1));
+  return Grid(rows, cols, std::vector<uint8_t>(checked_cells(rows, cols), 1));
 }
 
 int Grid::action_between(CellId u, CellId v) const {

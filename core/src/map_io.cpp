@@ -67,7 +67,11 @@ Grid parse_movingai_map(std::istream& in, const std::string& source) {
   const int width = parse_header_int(trim(line), "width", source, lineno);
   next_line("'map'");
   if (trim(line) != "map") throw InputError(source, lineno, "expected 'map', got '" + line + "'");
-  std::vector<uint8_t> free(static_cast<size_t>(height) * width);
+  if (static_cast<int64_t>(height) * width > kMaxGridCells)
+    throw InputError(source, lineno, "height " + std::to_string(height) + " x width " + std::to_string(width) +
+                                         " is more than the " + std::to_string(kMaxGridCells) + " cells a map may have");
+  // Grown row by row, never sized from the header: memory follows the bytes actually read.
+  std::vector<uint8_t> free;
   for (int r = 0; r < height; ++r) {
     if (!std::getline(in, line))
       throw InputError(source, lineno + 1, "truncated map: expected " + std::to_string(height) + " rows, got " + std::to_string(r));
@@ -75,6 +79,7 @@ Grid parse_movingai_map(std::istream& in, const std::string& source) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (static_cast<int>(line.size()) != width)
       throw InputError(source, lineno, "row has " + std::to_string(line.size()) + " cells, header says width " + std::to_string(width));
+    free.resize(free.size() + static_cast<size_t>(width));
     for (int c = 0; c < width; ++c) {
       const char ch = line[c];
       switch (ch) {
@@ -133,7 +138,11 @@ MapSpec parse_pogema_ascii(std::string_view text, const std::string& name, const
   }
   if (rows.empty()) throw InputError(source, first_line, "map '" + name + "' is empty");
   const int height = static_cast<int>(rows.size());
-  const int width = static_cast<int>(rows[0].size());
+  const int64_t row_length = static_cast<int64_t>(rows[0].size());
+  if (static_cast<int64_t>(rows.size()) * row_length > kMaxGridCells)
+    throw InputError(source, first_line, "map '" + name + "' has more than the " + std::to_string(kMaxGridCells) +
+                                             " cells a map may have");
+  const int width = static_cast<int>(row_length);
   MapSpec spec;
   spec.name = name;
   std::vector<uint8_t> free(static_cast<size_t>(height) * width);

@@ -1,6 +1,9 @@
 #include "mapfw/core/plan.hpp"
 
+#include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <climits>
 #include <fstream>
 #include <sstream>
 #include <unordered_map>
@@ -147,23 +150,48 @@ struct Cursor {
   void expect(char c) {
     if (!eat(c)) fail(std::string("expected '") + c + "'");
   }
-  long number() {
+  // A coordinate or timestep: a whole int. Anything wider is an error naming the number,
+  // never truncated to a smaller one that happens to be a cell.
+  int number() {
     skip_ws();
     size_t b = i;
     if (i < s.size() && (s[i] == '-' || s[i] == '+')) ++i;
     while (i < s.size() && std::isdigit(static_cast<unsigned char>(s[i]))) ++i;
     if (b == i || (i == b + 1 && !std::isdigit(static_cast<unsigned char>(s[b])))) fail("expected a number");
-    return std::stol(s.substr(b, i - b));
+    const size_t digits = s[b] == '+' ? b + 1 : b;  // from_chars takes no '+'
+    long long v = 0;
+    const auto [end, ec] = std::from_chars(s.data() + digits, s.data() + i, v);
+    if (ec != std::errc() || end != s.data() + i || v < INT_MIN || v > INT_MAX) {
+      const std::string text = s.substr(b, i - b);
+      i = b;  // the error points at the number's first column
+      fail("number " + text + " is out of range");
+    }
+    return static_cast<int>(v);
   }
   [[noreturn]] void fail(const std::string& what) {
     throw InputError(source, line, what + " at column " + std::to_string(i + 1));
   }
 };
 
-CellId checked_cell(const Grid& grid, long row, long col, Cursor& cur) {
-  if (!grid.in_bounds(static_cast<int>(row), static_cast<int>(col)))
+CellId checked_cell(const Grid& grid, int row, int col, Cursor& cur) {
+  if (!grid.in_bounds(row, col))
     cur.fail("cell (row " + std::to_string(row) + ", col " + std::to_string(col) + ") is outside the map");
-  return grid.id(static_cast<int>(row), static_cast<int>(col));
+  return grid.id(row, col);
+}
+
+// Paths of unequal length are padded to the longest; a file listing few cells must not make
+// that a huge allocation (one long path beside many short ones). Padding up to this factor of
+// the cells listed, or up to kPadFloor cells in all, is accepted.
+constexpr size_t kPadFactor = 64, kPadFloor = size_t{1} << 24;
+
+void check_padding(const std::vector<std::vector<CellId>>& paths, Cursor& cur) {
+  size_t listed = 0, longest = 0;
+  for (const auto& p : paths) listed += p.size(), longest = std::max(longest, p.size());
+  const size_t padded = longest * paths.size();  // each factor is at most the file's length: no wrap
+  if (padded > std::max(kPadFactor * listed, kPadFloor))
+    cur.fail(std::to_string(paths.size()) + " paths of up to " + std::to_string(longest) + " steps would pad to " +
+             std::to_string(padded) + " cells, more than " + std::to_string(kPadFactor) + " times the " +
+             std::to_string(listed) + " cells listed");
 }
 
 Solution parse_json_paths(const Grid& grid, const std::string& text, const std::string& source) {
@@ -177,9 +205,9 @@ Solution parse_json_paths(const Grid& grid, const std::string& text, const std::
       if (!cur.eat(']')) {
         do {
           cur.expect('[');
-          const long r = cur.number();
+          const int r = cur.number();
           cur.expect(',');
-          const long c = cur.number();
+          const int c = cur.number();
           cur.expect(']');
           path.push_back(checked_cell(grid, r, c, cur));
         } while (cur.eat(','));
@@ -191,6 +219,7 @@ Solution parse_json_paths(const Grid& grid, const std::string& text, const std::
   }
   cur.skip_ws();
   if (cur.i != text.size()) cur.fail("unexpected text after the list of paths");
+  check_padding(paths, cur);
   return paths_to_solution(paths);
 }
 
@@ -208,14 +237,14 @@ Solution parse_lacam(const Grid& grid, std::istream& in, const std::string& sour
     }
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
     Cursor cur{line, 0, source, lineno};
-    const long t = cur.number();
-    if (t != static_cast<long>(sol.size())) cur.fail("expected timestep " + std::to_string(sol.size()) + ", got " + std::to_string(t));
+    const int t = cur.number();
+    if (t < 0 || static_cast<size_t>(t) != sol.size()) cur.fail("expected timestep " + std::to_string(sol.size()) + ", got " + std::to_string(t));
     cur.expect(':');
     Config config;
     while (cur.eat('(')) {
-      const long x = cur.number();
+      const int x = cur.number();
       cur.expect(',');
-      const long y = cur.number();
+      const int y = cur.number();
       cur.expect(')');
       config.push_back(checked_cell(grid, y, x, cur));
       cur.eat(',');

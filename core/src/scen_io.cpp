@@ -1,5 +1,6 @@
 #include "mapfw/core/scen_io.hpp"
 
+#include <charconv>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -37,16 +38,14 @@ std::vector<ScenEntry> parse_scen(std::istream& in, const std::string& source) {
     }
     if (fields.size() != 9)
       throw InputError(source, lineno, "expected 9 fields (bucket map width height sx sy gx gy length), got " + std::to_string(fields.size()));
+    // A whole int or an error naming the field: never truncated (2^32 + 6 is not 6).
     auto to_int = [&](const std::string& s, const char* what) {
-      size_t pos = 0;
-      long v = 0;
-      try {
-        v = std::stol(s, &pos);
-      } catch (const std::exception&) {
-        pos = 0;
-      }
-      if (pos != s.size() || s.empty()) throw InputError(source, lineno, std::string("bad number for ") + what + ": '" + s + "'");
-      return static_cast<int>(v);
+      int v = 0;
+      const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+      if (s.empty() || end != s.data() + s.size() || ec != std::errc())
+        throw InputError(source, lineno, std::string("bad number for ") + what + ": '" + s + "'" +
+                                             (ec == std::errc::result_out_of_range ? " (out of range)" : ""));
+      return v;
     };
     ScenEntry e;
     e.bucket = to_int(fields[0], "bucket");
