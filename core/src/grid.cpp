@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "mapfw/core/limits.hpp"
+
 namespace mapfw {
 
 namespace {

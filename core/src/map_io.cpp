@@ -9,6 +9,7 @@
 
 #include "mapfw/core/atomic_file.hpp"
 #include "mapfw/core/errors.hpp"
+#include "mapfw/core/limits.hpp"
 
 namespace mapfw {
 

@@ -229,6 +229,8 @@ std::string write_weights(const std::string& path, Weights& weights) {
   }
   const uint64_t hash = fnv1a64(data.data(), data.size(), fnv1a64(w.bytes.data(), w.bytes.size()));
 
+  // mapfw::AtomicFile: temporary file, fsync, rename, fsync of the directory; WriteError
+  // naming the path on failure, and nothing left behind.
   AtomicFile out(path);
   out.write(w.bytes.data(), w.bytes.size());
   out.write(data.data(), data.size());

@@ -4,7 +4,6 @@
 // every thread and every episode that uses the same map.
 #include <array>
 #include <cstdint>
-#include <climits>
 #include <string>
 #include <vector>
 
@@ -12,9 +11,6 @@ namespace mapfw {
 
 using CellId = int32_t;  // row * cols + col
 inline constexpr CellId kNoCell = -1;
-// Cell ids are 32-bit, so a grid has at most 2^31 - 1 cells; larger ones are refused
-// (Grid throws std::invalid_argument, the map parsers an InputError) before any allocation.
-inline constexpr int64_t kMaxGridCells = INT32_MAX;
 
 struct Cell {
   int row = 0;

@@ -77,8 +77,7 @@ class Weights {
 // Throws mapfw::InputError naming the file and the field on any mismatch.
 Weights read_weights(const std::string& path);
 
-// Writes atomically (mapfw::AtomicFile: temporary file, fsync, rename, fsync of the directory;
-// mapfw::WriteError on failure, nothing left behind); returns and records the checksum.
+// Writes atomically (temporary file + rename); returns and records the checksum.
 std::string write_weights(const std::string& path, Weights& weights);
 
 // GPT-2 style initialisation, deterministic by seed: Linear and embedding
