@@ -1,30 +1,64 @@
 #include "mapfw/proto/job_spec.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <initializer_list>
+#include <limits>
 #include <filesystem>
 #include <sstream>
 
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/generators.hpp"
+#include "mapfw/core/limits.hpp"
 #include "mapfw/core/map_io.hpp"
 #include "mapfw/core/scen_io.hpp"
 
 namespace mapfw::service {
 namespace {
 
-// Bounds that keep one job's bookkeeping small enough for one coordinator.
-constexpr int kMaxMaps = 100000;
-constexpr int kMaxAgents = 100000;
-constexpr int kMaxSeeds = 100000;
-constexpr int kMaxHorizon = 1000000;
+// Bounds that keep one job's bookkeeping small enough for one coordinator (and
+// every worker, which holds the job's maps too); docs/service.md lists them.
+// Maps, agents, horizon, episodes and map cells share core's limits (limits.hpp).
+constexpr int kMaxAgentCounts = 1000;  // entries in `agents`
+constexpr int kMaxSeeds = kMaxListEntries;
+constexpr int kMaxSolvers = 64;
+constexpr int kMaxParams = 16;
 constexpr int kMaxShardSize = 100000;
 constexpr int kMaxAttempts = 100;
-constexpr int64_t kMaxEpisodes = 50000000;
+constexpr int64_t kMaxShards = 1000000;        // rows the coordinator inserts for one job
+constexpr double kMaxTimeLimitS = 3600;        // a planning budget per instance
+constexpr int kMaxTimeLimitMs = 3600 * 1000;
+constexpr size_t kMaxNameBytes = 256;          // job, solver and parameter names
 
 std::string indexed(const std::string& field, int i) { return field + "[" + std::to_string(i) + "]"; }
 
 void require(bool ok, const std::string& field, const std::string& message) {
   if (!ok) throw SpecError(field, message);
+}
+
+// What a content hash looks like (sha256, lower-case hex): nothing else may name a file.
+bool is_sha256_hex(const std::string& s) {
+  return s.size() == 64 && std::all_of(s.begin(), s.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
+}
+
+// maps x agents x seeds x solvers, saturating at INT64_MAX: too many, never negative.
+int64_t saturating_product(std::initializer_list<int64_t> factors) {
+  int64_t n = 1;
+  for (int64_t f : factors)
+    if (__builtin_mul_overflow(n, f, &n)) return std::numeric_limits<int64_t>::max();
+  return n;
+}
+
+// The episode and shard counts of `map_count` maps, refused beyond the limits.
+void require_job_size(const v1::JobSpec& spec, int64_t map_count) {
+  const int64_t episodes = episode_count(spec, static_cast<size_t>(map_count));
+  require(episodes <= kMaxEpisodes, "agents",
+          "the job has " + (episodes == std::numeric_limits<int64_t>::max() ? std::string("more than 2^63") : std::to_string(episodes)) +
+              " episodes (maps x agents x seeds x solvers), more than " + std::to_string(kMaxEpisodes));
+  const int64_t shards = (episodes + spec.shard_size() - 1) / spec.shard_size();
+  require(shards <= kMaxShards, "shard_size",
+          std::to_string(episodes) + " episodes in shards of " + std::to_string(spec.shard_size()) + " make " +
+              std::to_string(shards) + " shards, more than " + std::to_string(kMaxShards) + ": use larger shards");
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -54,6 +88,13 @@ void parse_map_file(const v1::MapFile& file, const std::string& field, JobMaps& 
   }
 }
 
+void require_map_cells(const JobMaps& maps, const std::string& field) {
+  int64_t cells = 0;
+  for (const MapSpec& m : maps.maps) cells += m.grid.size();
+  require(cells <= kMaxTotalCells, field, "the maps hold " + std::to_string(cells) + " cells, more than the " +
+                                            std::to_string(kMaxTotalCells) + " one job may hold");
+}
+
 }  // namespace
 
 v1::JobSpec with_defaults(v1::JobSpec spec) {
@@ -78,7 +119,15 @@ JobMaps load_job_maps(const v1::JobSpec& spec) {
     require(g.count() >= 1 && g.count() <= kMaxMaps, "instances.generated.count",
             "must be in [1, " + std::to_string(kMaxMaps) + "], got " + std::to_string(g.count()));
     out.family = g.family();
+    // The memory the maps take is bounded before they are made: a family's maps have (nearly)
+    // the size of its first one, and the exact total is checked again below.
+    const int64_t first_cells = generate_family(g.family(), 1, g.seed()).front().grid.size();
+    const int64_t planned = g.family() == "warehouse" ? 1 : g.count();
+    require(first_cells * planned <= kMaxTotalCells, "instances.generated.count",
+            std::to_string(planned) + " maps of about " + std::to_string(first_cells) + " cells are more than the " +
+                std::to_string(kMaxTotalCells) + " cells one job may hold");
     out.maps = generate_family(g.family(), g.count(), g.seed());
+    require_map_cells(out, "instances.generated.count");
     return out;
   }
   require(src.has_files(), "instances", "set either instances.generated or instances.files");
@@ -87,6 +136,7 @@ JobMaps load_job_maps(const v1::JobSpec& spec) {
   require(files.maps_size() > 0, "instances.files.maps", "no map file given");
   for (int i = 0; i < files.maps_size(); ++i) parse_map_file(files.maps(i), indexed("instances.files.maps", i), out);
   require(static_cast<int>(out.maps.size()) <= kMaxMaps, "instances.files.maps", "too many maps");
+  require_map_cells(out, "instances.files.maps");
   for (int i = 0; i < files.scens_size(); ++i) {
     const auto& scen = files.scens(i);
     const std::string field = indexed("instances.files.scens", i);
@@ -110,7 +160,10 @@ JobMaps validate_job_spec(const v1::JobSpec& spec, const std::function<bool(cons
           "unsupported version " + std::to_string(spec.spec_version()) + " (this build reads " +
               std::to_string(kSpecVersion) + ")");
   require(spec.kind() == v1::EVAL || spec.kind() == v1::DATAGEN, "kind", "must be EVAL or DATAGEN");
+  require(spec.name().size() <= kMaxNameBytes, "name", "longer than " + std::to_string(kMaxNameBytes) + " bytes");
   require(spec.agents_size() > 0, "agents", "give at least one agent count");
+  require(spec.agents_size() <= kMaxAgentCounts, "agents",
+          "give at most " + std::to_string(kMaxAgentCounts) + " agent counts, got " + std::to_string(spec.agents_size()));
   for (int i = 0; i < spec.agents_size(); ++i)
     require(spec.agents(i) >= 1 && spec.agents(i) <= kMaxAgents, indexed("agents", i),
             "must be in [1, " + std::to_string(kMaxAgents) + "], got " + std::to_string(spec.agents(i)));
@@ -122,28 +175,39 @@ JobMaps validate_job_spec(const v1::JobSpec& spec, const std::function<bool(cons
           "must be in [1, " + std::to_string(kMaxShardSize) + "], got " + std::to_string(spec.shard_size()));
   require(spec.max_attempts() >= 1 && spec.max_attempts() <= kMaxAttempts, "max_attempts",
           "must be in [1, " + std::to_string(kMaxAttempts) + "], got " + std::to_string(spec.max_attempts()));
-  require(spec.time_limit_s() >= 0, "time_limit_s", "must not be negative");
+  // NaN and infinity fail the comparison too.
+  require(spec.time_limit_s() >= 0 && spec.time_limit_s() <= kMaxTimeLimitS, "time_limit_s",
+          "must be a number of seconds in [0, " + std::to_string(static_cast<int>(kMaxTimeLimitS)) + "]");
   if (spec.kind() == v1::EVAL) require(spec.solvers_size() > 0, "solvers", "an eval job needs at least one solver");
+  require(spec.solvers_size() <= kMaxSolvers, "solvers",
+          "give at most " + std::to_string(kMaxSolvers) + " solvers, got " + std::to_string(spec.solvers_size()));
   for (int i = 0; i < spec.solvers_size(); ++i) {
     const auto& s = spec.solvers(i);
     require(!s.name().empty(), indexed("solvers", i) + ".name", "empty solver name");
+    require(s.name().size() <= kMaxNameBytes, indexed("solvers", i) + ".name", "longer than " + std::to_string(kMaxNameBytes) + " bytes");
     if (solver_known) require(solver_known(s.name()), indexed("solvers", i) + ".name", "unknown solver '" + s.name() + "'");
+    require(s.model_hash().empty() || is_sha256_hex(s.model_hash()), indexed("solvers", i) + ".model_hash",
+            "must be a sha256 in 64 lower-case hex digits");
+    require(s.params_size() <= kMaxParams, indexed("solvers", i) + ".params", "too many parameters");
     for (const auto& [key, value] : s.params()) {
-      const std::string field = indexed("solvers", i) + ".params." + key;
+      const std::string field = indexed("solvers", i) + ".params." + key.substr(0, kMaxNameBytes);
       require(key == "time_limit_ms", field, "unknown parameter (known: time_limit_ms)");
       int parsed = 0;
-      try {
-        parsed = std::stoi(value);
-      } catch (const std::exception&) {
-        throw SpecError(field, "'" + value + "' is not an integer");
-      }
-      require(parsed > 0, field, "must be positive");
+      const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), parsed);
+      require(!value.empty() && ec == std::errc() && end == value.data() + value.size(), field,
+              "'" + value.substr(0, 32) + "' is not a whole number of milliseconds");
+      require(parsed > 0 && parsed <= kMaxTimeLimitMs, field, "must be in [1, " + std::to_string(kMaxTimeLimitMs) + "]");
     }
   }
+  // Sizes are checked from the counts before any map is generated or parsed...
+  const auto& src = spec.instances();
+  if (src.has_generated())
+    require_job_size(spec, src.generated().family() == "warehouse" ? 1 : std::max(1, src.generated().count()));
+  else if (src.has_files())
+    require_job_size(spec, std::max(1, src.files().maps_size()));  // a .yaml holds one map or more
   JobMaps maps = load_job_maps(spec);
-  const int64_t episodes = episode_count(spec, maps.maps.size());
-  require(episodes <= kMaxEpisodes, "agents", "the job has " + std::to_string(episodes) + " episodes, more than " +
-                                                 std::to_string(kMaxEpisodes));
+  // ...and again with the maps the files hold.
+  require_job_size(spec, static_cast<int64_t>(maps.maps.size()));
   // The largest agent count must fit every map (instances are nested, so the
   // largest one covers the smaller ones).
   const int max_agents = *std::max_element(spec.agents().begin(), spec.agents().end());
@@ -160,7 +224,7 @@ JobMaps validate_job_spec(const v1::JobSpec& spec, const std::function<bool(cons
 
 int64_t episode_count(const v1::JobSpec& spec, size_t map_count) {
   const int64_t solvers = std::max(1, spec.solvers_size());
-  return static_cast<int64_t>(map_count) * spec.agents_size() * spec.seeds_size() * solvers;
+  return saturating_product({static_cast<int64_t>(map_count), spec.agents_size(), spec.seeds_size(), solvers});
 }
 
 EpisodeKey episode_key(const v1::JobSpec& spec, int64_t index) {

@@ -1,0 +1,123 @@
+// Job specs built to hurt the coordinator: products that overflow, budgets that
+// never end, counts that would be generated or inserted before being refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "allocation_cap.hpp"
+#include "mapfw/proto/job_spec.hpp"
+
+namespace {
+
+namespace v1 = mapfw::v1;
+using mapfw::service::SpecError;
+
+v1::JobSpec small_spec() {
+  v1::JobSpec spec;
+  spec.set_kind(v1::EVAL);
+  auto* g = spec.mutable_instances()->mutable_generated();
+  g->set_family("random");
+  g->set_count(2);
+  spec.add_agents(4);
+  spec.add_solvers()->set_name("pibt");
+  return mapfw::service::with_defaults(spec);
+}
+
+// The field a validation error names, "" when the spec is accepted.
+std::string refused_field(const v1::JobSpec& spec) {
+  try {
+    mapfw::service::validate_job_spec(spec);
+  } catch (const SpecError& e) {
+    return e.field();
+  }
+  return "";
+}
+
+TEST(JobSpecLimits, EpisodeProductNeverWraps) {
+  // 1000 maps x 10^6 agent counts x 10^5 seeds x 10^5 solvers = 10^19 > 2^63.
+  v1::JobSpec spec = small_spec();
+  spec.mutable_instances()->mutable_generated()->set_count(1000);
+  spec.clear_agents();
+  for (int i = 0; i < 1000000; ++i) spec.add_agents(1 + i % 4);
+  spec.clear_seeds();
+  for (int i = 0; i < 100000; ++i) spec.add_seeds(i);
+  spec.clear_solvers();
+  for (int i = 0; i < 100000; ++i) spec.add_solvers()->set_name("pibt");
+  const int64_t n = mapfw::service::episode_count(spec, 1000);
+  EXPECT_GT(n, 50000000) << "a product beyond int64 must read as too many, not as " << n;
+  EXPECT_NE(refused_field(spec), "");
+}
+
+TEST(JobSpecLimits, TooManyEpisodesIsRefusedBeforeAnyMapIsGenerated) {
+  // 100000 maps x 1000 agent counts x 1000 seeds: refused from the counts alone. Generating the
+  // maps first would build a vector of 100000 MapSpecs (tens of MB in one allocation).
+  v1::JobSpec spec = small_spec();
+  spec.mutable_instances()->mutable_generated()->set_count(100000);
+  spec.clear_agents();
+  for (int i = 0; i < 1000; ++i) spec.add_agents(1 + i % 4);
+  spec.clear_seeds();
+  for (int i = 0; i < 1000; ++i) spec.add_seeds(i);
+  mapfw::test::AllocationCap cap(4 << 20);
+  EXPECT_EQ(refused_field(spec), "agents");  // the product is reported on the agents list, as before
+  EXPECT_LE(cap.largest_request(), size_t{4} << 20);
+}
+
+TEST(JobSpecLimits, ShardCountIsBounded) {
+  // 1000 maps x 10 agent counts x 101 seeds = 1.01 million episodes, one per shard.
+  v1::JobSpec spec = small_spec();
+  spec.mutable_instances()->mutable_generated()->set_count(1000);
+  spec.clear_agents();
+  for (int a = 1; a <= 10; ++a) spec.add_agents(a);
+  spec.clear_seeds();
+  for (int i = 0; i < 101; ++i) spec.add_seeds(i);
+  spec.set_shard_size(1);
+  EXPECT_EQ(refused_field(spec), "shard_size");
+  spec.set_shard_size(16);
+  EXPECT_EQ(refused_field(spec), "");
+}
+
+TEST(JobSpecLimits, TimeLimitIsFiniteAndBounded) {
+  v1::JobSpec spec = small_spec();
+  for (double bad : {1e300, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN(), -1.0,
+                     1e7}) {
+    spec.set_time_limit_s(bad);
+    EXPECT_EQ(refused_field(spec), "time_limit_s") << bad;
+  }
+  spec.set_time_limit_s(10);
+  EXPECT_EQ(refused_field(spec), "");
+  (*spec.mutable_solvers(0)->mutable_params())["time_limit_ms"] = "99999999999";
+  EXPECT_EQ(refused_field(spec), "solvers[0].params.time_limit_ms");
+  (*spec.mutable_solvers(0)->mutable_params())["time_limit_ms"] = "500x";
+  EXPECT_EQ(refused_field(spec), "solvers[0].params.time_limit_ms");
+  (*spec.mutable_solvers(0)->mutable_params())["time_limit_ms"] = "500";
+  EXPECT_EQ(refused_field(spec), "");
+}
+
+TEST(JobSpecLimits, ListsAndTextsAreBounded) {
+  v1::JobSpec spec = small_spec();
+  for (int i = 0; i < 1001; ++i) spec.add_agents(4);
+  EXPECT_EQ(refused_field(spec), "agents");
+  spec = small_spec();
+  for (int i = 0; i < 100; ++i) spec.add_solvers()->set_name("pibt");
+  EXPECT_EQ(refused_field(spec), "solvers");
+  spec = small_spec();
+  spec.set_name(std::string(5000, 'n'));
+  EXPECT_EQ(refused_field(spec), "name");
+  spec = small_spec();
+  spec.mutable_solvers(0)->set_model_hash("../../etc/passwd");
+  EXPECT_EQ(refused_field(spec), "solvers[0].model_hash");
+  spec.mutable_solvers(0)->set_model_hash(std::string(64, 'a'));
+  EXPECT_EQ(refused_field(spec), "");
+}
+
+TEST(JobSpecLimits, MapCellsOfAJobAreBounded) {
+  // 100000 generated 17x17..21x21 maps hold ~40 million cells: more than one job may keep in memory.
+  v1::JobSpec spec = small_spec();
+  spec.mutable_instances()->mutable_generated()->set_count(100000);
+  mapfw::test::AllocationCap cap(4 << 20);
+  EXPECT_EQ(refused_field(spec), "instances.generated.count");
+  EXPECT_LE(cap.largest_request(), size_t{4} << 20);
+}
+
+}  // namespace
