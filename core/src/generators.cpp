@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "mapfw/core/limits.hpp"
 #include "mapfw/core/rng.hpp"
 
 namespace mapfw {
@@ -24,9 +25,23 @@ MapSpec from_mask(std::string name, int rows, int cols, std::vector<uint8_t> fre
   return m;
 }
 
+// Parameters come from suite files: refused (std::invalid_argument, naming them) unless the
+// map they describe is one that can be built.
+void check_sides(const char* what, int min_side, int max_side) {
+  if (min_side < 1 || max_side < min_side || max_side > kMaxGeneratedSide)
+    throw std::invalid_argument(std::string(what) + ": need 1 <= min_side <= max_side <= " +
+                                std::to_string(kMaxGeneratedSide) + ", got min_side " + std::to_string(min_side) +
+                                ", max_side " + std::to_string(max_side));
+}
+
 }  // namespace
 
 MapSpec generate_random_map(const RandomMapParams& p, uint64_t seed) {
+  check_sides("random", p.min_side, p.max_side);
+  // Negated so that NaN fails too.
+  if (!(p.min_density >= 0 && p.min_density <= p.max_density && p.max_density <= 1))
+    throw std::invalid_argument("random: need 0 <= min_density <= max_density <= 1, got " +
+                                std::to_string(p.min_density) + " and " + std::to_string(p.max_density));
   Rng rng(seed);
   const int rows = static_cast<int>(rng.range(p.min_side, p.max_side));
   const int cols = static_cast<int>(rng.range(p.min_side, p.max_side));
@@ -44,6 +59,7 @@ MapSpec generate_random_map(const RandomMapParams& p, uint64_t seed) {
 MapSpec generate_maze(const MazeParams& p, uint64_t seed) {
   // PRIMAL2-style growth on a grid of odd size with a solid border: wall seeds
   // start on even cells and extend in 2-cell steps, preferring to go straight.
+  check_sides("mazes", p.min_side, p.max_side);
   Rng rng(seed);
   const int want_rows = static_cast<int>(rng.range(p.min_side, p.max_side));
   const int want_cols = static_cast<int>(rng.range(p.min_side, p.max_side));
@@ -91,6 +107,11 @@ MapSpec generate_warehouse(const WarehouseParams& p, uint64_t /*seed: the layout
   // "corridor, station, station" and ends with a corridor column.
   if (p.shelf_rows < 1 || p.blocks_per_row < 1 || p.block_length < 1 || p.flank < 1 || p.flank % 3 != 1)
     throw std::invalid_argument("warehouse: shelf_rows, blocks_per_row, block_length >= 1 and flank = 3k+1 required");
+  const int64_t want_rows = 4 * int64_t{p.shelf_rows} + 1;
+  const int64_t want_cols = 2 * int64_t{p.flank} + int64_t{p.blocks_per_row} * p.block_length + (p.blocks_per_row - 1);
+  if (want_rows > kMaxGeneratedSide || want_cols > kMaxGeneratedSide)
+    throw std::invalid_argument("warehouse: the layout would be " + std::to_string(want_rows) + " x " +
+                                std::to_string(want_cols) + ", sides are at most " + std::to_string(kMaxGeneratedSide));
   const int rows = 4 * p.shelf_rows + 1;
   const int middle = p.blocks_per_row * p.block_length + (p.blocks_per_row - 1);
   const int cols = 2 * p.flank + middle;
@@ -168,6 +189,9 @@ MapSpec generate_puzzle(uint64_t seed) {
 }
 
 MapSpec generate_empty(int rows, int cols) {
+  if (rows < 1 || cols < 1 || rows > kMaxGeneratedSide || cols > kMaxGeneratedSide)
+    throw std::invalid_argument("empty: rows and cols must be in [1, " + std::to_string(kMaxGeneratedSide) + "], got " +
+                                std::to_string(rows) + " x " + std::to_string(cols));
   return from_mask("empty-" + std::to_string(rows) + "-" + std::to_string(cols), rows, cols,
                    std::vector<uint8_t>(static_cast<size_t>(rows) * cols, 1));
 }

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "mapfw/core/limits.hpp"
 #include "mapfw/eval/suite.hpp"
 #include "suite_yaml.hpp"
 
@@ -40,7 +41,8 @@ SuiteFamily parse_family(const YamlContext& ctx, const YAML::Node& node, const s
   }
   fam.agents = get_int_list(ctx, node["agents"], where + ".agents");
   for (int n : fam.agents)
-    if (n < 1) fail(ctx, node["agents"], where + ".agents", "agent counts must be at least 1");
+    if (n < 1 || n > kMaxAgents)
+      fail(ctx, node["agents"], where + ".agents", "agent counts must be in [1, " + std::to_string(kMaxAgents) + "]");
   if (node["seeds"]) {
     fam.seeds.clear();
     for (int s : get_int_list(ctx, node["seeds"], where + ".seeds")) {
@@ -49,9 +51,10 @@ SuiteFamily parse_family(const YamlContext& ctx, const YAML::Node& node, const s
     }
   }
   fam.sim = defaults;
-  if (node["horizon"]) fam.sim.max_steps = get_int(ctx, node["horizon"], where + ".horizon");
+  if (node["horizon"]) fam.sim.max_steps = get_count(ctx, node["horizon"], where + ".horizon", kMaxHorizon);
   if (node["on_target"]) fam.sim.on_target = parse_on_target(ctx, node["on_target"], where + ".on_target");
   if (fam.sim.max_steps < 1) fail(ctx, node["horizon"], where + ".horizon", "must be at least 1");
+  check_family_size(ctx, node, where + ": episodes", fam);
   return fam;
 }
 
@@ -73,7 +76,7 @@ Suite parse_native_suite(const YamlContext& ctx, const YAML::Node& root) {
   if (root["suite"]) suite.name = get_string(ctx, root["suite"], "suite");
   if (root["solvers"]) suite.solvers = parse_solvers(ctx, root["solvers"]);
   SimConfig defaults;
-  if (root["horizon"]) defaults.max_steps = get_int(ctx, root["horizon"], "horizon");
+  if (root["horizon"]) defaults.max_steps = get_count(ctx, root["horizon"], "horizon", kMaxHorizon);
   if (root["on_target"]) defaults.on_target = parse_on_target(ctx, root["on_target"], "on_target");
   const YAML::Node families = root["families"];
   if (!families || !families.IsSequence() || families.size() == 0) fail(ctx, families, "families", "expected a non-empty list");

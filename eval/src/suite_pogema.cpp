@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <set>
 
+#include "mapfw/core/limits.hpp"
 #include "mapfw/core/map_io.hpp"
 #include "mapfw/eval/suite_maps.hpp"
 #include "suite_yaml.hpp"
@@ -28,6 +29,8 @@ std::vector<YAML::Node> grid_values(const YamlContext& ctx, const YAML::Node& no
     check_keys(ctx, node, field, {"grid_search"});
     const YAML::Node list = node["grid_search"];
     if (!list || !list.IsSequence() || list.size() == 0) fail(ctx, list, field + ".grid_search", "expected a non-empty list");
+    if (list.size() > static_cast<size_t>(kMaxListEntries))
+      fail(ctx, list, field + ".grid_search", "more than " + std::to_string(kMaxListEntries) + " values");
     std::vector<YAML::Node> out;
     for (const auto& v : list) out.push_back(v);
     return out;
@@ -114,8 +117,7 @@ Suite parse_pogema_config(const YamlContext& ctx, const YAML::Node& root) {
     } else if (key == "map_name") {
       patterns = grid_values(ctx, value, field);
     } else if (key == "max_episode_steps") {
-      fam.sim.max_steps = get_int(ctx, value, field);
-      if (fam.sim.max_steps < 1) fail(ctx, value, field, "must be at least 1");
+      fam.sim.max_steps = get_count(ctx, value, field, kMaxHorizon);
     } else if (key == "on_target") {
       const std::string v = get_string(ctx, value, field);
       if (v == "nothing") fam.sim.on_target = OnTarget::Nothing;
@@ -131,8 +133,7 @@ Suite parse_pogema_config(const YamlContext& ctx, const YAML::Node& root) {
   if (agents.empty()) fail(ctx, env, "environment.num_agents", "missing");
   if (patterns.empty()) fail(ctx, env, "environment.map_name", "missing (only map-based configs are supported)");
   for (size_t i = 0; i < agents.size(); ++i) {
-    fam.agents.push_back(get_int(ctx, agents[i], "environment.num_agents"));
-    if (fam.agents.back() < 1) fail(ctx, agents[i], "environment.num_agents", "must be at least 1");
+    fam.agents.push_back(get_count(ctx, agents[i], "environment.num_agents", kMaxAgents));
   }
   fam.seeds.clear();
   for (const auto& s : seeds) {
@@ -155,6 +156,7 @@ Suite parse_pogema_config(const YamlContext& ctx, const YAML::Node& root) {
     for (const auto& m : matched)
       if (taken.insert(m.name).second) fam.maps.push_back(m);
   }
+  check_family_size(ctx, env, "environment: episodes", fam);
   Suite suite;
   suite.source = ctx.source;
   suite.families.push_back(std::move(fam));

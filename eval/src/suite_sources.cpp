@@ -1,6 +1,9 @@
 // The `maps:` entries of a suite family: our generators, map files, folders of
 // .map files and OSM extracts, followed by the optional crop / names / pick steps.
+#include <algorithm>
 #include <stdexcept>
+
+#include "mapfw/core/limits.hpp"
 
 #include "mapfw/core/generators.hpp"
 #include "mapfw/core/map_io.hpp"
@@ -17,7 +20,20 @@ std::vector<MapSpec> generate(const YamlContext& ctx, const YAML::Node& src, con
   const std::string family = get_string(ctx, src["generator"], field + ".generator");
   const int count = src["count"] ? get_int(ctx, src["count"], field + ".count") : 1;
   const int first_seed = src["seed"] ? get_int(ctx, src["seed"], field + ".seed") : 0;
-  if (count < 1) fail(ctx, src["count"], field + ".count", "must be at least 1");
+  if (count < 1 || count > kMaxMaps)
+    fail(ctx, src["count"], field + ".count", "must be in [1, " + std::to_string(kMaxMaps) + "]");
+  if (first_seed < 0) fail(ctx, src["seed"], field + ".seed", "must not be negative");
+  // Seeds in 64 bits: a first seed near INT_MAX must not wrap.
+  auto seed = [&](int i) { return static_cast<uint64_t>(first_seed) + static_cast<uint64_t>(i); };
+  // Every map of the entry has at most (max_side + 2)^2 cells: the total is bounded once the first
+  // map has shown the parameters are valid, before the others are made.
+  auto require_cells = [&](int64_t cells_per_map) {
+    if (cells_per_map * count > kMaxTotalCells)
+      fail(ctx, src["count"], field + ".count",
+           std::to_string(count) + " maps of up to " + std::to_string(cells_per_map) + " cells are more than the " +
+               std::to_string(kMaxTotalCells) + " cells a family may hold");
+  };
+  auto side = [](int s) { return static_cast<int64_t>(std::clamp(s, 0, kMaxGeneratedSide)) + 2; };  // mazes add a border
   const YAML::Node params = src["params"] ? src["params"] : YAML::Node(YAML::NodeType::Map);
   const std::string pfield = field + ".params";
   auto param_int = [&](const char* key, int fallback) {
@@ -35,13 +51,17 @@ std::vector<MapSpec> generate(const YamlContext& ctx, const YAML::Node& src, con
       p.max_side = param_int("max_side", p.max_side);
       p.min_density = param_double("min_density", p.min_density);
       p.max_density = param_double("max_density", p.max_density);
-      for (int i = 0; i < count; ++i) maps.push_back(generate_random_map(p, static_cast<uint64_t>(first_seed + i)));
+      maps.push_back(generate_random_map(p, seed(0)));  // checks the parameters
+      require_cells(side(p.max_side) * side(p.max_side));
+      for (int i = 1; i < count; ++i) maps.push_back(generate_random_map(p, seed(i)));
     } else if (family == "mazes") {
       check_keys(ctx, params, pfield, {"min_side", "max_side"});
       MazeParams p;
       p.min_side = param_int("min_side", p.min_side);
       p.max_side = param_int("max_side", p.max_side);
-      for (int i = 0; i < count; ++i) maps.push_back(generate_maze(p, static_cast<uint64_t>(first_seed + i)));
+      maps.push_back(generate_maze(p, seed(0)));  // checks the parameters
+      require_cells(side(p.max_side) * side(p.max_side));
+      for (int i = 1; i < count; ++i) maps.push_back(generate_maze(p, seed(i)));
     } else if (family == "warehouse") {
       check_keys(ctx, params, pfield, {"shelf_rows", "blocks_per_row", "block_length", "flank"});
       WarehouseParams p;
@@ -53,11 +73,14 @@ std::vector<MapSpec> generate(const YamlContext& ctx, const YAML::Node& src, con
       maps.push_back(generate_warehouse(p, 0));
     } else if (family == "puzzles") {
       check_keys(ctx, params, pfield, {});
-      for (int i = 0; i < count; ++i) maps.push_back(generate_puzzle(static_cast<uint64_t>(first_seed + i)));
+      require_cells(64);  // puzzles are 5 x 5 and smaller
+      for (int i = 0; i < count; ++i) maps.push_back(generate_puzzle(seed(i)));
     } else if (family == "empty") {
       check_keys(ctx, params, pfield, {"rows", "cols"});
       const int rows = param_int("rows", 16), cols = param_int("cols", rows);
-      if (rows < 1 || cols < 1) fail(ctx, params, pfield, "rows and cols must be at least 1");
+      if (rows < 1 || cols < 1 || rows > kMaxGeneratedSide || cols > kMaxGeneratedSide)
+        fail(ctx, params, pfield, "rows and cols must be in [1, " + std::to_string(kMaxGeneratedSide) + "]");
+      require_cells(int64_t{rows} * cols);
       for (int i = 0; i < count; ++i) maps.push_back(generate_empty(rows, cols));
     } else {
       std::string known;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "mapfw/core/limits.hpp"
+
 namespace mapfw::eval::detail {
 
 namespace {
@@ -61,19 +63,39 @@ bool get_bool(const YamlContext& ctx, const YAML::Node& node, const std::string&
 std::vector<int> get_int_list(const YamlContext& ctx, const YAML::Node& node, const std::string& field) {
   std::vector<int> out;
   if (!node) fail(ctx, node, field, "missing");
+  const std::string too_long = "more than " + std::to_string(kMaxListEntries) + " entries";
   if (node.IsSequence()) {
+    if (node.size() > static_cast<size_t>(kMaxListEntries)) fail(ctx, node, field, too_long);
     for (size_t i = 0; i < node.size(); ++i) out.push_back(get_int(ctx, node[i], field + "[" + std::to_string(i) + "]"));
   } else if (node.IsMap()) {  // {from: 0, to: 127}: an inclusive range
     check_keys(ctx, node, field, {"from", "to"});
     if (!node["from"] || !node["to"]) fail(ctx, node, field, "a range needs both 'from' and 'to'");
     const int lo = get_int(ctx, node["from"], field + ".from"), hi = get_int(ctx, node["to"], field + ".to");
     if (hi < lo) fail(ctx, node, field, "'to' is smaller than 'from'");
-    for (int v = lo; v <= hi; ++v) out.push_back(v);
+    // Sized and counted in 64 bits: a range may end at INT_MAX.
+    if (int64_t{hi} - lo + 1 > kMaxListEntries) fail(ctx, node, field, "the range has " + too_long);
+    for (int64_t v = lo; v <= hi; ++v) out.push_back(static_cast<int>(v));
   } else {
     out.push_back(get_int(ctx, node, field));
   }
   if (out.empty()) fail(ctx, node, field, "empty list");
   return out;
+}
+
+int get_count(const YamlContext& ctx, const YAML::Node& node, const std::string& field, int max) {
+  const int v = get_int(ctx, node, field);
+  if (v < 1 || v > max) fail(ctx, node, field, "must be in [1, " + std::to_string(max) + "], got " + std::to_string(v));
+  return v;
+}
+
+void check_family_size(const YamlContext& ctx, const YAML::Node& node, const std::string& field, const SuiteFamily& family) {
+  // Each factor is at most kMaxListEntries (or the maps' count): the product fits in 64 bits.
+  const int64_t episodes = static_cast<int64_t>(family.maps.size()) * static_cast<int64_t>(family.agents.size()) *
+                           static_cast<int64_t>(std::max<size_t>(family.seeds.size(), 1));
+  if (episodes > kMaxEpisodes)
+    fail(ctx, node, field, std::to_string(family.maps.size()) + " maps x " + std::to_string(family.agents.size()) +
+                               " agent counts x " + std::to_string(family.seeds.size()) + " seeds = " +
+                               std::to_string(episodes) + " episodes, more than " + std::to_string(kMaxEpisodes));
 }
 
 void check_keys(const YamlContext& ctx, const YAML::Node& map, const std::string& where,

@@ -27,6 +27,10 @@ double get_double(const YamlContext& ctx, const YAML::Node& node, const std::str
 bool get_bool(const YamlContext& ctx, const YAML::Node& node, const std::string& field);
 // A list of integers: a YAML sequence, a single integer, or a string such as "0-9,12".
 std::vector<int> get_int_list(const YamlContext& ctx, const YAML::Node& node, const std::string& field);
+// An agent count or a horizon: an integer in [1, max].
+int get_count(const YamlContext& ctx, const YAML::Node& node, const std::string& field, int max);
+// maps x agents x seeds of a family, refused above kMaxEpisodes (its tasks are enumerated in memory).
+void check_family_size(const YamlContext& ctx, const YAML::Node& node, const std::string& field, const SuiteFamily& family);
 // Rejects keys of a mapping that are not in `known`, naming the first unknown one.
 void check_keys(const YamlContext& ctx, const YAML::Node& map, const std::string& where,
                 const std::vector<std::string>& known);
