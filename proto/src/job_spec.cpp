@@ -36,11 +36,6 @@ void require(bool ok, const std::string& field, const std::string& message) {
   if (!ok) throw SpecError(field, message);
 }
 
-// What a content hash looks like (sha256, lower-case hex): nothing else may name a file.
-bool is_sha256_hex(const std::string& s) {
-  return s.size() == 64 && std::all_of(s.begin(), s.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
-}
-
 // maps x agents x seeds x solvers, saturating at INT64_MAX: too many, never negative.
 int64_t saturating_product(std::initializer_list<int64_t> factors) {
   int64_t n = 1;
@@ -186,7 +181,7 @@ JobMaps validate_job_spec(const v1::JobSpec& spec, const std::function<bool(cons
     require(!s.name().empty(), indexed("solvers", i) + ".name", "empty solver name");
     require(s.name().size() <= kMaxNameBytes, indexed("solvers", i) + ".name", "longer than " + std::to_string(kMaxNameBytes) + " bytes");
     if (solver_known) require(solver_known(s.name()), indexed("solvers", i) + ".name", "unknown solver '" + s.name() + "'");
-    require(s.model_hash().empty() || is_sha256_hex(s.model_hash()), indexed("solvers", i) + ".model_hash",
+    require(s.model_hash().empty() || is_model_hash(s.model_hash()), indexed("solvers", i) + ".model_hash",
             "must be a sha256 in 64 lower-case hex digits");
     require(s.params_size() <= kMaxParams, indexed("solvers", i) + ".params", "too many parameters");
     for (const auto& [key, value] : s.params()) {
@@ -220,6 +215,17 @@ JobMaps validate_job_spec(const v1::JobSpec& spec, const std::function<bool(cons
     }
   }
   return maps;
+}
+
+bool is_model_hash(const std::string& s) {
+  return s.size() == 64 && std::all_of(s.begin(), s.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
+}
+
+void check_episode_range(const v1::JobSpec& spec, size_t map_count, int64_t first, int64_t count) {
+  const int64_t total = episode_count(spec, map_count);
+  if (first < 0 || count < 1 || first > total || count > total - first)
+    throw SpecError("lease", "episodes [" + std::to_string(first) + ", " + std::to_string(first) + " + " +
+                                 std::to_string(count) + ") are not inside the job's " + std::to_string(total) + " episodes");
 }
 
 int64_t episode_count(const v1::JobSpec& spec, size_t map_count) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "mapfw/core/atomic_file.hpp"
+#include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/osm/sha256.hpp"
 #include "mapfw/proto/job_spec.hpp"
 #include "mapfw/proto/security.hpp"
@@ -134,7 +135,7 @@ struct Worker::Impl {
     int backoff = 100;
     while (!stopping) {
       v1::RegisterRequest request;
-      request.set_name(options.name);
+      request.set_name(options.name.substr(0, service::kMaxNameTextBytes));
       request.set_threads(options.threads);
       request.set_protocol_version(service::kProtocolVersion);
       request.set_worker_id(id());
@@ -192,9 +193,12 @@ struct Worker::Impl {
       if (!lease.has_spec()) throw std::runtime_error("coordinator sent no spec for an unknown job");
       auto cache = std::make_shared<JobCache>();
       cache->spec = lease.spec();
-      cache->maps = service::load_job_maps(cache->spec);
+      // The coordinator validated it, but a worker runs what arrives over the wire: the same
+      // checks here keep a compromised or buggy coordinator from making it spin or allocate.
+      cache->maps = service::validate_job_spec(cache->spec, eval::solver_exists);
       slot = cache;
     }
+    service::check_episode_range(slot->spec, slot->maps.maps.size(), lease.first_episode(), lease.episode_count());
     return slot;
   }
 
@@ -202,8 +206,14 @@ struct Worker::Impl {
   // A file already in the cache is re-hashed once per process before it is trusted: the cache
   // is a plain folder that other processes, a full disk or a user may have left damaged.
   std::string model_path(const std::string& sha256) {
+    if (!service::is_model_hash(sha256)) throw std::runtime_error("model hash '" + sha256.substr(0, 80) + "' is not 64 hex digits");
     std::lock_guard lock(models_mutex);
     const auto path = std::filesystem::path(options.cache_dir) / "models" / sha256;
+    // Only a plain file counts: a link planted in a shared cache folder is replaced, not followed.
+    if (std::filesystem::is_symlink(path) || (std::filesystem::exists(path) && !std::filesystem::is_regular_file(path))) {
+      log("cached model " + path.string() + " is not a plain file; fetching it again");
+      std::filesystem::remove_all(path);
+    }
     if (std::filesystem::exists(path)) {
       if (verified_models.count(sha256)) return path.string();
       const std::string on_disk = osm::sha256_file(path.string()).sha256_hex;
@@ -278,7 +288,7 @@ struct Worker::Impl {
     v1::FailRequest request;
     request.set_worker_id(id());
     *request.mutable_shard() = ref;
-    request.set_error(error);
+    request.set_error(error.substr(0, service::kMaxErrorTextBytes));
     request.set_give_back(give_back);
     v1::FailReply reply;
     grpc::ClientContext context;

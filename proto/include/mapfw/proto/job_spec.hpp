@@ -20,6 +20,10 @@ namespace mapfw::service {
 
 inline constexpr uint32_t kSpecVersion = 1;
 inline constexpr uint32_t kProtocolVersion = 1;
+// Free texts a worker sends (its name, a failure's error): longer ones are refused
+// by the coordinator, so a worker cuts its own before sending.
+inline constexpr size_t kMaxNameTextBytes = 256;
+inline constexpr size_t kMaxErrorTextBytes = 4096;
 
 // A spec field that is wrong: `field` is its path, e.g. "agents[2]" or "instances.generated.family".
 class SpecError : public std::invalid_argument {
@@ -49,6 +53,14 @@ JobMaps load_job_maps(const v1::JobSpec& spec);
 // in range, maps parse, the largest agent count fits every map, and every
 // solver is known to `solver_known` (when given). Returns the job's maps.
 JobMaps validate_job_spec(const v1::JobSpec& spec, const std::function<bool(const std::string&)>& solver_known = {});
+
+// A model's name: its sha256 in 64 lower-case hex digits. Nothing else may name a
+// file in a model cache or store (a hash from the wire could be "../x").
+bool is_model_hash(const std::string& s);
+
+// Throws SpecError("lease", ...) unless [first, first + count) is a non-empty range of
+// the job's episodes: a worker checks what the coordinator asks before it runs anything.
+void check_episode_range(const v1::JobSpec& spec, size_t map_count, int64_t first, int64_t count);
 
 struct EpisodeKey {
   int map = 0;
