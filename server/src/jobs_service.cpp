@@ -12,6 +12,10 @@ grpc::Status not_found(int64_t job_id) { return {grpc::StatusCode::NOT_FOUND, "n
 
 bool finished(v1::JobState s) { return s == v1::DONE || s == v1::FAILED || s == v1::CANCELLED; }
 
+// WatchJob polls the store: not faster than this (each poll reads the job), not slower
+// than a client could mean.
+constexpr int kMinWatchIntervalMs = 50, kDefaultWatchIntervalMs = 500, kMaxWatchIntervalMs = 60000;
+
 }  // namespace
 
 grpc::Status JobsService::SubmitJob(grpc::ServerContext* context, const v1::SubmitJobRequest* request,
@@ -19,6 +23,8 @@ grpc::Status JobsService::SubmitJob(grpc::ServerContext* context, const v1::Subm
   return handle(state_, context, "SubmitJob", [&]() -> grpc::Status {
     const v1::JobSpec spec = service::with_defaults(request->spec());
     service::JobMaps maps;
+    // One validation at a time: each may hold a job's maps (up to its cell limit) in memory.
+    std::lock_guard validating(submit_mutex_);
     try {
       maps = service::validate_job_spec(spec, state_.options.solver_known);
     } catch (const service::SpecError& e) {
@@ -70,7 +76,11 @@ grpc::Status JobsService::CancelJob(grpc::ServerContext* context, const v1::JobR
 grpc::Status JobsService::WatchJob(grpc::ServerContext* context, const v1::WatchJobRequest* request,
                                    grpc::ServerWriter<v1::JobStatus>* writer) {
   return handle(state_, context, "WatchJob", [&]() -> grpc::Status {
-    const auto interval = std::chrono::milliseconds(request->interval_ms() > 0 ? request->interval_ms() : 500);
+    if (request->interval_ms() < 0 || request->interval_ms() > kMaxWatchIntervalMs)
+      return {grpc::StatusCode::INVALID_ARGUMENT, "interval_ms: must be in [0, " + std::to_string(kMaxWatchIntervalMs) +
+                                                      "] (0: " + std::to_string(kDefaultWatchIntervalMs) + ")"};
+    const auto interval = std::chrono::milliseconds(
+        request->interval_ms() > 0 ? std::max(request->interval_ms(), kMinWatchIntervalMs) : kDefaultWatchIntervalMs);
     std::string last;
     while (!context->IsCancelled() && !state_.stopping) {
       auto status = state_.store.job_status(request->job_id());
@@ -84,7 +94,7 @@ grpc::Status JobsService::WatchJob(grpc::ServerContext* context, const v1::Watch
         last = std::move(serialized);
       }
       if (finished(status->state())) break;
-      std::this_thread::sleep_for(interval);
+      if (!state_.sleep_for(interval, [&] { return context->IsCancelled(); })) break;
     }
     return grpc::Status::OK;
   });

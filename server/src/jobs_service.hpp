@@ -1,4 +1,6 @@
 #pragma once
+#include <mutex>
+
 #include "mapfw/v1/service.grpc.pb.h"
 #include "state.hpp"
 
@@ -19,6 +21,7 @@ class JobsService final : public v1::Jobs::Service {
 
  private:
   State& state_;
+  std::mutex submit_mutex_;
 };
 
 }  // namespace mapfw::server

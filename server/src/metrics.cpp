@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <deque>
+#include <map>
 #include <mutex>
 
 namespace mapfw::server {
@@ -55,11 +56,46 @@ class ThroughputWindow {
   std::deque<std::pair<int64_t, int64_t>> events_;
 };
 
+// Counters kept in the store, with the increments not written yet.
+class PendingCounters {
+ public:
+  void add(const std::string& name, int64_t n) {
+    std::lock_guard lock(mutex_);
+    pending_[name] += n;
+  }
+  int64_t pending(const std::string& name) {
+    std::lock_guard lock(mutex_);
+    const auto it = pending_.find(name);
+    return it == pending_.end() ? 0 : it->second;
+  }
+  void flush(storage::Store& store) {
+    std::map<std::string, int64_t> batch;
+    {
+      std::lock_guard lock(mutex_);
+      batch.swap(pending_);
+    }
+    for (auto it = batch.begin(); it != batch.end(); ++it) {
+      try {
+        store.add_counter(it->first, it->second);
+      } catch (...) {
+        // Not written (a full disk): kept for the next flush.
+        std::lock_guard lock(mutex_);
+        for (auto rest = it; rest != batch.end(); ++rest) pending_[rest->first] += rest->second;
+        throw;
+      }
+    }
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, int64_t> pending_;
+};
+
 // Gauges computed from the store at scrape time.
 class StoreCollector : public prometheus::Collectable {
  public:
-  StoreCollector(storage::Store& store, ThroughputWindow& window, int lease_ms)
-      : store_(store), window_(window), lease_ms_(lease_ms) {}
+  StoreCollector(storage::Store& store, ThroughputWindow& window, PendingCounters& pending, int lease_ms)
+      : store_(store), window_(window), pending_(pending), lease_ms_(lease_ms) {}
 
   std::vector<MetricFamily> Collect() const override {
     std::vector<MetricFamily> out;
@@ -100,15 +136,19 @@ class StoreCollector : public prometheus::Collectable {
     out.push_back({"mapfw_throughput_episodes_per_second", "Episodes stored per second over the last minute",
                    MetricType::Gauge, {gauge(window_.per_second())}});
     out.push_back({"mapfw_duplicate_completions", "Late duplicate shard results dropped (since the database was created)",
-                   MetricType::Gauge, {gauge(static_cast<double>(store_.counter("duplicate_completions")))}});
+                   MetricType::Gauge, {gauge(static_cast<double>(persistent("duplicate_completions")))}});
+    out.push_back({"mapfw_store_row_changes", "Rows this coordinator process has written to its database",
+                   MetricType::Gauge, {gauge(static_cast<double>(store_.row_changes()))}});
     out.push_back({"mapfw_unauthenticated_calls", "Calls refused for a missing or wrong token (since the database was created)",
-                   MetricType::Gauge, {gauge(static_cast<double>(store_.counter("unauthenticated_calls")))}});
+                   MetricType::Gauge, {gauge(static_cast<double>(persistent("unauthenticated_calls")))}});
     return out;
   }
 
  private:
+  int64_t persistent(const std::string& name) const { return store_.counter(name) + pending_.pending(name); }
   storage::Store& store_;
   ThroughputWindow& window_;
+  PendingCounters& pending_;
   int lease_ms_;
 };
 
@@ -141,7 +181,10 @@ struct CoordinatorMetrics::Impl {
                                      .Add({});
   std::unique_ptr<prometheus::Exposer> exposer;
 
-  Impl(storage::Store& s, int lease_ms) : store(s), collector(std::make_shared<StoreCollector>(s, window, lease_ms)) {}
+  PendingCounters pending;
+
+  Impl(storage::Store& s, int lease_ms)
+      : store(s), collector(std::make_shared<StoreCollector>(s, window, pending, lease_ms)) {}
 };
 
 CoordinatorMetrics::CoordinatorMetrics(storage::Store& store, int lease_ms)
@@ -163,8 +206,10 @@ int CoordinatorMetrics::port() const {
 void CoordinatorMetrics::rpc(const char* method) { impl_->rpcs.Add({{"method", method}}).Increment(); }
 void CoordinatorMetrics::unauthenticated(const char* method) {
   impl_->refused.Add({{"method", method}}).Increment();
-  impl_->store.add_counter("unauthenticated_calls", 1);
+  impl_->pending.add("unauthenticated_calls", 1);
 }
+void CoordinatorMetrics::count_persistent(const char* name, int64_t n) { impl_->pending.add(name, n); }
+void CoordinatorMetrics::flush_counters() { impl_->pending.flush(impl_->store); }
 void CoordinatorMetrics::completion(const char* outcome) { impl_->completions.Add({{"outcome", outcome}}).Increment(); }
 void CoordinatorMetrics::episodes_stored(int64_t n) {
   impl_->episodes.Increment(static_cast<double>(n));

@@ -24,6 +24,11 @@ class CoordinatorMetrics {
   void completion(const char* outcome);  // accepted, duplicate, rejected, truncated
   void episodes_stored(int64_t n);
   void leases_expired(int n);
+  // Persistent counters (refused calls, dropped duplicates) are added up in memory and
+  // written by flush_counters() (the reaper's period, shutdown): one write per period,
+  // not one per refused call. Scrapes show the stored value plus what is pending.
+  void count_persistent(const char* name, int64_t n = 1);
+  void flush_counters();
 
  private:
   struct Impl;

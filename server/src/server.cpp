@@ -35,8 +35,9 @@ struct Server::Impl {
       lock.unlock();
       try {
         state.metrics.leases_expired(state.store.expire_leases(State::now_ms()));
+        state.metrics.flush_counters();  // refused calls since the last period, in one write
       } catch (const std::exception&) {
-        // A busy database is retried at the next period.
+        // A busy (or full) database is retried at the next period.
       }
       lock.lock();
     }
@@ -83,10 +84,15 @@ void Server::shutdown() {
     if (impl_->shut) return;
     impl_->shut = true;
   }
-  impl_->state.stopping = true;
+  impl_->state.stop();  // ends waits such as WatchJob's at once
   impl_->wake.notify_all();
   impl_->server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
   if (impl_->reaper.joinable()) impl_->reaper.join();
+  try {
+    impl_->state.metrics.flush_counters();
+  } catch (const std::exception&) {
+    // A full disk at shutdown loses only these counts, never results.
+  }
 }
 
 }  // namespace mapfw::server

@@ -10,22 +10,54 @@ namespace {
 
 constexpr int kIdleRetryMs = 250;
 constexpr size_t kModelChunkBytes = 1 << 20;
+constexpr int kMaxHeldPerHeartbeat = 1024;      // leases one heartbeat may renew
+constexpr size_t kMaxCachedSpecBytes = 256 << 20;  // specs kept in memory for LeaseShard
 
 grpc::Status unknown_worker(int64_t id) {
   return {grpc::StatusCode::NOT_FOUND, "unknown worker " + std::to_string(id) + ": register first"};
 }
 
+grpc::Status invalid(const std::string& message) { return {grpc::StatusCode::INVALID_ARGUMENT, message}; }
+
+// A row's values must be ones a worker running `spec` can produce for that episode.
+std::string row_error(const v1::JobSpec& spec, const v1::EpisodeRow& r, size_t i) {
+  const std::string at = "rows[" + std::to_string(i) + "].";
+  const auto in01 = [](double v) { return v >= 0 && v <= 1; };  // false for NaN
+  const auto text_ok = [](const std::string& t) { return t.size() <= service::kMaxNameTextBytes; };
+  if (!in01(r.csr())) return at + "csr: " + std::to_string(r.csr()) + " is not in [0, 1]";
+  if (!in01(r.isr())) return at + "isr: " + std::to_string(r.isr()) + " is not in [0, 1]";
+  if (r.soc() < 0) return at + "soc: negative";
+  if (r.makespan() < 0 || r.makespan() > spec.horizon()) return at + "makespan: not in [0, horizon]";
+  if (r.steps() < 0 || r.steps() > spec.horizon()) return at + "steps: not in [0, horizon]";
+  if (!(r.wall_ms() >= 0 && r.wall_ms() < 1e12)) return at + "wall_ms: not a time";
+  if (!text_ok(r.solver()) || !text_ok(r.model_hash()) || !text_ok(r.family()) || !text_ok(r.map_name()) ||
+      !text_ok(r.map_hash()))
+    return at + "a text field is longer than " + std::to_string(service::kMaxNameTextBytes) + " bytes";
+  const auto key = service::episode_key(spec, r.episode_index());
+  if (r.agents() != key.agents) return at + "agents: episode " + std::to_string(r.episode_index()) + " has " +
+                                        std::to_string(key.agents) + " agents, not " + std::to_string(r.agents());
+  if (r.seed() != key.seed) return at + "seed: not the episode's seed";
+  if (spec.solvers_size() > 0 && r.solver() != spec.solvers(key.solver).name()) return at + "solver: not the episode's solver";
+  return "";
+}
+
 }  // namespace
 
-const v1::JobSpec* WorkService::job_spec(int64_t job_id) {
+std::shared_ptr<const v1::JobSpec> WorkService::job_spec(int64_t job_id) {
   std::lock_guard lock(specs_mutex_);
-  auto& slot = specs_[job_id];
-  if (!slot) {
-    auto spec = state_.store.job_spec(job_id);
-    if (!spec) return nullptr;
-    slot = std::make_unique<v1::JobSpec>(std::move(*spec));
+  if (auto it = specs_.find(job_id); it != specs_.end()) return it->second;
+  auto spec = state_.store.job_spec(job_id);
+  if (!spec) return nullptr;
+  // Bounded: specs of old jobs are dropped (and read again if ever needed).
+  const size_t bytes = spec->ByteSizeLong();
+  if (spec_bytes_ + bytes > kMaxCachedSpecBytes) {
+    specs_.clear();
+    spec_bytes_ = 0;
   }
-  return slot.get();
+  spec_bytes_ += bytes;
+  auto shared = std::make_shared<const v1::JobSpec>(std::move(*spec));
+  specs_[job_id] = shared;
+  return shared;
 }
 
 bool WorkService::touch_worker_on_lease(int64_t worker_id, int64_t now_ms) {
@@ -47,6 +79,8 @@ grpc::Status WorkService::Register(grpc::ServerContext* context, const v1::Regis
       return {grpc::StatusCode::FAILED_PRECONDITION,
               "protocol_version: worker speaks " + std::to_string(request->protocol_version()) + ", coordinator " +
                   std::to_string(service::kProtocolVersion)};
+    if (request->name().size() > service::kMaxNameTextBytes)
+      return invalid("name: longer than " + std::to_string(service::kMaxNameTextBytes) + " bytes");
     const int64_t now = State::now_ms();
     int64_t id = request->worker_id();
     if (id == 0 || !state_.store.touch_worker(id, now))
@@ -80,7 +114,7 @@ grpc::Status WorkService::LeaseShard(grpc::ServerContext* context, const v1::Lea
     out->set_lease_expires_ms(lease->expires_ms);
     const auto& known = request->known_jobs();
     if (std::find(known.begin(), known.end(), lease->ref.job_id()) == known.end()) {
-      const v1::JobSpec* spec = job_spec(lease->ref.job_id());
+      const auto spec = job_spec(lease->ref.job_id());
       if (!spec) return {grpc::StatusCode::INTERNAL, "leased a shard of a job without a spec"};
       *out->mutable_spec() = *spec;
     }
@@ -91,6 +125,8 @@ grpc::Status WorkService::LeaseShard(grpc::ServerContext* context, const v1::Lea
 grpc::Status WorkService::Heartbeat(grpc::ServerContext* context, const v1::HeartbeatRequest* request,
                                     v1::HeartbeatReply* reply) {
   return handle(state_, context, "Heartbeat", [&]() -> grpc::Status {
+    if (request->held_size() > kMaxHeldPerHeartbeat)
+      return invalid("held: more than " + std::to_string(kMaxHeldPerHeartbeat) + " leases in one heartbeat");
     const int64_t now = State::now_ms();
     if (!state_.store.touch_worker(request->worker_id(), now)) return unknown_worker(request->worker_id());
     for (const auto& ref : request->held())
@@ -106,6 +142,28 @@ grpc::Status WorkService::CompleteShard(grpc::ServerContext* context, grpc::Serv
     if (!reader->Read(&chunk) || !chunk.has_header())
       return {grpc::StatusCode::INVALID_ARGUMENT, "header: a completion stream starts with its header"};
     const v1::CompleteHeader header = chunk.header();
+    // Decided from the header, before the rows and bytes arrive: who may complete this
+    // attempt, and how much it can carry (an eval shard one row per episode and no file,
+    // a datagen shard a file and no rows).
+    const auto check = state_.store.check_completion(header.shard(), header.worker_id());
+    if (check.outcome == storage::CompleteOutcome::Rejected) {
+      state_.metrics.completion("rejected");
+      return {grpc::StatusCode::FAILED_PRECONDITION, check.message};
+    }
+    if (check.outcome == storage::CompleteOutcome::Duplicate) {
+      state_.metrics.completion("duplicate");
+      state_.metrics.count_persistent("duplicate_completions");
+      reply->set_duplicate(true);
+      reply->set_message(check.message);
+      return grpc::Status::OK;
+    }
+    const auto spec = job_spec(header.shard().job_id());
+    if (!spec) return {grpc::StatusCode::INTERNAL, "a shard of a job without a spec"};
+    const bool eval = check.kind == v1::EVAL;
+    if (eval && !header.file_name().empty()) return invalid("file_name: an eval shard has no file");
+    if (!eval && header.file_name().empty()) return invalid("file_name: a datagen shard needs its shard file");
+    if (header.file_name().size() > service::kMaxNameTextBytes) return invalid("file_name: too long");
+    const size_t max_rows = eval ? static_cast<size_t>(check.episode_count) : 0;
     std::vector<v1::EpisodeRow> rows;
     std::string file;
     bool have_trailer = false;
@@ -114,9 +172,22 @@ grpc::Status WorkService::CompleteShard(grpc::ServerContext* context, grpc::Serv
       if (have_trailer) return {grpc::StatusCode::INVALID_ARGUMENT, "trailer: data after the trailer"};
       switch (chunk.part_case()) {
         case v1::CompleteChunk::kRows:
-          for (const auto& r : chunk.rows().rows()) rows.push_back(r);
+          if (static_cast<size_t>(chunk.rows().rows_size()) > max_rows - rows.size()) {
+            state_.metrics.completion("rejected");
+            return invalid("rows: more than the shard's " + std::to_string(max_rows) + " rows");
+          }
+          for (const auto& r : chunk.rows().rows()) {
+            if (r.episode_index() < check.first_episode || r.episode_index() >= check.first_episode + check.episode_count)
+              return invalid("rows[" + std::to_string(rows.size()) + "].episode_index: outside the shard");
+            if (const std::string error = row_error(*spec, r, rows.size()); !error.empty()) {
+              state_.metrics.completion("rejected");
+              return invalid(error);
+            }
+            rows.push_back(r);
+          }
           break;
         case v1::CompleteChunk::kFile:
+          if (eval) return invalid("file: an eval shard has no file");
           if (chunk.file().offset() != static_cast<int64_t>(file.size()))
             return {grpc::StatusCode::INVALID_ARGUMENT, "file.offset: chunks out of order"};
           if (static_cast<int64_t>(file.size() + chunk.file().data().size()) > state_.options.max_shard_file_bytes)
@@ -175,6 +246,8 @@ grpc::Status WorkService::CompleteShard(grpc::ServerContext* context, grpc::Serv
 
 grpc::Status WorkService::FailShard(grpc::ServerContext* context, const v1::FailRequest* request, v1::FailReply* reply) {
   return handle(state_, context, "FailShard", [&]() -> grpc::Status {
+    if (request->error().size() > service::kMaxErrorTextBytes)
+      return invalid("error: longer than " + std::to_string(service::kMaxErrorTextBytes) + " bytes");
     reply->set_recorded(state_.store.fail_shard(request->shard(), request->worker_id(), request->error(),
                                                 request->give_back(), State::now_ms()));
     return grpc::Status::OK;

@@ -1,4 +1,5 @@
 #pragma once
+#include <memory>
 #include <mutex>
 #include <unordered_map>
 
@@ -19,8 +20,8 @@ class WorkService final : public v1::Work::Service {
   grpc::Status FetchModel(grpc::ServerContext*, const v1::FetchModelRequest*, grpc::ServerWriter<v1::ModelChunk>*) override;
 
  private:
-  // Specs are immutable once stored, so they are cached per job.
-  const v1::JobSpec* job_spec(int64_t job_id);
+  // Specs are immutable once stored, so they are cached per job (up to a byte bound).
+  std::shared_ptr<const v1::JobSpec> job_spec(int64_t job_id);
   // touch_worker for LeaseShard, written to the store at most once per
   // heartbeat interval per worker: a lease is not a heartbeat (Heartbeat
   // always writes), and a fast worker leases hundreds of times a second.
@@ -29,7 +30,8 @@ class WorkService final : public v1::Work::Service {
 
   State& state_;
   std::mutex specs_mutex_;
-  std::unordered_map<int64_t, std::unique_ptr<v1::JobSpec>> specs_;
+  std::unordered_map<int64_t, std::shared_ptr<const v1::JobSpec>> specs_;
+  size_t spec_bytes_ = 0;
   std::mutex touched_mutex_;
   std::unordered_map<int64_t, int64_t> touched_ms_;  // worker -> last time its heartbeat was written here
 };

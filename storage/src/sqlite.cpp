@@ -142,6 +142,7 @@ void Database::exec(std::string_view sql) {
 }
 int64_t Database::last_insert_id() const { return sqlite3_last_insert_rowid(db_); }
 int Database::changes() const { return sqlite3_changes(db_); }
+int64_t Database::total_changes() const { return sqlite3_total_changes64(db_); }
 
 Transaction::Transaction(Database& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }
 Transaction::~Transaction() {

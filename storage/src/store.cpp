@@ -281,30 +281,88 @@ int Store::expire_leases(int64_t now_ms) {
   return static_cast<int>(expired.size());
 }
 
+CompletionCheck Store::check_completion_locked(const v1::ShardRef& ref, int64_t worker_id) {
+  CompletionCheck check;
+  auto shard = db_.prepare(
+      "SELECT s.state, s.attempts, s.first_episode, s.episode_count, j.kind, a.worker_id FROM shards s "
+      "JOIN jobs j ON j.id=s.job_id LEFT JOIN attempts a ON a.job_id=s.job_id AND a.shard_index=s.shard_index "
+      "AND a.attempt=? WHERE s.job_id=? AND s.shard_index=?");
+  shard.bind(1, ref.attempt()).bind(2, ref.job_id()).bind(3, ref.shard_index());
+  if (!shard.step()) {
+    check.message = "no shard " + std::to_string(ref.shard_index()) + " in job " + std::to_string(ref.job_id());
+    return check;
+  }
+  const int state = static_cast<int>(shard.int64(0));
+  const int64_t attempts = shard.int64(1);
+  check.first_episode = shard.int64(2);
+  check.episode_count = static_cast<int32_t>(shard.int64(3));
+  check.kind = static_cast<v1::JobKind>(shard.int64(4));
+  if (ref.attempt() < 1 || ref.attempt() > attempts || shard.is_null(5)) {
+    check.message = "attempt " + std::to_string(ref.attempt()) + " was never leased";
+  } else if (shard.int64(5) != worker_id) {
+    // A late result of an expired lease is still taken from the worker that held it,
+    // never from another one.
+    check.message = "attempt " + std::to_string(ref.attempt()) + " was leased to worker " +
+                    std::to_string(shard.int64(5)) + ", not worker " + std::to_string(worker_id);
+  } else if (state == kCompleted) {
+    check.outcome = CompleteOutcome::Duplicate;
+    check.message = "shard already completed; this result was dropped";
+  } else if (state == kCancelled) {
+    check.message = "the job was cancelled";
+  } else if (state == kFailed) {
+    check.message = "the shard already failed (its attempts are used up)";
+  } else {
+    check.outcome = CompleteOutcome::Accepted;
+  }
+  return check;
+}
+
+CompletionCheck Store::check_completion(const v1::ShardRef& ref, int64_t worker_id) {
+  std::lock_guard lock(mutex_);
+  return check_completion_locked(ref, worker_id);
+}
+
 CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id, const std::vector<v1::EpisodeRow>& rows,
                                      const std::optional<ShardFile>& file, int64_t now_ms) {
+  // The shard file is written and synced before the transaction that records it, and outside
+  // the mutex: a slow or full disk holds up no other call, and a crash in between leaves only a
+  // file nothing refers to. Its name carries the attempt, so two attempts never share a file.
+  std::string relative;
+  std::filesystem::path written;
+  if (file) {
+    if (const auto pre = check_completion(ref, worker_id); pre.outcome != CompleteOutcome::Accepted) {
+      if (pre.outcome == CompleteOutcome::Rejected) return {CompleteOutcome::Rejected, pre.message};
+    } else {
+      relative = "job-" + std::to_string(ref.job_id()) + "/shard-" + std::to_string(ref.shard_index()) + "-a" +
+                 std::to_string(ref.attempt()) + "-" + std::filesystem::path(file->name).filename().string();
+      written = std::filesystem::path(files_dir()) / relative;
+      std::filesystem::create_directories(written.parent_path());
+      write_file_atomically(written, file->data);
+    }
+  }
+  // Removes the file again when the transaction does not take it.
+  struct Unreferenced {
+    std::filesystem::path path;
+    bool keep = false;
+    ~Unreferenced() {
+      std::error_code ec;
+      if (!keep && !path.empty()) std::filesystem::remove(path, ec);
+    }
+  } unreferenced{written};
   std::lock_guard lock(mutex_);
   Transaction tx(db_);
-  auto shard = db_.prepare(
-      "SELECT s.state, s.attempts, s.first_episode, s.episode_count, j.kind FROM shards s JOIN jobs j ON j.id=s.job_id "
-      "WHERE s.job_id=? AND s.shard_index=?");
-  shard.bind(1, ref.job_id()).bind(2, ref.shard_index());
-  if (!shard.step()) return {CompleteOutcome::Rejected, "no shard " + std::to_string(ref.shard_index()) + " in job " +
-                                                            std::to_string(ref.job_id())};
-  const int state = static_cast<int>(shard.int64(0));
-  const int64_t attempts = shard.int64(1), first = shard.int64(2), count = shard.int64(3);
-  const auto kind = static_cast<v1::JobKind>(shard.int64(4));
-  if (ref.attempt() < 1 || ref.attempt() > attempts)
-    return {CompleteOutcome::Rejected, "attempt " + std::to_string(ref.attempt()) + " was never leased"};
-  if (state == kCompleted) {
+  const CompletionCheck check = check_completion_locked(ref, worker_id);
+  const int64_t first = check.first_episode, count = check.episode_count;
+  const auto kind = check.kind;
+  if (check.outcome == CompleteOutcome::Rejected) return {CompleteOutcome::Rejected, check.message};
+  if (check.outcome == CompleteOutcome::Duplicate) {
     auto counter = db_.prepare(
         "INSERT INTO counters(name, value) VALUES('duplicate_completions', 1) "
         "ON CONFLICT(name) DO UPDATE SET value=value+1");
     counter.run();
     tx.commit();
-    return {CompleteOutcome::Duplicate, "shard already completed; this result was dropped"};
+    return {CompleteOutcome::Duplicate, check.message};
   }
-  if (state == kCancelled) return {CompleteOutcome::Rejected, "the job was cancelled"};
 
   if (kind == v1::EVAL) {
     if (static_cast<int64_t>(rows.size()) != count)
@@ -330,11 +388,7 @@ CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id,
     insert.run();
   }
   if (file) {
-    const std::string relative = "job-" + std::to_string(ref.job_id()) + "/shard-" + std::to_string(ref.shard_index()) +
-                                 "-" + std::filesystem::path(file->name).filename().string();
-    const auto path = std::filesystem::path(files_dir()) / relative;
-    std::filesystem::create_directories(path.parent_path());
-    write_file_atomically(path, file->data);
+    if (written.empty()) return {CompleteOutcome::Rejected, "the shard changed while its file was written; send it again"};
     auto st = db_.prepare(
         "INSERT OR REPLACE INTO shard_files(job_id, shard_index, name, path, size, sha256) VALUES(?,?,?,?,?,?)");
     st.bind(1, ref.job_id()).bind(2, ref.shard_index()).bind(3, file->name).bind(4, relative);
@@ -355,6 +409,7 @@ CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id,
   others.run();
   finish_job_if_done(ref.job_id(), now_ms);
   tx.commit();
+  unreferenced.keep = true;
   return {CompleteOutcome::Accepted, "stored " + std::to_string(rows.size()) + " rows"};
 }
 
@@ -445,6 +500,11 @@ std::optional<std::string> Store::model(const std::string& sha256) {
   st.bind(1, sha256);
   if (!st.step()) return std::nullopt;
   return st.text(0);
+}
+
+int64_t Store::row_changes() {
+  std::lock_guard lock(mutex_);
+  return db_.total_changes();
 }
 
 void Store::add_counter(const std::string& name, int64_t delta) {

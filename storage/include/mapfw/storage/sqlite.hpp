@@ -79,6 +79,7 @@ class Database {
   Statement prepare(std::string_view sql) { return Statement(db_, sql, &cache_); }
   int64_t last_insert_id() const;
   int changes() const;
+  int64_t total_changes() const;  // rows inserted, updated or deleted since the connection opened
   const std::string& path() const { return path_; }
   sqlite3* handle() { return db_; }
 

@@ -37,6 +37,15 @@ struct CompleteResult {
   std::string message;
 };
 
+// What a completion may carry, decided from its header before its rows arrive.
+struct CompletionCheck {
+  CompleteOutcome outcome = CompleteOutcome::Rejected;  // Accepted: go on reading
+  std::string message;
+  v1::JobKind kind = v1::JOB_KIND_UNSPECIFIED;
+  int64_t first_episode = 0;
+  int32_t episode_count = 0;
+};
+
 // A datagen shard file that has arrived whole and matches its hash.
 struct ShardFile {
   std::string name;
@@ -91,6 +100,10 @@ class Store {
   bool extend_lease(const v1::ShardRef& ref, int64_t worker_id, int64_t now_ms, int64_t lease_ms);
   // Returns expired leases to the queue (counting a failure); returns how many expired.
   int expire_leases(int64_t now_ms);
+  // Whether worker_id may complete this attempt: the attempt must have been leased
+  // to that worker, and the shard be neither failed nor cancelled (Duplicate when it
+  // is already completed). Reads only. complete_shard applies the same rules.
+  CompletionCheck check_completion(const v1::ShardRef& ref, int64_t worker_id);
   // Stores the result of one attempt, once per shard: rows must cover the
   // shard's episodes exactly (eval) and a file must be present (datagen).
   CompleteResult complete_shard(const v1::ShardRef& ref, int64_t worker_id, const std::vector<v1::EpisodeRow>& rows,
@@ -116,11 +129,13 @@ class Store {
   std::vector<ShardStateCount> shard_state_counts();
   std::vector<SuccessRate> success_rates();
   int64_t total_rows();
+  int64_t row_changes();  // rows this process has written (a cost gauge for /metrics)
 
  private:
   void finish_job_if_done(int64_t job_id, int64_t now_ms);
   void end_attempt(const v1::ShardRef& ref, const char* outcome, const std::string& error, int64_t now_ms);
   std::optional<v1::JobStatus> job_status_locked(int64_t job_id);
+  CompletionCheck check_completion_locked(const v1::ShardRef& ref, int64_t worker_id);
 
   std::mutex mutex_;
   Database db_;

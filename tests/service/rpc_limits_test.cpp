@@ -1,0 +1,282 @@
+// The coordinator against hostile workers and clients over real loopback gRPC:
+// completions from the wrong worker, for a failed shard, with more rows than the
+// shard has or with impossible values; texts and lists beyond their bounds; a
+// watch interval that would hold up shutdown; refused calls that each wrote to
+// the database.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <thread>
+
+#include "mapfw/client/client.hpp"
+#include "mapfw/eval/solver_registry.hpp"
+#include "mapfw/proto/job_spec.hpp"
+#include "mapfw/server/server.hpp"
+#include "mapfw/v1/service.grpc.pb.h"
+#include "mapfw/worker/shard_runner.hpp"
+#include "process.hpp"
+#include "service_test_util.hpp"
+
+namespace {
+
+namespace v1 = mapfw::v1;
+using namespace std::chrono_literals;
+
+const std::string kToken = "limits-token";
+
+class HostileCalls : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = mapfw::test::scratch_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    mapfw::server::ServerOptions o;
+    o.db_path = (dir_ / "coordinator.sqlite").string();
+    o.metrics_address = "127.0.0.1:0";
+    o.token = kToken;
+    o.solver_known = [](const std::string& n) { return mapfw::eval::solver_exists(n); };
+    server_ = std::make_unique<mapfw::server::Server>(o);
+    auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server_->port()), grpc::InsecureChannelCredentials());
+    jobs_ = v1::Jobs::NewStub(channel);
+    work_ = v1::Work::NewStub(channel);
+  }
+  void call(grpc::ClientContext& c, const std::string& token = kToken) { mapfw::service::prepare_call(c, token, 10s); }
+
+  int64_t submit(const v1::JobSpec& spec) {
+    grpc::ClientContext c;
+    call(c);
+    v1::SubmitJobRequest req;
+    *req.mutable_spec() = spec;
+    v1::SubmitJobReply reply;
+    EXPECT_TRUE(jobs_->SubmitJob(&c, req, &reply).ok());
+    return reply.job_id();
+  }
+  grpc::Status register_worker(const std::string& name, int64_t& id) {
+    grpc::ClientContext c;
+    call(c);
+    v1::RegisterRequest req;
+    req.set_name(name);
+    req.set_protocol_version(mapfw::service::kProtocolVersion);
+    v1::RegisterReply reply;
+    const auto status = work_->Register(&c, req, &reply);
+    id = reply.worker_id();
+    return status;
+  }
+  int64_t worker() {
+    int64_t id = 0;
+    EXPECT_TRUE(register_worker("w", id).ok());
+    return id;
+  }
+  v1::ShardLease lease(int64_t w) {
+    grpc::ClientContext c;
+    call(c);
+    v1::LeaseRequest req;
+    req.set_worker_id(w);
+    v1::LeaseReply reply;
+    EXPECT_TRUE(work_->LeaseShard(&c, req, &reply).ok());
+    EXPECT_TRUE(reply.has_shard());
+    return reply.lease();
+  }
+  // Header, the rows in one message, the trailer; `finish_early` leaves out WritesDone
+  // and the trailer, so only a server that refuses as the rows arrive answers at once.
+  grpc::Status complete(int64_t w, const v1::ShardRef& ref, const std::vector<v1::EpisodeRow>& rows,
+                        v1::CompleteReply& reply, bool finish_early = false) {
+    grpc::ClientContext c;
+    call(c);
+    auto writer = work_->CompleteShard(&c, &reply);
+    v1::CompleteChunk header;
+    *header.mutable_header()->mutable_shard() = ref;
+    header.mutable_header()->set_worker_id(w);
+    writer->Write(header);
+    v1::CompleteChunk batch;
+    for (const auto& r : rows) *batch.mutable_rows()->add_rows() = r;
+    writer->Write(batch);
+    if (!finish_early) {
+      v1::CompleteChunk trailer;
+      trailer.mutable_trailer()->set_row_count(static_cast<int64_t>(rows.size()));
+      writer->Write(trailer);
+      writer->WritesDone();
+    }
+    return writer->Finish();
+  }
+  std::vector<v1::EpisodeRow> run(const v1::JobSpec& spec_in, const v1::ShardLease& l) {
+    const auto spec = mapfw::service::with_defaults(spec_in);
+    const auto maps = mapfw::service::load_job_maps(spec);
+    mapfw::worker::ShardWork work{&spec, &maps, l.first_episode(), l.episode_count(), l.shard().shard_index()};
+    return mapfw::worker::run_eval_shard(work, {});
+  }
+  v1::JobStatus status(int64_t job) {
+    grpc::ClientContext c;
+    call(c);
+    v1::JobRef ref;
+    ref.set_job_id(job);
+    v1::JobStatus s;
+    EXPECT_TRUE(jobs_->GetJob(&c, ref, &s).ok());
+    return s;
+  }
+  double metric(const std::string& name) {
+    const std::string text = mapfw::test::http_get(server_->metrics_port());
+    const size_t at = text.find("\n" + name + " ");
+    return at == std::string::npos ? -1 : std::stod(text.substr(at + name.size() + 2));
+  }
+
+  v1::JobSpec spec_ = mapfw::test::generated_job("random", 1, {4}, 6, {"greedy"}, 6);  // one shard of 6 episodes
+  std::filesystem::path dir_;
+  std::unique_ptr<mapfw::server::Server> server_;
+  std::unique_ptr<v1::Jobs::Stub> jobs_;
+  std::unique_ptr<v1::Work::Stub> work_;
+};
+
+TEST_F(HostileCalls, CompletionFromAWorkerThatDoesNotHoldTheLeaseIsRefused) {
+  const int64_t job = submit(spec_);
+  const int64_t holder = worker(), other = worker();
+  const auto l = lease(holder);
+  const auto rows = run(spec_, l);
+  v1::CompleteReply reply;
+  EXPECT_EQ(complete(other, l.shard(), rows, reply).error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_EQ(status(job).shards_completed(), 0);
+  reply.Clear();
+  EXPECT_TRUE(complete(holder, l.shard(), rows, reply).ok());
+  EXPECT_TRUE(reply.accepted());
+}
+
+TEST_F(HostileCalls, CompletionForAFailedShardIsRefused) {
+  spec_.set_max_attempts(1);
+  const int64_t job = submit(spec_);
+  const int64_t w = worker();
+  const auto l = lease(w);
+  const auto rows = run(spec_, l);
+  {
+    grpc::ClientContext c;
+    call(c);
+    v1::FailRequest req;
+    req.set_worker_id(w);
+    *req.mutable_shard() = l.shard();
+    req.set_error("solver crashed");
+    v1::FailReply fail;
+    ASSERT_TRUE(work_->FailShard(&c, req, &fail).ok());
+  }
+  ASSERT_EQ(status(job).shards_failed(), 1);
+  v1::CompleteReply reply;
+  EXPECT_EQ(complete(w, l.shard(), rows, reply).error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_EQ(status(job).shards_completed(), 0);
+  EXPECT_EQ(status(job).state(), v1::FAILED);
+}
+
+TEST_F(HostileCalls, MoreRowsThanTheShardHasAreRefusedAsTheyArrive) {
+  submit(spec_);
+  const int64_t w = worker();
+  const auto l = lease(w);
+  auto rows = run(spec_, l);
+  rows.push_back(rows.front());  // 7 rows for 6 episodes
+  v1::CompleteReply reply;
+  // No trailer, no WritesDone: a server that waits for the end of the stream before
+  // counting would only answer at the client's deadline.
+  const auto s = complete(w, l.shard(), rows, reply, /*finish_early=*/true);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << s.error_message();
+  EXPECT_NE(s.error_message().find("rows"), std::string::npos) << s.error_message();
+}
+
+TEST_F(HostileCalls, RowValuesAreValidated) {
+  const int64_t job = submit(spec_);
+  const int64_t w = worker();
+  const auto l = lease(w);
+  const auto good = run(spec_, l);
+  auto expect_refused = [&](auto mutate, const std::string& field) {
+    auto rows = good;
+    mutate(rows[2]);
+    v1::CompleteReply reply;
+    const auto s = complete(w, l.shard(), rows, reply);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << field << ": " << s.error_message();
+    EXPECT_NE(s.error_message().find(field), std::string::npos) << s.error_message();
+  };
+  expect_refused([](v1::EpisodeRow& r) { r.set_csr(2.0); }, "csr");
+  expect_refused([](v1::EpisodeRow& r) { r.set_isr(std::nan("")); }, "isr");
+  expect_refused([](v1::EpisodeRow& r) { r.set_soc(-5); }, "soc");
+  expect_refused([](v1::EpisodeRow& r) { r.set_makespan(1 << 30); }, "makespan");
+  expect_refused([](v1::EpisodeRow& r) { r.set_agents(99); }, "agents");
+  expect_refused([](v1::EpisodeRow& r) { r.set_seed(12345); }, "seed");
+  expect_refused([](v1::EpisodeRow& r) { r.set_solver("lacam"); }, "solver");
+  expect_refused([](v1::EpisodeRow& r) { r.set_map_name(std::string(5000, 'm')); }, "text");
+  EXPECT_EQ(status(job).shards_completed(), 0);
+  v1::CompleteReply reply;
+  EXPECT_TRUE(complete(w, l.shard(), good, reply).ok());
+  EXPECT_TRUE(reply.accepted());
+}
+
+TEST_F(HostileCalls, WorkerTextsAndListsAreBounded) {
+  int64_t id = 0;
+  EXPECT_EQ(register_worker(std::string(300, 'n'), id).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  submit(spec_);
+  const int64_t w = worker();
+  const auto l = lease(w);
+  {
+    grpc::ClientContext c;
+    call(c);
+    v1::FailRequest req;
+    req.set_worker_id(w);
+    *req.mutable_shard() = l.shard();
+    req.set_error(std::string(5000, 'e'));
+    v1::FailReply reply;
+    EXPECT_EQ(work_->FailShard(&c, req, &reply).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  }
+  {
+    grpc::ClientContext c;
+    call(c);
+    v1::HeartbeatRequest req;
+    req.set_worker_id(w);
+    for (int i = 0; i < 5000; ++i) *req.add_held() = l.shard();
+    v1::HeartbeatReply reply;
+    EXPECT_EQ(work_->Heartbeat(&c, req, &reply).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  }
+}
+
+TEST_F(HostileCalls, WatchIntervalIsBoundedAndShutdownDoesNotWaitForIt) {
+  const int64_t job = submit(spec_);
+  {
+    grpc::ClientContext c;
+    call(c);
+    v1::WatchJobRequest req;
+    req.set_job_id(job);
+    req.set_interval_ms(24 * 3600 * 1000);
+    auto reader = jobs_->WatchJob(&c, req);
+    v1::JobStatus s;
+    while (reader->Read(&s)) {
+    }
+    EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  }
+  // The longest interval allowed (a minute), then shutdown: the watch ends at once, not a minute later.
+  grpc::ClientContext c;
+  mapfw::service::prepare_call(c, kToken, 300s);
+  v1::WatchJobRequest req;
+  req.set_job_id(job);
+  req.set_interval_ms(60000);
+  auto reader = jobs_->WatchJob(&c, req);
+  v1::JobStatus first;
+  ASSERT_TRUE(reader->Read(&first));
+  const auto t0 = std::chrono::steady_clock::now();
+  server_->shutdown();
+  const auto waited = std::chrono::steady_clock::now() - t0;
+  // Not a timing figure: the bound is half the interval the old code slept through.
+  EXPECT_LT(waited, 30s) << "shutdown waited for the watch interval";
+  while (reader->Read(&first)) {
+  }
+  reader->Finish();
+}
+
+TEST_F(HostileCalls, RefusedCallsDoNotEachWriteTheDatabase) {
+  const double before = metric("mapfw_store_row_changes");
+  ASSERT_GE(before, 0);
+  for (int i = 0; i < 200; ++i) {
+    grpc::ClientContext c;
+    call(c, "wrong-token");
+    v1::ListJobsReply reply;
+    EXPECT_EQ(jobs_->ListJobs(&c, v1::ListJobsRequest(), &reply).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  }
+  const double after = metric("mapfw_store_row_changes");
+  // Counted in memory and written once per reaper period: far fewer rows than calls.
+  EXPECT_LT(after - before, 100) << "refused calls wrote " << after - before << " rows";
+  EXPECT_EQ(metric("mapfw_unauthenticated_calls"), 200);
+}
+
+}  // namespace

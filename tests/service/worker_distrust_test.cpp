@@ -1,0 +1,145 @@
+// A worker against a hostile coordinator (a fake Work service in this process):
+// a lease outside its job, a model hash that is a path, an invalid spec. The
+// worker must refuse each (FailShard naming what is wrong) before running or
+// fetching anything.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include <grpcpp/grpcpp.h>
+
+#include "mapfw/proto/job_spec.hpp"
+#include "mapfw/v1/service.grpc.pb.h"
+#include "mapfw/worker/worker.hpp"
+#include "process.hpp"
+#include "service_test_util.hpp"
+
+namespace {
+
+namespace v1 = mapfw::v1;
+using namespace std::chrono_literals;
+
+class HostileCoordinator final : public v1::Work::Service {
+ public:
+  HostileCoordinator(v1::JobSpec spec, int64_t first, int32_t count) : spec_(std::move(spec)), first_(first), count_(count) {}
+
+  grpc::Status Register(grpc::ServerContext*, const v1::RegisterRequest*, v1::RegisterReply* reply) override {
+    reply->set_worker_id(1);
+    reply->set_heartbeat_interval_ms(100);
+    reply->set_lease_ms(600);
+    return grpc::Status::OK;
+  }
+  grpc::Status LeaseShard(grpc::ServerContext*, const v1::LeaseRequest*, v1::LeaseReply* reply) override {
+    if (leased_.exchange(true)) {
+      reply->set_retry_after_ms(50);
+      return grpc::Status::OK;
+    }
+    reply->set_has_shard(true);
+    auto* l = reply->mutable_lease();
+    l->mutable_shard()->set_job_id(1);
+    l->mutable_shard()->set_attempt(1);
+    l->set_first_episode(first_);
+    l->set_episode_count(count_);
+    *l->mutable_spec() = spec_;
+    return grpc::Status::OK;
+  }
+  grpc::Status Heartbeat(grpc::ServerContext*, const v1::HeartbeatRequest*, v1::HeartbeatReply*) override {
+    return grpc::Status::OK;
+  }
+  grpc::Status CompleteShard(grpc::ServerContext*, grpc::ServerReader<v1::CompleteChunk>* reader, v1::CompleteReply* reply) override {
+    v1::CompleteChunk chunk;
+    while (reader->Read(&chunk)) {
+    }
+    completed_ = true;
+    reply->set_accepted(true);
+    return grpc::Status::OK;
+  }
+  grpc::Status FailShard(grpc::ServerContext*, const v1::FailRequest* request, v1::FailReply* reply) override {
+    std::lock_guard lock(mutex_);
+    error_ = request->error();
+    failed_ = true;
+    reply->set_recorded(true);
+    return grpc::Status::OK;
+  }
+  grpc::Status FetchModel(grpc::ServerContext*, const v1::FetchModelRequest* request, grpc::ServerWriter<v1::ModelChunk>*) override {
+    std::lock_guard lock(mutex_);
+    fetched_.push_back(request->sha256());
+    return {grpc::StatusCode::NOT_FOUND, "no such model"};
+  }
+
+  std::string error() {
+    std::lock_guard lock(mutex_);
+    return error_;
+  }
+  std::vector<std::string> fetched() {
+    std::lock_guard lock(mutex_);
+    return fetched_;
+  }
+  std::atomic<bool> failed_{false}, completed_{false};
+
+ private:
+  v1::JobSpec spec_;
+  int64_t first_;
+  int32_t count_;
+  std::atomic<bool> leased_{false};
+  std::mutex mutex_;
+  std::string error_;
+  std::vector<std::string> fetched_;
+};
+
+// Serves `fake`, runs one worker against it until it reports the shard failed (or completed).
+void run_worker_against(HostileCoordinator& fake, const std::string& name) {
+  grpc::ServerBuilder builder;
+  int port = 0;
+  builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
+  builder.RegisterService(&fake);
+  auto server = builder.BuildAndStart();
+  ASSERT_TRUE(server && port > 0);
+  mapfw::worker::WorkerOptions o;
+  o.coordinator = "127.0.0.1:" + std::to_string(port);
+  o.token = "t";
+  o.cache_dir = mapfw::test::scratch_dir(name).string();
+  mapfw::worker::Worker worker(o);
+  std::thread t([&] { worker.run(); });
+  for (int i = 0; i < 1000 && !fake.failed_ && !fake.completed_; ++i) std::this_thread::sleep_for(20ms);
+  worker.stop();
+  t.join();
+  server->Shutdown();
+}
+
+v1::JobSpec two_episode_job() {
+  return mapfw::service::with_defaults(mapfw::test::generated_job("random", 1, {2}, 2, {"greedy"}, 2));
+}
+
+TEST(HostileCoordinator, LeaseOutsideTheJobIsRefused) {
+  HostileCoordinator fake(two_episode_job(), 0, 1000);  // the job has 2 episodes
+  run_worker_against(fake, "distrust-range");
+  EXPECT_TRUE(fake.failed_);
+  EXPECT_FALSE(fake.completed_);
+  EXPECT_NE(fake.error().find("lease"), std::string::npos) << fake.error();
+}
+
+TEST(HostileCoordinator, ModelHashThatIsAPathIsNeverFetchedOrOpened) {
+  auto spec = two_episode_job();
+  spec.mutable_solvers(0)->set_model_hash("../../../../tmp/not-a-model");
+  HostileCoordinator fake(spec, 0, 2);
+  run_worker_against(fake, "distrust-hash");
+  EXPECT_TRUE(fake.failed_);
+  EXPECT_TRUE(fake.fetched().empty()) << "fetched " << fake.fetched().front();
+  EXPECT_NE(fake.error().find("model_hash"), std::string::npos) << fake.error();
+}
+
+TEST(HostileCoordinator, InvalidSpecIsRefusedBeforeItRuns) {
+  auto spec = two_episode_job();
+  spec.set_time_limit_s(1e300);  // multiplied into an int budget, it never ends
+  HostileCoordinator fake(spec, 0, 2);
+  run_worker_against(fake, "distrust-spec");
+  EXPECT_TRUE(fake.failed_);
+  EXPECT_FALSE(fake.completed_);
+  EXPECT_NE(fake.error().find("time_limit_s"), std::string::npos) << fake.error();
+}
+
+}  // namespace
