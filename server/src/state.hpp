@@ -22,7 +22,8 @@ struct State {
   ServerOptions options;
   storage::Store store;
   CoordinatorMetrics metrics;
-  std::atomic<bool> stopping{false};
+  std::atomic<bool> draining{false};  // no new leases (Server::drain); everything else still served
+  std::atomic<bool> stopping{false};  // shutting down: long calls (WatchJob) end
 
   // Sleeps up to `d`, returning early (false) once the coordinator stops or `cancelled()`
   // says the call is gone: a long wait never holds up a shutdown.
