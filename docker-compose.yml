@@ -12,7 +12,7 @@ services:
       context: .
       dockerfile: deploy/Dockerfile
     command: ["serve", "--db", "/data/mapfw.sqlite", "--bind", "0.0.0.0", "--port", "50051",
-              "--metrics-port", "9464", "--token-file", "/run/secrets/mapfw_token", "--drain-ms", "5000"]
+              "--metrics-bind", "0.0.0.0", "--metrics-port", "9464", "--token-file", "/run/secrets/mapfw_token", "--drain-ms", "5000"]
     # grpc.health.v1: SERVING while it accepts work, NOT_SERVING while it drains.
     healthcheck:
       test: ["CMD", "/usr/local/bin/mapfw", "health", "--coordinator", "127.0.0.1:50051", "--quiet"]

@@ -107,6 +107,7 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
 inline std::string write_token(const std::filesystem::path& dir, const std::string& token = "test-secret-token") {
   const auto path = dir / "token";
   std::ofstream(path) << token << "\n";
+  std::filesystem::permissions(path, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
   return path.string();
 }
 

@@ -14,7 +14,7 @@
 namespace {
 
 struct Options {
-  std::string db, bind = "127.0.0.1", token_file, tls_cert, tls_key;
+  std::string db, bind = "127.0.0.1", metrics_bind = "127.0.0.1", token_file, metrics_token_file, tls_cert, tls_key;
   int port = 50051, metrics_port = 9464;
   bool no_metrics = false;
   int lease_ms = 30000, heartbeat_ms = 5000;
@@ -26,8 +26,9 @@ void run(const Options& o) {
   mapfw::server::ServerOptions so;
   so.db_path = o.db;
   so.address = o.bind + ":" + std::to_string(o.port);
-  if (!o.no_metrics) so.metrics_address = o.bind + ":" + std::to_string(o.metrics_port);
+  if (!o.no_metrics) so.metrics_address = o.metrics_bind + ":" + std::to_string(o.metrics_port);
   so.token = sc::token_or_fail(o.token_file);
+  if (!o.metrics_token_file.empty()) so.metrics_token = sc::token_or_fail(o.metrics_token_file);
   so.tls.cert_file = o.tls_cert;
   so.tls.key_file = o.tls_key;
   so.lease_ms = o.lease_ms;
@@ -62,7 +63,9 @@ void run(const Options& o) {
     if (stop_requested) server->shutdown();
   }
   std::cout << "mapfw serve: listening on " << o.bind << ":" << server->port();
-  if (!o.no_metrics) std::cout << ", metrics on http://" << o.bind << ":" << server->metrics_port() << "/metrics";
+  if (!o.no_metrics)
+    std::cout << ", metrics on http://" << o.metrics_bind << ":" << server->metrics_port() << "/metrics"
+              << (o.metrics_token_file.empty() ? "" : " (basic auth)");
   std::cout << ", database " << o.db << (o.tls_cert.empty() ? "" : ", TLS") << std::endl;
   server->wait();
   server->shutdown();
@@ -76,6 +79,10 @@ const bool registered = mapfw::app::register_command({"serve", [](CLI::App& root
   cmd->add_option("--port", o->port, "gRPC port (0: pick a free one, printed)");
   cmd->add_option("--bind", o->bind, "address to listen on (0.0.0.0 inside a container)");
   cmd->add_option("--metrics-port", o->metrics_port, "Prometheus /metrics port (0: pick a free one)");
+  cmd->add_option("--metrics-bind", o->metrics_bind,
+                  "address the /metrics endpoint listens on (default loopback; 0.0.0.0 for a scraper elsewhere)");
+  cmd->add_option("--metrics-token-file", o->metrics_token_file,
+                  "file holding a token every scrape must send as its HTTP basic-auth password");
   cmd->add_flag("--no-metrics", o->no_metrics, "no Prometheus endpoint");
   cmd->add_option("--token-file", o->token_file, "file holding the bearer token every call must carry (else $MAPFW_TOKEN)");
   cmd->add_option("--tls-cert", o->tls_cert, "PEM certificate: serve TLS");

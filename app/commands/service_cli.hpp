@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <iostream>
 #include <string>
 #include <thread>
 
@@ -37,6 +38,8 @@ inline void add_connection_options(CLI::App* cmd, Connection& c) {
 
 inline std::string token_or_fail(const std::string& token_file) {
   try {
+    if (const std::string warning = service::token_file_warning(token_file); !warning.empty())
+      std::cerr << "mapfw: " << warning << "\n";
     return service::load_token(token_file);
   } catch (const std::exception& e) {
     throw CommandFailed(e.what(), 4);

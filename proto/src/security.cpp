@@ -1,5 +1,8 @@
 #include "mapfw/proto/security.hpp"
 
+#include <sys/stat.h>
+
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -38,16 +41,25 @@ std::string load_token(const std::string& token_file) {
   return token;
 }
 
+std::string token_file_warning(const std::string& token_file) {
+  struct stat st {};
+  if (token_file.empty() || ::stat(token_file.c_str(), &st) != 0 || (st.st_mode & 077) == 0) return "";
+  char mode[8];
+  std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
+  return "warning: " + token_file + " can be read by other users (mode " + mode + "); chmod 600 " + token_file;
+}
+
+bool same_secret(std::string_view got, std::string_view expected) {
+  unsigned diff = got.size() != expected.size();
+  for (size_t i = 0; i < expected.size(); ++i) diff |= static_cast<unsigned>(expected[i] ^ (i < got.size() ? got[i] : 0));
+  return diff == 0;
+}
+
 bool token_matches(const grpc::ServerContext& context, const std::string& token) {
   const auto& meta = context.client_metadata();
   auto it = meta.find(kAuthMetadata);
   if (it == meta.end()) return false;
-  const std::string expected = "Bearer " + token;
-  const std::string_view got(it->second.data(), it->second.size());
-  // Compare every byte whatever the first difference, so timing tells nothing.
-  unsigned diff = got.size() != expected.size();
-  for (size_t i = 0; i < expected.size(); ++i) diff |= static_cast<unsigned>(expected[i] ^ (i < got.size() ? got[i] : 0));
-  return diff == 0;
+  return same_secret(std::string_view(it->second.data(), it->second.size()), "Bearer " + token);
 }
 
 std::shared_ptr<grpc::ServerCredentials> server_credentials(const TlsFiles& tls) {

@@ -1,5 +1,7 @@
 #include "metrics.hpp"
 
+#include "mapfw/proto/security.hpp"
+
 #include <prometheus/collectable.h>
 #include <prometheus/counter.h>
 #include <prometheus/exposer.h>
@@ -191,8 +193,12 @@ CoordinatorMetrics::CoordinatorMetrics(storage::Store& store, int lease_ms)
     : impl_(std::make_unique<Impl>(store, lease_ms)) {}
 CoordinatorMetrics::~CoordinatorMetrics() = default;
 
-void CoordinatorMetrics::serve(const std::string& address) {
+void CoordinatorMetrics::serve(const std::string& address, const std::string& token) {
   impl_->exposer = std::make_unique<prometheus::Exposer>(address);
+  if (!token.empty())
+    impl_->exposer->RegisterAuth(
+        [token](const std::string&, const std::string& password) { return service::same_secret(password, token); },
+        "mapfw");
   impl_->exposer->RegisterCollectable(impl_->registry);
   impl_->exposer->RegisterCollectable(impl_->collector);
 }

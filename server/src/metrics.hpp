@@ -15,8 +15,9 @@ class CoordinatorMetrics {
  public:
   CoordinatorMetrics(storage::Store& store, int lease_ms);
   ~CoordinatorMetrics();
-  // Starts the HTTP endpoint (GET /metrics); throws if it cannot bind.
-  void serve(const std::string& address);
+  // Starts the HTTP endpoint (GET /metrics); throws if it cannot bind. With a token,
+  // a scrape must carry HTTP basic auth whose password is the token (any user name).
+  void serve(const std::string& address, const std::string& token = "");
   int port() const;
 
   void rpc(const char* method);

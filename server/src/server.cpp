@@ -75,7 +75,7 @@ Server::Server(ServerOptions options) {
   impl_->server = builder.BuildAndStart();
   if (!impl_->server || impl_->port == 0) throw std::runtime_error("cannot listen on " + o.address);
   if (auto* health = impl_->server->GetHealthCheckService()) health->SetServingStatus(true);
-  if (!o.metrics_address.empty()) impl_->state.metrics.serve(o.metrics_address);
+  if (!o.metrics_address.empty()) impl_->state.metrics.serve(o.metrics_address, o.metrics_token);
   impl_->reaper = std::thread([this] { impl_->reap(); });
 }
 

@@ -89,6 +89,19 @@ CREATE TABLE models(
 CREATE TABLE counters(name TEXT PRIMARY KEY, value INTEGER NOT NULL);
 CREATE INDEX episodes_by_group ON episodes(job_id, family, solver, agents);
 )sql"},
+      {3, "metric aggregates kept up to date, so a scrape reads a few rows, not every episode", R"sql(
+CREATE TABLE episode_groups(
+  job_id INTEGER NOT NULL,
+  family TEXT NOT NULL,
+  solver TEXT NOT NULL,
+  agents INTEGER NOT NULL,
+  episodes INTEGER NOT NULL,
+  csr_sum REAL NOT NULL,
+  isr_sum REAL NOT NULL,
+  PRIMARY KEY(job_id, family, solver, agents));
+INSERT INTO episode_groups
+  SELECT job_id, family, solver, agents, COUNT(*), SUM(csr), SUM(isr) FROM episodes GROUP BY job_id, family, solver, agents;
+)sql"},
   };
   return all;
 }

@@ -3,7 +3,9 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
+#include <tuple>
 #include <stdexcept>
 
 #include "mapfw/core/atomic_file.hpp"
@@ -379,6 +381,25 @@ CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id,
   auto insert = db_.prepare(
       "INSERT INTO episodes(job_id, episode_index, shard_index, attempt, worker_id, solver, model_hash, family, map_name, "
       "map_hash, agents, seed, csr, isr, soc, makespan, steps, wall_ms) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  // The metric aggregates move in the same transaction as the rows they sum.
+  struct Group {
+    int64_t episodes = 0;
+    double csr = 0, isr = 0;
+  };
+  std::map<std::tuple<std::string, std::string, int>, Group> groups;
+  for (const auto& r : rows) {
+    Group& g = groups[{r.family(), r.solver(), r.agents()}];
+    ++g.episodes, g.csr += r.csr(), g.isr += r.isr();
+  }
+  auto group = db_.prepare(
+      "INSERT INTO episode_groups(job_id, family, solver, agents, episodes, csr_sum, isr_sum) VALUES(?,?,?,?,?,?,?) "
+      "ON CONFLICT(job_id, family, solver, agents) DO UPDATE SET episodes=episodes+excluded.episodes, "
+      "csr_sum=csr_sum+excluded.csr_sum, isr_sum=isr_sum+excluded.isr_sum");
+  for (const auto& [key, g] : groups) {
+    group.bind(1, ref.job_id()).bind(2, std::get<0>(key)).bind(3, std::get<1>(key)).bind(4, std::get<2>(key));
+    group.bind(5, g.episodes).bind(6, g.csr).bind(7, g.isr);
+    group.run();
+  }
   for (const auto& r : rows) {
     insert.bind(1, ref.job_id()).bind(2, r.episode_index()).bind(3, ref.shard_index()).bind(4, ref.attempt());
     insert.bind(5, worker_id).bind(6, r.solver()).bind(7, r.model_hash()).bind(8, r.family()).bind(9, r.map_name());
@@ -525,8 +546,28 @@ int64_t Store::counter(const std::string& name) {
 std::vector<ShardStateCount> Store::shard_state_counts() {
   std::lock_guard lock(mutex_);
   std::vector<ShardStateCount> out;
-  auto st = db_.prepare("SELECT job_id, state, COUNT(*) FROM shards GROUP BY job_id, state ORDER BY job_id, state");
-  while (st.step()) out.push_back({st.int64(0), shard_state_label(static_cast<int>(st.int64(1))), st.int64(2)});
+  // A finished job's counts never change: counted once and kept, so a scrape counts only
+  // the shards of jobs still running.
+  auto jobs = db_.prepare("SELECT id, state FROM jobs ORDER BY id");
+  auto count = db_.prepare("SELECT state, COUNT(*) FROM shards WHERE job_id=? GROUP BY state ORDER BY state");
+  while (jobs.step()) {
+    const int64_t job = jobs.int64(0);
+    const auto state = static_cast<v1::JobState>(jobs.int64(1));
+    const bool finished = state == v1::DONE || state == v1::FAILED || state == v1::CANCELLED;
+    auto cached = finished_shard_counts_.find(job);
+    if (cached == finished_shard_counts_.end()) {
+      std::vector<ShardStateCount> counts;
+      count.bind(1, job);
+      while (count.step()) counts.push_back({job, shard_state_label(static_cast<int>(count.int64(0))), count.int64(1)});
+      count.reset();
+      if (!finished) {
+        out.insert(out.end(), counts.begin(), counts.end());
+        continue;
+      }
+      cached = finished_shard_counts_.emplace(job, std::move(counts)).first;
+    }
+    out.insert(out.end(), cached->second.begin(), cached->second.end());
+  }
   return out;
 }
 
@@ -534,8 +575,8 @@ std::vector<SuccessRate> Store::success_rates() {
   std::lock_guard lock(mutex_);
   std::vector<SuccessRate> out;
   auto st = db_.prepare(
-      "SELECT job_id, family, solver, agents, COUNT(*), AVG(csr), AVG(isr) FROM episodes "
-      "GROUP BY job_id, family, solver, agents ORDER BY job_id, family, solver, agents");
+      "SELECT job_id, family, solver, agents, episodes, csr_sum / episodes, isr_sum / episodes FROM episode_groups "
+      "ORDER BY job_id, family, solver, agents");
   while (st.step())
     out.push_back({st.int64(0), st.text(1), st.text(2), static_cast<int>(st.int64(3)), st.int64(4), st.real(5), st.real(6)});
   return out;
@@ -543,7 +584,7 @@ std::vector<SuccessRate> Store::success_rates() {
 
 int64_t Store::total_rows() {
   std::lock_guard lock(mutex_);
-  auto st = db_.prepare("SELECT COUNT(*) FROM episodes");
+  auto st = db_.prepare("SELECT COALESCE(SUM(episodes), 0) FROM episode_groups");
   st.step();
   return st.int64(0);
 }

@@ -10,9 +10,18 @@
 #include <filesystem>
 #include <thread>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <fstream>
+
 #include "mapfw/client/client.hpp"
 #include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/proto/job_spec.hpp"
+#include "mapfw/proto/security.hpp"
 #include "mapfw/server/server.hpp"
 #include "mapfw/v1/service.grpc.pb.h"
 #include "mapfw/worker/shard_runner.hpp"
@@ -277,6 +286,62 @@ TEST_F(HostileCalls, RefusedCallsDoNotEachWriteTheDatabase) {
   // Counted in memory and written once per reaper period: far fewer rows than calls.
   EXPECT_LT(after - before, 100) << "refused calls wrote " << after - before << " rows";
   EXPECT_EQ(metric("mapfw_unauthenticated_calls"), 200);
+}
+
+}  // namespace
+
+namespace {
+
+// GET /metrics with an optional Authorization header; the whole HTTP response.
+std::string scrape(int port, const std::string& authorization) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string out;
+  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0) {
+    std::string request = "GET /metrics HTTP/1.0\r\nHost: 127.0.0.1\r\n";
+    if (!authorization.empty()) request += "Authorization: " + authorization + "\r\n";
+    request += "\r\n";
+    if (write(fd, request.data(), request.size()) == static_cast<ssize_t>(request.size())) {
+      char buf[4096];
+      ssize_t n;
+      while ((n = read(fd, buf, sizeof(buf))) > 0) out.append(buf, static_cast<size_t>(n));
+    }
+  }
+  close(fd);
+  return out;
+}
+
+TEST(MetricsEndpoint, ATokenIsRequiredWhenOneIsSet) {
+  const auto dir = mapfw::test::scratch_dir("metrics-token");
+  mapfw::server::ServerOptions o;
+  o.db_path = (dir / "c.sqlite").string();
+  o.metrics_address = "127.0.0.1:0";
+  o.metrics_token = "scrape-secret";
+  o.token = kToken;
+  mapfw::server::Server server(o);
+  EXPECT_EQ(scrape(server.metrics_port(), "").find("mapfw_rows_stored"), std::string::npos);
+  EXPECT_NE(scrape(server.metrics_port(), "").find("401"), std::string::npos);
+  // HTTP basic auth, any user name, the token as the password (base64 of "prometheus:scrape-secret").
+  EXPECT_NE(scrape(server.metrics_port(), "Basic cHJvbWV0aGV1czpzY3JhcGUtc2VjcmV0").find("mapfw_rows_stored"),
+            std::string::npos);
+  // base64 of "prometheus:wrong"
+  EXPECT_EQ(scrape(server.metrics_port(), "Basic cHJvbWV0aGV1czp3cm9uZw==").find("mapfw_rows_stored"), std::string::npos);
+}
+
+TEST(TokenFile, ReadableByOthersIsWarnedAbout) {
+  const auto dir = mapfw::test::scratch_dir("token-mode");
+  const auto path = (dir / "token").string();
+  { std::ofstream(path) << "secret\n"; }
+  ::chmod(path.c_str(), 0644);
+  const std::string warning = mapfw::service::token_file_warning(path);
+  EXPECT_NE(warning.find(path), std::string::npos) << warning;
+  EXPECT_NE(warning.find("0644"), std::string::npos) << warning;
+  ::chmod(path.c_str(), 0600);
+  EXPECT_EQ(mapfw::service::token_file_warning(path), "");
+  EXPECT_EQ(mapfw::service::load_token(path), "secret");
 }
 
 }  // namespace

@@ -211,4 +211,33 @@ TEST(Migrations, RefusesAFileFromANewerBuild) {
   EXPECT_THROW(Store store(path), std::runtime_error);
 }
 
+TEST(Store, MetricAggregatesFollowTheStoredRowsAndSurviveAReopen) {
+  const std::string path = fresh_db("aggregates");
+  int64_t job = 0;
+  {
+    Store store(path);
+    job = two_shard_job(store);
+    const int64_t w = store.register_worker("w", 1, 0);
+    auto a = store.lease_next(w, 0, 1000);
+    auto b = store.lease_next(w, 0, 1000);
+    ASSERT_EQ(store.complete_shard(a->ref, w, rows_for(0, 3), std::nullopt, 1).outcome, CompleteOutcome::Accepted);
+    // A refused completion moves nothing.
+    EXPECT_EQ(store.complete_shard(b->ref, w, rows_for(3, 2), std::nullopt, 2).outcome, CompleteOutcome::Rejected);
+    ASSERT_EQ(store.complete_shard(b->ref, w, rows_for(3, 3), std::nullopt, 2).outcome, CompleteOutcome::Accepted);
+    // A duplicate neither.
+    EXPECT_EQ(store.complete_shard(a->ref, w, rows_for(0, 3), std::nullopt, 3).outcome, CompleteOutcome::Duplicate);
+  }
+  Store store(path);
+  EXPECT_EQ(store.total_rows(), 6);
+  const auto rates = store.success_rates();
+  ASSERT_EQ(rates.size(), 1u);
+  EXPECT_EQ(rates[0].job_id, job);
+  EXPECT_EQ(rates[0].episodes, 6);
+  EXPECT_DOUBLE_EQ(rates[0].csr_mean, 2.0 / 6.0);  // csr i % 2 over 0,1,2 twice
+  const auto counts = store.shard_state_counts();
+  ASSERT_EQ(counts.size(), 1u);
+  EXPECT_EQ(counts[0].state, "completed");
+  EXPECT_EQ(counts[0].count, 2);
+}
+
 }  // namespace

@@ -35,7 +35,7 @@ spec:
           image: mapfw:latest
           imagePullPolicy: IfNotPresent
           args: ["serve", "--db", "/data/mapfw.sqlite", "--bind", "0.0.0.0", "--port", "50051",
-                 "--metrics-port", "9464", "--token-file", "/run/secrets/mapfw/token", "--drain-ms", "5000"]
+                 "--metrics-bind", "0.0.0.0", "--metrics-port", "9464", "--token-file", "/run/secrets/mapfw/token", "--drain-ms", "5000"]
           ports:
             - name: grpc
               containerPort: 50051

@@ -8,6 +8,9 @@
 #include <string>
 #include <string_view>
 
+#include <string>
+#include <string_view>
+
 #include <grpcpp/grpcpp.h>
 
 namespace mapfw::service {
@@ -18,6 +21,13 @@ inline constexpr const char* kAuthMetadata = "authorization";  // value: "Bearer
 // The token from `token_file` if given, else from $MAPFW_TOKEN; surrounding
 // whitespace is dropped. Throws std::runtime_error if neither gives one.
 std::string load_token(const std::string& token_file);
+
+// A warning when `token_file` can be read by other users (group or others bits set),
+// as ssh does for a private key; "" when it cannot (or no file is given).
+std::string token_file_warning(const std::string& token_file);
+
+// Compares every byte whatever the first difference, so timing tells nothing.
+bool same_secret(std::string_view got, std::string_view expected);
 
 // Constant-time check of the request's bearer token.
 bool token_matches(const grpc::ServerContext& context, const std::string& token);

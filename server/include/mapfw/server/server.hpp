@@ -17,6 +17,7 @@ struct ServerOptions {
   std::string db_path;
   std::string address = "127.0.0.1:0";  // port 0: pick a free one (see Server::port)
   std::string metrics_address;          // e.g. "127.0.0.1:9464"; empty: no metrics endpoint
+  std::string metrics_token;            // when set, scrapes need HTTP basic auth with it as the password
   std::string token;                    // every RPC must carry it
   service::TlsFiles tls;
   int lease_ms = 30000;                 // a lease not renewed for this long expires

@@ -9,6 +9,7 @@
 // so leases survive a restart and tests can drive the clock.
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -139,6 +140,7 @@ class Store {
 
   std::mutex mutex_;
   Database db_;
+  std::map<int64_t, std::vector<ShardStateCount>> finished_shard_counts_;  // see shard_state_counts()
 };
 
 const char* shard_state_label(int state);
