@@ -2,13 +2,25 @@
 
 #include <sqlite3.h>
 
+#include <cstring>
 #include <stdexcept>
 
 namespace mapfw::storage {
 namespace {
 
+// SQLite's message plus the system's reason for an I/O failure: "disk I/O error" alone does
+// not say that the disk is full ("No space left on device") or a size limit was hit.
+std::string describe(sqlite3* db, const std::string& message) {
+  const int extended = sqlite3_extended_errcode(db), code = extended & 0xff, err = sqlite3_system_errno(db);
+  if (err != 0 && (code == SQLITE_IOERR || code == SQLITE_FULL || code == SQLITE_CANTOPEN))
+    return message + " (" + std::strerror(err) + ")";
+  if (extended == SQLITE_IOERR_WRITE || extended == SQLITE_IOERR_FSYNC || extended == SQLITE_IOERR_TRUNCATE)
+    return message + " (writing the database file failed: is its disk full, or a file size limit reached?)";
+  return message;
+}
+
 [[noreturn]] void fail(sqlite3* db, const std::string& what) {
-  throw std::runtime_error("sqlite: " + what + ": " + (db ? sqlite3_errmsg(db) : "out of memory"));
+  throw std::runtime_error("sqlite: " + what + ": " + (db ? describe(db, sqlite3_errmsg(db)) : "out of memory"));
 }
 
 }  // namespace
@@ -135,7 +147,7 @@ void Database::exec(std::string_view sql) {
   char* error = nullptr;
   const std::string owned(sql);
   if (sqlite3_exec(db_, owned.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
-    const std::string message = error ? error : "unknown error";
+    const std::string message = describe(db_, error ? error : "unknown error");
     sqlite3_free(error);
     throw std::runtime_error("sqlite: " + owned.substr(0, 80) + ": " + message);
   }
