@@ -8,6 +8,7 @@
 
 #include "json_lite.hpp"
 #include "mapfw/arrow/datasets.hpp"
+#include "mapfw/core/atomic_file.hpp"
 #include "mapfw/core/errors.hpp"
 
 namespace mapfw::arrow {
@@ -34,16 +35,7 @@ uint64_t default_rows_per_file(DatasetSchema s) { return s == DatasetSchema::Map
 
 namespace {
 
-void write_text_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) throw InputError(path.string(), 0, "write failed (disk full?)");
-  }
-  fs::rename(tmp, path);
-}
+void write_text_atomically(const fs::path& path, const std::string& text) { write_file_atomically(path, text); }
 
 std::string file_name(DatasetSchema s, size_t index) {
   char name[64];

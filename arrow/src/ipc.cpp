@@ -157,15 +157,13 @@ Field fixed_list_field(const std::string& name, int32_t size) {
 // ---- FileWriter --------------------------------------------------------------
 
 FileWriter::FileWriter(std::string path, Schema schema)
-    : path_(std::move(path)), tmp_(path_ + ".tmp"), schema_(std::move(schema)) {
+    : path_(std::move(path)), schema_(std::move(schema)), out_(path_) {
   for (const auto& f : schema_) {
     const bool flat = f.kind == TypeKind::Int8;
     const bool list = (f.kind == TypeKind::List || f.kind == TypeKind::FixedSizeList) && f.children.size() == 1 &&
                       f.children[0].kind == TypeKind::Int8;
     if (!flat && !list) throw std::invalid_argument("arrow writer: column " + f.describe() + " is not written");
   }
-  out_.open(tmp_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw InputError(tmp_, 0, "cannot create file");
   write(kMagic, 6);
   pad_to_8();
   Builder::Writer header = schema_writer(schema_);
@@ -175,16 +173,10 @@ FileWriter::FileWriter(std::string path, Schema schema)
   }));
 }
 
-FileWriter::~FileWriter() {
-  if (!closed_) {
-    out_.close();
-    std::error_code ec;
-    std::filesystem::remove(tmp_, ec);
-  }
-}
+FileWriter::~FileWriter() = default;  // an unclosed file's temporary is removed by AtomicFile
 
 void FileWriter::write(const void* data, size_t n) {
-  out_.write(static_cast<const char*>(data), static_cast<std::streamsize>(n));
+  out_.write(data, n);
   pos_ += n;
 }
 
@@ -268,7 +260,6 @@ void FileWriter::write_batch(int64_t rows, const std::vector<std::span<const uin
     pad_to_8();
   }
   if (pos_ - body_start != body) throw std::logic_error("arrow writer: body size mismatch");
-  if (!out_) throw InputError(tmp_, 0, "write failed (disk full?)");
   blocks_.push_back({static_cast<int64_t>(offset), static_cast<int32_t>(body_start - offset), static_cast<int64_t>(body)});
 }
 
@@ -295,10 +286,7 @@ void FileWriter::close() {
   for (int k = 0; k < 4; ++k) size[k] = static_cast<uint8_t>(footer.size() >> (8 * k));
   write(size, 4);
   write(kMagic, 6);
-  out_.flush();
-  out_.close();
-  if (!out_) throw InputError(tmp_, 0, "write failed (disk full?)");
-  std::filesystem::rename(tmp_, path_);
+  out_.commit();
   closed_ = true;
 }
 

@@ -62,14 +62,35 @@ void AtomicFile::fail(const std::string& what, int err) {
   throw WriteError(path_.string(), what, err);
 }
 
+namespace {
+constexpr size_t kBufferBytes = size_t{1} << 16;  // small writes gathered before write(2)
+}  // namespace
+
 void AtomicFile::write(const void* data, size_t bytes) {
   if (fd_ < 0) throw WriteError(path_.string(), "write after commit or failure", 0);
   const auto* p = static_cast<const char*>(data);
+  size_ += bytes;
+  if (buffer_.size() + bytes < kBufferBytes) {
+    buffer_.append(p, bytes);
+    return;
+  }
+  flush();
+  if (bytes >= kBufferBytes) write_through(p, bytes);
+  else buffer_.append(p, bytes);
+}
+
+void AtomicFile::flush() {
+  if (buffer_.empty()) return;
+  write_through(buffer_.data(), buffer_.size());
+  buffer_.clear();
+}
+
+void AtomicFile::write_through(const char* p, size_t bytes) {
   while (bytes > 0) {
     const ssize_t n = ::write(fd_, p, bytes);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) fail("cannot write " + std::to_string(bytes) + " bytes at offset " + std::to_string(size_), n < 0 ? errno : ENOSPC);
-    p += n, bytes -= static_cast<size_t>(n), size_ += static_cast<uint64_t>(n);
+    if (n <= 0) fail("cannot write " + std::to_string(bytes) + " bytes at offset " + std::to_string(on_disk_), n < 0 ? errno : ENOSPC);
+    p += n, bytes -= static_cast<size_t>(n), on_disk_ += static_cast<uint64_t>(n);
   }
 }
 
@@ -77,6 +98,7 @@ void AtomicFile::write_at(uint64_t offset, const void* data, size_t bytes) {
   if (fd_ < 0) throw WriteError(path_.string(), "write after commit or failure", 0);
   if (offset > size_ || bytes > size_ - offset)
     throw std::out_of_range(path_.string() + ": write_at beyond the bytes written so far");
+  flush();
   const auto* p = static_cast<const char*>(data);
   while (bytes > 0) {
     const ssize_t n = ::pwrite(fd_, p, bytes, static_cast<off_t>(offset));
@@ -89,6 +111,7 @@ void AtomicFile::write_at(uint64_t offset, const void* data, size_t bytes) {
 void AtomicFile::commit() {
   if (committed_) return;
   if (fd_ < 0) throw WriteError(path_.string(), "commit after a failed write", 0);
+  flush();
   // A failed fsync is not retried: the kernel may have dropped the dirty pages
   // already, so a second fsync could report success for lost data.
   if (::fsync(fd_) != 0) fail("cannot sync " + temp_.string(), errno);

@@ -12,6 +12,8 @@
 // each padded to a multiple of 8 bytes.
 #include <cstdint>
 #include <fstream>
+
+#include "mapfw/core/atomic_file.hpp"
 #include <span>
 #include <string>
 #include <vector>
@@ -40,8 +42,8 @@ Field int8_field(const std::string& name);
 Field list_field(const std::string& name);  // list<item: int8>
 Field fixed_list_field(const std::string& name, int32_t size);  // fixed_size_list<item: int8>[size]
 
-// Writes `path` + ".tmp" and renames it to `path` on close(); a writer
-// destroyed without close() removes its temporary file.
+// Writes through mapfw::AtomicFile (a temporary file beside `path`, fsync and
+// rename on close()); a writer destroyed without close() removes its temporary file.
 class FileWriter {
  public:
   FileWriter(std::string path, Schema schema);
@@ -61,9 +63,9 @@ class FileWriter {
   void write(const void* data, size_t n);
   void pad_to_8();
   void write_message(const std::vector<uint8_t>& metadata);
-  std::string path_, tmp_;
+  std::string path_;
   Schema schema_;
-  std::ofstream out_;
+  AtomicFile out_;  // temporary file, fsync, rename on close(); removed if never closed
   uint64_t pos_ = 0;
   struct Block {
     int64_t offset;

@@ -42,6 +42,7 @@ class AtomicFile {
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
+  // Small writes are gathered in a 64 KiB buffer (a writer may emit a few bytes at a time).
   void write(const void* data, size_t bytes);
   void write(std::string_view bytes) { write(bytes.data(), bytes.size()); }
   // Overwrites bytes written earlier (a header whose counts are known only at the end).
@@ -59,10 +60,14 @@ class AtomicFile {
  private:
   [[noreturn]] void fail(const std::string& what, int err);
   void discard() noexcept;
+  void write_through(const char* data, size_t bytes);  // to the file, at the end
+  void flush();
 
   std::filesystem::path path_, temp_;
   int fd_ = -1;
-  uint64_t size_ = 0;
+  uint64_t size_ = 0;     // bytes written, buffered ones included
+  uint64_t on_disk_ = 0;  // bytes handed to the file
+  std::string buffer_;
   bool committed_ = false;
 };
 
