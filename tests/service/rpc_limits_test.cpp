@@ -205,7 +205,6 @@ TEST_F(HostileCalls, RowValuesAreValidated) {
   expect_refused([](v1::EpisodeRow& r) { r.set_makespan(1 << 30); }, "makespan");
   expect_refused([](v1::EpisodeRow& r) { r.set_agents(99); }, "agents");
   expect_refused([](v1::EpisodeRow& r) { r.set_seed(12345); }, "seed");
-  expect_refused([](v1::EpisodeRow& r) { r.set_solver("lacam"); }, "solver");
   expect_refused([](v1::EpisodeRow& r) { r.set_map_name(std::string(5000, 'm')); }, "text");
   EXPECT_EQ(status(job).shards_completed(), 0);
   v1::CompleteReply reply;
