@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "mapfw/core/atomic_file.hpp"
+#include "mapfw/core/instance.hpp"
 #include "mapfw/storage/migrations.hpp"
 
 namespace mapfw::storage {
@@ -380,24 +381,26 @@ CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id,
 
   auto insert = db_.prepare(
       "INSERT INTO episodes(job_id, episode_index, shard_index, attempt, worker_id, solver, model_hash, family, map_name, "
-      "map_hash, agents, seed, csr, isr, soc, makespan, steps, wall_ms) VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+      "map_hash, agents, seed, csr, isr, soc, makespan, steps, wall_ms, instance_scheme) "
+      "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   // The metric aggregates move in the same transaction as the rows they sum.
   struct Group {
     int64_t episodes = 0;
     double csr = 0, isr = 0;
   };
-  std::map<std::tuple<std::string, std::string, int>, Group> groups;
+  std::map<std::tuple<std::string, std::string, int, std::string>, Group> groups;
   for (const auto& r : rows) {
-    Group& g = groups[{r.family(), r.solver(), r.agents()}];
+    const std::string scheme = r.instance_scheme().empty() ? std::string(kLegacyInstanceScheme) : r.instance_scheme();
+    Group& g = groups[{r.family(), r.solver(), r.agents(), scheme}];
     ++g.episodes, g.csr += r.csr(), g.isr += r.isr();
   }
   auto group = db_.prepare(
-      "INSERT INTO episode_groups(job_id, family, solver, agents, episodes, csr_sum, isr_sum) VALUES(?,?,?,?,?,?,?) "
-      "ON CONFLICT(job_id, family, solver, agents) DO UPDATE SET episodes=episodes+excluded.episodes, "
+      "INSERT INTO episode_groups(job_id, family, solver, agents, instance_scheme, episodes, csr_sum, isr_sum) "
+      "VALUES(?,?,?,?,?,?,?,?) ON CONFLICT(job_id, family, solver, agents, instance_scheme) DO UPDATE SET episodes=episodes+excluded.episodes, "
       "csr_sum=csr_sum+excluded.csr_sum, isr_sum=isr_sum+excluded.isr_sum");
   for (const auto& [key, g] : groups) {
     group.bind(1, ref.job_id()).bind(2, std::get<0>(key)).bind(3, std::get<1>(key)).bind(4, std::get<2>(key));
-    group.bind(5, g.episodes).bind(6, g.csr).bind(7, g.isr);
+    group.bind(5, std::get<3>(key)).bind(6, g.episodes).bind(7, g.csr).bind(8, g.isr);
     group.run();
   }
   for (const auto& r : rows) {
@@ -406,6 +409,8 @@ CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id,
     insert.bind(10, r.map_hash()).bind(11, r.agents()).bind(12, static_cast<int64_t>(r.seed()));
     insert.bind(13, r.csr()).bind(14, r.isr()).bind(15, static_cast<int64_t>(r.soc())).bind(16, r.makespan());
     insert.bind(17, r.steps()).bind(18, r.wall_ms());
+    // A worker built before the field existed sends none: it drew the old way.
+    insert.bind(19, r.instance_scheme().empty() ? std::string(kLegacyInstanceScheme) : r.instance_scheme());
     insert.run();
   }
   if (file) {
@@ -461,7 +466,8 @@ std::vector<v1::EpisodeRow> Store::rows_after(int64_t job_id, int64_t after, int
   std::lock_guard lock(mutex_);
   auto st = db_.prepare(
       "SELECT episode_index, shard_index, solver, model_hash, family, map_name, map_hash, agents, seed, csr, isr, soc, "
-      "makespan, steps, wall_ms FROM episodes WHERE job_id=? AND episode_index>? ORDER BY episode_index LIMIT ?");
+      "makespan, steps, wall_ms, instance_scheme FROM episodes WHERE job_id=? AND episode_index>? ORDER BY episode_index "
+      "LIMIT ?");
   st.bind(1, job_id).bind(2, after).bind(3, static_cast<int64_t>(limit));
   std::vector<v1::EpisodeRow> out;
   while (st.step()) {
@@ -481,6 +487,7 @@ std::vector<v1::EpisodeRow> Store::rows_after(int64_t job_id, int64_t after, int
     r.set_makespan(static_cast<int32_t>(st.int64(12)));
     r.set_steps(static_cast<int32_t>(st.int64(13)));
     r.set_wall_ms(st.real(14));
+    r.set_instance_scheme(st.text(15));
   }
   return out;
 }
@@ -575,10 +582,11 @@ std::vector<SuccessRate> Store::success_rates() {
   std::lock_guard lock(mutex_);
   std::vector<SuccessRate> out;
   auto st = db_.prepare(
-      "SELECT job_id, family, solver, agents, episodes, csr_sum / episodes, isr_sum / episodes FROM episode_groups "
-      "ORDER BY job_id, family, solver, agents");
+      "SELECT job_id, family, solver, agents, episodes, csr_sum / episodes, isr_sum / episodes, instance_scheme "
+      "FROM episode_groups ORDER BY job_id, family, solver, agents, instance_scheme");
   while (st.step())
-    out.push_back({st.int64(0), st.text(1), st.text(2), static_cast<int>(st.int64(3)), st.int64(4), st.real(5), st.real(6)});
+    out.push_back({st.int64(0), st.text(1), st.text(2), static_cast<int>(st.int64(3)), st.int64(4), st.real(5), st.real(6),
+                   st.text(7)});
   return out;
 }
 
