@@ -104,11 +104,16 @@ std::vector<uint8_t> Builder::finish(const Writer& root) {
 
 void Buffer::fail(const std::string& message) const { throw InputError(source, 0, what + ": " + message); }
 
-uint64_t Buffer::read(size_t at, size_t size) const {
+void Buffer::require(size_t at, size_t size) const {
   if (at > bytes.size() || size > bytes.size() - at) {
     fail("metadata offset " + std::to_string(at) + " lies outside its " + std::to_string(bytes.size()) +
          "-byte flatbuffer (corrupt file)");
   }
+}
+
+uint64_t Buffer::read(size_t at, size_t size) const {
+  require(at, size);
+  if (size > sizeof(uint64_t)) fail("internal: a scalar of " + std::to_string(size) + " bytes");
   uint64_t v = 0;
   for (size_t k = 0; k < size; ++k) v |= static_cast<uint64_t>(bytes[at + k]) << (8 * k);
   return v;
@@ -122,8 +127,8 @@ Table::Table(const Buffer* b, size_t pos) : b_(b), pos_(pos) {
   vtable_size_ = static_cast<uint16_t>(b->read(vtable_, 2));
   const auto table_size = static_cast<uint16_t>(b->read(vtable_ + 2, 2));
   if (vtable_size_ < 4 || vtable_size_ % 2 != 0) b->fail("malformed vtable");
-  b->read(vtable_, vtable_size_);       // the whole vtable is inside
-  if (table_size > 0) b->read(pos_, table_size);  // the whole table is inside
+  b->require(vtable_, vtable_size_);    // the whole vtable is inside
+  if (table_size > 0) b->require(pos_, table_size);  // the whole table is inside
 }
 
 Table Table::root(const Buffer& b) { return Table(&b, static_cast<size_t>(b.read(0, 4))); }
@@ -158,7 +163,7 @@ std::optional<std::string> Table::string(uint16_t slot) const {
   const size_t t = target(slot);
   if (t == 0) return std::nullopt;
   const auto n = static_cast<size_t>(b_->read(t, 4));
-  b_->read(t + 4, n);  // checks the bounds
+  b_->require(t + 4, n);
   return std::string(reinterpret_cast<const char*>(b_->bytes.data() + t + 4), n);
 }
 
@@ -177,7 +182,7 @@ Table Vector::table(uint32_t i) const {
 size_t Vector::struct_at(uint32_t i, size_t elem_size) const {
   if (i >= count_) b_->fail("vector index out of range");
   const size_t at = start_ + elem_size * i;
-  b_->read(at, elem_size);
+  b_->require(at, elem_size);
   return at;
 }
 

@@ -157,7 +157,8 @@ TEST(BuiltinSuites, EveryFamilyHasTheShapeOfTheSpecTable) {
     const Suite q = load_suite(std::string(e.name) + "-quick", opts);
     EXPECT_LT(q.families.at(0).episodes(), f.episodes()) << e.name;
   }
-  for (const auto& m : load_suite("random").families[0].maps) {
+  const Suite random = load_suite("random");  // named: a temporary's member in a range-for would dangle
+  for (const auto& m : random.families[0].maps) {
     EXPECT_GE(m.grid.rows(), 17);
     EXPECT_LE(m.grid.rows(), 21);
   }

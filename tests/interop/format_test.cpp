@@ -79,7 +79,7 @@ TEST(Pickle, WriterOutputReadsBack) {
 
 TEST(Pickle, HostileInputIsRefusedNotExecuted) {
   // os.system('x'): a REDUCE of a callable we do not know is only an opaque value.
-  const PyRef v = read_pickle(std::string("\x80\x02" "cos\nsystem\nX\x01\x00\x00\x00x\x85R.", 25), "mem");
+  const PyRef v = read_pickle(std::string("\x80\x02" "cos\nsystem\nX\x01\x00\x00\x00x\x85R.", 22), "mem");  // 22 bytes: 4 of them NUL
   EXPECT_EQ(v->kind, PyValue::Kind::Call);
   EXPECT_EQ(v->s, "os.system");
   EXPECT_THROW(read_pickle("\x80\x02X\xff\xff\xff\x7f", "mem"), InputError);   // a length past the end

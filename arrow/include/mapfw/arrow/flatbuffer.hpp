@@ -67,7 +67,8 @@ struct Buffer {
   std::span<const uint8_t> bytes;
   std::string source, what;
   [[noreturn]] void fail(const std::string& message) const;
-  uint64_t read(size_t at, size_t size) const;  // little-endian, checked
+  void require(size_t at, size_t size) const;    // [at, at + size) lies inside, or fail()
+  uint64_t read(size_t at, size_t size) const;  // a little-endian scalar of at most 8 bytes, checked
 };
 
 class Vector {
