@@ -92,6 +92,21 @@ CREATE INDEX episodes_by_group ON episodes(job_id, family, solver, agents);
       {3, "episodes name the draws that built their instance; older rows used our own shuffle", R"sql(
 ALTER TABLE episodes ADD COLUMN instance_scheme TEXT NOT NULL DEFAULT 'mapfw-xoshiro';
 )sql"},
+      {4, "metric aggregates kept up to date, so a scrape reads a few rows, not every episode", R"sql(
+CREATE TABLE episode_groups(
+  job_id INTEGER NOT NULL,
+  family TEXT NOT NULL,
+  solver TEXT NOT NULL,
+  agents INTEGER NOT NULL,
+  instance_scheme TEXT NOT NULL,
+  episodes INTEGER NOT NULL,
+  csr_sum REAL NOT NULL,
+  isr_sum REAL NOT NULL,
+  PRIMARY KEY(job_id, family, solver, agents, instance_scheme));
+INSERT INTO episode_groups
+  SELECT job_id, family, solver, agents, instance_scheme, COUNT(*), SUM(csr), SUM(isr) FROM episodes
+  GROUP BY job_id, family, solver, agents, instance_scheme;
+)sql"},
   };
   return all;
 }

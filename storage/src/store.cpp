@@ -3,9 +3,12 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
+#include <tuple>
 #include <stdexcept>
 
+#include "mapfw/core/atomic_file.hpp"
 #include "mapfw/core/instance.hpp"
 #include "mapfw/storage/migrations.hpp"
 
@@ -18,19 +21,6 @@ constexpr int kPending = v1::PENDING, kLeased = v1::LEASED, kCompleted = v1::COM
 int64_t wall_now_ms() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
-}
-
-// Writes a file so that it is either absent or whole: temporary name, fsync, rename.
-void write_file_atomically(const std::filesystem::path& path, const std::string& data) {
-  std::filesystem::create_directories(path.parent_path());
-  const auto tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(data.data(), static_cast<std::streamsize>(data.size()));
-    out.flush();
-    if (!out) throw std::runtime_error(tmp + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
 }
 
 }  // namespace
@@ -294,30 +284,88 @@ int Store::expire_leases(int64_t now_ms) {
   return static_cast<int>(expired.size());
 }
 
+CompletionCheck Store::check_completion_locked(const v1::ShardRef& ref, int64_t worker_id) {
+  CompletionCheck check;
+  auto shard = db_.prepare(
+      "SELECT s.state, s.attempts, s.first_episode, s.episode_count, j.kind, a.worker_id FROM shards s "
+      "JOIN jobs j ON j.id=s.job_id LEFT JOIN attempts a ON a.job_id=s.job_id AND a.shard_index=s.shard_index "
+      "AND a.attempt=? WHERE s.job_id=? AND s.shard_index=?");
+  shard.bind(1, ref.attempt()).bind(2, ref.job_id()).bind(3, ref.shard_index());
+  if (!shard.step()) {
+    check.message = "no shard " + std::to_string(ref.shard_index()) + " in job " + std::to_string(ref.job_id());
+    return check;
+  }
+  const int state = static_cast<int>(shard.int64(0));
+  const int64_t attempts = shard.int64(1);
+  check.first_episode = shard.int64(2);
+  check.episode_count = static_cast<int32_t>(shard.int64(3));
+  check.kind = static_cast<v1::JobKind>(shard.int64(4));
+  if (ref.attempt() < 1 || ref.attempt() > attempts || shard.is_null(5)) {
+    check.message = "attempt " + std::to_string(ref.attempt()) + " was never leased";
+  } else if (shard.int64(5) != worker_id) {
+    // A late result of an expired lease is still taken from the worker that held it,
+    // never from another one.
+    check.message = "attempt " + std::to_string(ref.attempt()) + " was leased to worker " +
+                    std::to_string(shard.int64(5)) + ", not worker " + std::to_string(worker_id);
+  } else if (state == kCompleted) {
+    check.outcome = CompleteOutcome::Duplicate;
+    check.message = "shard already completed; this result was dropped";
+  } else if (state == kCancelled) {
+    check.message = "the job was cancelled";
+  } else if (state == kFailed) {
+    check.message = "the shard already failed (its attempts are used up)";
+  } else {
+    check.outcome = CompleteOutcome::Accepted;
+  }
+  return check;
+}
+
+CompletionCheck Store::check_completion(const v1::ShardRef& ref, int64_t worker_id) {
+  std::lock_guard lock(mutex_);
+  return check_completion_locked(ref, worker_id);
+}
+
 CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id, const std::vector<v1::EpisodeRow>& rows,
                                      const std::optional<ShardFile>& file, int64_t now_ms) {
+  // The shard file is written and synced before the transaction that records it, and outside
+  // the mutex: a slow or full disk holds up no other call, and a crash in between leaves only a
+  // file nothing refers to. Its name carries the attempt, so two attempts never share a file.
+  std::string relative;
+  std::filesystem::path written;
+  if (file) {
+    if (const auto pre = check_completion(ref, worker_id); pre.outcome != CompleteOutcome::Accepted) {
+      if (pre.outcome == CompleteOutcome::Rejected) return {CompleteOutcome::Rejected, pre.message};
+    } else {
+      relative = "job-" + std::to_string(ref.job_id()) + "/shard-" + std::to_string(ref.shard_index()) + "-a" +
+                 std::to_string(ref.attempt()) + "-" + std::filesystem::path(file->name).filename().string();
+      written = std::filesystem::path(files_dir()) / relative;
+      std::filesystem::create_directories(written.parent_path());
+      write_file_atomically(written, file->data);
+    }
+  }
+  // Removes the file again when the transaction does not take it.
+  struct Unreferenced {
+    std::filesystem::path path;
+    bool keep = false;
+    ~Unreferenced() {
+      std::error_code ec;
+      if (!keep && !path.empty()) std::filesystem::remove(path, ec);
+    }
+  } unreferenced{written};
   std::lock_guard lock(mutex_);
   Transaction tx(db_);
-  auto shard = db_.prepare(
-      "SELECT s.state, s.attempts, s.first_episode, s.episode_count, j.kind FROM shards s JOIN jobs j ON j.id=s.job_id "
-      "WHERE s.job_id=? AND s.shard_index=?");
-  shard.bind(1, ref.job_id()).bind(2, ref.shard_index());
-  if (!shard.step()) return {CompleteOutcome::Rejected, "no shard " + std::to_string(ref.shard_index()) + " in job " +
-                                                            std::to_string(ref.job_id())};
-  const int state = static_cast<int>(shard.int64(0));
-  const int64_t attempts = shard.int64(1), first = shard.int64(2), count = shard.int64(3);
-  const auto kind = static_cast<v1::JobKind>(shard.int64(4));
-  if (ref.attempt() < 1 || ref.attempt() > attempts)
-    return {CompleteOutcome::Rejected, "attempt " + std::to_string(ref.attempt()) + " was never leased"};
-  if (state == kCompleted) {
+  const CompletionCheck check = check_completion_locked(ref, worker_id);
+  const int64_t first = check.first_episode, count = check.episode_count;
+  const auto kind = check.kind;
+  if (check.outcome == CompleteOutcome::Rejected) return {CompleteOutcome::Rejected, check.message};
+  if (check.outcome == CompleteOutcome::Duplicate) {
     auto counter = db_.prepare(
         "INSERT INTO counters(name, value) VALUES('duplicate_completions', 1) "
         "ON CONFLICT(name) DO UPDATE SET value=value+1");
     counter.run();
     tx.commit();
-    return {CompleteOutcome::Duplicate, "shard already completed; this result was dropped"};
+    return {CompleteOutcome::Duplicate, check.message};
   }
-  if (state == kCancelled) return {CompleteOutcome::Rejected, "the job was cancelled"};
 
   if (kind == v1::EVAL) {
     if (static_cast<int64_t>(rows.size()) != count)
@@ -335,6 +383,26 @@ CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id,
       "INSERT INTO episodes(job_id, episode_index, shard_index, attempt, worker_id, solver, model_hash, family, map_name, "
       "map_hash, agents, seed, csr, isr, soc, makespan, steps, wall_ms, instance_scheme) "
       "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  // The metric aggregates move in the same transaction as the rows they sum.
+  struct Group {
+    int64_t episodes = 0;
+    double csr = 0, isr = 0;
+  };
+  std::map<std::tuple<std::string, std::string, int, std::string>, Group> groups;
+  for (const auto& r : rows) {
+    const std::string scheme = r.instance_scheme().empty() ? std::string(kLegacyInstanceScheme) : r.instance_scheme();
+    Group& g = groups[{r.family(), r.solver(), r.agents(), scheme}];
+    ++g.episodes, g.csr += r.csr(), g.isr += r.isr();
+  }
+  auto group = db_.prepare(
+      "INSERT INTO episode_groups(job_id, family, solver, agents, instance_scheme, episodes, csr_sum, isr_sum) "
+      "VALUES(?,?,?,?,?,?,?,?) ON CONFLICT(job_id, family, solver, agents, instance_scheme) DO UPDATE SET episodes=episodes+excluded.episodes, "
+      "csr_sum=csr_sum+excluded.csr_sum, isr_sum=isr_sum+excluded.isr_sum");
+  for (const auto& [key, g] : groups) {
+    group.bind(1, ref.job_id()).bind(2, std::get<0>(key)).bind(3, std::get<1>(key)).bind(4, std::get<2>(key));
+    group.bind(5, std::get<3>(key)).bind(6, g.episodes).bind(7, g.csr).bind(8, g.isr);
+    group.run();
+  }
   for (const auto& r : rows) {
     insert.bind(1, ref.job_id()).bind(2, r.episode_index()).bind(3, ref.shard_index()).bind(4, ref.attempt());
     insert.bind(5, worker_id).bind(6, r.solver()).bind(7, r.model_hash()).bind(8, r.family()).bind(9, r.map_name());
@@ -346,9 +414,7 @@ CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id,
     insert.run();
   }
   if (file) {
-    const std::string relative = "job-" + std::to_string(ref.job_id()) + "/shard-" + std::to_string(ref.shard_index()) +
-                                 "-" + std::filesystem::path(file->name).filename().string();
-    write_file_atomically(std::filesystem::path(files_dir()) / relative, file->data);
+    if (written.empty()) return {CompleteOutcome::Rejected, "the shard changed while its file was written; send it again"};
     auto st = db_.prepare(
         "INSERT OR REPLACE INTO shard_files(job_id, shard_index, name, path, size, sha256) VALUES(?,?,?,?,?,?)");
     st.bind(1, ref.job_id()).bind(2, ref.shard_index()).bind(3, file->name).bind(4, relative);
@@ -369,6 +435,7 @@ CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id,
   others.run();
   finish_job_if_done(ref.job_id(), now_ms);
   tx.commit();
+  unreferenced.keep = true;
   return {CompleteOutcome::Accepted, "stored " + std::to_string(rows.size()) + " rows"};
 }
 
@@ -463,6 +530,11 @@ std::optional<std::string> Store::model(const std::string& sha256) {
   return st.text(0);
 }
 
+int64_t Store::row_changes() {
+  std::lock_guard lock(mutex_);
+  return db_.total_changes();
+}
+
 void Store::add_counter(const std::string& name, int64_t delta) {
   std::lock_guard lock(mutex_);
   auto st = db_.prepare(
@@ -481,8 +553,28 @@ int64_t Store::counter(const std::string& name) {
 std::vector<ShardStateCount> Store::shard_state_counts() {
   std::lock_guard lock(mutex_);
   std::vector<ShardStateCount> out;
-  auto st = db_.prepare("SELECT job_id, state, COUNT(*) FROM shards GROUP BY job_id, state ORDER BY job_id, state");
-  while (st.step()) out.push_back({st.int64(0), shard_state_label(static_cast<int>(st.int64(1))), st.int64(2)});
+  // A finished job's counts never change: counted once and kept, so a scrape counts only
+  // the shards of jobs still running.
+  auto jobs = db_.prepare("SELECT id, state FROM jobs ORDER BY id");
+  auto count = db_.prepare("SELECT state, COUNT(*) FROM shards WHERE job_id=? GROUP BY state ORDER BY state");
+  while (jobs.step()) {
+    const int64_t job = jobs.int64(0);
+    const auto state = static_cast<v1::JobState>(jobs.int64(1));
+    const bool finished = state == v1::DONE || state == v1::FAILED || state == v1::CANCELLED;
+    auto cached = finished_shard_counts_.find(job);
+    if (cached == finished_shard_counts_.end()) {
+      std::vector<ShardStateCount> counts;
+      count.bind(1, job);
+      while (count.step()) counts.push_back({job, shard_state_label(static_cast<int>(count.int64(0))), count.int64(1)});
+      count.reset();
+      if (!finished) {
+        out.insert(out.end(), counts.begin(), counts.end());
+        continue;
+      }
+      cached = finished_shard_counts_.emplace(job, std::move(counts)).first;
+    }
+    out.insert(out.end(), cached->second.begin(), cached->second.end());
+  }
   return out;
 }
 
@@ -490,8 +582,8 @@ std::vector<SuccessRate> Store::success_rates() {
   std::lock_guard lock(mutex_);
   std::vector<SuccessRate> out;
   auto st = db_.prepare(
-      "SELECT job_id, family, solver, agents, COUNT(*), AVG(csr), AVG(isr), instance_scheme FROM episodes "
-      "GROUP BY job_id, family, solver, agents, instance_scheme ORDER BY job_id, family, solver, agents, instance_scheme");
+      "SELECT job_id, family, solver, agents, episodes, csr_sum / episodes, isr_sum / episodes, instance_scheme "
+      "FROM episode_groups ORDER BY job_id, family, solver, agents, instance_scheme");
   while (st.step())
     out.push_back({st.int64(0), st.text(1), st.text(2), static_cast<int>(st.int64(3)), st.int64(4), st.real(5), st.real(6),
                    st.text(7)});
@@ -500,7 +592,7 @@ std::vector<SuccessRate> Store::success_rates() {
 
 int64_t Store::total_rows() {
   std::lock_guard lock(mutex_);
-  auto st = db_.prepare("SELECT COUNT(*) FROM episodes");
+  auto st = db_.prepare("SELECT COALESCE(SUM(episodes), 0) FROM episode_groups");
   st.step();
   return st.int64(0);
 }
