@@ -39,8 +39,9 @@ struct Server::Impl {
       lock.unlock();
       try {
         state.metrics.leases_expired(state.store.expire_leases(State::now_ms()));
+        state.metrics.flush_counters();  // refused calls since the last period, in one write
       } catch (const std::exception&) {
-        // A busy database is retried at the next period.
+        // A busy (or full) database is retried at the next period.
       }
       lock.lock();
     }
@@ -74,7 +75,7 @@ Server::Server(ServerOptions options) {
   impl_->server = builder.BuildAndStart();
   if (!impl_->server || impl_->port == 0) throw std::runtime_error("cannot listen on " + o.address);
   if (auto* health = impl_->server->GetHealthCheckService()) health->SetServingStatus(true);
-  if (!o.metrics_address.empty()) impl_->state.metrics.serve(o.metrics_address);
+  if (!o.metrics_address.empty()) impl_->state.metrics.serve(o.metrics_address, o.metrics_token);
   impl_->reaper = std::thread([this] { impl_->reap(); });
 }
 
@@ -100,10 +101,15 @@ void Server::shutdown() {
       impl_->shut = true;
     }
     drain();
-    impl_->state.stopping = true;
+    impl_->state.stop();  // ends waits such as WatchJob's at once
     impl_->wake.notify_all();
     impl_->server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
     if (impl_->reaper.joinable()) impl_->reaper.join();
+    try {
+      impl_->state.metrics.flush_counters();
+    } catch (const std::exception&) {
+      // A full disk at shutdown loses only these counts, never results.
+    }
   });
 }
 
