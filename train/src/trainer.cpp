@@ -568,7 +568,12 @@ TrainSummary Trainer::run() {
         m.metrics << ",,,,,\n";
       }
     }
-    if (m.cfg.checkpoint_every > 0 && m.step % m.cfg.checkpoint_every == 0) save_checkpoint(last.string());
+    if (m.cfg.checkpoint_every > 0 && m.step % m.cfg.checkpoint_every == 0) {
+      // metrics.csv on disk reaches the checkpoint's step, so a copy of the two taken
+      // together (a run carried to another machine) has no gap when it resumes.
+      if (m.metrics.is_open()) m.metrics.flush();
+      save_checkpoint(last.string());
+    }
   }
   if (!m.val_batches.empty() && (!have_eval || eval_step != m.step)) {
     // Stopped by the time budget between evaluations: the final network is still evaluated.
