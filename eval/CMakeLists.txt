@@ -7,11 +7,8 @@ target_include_directories(mapfw_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 # Suite files (suite*.cpp) are YAML, read with yaml-cpp.
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(mapfw_eval PUBLIC mapfw_core PRIVATE yaml-cpp)
-# A model is named by the SHA-256 of its weight file (model_identity): the hash is
-# osm's (mapfw/osm/sha256.hpp, OpenSSL), the lowest layer that has one.
-if(NOT TARGET mapfw_osm)
-  message(FATAL_ERROR "eval: MAPF-World models are named by the SHA-256 of their weight file, which needs mapfw_osm")
-endif()
+# A model is named by the SHA-256 of its weight file (model_identity): core's
+# (mapfw/core/sha256.hpp). mapfw_osm is only for the europe suites' OSM extracts (suite_osm.cpp).
 foreach(lib mapfw_solvers mapfw_model mapfw_osm)
   if(TARGET ${lib})
     target_link_libraries(mapfw_eval PUBLIC ${lib})

@@ -5,5 +5,4 @@ find_package(absl CONFIG REQUIRED)
 file(GLOB MAPFW_SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(mapfw_server STATIC ${MAPFW_SERVER_SOURCES})
 target_include_directories(mapfw_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# mapfw_osm: the SHA-256 that checks uploaded models and shard files (mapfw/osm/sha256.hpp).
-target_link_libraries(mapfw_server PUBLIC mapfw_storage mapfw_proto PRIVATE mapfw_osm prometheus-cpp::pull absl::synchronization)
+target_link_libraries(mapfw_server PUBLIC mapfw_storage mapfw_proto PRIVATE prometheus-cpp::pull absl::synchronization)

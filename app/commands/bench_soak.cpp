@@ -27,7 +27,7 @@
 #include "child_process.hpp"
 #include "command_registry.hpp"
 #include "mapfw/client/client.hpp"
-#include "mapfw/osm/sha256.hpp"
+#include "mapfw/core/sha256.hpp"
 #include "mapfw/proto/job_spec.hpp"
 #include "mapfw/proto/security.hpp"
 #include "mapfw/storage/sqlite.hpp"
@@ -289,7 +289,7 @@ void verify(const Options& o, const std::string& db_path, int64_t eval_job, cons
       const std::string where = "datagen shard " + std::to_string(st.int64(0)) + " (" + path + ")";
       try {
         const std::string bytes = mapfw::service::read_file_bytes(path);
-        if (static_cast<int64_t>(bytes.size()) != st.int64(2) || mapfw::osm::sha256_hex(bytes) != st.text(3))
+        if (static_cast<int64_t>(bytes.size()) != st.int64(2) || mapfw::sha256_hex(bytes) != st.text(3))
           problem(where + ": size or SHA-256 differs from its row");
         const mapfw::tokens::ShardReader reader(path);
         reader.verify();

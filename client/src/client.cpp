@@ -3,7 +3,7 @@
 #include <fstream>
 #include <thread>
 
-#include "mapfw/osm/sha256.hpp"
+#include "mapfw/core/sha256.hpp"
 
 namespace mapfw::client {
 namespace {
@@ -116,7 +116,7 @@ std::vector<v1::EpisodeRow> Client::results(int64_t job_id) {
 }
 
 v1::UploadModelReply Client::upload_model(const std::string& path) {
-  const std::string hash = osm::sha256_file(path).sha256_hex;
+  const std::string hash = sha256_file(path).sha256_hex;
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open");
   grpc::ClientContext context;

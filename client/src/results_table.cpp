@@ -9,7 +9,7 @@
 
 #include "mapfw/client/episode_rows.hpp"
 #include "mapfw/eval/text_table.hpp"
-#include "mapfw/osm/sha256.hpp"
+#include "mapfw/core/sha256.hpp"
 
 namespace mapfw::client {
 namespace {
@@ -95,7 +95,7 @@ std::string rows_json(const std::vector<v1::EpisodeRow>& rows) {
 std::string model_name_warning(const std::vector<v1::EpisodeRow>& rows) {
   std::map<std::string, int> others;  // model_hash -> rows
   for (const auto& r : rows)
-    if (!r.model_hash().empty() && !osm::is_sha256_hex(r.model_hash())) ++others[r.model_hash()];
+    if (!r.model_hash().empty() && !is_sha256_hex(r.model_hash())) ++others[r.model_hash()];
   if (others.empty()) return "";
   int count = 0;
   std::string names;

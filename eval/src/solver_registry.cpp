@@ -5,7 +5,7 @@
 
 #include "mapfw/core/errors.hpp"
 #include "mapfw/eval/greedy_policy.hpp"
-#include "mapfw/osm/sha256.hpp"
+#include "mapfw/core/sha256.hpp"
 #if MAPFW_SOLVERS_AVAILABLE
 #include "mapfw/solvers/pibt_policy.hpp"
 #endif
@@ -118,7 +118,7 @@ std::string canonical_solver_name(const std::string& name) {
   return name;
 }
 
-std::string model_identity(std::string_view weight_file_bytes) { return osm::sha256_hex(weight_file_bytes); }
+std::string model_identity(std::string_view weight_file_bytes) { return sha256_hex(weight_file_bytes); }
 
 std::string solver_model_problem(const std::string& solver, std::string_view weight_file_bytes) {
 #if MAPFW_MODEL_AVAILABLE

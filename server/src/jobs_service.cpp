@@ -2,7 +2,7 @@
 
 #include <thread>
 
-#include "mapfw/osm/sha256.hpp"
+#include "mapfw/core/sha256.hpp"
 #include "mapfw/proto/job_spec.hpp"
 
 namespace mapfw::server {
@@ -136,7 +136,7 @@ grpc::Status JobsService::UploadModel(grpc::ServerContext* context, grpc::Server
       if (!chunk.sha256().empty()) claimed = chunk.sha256();
     }
     if (data.empty()) return {grpc::StatusCode::INVALID_ARGUMENT, "data: empty model upload"};
-    const std::string hash = osm::sha256_hex(data);
+    const std::string hash = sha256_hex(data);
     if (!claimed.empty() && claimed != hash)
       return {grpc::StatusCode::DATA_LOSS, "sha256: upload hashes to " + hash + ", the client said " + claimed};
     reply->set_already_present(state_.store.has_model(hash));

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "mapfw/osm/sha256.hpp"
+#include "mapfw/core/sha256.hpp"
 #include "mapfw/proto/job_spec.hpp"
 
 namespace mapfw::server {
@@ -217,7 +217,7 @@ grpc::Status WorkService::CompleteShard(grpc::ServerContext* context, grpc::Serv
     }
     std::optional<storage::ShardFile> shard_file;
     if (!header.file_name().empty()) {
-      const std::string hash = osm::sha256_hex(file);
+      const std::string hash = sha256_hex(file);
       if (hash != trailer.file_sha256()) {
         state_.metrics.completion("truncated");
         return {grpc::StatusCode::DATA_LOSS, "trailer.file_sha256: the file arrived with hash " + hash};

@@ -20,7 +20,7 @@
 #include "mapfw/core/generators.hpp"
 #include "mapfw/eval/runner.hpp"
 #include "mapfw/model/weights.hpp"
-#include "mapfw/osm/sha256.hpp"
+#include "mapfw/core/sha256.hpp"
 #include "cli_runner.hpp"
 #include "process.hpp"
 #include "test_files.hpp"
@@ -44,7 +44,7 @@ ModelFile write_random_model(const fs::path& dir, uint64_t seed) {
   const std::string path = (dir / "tiny.mapfw").string();
   mapfw::model::Weights weights = mapfw::model::random_weights(mapfw::model::ModelConfig::preset("tiny"), seed);
   mapfw::model::write_weights(path, weights);
-  return {path, mapfw::osm::sha256_file(path).sha256_hex};
+  return {path, mapfw::sha256_file(path).sha256_hex};
 }
 
 std::unique_ptr<mapfw::test::Process> start_coordinator(const fs::path& dir, const std::string& token_file) {
@@ -168,7 +168,7 @@ TEST(ModelServiceEval, AWorkerRefetchesACachedModelThatDoesNotMatchItsHash) {
   fs::create_directories(cached.parent_path());
   const std::string bytes = mapfw::test::read_file_bytes(model.path);
   mapfw::test::write_file_bytes(cached, bytes.substr(0, bytes.size() / 2));  // truncated
-  ASSERT_NE(mapfw::osm::sha256_file(cached.string()).sha256_hex, model.sha);
+  ASSERT_NE(mapfw::sha256_file(cached.string()).sha256_hex, model.sha);
 
   const auto serve = start_coordinator(dir, token_file);
   const std::string address = coordinator_address(*serve);
@@ -213,7 +213,7 @@ TEST(ModelServiceEval, AMixedJobOfOurModelAndAnImportedCheckpointRunsThroughWork
   ASSERT_EQ(r.code, 0) << r.out;
   r = mapfw::test::run_mapfw("model import --from mapf-gpt " + ckpt + " --out " + imported_path + " --name gpt-tiny");
   ASSERT_EQ(r.code, 0) << r.out;
-  const ModelFile imported{imported_path, mapfw::osm::sha256_file(imported_path).sha256_hex};
+  const ModelFile imported{imported_path, mapfw::sha256_file(imported_path).sha256_hex};
   EXPECT_NE(r.out.find("sha256 " + imported.sha), std::string::npos) << r.out;
 
   const auto serve = start_coordinator(dir, token_file);

@@ -1,7 +1,7 @@
 # Tests of the OSM map generator (osm/). Real OSM files are read from
 # ${MAPFW_SHARED_DIR}/data/osm (ODbL, never copied into the repository).
 mapfw_add_test(NAME osm_rules_test LABELS unit
-  SOURCES tag_rules_test.cpp raster_test.cpp morphology_test.cpp downsample_test.cpp sha256_test.cpp
+  SOURCES tag_rules_test.cpp raster_test.cpp morphology_test.cpp downsample_test.cpp
   LIBS mapfw_osm)
 find_package(BZip2 REQUIRED)  # the test writes a .osm.bz2 to read back
 mapfw_add_test(NAME osm_data_test LABELS unit

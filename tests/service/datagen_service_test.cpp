@@ -11,7 +11,7 @@
 #include <set>
 
 #include "mapfw/client/client.hpp"
-#include "mapfw/osm/sha256.hpp"
+#include "mapfw/core/sha256.hpp"
 #include "mapfw/proto/security.hpp"
 #include "mapfw/storage/sqlite.hpp"
 #include "mapfw/storage/store.hpp"
@@ -67,7 +67,7 @@ TEST(DatagenThroughService, ShardFilesArriveWholeWithTheirHashAndEveryInstanceOn
     st.bind(1, job).bind(2, shard);
     ASSERT_TRUE(st.step());
     const std::string bytes = mapfw::service::read_file_bytes(*path);
-    EXPECT_EQ(mapfw::osm::sha256_hex(bytes), st.text(0)) << *path;
+    EXPECT_EQ(mapfw::sha256_hex(bytes), st.text(0)) << *path;
     EXPECT_EQ(static_cast<int64_t>(bytes.size()), st.int64(1));
 
     const mapfw::tokens::ShardReader reader(*path);  // strict: checks header, footer, index

@@ -10,7 +10,7 @@
 
 #include "mapfw/client/client.hpp"
 #include "mapfw/eval/solver_registry.hpp"
-#include "mapfw/osm/sha256.hpp"
+#include "mapfw/core/sha256.hpp"
 #include "mapfw/proto/job_spec.hpp"
 #include "mapfw/server/server.hpp"
 #include "mapfw/v1/service.grpc.pb.h"
@@ -231,7 +231,7 @@ TEST_F(Coordinator, ModelsAreFetchedByContentHash) {
   std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   auto c = client();
   const auto up = c.upload_model(path.string());
-  EXPECT_EQ(up.sha256(), mapfw::osm::sha256_hex(bytes));
+  EXPECT_EQ(up.sha256(), mapfw::sha256_hex(bytes));
   EXPECT_FALSE(up.already_present());
   EXPECT_TRUE(c.upload_model(path.string()).already_present());
 

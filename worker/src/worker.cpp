@@ -16,7 +16,7 @@
 
 #include "mapfw/core/atomic_file.hpp"
 #include "mapfw/eval/solver_registry.hpp"
-#include "mapfw/osm/sha256.hpp"
+#include "mapfw/core/sha256.hpp"
 #include "mapfw/proto/job_spec.hpp"
 #include "mapfw/proto/security.hpp"
 #include "mapfw/v1/service.grpc.pb.h"
@@ -216,7 +216,7 @@ struct Worker::Impl {
     }
     if (std::filesystem::exists(path)) {
       if (verified_models.count(sha256)) return path.string();
-      const std::string on_disk = osm::sha256_file(path.string()).sha256_hex;
+      const std::string on_disk = sha256_file(path.string()).sha256_hex;
       if (on_disk == sha256) {
         verified_models.insert(sha256);
         return path.string();
@@ -230,7 +230,7 @@ struct Worker::Impl {
     grpc::ClientContext context;
     service::prepare_call(context, options.token, std::chrono::minutes(10));
     auto reader = stub->FetchModel(&context, request);
-    osm::Sha256 hash;
+    Sha256 hash;
     // A temporary file of its own (created exclusively) per fetch: workers on one machine share
     // the cache, and two fetching the same model must not write into each other's file. It is
     // renamed into place only once the hash matches, and removed on any failure.
@@ -276,7 +276,7 @@ struct Worker::Impl {
       trailer.mutable_trailer()->set_row_count(static_cast<int64_t>(rows.size()));
       if (file) {
         trailer.mutable_trailer()->set_file_size(static_cast<int64_t>(file->bytes.size()));
-        trailer.mutable_trailer()->set_file_sha256(osm::sha256_hex(file->bytes));
+        trailer.mutable_trailer()->set_file_sha256(sha256_hex(file->bytes));
       }
       ok = writer->Write(trailer);
     }

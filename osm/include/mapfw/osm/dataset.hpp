@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "mapfw/core/map_spec.hpp"
-#include "mapfw/osm/sha256.hpp"
+#include "mapfw/core/sha256.hpp"
 #include "mapfw/osm/generator.hpp"
 
 namespace mapfw::osm {

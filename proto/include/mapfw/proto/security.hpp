@@ -2,7 +2,7 @@
 // The shared secret every RPC carries and the TLS set-up of channels and servers.
 // A token is read from a file or an environment variable, never from the command
 // line (it would show in `ps`). Content hashes (models, shard files) are SHA-256
-// from mapfw/osm/sha256.hpp, the project's one implementation.
+// from mapfw/core/sha256.hpp, the project's one implementation.
 #include <chrono>
 #include <memory>
 #include <string>
