@@ -6,13 +6,11 @@ add_library(mapfw_eval STATIC ${MAPFW_EVAL_SOURCES})
 target_include_directories(mapfw_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Suite files (suite*.cpp) are YAML, read with yaml-cpp.
 find_package(yaml-cpp REQUIRED)
-target_link_libraries(mapfw_eval PUBLIC mapfw_core PRIVATE yaml-cpp)
+target_link_libraries(mapfw_eval PUBLIC mapfw_core mapfw_solvers mapfw_model PRIVATE yaml-cpp)
 # A model is named by the SHA-256 of its weight file (model_identity): core's
-# (mapfw/core/sha256.hpp). mapfw_osm is only for the europe suites' OSM extracts (suite_osm.cpp).
-foreach(lib mapfw_solvers mapfw_model mapfw_osm)
-  if(TARGET ${lib})
-    target_link_libraries(mapfw_eval PUBLIC ${lib})
-    string(TOUPPER ${lib} upper)
-    target_compile_definitions(mapfw_eval PRIVATE ${upper}_AVAILABLE=1)
-  endif()
-endforeach()
+# (mapfw/core/sha256.hpp). mapfw_osm is only for the europe suites' OSM extracts
+# (suite_osm.cpp); without it eval still builds and those suites say why they cannot load.
+if(TARGET mapfw_osm)
+  target_link_libraries(mapfw_eval PRIVATE mapfw_osm)
+  target_compile_definitions(mapfw_eval PRIVATE MAPFW_OSM_AVAILABLE=1)
+endif()

@@ -43,16 +43,15 @@ std::string self_executable() { return std::filesystem::read_symlink("/proc/self
 // The worker processes; SIGTERM (leases given back) then reaped on destruction.
 class WorkerProcesses {
  public:
-  void spawn(const std::vector<std::string>& args, bool quiet) {
+  // Their stdout and stderr go to /dev/null: the caller reports progress from job statuses.
+  void spawn(const std::vector<std::string>& args) {
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
-    if (quiet) {
-      posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-      posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-    }
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
     pid_t pid = 0;
     const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
@@ -159,8 +158,7 @@ EmbeddedResult run_embedded(const std::vector<v1::JobSpec>& specs, const Embedde
   for (int i = 0; i < options.workers; ++i)
     workers.spawn({program, "work", "--coordinator", address, "--token-file", token_file, "--threads",
                    std::to_string(options.worker_threads), "--name", "embedded-" + std::to_string(i), "--parent-pid",
-                   std::to_string(getpid())},
-                  options.quiet_workers);
+                   std::to_string(getpid())});
 
   RunJobsOptions ro;
   ro.progress = options.progress;

@@ -1,22 +1,17 @@
 #include "mapfw/eval/solver_registry.hpp"
 
 #include <functional>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 
 #include "mapfw/core/errors.hpp"
-#include "mapfw/eval/greedy_policy.hpp"
 #include "mapfw/core/sha256.hpp"
-#if MAPFW_SOLVERS_AVAILABLE
-#include "mapfw/solvers/pibt_policy.hpp"
-#endif
-#if MAPFW_MODEL_AVAILABLE
-#include <map>
-#include <mutex>
-
+#include "mapfw/eval/greedy_policy.hpp"
 #include "mapfw/model/engine.hpp"
 #include "mapfw/model/policies.hpp"
 #include "mapfw/model/policy_spec.hpp"
-#endif
+#include "mapfw/solvers/pibt_policy.hpp"
 
 namespace mapfw::eval {
 
@@ -29,7 +24,6 @@ struct Entry {
 
 std::unique_ptr<BatchPolicy> per_episode(PolicyFactory f) { return std::make_unique<PerEpisodeBatch>(std::move(f)); }
 
-#if MAPFW_MODEL_AVAILABLE
 // A loaded weight file and its identity, hashed over the very bytes the engine
 // was built from (read_weights keeps the file), so a file replaced while an
 // evaluation runs cannot give its rows another model's name.
@@ -58,14 +52,12 @@ LoadedModel model_for(const SolverOptions& o) {
 }
 
 std::shared_ptr<model::Engine> engine_for(const SolverOptions& o) { return model_for(o).engine; }
-#endif
 
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> all = [] {
     std::vector<Entry> e;
     e.push_back({{"greedy", "each agent steps along its own shortest path, ignoring the others"},
                  [](const SolverOptions&) { return per_episode([] { return std::make_unique<GreedyPolicy>(); }); }});
-#if MAPFW_SOLVERS_AVAILABLE
     e.push_back({{"pibt", "PIBT with swap, one step per simulator step (priorities carried over)"},
                  [](const SolverOptions&) { return per_episode([] { return make_pibt_policy(); }); }});
     e.push_back({{"lacam", "LaCAM* plans once per episode within the time limit, then the agents follow the plan"},
@@ -75,8 +67,6 @@ const std::vector<Entry>& entries() {
                    so.threads = o.threads;
                    return per_episode([so] { return make_lacam_policy(so); });
                  }});
-#endif
-#if MAPFW_MODEL_AVAILABLE
     // Listed for --list-solvers; make_solver also accepts any H, "+sample" and "+shield" (policy_spec.hpp).
     for (const char* n : {"mapfw-fast", "mapfw-slow2", "mapfw-think2"})
       e.push_back({{n, "MAPF-World (needs --model): " + std::string(n == std::string("mapfw-fast") ? "Fast, policy head only"
@@ -94,7 +84,6 @@ const std::vector<Entry>& entries() {
                    if (o.model_path.empty()) throw std::invalid_argument("solver 'mapfw-fast+shield' needs --model FILE");
                    return std::unique_ptr<BatchPolicy>(model::make_model_batch_policy("mapfw-fast+shield", engine_for(o)));
                  }});
-#endif
     return e;
   }();
   return all;
@@ -104,24 +93,17 @@ const std::vector<Entry>& entries() {
 }  // namespace
 
 bool solver_is_model(const std::string& name) {
-#if MAPFW_MODEL_AVAILABLE
   return model::is_model_solver(name);
-#else
-  return name.rfind("mapfw-", 0) == 0;
-#endif
 }
 
 std::string canonical_solver_name(const std::string& name) {
-#if MAPFW_MODEL_AVAILABLE
   if (model::is_model_solver(name)) return model::PolicySpec::parse(name).solver_name();
-#endif
   return name;
 }
 
 std::string model_identity(std::string_view weight_file_bytes) { return sha256_hex(weight_file_bytes); }
 
 std::string solver_model_problem(const std::string& solver, std::string_view weight_file_bytes) {
-#if MAPFW_MODEL_AVAILABLE
   if (!model::is_model_solver(solver)) return "";
   const model::PolicySpec spec = model::PolicySpec::parse(solver);
   try {
@@ -130,14 +112,11 @@ std::string solver_model_problem(const std::string& solver, std::string_view wei
   } catch (const InputError& e) {
     return e.what();
   }
-#endif
   return "";
 }
 
 std::string solver_model_hash(const std::string& name, const SolverOptions& options) {
-#if MAPFW_MODEL_AVAILABLE
   if (model::is_model_solver(name) && !options.model_path.empty()) return model_for(options).identity;
-#endif
   return "";
 }
 
@@ -150,27 +129,21 @@ std::vector<SolverInfo> list_solvers() {
 bool solver_exists(const std::string& name) {
   for (const auto& e : entries())
     if (e.info.name == name) return true;
-#if MAPFW_MODEL_AVAILABLE
   if (model::is_model_solver(name)) return true;
-#endif
   return false;
 }
 
 std::unique_ptr<BatchPolicy> make_solver(const std::string& name, const SolverOptions& options) {
   for (const auto& e : entries())
     if (e.info.name == name) return e.make(options);
-#if MAPFW_MODEL_AVAILABLE
   if (model::is_model_solver(name)) {
     if (options.model_path.empty())
       throw std::invalid_argument("solver '" + name + "' needs a MAPF-World weight file (--model FILE)");
     return model::make_model_batch_policy(name, engine_for(options));
   }
-#endif
   std::string known;
   for (const auto& e : entries()) known += (known.empty() ? "" : ", ") + e.info.name;
-#if MAPFW_MODEL_AVAILABLE
   known += ", mapfw-fast, mapfw-slow<H>, mapfw-think<H> (+sample, +shield)";
-#endif
   throw std::invalid_argument("unknown solver '" + name + "' (known: " + known + ")");
 }
 

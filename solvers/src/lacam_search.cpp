@@ -87,7 +87,7 @@ Search::Search(const Grid& grid, const Instance& inst, const AgentDistances& dis
                                                  : automatic_samples(n_);
   for (int k = 0; k < samples; ++k) {
     pibts_.push_back(std::make_unique<PibtStep>(grid, adjacency, inst.goals, dist, Rng::derive(seed, k + 1),
-                                                options.swap));
+                                                /*swap=*/true));
     pibts_.back()->set_guidance(guidance);
   }
 }

@@ -11,12 +11,10 @@ namespace {
 
 class PibtPolicy final : public Policy {
  public:
-  explicit PibtPolicy(PibtPolicyOptions options) : options_(options) {}
-  void reset(const Simulator& sim, uint64_t seed) override { stepper_.emplace(sim, seed, options_.swap); }
+  void reset(const Simulator& sim, uint64_t seed) override { stepper_.emplace(sim, seed, /*swap=*/true); }
   void act(const Simulator& sim, std::vector<Action>& actions) override { stepper_->act(sim, actions); }
 
  private:
-  PibtPolicyOptions options_;
   std::optional<PibtStepper> stepper_;
 };
 
@@ -32,7 +30,7 @@ class LacamPolicy final : public Policy {
     inst.starts = sim.positions();
     plan_ = solve_lacam(sim.grid(), inst, options).solution;
     start_t_ = sim.t();
-    fallback_.emplace(sim, seed, true);
+    fallback_.emplace(sim, seed, /*swap=*/true);
   }
 
   void act(const Simulator& sim, std::vector<Action>& actions) override {
@@ -58,9 +56,7 @@ class LacamPolicy final : public Policy {
 
 }  // namespace
 
-std::unique_ptr<Policy> make_pibt_policy(const PibtPolicyOptions& options) {
-  return std::make_unique<PibtPolicy>(options);
-}
+std::unique_ptr<Policy> make_pibt_policy() { return std::make_unique<PibtPolicy>(); }
 
 std::unique_ptr<Policy> make_lacam_policy(const SolveOptions& options) {
   return std::make_unique<LacamPolicy>(options);

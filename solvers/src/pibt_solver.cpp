@@ -13,7 +13,7 @@ SolveResult solve_pibt(const Grid& grid, const Instance& inst, const SolveOption
   SolveResult result;
   const AgentDistances dist(grid, inst);
   const Adjacency adjacency(grid);
-  PibtStep step(grid, adjacency, inst.goals, dist, options.seed, options.swap);
+  PibtStep step(grid, adjacency, inst.goals, dist, options.seed, /*swap=*/true);
   long soc_lb = 0;
   int makespan_lb = 0;
   if (!dist.lower_bounds(inst, deadline, soc_lb, makespan_lb)) {

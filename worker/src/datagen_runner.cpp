@@ -8,15 +8,9 @@
 #include <stdexcept>
 
 #include "mapfw/proto/security.hpp"
-#if MAPFW_HAVE_DATASET
 #include "mapfw/tokens/dataset.hpp"
-#endif
 
 namespace mapfw::worker {
-
-#if MAPFW_HAVE_DATASET
-
-bool datagen_available() { return true; }
 
 DatagenOutput run_datagen_shard(const ShardWork& work, int64_t job_id, const std::string& scratch_dir) {
   const v1::JobSpec& spec = *work.spec;
@@ -59,16 +53,5 @@ DatagenOutput run_datagen_shard(const ShardWork& work, int64_t job_id, const std
   out.solved = static_cast<int64_t>(summary.solved);
   return out;
 }
-
-#else
-
-bool datagen_available() { return false; }
-
-DatagenOutput run_datagen_shard(const ShardWork&, int64_t, const std::string&) {
-  throw std::runtime_error("this worker was built without the dataset pipeline (tokens + solvers layers); "
-                           "it cannot run datagen shards");
-}
-
-#endif
 
 }  // namespace mapfw::worker

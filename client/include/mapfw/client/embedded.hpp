@@ -38,7 +38,6 @@ struct EmbeddedOptions {
   std::string worker_program;   // the `mapfw` binary (default: this process's executable)
   int lease_ms = 20000;
   int heartbeat_ms = 2000;
-  bool quiet_workers = true;    // workers' log lines are dropped
   std::string model_path;       // uploaded first; its hash goes to every mapfw-* solver
   // Progress (called on every status change of any job, with all their statuses).
   std::function<void(const std::vector<v1::JobStatus>&)> progress;

@@ -13,11 +13,7 @@
 
 namespace mapfw {
 
-struct PibtPolicyOptions {
-  bool swap = true;
-};
-
-std::unique_ptr<Policy> make_pibt_policy(const PibtPolicyOptions& options = {});
+std::unique_ptr<Policy> make_pibt_policy();
 std::unique_ptr<Policy> make_lacam_policy(const SolveOptions& options = {});
 
 }  // namespace mapfw

@@ -27,8 +27,6 @@ struct SolveOptions {
   // LaCAM*: space-utilisation guide paths for PIBT (worker 0 and every even
   // worker; odd workers search without, for diversity). See guidance.hpp.
   bool guidance = true;
-  // PIBT with the swap extension (reference/lacam.md §4).
-  bool swap = true;
   // LaCAM*: stop after this many high-level iterations per search thread
   // (0 = no limit). With one thread this makes anytime runs reproducible,
   // independent of the machine's speed.

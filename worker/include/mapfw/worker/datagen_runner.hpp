@@ -17,9 +17,7 @@ struct DatagenOutput {
   int64_t solved = 0;     // instances that gave rows
 };
 
-// True when this build has the dataset pipeline (tokens + solvers layers).
-bool datagen_available();
-// Throws std::runtime_error when unavailable. `scratch_dir` holds the file while it is written.
+// `scratch_dir` holds the file while it is written.
 DatagenOutput run_datagen_shard(const ShardWork& work, int64_t job_id, const std::string& scratch_dir);
 
 }  // namespace mapfw::worker
