@@ -1,21 +1,9 @@
 // Running a suite family in-process and writing its episodes as JSON lines.
 #include "mapfw/eval/suite.hpp"
 
+#include "mapfw/core/json_string.hpp"
+
 namespace mapfw::eval {
-
-namespace {
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out.push_back('\\');
-    if (static_cast<unsigned char>(c) < 0x20) continue;  // names never need control characters
-    out.push_back(c);
-  }
-  return out + "\"";
-}
-
-}  // namespace
 
 std::string suite_record_json(const SuiteRecord& record) {
   // episode_json() is one object on one line; the suite and family go in front.

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "mapfw/core/errors.hpp"
+#include "mapfw/core/json_string.hpp"
 #include "mapfw/interop/torch_file.hpp"
 
 namespace mapfw::interop {
@@ -32,23 +33,6 @@ std::string shape_text(const Shape& s) {
     t += std::to_string(s[i]);
   }
   return t + "]";
-}
-
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      o += buf;
-    } else {
-      o += c;
-    }
-  }
-  return o;
 }
 
 // One tensor of a format: its name in the checkpoint, ours ("" for a buffer we
@@ -267,9 +251,9 @@ class Importer {
 std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
 std::string metadata(CheckpointFormat format, const std::string& path, const ImportOptions& o, const std::string& extra) {
-  return std::string(R"({"imported_from": ")") + checkpoint_format_name(format) + R"(", "checkpoint": ")" +
-         json_escape(std::filesystem::path(path).filename().string()) + R"(", "name": ")" +
-         json_escape(o.name.empty() ? stem(path) : o.name) + "\"" + extra + "}";
+  return std::string(R"({"imported_from": ")") + checkpoint_format_name(format) + R"(", "checkpoint": )" +
+         json_string(std::filesystem::path(path).filename().string()) + R"(, "name": )" +
+         json_string(o.name.empty() ? stem(path) : o.name) + extra + "}";
 }
 
 Imported import_mapf_gpt(const std::string& path, const ImportOptions& o) {

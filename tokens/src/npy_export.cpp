@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "mapfw/core/atomic_file.hpp"
+#include "mapfw/core/json_string.hpp"
 #include "mapfw/tokens/shard.hpp"
 
 namespace mapfw::tokens {
@@ -38,16 +39,6 @@ class NpyColumn {
  private:
   AtomicFile out_;
 };
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (static_cast<unsigned char>(c) < 0x20) out += ' ';
-    else out += c;
-  }
-  return out + "\"";
-}
 
 }  // namespace
 
