@@ -119,7 +119,7 @@ void setup(CLI::App& root) {
   cmd->add_option("--expert-iterations", a->o.expert_iterations, "also stop every LaCAM* run after this many iterations (reproducible)");
   cmd->add_option("--min-jump", a->o.min_jump, "a segment diverges when the projected makespan grows by more than this")
       ->capture_default_str();
-  cmd->add_option("--divergences", a->o.max_divergences, "divergence points labelled per instance, largest jumps first")
+  cmd->add_option("--divergences", a->o.max_divergences, "divergence points labelled per instance, largest jumps first, starts --label-steps apart")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->add_option("--label-steps", a->o.label_steps, "expert steps labelled from each divergence point")
       ->capture_default_str()->check(CLI::PositiveNumber);

@@ -134,6 +134,12 @@ TEST(DdgDivergence, LargestJumpsOfTheProjectedMakespan) {
   EXPECT_EQ(d[1].jump, 8);
   EXPECT_EQ(d[2].probe, 0);
   EXPECT_TRUE(find_divergences(t, m, true, 40, 5).empty());
+  // Starts at least 16 steps apart: probe 2 (t = 16) is 8 from probe 1 and passed over, probe 0 is 8 away too.
+  d = find_divergences(t, m, true, 3, 5, 16);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].probe, 1);
+  d = find_divergences(t, m, true, 3, 5, 8);
+  EXPECT_EQ(d.size(), 3u);
   // A failed episode's worst segment is labelled even below the threshold.
   d = find_divergences(t, m, false, 40, 5);
   ASSERT_EQ(d.size(), 1u);

@@ -55,11 +55,11 @@ DdgInstanceResult label_instance(const std::vector<RolloutState>& states, bool m
     if (res.solved()) probe_plans[k] = std::move(res.solution);
   }
 
-  std::vector<Divergence> found = find_divergences(r.probe_t, r.probe_makespan, model_solved, options.min_jump,
-                                                   std::numeric_limits<int>::max());
-  r.divergences_found = static_cast<int>(found.size());
-  if (found.size() > static_cast<size_t>(options.max_divergences)) found.resize(static_cast<size_t>(options.max_divergences));
-  for (const Divergence& d : found) {
+  r.divergences_found = static_cast<int>(
+      find_divergences(r.probe_t, r.probe_makespan, model_solved, options.min_jump, std::numeric_limits<int>::max())
+          .size());
+  for (const Divergence& d : find_divergences(r.probe_t, r.probe_makespan, model_solved, options.min_jump,
+                                              options.max_divergences, options.label_steps)) {
     const RolloutState& from = states[d.probe];
     Solution plan;
     if (options.label_ms <= options.probe_ms) {

@@ -103,13 +103,15 @@ class RowFilter {
 // The divergences of one rollout: probe times and the expert's remaining
 // makespan there (-1 = unknown) -> indices k of segments [probe k, probe k+1]
 // to label, by decreasing jump (ties: earlier first). Jumps above min_jump, at
-// most max_divergences; a failed episode gets its largest jump even below.
+// most max_divergences, each starting at least min_gap steps from those taken
+// before it (labels of label_steps from neighbouring states would mostly repeat
+// each other); a failed episode gets its largest jump even below.
 struct Divergence {
   int probe = 0;
   int jump = 0;
 };
 std::vector<Divergence> find_divergences(const std::vector<int>& probe_t, const std::vector<int>& probe_makespan,
-                                         bool model_solved, int min_jump, int max_divergences);
+                                         bool model_solved, int min_jump, int max_divergences, int min_gap = 0);
 
 // One instance from its rollout's recorded states (ddg_instance.cpp): probes,
 // divergences, labels. `states` are the rollout's simulators (and encoders at
