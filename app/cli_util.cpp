@@ -36,12 +36,27 @@ std::optional<uint64_t> whole_uint64(const std::string& text) {
   return whole(text, [](const std::string& t, size_t* used) { return static_cast<uint64_t>(std::stoull(t, used)); });
 }
 
+std::optional<int64_t> whole_int64(const std::string& text) {
+  return whole(text, [](const std::string& t, size_t* used) { return static_cast<int64_t>(std::stoll(t, used)); });
+}
+
+std::vector<std::string> split_list(const std::string& text, const std::string& what) {
+  if (text.empty()) throw CommandFailed(what + ": empty list", 2);
+  std::vector<std::string> items;
+  size_t pos = 0;
+  while (true) {
+    const size_t comma = text.find(',', pos);
+    items.push_back(text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
+    if (items.back().empty())
+      throw CommandFailed(what + ": empty item in '" + text + "' (a comma list, e.g. a,b,c)", 2);
+    if (comma == std::string::npos) return items;
+    pos = comma + 1;
+  }
+}
+
 std::vector<int> parse_int_list(const std::string& text, const std::string& what) {
   std::vector<int> out;
-  size_t pos = 0;
-  while (pos <= text.size()) {
-    const size_t comma = text.find(',', pos);
-    const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+  for (const std::string& item : split_list(text, what)) {
     const size_t dash = item.find('-', 1);
     const std::optional<int> lo = whole_int(dash == std::string::npos ? item : item.substr(0, dash));
     const std::optional<int> hi = dash == std::string::npos ? lo : whole_int(item.substr(dash + 1));
@@ -49,10 +64,7 @@ std::vector<int> parse_int_list(const std::string& text, const std::string& what
       throw CommandFailed(what + ": '" + item + "' is not an integer or range (expected e.g. 8,16,32 or 0-9)", 2);
     }
     for (int v = *lo; v <= *hi; ++v) out.push_back(v);
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
   }
-  if (out.empty()) throw CommandFailed(what + ": empty list", 2);
   return out;
 }
 
@@ -97,20 +109,13 @@ std::vector<MapSpec> training_maps(const std::string& maps_file, const std::stri
     maps = load_maps(maps_file);
     if (count > 0 && static_cast<int>(maps.size()) > count) maps.resize(count);
   } else {
-    size_t pos = 0;
-    while (pos <= families.size()) {
-      const size_t comma = families.find(',', pos);
-      const std::string family = families.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-      if (!family.empty()) {
-        try {
-          auto fam = generate_family(family, count, seed);
-          maps.insert(maps.end(), fam.begin(), fam.end());
-        } catch (const std::invalid_argument& e) {
-          throw CommandFailed(std::string("--families: ") + e.what(), 2);
-        }
+    for (const std::string& family : split_list(families, "--families")) {
+      try {
+        auto fam = generate_family(family, count, seed);
+        maps.insert(maps.end(), fam.begin(), fam.end());
+      } catch (const std::invalid_argument& e) {
+        throw CommandFailed(std::string("--families: ") + e.what(), 2);
       }
-      if (comma == std::string::npos) break;
-      pos = comma + 1;
     }
   }
   if (maps.empty()) throw CommandFailed("no maps to generate from", 2);

@@ -15,6 +15,14 @@ namespace mapfw::app {
 std::optional<int> whole_int(const std::string& text);
 std::optional<double> whole_double(const std::string& text);
 std::optional<uint64_t> whole_uint64(const std::string& text);
+std::optional<int64_t> whole_int64(const std::string& text);
+
+// The items of a comma list, in order: "a,b,c" -> {"a", "b", "c"}. Every item must have text:
+// an empty list ("") or an empty item (",a", "a,,b", "a,") is a usage error, CommandFailed with
+// exit code 2 naming `what` and the whole list, so a typo never silently drops or adds an item.
+// The one comma-list splitter of the commands (solver names, families, budgets, solver
+// parameters, and the items of parse_int_list).
+std::vector<std::string> split_list(const std::string& text, const std::string& what);
 
 // "8,16,32" -> {8, 16, 32}; "0-3" ranges allowed ("0-3,7" -> {0,1,2,3,7}). Throws CommandFailed naming `what`.
 std::vector<int> parse_int_list(const std::string& text, const std::string& what);

@@ -49,15 +49,6 @@ struct Plan {
   int short_ms = 0, long_ms = 0;
 };
 
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream in(text);
-  while (std::getline(in, part, sep)) parts.push_back(part);
-  if (!text.empty() && text.back() == sep) parts.emplace_back();
-  return parts;
-}
-
 int positive_int(const std::string& text) {
   const std::optional<int> v = mapfw::app::whole_int(text);
   return v && *v > 0 ? *v : -1;
@@ -80,7 +71,7 @@ Plan check_options(const Options& o) {
     plan.binaries.push_back(b);
   }
   const auto& known = mapfw::generator_families();
-  for (const auto& f : split(o.families, ',')) {
+  for (const auto& f : mapfw::app::split_list(o.families, "--families")) {
     if (std::find(known.begin(), known.end(), f) == known.end()) {
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
@@ -96,7 +87,7 @@ Plan check_options(const Options& o) {
     if (std::find(plan.seeds.begin(), plan.seeds.begin() + k, plan.seeds[k]) != plan.seeds.begin() + k)
       throw InputError("--seeds", 0, "seed " + std::to_string(plan.seeds[k]) + " is given twice");
   }
-  const auto budgets = split(o.budgets, ',');
+  const auto budgets = mapfw::app::split_list(o.budgets, "--budgets");
   if (budgets.size() == 2) {
     plan.short_ms = positive_int(budgets[0]);
     plan.long_ms = positive_int(budgets[1]);

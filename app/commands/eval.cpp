@@ -38,18 +38,6 @@ struct Options {
               *threads_opt = nullptr;
 };
 
-std::vector<std::string> split_commas(const std::string& list) {
-  std::vector<std::string> names;
-  size_t start = 0;
-  while (start <= list.size()) {
-    const size_t comma = list.find(',', start);
-    names.push_back(list.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return names;
-}
-
 std::string known_solvers() {
   std::string known;
   for (const auto& s : ev::list_solvers()) known += (known.empty() ? "" : ", ") + s.name;
@@ -82,7 +70,7 @@ ev::Suite suite_from_options(const Options& o) {
 std::vector<std::string> choose_solvers(const Options& o, const ev::Suite& suite) {
   std::vector<std::string> names;
   if (o.solver_opt->count() > 0 || suite.solvers.empty()) {
-    names = split_commas(o.solvers);
+    names = mapfw::app::split_list(o.solvers, "--solver");
     for (const auto& name : names)
       if (!ev::solver_exists(name))
         throw mapfw::app::CommandFailed("--solver: unknown solver '" + name + "' (known: " + known_solvers() + ")", 2);

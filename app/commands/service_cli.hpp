@@ -15,6 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "mapfw/client/client.hpp"
 #include "mapfw/proto/job_spec.hpp"
@@ -66,12 +67,7 @@ void with_rpc_errors(F&& f) {
 }
 
 inline int64_t parse_job_id(const std::string& text) {
-  try {
-    size_t used = 0;
-    const long long id = std::stoll(text, &used);
-    if (used == text.size() && id > 0) return id;
-  } catch (const std::exception&) {
-  }
+  if (const auto id = whole_int64(text); id && *id > 0) return *id;
   throw CommandFailed("JOB: '" + text + "' is not a job id", 2);
 }
 

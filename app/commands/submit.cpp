@@ -28,16 +28,10 @@ mapfw::v1::SolverSpec parse_solver(const std::string& text) {
   const size_t colon = text.find(':');
   s.set_name(text.substr(0, colon));
   if (colon == std::string::npos) return s;
-  std::string rest = text.substr(colon + 1);
-  size_t pos = 0;
-  while (pos < rest.size()) {
-    const size_t comma = rest.find(',', pos);
-    const std::string kv = rest.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+  for (const std::string& kv : mapfw::app::split_list(text.substr(colon + 1), "--solver")) {
     const size_t eq = kv.find('=');
     if (eq == std::string::npos) throw mapfw::app::CommandFailed("--solver: '" + kv + "' is not key=value", 2);
     (*s.mutable_params())[kv.substr(0, eq)] = kv.substr(eq + 1);
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
   }
   return s;
 }
