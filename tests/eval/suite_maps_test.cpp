@@ -55,6 +55,14 @@ TEST(SelectByName, AnchorsThePatternLikePogemaToolbox) {
   EXPECT_EQ(select_by_name(maps, "puzzle-0", "t").size(), 0u);  // anchored: no prefix match
   EXPECT_EQ(select_by_name(maps, "puzzle-.*", "t").size(), maps.size());
   EXPECT_THROW(select_by_name(maps, "puzzle-(", "t"), InputError);
+  // Patterns that backtrack exponentially are refused before they run (a fuzz finding: a config
+  // with map_name "m****..." kept std::regex busy for minutes); ordinary ones still match.
+  for (const char* slow : {"m*****************************", "puzzle-(0*)*1", "(a+|b)+c", "((p)*)*", "p*?*", "p{1000001}"})
+    EXPECT_THROW(select_by_name(maps, slow, "cfg.yaml"), InputError) << slow;
+  EXPECT_THROW(select_by_name(maps, std::string(300, 'p'), "cfg.yaml"), InputError);
+  EXPECT_EQ(select_by_name(maps, "puzzle-0[0-4]*?", "t").size(), 5u);
+  EXPECT_EQ(select_by_name(maps, "(puzzle)-(0|1)[0-9]{1,2}", "t").size(), 16u);
+  EXPECT_EQ(select_by_name(maps, "puzz\\w+-.+", "t").size(), maps.size());
 }
 
 TEST(LoadMapFolder, ReadsMatchingFilesSortedAndNamedByStem) {
