@@ -3,9 +3,9 @@
 # main job (`run`) or the test suite (`test`). Safe to re-run: apt-get is only
 # called when a package is missing.
 #   scripts/setup.sh run    # build + small embedded evaluation, prints a success-rate table
-#   scripts/setup.sh test   # build + every CTest suite; in CI (CI=true) or with
-#                           # MAPFW_SANITIZE_CHECKS=1 also the unit suite under
+#   scripts/setup.sh test   # build + every CTest suite, then the unit suite under
 #                           # ASan + UBSan and every fuzz target for a bounded time
+#                           # (MAPFW_SANITIZE_CHECKS=0 skips that second part)
 set -euo pipefail
 mode="${1:-run}"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -44,7 +44,11 @@ if ((${#missing[@]})); then
 fi
 
 build_dir="${MAPFW_BUILD_DIR:-build}"
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release
+# ccache where the machine has it (re-runs rebuild little); the same flag as scripts/fuzz.sh,
+# so the sanitizer folder is not reconfigured (and rebuilt) when fuzz.sh runs in it.
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
 cmake --build "$build_dir" -j"$(nproc)"
 
 case "$mode" in
@@ -68,16 +72,15 @@ case "$mode" in
         echo "setup: npm install apache-arrow failed: the Arrow reader test will be skipped" >&2
     fi
     ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" --timeout 900
-    # Opt-in for now (MAPFW_SANITIZE_CHECKS=1), not yet on every CI run: the sanitizer build
-    # still reports known findings that are not fixed on main (docs/fuzzing.md, "Open
-    # findings"); CI turns it on once they are.
-    if [ "${MAPFW_SANITIZE_CHECKS:-0}" = 1 ]; then
+    # Part of every test run, so CI (which runs exactly this command) always has it;
+    # MAPFW_SANITIZE_CHECKS=0 skips it for a quick local run.
+    if [ "${MAPFW_SANITIZE_CHECKS:-1}" != 0 ]; then
       # The same code under ASan + UBSan (clang, its own build folder, no trainer:
       # libtorch is not instrumented): the fast unit suite, then every fuzz target
       # for MAPFW_FUZZ_SECONDS each (docs/fuzzing.md).
       fuzz_dir="${MAPFW_FUZZ_BUILD_DIR:-build-fuzz}"
       cmake -S . -B "$fuzz_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-        -DMAPFW_FUZZ=ON -DMAPFW_BUILD_BENCH=OFF -DCMAKE_DISABLE_FIND_PACKAGE_Torch=ON
+        -DMAPFW_FUZZ=ON -DMAPFW_BUILD_BENCH=OFF -DCMAKE_DISABLE_FIND_PACKAGE_Torch=ON "${launcher[@]}"
       cmake --build "$fuzz_dir" -j"$(nproc)"
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
         ctest --test-dir "$fuzz_dir" -L unit --output-on-failure -j"$(nproc)" --timeout 900
