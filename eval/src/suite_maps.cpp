@@ -16,7 +16,8 @@ namespace {
 // A name pattern comes from a config file, and std::regex (like Python's re) backtracks: a
 // pattern with stacked or nested repetition ("m*****", "(a*)*") takes exponential time on a
 // plain map name. Both forms are refused before compiling (Python refuses the first as
-// "multiple repeat" too); so are long patterns and repeat counts past kMaxRepeatCount.
+// "multiple repeat" too); so are long patterns, repeat counts past kMaxRepeatCount and
+// backreferences.
 constexpr size_t kMaxPatternLength = 256;
 constexpr long kMaxRepeatCount = 1000;
 
@@ -56,6 +57,9 @@ void check_name_pattern(const std::string& p, const std::string& source, const s
     }
     after_quantifier = false, closed_repeating_group = false, after_atom = true;
     if (c == '\\') {
+      // A backreference (\1) never helps to pick map names, and libstdc++ reads its number
+      // without an overflow check.
+      if (i + 1 < p.size() && std::isdigit(static_cast<unsigned char>(p[i + 1]))) refuse("a backreference");
       ++i;  // the escaped character is one atom
     } else if (c == '[') {
       size_t k = i + 1;
