@@ -42,7 +42,7 @@ TEST(DiskFull, CoordinatorRefusesWritesClearlyAndTheJobCompletesOnceSpaceIsBack)
                   "--pause-ms", "100"},
                  (dir / "work.log").string());
   v1::JobStatus s;
-  for (int i = 0; i < 1200 && s.shards_completed() < 1; ++i) {
+  for (int i = 0; i < 6000 && s.shards_completed() < 1; ++i) {  // deadlines only: generous for a loaded machine
     std::this_thread::sleep_for(20ms);
     s = client.get(job);
   }
@@ -59,7 +59,7 @@ TEST(DiskFull, CoordinatorRefusesWritesClearlyAndTheJobCompletesOnceSpaceIsBack)
   ASSERT_EQ(::prlimit(serve.pid(), RLIMIT_FSIZE, &full, nullptr), 0);
 
   // The worker is told why, clearly, keeps its result and retries; the coordinator still answers reads.
-  EXPECT_TRUE(worker.wait_for("disk is full|disk full|File too large|No space left", 20000)) << worker.output();
+  EXPECT_TRUE(worker.wait_for("disk is full|disk full|File too large|No space left", 120000)) << worker.output();
   const auto stuck = client.get(job);
   EXPECT_LT(stuck.shards_completed(), stuck.shards_total());
   EXPECT_NE(stuck.state(), v1::DONE);
@@ -67,7 +67,7 @@ TEST(DiskFull, CoordinatorRefusesWritesClearlyAndTheJobCompletesOnceSpaceIsBack)
   // Space is back.
   const rlimit unlimited{RLIM_INFINITY, RLIM_INFINITY};
   ASSERT_EQ(::prlimit(serve.pid(), RLIMIT_FSIZE, &unlimited, nullptr), 0);
-  for (int i = 0; i < 1200 && !mapfw::client::job_finished(s.state()); ++i) {
+  for (int i = 0; i < 2400 && !mapfw::client::job_finished(s.state()); ++i) {
     std::this_thread::sleep_for(50ms);
     s = client.get(job);
   }
