@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "mapfw/arrow/datasets.hpp"
@@ -277,6 +278,46 @@ TEST(TrainData, ShardSourceReadsEveryRowOncePerEpochAndRestartsExactly) {
   std::vector<Row> again(40);
   restarted.next(again);
   for (size_t i = 0; i < 40; ++i) EXPECT_EQ(again[i].obs, tail[30 + i].obs) << i;
+}
+
+TEST(TrainData, ShardWindowsMixBlocksAndRestartExactly) {
+  // 8 shards of 64 rows in blocks of 16 (32 blocks). Whatever the window, every row comes once
+  // per epoch and a restarted source continues row for row; a window of several blocks mixes
+  // them from the first rows on, where a window of one block (the old order) cannot.
+  const auto dir = fresh_dir("windows");
+  const auto rows = testing::random_rows(512, 21);
+  std::map<tokens::Observation, size_t> block_of;
+  for (size_t f = 0; f < 8; ++f) {
+    const std::vector<Row> part(rows.begin() + f * 64, rows.begin() + (f + 1) * 64);
+    write_shard((dir / ("s" + std::to_string(f) + ".mapfw")).string(), part, 16);
+    for (size_t i = 0; i < part.size(); ++i) block_of[part[i].obs] = f * 4 + i / 16;
+  }
+  for (const uint64_t window : {uint64_t{1}, uint64_t{100}, uint64_t{128}, kDefaultShuffleWindowRows}) {
+    SCOPED_TRACE("window " + std::to_string(window));
+    ShardRowSource source({dir.string()}, 5, window);
+    std::vector<Row> epochs(1024 + 300);
+    source.next(epochs);
+    for (size_t e = 0; e < 2; ++e) {
+      std::map<tokens::Observation, int> seen;
+      for (size_t i = e * 512; i < (e + 1) * 512; ++i) ++seen[epochs[i].obs];
+      ASSERT_EQ(seen.size(), 512u);
+      for (const auto& r : rows) EXPECT_EQ(seen[r.obs], 1);
+    }
+    std::set<size_t> first_blocks;
+    for (size_t i = 0; i < 16; ++i) first_blocks.insert(block_of.at(epochs[i].obs));
+    if (window < 32) {
+      EXPECT_EQ(first_blocks.size(), 1u);
+    } else {
+      EXPECT_GE(first_blocks.size(), 4u);
+    }
+    for (const uint64_t at : {uint64_t{0}, uint64_t{97}, uint64_t{512}, uint64_t{1111}}) {
+      ShardRowSource restarted({dir.string()}, 5, window);
+      restarted.restart_at(at);
+      std::vector<Row> again(epochs.size() - at);
+      restarted.next(again);
+      for (size_t i = 0; i < again.size(); ++i) ASSERT_EQ(again[i].obs, epochs[at + i].obs) << at << " + " << i;
+    }
+  }
 }
 
 TEST(TrainData, ArrowExportFeedsTheSameRowsAsItsShards) {

@@ -79,6 +79,8 @@ std::vector<TrainOption> train_options(TrainConfig& c) {
       number("stream-episode-steps", c.stream_episode_steps, "episode length of streamed instances"),
       number("stream-expert-seconds", c.stream_expert_seconds, "LaCAM* time budget per streamed instance"),
       number("stream-shuffle-rows", c.stream_shuffle_rows, "pool the stream shuffles its rows in"),
+      number("shuffle-rows", c.shard_shuffle_rows,
+             "rows of --shards (and --val-shards) shuffled together, a window of whole blocks (at least one)"),
       number("val-rows", c.val_rows, "held-out rows; 0: eval-batches x micro-batch"),
       number("lr", c.lr, "peak learning rate"),
       number("min-lr", c.min_lr, "learning rate at the end of the cosine"),
@@ -156,6 +158,7 @@ void validate(const TrainConfig& c) {
   require(c.model_size == "tiny" || c.model_size == "small" || c.model_size == "base",
           "--model must be tiny, small or base, not '" + c.model_size + "'");
   require(c.dropout >= 0 && c.dropout < 1, "--dropout must lie in [0, 1)");
+  require(c.shard_shuffle_rows >= 1, "--shuffle-rows must be at least 1");
   require(c.stream_ratio <= 1, "--stream-ratio must lie in [0, 1]");
   require(c.stream_ratio < 0 || c.stream_ratio > 0 || !c.shards.empty(),
           "--stream-ratio 0 needs --shards (there would be no training rows)");

@@ -83,7 +83,8 @@ TrainSummary run_training(const TrainConfig& config, std::ostream& log) {
   std::unique_ptr<RowSource> shard_rows, stream_rows, train_rows, val_rows;
   if (stream_ratio < 1) {
     if (config.shards.empty()) throw std::invalid_argument("--stream-ratio below 1 needs --shards");
-    shard_rows = std::make_unique<ShardRowSource>(config.shards, Rng::derive(config.seed, kTrainShardOrder));
+    shard_rows = std::make_unique<ShardRowSource>(config.shards, Rng::derive(config.seed, kTrainShardOrder),
+                                                  static_cast<uint64_t>(config.shard_shuffle_rows));
   }
   if (stream_ratio > 0) {
     stream_rows = make_stream(config, Rng::derive(config.seed, kTrainStream), "online expert stream");
@@ -95,7 +96,8 @@ TrainSummary run_training(const TrainConfig& config, std::ostream& log) {
     train_rows = shard_rows ? std::move(shard_rows) : std::move(stream_rows);
   }
   if (!config.val_shards.empty()) {
-    val_rows = std::make_unique<ShardRowSource>(config.val_shards, Rng::derive(config.seed, kValShardOrder));
+    val_rows = std::make_unique<ShardRowSource>(config.val_shards, Rng::derive(config.seed, kValShardOrder),
+                                                static_cast<uint64_t>(config.shard_shuffle_rows));
   } else {
     // Held-out maps: the same generators under another seed (maps and instances are
     // drawn from the seed), so no training map is among them.

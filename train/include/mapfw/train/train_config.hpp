@@ -23,6 +23,7 @@ struct TrainConfig {
   int stream_episode_steps = 128;
   double stream_expert_seconds = 1.0;   // LaCAM* time budget per instance
   int stream_shuffle_rows = 32768;      // rows of consecutive episodes are mixed in a pool this large
+  int64_t shard_shuffle_rows = 262144;  // stored rows are shuffled in windows of blocks this large (shard_source.hpp)
   int val_rows = 0;                     // 0: eval_batches x micro_batch
 
   // ---- optimisation
