@@ -377,6 +377,7 @@ struct Worker::Impl {
 
   void lease_loop() {
     int backoff = 100;
+    std::string last_failure;  // logged once per streak of the same error, not at every retry
     while (!stopping) {
       v1::LeaseRequest request;
       request.set_worker_id(id());
@@ -394,11 +395,17 @@ struct Worker::Impl {
           register_worker();
           continue;
         }
+        // Say why the worker is idle (a coordinator whose disk is full refuses leases too).
+        if (status.error_message() != last_failure) {
+          last_failure = status.error_message();
+          log("lease refused (" + last_failure + "), retrying with backoff from " + std::to_string(backoff) + " ms");
+        }
         if (!pause(backoff)) return;
         backoff = std::min(backoff * 2, options.max_backoff_ms);
         continue;
       }
       backoff = 100;
+      last_failure.clear();
       if (!reply.has_shard()) {
         if (!pause(std::max(10, reply.retry_after_ms()))) return;
         continue;
