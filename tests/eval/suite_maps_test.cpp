@@ -58,7 +58,7 @@ TEST(SelectByName, AnchorsThePatternLikePogemaToolbox) {
   // Patterns that backtrack exponentially are refused before they run (a fuzz finding: a config
   // with map_name "m****..." kept std::regex busy for minutes); ordinary ones still match.
   for (const char* slow : {"m*****************************", "puzzle-(0*)*1", "(a+|b)+c", "((p)*)*", "p*?*", "p{1000001}",
-                           "(p)\\3333333333333333333333"})
+                           "p{2,1001}", "p{1,x}", "p{3", "(p)\\3333333333333333333333"})
     EXPECT_THROW(select_by_name(maps, slow, "cfg.yaml"), InputError) << slow;
   EXPECT_THROW(select_by_name(maps, std::string(300, 'p'), "cfg.yaml"), InputError);
   EXPECT_EQ(select_by_name(maps, "puzzle-0[0-4]*?", "t").size(), 5u);
