@@ -7,7 +7,7 @@ function(mapfw_add_bench)
   cmake_parse_arguments(B "" "NAME" "SOURCES;LIBS" ${ARGN})
   add_executable(${B_NAME} ${B_SOURCES})
   target_link_libraries(${B_NAME} PRIVATE benchmark::benchmark ${B_LIBS})
-  target_include_directories(${B_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_include_directories(${B_NAME} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/bench)
   target_compile_definitions(${B_NAME} PRIVATE MAPFW_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 endfunction()
 

@@ -7,7 +7,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <string>
 
@@ -16,6 +15,7 @@
 #include "mapfw/core/instance.hpp"
 #include "mapfw/core/map_io.hpp"
 #include "mapfw/core/rng.hpp"
+#include "bench_summary.hpp"
 
 namespace {
 
@@ -69,38 +69,18 @@ void BM_XoshiroShuffle_Baseline(benchmark::State& state) {
 }
 BENCHMARK(BM_XoshiroShuffle_Baseline)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
-// Prints the per-call times and the ratios after the table.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& r : runs) ms_[r.benchmark_name()] = r.GetAdjustedRealTime();  // in the benchmark's unit (ms)
-  }
-  void Finalize() override {
-    ConsoleReporter::Finalize();
-    auto find = [&](const std::string& prefix) {
-      for (const auto& [k, v] : ms_)
-        if (k.rfind(prefix, 0) == 0) return v;
-      return 0.0;
-    };
-    const double sample = find("BM_SampleInstance"), bfs = find("BM_MapBfs_Baseline"), old = find("BM_XoshiroShuffle_Baseline");
-    const Grid& g = city256();
-    std::printf("\n%d agents on %dx%d (%d free cells): sample_instance %.3f ms\n", kAgents, g.rows(), g.cols(),
-                g.free_count(), sample);
-    std::printf("  one full BFS of the map: %.3f ms -> sampling costs %.2f BFS\n", bfs, bfs > 0 ? sample / bfs : 0.0);
-    std::printf("  old xoshiro256** shuffle of the free cells: %.3f ms -> sampling is %.2fx that\n", old,
-                old > 0 ? sample / old : 0.0);
-  }
-
- private:
-  std::map<std::string, double> ms_;
-};
+// The per-call times and the ratios after the table.
+void print_summary(const mapfw::bench::BenchResults& r) {
+  const double sample = r.time("BM_SampleInstance"), bfs = r.time("BM_MapBfs_Baseline"),
+               old = r.time("BM_XoshiroShuffle_Baseline");
+  const Grid& g = city256();
+  std::printf("\n%d agents on %dx%d (%d free cells): sample_instance %.3f ms\n", kAgents, g.rows(), g.cols(),
+              g.free_count(), sample);
+  std::printf("  one full BFS of the map: %.3f ms -> sampling costs %.2f BFS\n", bfs, mapfw::bench::ratio(sample, bfs));
+  std::printf("  old xoshiro256** shuffle of the free cells: %.3f ms -> sampling is %.2fx that\n", old,
+              mapfw::bench::ratio(sample, old));
+}
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  RatioReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-}
+int main(int argc, char** argv) { return mapfw::bench::run_benchmarks(argc, argv, print_summary); }

@@ -12,7 +12,6 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <map>
 #include <memory>
 #include <string>
 #include <thread>
@@ -24,6 +23,7 @@
 #include "mapfw/model/engine.hpp"
 #include "mapfw/model/policies.hpp"
 #include "bench_config.hpp"
+#include "bench_summary.hpp"
 
 using namespace mapfw::model;
 
@@ -220,49 +220,30 @@ void BM_PolicySlow2Steps(benchmark::State& state) {
   report(state, decisions, decisions * flops_per_decision, process_cpu_seconds() - cpu0);
 }
 
-// Prints the ratios the issue asks for after the table.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& r : runs) {
-      if (r.error_occurred) continue;
-      gflops_[r.benchmark_name()] = r.counters.at("GFLOP/s");
-      decisions_[r.benchmark_name()] = r.counters.at("decisions/s");
-      cpu_gflops_[r.benchmark_name()] = r.counters.at("GFLOP/cpu-s");
-      cpu_decisions_[r.benchmark_name()] = r.counters.at("decisions/cpu-s");
-    }
+// The ratios after the table.
+void print_summary(const mapfw::bench::BenchResults& r) {
+  using mapfw::bench::ratio;
+  const Setup& s = setup();
+  std::printf("\nconfig %s, batch %d, %d threads, tile %d\n", s.config.describe().c_str(), s.batch, s.threads, s.tile);
+  const double fast = r.counter("BM_EngineFast", "decisions/s"), slow = r.counter("BM_EngineSlow2Cycle", "decisions/s");
+  const double fast_gf = r.counter("BM_EngineFast", "GFLOP/s"), gemm_gf = r.counter("BM_PlainGemmFastShapes", "GFLOP/s");
+  std::printf("engine fast path:  %8.1f decisions/s  %7.1f GFLOP/s\n", fast, fast_gf);
+  if (s.config.world) {
+    std::printf("engine Slow(2):    %8.1f decisions/s\n", slow);
+    std::printf("policy Slow(2) on 8 episodes (encoder + simulator included): %.1f decisions/s\n",
+                r.counter("BM_PolicySlow2Steps", "decisions/s"));
   }
-  void Finalize() override {
-    ConsoleReporter::Finalize();
-    const Setup& s = setup();
-    std::printf("\nconfig %s, batch %d, %d threads, tile %d\n", s.config.describe().c_str(), s.batch, s.threads, s.tile);
-    auto find = [](const std::map<std::string, double>& m, const std::string& prefix) {
-      for (const auto& [k, v] : m)
-        if (k.rfind(prefix, 0) == 0) return v;
-      return 0.0;
-    };
-    const double fast = find(decisions_, "BM_EngineFast"), slow = find(decisions_, "BM_EngineSlow2Cycle");
-    const double fast_gf = find(gflops_, "BM_EngineFast"), gemm_gf = find(gflops_, "BM_PlainGemmFastShapes");
-    std::printf("engine fast path:  %8.1f decisions/s  %7.1f GFLOP/s\n", fast, fast_gf);
-    if (s.config.world) {
-      std::printf("engine Slow(2):    %8.1f decisions/s\n", slow);
-      std::printf("policy Slow(2) on 8 episodes (encoder + simulator included): %.1f decisions/s\n",
-                  find(decisions_, "BM_PolicySlow2Steps"));
-    }
-    std::printf("plain Eigen GEMM, same shapes: %7.1f GFLOP/s -> engine reaches %.0f %% of it\n", gemm_gf,
-                gemm_gf > 0 ? 100.0 * fast_gf / gemm_gf : 0.0);
-    // The same per CPU second of the process (robust to other load on the machine).
-    const double cfast = find(cpu_decisions_, "BM_EngineFast"), cslow = find(cpu_decisions_, "BM_EngineSlow2Cycle");
-    const double cfast_gf = find(cpu_gflops_, "BM_EngineFast"), cgemm_gf = find(cpu_gflops_, "BM_PlainGemmFastShapes");
-    std::printf("per CPU second: fast %.1f decisions, Slow(2) %.1f decisions; engine %.1f GFLOP vs plain GEMM %.1f GFLOP"
-                " -> %.0f %%\n",
-                cfast, cslow, cfast_gf, cgemm_gf, cgemm_gf > 0 ? 100.0 * cfast_gf / cgemm_gf : 0.0);
-  }
-
- private:
-  std::map<std::string, double> gflops_, decisions_, cpu_gflops_, cpu_decisions_;
-};
+  std::printf("plain Eigen GEMM, same shapes: %7.1f GFLOP/s -> engine reaches %.0f %% of it\n", gemm_gf,
+              100.0 * ratio(fast_gf, gemm_gf));
+  // The same per CPU second of the process (robust to other load on the machine).
+  const double cfast = r.counter("BM_EngineFast", "decisions/cpu-s"),
+               cslow = r.counter("BM_EngineSlow2Cycle", "decisions/cpu-s");
+  const double cfast_gf = r.counter("BM_EngineFast", "GFLOP/cpu-s"),
+               cgemm_gf = r.counter("BM_PlainGemmFastShapes", "GFLOP/cpu-s");
+  std::printf("per CPU second: fast %.1f decisions, Slow(2) %.1f decisions; engine %.1f GFLOP vs plain GEMM %.1f GFLOP"
+              " -> %.0f %%\n",
+              cfast, cslow, cfast_gf, cgemm_gf, 100.0 * ratio(cfast_gf, cgemm_gf));
+}
 
 }  // namespace
 
@@ -271,9 +252,4 @@ BENCHMARK(BM_EngineSlow2Cycle)->Unit(benchmark::kMillisecond)->UseRealTime()->Mi
 BENCHMARK(BM_PolicySlow2Steps)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_PlainGemmFastShapes)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  RatioReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-}
+int main(int argc, char** argv) { return mapfw::bench::run_benchmarks(argc, argv, print_summary); }

@@ -15,12 +15,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <map>
 #include <memory>
 #include <string>
 #include <thread>
 
 #include "bench_config.hpp"
+#include "bench_summary.hpp"
 #include "mapfw/model/engine.hpp"
 #include "mapfw/train/net.hpp"
 #include "mapfw/train/weight_transfer.hpp"
@@ -157,40 +157,28 @@ void BM_TorchSlow2Cycle(benchmark::State& state) {
   report(state, 3.0 * static_cast<double>(state.iterations()) * s.batch, process_cpu_seconds() - cpu0);
 }
 
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& r : runs) {
-      if (r.error_occurred) continue;
-      const std::string name = r.benchmark_name().substr(0, r.benchmark_name().find('/'));
-      wall_[name] = r.counters.at("decisions/s");
-      cpu_[name] = r.counters.at("decisions/cpu-s");
-    }
-  }
-  void Finalize() override {
-    ConsoleReporter::Finalize();
-    const Setup& s = setup();
-    std::printf("\nconfig %s, batch %d, %d threads (libtorch %d intra-op threads)\n", s.config.describe().c_str(),
-                s.batch, s.threads, torch::get_num_threads());
-    if (s.config.world)
-      std::printf("max |engine - libtorch| logits: fast %.2e, world %.2e\n", s.fast_diff, s.world_diff);
-    else
-      std::printf("max |engine - libtorch| logits: fast %.2e (a fast-only model: no world head)\n", s.fast_diff);
-    line("fast path", "BM_EngineFast", "BM_TorchFast");
-    line("Slow(2)  ", "BM_EngineSlow2Cycle", "BM_TorchSlow2Cycle");
-  }
+// One line per path: engine against libtorch, per wall and per CPU second.
+void print_line(const mapfw::bench::BenchResults& r, const char* what, const std::string& engine,
+                const std::string& torch_name) {
+  using mapfw::bench::ratio;
+  if (!r.has(engine) || !r.has(torch_name)) return;  // filtered out (--benchmark_filter)
+  const double wall_e = r.counter(engine, "decisions/s"), wall_t = r.counter(torch_name, "decisions/s");
+  const double cpu_e = r.counter(engine, "decisions/cpu-s"), cpu_t = r.counter(torch_name, "decisions/cpu-s");
+  std::printf("%s: engine %8.1f decisions/s, libtorch %8.1f decisions/s -> %.2fx   (per CPU second: %.1f vs %.1f -> %.2fx)\n",
+              what, wall_e, wall_t, ratio(wall_e, wall_t), cpu_e, cpu_t, ratio(cpu_e, cpu_t));
+}
 
- private:
-  void line(const char* what, const std::string& engine, const std::string& torch_name) {
-    if (!wall_.count(engine) || !wall_.count(torch_name)) return;  // filtered out (--benchmark_filter)
-    auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
-    std::printf("%s: engine %8.1f decisions/s, libtorch %8.1f decisions/s -> %.2fx   (per CPU second: %.1f vs %.1f -> %.2fx)\n",
-                what, wall_[engine], wall_[torch_name], ratio(wall_[engine], wall_[torch_name]), cpu_[engine],
-                cpu_[torch_name], ratio(cpu_[engine], cpu_[torch_name]));
-  }
-  std::map<std::string, double> wall_, cpu_;
-};
+void print_summary(const mapfw::bench::BenchResults& r) {
+  const Setup& s = setup();
+  std::printf("\nconfig %s, batch %d, %d threads (libtorch %d intra-op threads)\n", s.config.describe().c_str(),
+              s.batch, s.threads, torch::get_num_threads());
+  if (s.config.world)
+    std::printf("max |engine - libtorch| logits: fast %.2e, world %.2e\n", s.fast_diff, s.world_diff);
+  else
+    std::printf("max |engine - libtorch| logits: fast %.2e (a fast-only model: no world head)\n", s.fast_diff);
+  print_line(r, "fast path", "BM_EngineFast", "BM_TorchFast");
+  print_line(r, "Slow(2)  ", "BM_EngineSlow2Cycle", "BM_TorchSlow2Cycle");
+}
 
 }  // namespace
 
@@ -199,9 +187,4 @@ BENCHMARK(BM_TorchFast)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2
 BENCHMARK(BM_EngineSlow2Cycle)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_TorchSlow2Cycle)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  RatioReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-}
+int main(int argc, char** argv) { return mapfw::bench::run_benchmarks(argc, argv, print_summary); }

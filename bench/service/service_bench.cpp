@@ -10,7 +10,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <mutex>
 
@@ -20,6 +19,7 @@
 #include "mapfw/proto/security.hpp"
 #include "mapfw/server/server.hpp"
 #include "mapfw/v1/service.grpc.pb.h"
+#include "bench_summary.hpp"
 
 namespace {
 
@@ -187,45 +187,26 @@ BENCHMARK(BM_EmbeddedEpisodes)->Arg(1)->Arg(2)->Iterations(1)->Repetitions(3)->U
 
 // After the table: each figure as a ratio to its baseline from this run
 // (the median of the repetitions where there are several).
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& r : runs) {
-      if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
-      const std::string name = r.run_name.function_name + (r.run_name.args.empty() ? "" : "/" + r.run_name.args);
-      for (const char* counter : {"round_trips_per_s", "episodes_per_s"})
-        if (auto it = r.counters.find(counter); it != r.counters.end()) rates_[name] = it->second;
-      if (auto it = r.counters.find("round_trips_per_cpu_s"); it != r.counters.end()) cpu_rates_[name] = it->second;
-    }
-  }
-  void Finalize() override {
-    ConsoleReporter::Finalize();
-    auto rate = [&](const std::string& name) { return rates_.count(name) ? rates_.at(name) : 0.0; };
-    auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
-    const double lease = rate("BM_LeaseComplete"), heartbeat = rate("BM_Heartbeat");
-    const double one = rate("BM_EmbeddedEpisodes/1"), two = rate("BM_EmbeddedEpisodes/2");
-    if (lease > 0)
-      std::printf("\nlease+complete, 16 simulated workers: %.0f round trips/s (goal >= 2000); Heartbeat %.0f/s; ratio %.3f\n",
-                  lease, heartbeat, ratio(lease, heartbeat));
-    if (cpu_rates_.count("BM_LeaseComplete") && cpu_rates_.count("BM_Heartbeat"))
-      std::printf("per CPU second of the process (coordinator + simulated workers): lease+complete %.0f, Heartbeat %.0f; ratio %.3f\n",
-                  cpu_rates_.at("BM_LeaseComplete"), cpu_rates_.at("BM_Heartbeat"),
-                  ratio(cpu_rates_.at("BM_LeaseComplete"), cpu_rates_.at("BM_Heartbeat")));
-    if (one > 0)
-      std::printf("embedded episodes/s (median of 3): 1 worker %.1f, 2 workers %.1f; ratio %.2f\n", one, two, ratio(two, one));
-  }
-
- private:
-  std::map<std::string, double> rates_, cpu_rates_;
-};
+void print_summary(const mapfw::bench::BenchResults& r) {
+  using mapfw::bench::ratio;
+  auto rate = [&](const std::string& name) {
+    const double trips = r.counter(name, "round_trips_per_s");
+    return trips > 0 ? trips : r.counter(name, "episodes_per_s");
+  };
+  const double lease = rate("BM_LeaseComplete"), heartbeat = rate("BM_Heartbeat");
+  const double one = rate("BM_EmbeddedEpisodes/1"), two = rate("BM_EmbeddedEpisodes/2");
+  if (lease > 0)
+    std::printf("\nlease+complete, 16 simulated workers: %.0f round trips/s (goal >= 2000); Heartbeat %.0f/s; ratio %.3f\n",
+                lease, heartbeat, ratio(lease, heartbeat));
+  const double cpu_lease = r.counter("BM_LeaseComplete", "round_trips_per_cpu_s"),
+               cpu_heartbeat = r.counter("BM_Heartbeat", "round_trips_per_cpu_s");
+  if (cpu_lease > 0 && cpu_heartbeat > 0)
+    std::printf("per CPU second of the process (coordinator + simulated workers): lease+complete %.0f, Heartbeat %.0f; ratio %.3f\n",
+                cpu_lease, cpu_heartbeat, ratio(cpu_lease, cpu_heartbeat));
+  if (one > 0)
+    std::printf("embedded episodes/s (median of 3): 1 worker %.1f, 2 workers %.1f; ratio %.2f\n", one, two, ratio(two, one));
+}
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  RatioReporter reporter;
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return mapfw::bench::run_benchmarks(argc, argv, print_summary); }

@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
+#include <optional>
 
 #include "test_files.hpp"
 
@@ -21,6 +23,17 @@ std::vector<std::string> names_in(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
+}
+
+// The WriteError that f throws; a test failure (and nothing) if it throws none.
+std::optional<WriteError> write_error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const WriteError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "expected a WriteError";
+  return std::nullopt;
 }
 
 TEST(AtomicFile, WritesAndReplacesWholeContent) {
@@ -63,14 +76,11 @@ TEST(AtomicFile, AbandonedWriteLeavesOldContentAndNoTemporary) {
 TEST(AtomicFile, MissingDirectoryIsAnErrorNamingThePath) {
   test::TempDir dir;
   const fs::path path = fs::path(dir.path()) / "no-such-dir" / "x.bin";
-  try {
-    write_file_atomically(path, "x");
-    FAIL() << "expected a WriteError";
-  } catch (const WriteError& e) {
-    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
-    EXPECT_EQ(e.code().value(), ENOENT);
-    EXPECT_FALSE(e.is_disk_full());
-  }
+  const auto e = write_error_of([&] { write_file_atomically(path, "x"); });
+  ASSERT_TRUE(e);
+  EXPECT_NE(std::string(e->what()).find(path.string()), std::string::npos) << e->what();
+  EXPECT_EQ(e->code().value(), ENOENT);
+  EXPECT_FALSE(e->is_disk_full());
   EXPECT_TRUE(names_in(dir.path()).empty());
 }
 
@@ -81,13 +91,10 @@ TEST(AtomicFile, FailedRenameLeavesNoTemporary) {
   fs::create_directories(path / "inside");
   AtomicFile f(path);
   f.write("data");
-  try {
-    f.commit();
-    FAIL() << "expected a WriteError";
-  } catch (const WriteError& e) {
-    EXPECT_NE(std::string(e.what()).find("rename"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
-  }
+  const auto e = write_error_of([&] { f.commit(); });
+  ASSERT_TRUE(e);
+  EXPECT_NE(std::string(e->what()).find("rename"), std::string::npos) << e->what();
+  EXPECT_NE(std::string(e->what()).find(path.string()), std::string::npos) << e->what();
   EXPECT_EQ(names_in(dir.path()), std::vector<std::string>{"occupied"});
   EXPECT_THROW(f.write("more"), WriteError);  // the failed file takes no more bytes
 }

@@ -41,45 +41,43 @@ class SharedPolicy final : public BatchPolicy {
   }
 };
 
-std::vector<Simulator> batch(const Grid& g, int n, int horizon) {
+// Four one-agent episodes on "....", run as one batch: their metrics, the wall time of the
+// whole run, and the sum of the times charged to the episodes.
+struct TimedBatch {
+  std::vector<EpisodeMetrics> metrics;
+  double elapsed_ms = 0, charged_ms = 0;
+};
+
+TimedBatch run_timed_batch(BatchPolicy& policy, int horizon) {
+  const Grid g = test::grid_of({"...."});
   std::vector<Simulator> sims;
-  for (int i = 0; i < n; ++i) sims.emplace_back(g, Instance{{0}, {2}}, SimConfig{OnTarget::Nothing, horizon});
-  return sims;
+  for (int i = 0; i < 4; ++i) sims.emplace_back(g, Instance{{0}, {2}}, SimConfig{OnTarget::Nothing, horizon});
+  const std::vector<uint64_t> seeds = {0, 1, 2, 3};
+  TimedBatch run;
+  const auto t0 = Clock::now();
+  run.metrics = run_episodes(sims, policy, seeds);
+  run.elapsed_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  for (const auto& m : run.metrics) run.charged_ms += m.wall_ms;
+  return run;
 }
 
 TEST(EpisodeTime, PerEpisodeSolversAreChargedTheirOwnTime) {
-  const Grid g = test::grid_of({"...."});
   const int horizon = 3, ms = 5;
-  auto sims = batch(g, 4, horizon);
   PerEpisodeBatch policy([&] { return std::make_unique<SleepyPolicy>(ms); });
-  const std::vector<uint64_t> seeds = {0, 1, 2, 3};
-  const auto t0 = Clock::now();
-  const auto metrics = run_episodes(sims, policy, seeds);
-  const double elapsed = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  double sum = 0;
-  for (const auto& m : metrics) {
+  const TimedBatch run = run_timed_batch(policy, horizon);
+  for (const auto& m : run.metrics) {
     EXPECT_EQ(m.steps, horizon);
     EXPECT_GE(m.wall_ms, horizon * ms);  // its own sleeps
-    sum += m.wall_ms;
   }
   // Charging each episode the batch's elapsed time would sum to about 4x that.
-  EXPECT_LE(sum, elapsed);
+  EXPECT_LE(run.charged_ms, run.elapsed_ms);
 }
 
 TEST(EpisodeTime, SharedCallsAreSplitAmongTheirEpisodes) {
-  const Grid g = test::grid_of({"...."});
-  auto sims = batch(g, 4, 3);
   SharedPolicy policy;
-  const std::vector<uint64_t> seeds = {0, 1, 2, 3};
-  const auto t0 = Clock::now();
-  const auto metrics = run_episodes(sims, policy, seeds);
-  const double elapsed = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  double sum = 0;
-  for (const auto& m : metrics) {
-    EXPECT_GE(m.wall_ms, 3 * 4.0 / 4);  // a quarter of each of its three 4 ms calls
-    sum += m.wall_ms;
-  }
-  EXPECT_LE(sum, elapsed);
+  const TimedBatch run = run_timed_batch(policy, 3);
+  for (const auto& m : run.metrics) EXPECT_GE(m.wall_ms, 3 * 4.0 / 4);  // a quarter of each of its three 4 ms calls
+  EXPECT_LE(run.charged_ms, run.elapsed_ms);
 }
 
 }  // namespace
