@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "command_registry.hpp"
+#include "mapfw/core/comma_list.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/generators.hpp"
 #include "mapfw/core/map_io.hpp"
@@ -41,16 +42,10 @@ std::optional<int64_t> whole_int64(const std::string& text) {
 }
 
 std::vector<std::string> split_list(const std::string& text, const std::string& what) {
-  if (text.empty()) throw CommandFailed(what + ": empty list", 2);
-  std::vector<std::string> items;
-  size_t pos = 0;
-  while (true) {
-    const size_t comma = text.find(',', pos);
-    items.push_back(text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos));
-    if (items.back().empty())
-      throw CommandFailed(what + ": empty item in '" + text + "' (a comma list, e.g. a,b,c)", 2);
-    if (comma == std::string::npos) return items;
-    pos = comma + 1;
+  try {
+    return split_comma_list(text, what);
+  } catch (const std::invalid_argument& e) {
+    throw CommandFailed(e.what(), 2);
   }
 }
 

@@ -20,7 +20,7 @@ std::optional<int64_t> whole_int64(const std::string& text);
 // The items of a comma list, in order: "a,b,c" -> {"a", "b", "c"}. Every item must have text:
 // an empty list ("") or an empty item (",a", "a,,b", "a,") is a usage error, CommandFailed with
 // exit code 2 naming `what` and the whole list, so a typo never silently drops or adds an item.
-// The one comma-list splitter of the commands (solver names, families, budgets, solver
+// The commands' form of core's split_comma_list (solver names, families, budgets, solver
 // parameters, and the items of parse_int_list).
 std::vector<std::string> split_list(const std::string& text, const std::string& what);
 

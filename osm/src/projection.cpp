@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <vector>
 
+#include "mapfw/core/comma_list.hpp"
 #include "mapfw/core/errors.hpp"
 
 namespace mapfw::osm {
@@ -24,10 +24,14 @@ std::string GeoBox::to_string() const {
 }
 
 GeoBox parse_geobox(const std::string& text, const std::string& field) {
+  std::vector<std::string> parts;
+  try {
+    parts = split_comma_list(text, field);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(field, 0, std::string(e.what()) + " (expected W,S,E,N in degrees)");
+  }
   std::vector<double> values;
-  std::stringstream in(text);
-  std::string part;
-  while (std::getline(in, part, ',')) {
+  for (const std::string& part : parts) {
     try {
       size_t used = 0;
       values.push_back(std::stod(part, &used));

@@ -53,6 +53,9 @@ TEST(OsmErrors, BadBoundingBoxText) {
   EXPECT_NE(input_error([] { parse_geobox("1,2,3", "--bbox"); }).find("4 numbers"), std::string::npos);
   EXPECT_NE(input_error([] { parse_geobox("1,2,x,4", "--bbox"); }).find("'x'"), std::string::npos);
   EXPECT_NE(input_error([] { parse_geobox("3,2,1,4", "--bbox"); }).find("W < E"), std::string::npos);
+  // A trailing or doubled comma is an error, not a dropped item (getline used to accept "1,2,3,4,").
+  EXPECT_NE(input_error([] { parse_geobox("1,2,3,4,", "--bbox"); }).find("empty item"), std::string::npos);
+  EXPECT_NE(input_error([] { parse_geobox("1,,2,3,4", "--bbox"); }).find("empty item"), std::string::npos);
 }
 
 TEST(OsmErrors, ResolutionThatYieldsNoTile) {

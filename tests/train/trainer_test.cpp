@@ -390,6 +390,7 @@ TEST(TrainOptions, ParseAndRefuse) {
   EXPECT_THROW(parse_train_args({"--out", "x", "--steps", "ten"}, d), std::invalid_argument);
   EXPECT_THROW(parse_train_args({"--out", "x", "--model", "huge"}, d), std::invalid_argument);
   EXPECT_THROW(parse_train_args({"--steps", "3"}, d), std::invalid_argument);  // no --out
+  EXPECT_THROW(parse_train_args({"--out", "x", "--shards", "a,,b"}, d), std::invalid_argument);  // never a dropped item
   EXPECT_NE(train_usage("mapfw-train").find("--micro-batch"), std::string::npos);
 }
 

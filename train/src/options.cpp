@@ -4,19 +4,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "mapfw/core/comma_list.hpp"
+
 namespace mapfw::train {
 
 namespace {
-
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (!item.empty()) items.push_back(item);
-  }
-  return items;
-}
 
 std::string join_list(const std::vector<std::string>& items) {
   std::string s;
@@ -49,8 +41,8 @@ TrainOption text(const std::string& name, std::string& field, const std::string&
 
 TrainOption list(const std::string& name, std::vector<std::string>& field, const std::string& help) {
   return {name, help, false,
-          [&field](const std::string& v) {
-            for (auto& item : split_list(v)) field.push_back(item);
+          [name, &field](const std::string& v) {
+            for (auto& item : split_comma_list(v, "--" + name)) field.push_back(item);
           },
           [&field] { return join_list(field); }};
 }
