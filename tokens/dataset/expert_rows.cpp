@@ -97,7 +97,6 @@ EpisodeRows expert_episode(const MapSpec& map, int agents, uint64_t seed, int ho
     SolveOptions options;
     options.time_limit_ms = expert.time_ms;
     options.max_iterations = expert.max_iterations;
-    options.anytime = expert.anytime;
     options.seed = seed;
     options.threads = 1;
     const SolveResult result = solve_lacam(map.grid, inst, options);

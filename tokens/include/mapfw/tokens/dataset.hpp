@@ -26,7 +26,6 @@ namespace mapfw::tokens {
 struct ExpertOptions {
   double time_ms = 1000.0;   // LaCAM* budget per instance
   long max_iterations = 0;   // > 0: also stop after this many iterations (reproducible runs)
-  bool anytime = true;       // false: first solution only
 };
 
 struct EpisodeRows {
