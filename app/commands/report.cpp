@@ -22,11 +22,11 @@ struct Options {
 
 void run(const Options& o) {
   namespace rp = mapfw::report;
-  std::vector<rp::ResultRow> rows;
+  std::vector<mapfw::eval::SuiteRecord> rows;
   std::string source;
   try {
     for (const auto& path : o.results) {
-      auto part = rp::read_results_jsonl(path);
+      auto part = mapfw::eval::read_results_jsonl(path);
       rows.insert(rows.end(), part.begin(), part.end());
       source += (source.empty() ? "" : ", ") + path;
     }

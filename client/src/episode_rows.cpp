@@ -26,7 +26,7 @@ eval::EpisodeRecord to_episode_record(const v1::EpisodeRow& row, int max_steps) 
   return e;
 }
 
-report::ResultRow to_result_row(const v1::EpisodeRow& row, const std::string& suite, int max_steps) {
+eval::SuiteRecord to_result_row(const v1::EpisodeRow& row, const std::string& suite, int max_steps) {
   return {suite, row.family(), to_episode_record(row, max_steps)};
 }
 

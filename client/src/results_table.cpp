@@ -38,7 +38,7 @@ std::string scheme_of(const v1::EpisodeRow& r) {
 }  // namespace
 
 std::vector<report::FamilySummary> group_results(const std::vector<v1::EpisodeRow>& rows) {
-  std::vector<report::ResultRow> episodes;
+  std::vector<eval::SuiteRecord> episodes;
   episodes.reserve(rows.size());
   for (const auto& r : rows) episodes.push_back(to_result_row(r, "", 0));
   auto families = report::summarize_results(episodes);

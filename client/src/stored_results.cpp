@@ -13,7 +13,7 @@ namespace {
 
 constexpr int kPage = 5000;
 
-void append_job(storage::Store& store, int64_t job_id, const v1::JobSpec& spec, std::vector<report::ResultRow>& out) {
+void append_job(storage::Store& store, int64_t job_id, const v1::JobSpec& spec, std::vector<eval::SuiteRecord>& out) {
   // The in-process order, so a report from the file lists episodes like one from `mapfw eval --out`.
   std::vector<v1::EpisodeRow> rows;
   for (int64_t after = -1;;) {
@@ -27,11 +27,11 @@ void append_job(storage::Store& store, int64_t job_id, const v1::JobSpec& spec, 
 
 }  // namespace
 
-std::vector<report::ResultRow> read_stored_results(const std::string& db_path, std::optional<int64_t> job_id) {
+std::vector<eval::SuiteRecord> read_stored_results(const std::string& db_path, std::optional<int64_t> job_id) {
   // The store creates a missing file; a report must not.
   if (!std::filesystem::is_regular_file(db_path)) throw InputError(db_path, 0, "no such results database");
   storage::Store store(db_path);
-  std::vector<report::ResultRow> out;
+  std::vector<eval::SuiteRecord> out;
   if (job_id) {
     const auto spec = store.job_spec(*job_id);
     if (!spec) throw InputError(db_path, 0, "--job: no job " + std::to_string(*job_id) + " in this database");

@@ -159,21 +159,4 @@ std::string format_table(const std::vector<TableRow>& rows) {
   return format_text_table(cells, "lrrrrrrl");
 }
 
-std::string episode_json(const EpisodeRecord& r) {
-  std::string name;
-  for (char c : r.map_name) {
-    if (c == '"' || c == '\\') name.push_back('\\');
-    name.push_back(c);
-  }
-  char buf[768];
-  std::snprintf(buf, sizeof buf,
-                "{\"solver\":\"%s\",\"map\":\"%s\",\"map_hash\":\"%016llx\",\"agents\":%d,\"seed\":%llu,\"max_steps\":%d,"
-                "\"instance_scheme\":\"%s\",\"csr\":%g,\"isr\":%g,\"soc\":%ld,\"makespan\":%d,\"steps\":%d,\"wall_ms\":%.3f,"
-                "\"model_hash\":\"%s\"%s}",
-                r.solver.c_str(), name.c_str(), static_cast<unsigned long long>(r.map_hash), r.agents,
-                static_cast<unsigned long long>(r.seed), r.max_steps, r.instance_scheme.c_str(), r.metrics.csr, r.metrics.isr, r.metrics.soc,
-                r.metrics.makespan, r.metrics.steps, r.metrics.wall_ms, r.model_hash.c_str(), r.error.empty() ? "" : ",\"skipped\":true");
-  return buf;
-}
-
 }  // namespace mapfw::eval

@@ -1,15 +1,7 @@
-// Running a suite family in-process and writing its episodes as JSON lines.
+// Running a suite family in-process.
 #include "mapfw/eval/suite.hpp"
 
-#include "mapfw/core/json_string.hpp"
-
 namespace mapfw::eval {
-
-std::string suite_record_json(const SuiteRecord& record) {
-  // episode_json() is one object on one line; the suite and family go in front.
-  const std::string episode = episode_json(record.episode);
-  return "{\"suite\":" + json_string(record.suite) + ",\"family\":" + json_string(record.family) + "," + episode.substr(1);
-}
 
 std::vector<SuiteRecord> run_suite_family(const Suite& suite, const SuiteFamily& family, const EvalConfig& base,
                                           const Progress& progress) {

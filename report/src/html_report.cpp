@@ -94,7 +94,7 @@ std::string render_report_html(const std::vector<FamilySummary>& families, const
   return html + "</body></html>\n";
 }
 
-ReportFiles write_report(const std::vector<ResultRow>& rows, const std::string& dir, const ReportOptions& options) {
+ReportFiles write_report(const std::vector<eval::SuiteRecord>& rows, const std::string& dir, const ReportOptions& options) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(dir, ec);

@@ -2,34 +2,11 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
-
-#include "mapfw/core/errors.hpp"
 
 namespace mapfw::report {
 
 namespace {
-
-using nlohmann::json;
-
-// A required field of the right type, else an InputError naming it.
-template <class T>
-T field(const json& j, const char* key, const std::string& source, int line) {
-  const auto it = j.find(key);
-  if (it == j.end()) throw InputError(source, line, std::string("missing field '") + key + "'");
-  try {
-    return it->get<T>();
-  } catch (const json::exception&) {
-    throw InputError(source, line, std::string("field '") + key + "' has the wrong type");
-  }
-}
-
-std::string optional_string(const json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
-}
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -43,53 +20,7 @@ std::string csv_field(const std::string& s) {
 
 }  // namespace
 
-std::vector<ResultRow> parse_results_jsonl(std::istream& in, const std::string& source) {
-  std::vector<ResultRow> rows;
-  std::string text;
-  int line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
-    json j;
-    try {
-      j = json::parse(text);
-    } catch (const json::parse_error& e) {
-      throw InputError(source, line, std::string("not a JSON object: ") + e.what());
-    }
-    if (!j.is_object()) throw InputError(source, line, "not a JSON object");
-    ResultRow r;
-    r.suite = optional_string(j, "suite");
-    r.family = optional_string(j, "family");
-    eval::EpisodeRecord& e = r.episode;
-    e.solver = field<std::string>(j, "solver", source, line);
-    e.map_name = field<std::string>(j, "map", source, line);
-    const std::string hash = optional_string(j, "map_hash");
-    e.map_hash = hash.empty() ? 0 : std::strtoull(hash.c_str(), nullptr, 16);
-    e.agents = field<int>(j, "agents", source, line);
-    e.seed = field<uint64_t>(j, "seed", source, line);
-    e.max_steps = field<int>(j, "max_steps", source, line);
-    e.metrics.csr = field<double>(j, "csr", source, line);
-    e.metrics.isr = field<double>(j, "isr", source, line);
-    e.metrics.soc = field<long>(j, "soc", source, line);
-    e.metrics.makespan = field<int>(j, "makespan", source, line);
-    e.metrics.steps = field<int>(j, "steps", source, line);
-    e.metrics.wall_ms = field<double>(j, "wall_ms", source, line);
-    // Rows written before instances were drawn POGEMA's way have no scheme.
-    const std::string scheme = optional_string(j, "instance_scheme");
-    e.instance_scheme = scheme.empty() ? kLegacyInstanceScheme : scheme;
-    if (j.value("skipped", false)) e.error = "skipped";
-    rows.push_back(std::move(r));
-  }
-  return rows;
-}
-
-std::vector<ResultRow> read_results_jsonl(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open the results file");
-  return parse_results_jsonl(in, path);
-}
-
-std::vector<FamilySummary> summarize_results(const std::vector<ResultRow>& rows) {
+std::vector<FamilySummary> summarize_results(const std::vector<eval::SuiteRecord>& rows) {
   std::vector<std::string> order;
   std::map<std::string, std::vector<eval::EpisodeRecord>> by_family;
   for (const auto& r : rows) {
@@ -131,7 +62,7 @@ std::string summary_csv(const std::vector<FamilySummary>& families) {
   return out;
 }
 
-std::string episodes_csv(const std::vector<ResultRow>& rows) {
+std::string episodes_csv(const std::vector<eval::SuiteRecord>& rows) {
   std::string out =
       "suite,family,solver,map,map_hash,agents,seed,max_steps,csr,isr,soc,makespan,steps,wall_ms,skipped,instance_scheme\n";
   char buf[512];

@@ -90,7 +90,7 @@ TEST(BrowserReport, ChromiumShowsThePlotsAndTheNumbersOfTheRun) {
   EXPECT_EQ(occurrences(dom, "class=\"band\""), 6u);
   // Every table row shows the mean CSR of its episodes, computed here from the JSON lines.
   std::map<std::pair<std::string, int>, std::pair<double, int>> csr;
-  for (const auto& r : read_results_jsonl(dir.file("r.jsonl"))) {
+  for (const auto& r : eval::read_results_jsonl(dir.file("r.jsonl"))) {
     auto& [sum, n] = csr[{r.family, r.episode.agents}];
     sum += r.episode.metrics.csr;
     ++n;

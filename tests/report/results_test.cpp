@@ -34,7 +34,7 @@ TEST(Results, JsonLinesRoundTripThroughSuiteRecords) {
   std::stringstream in;
   in << eval::suite_record_json(record("random", "pibt", 8, 1.0, 100)) << "\n\n"
      << eval::suite_record_json(record("mazes", "greedy", 16, 0.0, 2048)) << "\n";
-  const auto rows = parse_results_jsonl(in, "r.jsonl");
+  const auto rows = eval::parse_results_jsonl(in, "r.jsonl");
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].suite, "s");
   EXPECT_EQ(rows[0].family, "random");
@@ -51,7 +51,7 @@ TEST(Results, BadLinesNameTheLineAndField) {
   std::stringstream broken;
   broken << eval::suite_record_json(record("random", "pibt", 8, 1.0, 100)) << "\n{\"solver\":\n";
   try {
-    parse_results_jsonl(broken, "r.jsonl");
+    eval::parse_results_jsonl(broken, "r.jsonl");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 2);
@@ -59,18 +59,18 @@ TEST(Results, BadLinesNameTheLineAndField) {
   std::stringstream missing("{\"solver\":\"x\",\"map\":\"m\",\"agents\":2,\"seed\":0,\"max_steps\":9,\"isr\":1,"
                             "\"soc\":1,\"makespan\":1,\"steps\":1,\"wall_ms\":1}\n");
   try {
-    parse_results_jsonl(missing, "r.jsonl");
+    eval::parse_results_jsonl(missing, "r.jsonl");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("'csr'"), std::string::npos) << e.what();
   }
   std::stringstream wrong("{\"solver\":\"x\",\"map\":\"m\",\"agents\":\"two\"}\n");
-  EXPECT_THROW(parse_results_jsonl(wrong, "r.jsonl"), InputError);
-  EXPECT_THROW(read_results_jsonl("/no/such/results.jsonl"), InputError);
+  EXPECT_THROW(eval::parse_results_jsonl(wrong, "r.jsonl"), InputError);
+  EXPECT_THROW(eval::read_results_jsonl("/no/such/results.jsonl"), InputError);
 }
 
 TEST(Results, SummaryGroupsByFamilyInOrderThenSolverAndAgents) {
-  std::vector<ResultRow> rows;
+  std::vector<eval::SuiteRecord> rows;
   auto add = [&](const eval::SuiteRecord& r) { rows.push_back({r.suite, r.family, r.episode}); };
   add(record("mazes", "pibt", 16, 1.0, 100));
   add(record("mazes", "pibt", 16, 0.0, 300));
@@ -103,7 +103,7 @@ TEST(Results, InstanceSchemesAreNeverAveragedTogether) {
   ASSERT_NE(old_line.find(field), std::string::npos) << old_line;
   old_line.erase(old_line.find(field), field.size());
   std::stringstream in(eval::suite_record_json(now) + "\n" + old_line + "\n");
-  const auto rows = parse_results_jsonl(in, "r.jsonl");
+  const auto rows = eval::parse_results_jsonl(in, "r.jsonl");
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].episode.instance_scheme, "pogema-numpy");
   EXPECT_EQ(rows[1].episode.instance_scheme, "mapfw-xoshiro");
@@ -119,7 +119,7 @@ TEST(Results, InstanceSchemesAreNeverAveragedTogether) {
 }
 
 TEST(Report, WritesHtmlWithThreePlotsPerFamilyAndTheCsvFiles) {
-  std::vector<ResultRow> rows;
+  std::vector<eval::SuiteRecord> rows;
   for (int n : {4, 8})
     for (const char* fam : {"random", "warehouse"})
       for (const char* solver : {"greedy", "pibt"}) {

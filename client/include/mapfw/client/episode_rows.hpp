@@ -7,14 +7,14 @@
 #include <vector>
 
 #include "mapfw/eval/runner.hpp"
-#include "mapfw/report/results.hpp"
+#include "mapfw/eval/episode_results.hpp"
 #include "mapfw/v1/service.pb.h"
 
 namespace mapfw::client {
 
 // `max_steps` is the job's horizon (rows do not repeat it).
 eval::EpisodeRecord to_episode_record(const v1::EpisodeRow& row, int max_steps);
-report::ResultRow to_result_row(const v1::EpisodeRow& row, const std::string& suite, int max_steps);
+eval::SuiteRecord to_result_row(const v1::EpisodeRow& row, const std::string& suite, int max_steps);
 
 // The rows of one job in the order an in-process `mapfw eval` produces them:
 // per solver (in the spec's order), then agents, map, seed (eval::expand_tasks).

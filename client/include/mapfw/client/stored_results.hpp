@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "mapfw/report/results.hpp"
+#include "mapfw/eval/episode_results.hpp"
 
 namespace mapfw::client {
 
@@ -15,6 +15,6 @@ namespace mapfw::client {
 // Each row's suite is its job's name and max_steps its job's horizon. Throws
 // InputError naming the file when it does not exist, the job is unknown or not
 // an eval job.
-std::vector<report::ResultRow> read_stored_results(const std::string& db_path, std::optional<int64_t> job_id = {});
+std::vector<eval::SuiteRecord> read_stored_results(const std::string& db_path, std::optional<int64_t> job_id = {});
 
 }  // namespace mapfw::client

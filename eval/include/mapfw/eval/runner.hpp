@@ -11,6 +11,7 @@
 #include "mapfw/core/map_spec.hpp"
 #include "mapfw/core/metrics.hpp"
 #include "mapfw/core/simulator.hpp"
+#include "mapfw/eval/episode_results.hpp"
 #include "mapfw/eval/solver_registry.hpp"
 
 namespace mapfw::eval {
@@ -19,21 +20,6 @@ struct EpisodeTask {
   int map_index = 0;
   int agents = 0;
   uint64_t seed = 0;
-};
-
-struct EpisodeRecord {
-  std::string solver;
-  std::string model_hash;  // MAPF-World solvers: the SHA-256 of the weight file (model_identity); else empty
-  std::string map_name;
-  uint64_t map_hash = 0;
-  int agents = 0;
-  uint64_t seed = 0;
-  int max_steps = 0;
-  // The draws that built the instance (core's kInstanceScheme); rows read back
-  // without the field carry kLegacyInstanceScheme.
-  std::string instance_scheme = kInstanceScheme;
-  EpisodeMetrics metrics;
-  std::string error;  // non-empty when the instance could not be built (the episode did not run)
 };
 
 struct EvalConfig {
@@ -68,7 +54,5 @@ struct TableRow {
 // episodes of different instance schemes are never averaged together.
 std::vector<TableRow> aggregate(const std::vector<EpisodeRecord>& records);
 std::string format_table(const std::vector<TableRow>& rows);
-// One JSON object (single line) per episode.
-std::string episode_json(const EpisodeRecord& record);
 
 }  // namespace mapfw::eval

@@ -16,6 +16,7 @@
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/map_spec.hpp"
 #include "mapfw/core/simulator.hpp"
+#include "mapfw/eval/episode_results.hpp"
 #include "mapfw/eval/runner.hpp"
 
 namespace mapfw::eval {
@@ -76,14 +77,6 @@ struct BuiltinSuiteInfo {
 const std::vector<BuiltinSuiteInfo>& builtin_suites();
 // The YAML text of a built-in suite (our format); throws std::invalid_argument when unknown.
 const std::string& builtin_suite_text(const std::string& name);
-
-// One episode of a suite run: the record plus where it belongs.
-struct SuiteRecord {
-  std::string suite, family;
-  EpisodeRecord episode;
-};
-// The JSON line `mapfw eval --out` writes: episode_json() plus "suite" and "family".
-std::string suite_record_json(const SuiteRecord& record);
 
 // Runs one family of `suite` with `base`'s solver, options and threads, in-process.
 std::vector<SuiteRecord> run_suite_family(const Suite& suite, const SuiteFamily& family, const EvalConfig& base,

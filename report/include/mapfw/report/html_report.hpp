@@ -22,6 +22,6 @@ struct ReportFiles {
 };
 // Writes <dir>/index.html, <dir>/summary.csv and <dir>/episodes.csv (creating
 // dir). Throws std::runtime_error naming a file it cannot write.
-ReportFiles write_report(const std::vector<ResultRow>& rows, const std::string& dir, const ReportOptions& options);
+ReportFiles write_report(const std::vector<eval::SuiteRecord>& rows, const std::string& dir, const ReportOptions& options);
 
 }  // namespace mapfw::report
