@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <tuple>
 
+#include "mapfw/proto/job_spec.hpp"
+
 namespace mapfw::client {
 
 eval::EpisodeRecord to_episode_record(const v1::EpisodeRow& row, int max_steps) {
@@ -31,12 +33,11 @@ eval::SuiteRecord to_result_row(const v1::EpisodeRow& row, const std::string& su
 }
 
 std::vector<v1::EpisodeRow> in_eval_order(const v1::JobSpec& spec, std::vector<v1::EpisodeRow> rows) {
-  // Inverse of the episode enumeration ((map*|A| + a)*|S| + s)*|V| + v (proto/job_spec.hpp).
-  const int64_t solvers = std::max(1, spec.solvers_size()), seeds = std::max(1, spec.seeds_size()),
-                agents = std::max(1, spec.agents_size());
+  if (spec.agents_size() == 0 || spec.seeds_size() == 0) return rows;  // such a spec has no episodes to order
+  // Each row's place in the job's episode grid, ordered solver, agents, map, seed.
   auto key = [&](const v1::EpisodeRow& r) {
-    const int64_t i = r.episode_index();
-    return std::make_tuple(i % solvers, (i / solvers / seeds) % agents, i / solvers / seeds / agents, (i / solvers) % seeds);
+    const EpisodePlace p = service::episode_place(spec, r.episode_index());
+    return std::make_tuple(p.solver, p.agent, p.map, p.seed);
   };
   std::stable_sort(rows.begin(), rows.end(), [&](const auto& a, const auto& b) { return key(a) < key(b); });
   return rows;

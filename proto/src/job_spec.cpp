@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <charconv>
-#include <initializer_list>
 #include <limits>
 #include <filesystem>
 #include <sstream>
@@ -34,14 +33,6 @@ std::string indexed(const std::string& field, int i) { return field + "[" + std:
 
 void require(bool ok, const std::string& field, const std::string& message) {
   if (!ok) throw SpecError(field, message);
-}
-
-// maps x agents x seeds x solvers, saturating at INT64_MAX: too many, never negative.
-int64_t saturating_product(std::initializer_list<int64_t> factors) {
-  int64_t n = 1;
-  for (int64_t f : factors)
-    if (__builtin_mul_overflow(n, f, &n)) return std::numeric_limits<int64_t>::max();
-  return n;
 }
 
 // The episode and shard counts of `map_count` maps, refused beyond the limits.
@@ -228,20 +219,25 @@ void check_episode_range(const v1::JobSpec& spec, size_t map_count, int64_t firs
                                  std::to_string(count) + ") are not inside the job's " + std::to_string(total) + " episodes");
 }
 
-int64_t episode_count(const v1::JobSpec& spec, size_t map_count) {
-  const int64_t solvers = std::max(1, spec.solvers_size());
-  return saturating_product({static_cast<int64_t>(map_count), spec.agents_size(), spec.seeds_size(), solvers});
+EpisodeGrid episode_grid(const v1::JobSpec& spec, size_t map_count) {
+  // A datagen job without solvers still has one episode per (map, agents, seed).
+  return {static_cast<int64_t>(map_count), spec.agents_size(), spec.seeds_size(), std::max(1, spec.solvers_size())};
+}
+
+int64_t episode_count(const v1::JobSpec& spec, size_t map_count) { return episode_grid(spec, map_count).count(); }
+
+EpisodePlace episode_place(const v1::JobSpec& spec, int64_t index) {
+  // The map axis is the slowest, so its size is not needed to find a place.
+  return episode_grid(spec, 0).at(index);
 }
 
 EpisodeKey episode_key(const v1::JobSpec& spec, int64_t index) {
-  const int64_t solvers = std::max(1, spec.solvers_size());
+  const EpisodePlace p = episode_place(spec, index);
   EpisodeKey key;
-  key.solver = static_cast<int>(index % solvers);
-  index /= solvers;
-  key.seed = spec.seeds(static_cast<int>(index % spec.seeds_size()));
-  index /= spec.seeds_size();
-  key.agents = spec.agents(static_cast<int>(index % spec.agents_size()));
-  key.map = static_cast<int>(index / spec.agents_size());
+  key.map = static_cast<int>(p.map);
+  key.agents = spec.agents(static_cast<int>(p.agent));
+  key.seed = spec.seeds(static_cast<int>(p.seed));
+  key.solver = static_cast<int>(p.solver);
   return key;
 }
 

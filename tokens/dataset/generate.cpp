@@ -7,16 +7,21 @@
 #include <mutex>
 #include <thread>
 
+#include "mapfw/core/episode_grid.hpp"
 #include "mapfw/tokens/dataset.hpp"
 
 namespace mapfw::tokens {
 
 std::vector<DatasetTask> plan_tasks(size_t maps, const std::vector<int>& agents, const std::vector<uint64_t>& seeds) {
+  // The service's numbering with one solver, so a datagen job's episode i is task i here.
+  const EpisodeGrid grid{static_cast<int64_t>(maps), static_cast<int64_t>(agents.size()),
+                         static_cast<int64_t>(seeds.size()), 1};
   std::vector<DatasetTask> tasks;
-  tasks.reserve(maps * agents.size() * seeds.size());
-  for (size_t m = 0; m < maps; ++m)
-    for (int a : agents)
-      for (uint64_t s : seeds) tasks.push_back({static_cast<int>(m), a, s});
+  tasks.reserve(static_cast<size_t>(grid.count()));
+  for (int64_t i = 0; i < grid.count(); ++i) {
+    const EpisodePlace p = grid.at(i);
+    tasks.push_back({static_cast<int>(p.map), agents[p.agent], seeds[p.seed]});
+  }
   return tasks;
 }
 

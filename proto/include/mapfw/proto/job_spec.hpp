@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "mapfw/core/episode_grid.hpp"
 #include "mapfw/core/instance.hpp"
 #include "mapfw/core/map_spec.hpp"
 #include "mapfw/v1/service.pb.h"
@@ -68,7 +69,12 @@ struct EpisodeKey {
   uint64_t seed = 0;
   int solver = 0;  // index into spec.solvers (0 for datagen without solvers)
 };
+// A job's episodes are numbered by core's EpisodeGrid over its maps, agent counts, seeds and
+// solvers (one solver axis position for a datagen job without solvers).
+EpisodeGrid episode_grid(const v1::JobSpec& spec, size_t map_count);
 int64_t episode_count(const v1::JobSpec& spec, size_t map_count);
+// Episode `index`'s position on each axis, and (episode_key) the values at those positions.
+EpisodePlace episode_place(const v1::JobSpec& spec, int64_t index);
 EpisodeKey episode_key(const v1::JobSpec& spec, int64_t index);
 // The instance of one episode (core's make_instance on the episode's map).
 Instance episode_instance(const JobMaps& maps, const EpisodeKey& key);

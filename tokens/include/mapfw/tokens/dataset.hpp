@@ -61,7 +61,8 @@ struct DatasetTask {
   int agents = 0;
   uint64_t seed = 0;
 };
-// Every (map, agent count, seed), map-major, in a fixed order.
+// Every (map, agent count, seed), map-major, in a fixed order: core's EpisodeGrid with one
+// solver, the numbering of a datagen job's episodes.
 std::vector<DatasetTask> plan_tasks(size_t maps, const std::vector<int>& agents, const std::vector<uint64_t>& seeds);
 
 struct GenerateProgress {
