@@ -7,22 +7,14 @@
 
 #include "allocation_cap.hpp"
 #include "mapfw/proto/job_spec.hpp"
+#include "service_test_util.hpp"
 
 namespace {
 
 namespace v1 = mapfw::v1;
 using mapfw::service::SpecError;
 
-v1::JobSpec small_spec() {
-  v1::JobSpec spec;
-  spec.set_kind(v1::EVAL);
-  auto* g = spec.mutable_instances()->mutable_generated();
-  g->set_family("random");
-  g->set_count(2);
-  spec.add_agents(4);
-  spec.add_solvers()->set_name("pibt");
-  return mapfw::service::with_defaults(spec);
-}
+v1::JobSpec small_spec() { return mapfw::service::with_defaults(mapfw::test::eval_job("random", 2, {4}, 0, {"pibt"})); }
 
 // The field a validation error names, "" when the spec is accepted.
 std::string refused_field(const v1::JobSpec& spec) {

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "mapfw/proto/job_spec.hpp"
+#include "service_test_util.hpp"
 
 namespace {
 
@@ -11,18 +12,7 @@ namespace v1 = mapfw::v1;
 using mapfw::service::SpecError;
 
 v1::JobSpec good_spec() {
-  v1::JobSpec spec;
-  spec.set_kind(v1::EVAL);
-  auto* g = spec.mutable_instances()->mutable_generated();
-  g->set_family("random");
-  g->set_count(3);
-  spec.add_agents(4);
-  spec.add_agents(8);
-  spec.add_seeds(0);
-  spec.add_seeds(1);
-  spec.add_solvers()->set_name("greedy");
-  spec.add_solvers()->set_name("pibt");
-  return mapfw::service::with_defaults(spec);
+  return mapfw::service::with_defaults(mapfw::test::eval_job("random", 3, {4, 8}, 2, {"greedy", "pibt"}));
 }
 
 std::string field_of(const v1::JobSpec& spec) {

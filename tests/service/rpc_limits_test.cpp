@@ -35,21 +35,9 @@ using namespace std::chrono_literals;
 
 const std::string kToken = "limits-token";
 
-class HostileCalls : public ::testing::Test {
+class HostileCalls : public mapfw::test::LoopbackCoordinatorTest {
  protected:
-  void SetUp() override {
-    dir_ = mapfw::test::scratch_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
-    mapfw::server::ServerOptions o;
-    o.db_path = (dir_ / "coordinator.sqlite").string();
-    o.metrics_address = "127.0.0.1:0";
-    o.token = kToken;
-    o.solver_known = [](const std::string& n) { return mapfw::eval::solver_exists(n); };
-    server_ = std::make_unique<mapfw::server::Server>(o);
-    auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(server_->port()), grpc::InsecureChannelCredentials());
-    jobs_ = v1::Jobs::NewStub(channel);
-    work_ = v1::Work::NewStub(channel);
-  }
-  void call(grpc::ClientContext& c, const std::string& token = kToken) { mapfw::service::prepare_call(c, token, 10s); }
+  void SetUp() override { start(kToken); }
 
   int64_t submit(const v1::JobSpec& spec) {
     grpc::ClientContext c;
@@ -130,10 +118,6 @@ class HostileCalls : public ::testing::Test {
   }
 
   v1::JobSpec spec_ = mapfw::test::generated_job("random", 1, {4}, 6, {"greedy"}, 6);  // one shard of 6 episodes
-  std::filesystem::path dir_;
-  std::unique_ptr<mapfw::server::Server> server_;
-  std::unique_ptr<v1::Jobs::Stub> jobs_;
-  std::unique_ptr<v1::Work::Stub> work_;
 };
 
 TEST_F(HostileCalls, CompletionFromAWorkerThatDoesNotHoldTheLeaseIsRefused) {

@@ -26,26 +26,13 @@ using namespace std::chrono_literals;
 
 const std::string kToken = "rpc-test-token";
 
-class Coordinator : public ::testing::Test {
+class Coordinator : public mapfw::test::LoopbackCoordinatorTest {
  protected:
   void SetUp() override {
-    dir_ = mapfw::test::scratch_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
-    mapfw::server::ServerOptions o;
-    o.db_path = (dir_ / "coordinator.sqlite").string();
-    o.metrics_address = "127.0.0.1:0";
-    o.token = kToken;
-    o.lease_ms = 600;
-    o.heartbeat_ms = 100;
-    o.solver_known = [](const std::string& n) { return mapfw::eval::solver_exists(n); };
-    server_ = std::make_unique<mapfw::server::Server>(o);
-    address_ = "127.0.0.1:" + std::to_string(server_->port());
-    auto channel = grpc::CreateChannel(address_, grpc::InsecureChannelCredentials());
-    jobs_ = v1::Jobs::NewStub(channel);
-    work_ = v1::Work::NewStub(channel);
-  }
-
-  void call(grpc::ClientContext& c, const std::string& token = kToken) {
-    mapfw::service::prepare_call(c, token, 10s);
+    start(kToken, [](mapfw::server::ServerOptions& o) {
+      o.lease_ms = 600;
+      o.heartbeat_ms = 100;
+    });
   }
   mapfw::client::Client client() { return mapfw::client::Client({address_, kToken, {}, 10000}); }
 
@@ -99,12 +86,6 @@ class Coordinator : public ::testing::Test {
     mapfw::worker::ShardWork work{&spec, &maps, l.first_episode(), l.episode_count(), l.shard().shard_index()};
     return mapfw::worker::run_eval_shard(work, {});
   }
-
-  std::filesystem::path dir_;
-  std::unique_ptr<mapfw::server::Server> server_;
-  std::string address_;
-  std::unique_ptr<v1::Jobs::Stub> jobs_;
-  std::unique_ptr<v1::Work::Stub> work_;
 };
 
 TEST_F(Coordinator, CallsWithoutTheTokenAreRefusedAndCounted) {

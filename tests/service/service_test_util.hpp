@@ -1,37 +1,91 @@
 #pragma once
-// Helpers of the service tests: a job spec on generated maps, loopback HTTP
-// scrapes, and row comparison that ignores wall time.
+// Helpers of the service tests: job specs on generated maps, a coordinator on
+// loopback for in-process RPC fixtures, loopback HTTP scrapes, and row
+// comparison that ignores wall time.
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "mapfw/eval/solver_registry.hpp"
+#include "mapfw/proto/security.hpp"
+#include "mapfw/server/server.hpp"
+#include "mapfw/v1/service.grpc.pb.h"
 #include "mapfw/v1/service.pb.h"
+#include "process.hpp"
 
 namespace mapfw::test {
 
 // The decentralised expert when the eval registry has it (solvers layer), else the greedy baseline.
 inline std::string stepwise_solver() { return eval::solver_exists("pibt") ? "pibt" : "greedy"; }
 
-inline v1::JobSpec generated_job(const std::string& family, int maps, std::vector<int> agents, int seeds,
-                                 std::vector<std::string> solvers, int shard_size) {
+// An eval spec on `maps` generated maps of `family`, seeds 0 .. seeds-1 (none for 0);
+// every other field unset, for with_defaults to fill.
+inline v1::JobSpec eval_job(const std::string& family, int maps, const std::vector<int>& agents, int seeds,
+                            const std::vector<std::string>& solvers) {
   v1::JobSpec spec;
   spec.set_kind(v1::EVAL);
-  spec.set_name("test");
   auto* g = spec.mutable_instances()->mutable_generated();
   g->set_family(family);
   g->set_count(maps);
   for (int a : agents) spec.add_agents(a);
   for (int s = 0; s < seeds; ++s) spec.add_seeds(static_cast<uint64_t>(s));
   for (const auto& s : solvers) spec.add_solvers()->set_name(s);
+  return spec;
+}
+
+// eval_job named "test", with a horizon of 64 and the given shard size.
+inline v1::JobSpec generated_job(const std::string& family, int maps, std::vector<int> agents, int seeds,
+                                 std::vector<std::string> solvers, int shard_size) {
+  v1::JobSpec spec = eval_job(family, maps, agents, seeds, solvers);
+  spec.set_name("test");
   spec.set_horizon(64);
   spec.set_shard_size(shard_size);
   return spec;
 }
+
+// The base of the in-process RPC fixtures: a coordinator on a free loopback port with a
+// fresh database in the test's own scratch folder, and Jobs and Work stubs to it over
+// real gRPC. A fixture's SetUp calls start().
+class LoopbackCoordinatorTest : public ::testing::Test {
+ protected:
+  // `adjust` sets options (lease times, ...) before the server opens.
+  void start(const std::string& token, const std::function<void(server::ServerOptions&)>& adjust = {}) {
+    token_ = token;
+    dir_ = scratch_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    server::ServerOptions o;
+    o.db_path = (dir_ / "coordinator.sqlite").string();
+    o.metrics_address = "127.0.0.1:0";
+    o.token = token;
+    o.solver_known = [](const std::string& n) { return eval::solver_exists(n); };
+    if (adjust) adjust(o);
+    server_ = std::make_unique<server::Server>(o);
+    address_ = "127.0.0.1:" + std::to_string(server_->port());
+    auto channel = grpc::CreateChannel(address_, grpc::InsecureChannelCredentials());
+    jobs_ = v1::Jobs::NewStub(channel);
+    work_ = v1::Work::NewStub(channel);
+  }
+  // Sets up a call with the fixture's token (or another) and a 10 s deadline.
+  void call(grpc::ClientContext& c) { call(c, token_); }
+  void call(grpc::ClientContext& c, const std::string& token) {
+    service::prepare_call(c, token, std::chrono::seconds(10));
+  }
+
+  std::string token_;
+  std::filesystem::path dir_;
+  std::unique_ptr<server::Server> server_;
+  std::string address_;
+  std::unique_ptr<v1::Jobs::Stub> jobs_;
+  std::unique_ptr<v1::Work::Stub> work_;
+};
 
 // GET http://127.0.0.1:port/path over a plain socket (bounded by the server closing).
 inline std::string http_get(int port, const std::string& path = "/metrics") {
