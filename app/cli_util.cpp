@@ -89,6 +89,15 @@ void ProgressLine::finish() {
   drawn_ = false;
 }
 
+MapSpec pick_map(const std::string& path, const std::string& option, const std::string& name) {
+  auto maps = load_maps(path);
+  if (maps.empty()) throw CommandFailed(option + ": '" + path + "' holds no map", 2);
+  if (name.empty()) return std::move(maps.front());
+  for (auto& m : maps)
+    if (m.name == name) return std::move(m);
+  throw CommandFailed("--map-name: no map '" + name + "' in " + path, 2);
+}
+
 std::vector<MapSpec> load_or_generate_maps(const std::string& maps_path, const std::string& family, int count, uint64_t seed) {
   if (!maps_path.empty()) {
     auto maps = load_maps(maps_path);

@@ -5,10 +5,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "cli_util.hpp"
 #include "command_registry.hpp"
-#include "mapfw/core/errors.hpp"
 #include "mapfw/core/instance.hpp"
-#include "mapfw/core/map_io.hpp"
 #include "mapfw/eval/text_table.hpp"
 
 namespace {
@@ -20,18 +19,9 @@ struct Options {
   bool json = false;
 };
 
-mapfw::MapSpec pick_map(const Options& o) {
-  const std::string& path = o.map.empty() ? o.maps : o.map;
-  auto maps = mapfw::load_maps(path);
-  if (maps.empty()) throw mapfw::InputError(path, 0, "the file holds no map");
-  if (o.map_name.empty()) return maps.front();
-  for (auto& m : maps)
-    if (m.name == o.map_name) return m;
-  throw mapfw::InputError(path, 0, "no map named '" + o.map_name + "'");
-}
-
 void run(const Options& o) {
-  const mapfw::MapSpec map = pick_map(o);
+  const mapfw::MapSpec map = o.map.empty() ? mapfw::app::pick_map(o.maps, "--maps", o.map_name)
+                                           : mapfw::app::pick_map(o.map, "--map", o.map_name);
   mapfw::Instance inst;
   try {
     inst = mapfw::make_instance(map, o.agents, o.seed);

@@ -8,7 +8,6 @@
 #include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "mapfw/core/errors.hpp"
-#include "mapfw/core/map_io.hpp"
 #include "mapfw/core/scen_io.hpp"
 #include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/report/episode_svg.hpp"
@@ -24,15 +23,6 @@ struct Options {
   bool no_trails = false;
 };
 
-mapfw::MapSpec pick_map(const Options& o) {
-  auto maps = mapfw::load_maps(o.map);
-  if (maps.empty()) throw mapfw::app::CommandFailed("--map: '" + o.map + "' holds no map", 2);
-  if (o.map_name.empty()) return maps.front();
-  for (auto& m : maps)
-    if (m.name == o.map_name) return m;
-  throw mapfw::app::CommandFailed("--map-name: no map '" + o.map_name + "' in " + o.map, 2);
-}
-
 void run(const Options& o) {
   namespace rp = mapfw::report;
   const std::string ext = std::filesystem::path(o.out).extension().string();
@@ -41,7 +31,7 @@ void run(const Options& o) {
   mapfw::MapSpec map;
   mapfw::Instance instance;
   try {
-    map = pick_map(o);
+    map = mapfw::app::pick_map(o.map, "--map", o.map_name);
     instance = o.scen.empty() ? mapfw::make_instance(map, o.agents, o.seed)
                               : mapfw::instance_from_scen(map.grid, mapfw::read_scen(o.scen), o.agents, o.scen);
     mapfw::check_instance(map.grid, instance, o.scen.empty() ? o.map : o.scen);

@@ -7,7 +7,6 @@
 #include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "mapfw/core/instance.hpp"
-#include "mapfw/core/map_io.hpp"
 #include "mapfw/core/plan.hpp"
 #include "mapfw/core/scen_io.hpp"
 #include "mapfw/core/simulator.hpp"
@@ -26,14 +25,6 @@ struct Options {
   bool json = false;
 };
 
-mapfw::MapSpec pick_map(const Options& o) {
-  const auto maps = mapfw::load_maps(o.map);
-  if (o.map_name.empty()) return maps.front();
-  for (const auto& m : maps)
-    if (m.name == o.map_name) return m;
-  throw CommandFailed("--map-name: no map '" + o.map_name + "' in " + o.map, 2);
-}
-
 // The joint actions of a plan file (lacam3 or JSON paths), after checking it with the validator.
 std::vector<std::vector<mapfw::Action>> plan_actions(const mapfw::Grid& grid, const mapfw::Instance& inst,
                                                      const std::string& path) {
@@ -48,7 +39,7 @@ std::vector<std::vector<mapfw::Action>> plan_actions(const mapfw::Grid& grid, co
 }
 
 void run(const Options& o) {
-  const mapfw::MapSpec map = pick_map(o);
+  const mapfw::MapSpec map = mapfw::app::pick_map(o.map, "--map", o.map_name);
   const mapfw::Instance inst = o.scen.empty()
                                    ? mapfw::make_instance(map, o.agents, o.seed)
                                    : mapfw::instance_from_scen(map.grid, mapfw::read_scen(o.scen), o.agents, o.scen);

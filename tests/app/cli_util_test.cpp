@@ -7,6 +7,7 @@
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
+#include "test_files.hpp"
 
 namespace {
 
@@ -61,6 +62,18 @@ TEST(WholeInt64, WholeTextOnly) {
   EXPECT_FALSE(mapfw::app::whole_int64("42x"));
   EXPECT_FALSE(mapfw::app::whole_int64(""));
   EXPECT_FALSE(mapfw::app::whole_int64("99999999999999999999"));
+}
+
+TEST(PickMap, FirstByDefaultElseByNameElseAUsageError) {
+  mapfw::test::TempDir dir;
+  const std::string path = dir.write("maps.yaml", "a: |-\n  ..\n  ..\nb: |-\n  .#\n  ..\n");
+  EXPECT_EQ(mapfw::app::pick_map(path, "--maps", "").name, "a");
+  const mapfw::MapSpec b = mapfw::app::pick_map(path, "--maps", "b");
+  EXPECT_EQ(b.name, "b");
+  EXPECT_EQ(b.grid.rows(), 2);
+  const auto missing = failure([&] { mapfw::app::pick_map(path, "--maps", "c"); });
+  EXPECT_EQ(missing.first, "--map-name: no map 'c' in " + path);
+  EXPECT_EQ(missing.second, 2);
 }
 
 }  // namespace
