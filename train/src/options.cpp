@@ -4,19 +4,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "mapfw/core/comma_list.hpp"
+
 namespace mapfw::train {
 
 namespace {
-
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (!item.empty()) items.push_back(item);
-  }
-  return items;
-}
 
 std::string join_list(const std::vector<std::string>& items) {
   std::string s;
@@ -49,8 +41,8 @@ TrainOption text(const std::string& name, std::string& field, const std::string&
 
 TrainOption list(const std::string& name, std::vector<std::string>& field, const std::string& help) {
   return {name, help, false,
-          [&field](const std::string& v) {
-            for (auto& item : split_list(v)) field.push_back(item);
+          [name, &field](const std::string& v) {
+            for (auto& item : split_comma_list(v, "--" + name)) field.push_back(item);
           },
           [&field] { return join_list(field); }};
 }
@@ -79,6 +71,8 @@ std::vector<TrainOption> train_options(TrainConfig& c) {
       number("stream-episode-steps", c.stream_episode_steps, "episode length of streamed instances"),
       number("stream-expert-seconds", c.stream_expert_seconds, "LaCAM* time budget per streamed instance"),
       number("stream-shuffle-rows", c.stream_shuffle_rows, "pool the stream shuffles its rows in"),
+      number("shuffle-rows", c.shard_shuffle_rows,
+             "rows of --shards (and --val-shards) shuffled together, a window of whole blocks (at least one)"),
       number("val-rows", c.val_rows, "held-out rows; 0: eval-batches x micro-batch"),
       number("lr", c.lr, "peak learning rate"),
       number("min-lr", c.min_lr, "learning rate at the end of the cosine"),
@@ -156,6 +150,7 @@ void validate(const TrainConfig& c) {
   require(c.model_size == "tiny" || c.model_size == "small" || c.model_size == "base",
           "--model must be tiny, small or base, not '" + c.model_size + "'");
   require(c.dropout >= 0 && c.dropout < 1, "--dropout must lie in [0, 1)");
+  require(c.shard_shuffle_rows >= 1, "--shuffle-rows must be at least 1");
   require(c.stream_ratio <= 1, "--stream-ratio must lie in [0, 1]");
   require(c.stream_ratio < 0 || c.stream_ratio > 0 || !c.shards.empty(),
           "--stream-ratio 0 needs --shards (there would be no training rows)");
