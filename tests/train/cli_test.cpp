@@ -2,7 +2,9 @@
 // app is built) on shard files, resume, and a refused corrupt shard.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "mapfw/arrow/datasets.hpp"
@@ -49,12 +51,33 @@ TEST(TrainCli, TrainsResumesAndExports) {
   EXPECT_NE(log.find("action acc"), std::string::npos) << log;
   EXPECT_EQ(model::read_weights((out / "model.mfw").string()).config(), model::ModelConfig::tiny());
 
+  // A trainer killed after its step-3 checkpoint: one more full row and a half-written one in
+  // metrics.csv, their log lines and a half line in train.log. The resumed run cuts them.
+  {
+    std::ofstream metrics(out / "metrics.csv", std::ios::app), log(out / "train.log", std::ios::app);
+    metrics << "4,64,77777.7,0.5,0.5,0.5,0.001,1.0,10.0,,,,,\n5,80,1";
+    log << "step 4/9 | stale line of the killed run\neval step 4 | stale eval line\nstep 5/9 | half";
+  }
   const CommandResult second = run_shell(kTrainer + common + " --steps 5 --resume");
   ASSERT_EQ(second.code, 0) << second.out;
   const auto resumed = read_file_bytes(out / "train.log");
   EXPECT_NE(resumed.find("resumed"), std::string::npos);
   EXPECT_NE(resumed.find("step 5/5"), std::string::npos) << resumed;
+  EXPECT_EQ(resumed.find("stale"), std::string::npos) << resumed;
+  EXPECT_EQ(resumed.find("half"), std::string::npos) << resumed;
   EXPECT_NE(model::read_weights((out / "model.mfw").string()).metadata.find("\"steps\":5"), std::string::npos);
+  // metrics.csv: the header, then steps 1..5 once each, every row with all 14 columns.
+  std::istringstream metrics(read_file_bytes(out / "metrics.csv"));
+  std::string line;
+  ASSERT_TRUE(std::getline(metrics, line));
+  EXPECT_EQ(line.rfind("step,samples,", 0), 0u) << line;
+  for (int step = 1; step <= 5; ++step) {
+    ASSERT_TRUE(std::getline(metrics, line)) << "no row for step " << step;
+    EXPECT_EQ(line.rfind(std::to_string(step) + ",", 0), 0u) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 13) << line;
+    EXPECT_EQ(line.find("77777"), std::string::npos) << "the killed run's row survived: " << line;
+  }
+  EXPECT_FALSE(std::getline(metrics, line)) << "extra row: " << line;
 }
 
 // metrics.csv without its clock columns (seconds, samples_per_s).

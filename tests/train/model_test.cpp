@@ -74,6 +74,38 @@ TEST(TrainNet, JointForwardEqualsTheTwoPaths) {
   EXPECT_EQ(joint.world_logits.sizes().vec(), (std::vector<int64_t>{3, 256, 67}));
 }
 
+TEST(TrainNet, RowSoftmaxEqualsTorchSoftmaxAndItsGradient) {
+  torch::manual_seed(5);
+  // Rows of 256 (the attention's) and of 37 (not a multiple of any vector width).
+  for (const int64_t n : {256, 37}) {
+    auto x = (torch::randn({3, 2, 7, n}) * 4).requires_grad_();
+    auto upstream = torch::randn({3, 2, 7, n});
+    auto ours = row_softmax(x);
+    auto g_ours = torch::autograd::grad({(ours * upstream).sum()}, {x})[0];
+    auto theirs = torch::softmax(x, -1);
+    auto g_theirs = torch::autograd::grad({(theirs * upstream).sum()}, {x})[0];
+    EXPECT_LT((ours - theirs).abs().max().item<float>(), 1e-6) << n;
+    EXPECT_LT((g_ours - g_theirs).abs().max().item<float>(), 1e-5) << n;
+    EXPECT_GT(g_ours.abs().max().item<float>(), 1e-2);
+
+    // bf16: float arithmetic inside, one rounding of the result (torch's bf16 kernel differs
+    // by its own roundings), so the two agree to bf16 resolution.
+    auto xb = x.detach().to(torch::kBFloat16).requires_grad_();
+    auto ub = upstream.to(torch::kBFloat16);
+    auto ours_b = row_softmax(xb);
+    ASSERT_EQ(ours_b.scalar_type(), torch::kBFloat16);
+    auto g_ours_b = torch::autograd::grad({(ours_b * ub).sum()}, {xb})[0];
+    auto reference = torch::softmax(xb.detach().to(torch::kFloat32), -1);
+    EXPECT_LT((ours_b.to(torch::kFloat32) - reference).abs().max().item<float>(), 4e-3) << n;
+    auto g_reference = torch::autograd::grad({(torch::softmax(xb.to(torch::kFloat32), -1) * ub.to(torch::kFloat32)).sum()},
+                                             {xb})[0];
+    const float scale = g_reference.abs().max().item<float>();
+    EXPECT_LT((g_ours_b.to(torch::kFloat32) - g_reference.to(torch::kFloat32)).abs().max().item<float>(),
+              2e-2 * scale)
+        << n;
+  }
+}
+
 TEST(TrainNet, LastPositionBlockEqualsTheFullBlockThere) {
   // The fast path's last backbone block computes position 255 alone; with gradients, too.
   const auto config = ModelConfig::tiny();

@@ -4,6 +4,9 @@
 
 #include <time.h>
 
+#include <torch/csrc/autograd/profiler_legacy.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iomanip>
@@ -11,6 +14,7 @@
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "mapfw/core/errors.hpp"
 #include "mapfw/train/options.hpp"
@@ -84,6 +88,53 @@ std::string fixed(double v, int precision) {
   return s.str();
 }
 
+// Self CPU time per operator (its time minus that of the operators it called) over the
+// events of libtorch's legacy profiler: where a step's time goes, by operator.
+std::vector<std::pair<std::string, double>> self_times(
+    const torch::autograd::profiler::thread_event_lists& lists) {
+  using torch::autograd::profiler::EventKind;
+  using torch::autograd::profiler::LegacyEvent;
+  std::map<std::string, double> self;
+  for (const auto& events : lists) {
+    struct Open {
+      const LegacyEvent* start;
+      double children_us;
+    };
+    std::vector<Open> stack;
+    for (const auto& e : events) {
+      if (e.kind() == EventKind::PushRange) {
+        stack.push_back({&e, 0.0});
+      } else if (e.kind() == EventKind::PopRange && !stack.empty()) {
+        const Open open = stack.back();
+        stack.pop_back();
+        const double total = open.start->cpuElapsedUs(e);
+        self[open.start->name()] += total - open.children_us;
+        if (!stack.empty()) stack.back().children_us += total;
+      }
+    }
+  }
+  std::vector<std::pair<std::string, double>> sorted(self.begin(), self.end());
+  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  return sorted;
+}
+
+void print_profile(Trainer& trainer, int steps, const std::string& label, std::ostream& out) {
+  namespace prof = torch::autograd::profiler;
+  prof::enableProfilerLegacy(torch::profiler::impl::ProfilerConfig(torch::profiler::impl::ProfilerState::CPU));
+  for (int i = 0; i < steps; ++i) trainer.step();
+  const auto sorted = self_times(prof::disableProfilerLegacy());
+  double total = 0;
+  for (const auto& [name, us] : sorted) total += us;
+  out << "profile " << label << ": self CPU time by operator over " << steps << " steps (" << fixed(total / 1e3, 1)
+      << " ms)\n";
+  for (size_t i = 0; i < sorted.size() && i < 25; ++i) {
+    char line[256];
+    std::snprintf(line, sizeof line, "  %5.1f%%  %9.1f ms  %s\n", 100 * sorted[i].second / std::max(1e-9, total),
+                  sorted[i].second / 1e3, sorted[i].first.c_str());
+    out << line;
+  }
+}
+
 }  // namespace
 
 BenchSetting bench_old_setting() {
@@ -151,6 +202,12 @@ std::vector<TrainBenchRow> run_train_bench(const TrainBenchOptions& options, con
             << fixed(samples / std::max(1e-12, wall), 1) << " per wall-s (" << phases.shares() << ")" << std::endl;
       }
     }
+    for (size_t k = 0; options.profile_steps > 0 && k < settings.size(); ++k) {
+      Trainer trainer(setting_config(model, settings[k]), std::make_unique<MemoryRowSource>(rows, "bench rows"),
+                      nullptr, nullptr);
+      trainer.step();
+      print_profile(trainer, options.profile_steps, model + " " + settings[k].name, out);
+    }
     out << "\nmodel " << model << " (samples per second of optimizer steps; ratios to '" << settings[0].name
         << "')\n";
     char line[512];
@@ -184,6 +241,8 @@ std::string bench_usage() {
          "                     defaults), e.g. --setting 'b64:--micro-batch 64 --precision bf16'\n"
          "  --samples N        timed samples per setting, model and round; 0: 2048 tiny, 256 others [0]\n"
          "  --rounds N         rounds [2]\n"
+         "  --profile N        then N more steps per setting under libtorch's profiler: self CPU time\n"
+         "                     by operator (not part of the timed figures) [0]\n"
          "  --rows N           rows held in memory and cycled [4096]\n"
          "  --shards LIST      rows from these shard files or folders (as mapfw train --shards);\n"
          "                     default: instances LaCAM* solves first (random, mazes; 16-32 agents)\n";
@@ -256,6 +315,8 @@ int train_bench_main(const std::vector<std::string>& args, std::ostream& out, st
         options.samples = whole(0);
       } else if (a == "--rounds") {
         options.rounds = static_cast<int>(whole(1));
+      } else if (a == "--profile") {
+        options.profile_steps = static_cast<int>(whole(0));
       } else if (a == "--rows") {
         rows = static_cast<int>(whole(1));
       } else if (a == "--shards") {

@@ -7,7 +7,10 @@
 #include <string>
 
 #include <ATen/CPUGeneratorImpl.h>
+#include <ATen/Parallel.h>
 #include <torch/version.h>
+
+#include "softmax_kernels.hpp"
 
 namespace mapfw::train {
 
@@ -17,6 +20,51 @@ torch::Tensor rotate_half(const torch::Tensor& x) {
   const int64_t half = x.size(-1) / 2;
   return torch::cat({-x.narrow(-1, half, half), x.narrow(-1, 0, half)}, -1);
 }
+
+// Softmax over the last dimension with the trainer's own CPU kernels (softmax_kernels.hpp):
+// the same function as torch::softmax, float arithmetic inside for bf16 tensors too, and the
+// backward pass in one sweep over the saved output and the incoming gradient.
+class RowSoftmax : public torch::autograd::Function<RowSoftmax> {
+ public:
+  static bool handles(const torch::Tensor& x) {
+    return x.device().is_cpu() && (x.scalar_type() == torch::kFloat32 || x.scalar_type() == torch::kBFloat16) &&
+           x.dim() >= 1 && x.size(-1) > 0;
+  }
+
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& input) {
+    auto x = input.contiguous();
+    auto y = torch::empty_like(x);
+    const int64_t n = x.size(-1), rows = x.numel() / n;
+    at::parallel_for(0, rows, 64, [&](int64_t begin, int64_t end) {
+      if (x.scalar_type() == torch::kFloat32) {
+        kernels::softmax_rows(x.data_ptr<float>(), y.data_ptr<float>(), begin, end, n);
+      } else {
+        kernels::softmax_rows(reinterpret_cast<const uint16_t*>(x.data_ptr<at::BFloat16>()),
+                              reinterpret_cast<uint16_t*>(y.data_ptr<at::BFloat16>()), begin, end, n);
+      }
+    });
+    ctx->save_for_backward({y});
+    return y;
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grads) {
+    const auto y = ctx->get_saved_variables()[0];
+    const auto dy = grads[0].to(y.scalar_type()).contiguous();
+    auto dx = torch::empty_like(y);
+    const int64_t n = y.size(-1), rows = y.numel() / n;
+    at::parallel_for(0, rows, 64, [&](int64_t begin, int64_t end) {
+      if (y.scalar_type() == torch::kFloat32) {
+        kernels::softmax_backward_rows(y.data_ptr<float>(), dy.data_ptr<float>(), dx.data_ptr<float>(), begin, end, n);
+      } else {
+        kernels::softmax_backward_rows(reinterpret_cast<const uint16_t*>(y.data_ptr<at::BFloat16>()),
+                                       reinterpret_cast<const uint16_t*>(dy.data_ptr<at::BFloat16>()),
+                                       reinterpret_cast<uint16_t*>(dx.data_ptr<at::BFloat16>()), begin, end, n);
+      }
+    });
+    return {dx};
+  }
+};
 
 // Non-causal softmax attention over [B, H, T, hd] inputs.
 torch::Tensor attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v, double dropout,
@@ -29,13 +77,18 @@ torch::Tensor attention(const torch::Tensor& q, const torch::Tensor& k, const to
   // is 8x hd in `tiny`): the same function up to rounding, one pass over the largest tensor fewer in
   // the forward and in the backward pass.
   const double scale = 1.0 / std::sqrt(static_cast<double>(q.size(-1)));
-  auto weights = torch::softmax(torch::matmul(q * scale, k.transpose(-2, -1)), -1);
+  auto weights = row_softmax(torch::matmul(q * scale, k.transpose(-2, -1)));
   weights = torch::dropout(weights, dropout, training);
   return torch::matmul(weights, v);
 #endif
 }
 
 }  // namespace
+
+torch::Tensor row_softmax(const torch::Tensor& x) {
+  if (!RowSoftmax::handles(x)) return torch::softmax(x, -1);
+  return RowSoftmax::apply(x);
+}
 
 LayerNormNoBiasImpl::LayerNormNoBiasImpl(int64_t dim, double eps) : dim_(dim), eps_(eps) {
   weight = register_parameter("weight", torch::ones({dim}));

@@ -13,10 +13,12 @@
 #include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
@@ -28,6 +30,7 @@
 #include "mapfw/train/host_batch.hpp"
 #include "mapfw/train/net.hpp"
 #include "mapfw/train/objective.hpp"
+#include "mapfw/train/run_files.hpp"
 #include "mapfw/train/weight_transfer.hpp"
 
 namespace mapfw::train {
@@ -46,7 +49,25 @@ constexpr const char* kCheckpointFormat = "mapfw-train-checkpoint-1";
 // that and the spinning BLAS threads. The mmap threshold cannot be raised above 32 MiB, and
 // one attention matrix of `tiny` at micro-batch 32 is already 33.5 MiB (64 joint rows x 2
 // heads x 256 x 256 floats), so mmap is switched off altogether (M_MMAP_MAX 0).
+//
+// ATen's own kernels (softmax and its backward, elementwise operators) exist for AVX2 and
+// AVX512, but libtorch 1.13 uses the AVX512 ones only when ATEN_CPU_CAPABILITY asks for them
+// (an opt-in since some Intel parts clock down under AVX512). Measured on the Zen 5 development
+// machine (docs/training.md, "Measured speed"), they are faster, so the trainer asks for them
+// where the CPU has the AVX512 subsets ATen's build needs, unless the variable is already set.
+// ATen reads it once, at its first kernel dispatch: the trainer's constructor is early enough.
+void prefer_avx512_kernels() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (std::getenv("ATEN_CPU_CAPABILITY") != nullptr) return;
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl") &&
+      __builtin_cpu_supports("avx512dq")) {
+    setenv("ATEN_CPU_CAPABILITY", "avx512", 0);
+  }
+#endif
+}
+
 void tune_cpu_runtime(int threads) {
+  prefer_avx512_kernels();
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
@@ -132,6 +153,22 @@ std::string clock_text(double seconds) {
   std::snprintf(buf, sizeof buf, "%02lld:%02lld:%02lld", static_cast<long long>(s / 3600),
                 static_cast<long long>(s / 60 % 60), static_cast<long long>(s % 60));
   return buf;
+}
+
+// The step a checkpoint was written at; nothing if the file is not a readable checkpoint.
+std::optional<int64_t> checkpoint_step(const fs::path& path) {
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(path.string());
+    c10::IValue value;
+    if (!archive.try_read("format", value) || !value.isString() || value.toStringRef() != kCheckpointFormat) {
+      return std::nullopt;
+    }
+    if (!archive.try_read("step", value) || !value.isInt()) return std::nullopt;
+    return value.toInt();
+  } catch (const c10::Error&) {
+    return std::nullopt;
+  }
 }
 
 }  // namespace
@@ -248,6 +285,15 @@ Trainer::Trainer(const TrainConfig& config, std::unique_ptr<RowSource> train_row
 
   if (!config.out_dir.empty()) {
     fs::create_directories(config.out_dir);
+    const auto last = fs::path(config.out_dir) / "last.ckpt";
+    if (config.resume && fs::exists(last)) {
+      // Lines past the checkpoint (a run killed after it, a half-written last row) are cut
+      // before this run appends; an unreadable checkpoint is reported by run().
+      if (const auto step = checkpoint_step(last)) {
+        trim_metrics_to_step(fs::path(config.out_dir) / "metrics.csv", *step);
+        trim_log_to_step(fs::path(config.out_dir) / "train.log", *step);
+      }
+    }
     m.log_file.open(fs::path(config.out_dir) / "train.log", std::ios::app);
     const auto metrics_path = fs::path(config.out_dir) / "metrics.csv";
     const bool fresh = !fs::exists(metrics_path);

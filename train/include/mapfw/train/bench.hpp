@@ -34,6 +34,7 @@ struct TrainBenchOptions {
   // tiny, 256 for small and base.
   int64_t samples = 0;
   int rounds = 2;
+  int profile_steps = 0;  // > 0: that many profiled steps per setting afterwards (self time by operator)
 };
 
 struct TrainBenchRow {

@@ -12,6 +12,10 @@
 
 namespace mapfw::train {
 
+// torch::softmax(x, -1) with the trainer's own CPU kernels for float32 and bf16 (float
+// arithmetic inside) and their one-sweep backward pass; other devices and types go to torch.
+torch::Tensor row_softmax(const torch::Tensor& x);
+
 // LayerNorm with a weight and no bias (the backbone and the fast path).
 class LayerNormNoBiasImpl : public torch::nn::Module {
  public:
