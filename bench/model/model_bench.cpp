@@ -40,13 +40,13 @@ struct Setup {
   ModelConfig config = mapfw::bench::bench_config();
   int batch = env_int("MAPFW_BENCH_BATCH", 256);
   int threads = env_int("MAPFW_BENCH_THREADS", std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
-  int tile = env_int("MAPFW_BENCH_TILE", 8);
+  int tile = 1;  // the engine's: one observation per tile
   std::shared_ptr<Engine> engine;
   std::vector<uint8_t> tokens;
   std::vector<float> sre, actions, world;
   Setup() {
     engine = std::make_shared<Engine>(std::make_shared<const Weights>(random_weights(config, 1)),
-                                      EngineOptions{.threads = threads, .max_tile = tile});
+                                      EngineOptions{.threads = threads});
     tokens.resize(static_cast<size_t>(batch) * 256);
     for (size_t i = 0; i < tokens.size(); ++i) tokens[i] = static_cast<uint8_t>((i * 7919 + i / 256) % 67);
     sre.assign(tokens.size() * 3, 0.5f);

@@ -3,9 +3,13 @@
 //          -> tied head at position 255 -> 5 action logits
 //   world: x = world.tok_emb[tokens] + SRE(features) -> backbone -> world blocks
 //          -> world.norm_f -> world.head -> 256 x vocab logits
-// A batch is cut into tiles of at most max_tile observations; each thread runs
-// whole tiles through the network with its own scratch matrices, so the
-// threads never wait on each other inside a pass.
+// Each thread runs one observation at a time through the network with its own
+// scratch matrices, so the threads never wait on each other inside a pass, and
+// every matrix product has the same shape whatever the batch: an observation's
+// logits are bit for bit the same alone or among others. (Tiles of several
+// observations made Eigen's GEMM round a row differently with the tile's row
+// count, so a sampled or shielded evaluation episode depended on which other
+// episodes shared its pass; one-observation tiles measured as fast, docs/model.md.)
 #include "mapfw/model/engine.hpp"
 
 #include <algorithm>
@@ -51,7 +55,7 @@ ConstVec vec_if(const Weights& w, const std::string& name) {
   return w.has(name) ? vec(w, name) : ConstVec(nullptr, 0);
 }
 
-// One thread's scratch, sized for a full tile at construction.
+// One thread's scratch, sized for one tile at construction.
 struct Workspace {
   RowMat x, h, qkv, att, hidden, scores, rope_tmp;
   // The readout rows (position 255 of every observation) of the last fast block.
@@ -78,7 +82,7 @@ struct Workspace {
 struct Engine::Impl {
   std::shared_ptr<const Weights> weights;
   ModelConfig c;
-  int tile;
+  static constexpr int tile = 1;  // observations per tile (see the top of this file)
   // The world tensors are bound only when the model has them (null maps otherwise).
   ConstMat fast_tok, fast_pos, world_tok, sre_w, head_w;
   ConstVec fast_ln_f, sre_b, norm_f, head_b;
@@ -94,7 +98,6 @@ struct Engine::Impl {
   Impl(std::shared_ptr<const Weights> w, EngineOptions o)
       : weights(std::move(w)),
         c(weights->config()),
-        tile(std::max(1, o.max_tile)),
         fast_tok(mat(*weights, "fast.tok_emb")),
         fast_pos(mat(*weights, "fast.pos_emb")),
         world_tok(mat_if(*weights, "world.tok_emb")),
@@ -241,15 +244,14 @@ struct Engine::Impl {
     out.rowwise() += head_b;
   }
 
-  // Splits `batch` observations into at least one tile per thread (when there
-  // are enough observations), each at most `tile` long, and runs fn(first, count, workspace).
+  // Runs fn(first, count, workspace) on every tile of the batch, the tiles
+  // shared out over the pool's threads.
   template <class F>
   void for_tiles(int batch, F&& fn) {
-    const int tiles = std::max(std::min(batch, pool.size()), (batch + tile - 1) / tile);
+    const int tiles = (batch + tile - 1) / tile;
     auto task = [&](int t, int worker) {
-      const int first = static_cast<int>(static_cast<int64_t>(batch) * t / tiles);
-      const int last = static_cast<int>(static_cast<int64_t>(batch) * (t + 1) / tiles);
-      if (last > first) fn(first, last - first, spaces[worker]);
+      const int first = t * tile;
+      fn(first, std::min(tile, batch - first), spaces[worker]);
     };
     pool.run(tiles, task);
   }

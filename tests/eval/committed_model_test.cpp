@@ -6,11 +6,26 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
 
 namespace {
+
+// The episodes of a JSON-lines file by (map, agents, seed): their outcome fields.
+std::map<std::string, std::string> outcomes(const std::string& jsonl) {
+  std::map<std::string, std::string> out;
+  std::ifstream in(jsonl);
+  for (std::string line; std::getline(in, line);) {
+    const auto j = nlohmann::json::parse(line);
+    const std::string key = j.at("solver").get<std::string>() + " " + j.at("map").get<std::string>() + " " +
+                            std::to_string(j.at("agents").get<int>()) + " " + std::to_string(j.at("seed").get<int>());
+    out[key] = j.at("csr").dump() + " " + j.at("isr").dump() + " " + j.at("soc").dump() + " " +
+               j.at("makespan").dump() + " " + j.at("steps").dump();
+  }
+  return out;
+}
 
 double mean_isr(const std::string& jsonl) {
   std::ifstream in(jsonl);
@@ -49,6 +64,29 @@ TEST(CommittedModel, TinyCheckpointBeatsAnUntrainedNetwork) {
   const double untrained_isr = mean_isr((dir / "untrained.jsonl").string());
   EXPECT_GE(trained_isr, 0.5);
   EXPECT_LT(untrained_isr, 0.25);
+}
+
+// A sampled or shielded episode is the same whether its cell is evaluated alone or inside a
+// larger suite, where the engine runs it in passes shared with other episodes and every
+// episode keeps its own random stream: a published table's cell can be reproduced by running
+// that cell alone. (Agent counts that are not multiples of 8 moved the old 8-observation tile
+// boundaries; model_engine_test pins the engine's part bit for bit.)
+TEST(CommittedModel, SampledAndShieldedEpisodesDoNotDependOnTheSuiteAroundThem) {
+  const auto dir = mapfw::test::fresh_temp_dir("committed-model-suite");
+  const std::string model = std::string(MAPFW_SOURCE_DIR) + "/models/tiny/model.mfw";
+  const std::string eval = "eval --family random --count 4 --seed 0 --max-steps 128 --threads 1 "
+                           "--solver mapfw-fast+sample,mapfw-fast+shield --model " + model;
+  const auto alone = mapfw::test::run_mapfw(eval + " --agents 11 --out " + (dir / "alone.jsonl").string());
+  ASSERT_EQ(alone.code, 0) << alone.out;
+  const auto among = mapfw::test::run_mapfw(eval + " --agents 5,11,14 --out " + (dir / "among.jsonl").string());
+  ASSERT_EQ(among.code, 0) << among.out;
+  const auto a = outcomes((dir / "alone.jsonl").string()), b = outcomes((dir / "among.jsonl").string());
+  ASSERT_EQ(a.size(), 8u);
+  ASSERT_EQ(b.size(), 24u);
+  for (const auto& [key, outcome] : a) {
+    ASSERT_TRUE(b.count(key)) << key;
+    EXPECT_EQ(b.at(key), outcome) << key;
+  }
 }
 
 }  // namespace

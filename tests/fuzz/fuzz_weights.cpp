@@ -16,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   const std::string path = mapfw::fuzz::as_file(bytes, ".mfw");
   mapfw::fuzz::refusals_allowed([&] {
-    auto engine = mapfw::model::load_engine(path, {1, 1});
+    auto engine = mapfw::model::load_engine(path, {.threads = 1});
     std::vector<uint8_t> tokens(256, 0);
     std::vector<float> logits(5);
     engine->fast(tokens, logits);

@@ -34,8 +34,8 @@ using namespace mapfw::model;
 
 TEST(EngineAllocation, NoHeapAllocationPerPassAfterWarmUp) {
   auto w = std::make_shared<const Weights>(random_weights(ModelConfig::small(), 2));
-  Engine engine(w, {.threads = 2, .max_tile = 4});
-  const int batch = 9;  // tiles of unequal length on both threads
+  Engine engine(w, {.threads = 2});
+  const int batch = 9;  // an odd batch: the two threads run unequal shares
   std::vector<uint8_t> tokens(batch * 256);
   for (size_t i = 0; i < tokens.size(); ++i) tokens[i] = static_cast<uint8_t>(i % 67);
   std::vector<float> sre(tokens.size() * 3, 0.25f), actions(batch * 5), world(tokens.size() * 67);

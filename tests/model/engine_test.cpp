@@ -124,8 +124,8 @@ TEST(Engine, ResultsDoNotDependOnBatchingOrThreads) {
     tokens.insert(tokens.end(), obs.begin(), obs.end());
     sre.insert(sre.end(), f.begin(), f.end());
   }
-  Engine one(w, {.threads = 1, .max_tile = 1});
-  Engine many(w, {.threads = 2, .max_tile = 3});
+  Engine one(w, {.threads = 1});
+  Engine many(w, {.threads = 2});
   std::vector<float> a1(batch * 5), a2(batch * 5), w1(batch * 256 * 67), w2(batch * 256 * 67), f2(batch * 5);
   one.hybrid(tokens, sre, a1, w1);
   many.hybrid(tokens, sre, a2, w2);
@@ -139,6 +139,46 @@ TEST(Engine, ResultsDoNotDependOnBatchingOrThreads) {
   EXPECT_LT(worst, 1e-5);
   // Different observations give different actions' logits (the batch is not mixed up).
   EXPECT_NE(a2[0], a2[5]);
+}
+
+// An observation's logits are bit for bit the same whatever else shares its
+// batch. An evaluation runs the episodes of a suite together, so without this a
+// sampled or shielded episode would depend on which other cells are in the suite
+// (a last-bit difference moves a sampled action, and a rollout amplifies it).
+TEST(Engine, AnObservationsLogitsDoNotDependOnItsBatchBitForBit) {
+  auto w = test_weights(16);
+  std::vector<uint8_t> alone = hand_made_observation(3);
+  std::vector<float> sre_alone = features(alone);
+  for (int threads : {1, 2}) {
+    Engine engine(w, {.threads = threads});
+    std::vector<float> a_alone(5), w_alone(256 * 67), f_alone(5);
+    engine.hybrid(alone, sre_alone, a_alone, w_alone);
+    engine.fast(alone, f_alone);
+    for (int batch : {2, 5, 9, 12, 19}) {
+      for (int at : {0, batch / 2, batch - 1}) {
+        std::vector<uint8_t> tokens;
+        std::vector<float> sre;
+        for (int b = 0; b < batch; ++b) {
+          const auto obs = b == at ? alone : hand_made_observation(b + 7);
+          const auto f = features(obs);
+          tokens.insert(tokens.end(), obs.begin(), obs.end());
+          sre.insert(sre.end(), f.begin(), f.end());
+        }
+        std::vector<float> a(batch * 5), wl(static_cast<size_t>(batch) * 256 * 67), f(batch * 5);
+        engine.hybrid(tokens, sre, a, wl);
+        engine.fast(tokens, f);
+        SCOPED_TRACE("threads " + std::to_string(threads) + ", batch " + std::to_string(batch) + ", at " +
+                     std::to_string(at));
+        for (int i = 0; i < 5; ++i) {
+          EXPECT_EQ(a[at * 5 + i], a_alone[i]);
+          EXPECT_EQ(f[at * 5 + i], f_alone[i]);
+        }
+        size_t differ = 0;
+        for (size_t i = 0; i < w_alone.size(); ++i) differ += wl[static_cast<size_t>(at) * 256 * 67 + i] != w_alone[i];
+        EXPECT_EQ(differ, 0u);
+      }
+    }
+  }
 }
 
 TEST(Engine, RejectsBadInputWithAClearMessage) {

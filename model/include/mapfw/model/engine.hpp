@@ -1,8 +1,9 @@
 #pragma once
 // The MAPF-World inference engine (SPEC §5, docs/model.md): the fast path and
 // the world path of one weight file, batched over any number of observations
-// (every agent of every episode a process holds), multi-threaded over tiles of
-// observations, with all scratch memory allocated once at construction.
+// (every agent of every episode a process holds), multi-threaded over the
+// observations, with all scratch memory allocated once at construction. An
+// observation's logits are bit for bit the same whatever else is in its batch.
 // Thread-safe: callers sharing one engine take turns (one pass at a time).
 #include <cstdint>
 #include <memory>
@@ -14,8 +15,7 @@
 namespace mapfw::model {
 
 struct EngineOptions {
-  int threads = 0;    // 0: every hardware thread
-  int max_tile = 8;   // observations one thread runs through the network at a time
+  int threads = 0;  // 0: every hardware thread
 };
 
 class Engine final : public Network {
