@@ -60,15 +60,18 @@ add_library(mapfw_train STATIC
   src/run_training.cpp
   src/bench.cpp
   src/softmax_kernels.cpp
+  src/attention_kernels.cpp
+  src/gelu_kernels.cpp
   src/run_files.cpp)
 target_include_directories(mapfw_train PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapfw_train PUBLIC mapfw_model mapfw_arrow mapfw_tokens mapfw_core ${TORCH_LIBRARIES})
-# The attention's softmax kernels: Eigen, compiled for the build machine's CPU like the
-# engine (MAPFW_NATIVE, model/CMakeLists.txt), so that its exp runs on the widest vectors.
+# The trainer's own kernels (softmax, bf16 attention, bf16 GELU: Eigen, AVX512_BF16 intrinsics),
+# compiled for the build machine's CPU like the engine (MAPFW_NATIVE, model/CMakeLists.txt), so
+# that exp and erf run on the widest vectors and the attention on the bf16 dot products.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 target_link_libraries(mapfw_train PRIVATE Eigen3::Eigen)
 if(MAPFW_NATIVE AND MAPFW_HAS_MARCH_NATIVE)
-  set_source_files_properties(src/softmax_kernels.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-Wno-maybe-uninitialized")
+  set_source_files_properties(src/softmax_kernels.cpp src/attention_kernels.cpp src/gelu_kernels.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-Wno-maybe-uninitialized")
 endif()
 # The online expert stream needs LaCAM* (mapfw_dataset = tokens + solvers).
 if(TARGET mapfw_dataset)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <tuple>
 
 #include "mapfw/core/errors.hpp"
 #include "mapfw/model/engine.hpp"
@@ -103,6 +104,62 @@ TEST(TrainNet, RowSoftmaxEqualsTorchSoftmaxAndItsGradient) {
     EXPECT_LT((g_ours_b.to(torch::kFloat32) - g_reference.to(torch::kFloat32)).abs().max().item<float>(),
               2e-2 * scale)
         << n;
+  }
+}
+
+TEST(TrainNet, Bf16GeluFollowsTorchGeluAndItsGradient) {
+  torch::manual_seed(13);
+  // 5,000 elements: more than one chunk of the kernels and not a multiple of a vector width.
+  auto x = (torch::randn({5, 1000}) * 3).to(torch::kBFloat16).requires_grad_();
+  auto upstream = torch::randn({5, 1000}).to(torch::kBFloat16);
+  auto ours = exact_gelu(x);
+  ASSERT_EQ(ours.scalar_type(), torch::kBFloat16);
+  auto g_ours = torch::autograd::grad({(ours.to(torch::kFloat32) * upstream.to(torch::kFloat32)).sum()}, {x})[0];
+  auto xf = x.detach().to(torch::kFloat32).requires_grad_();
+  auto reference = torch::gelu(xf);
+  auto g_reference = torch::autograd::grad({(reference * upstream.to(torch::kFloat32)).sum()}, {xf})[0];
+  // One bf16 rounding of each result (2^-8 relative), against the float function of the same inputs.
+  EXPECT_LE(((ours.to(torch::kFloat32) - reference).abs() - reference.abs() * (1.0 / 256)).max().item<float>(), 1e-6);
+  EXPECT_LE(((g_ours.to(torch::kFloat32) - g_reference).abs() - g_reference.abs() * (1.0 / 256)).max().item<float>(),
+            1e-6);
+  EXPECT_GT(g_reference.abs().max().item<float>(), 0.5);
+  // float32 stays torch's own function.
+  EXPECT_TRUE(torch::equal(exact_gelu(xf.detach()), torch::gelu(xf.detach())));
+}
+
+// softmax(q k^T / sqrt(hd)) v in float32 on the same (bf16) values, as [B, T, H, hd].
+torch::Tensor float_attention(const torch::Tensor& packed) {
+  auto p = packed.to(torch::kFloat32);
+  auto q = p.select(2, 0).transpose(1, 2), k = p.select(2, 1).transpose(1, 2), v = p.select(2, 2).transpose(1, 2);
+  auto w = torch::softmax(torch::matmul(q, k.transpose(-2, -1)) / std::sqrt(static_cast<double>(p.size(4))), -1);
+  return torch::matmul(w, v).transpose(1, 2);
+}
+
+TEST(TrainNet, PackedBf16AttentionFollowsTheFloatAttentionAndItsGradient) {
+  if (!packed_attention_fits(torch::empty({1, 32, 3, 1, 32}, torch::kBFloat16))) {
+    GTEST_SKIP() << "no AVX512_BF16 kernels in this build or on this CPU";
+  }
+  torch::manual_seed(11);
+  // tiny's and small's backbone heads (hd 32), small's world heads (hd 40: not a multiple of 16).
+  for (const auto& [length, heads, head_dim] : {std::tuple{256, 2, 32}, std::tuple{64, 3, 40}}) {
+    auto packed = torch::randn({2, length, 3, heads, head_dim}).to(torch::kBFloat16).requires_grad_();
+    auto upstream = torch::randn({2, length, heads, head_dim}).to(torch::kBFloat16);
+    auto ours = packed_attention(packed);
+    ASSERT_EQ(ours.scalar_type(), torch::kBFloat16);
+    ASSERT_EQ(ours.sizes().vec(), (std::vector<int64_t>{2, length, heads, head_dim}));
+    auto g_ours = torch::autograd::grad({(ours.to(torch::kFloat32) * upstream.to(torch::kFloat32)).sum()}, {packed})[0];
+    auto reference = float_attention(packed);
+    auto g_reference = torch::autograd::grad({(reference * upstream.to(torch::kFloat32)).sum()}, {packed})[0];
+    const float out_scale = reference.abs().max().item<float>();
+    EXPECT_LT((ours.to(torch::kFloat32) - reference).abs().max().item<float>(), 2e-2 * out_scale) << head_dim;
+    // q, k and v's gradients, each against its own magnitude.
+    for (int part = 0; part < 3; ++part) {
+      auto g = g_ours.select(2, part).to(torch::kFloat32), r = g_reference.select(2, part).to(torch::kFloat32);
+      const float scale = r.abs().max().item<float>();
+      EXPECT_GT(scale, 1e-3) << part;
+      EXPECT_LT((g - r).abs().max().item<float>(), 3e-2 * scale) << head_dim << " part " << part;
+      EXPECT_LT((g - r).norm().item<float>(), 1e-2 * r.norm().item<float>()) << head_dim << " part " << part;
+    }
   }
 }
 

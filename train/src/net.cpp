@@ -10,6 +10,8 @@
 #include <ATen/Parallel.h>
 #include <torch/version.h>
 
+#include "attention_kernels.hpp"
+#include "gelu_kernels.hpp"
 #include "softmax_kernels.hpp"
 
 namespace mapfw::train {
@@ -66,6 +68,88 @@ class RowSoftmax : public torch::autograd::Function<RowSoftmax> {
   }
 };
 
+// GELU on bf16 CPU tensors with the own kernels; saves its input for the backward pass.
+class Bf16Gelu : public torch::autograd::Function<Bf16Gelu> {
+ public:
+  static bool handles(const torch::Tensor& x) { return x.device().is_cpu() && x.scalar_type() == torch::kBFloat16; }
+
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& input) {
+    auto x = input.contiguous();
+    auto y = torch::empty_like(x);
+    const auto* in = reinterpret_cast<const uint16_t*>(x.data_ptr<at::BFloat16>());
+    auto* out = reinterpret_cast<uint16_t*>(y.data_ptr<at::BFloat16>());
+    at::parallel_for(0, x.numel(), 1 << 14, [&](int64_t begin, int64_t end) { kernels::gelu_forward(in, out, begin, end); });
+    ctx->save_for_backward({x});
+    return y;
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grads) {
+    const auto x = ctx->get_saved_variables()[0];
+    const auto dy = grads[0].to(torch::kBFloat16).contiguous();
+    auto dx = torch::empty_like(x);
+    const auto* in = reinterpret_cast<const uint16_t*>(x.data_ptr<at::BFloat16>());
+    const auto* g = reinterpret_cast<const uint16_t*>(dy.data_ptr<at::BFloat16>());
+    auto* out = reinterpret_cast<uint16_t*>(dx.data_ptr<at::BFloat16>());
+    at::parallel_for(0, x.numel(), 1 << 14,
+                     [&](int64_t begin, int64_t end) { kernels::gelu_backward(in, g, out, begin, end); });
+    return {dx};
+  }
+};
+
+// The attention of every (row, head) of a packed [B, T, 3, H, hd] bf16 tensor on the trainer's
+// own kernels; saves the bf16 probabilities (in pairs of query rows, [B, H, T/2, T] words) for
+// the backward pass, which writes the gradient of the whole packed tensor in one go.
+class PackedAttention : public torch::autograd::Function<PackedAttention> {
+ public:
+  static kernels::AttentionHead head(const torch::Tensor& packed, int64_t b, int64_t h) {
+    const int64_t T = packed.size(1), H = packed.size(3), hd = packed.size(4);
+    const auto* base = reinterpret_cast<const uint16_t*>(packed.data_ptr<at::BFloat16>()) + b * T * 3 * H * hd + h * hd;
+    return {base, base + H * hd, base + 2 * H * hd, 3 * H * hd, T, hd,
+            static_cast<float>(1.0 / std::sqrt(static_cast<double>(hd)))};
+  }
+
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& input) {
+    const auto packed = input.contiguous();
+    const int64_t B = packed.size(0), T = packed.size(1), H = packed.size(3), hd = packed.size(4);
+    auto y = torch::empty({B, T, H, hd}, packed.options());
+    auto probs = torch::empty({B, H, T / 2, T}, packed.options().dtype(torch::kInt32));
+    auto* out = reinterpret_cast<uint16_t*>(y.data_ptr<at::BFloat16>());
+    auto* p = reinterpret_cast<uint32_t*>(probs.data_ptr<int32_t>());
+    at::parallel_for(0, B * H, 1, [&](int64_t begin, int64_t end) {
+      for (int64_t i = begin; i < end; ++i) {
+        const int64_t b = i / H, h = i % H;
+        kernels::bf16_attention_forward(head(packed, b, h), out + b * T * H * hd + h * hd, H * hd,
+                                        p + i * (T / 2) * T);
+      }
+    });
+    ctx->save_for_backward({packed, probs});
+    return y;
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grads) {
+    const auto saved = ctx->get_saved_variables();
+    const auto& packed = saved[0];
+    const auto& probs = saved[1];
+    const auto dy = grads[0].to(torch::kBFloat16).contiguous();
+    const int64_t B = packed.size(0), T = packed.size(1), H = packed.size(3), hd = packed.size(4);
+    auto dpacked = torch::empty_like(packed);
+    const auto* g = reinterpret_cast<const uint16_t*>(dy.data_ptr<at::BFloat16>());
+    const auto* p = reinterpret_cast<const uint32_t*>(probs.data_ptr<int32_t>());
+    auto* d = reinterpret_cast<uint16_t*>(dpacked.data_ptr<at::BFloat16>());
+    at::parallel_for(0, B * H, 1, [&](int64_t begin, int64_t end) {
+      for (int64_t i = begin; i < end; ++i) {
+        const int64_t b = i / H, h = i % H;
+        uint16_t* dq = d + b * T * 3 * H * hd + h * hd;
+        kernels::bf16_attention_backward(head(packed, b, h), g + b * T * H * hd + h * hd, H * hd,
+                                         p + i * (T / 2) * T, dq, dq + H * hd, dq + 2 * H * hd, 3 * H * hd);
+      }
+    });
+    return {dpacked};
+  }
+};
+
 // Non-causal softmax attention over [B, H, T, hd] inputs.
 torch::Tensor attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v, double dropout,
                         bool training) {
@@ -84,6 +168,22 @@ torch::Tensor attention(const torch::Tensor& q, const torch::Tensor& k, const to
 }
 
 }  // namespace
+
+torch::Tensor exact_gelu(const torch::Tensor& x) {
+  if (!Bf16Gelu::handles(x)) return torch::gelu(x);
+  return Bf16Gelu::apply(x);
+}
+
+bool packed_attention_fits(const torch::Tensor& packed) {
+  return packed.device().is_cpu() && packed.scalar_type() == torch::kBFloat16 && packed.dim() == 5 &&
+         packed.size(2) == 3 && kernels::bf16_attention_fits(packed.size(1), packed.size(4)) &&
+         kernels::bf16_attention_available();
+}
+
+torch::Tensor packed_attention(const torch::Tensor& packed) {
+  if (!packed_attention_fits(packed)) throw std::invalid_argument("packed_attention: not a packed bf16 CPU tensor it fits");
+  return PackedAttention::apply(packed);
+}
 
 torch::Tensor row_softmax(const torch::Tensor& x) {
   if (!RowSoftmax::handles(x)) return torch::softmax(x, -1);
@@ -129,6 +229,20 @@ SelfAttentionImpl::SelfAttentionImpl(int64_t dim, int64_t heads, bool bias, bool
 torch::Tensor SelfAttentionImpl::forward(const torch::Tensor& x) {
   const int64_t batch = x.size(0), length = x.size(1), dim = x.size(2);
   auto packed = qkv(x).view({batch, length, 3, heads_, head_dim_});
+  if (own_attention_ && (!is_training() || dropout_ == 0.0) && packed_attention_fits(packed)) {
+    // bf16 (CPU autocast) without attention dropout: the own kernels, on q, k, v where the
+    // Linear put them; RoPE rotates q and k in the same [B, T, H, hd] layout.
+    if (rope_) {
+      auto cos = rope_cos_.narrow(0, 0, length).unsqueeze(1);  // [T, 1, hd]
+      auto sin = rope_sin_.narrow(0, 0, length).unsqueeze(1);
+      auto q = packed.select(2, 0), k = packed.select(2, 1);
+      q = (q * cos + rotate_half(q) * sin).to(packed.scalar_type());
+      k = (k * cos + rotate_half(k) * sin).to(packed.scalar_type());
+      packed = torch::stack({q, k, packed.select(2, 2)}, 2);
+    }
+    auto y = packed_attention(packed).view({batch, length, dim});
+    return torch::dropout(proj(y), dropout_, is_training());
+  }
   auto q = packed.select(2, 0).transpose(1, 2);  // [B, H, T, hd]
   auto k = packed.select(2, 1).transpose(1, 2);
   auto v = packed.select(2, 2).transpose(1, 2);
@@ -168,8 +282,9 @@ MlpImpl::MlpImpl(int64_t dim, int64_t hidden, bool bias, double dropout) : dropo
 }
 
 torch::Tensor MlpImpl::forward(const torch::Tensor& x) {
-  // torch::gelu without an approximation argument is the exact erf form.
-  return torch::dropout(proj(torch::gelu(fc(x))), dropout_, is_training());
+  // torch::gelu without an approximation argument is the exact erf form; exact_gelu is it, on
+  // the own kernels for bf16.
+  return torch::dropout(proj(exact_gelu(fc(x))), dropout_, is_training());
 }
 
 BackboneBlockImpl::BackboneBlockImpl(const model::ModelConfig& c, double dropout) {
@@ -264,6 +379,12 @@ void MapfWorldNetImpl::reset_gpt_init(uint64_t seed) {
     torch_default(block->mlp->proj);
   }
   torch_default(world->head);
+}
+
+void MapfWorldNetImpl::set_own_attention(bool on) {
+  for (const auto& module : modules(/*include_self=*/false)) {
+    if (auto* attention = dynamic_cast<SelfAttentionImpl*>(module.get())) attention->set_own_attention(on);
+  }
 }
 
 torch::Tensor MapfWorldNetImpl::fast_embed(const torch::Tensor& tokens) {

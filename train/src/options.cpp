@@ -92,6 +92,8 @@ std::vector<TrainOption> train_options(TrainConfig& c) {
       number("threads", c.threads, "torch threads on the CPU"),
       text("precision", c.precision,
            "auto (bf16 autocast on CUDA, fp32 on the CPU) | fp32 | bf16 (autocast on CUDA or the CPU)"),
+      text("attention", c.attention,
+           "own (bf16 on the CPU: the trainer's attention kernels, where no attention dropout runs) | torch"),
       number("seed", c.seed, "seed of the init, dropout, data order and stream"),
       number("log-every", c.log_every, "steps between progress lines"),
       number("eval-every", c.eval_every, "steps between validations"),

@@ -8,11 +8,6 @@
 
 namespace mapfw::train::kernels {
 
-namespace {
-
-using Row = Eigen::Map<Eigen::ArrayXf>;
-using ConstRow = Eigen::Map<const Eigen::ArrayXf>;
-
 // bfloat16 is the upper half of a float32: widening is exact.
 void widen(const uint16_t* in, float* out, int64_t n) {
   for (int64_t j = 0; j < n; ++j) {
@@ -29,6 +24,11 @@ void narrow(const float* in, uint16_t* out, int64_t n) {
     out[j] = static_cast<uint16_t>((bits + 0x7FFFu + ((bits >> 16) & 1u)) >> 16);
   }
 }
+
+namespace {
+
+using Row = Eigen::Map<Eigen::ArrayXf>;
+using ConstRow = Eigen::Map<const Eigen::ArrayXf>;
 
 void softmax_row(const float* x, float* y, int64_t n) {
   ConstRow in(x, n);

@@ -9,6 +9,10 @@
 
 namespace mapfw::train::kernels {
 
+// bf16 <-> float32: widening is exact; narrowing rounds to nearest even, as torch does.
+void widen(const uint16_t* in, float* out, int64_t n);
+void narrow(const float* in, uint16_t* out, int64_t n);
+
 // y[r, :] = softmax(x[r, :]) for rows [row_begin, row_end) of length n.
 void softmax_rows(const float* x, float* y, int64_t row_begin, int64_t row_end, int64_t n);
 void softmax_rows(const uint16_t* x, uint16_t* y, int64_t row_begin, int64_t row_end, int64_t n);

@@ -258,6 +258,9 @@ Trainer::Trainer(const TrainConfig& config, std::unique_ptr<RowSource> train_row
   if (precision == "auto") m.autocast = false;
 #endif
   m.cpu_autocast = m.device.is_cpu() && precision == "bf16";
+  if (config.attention != "own" && config.attention != "torch") {
+    throw std::invalid_argument("attention must be own or torch, not '" + config.attention + "'");
+  }
   if (m.device.is_cuda()) {
     // TF32 matrix products where bf16 is off: same range as fp32, much faster on Ampere and later.
     at::globalContext().setAllowTF32CuBLAS(true);
@@ -269,6 +272,7 @@ Trainer::Trainer(const TrainConfig& config, std::unique_ptr<RowSource> train_row
   m.net = MapfWorldNet(model_config, config.dropout);
   m.net->reset_gpt_init(config.seed);
   if (!config.init_weights.empty()) load_weights(m.net, model::read_weights(config.init_weights), config.init_weights);
+  m.net->set_own_attention(config.attention == "own");
   m.net->to(m.device);
   m.net->train();
   m.optimizer = std::make_unique<torch::optim::AdamW>(

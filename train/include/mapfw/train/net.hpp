@@ -16,6 +16,17 @@ namespace mapfw::train {
 // arithmetic inside) and their one-sweep backward pass; other devices and types go to torch.
 torch::Tensor row_softmax(const torch::Tensor& x);
 
+// softmax(q k^T / sqrt(hd)) v over the qkv Linear's packed output [B, T, 3, H, hd] (q, k, v
+// along dim 2), as [B, T, H, hd], on the trainer's AVX512_BF16 kernels (attention_kernels.hpp):
+// bf16 CPU tensors only, no dropout. packed_attention_fits says where it applies; elsewhere
+// the attention is libtorch's products and row_softmax.
+// torch::gelu(x) (the exact erf form) with the trainer's own CPU kernels for bf16 tensors
+// (float arithmetic inside, gelu_kernels.hpp) and their backward; other types go to torch.
+torch::Tensor exact_gelu(const torch::Tensor& x);
+
+bool packed_attention_fits(const torch::Tensor& packed);
+torch::Tensor packed_attention(const torch::Tensor& packed);
+
 // LayerNorm with a weight and no bias (the backbone and the fast path).
 class LayerNormNoBiasImpl : public torch::nn::Module {
  public:
@@ -51,11 +62,13 @@ class SelfAttentionImpl : public torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& x);
   // The output at the last position only ([B, 1, D]): its query against every key and value.
   torch::Tensor forward_last(const torch::Tensor& x);
+  // Whether forward may use packed_attention (where it fits); on by default.
+  void set_own_attention(bool on) { own_attention_ = on; }
   torch::nn::Linear qkv{nullptr}, proj{nullptr};
 
  private:
   int64_t heads_, head_dim_;
-  bool rope_;
+  bool rope_, own_attention_ = true;
   double dropout_;
   torch::Tensor rope_cos_, rope_sin_;  // [T, head_dim] buffers
 };
@@ -139,6 +152,8 @@ class MapfWorldNetImpl : public torch::nn::Module {
   const model::ModelConfig& config() const { return config_; }
   // GPT-2 style init of the fast path and backbone (the world branch keeps torch's defaults).
   void reset_gpt_init(uint64_t seed);
+  // Every attention layer's SelfAttention::set_own_attention (the trainer's --attention).
+  void set_own_attention(bool on);
 
   FastInput fast{nullptr};
   torch::nn::ModuleList backbone{nullptr};

@@ -46,6 +46,7 @@ struct TrainConfig {
   std::string device = "auto";  // auto | cpu | cuda | cuda:N
   int threads = 1;              // torch intra-op threads on the CPU
   std::string precision = "auto";  // auto (bf16 autocast on CUDA, fp32 on the CPU) | fp32 | bf16
+  std::string attention = "own";   // own: the bf16 CPU attention kernels where they apply | torch: libtorch's
   uint64_t seed = 1337;
   int64_t log_every = 10;
   int64_t eval_every = 500;
