@@ -65,6 +65,13 @@ TEST(TrainCli, TrainsResumesAndExports) {
   EXPECT_NE(resumed.find("step 5/5"), std::string::npos) << resumed;
   EXPECT_EQ(resumed.find("stale"), std::string::npos) << resumed;
   EXPECT_EQ(resumed.find("half"), std::string::npos) << resumed;
+  // The resumed run's opening lines (said before the checkpoint is read) reach the log too.
+  size_t openings = 0;
+  for (size_t at = resumed.find("mapfw train: model tiny"); at != std::string::npos;
+       at = resumed.find("mapfw train: model tiny", at + 1)) {
+    ++openings;
+  }
+  EXPECT_EQ(openings, 2u) << resumed;
   EXPECT_NE(model::read_weights((out / "model.mfw").string()).metadata.find("\"steps\":5"), std::string::npos);
   // metrics.csv: the header, then steps 1..5 once each, every row with all 14 columns.
   std::istringstream metrics(read_file_bytes(out / "metrics.csv"));

@@ -18,7 +18,6 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
-#include <optional>
 #include <ostream>
 #include <sstream>
 
@@ -155,22 +154,6 @@ std::string clock_text(double seconds) {
   return buf;
 }
 
-// The step a checkpoint was written at; nothing if the file is not a readable checkpoint.
-std::optional<int64_t> checkpoint_step(const fs::path& path) {
-  try {
-    torch::serialize::InputArchive archive;
-    archive.load_from(path.string());
-    c10::IValue value;
-    if (!archive.try_read("format", value) || !value.isString() || value.toStringRef() != kCheckpointFormat) {
-      return std::nullopt;
-    }
-    if (!archive.try_read("step", value) || !value.isInt()) return std::nullopt;
-    return value.toInt();
-  } catch (const c10::Error&) {
-    return std::nullopt;
-  }
-}
-
 }  // namespace
 
 std::string PhaseSeconds::shares() const {
@@ -199,6 +182,10 @@ struct Trainer::Impl {
   std::vector<HostBatch> val_batches;
   std::ostream* log = nullptr;
   std::ofstream log_file, metrics;
+  // A resumed run opens train.log and metrics.csv only once run() has read the checkpoint and
+  // cut them back to its step; lines said before that wait here.
+  bool files_pending = false;
+  std::vector<std::string> pending_lines;
 
   int64_t step = 0, samples = 0;
   int64_t max_steps = 0, decay_steps = 0, warmup_steps = 0;
@@ -212,7 +199,26 @@ struct Trainer::Impl {
 
   void say(const std::string& line) {
     if (log) *log << line << std::endl;
+    if (files_pending) pending_lines.push_back(line);
     if (log_file.is_open()) log_file << line << std::endl;
+  }
+
+  // train.log and metrics.csv of cfg.out_dir, opened for appending (the header on a fresh
+  // metrics.csv), with the lines said so far.
+  void open_run_files() {
+    const fs::path dir(cfg.out_dir);
+    log_file.open(dir / "train.log", std::ios::app);
+    for (const auto& line : pending_lines) log_file << line << '\n';
+    log_file.flush();
+    pending_lines.clear();
+    files_pending = false;
+    const auto metrics_path = dir / "metrics.csv";
+    const bool fresh = !fs::exists(metrics_path);
+    metrics.open(metrics_path, std::ios::app);
+    if (fresh) {
+      metrics << "step,samples,seconds,loss,fast,slow,lr,grad_norm,samples_per_s,val_loss,val_fast,val_slow,"
+                 "val_acc,val_balanced_acc\n";
+    }
   }
 
   DeviceBatch next_batch() {
@@ -289,23 +295,10 @@ Trainer::Trainer(const TrainConfig& config, std::unique_ptr<RowSource> train_row
 
   if (!config.out_dir.empty()) {
     fs::create_directories(config.out_dir);
-    const auto last = fs::path(config.out_dir) / "last.ckpt";
-    if (config.resume && fs::exists(last)) {
-      // Lines past the checkpoint (a run killed after it, a half-written last row) are cut
-      // before this run appends; an unreadable checkpoint is reported by run().
-      if (const auto step = checkpoint_step(last)) {
-        trim_metrics_to_step(fs::path(config.out_dir) / "metrics.csv", *step);
-        trim_log_to_step(fs::path(config.out_dir) / "train.log", *step);
-      }
-    }
-    m.log_file.open(fs::path(config.out_dir) / "train.log", std::ios::app);
-    const auto metrics_path = fs::path(config.out_dir) / "metrics.csv";
-    const bool fresh = !fs::exists(metrics_path);
-    m.metrics.open(metrics_path, std::ios::app);
-    if (fresh) {
-      m.metrics << "step,samples,seconds,loss,fast,slow,lr,grad_norm,samples_per_s,val_loss,val_fast,val_slow,"
-                   "val_acc,val_balanced_acc\n";
-    }
+    // Resuming: run() reads the checkpoint once, cuts the files back to its step (a run killed
+    // after it, a half-written last row) and opens them then.
+    m.files_pending = config.resume && fs::exists(fs::path(config.out_dir) / "last.ckpt");
+    if (!m.files_pending) m.open_run_files();
   }
 
   if (val_rows) {
@@ -537,6 +530,11 @@ TrainSummary Trainer::run() {
   if (m.cfg.resume) {
     if (!fs::exists(last)) throw InputError(last.string(), 0, "--resume given but there is no checkpoint to resume from");
     load_checkpoint(last.string());
+    if (m.files_pending) {
+      trim_metrics_to_step(out / "metrics.csv", m.step);
+      trim_log_to_step(out / "train.log", m.step);
+      m.open_run_files();
+    }
     m.say("mapfw train: resumed " + last.string() + " at step " + std::to_string(m.step) + ", " +
           std::to_string(m.samples) + " samples");
   }
