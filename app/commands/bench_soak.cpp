@@ -87,7 +87,7 @@ v1::JobSpec datagen_spec(const Options& o) {
   spec.set_horizon(64);
   spec.set_shard_size(4);
   spec.set_max_attempts(o.max_attempts);
-  spec.set_time_limit_s(0.05);
+  spec.set_time_limit_ms(50);
   return mapfw::service::with_defaults(spec);
 }
 

@@ -18,11 +18,13 @@ struct Options {
   std::vector<std::string> maps, scens, solvers;
   int count = 16, horizon = 128, shard_size = 16, max_attempts = 3;
   uint64_t map_seed = 0;
-  double time_limit_s = 0;
+  int time_limit_ms = 0;
   bool finish = false, json = false;
 };
 
-// "lacam:time_limit_ms=500" -> name lacam, params {time_limit_ms: 500}
+// "lacam:key=value" -> name lacam, params {key: value}. The only key an older coordinator knew,
+// time_limit_ms, is now the job's --time-limit-ms; as a parameter it is folded into that
+// (service::with_defaults) or refused when two solvers give two budgets.
 mapfw::v1::SolverSpec parse_solver(const std::string& text) {
   mapfw::v1::SolverSpec s;
   const size_t colon = text.find(':');
@@ -72,7 +74,7 @@ mapfw::v1::JobSpec spec_from_flags(const Options& o) {
   spec.set_shard_size(o.shard_size);
   spec.set_max_attempts(o.max_attempts);
   spec.set_on_target_finish(o.finish);
-  spec.set_time_limit_s(o.time_limit_s);
+  spec.set_time_limit_ms(o.time_limit_ms);
   return spec;
 }
 
@@ -132,7 +134,8 @@ const bool registered = mapfw::app::register_command({"submit", [](CLI::App& roo
   cmd->add_option("--model", o->model, "weight file for MAPF-World solvers (uploaded, referenced by hash)");
   cmd->add_option("--shard-size", o->shard_size, "episodes per shard");
   cmd->add_option("--max-attempts", o->max_attempts, "a shard failing this often is marked failed");
-  cmd->add_option("--time-limit-s", o->time_limit_s, "planning budget per instance (lacam, datagen)");
+  cmd->add_option("--time-limit-ms", o->time_limit_ms, "planning budget per instance in ms (lacam, datagen; 0: the solvers' default)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--finish", o->finish, "POGEMA on_target=finish (agents leave at their goal)");
   cmd->add_flag("--json", o->json, "print {job_id, shards, episodes} as JSON");
   cmd->callback([o] { run(*o); });

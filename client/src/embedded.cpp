@@ -106,11 +106,8 @@ v1::JobSpec make_eval_spec(const EvalJob& job) {
   file->set_content(yaml.str());
   for (int a : job.agents) spec.add_agents(a);
   for (uint64_t s : job.seeds) spec.add_seeds(s);
-  for (const auto& name : job.solvers) {
-    auto* solver = spec.add_solvers();
-    solver->set_name(name);
-    if (job.time_limit_ms > 0) (*solver->mutable_params())["time_limit_ms"] = std::to_string(job.time_limit_ms);
-  }
+  for (const auto& name : job.solvers) spec.add_solvers()->set_name(name);
+  spec.set_time_limit_ms(job.time_limit_ms);
   spec.set_horizon(job.horizon);
   spec.set_on_target_finish(job.finish);
   spec.set_shard_size(job.shard_size);

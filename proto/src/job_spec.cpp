@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <charconv>
-#include <limits>
+#include <cmath>
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <sstream>
 
 #include "mapfw/core/errors.hpp"
@@ -81,9 +83,89 @@ void require_map_cells(const JobMaps& maps, const std::string& field) {
                                             std::to_string(kMaxTotalCells) + " one job may hold");
 }
 
+// A whole number of milliseconds in [1, kMaxTimeLimitMs], as the legacy per-solver parameter holds it.
+std::optional<int> parse_budget_ms(const std::string& value) {
+  int parsed = 0;
+  const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), parsed);
+  if (value.empty() || ec != std::errc() || end != value.data() + value.size()) return std::nullopt;
+  if (parsed < 1 || parsed > kMaxTimeLimitMs) return std::nullopt;
+  return parsed;
+}
+
+// The legacy seconds in milliseconds (rounded, at least 1): none unless finite and in (0, kMaxTimeLimitS].
+std::optional<int> seconds_to_ms(double s) {
+  if (!(s > 0 && s <= kMaxTimeLimitS)) return std::nullopt;  // NaN fails too
+  return std::max(1, static_cast<int>(std::lround(s * 1000.0)));
+}
+
+// What the older budget fields of a spec say. Before time_limit_ms, a job's budget travelled
+// twice: the job's `time_limit_s` (a double) and each solver's params["time_limit_ms"] (a
+// string) that overrode it for that solver; datagen read only the seconds. They fold into one
+// budget when every place that read a budget reads the same value, as the old worker read them.
+struct LegacyBudget {
+  bool present = false;    // time_limit_s or some solver parameter is set
+  bool malformed = false;  // one of them is out of range or not a number (validate_job_spec says which)
+  int ms = 0;              // the one budget they name with time_limit_ms (0: the solvers' default)
+  std::string field, problem;  // set when they name two budgets: the field that disagrees, and why
+};
+
+LegacyBudget legacy_budget(const v1::JobSpec& spec) {
+  LegacyBudget b;
+  struct Named {
+    int ms;
+    std::string field;
+  };
+  std::vector<Named> budgets;
+  if (spec.time_limit_ms() != 0) budgets.push_back({spec.time_limit_ms(), "time_limit_ms"});
+  bool some_solver_without_param = spec.solvers_size() == 0;
+  for (int i = 0; i < spec.solvers_size(); ++i) {
+    const auto& params = spec.solvers(i).params();
+    if (params.empty()) {
+      some_solver_without_param = true;
+      continue;
+    }
+    b.present = true;
+    const auto it = params.find("time_limit_ms");
+    const auto ms = it == params.end() ? std::nullopt : parse_budget_ms(it->second);
+    if (params.size() != 1 || !ms) {
+      b.malformed = true;
+      continue;
+    }
+    // Datagen never read a solver's parameter: dropping it changes nothing.
+    if (spec.kind() != v1::DATAGEN) budgets.push_back({*ms, indexed("solvers", i) + ".params.time_limit_ms"});
+  }
+  if (spec.time_limit_s() != 0) {  // NaN too
+    b.present = true;
+    const auto ms = seconds_to_ms(spec.time_limit_s());
+    if (!ms) b.malformed = true;
+    // The seconds reached the solvers without a parameter of their own, and datagen.
+    // Listed in the spec's field order (after time_limit_ms, before the solvers), so a
+    // refusal names the solver parameter that disagrees with the job's seconds.
+    else if (spec.kind() == v1::DATAGEN || some_solver_without_param)
+      budgets.insert(budgets.begin() + (spec.time_limit_ms() != 0 ? 1 : 0), {*ms, "time_limit_s"});
+  }
+  if (!budgets.empty()) b.ms = budgets.front().ms;
+  for (const Named& n : budgets)
+    if (n.ms != b.ms) {
+      b.field = n.field;
+      b.problem = "a budget of " + std::to_string(n.ms) + " ms, but " + budgets.front().field + " gives " +
+                  std::to_string(b.ms) + " ms: a job has one budget, time_limit_ms (time_limit_s and the per-solver "
+                  "parameter time_limit_ms are only read from older specs, when they agree)";
+      break;
+    }
+  return b;
+}
+
 }  // namespace
 
 v1::JobSpec with_defaults(v1::JobSpec spec) {
+  // Older specs (stored jobs, JSON files) carry the budget in the legacy fields: folded into
+  // time_limit_ms when they name one budget; otherwise left for validate_job_spec to refuse.
+  if (const LegacyBudget b = legacy_budget(spec); b.present && !b.malformed && b.problem.empty()) {
+    spec.set_time_limit_ms(b.ms);
+    spec.clear_time_limit_s();
+    for (auto& solver : *spec.mutable_solvers()) solver.mutable_params()->clear();
+  }
   if (spec.spec_version() == 0) spec.set_spec_version(kSpecVersion);
   if (spec.horizon() == 0) spec.set_horizon(128);
   if (spec.shard_size() == 0) spec.set_shard_size(16);
@@ -164,6 +246,9 @@ JobMaps validate_job_spec(const v1::JobSpec& spec, const std::function<bool(cons
   // NaN and infinity fail the comparison too.
   require(spec.time_limit_s() >= 0 && spec.time_limit_s() <= kMaxTimeLimitS, "time_limit_s",
           "must be a number of seconds in [0, " + std::to_string(static_cast<int>(kMaxTimeLimitS)) + "]");
+  require(spec.time_limit_ms() >= 0 && spec.time_limit_ms() <= kMaxTimeLimitMs, "time_limit_ms",
+          "must be a whole number of milliseconds in [0, " + std::to_string(kMaxTimeLimitMs) + "], got " +
+              std::to_string(spec.time_limit_ms()));
   if (spec.kind() == v1::EVAL) require(spec.solvers_size() > 0, "solvers", "an eval job needs at least one solver");
   require(spec.solvers_size() <= kMaxSolvers, "solvers",
           "give at most " + std::to_string(kMaxSolvers) + " solvers, got " + std::to_string(spec.solvers_size()));
@@ -185,6 +270,8 @@ JobMaps validate_job_spec(const v1::JobSpec& spec, const std::function<bool(cons
       require(parsed > 0 && parsed <= kMaxTimeLimitMs, field, "must be in [1, " + std::to_string(kMaxTimeLimitMs) + "]");
     }
   }
+  // Well-formed legacy budgets that name two different budgets cannot become one.
+  if (const LegacyBudget b = legacy_budget(spec); !b.problem.empty()) throw SpecError(b.field, b.problem);
   // Sizes are checked from the counts before any map is generated or parsed...
   const auto& src = spec.instances();
   if (src.has_generated())

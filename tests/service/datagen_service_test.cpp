@@ -43,7 +43,7 @@ TEST(DatagenThroughService, ShardFilesArriveWholeWithTheirHashAndEveryInstanceOn
   auto [rc, out] = mapfw::test::run_command(
       {mapfw::test::mapfw_binary(), "submit", "--coordinator", address, "--token-file", token_file, "--kind", "datagen",
        "--family", "random", "--count", "3", "--agents", "6,12", "--seeds", "0-1", "--horizon", "64", "--shard-size", "3",
-       "--time-limit-s", "0.2", "--json"},
+       "--time-limit-ms", "200", "--json"},
       dir / "submit.log");
   ASSERT_EQ(rc, 0) << out;
   const int64_t job = nlohmann::json::parse(out.substr(out.find('{')))["job_id"].get<int64_t>();

@@ -113,3 +113,70 @@ TEST(JobSpecLimits, MapCellsOfAJobAreBounded) {
 }
 
 }  // namespace
+
+// The one budget field is time_limit_ms; an older spec's time_limit_s and per-solver
+// params["time_limit_ms"] are read into it as the old worker read them, or refused.
+TEST(JobSpecBudget, NewFieldIsBoundedAndNamed) {
+  v1::JobSpec spec = small_spec();
+  spec.set_time_limit_ms(-1);
+  EXPECT_EQ(refused_field(spec), "time_limit_ms");
+  spec.set_time_limit_ms(3600 * 1000 + 1);
+  EXPECT_EQ(refused_field(spec), "time_limit_ms");
+  spec.set_time_limit_ms(250);
+  EXPECT_EQ(refused_field(spec), "");
+  EXPECT_EQ(mapfw::service::with_defaults(spec).time_limit_ms(), 250);
+}
+
+TEST(JobSpecBudget, OlderSecondsBecomeMilliseconds) {
+  v1::JobSpec eval = mapfw::test::eval_job("random", 2, {4}, 0, {"pibt"});
+  eval.set_time_limit_s(0.2);
+  const auto read = mapfw::service::with_defaults(eval);
+  EXPECT_EQ(read.time_limit_ms(), 200);
+  EXPECT_EQ(read.time_limit_s(), 0.0);
+  EXPECT_EQ(refused_field(read), "");
+
+  v1::JobSpec datagen = mapfw::test::eval_job("random", 2, {4}, 0, {});
+  datagen.set_kind(v1::DATAGEN);
+  datagen.set_time_limit_s(1.5);
+  EXPECT_EQ(mapfw::service::with_defaults(datagen).time_limit_ms(), 1500);
+  // A value the old validation refused is left as it is, and refused naming the old field.
+  datagen.set_time_limit_s(std::numeric_limits<double>::infinity());
+  EXPECT_EQ(refused_field(mapfw::service::with_defaults(datagen)), "time_limit_s");
+}
+
+TEST(JobSpecBudget, OlderSolverParametersFoldWhenTheyNameOneBudget) {
+  // The docs' example of an older spec: only lacam names a budget, pibt reads none.
+  v1::JobSpec spec = mapfw::test::eval_job("random", 2, {4}, 0, {"pibt", "lacam"});
+  (*spec.mutable_solvers(1)->mutable_params())["time_limit_ms"] = "500";
+  auto read = mapfw::service::with_defaults(spec);
+  EXPECT_EQ(read.time_limit_ms(), 500);
+  EXPECT_TRUE(read.solvers(1).params().empty());
+  EXPECT_EQ(refused_field(read), "");
+  // A solver's parameter overrode the job's seconds for that solver: with every solver
+  // giving one, the seconds reached no solver.
+  (*spec.mutable_solvers(0)->mutable_params())["time_limit_ms"] = "500";
+  spec.set_time_limit_s(10);
+  read = mapfw::service::with_defaults(spec);
+  EXPECT_EQ(read.time_limit_ms(), 500);
+  EXPECT_EQ(read.time_limit_s(), 0.0);
+}
+
+TEST(JobSpecBudget, TwoBudgetsInOneOlderSpecAreRefusedNamingTheField) {
+  v1::JobSpec spec = mapfw::test::eval_job("random", 2, {4}, 0, {"pibt", "lacam"});
+  spec.set_time_limit_s(2);  // pibt's budget
+  (*spec.mutable_solvers(1)->mutable_params())["time_limit_ms"] = "500";
+  const auto read = mapfw::service::with_defaults(spec);
+  EXPECT_EQ(read.time_limit_ms(), 0);  // left as it came, for the refusal to name
+  try {
+    mapfw::service::validate_job_spec(read);
+    ADD_FAILURE() << "two budgets were accepted";
+  } catch (const SpecError& e) {
+    EXPECT_EQ(e.field(), "solvers[1].params.time_limit_ms");
+    EXPECT_NE(std::string(e.what()).find("one budget, time_limit_ms"), std::string::npos) << e.what();
+  }
+  // The new field and an older one that disagree: the same.
+  v1::JobSpec both = mapfw::test::eval_job("random", 2, {4}, 0, {"lacam"});
+  both.set_time_limit_ms(300);
+  (*both.mutable_solvers(0)->mutable_params())["time_limit_ms"] = "400";
+  EXPECT_EQ(refused_field(mapfw::service::with_defaults(both)), "solvers[0].params.time_limit_ms");
+}

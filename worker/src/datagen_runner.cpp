@@ -40,7 +40,7 @@ DatagenOutput run_datagen_shard(const ShardWork& work, int64_t job_id, const std
   options.threads = 1;
   options.instances_per_shard = static_cast<int>(tasks.size());  // one file per service shard
   options.horizon = spec.horizon();
-  if (spec.time_limit_s() > 0) options.expert.time_ms = spec.time_limit_s() * 1000.0;
+  if (spec.time_limit_ms() > 0) options.expert.time_ms = spec.time_limit_ms();
   const auto summary = tokens::generate_dataset(work.maps->maps, tasks, options);
   if (summary.shard_paths.size() != 1)
     throw std::runtime_error("dataset writer produced " + std::to_string(summary.shard_paths.size()) + " files, expected 1");

@@ -17,8 +17,7 @@ constexpr int kBatch = 16;
 
 eval::SolverOptions solver_options(const v1::JobSpec& spec, const v1::SolverSpec& solver, const ModelLocator& models) {
   eval::SolverOptions options;
-  if (spec.time_limit_s() > 0) options.time_limit_ms = static_cast<int>(spec.time_limit_s() * 1000);
-  if (auto it = solver.params().find("time_limit_ms"); it != solver.params().end()) options.time_limit_ms = std::stoi(it->second);
+  if (spec.time_limit_ms() > 0) options.time_limit_ms = spec.time_limit_ms();
   if (!solver.model_hash().empty()) {
     if (!models) throw std::runtime_error("solver " + solver.name() + " needs model " + solver.model_hash());
     options.model_path = models(solver.model_hash());

@@ -192,7 +192,7 @@ struct Worker::Impl {
     if (!slot) {
       if (!lease.has_spec()) throw std::runtime_error("coordinator sent no spec for an unknown job");
       auto cache = std::make_shared<JobCache>();
-      cache->spec = lease.spec();
+      cache->spec = service::with_defaults(lease.spec());  // a job stored by an older coordinator too
       // The coordinator validated it, but a worker runs what arrives over the wire: the same
       // checks here keep a compromised or buggy coordinator from making it spin or allocate.
       cache->maps = service::validate_job_spec(cache->spec, eval::solver_exists);

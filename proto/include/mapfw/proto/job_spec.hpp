@@ -37,7 +37,11 @@ class SpecError : public std::invalid_argument {
   std::string field_;
 };
 
-// Fills the defaults of unset fields (version 1, horizon 128, shard size 16, 3 attempts, seed 0).
+// Fills the defaults of unset fields (version 1, horizon 128, shard size 16, 3 attempts, seed 0),
+// and reads an older spec's budget (time_limit_s, per-solver params["time_limit_ms"]) into the
+// one budget field, time_limit_ms, when they name one budget (validate_job_spec refuses them,
+// naming the field, when they do not). Every reader of a spec (coordinator, worker, client)
+// calls it first, so the runners read only time_limit_ms.
 v1::JobSpec with_defaults(v1::JobSpec spec);
 
 // The maps of a job, in enumeration order. A map sent with a `.scen` carries

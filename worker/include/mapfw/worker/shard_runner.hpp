@@ -15,7 +15,7 @@ namespace mapfw::worker {
 using ModelLocator = std::function<std::string(const std::string& sha256)>;
 
 struct ShardWork {
-  const v1::JobSpec* spec = nullptr;
+  const v1::JobSpec* spec = nullptr;  // after service::with_defaults (its budget is time_limit_ms)
   const service::JobMaps* maps = nullptr;
   int64_t first_episode = 0;
   int32_t episode_count = 0;
