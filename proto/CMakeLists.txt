@@ -34,3 +34,9 @@ target_include_directories(mapfw_proto PUBLIC ${gen_dir} ${CMAKE_CURRENT_SOURCE_
 # Generated code is not ours to warn about.
 set_source_files_properties(${gen_files} PROPERTIES COMPILE_OPTIONS "-w")
 target_link_libraries(mapfw_proto PUBLIC gRPC::grpc++ protobuf::libprotobuf mapfw_core)
+
+# The conversion between result rows and the eval layer's episode records
+# (mapfw/proto/episode_row.hpp): its own library, so the coordinator and the store,
+# which only pass rows through, do not link the eval layer. Workers and clients do.
+add_library(mapfw_proto_results STATIC ${CMAKE_CURRENT_SOURCE_DIR}/results/episode_row.cpp)
+target_link_libraries(mapfw_proto_results PUBLIC mapfw_proto mapfw_eval)

@@ -10,6 +10,7 @@
 #include "mapfw/client/job_runner.hpp"
 #include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/proto/job_spec.hpp"
+#include "mapfw/proto/episode_row.hpp"
 #include "service_cli.hpp"
 
 namespace mapfw::app {
@@ -145,7 +146,8 @@ EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vec
     for (const auto& row : client::in_eval_order(service::with_defaults(job.spec), job.rows)) {
       // The row's model_hash is the SHA-256 the model was uploaded by, the same
       // name the in-process run records (eval::model_identity): kept as it is.
-      records.push_back({suite.name, suite.families[f].name, client::to_episode_record(row, horizon)});
+      // The family is the suite's (the job's family label is the same name).
+      records.push_back({suite.name, suite.families[f].name, service::to_episode_record(row, horizon)});
     }
   }
   return run;

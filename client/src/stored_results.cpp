@@ -5,6 +5,7 @@
 
 #include "mapfw/client/episode_rows.hpp"
 #include "mapfw/core/errors.hpp"
+#include "mapfw/proto/episode_row.hpp"
 #include "mapfw/proto/job_spec.hpp"
 #include "mapfw/storage/store.hpp"
 
@@ -22,7 +23,7 @@ void append_job(storage::Store& store, int64_t job_id, const v1::JobSpec& spec, 
     after = page.back().episode_index();
     rows.insert(rows.end(), std::make_move_iterator(page.begin()), std::make_move_iterator(page.end()));
   }
-  for (const auto& r : in_eval_order(spec, std::move(rows))) out.push_back(to_result_row(r, spec.name(), spec.horizon()));
+  for (const auto& r : in_eval_order(spec, std::move(rows))) out.push_back(service::to_suite_record(r, spec.name(), spec.horizon()));
 }
 
 }  // namespace

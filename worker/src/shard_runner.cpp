@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "mapfw/core/grid.hpp"
 #include "mapfw/eval/runner.hpp"
+#include "mapfw/proto/episode_row.hpp"
 
 namespace mapfw::worker {
 namespace {
@@ -62,25 +62,11 @@ std::vector<v1::EpisodeRow> run_eval_shard(const ShardWork& work, const ModelLoc
       }
       const auto records = eval::run_tasks(config, tasks);
       for (size_t k = begin; k < end; ++k) {
-        const auto& rec = records[k - begin];
-        if (!rec.error.empty()) throw std::runtime_error("episode " + std::to_string(episodes[k]) + ": " + rec.error);
-        v1::EpisodeRow& r = rows.emplace_back();
-        r.set_episode_index(episodes[k]);
-        r.set_shard_index(work.shard_index);
-        r.set_solver(rec.solver);
-        r.set_model_hash(solver.model_hash());
-        r.set_family(work.maps->family);
-        r.set_map_name(rec.map_name);
-        r.set_map_hash(hash_hex(rec.map_hash));
-        r.set_agents(rec.agents);
-        r.set_seed(rec.seed);
-        r.set_csr(rec.metrics.csr);
-        r.set_isr(rec.metrics.isr);
-        r.set_soc(rec.metrics.soc);
-        r.set_makespan(rec.metrics.makespan);
-        r.set_steps(rec.metrics.steps);
-        r.set_wall_ms(rec.metrics.wall_ms);
-        r.set_instance_scheme(rec.instance_scheme);
+        eval::SuiteRecord rec{"", work.maps->family, records[k - begin]};
+        // The model is named by the hash the job asked for (the file was fetched and checked by it).
+        rec.episode.model_hash = solver.model_hash();
+        // An episode that did not run (a record with an error) throws: it fails the shard.
+        rows.push_back(service::to_episode_row(rec, episodes[k], work.shard_index));
         if (pause_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms));
         if (abort && abort->load() && k + 1 < episodes.size()) return rows;  // partial: the caller gives it back
       }

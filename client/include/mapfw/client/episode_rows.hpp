@@ -1,20 +1,12 @@
 #pragma once
-// Service result rows (v1::EpisodeRow) as the eval and report layers see
-// episodes, so `mapfw eval --workers`, `mapfw results` and `mapfw report --db`
-// summarise them with the same code as an in-process `mapfw eval`
-// (eval::aggregate via report::summarize_results).
-#include <string>
+// Service result rows in the order an in-process `mapfw eval` lists its episodes. (A row's
+// conversion to the eval layer's record is the protocol's: service::to_suite_record in
+// mapfw/proto/episode_row.hpp.)
 #include <vector>
 
-#include "mapfw/eval/runner.hpp"
-#include "mapfw/eval/episode_results.hpp"
 #include "mapfw/v1/service.pb.h"
 
 namespace mapfw::client {
-
-// `max_steps` is the job's horizon (rows do not repeat it).
-eval::EpisodeRecord to_episode_record(const v1::EpisodeRow& row, int max_steps);
-eval::SuiteRecord to_result_row(const v1::EpisodeRow& row, const std::string& suite, int max_steps);
 
 // The rows of one job in the order an in-process `mapfw eval` produces them:
 // per solver (in the spec's order), then agents, map, seed (eval::expand_tasks).
