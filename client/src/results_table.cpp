@@ -9,6 +9,7 @@
 
 #include "mapfw/proto/episode_row.hpp"
 #include "mapfw/eval/text_table.hpp"
+#include "mapfw/core/csv_field.hpp"
 #include "mapfw/core/sha256.hpp"
 
 namespace mapfw::client {
@@ -21,14 +22,6 @@ std::string fixed(double v, int digits) {
 }
 
 std::string pm(const Summary& s, int digits) { return fixed(s.mean, digits) + " ± " + fixed(s.ci95, digits); }
-
-// CSV fields: quoted only when needed.
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 // A row's instance scheme; empty (a worker older than the field) is the old one.
 std::string scheme_of(const v1::EpisodeRow& r) {

@@ -4,21 +4,9 @@
 #include <cstdio>
 #include <map>
 
+#include "mapfw/core/csv_field.hpp"
+
 namespace mapfw::report {
-
-namespace {
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out.push_back('"');
-    out.push_back(c);
-  }
-  return out + "\"";
-}
-
-}  // namespace
 
 std::vector<FamilySummary> summarize_results(const std::vector<eval::SuiteRecord>& rows) {
   std::vector<std::string> order;
