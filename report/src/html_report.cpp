@@ -64,6 +64,17 @@ std::string table_for(const FamilySummary& f) {
   return t + "</tbody></table>\n";
 }
 
+// Which model each solver label of the family ran on (nothing when none ran one).
+std::string models_for(const FamilySummary& f) {
+  if (f.models.empty()) return "";
+  std::string t = "<table class=\"models\" data-family=\"" + xml_escape(f.family) +
+                  "\">\n<thead><tr><th>solver</th><th>model (SHA-256 of the weight file)</th></tr></thead>\n<tbody>\n";
+  for (const auto& [label, hash] : f.models)
+    t += "<tr data-model-of=\"" + xml_escape(label) + "\"><td>" + xml_escape(label) + "</td><td class=\"model\">" +
+         xml_escape(hash) + "</td></tr>\n";
+  return t + "</tbody></table>\n";
+}
+
 const char* kStyle = R"(body{font-family:sans-serif;margin:24px;color:#222;max-width:1200px}
 h1{font-size:22px}h2{font-size:18px;margin-top:32px;border-bottom:1px solid #ccc}
 .plots{display:flex;flex-wrap:wrap;gap:12px}
@@ -89,7 +100,7 @@ std::string render_report_html(const std::vector<FamilySummary>& families, const
     html += "<section class=\"family\" data-family=\"" + xml_escape(f.family) + "\">\n<h2>" +
             xml_escape(f.family.empty() ? "(no family)" : f.family) + "</h2>\n<div class=\"plots\">\n";
     for (const auto& m : kMetrics) html += plot_for(f, m);
-    html += "</div>\n" + table_for(f) + "</section>\n";
+    html += "</div>\n" + table_for(f) + models_for(f) + "</section>\n";
   }
   return html + "</body></html>\n";
 }

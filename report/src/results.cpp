@@ -3,24 +3,69 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <set>
 
 #include "mapfw/core/csv_field.hpp"
 
 namespace mapfw::report {
 
+namespace {
+
+constexpr size_t kMinModelPrefix = 8;
+
+// The shortest prefix, of at least kMinModelPrefix characters, that tells every pair of `hashes` apart.
+size_t distinguishing_prefix(const std::set<std::string>& hashes) {
+  size_t len = kMinModelPrefix;
+  std::string previous;
+  for (const auto& h : hashes) {  // sorted: the longest common prefix is between neighbours
+    size_t common = 0;
+    while (common < h.size() && common < previous.size() && h[common] == previous[common]) ++common;
+    len = std::max(len, common + 1);
+    previous = h;
+  }
+  return len;
+}
+
+}  // namespace
+
+std::vector<std::string> solver_labels(const std::vector<eval::SuiteRecord>& rows) {
+  // The models each solver name ran on, over every family: a label means the same model everywhere.
+  std::map<std::string, std::set<std::string>> models;
+  for (const auto& r : rows) models[r.episode.solver].insert(r.episode.model_hash);
+  std::map<std::string, size_t> prefix;
+  for (const auto& [solver, hashes] : models)
+    if (hashes.size() > 1) prefix[solver] = distinguishing_prefix(hashes);
+  std::vector<std::string> labels;
+  labels.reserve(rows.size());
+  for (const auto& r : rows) {
+    const auto& e = r.episode;
+    const auto it = prefix.find(e.solver);
+    if (it == prefix.end()) labels.push_back(e.solver);
+    else labels.push_back(e.solver + " @" + (e.model_hash.empty() ? std::string("no-model") : e.model_hash.substr(0, it->second)));
+  }
+  return labels;
+}
+
 std::vector<FamilySummary> summarize_results(const std::vector<eval::SuiteRecord>& rows) {
+  const std::vector<std::string> labels = solver_labels(rows);
   std::vector<std::string> order;
   std::map<std::string, std::vector<eval::EpisodeRecord>> by_family;
-  for (const auto& r : rows) {
+  std::map<std::string, std::map<std::string, std::string>> models;  // family -> label -> model
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
     auto [it, fresh] = by_family.try_emplace(r.family);
     if (fresh) order.push_back(r.family);
+    // Aggregated under its label, so each (solver, model) is its own cell.
     it->second.push_back(r.episode);
+    it->second.back().solver = labels[i];
+    if (!r.episode.model_hash.empty()) models[r.family][labels[i]] = r.episode.model_hash;
   }
   std::vector<FamilySummary> out;
   for (const auto& name : order) {
     FamilySummary f;
     f.family = name;
     f.rows = eval::aggregate(by_family[name]);
+    f.models = models[name];
     for (auto& row : f.rows) {
       // Another scheme's episodes are other instances: they get their own
       // solver label (own line, own colour), never a shared average.

@@ -118,6 +118,70 @@ TEST(Results, InstanceSchemesAreNeverAveragedTogether) {
   EXPECT_NE(episodes_csv(rows).find(",mapfw-xoshiro\n"), std::string::npos);
 }
 
+TEST(Results, TwoModelsWithTheSameSolverNamesAreTwoCells) {
+  // Two weight files, both evaluated as mapfw-fast and mapfw-slow2 on the same 16 episodes:
+  // a cell per (solver, model), never one cell of 32 episodes with mixed means.
+  const std::string model_a = "3f" + std::string(62, 'a'), model_b = "3f" + std::string(62, 'b');
+  std::vector<eval::SuiteRecord> rows;
+  for (const std::string& model : {model_a, model_b})
+    for (const char* solver : {"mapfw-fast", "mapfw-slow2"})
+      for (int seed = 0; seed < 16; ++seed) {
+        auto r = record("random", solver, 8, model == model_a ? 1.0 : 0.0, model == model_a ? 100 : 300);
+        r.episode.seed = static_cast<uint64_t>(seed);
+        r.episode.model_hash = model;
+        rows.push_back(r);
+      }
+  rows.push_back(record("random", "pibt", 8, 1.0, 120));  // no model: its plain name
+  const auto fams = summarize_results(rows);
+  ASSERT_EQ(fams.size(), 1u);
+  // The models share "3f": the shortest prefix that tells them apart is 3 digits, so the
+  // labels take the minimum of 8.
+  ASSERT_EQ(fams[0].rows.size(), 5u);
+  EXPECT_EQ(fams[0].solvers, (std::vector<std::string>{"mapfw-fast @3faaaaaa", "mapfw-fast @3fbbbbbb",
+                                                       "mapfw-slow2 @3faaaaaa", "mapfw-slow2 @3fbbbbbb", "pibt"}));
+  for (const auto& row : fams[0].rows) {
+    if (row.solver == "pibt") continue;
+    EXPECT_EQ(row.episodes, 16) << row.solver;
+    const bool is_a = row.solver.find("@3faaaaaa") != std::string::npos;
+    EXPECT_DOUBLE_EQ(row.csr.mean, is_a ? 1.0 : 0.0) << row.solver;
+    EXPECT_DOUBLE_EQ(row.soc.mean, is_a ? 100.0 : 300.0) << row.solver;
+  }
+  EXPECT_EQ(fams[0].models.size(), 4u);
+  EXPECT_EQ(fams[0].models.at("mapfw-fast @3faaaaaa"), model_a);
+  EXPECT_EQ(fams[0].models.at("mapfw-slow2 @3fbbbbbb"), model_b);
+  EXPECT_EQ(fams[0].models.count("pibt"), 0u);
+  const std::string csv = summary_csv(fams);
+  EXPECT_NE(csv.find("random,mapfw-fast @3faaaaaa,8,16,0,1.0000,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("random,mapfw-fast @3fbbbbbb,8,16,0,0.0000,"), std::string::npos) << csv;
+  // The page says which model each column is, in full.
+  const std::string html = render_report_html(fams, {});
+  EXPECT_NE(html.find("<tr data-model-of=\"mapfw-fast @3fbbbbbb\"><td>mapfw-fast @3fbbbbbb</td><td class=\"model\">" + model_b),
+            std::string::npos);
+  EXPECT_NE(html.find("<g class=\"series\" data-solver=\"mapfw-slow2 @3faaaaaa\""), std::string::npos);
+}
+
+TEST(Results, OneModelPerSolverKeepsThePlainNames) {
+  std::vector<eval::SuiteRecord> rows;
+  for (int seed = 0; seed < 3; ++seed) {
+    auto r = record("mazes", "mapfw-fast", 8, 1.0, 100);
+    r.episode.model_hash = std::string(64, 'c');
+    rows.push_back(r);
+  }
+  const auto fams = summarize_results(rows);
+  ASSERT_EQ(fams[0].rows.size(), 1u);
+  EXPECT_EQ(fams[0].rows[0].solver, "mapfw-fast");
+  EXPECT_EQ(fams[0].rows[0].episodes, 3);
+  EXPECT_EQ(fams[0].models.at("mapfw-fast"), std::string(64, 'c'));
+  // Labels are decided over every family: "mazes" has one model, but another family's
+  // second model makes the same label name the same model everywhere.
+  auto other = record("random", "mapfw-fast", 8, 0.0, 200);
+  other.episode.model_hash = std::string(64, 'd');
+  rows.push_back(other);
+  const auto labels = solver_labels(rows);
+  EXPECT_EQ(labels.front(), "mapfw-fast @cccccccc");
+  EXPECT_EQ(labels.back(), "mapfw-fast @dddddddd");
+}
+
 TEST(Report, WritesHtmlWithThreePlotsPerFamilyAndTheCsvFiles) {
   std::vector<eval::SuiteRecord> rows;
   for (int n : {4, 8})
