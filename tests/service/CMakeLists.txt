@@ -1,5 +1,6 @@
 # The service: storage state machine, job specs, gRPC over loopback, real
-# `mapfw serve` / `mapfw work` processes, faults, deploy files.
+# `mapfw serve` / `mapfw work` processes, faults, deploy files. Tests that include
+# service_test_util.hpp (its fixture runs shards in process) link mapfw_worker.
 if(NOT TARGET mapfw_client)
   return()
 endif()
@@ -8,7 +9,7 @@ find_package(yaml-cpp REQUIRED)
 mapfw_add_test(NAME service_unit_test LABELS unit
   SOURCES storage_test.cpp job_spec_test.cpp job_spec_limits_test.cpp results_table_test.cpp episode_row_test.cpp
     ../allocation_cap.cpp
-  LIBS mapfw_storage mapfw_client nlohmann_json::nlohmann_json)
+  LIBS mapfw_storage mapfw_client mapfw_worker nlohmann_json::nlohmann_json)
 mapfw_add_test(NAME service_rpc_test LABELS e2e
   SOURCES rpc_test.cpp rpc_limits_test.cpp worker_distrust_test.cpp
   LIBS mapfw_client mapfw_worker mapfw_server)
@@ -22,7 +23,7 @@ mapfw_add_test(NAME service_deploy_test LABELS unit
   LIBS mapfw_client mapfw_worker yaml-cpp nlohmann_json::nlohmann_json)
 mapfw_add_test(NAME service_eval_test LABELS e2e
   SOURCES eval_service_test.cpp
-  LIBS mapfw_client nlohmann_json::nlohmann_json)
+  LIBS mapfw_client mapfw_worker nlohmann_json::nlohmann_json)
 add_dependencies(service_eval_test mapfw)
 if(TARGET mapfw_dataset)
   mapfw_add_test(NAME service_datagen_test LABELS e2e
@@ -32,7 +33,7 @@ if(TARGET mapfw_dataset)
 endif()
 mapfw_add_test(NAME service_health_test LABELS e2e
   SOURCES health_test.cpp
-  LIBS mapfw_client mapfw_server)
+  LIBS mapfw_client mapfw_server mapfw_worker)
 add_dependencies(service_health_test mapfw)
 # deploy/k8s rendered and checked; the containers' command lines run for real.
 mapfw_add_test(NAME service_k8s_test LABELS e2e

@@ -74,34 +74,6 @@ class HostileCalls : public mapfw::test::LoopbackCoordinatorTest {
     EXPECT_TRUE(reply.has_shard());
     return reply.lease();
   }
-  // Header, the rows in one message, the trailer; `finish_early` leaves out WritesDone
-  // and the trailer, so only a server that refuses as the rows arrive answers at once.
-  grpc::Status complete(int64_t w, const v1::ShardRef& ref, const std::vector<v1::EpisodeRow>& rows,
-                        v1::CompleteReply& reply, bool finish_early = false) {
-    grpc::ClientContext c;
-    call(c);
-    auto writer = work_->CompleteShard(&c, &reply);
-    v1::CompleteChunk header;
-    *header.mutable_header()->mutable_shard() = ref;
-    header.mutable_header()->set_worker_id(w);
-    writer->Write(header);
-    v1::CompleteChunk batch;
-    for (const auto& r : rows) *batch.mutable_rows()->add_rows() = r;
-    writer->Write(batch);
-    if (!finish_early) {
-      v1::CompleteChunk trailer;
-      trailer.mutable_trailer()->set_row_count(static_cast<int64_t>(rows.size()));
-      writer->Write(trailer);
-      writer->WritesDone();
-    }
-    return writer->Finish();
-  }
-  std::vector<v1::EpisodeRow> run(const v1::JobSpec& spec_in, const v1::ShardLease& l) {
-    const auto spec = mapfw::service::with_defaults(spec_in);
-    const auto maps = mapfw::service::load_job_maps(spec);
-    mapfw::worker::ShardWork work{&spec, &maps, l.first_episode(), l.episode_count(), l.shard().shard_index()};
-    return mapfw::worker::run_eval_shard(work, {});
-  }
   v1::JobStatus status(int64_t job) {
     grpc::ClientContext c;
     call(c);
@@ -165,7 +137,7 @@ TEST_F(HostileCalls, MoreRowsThanTheShardHasAreRefusedAsTheyArrive) {
   v1::CompleteReply reply;
   // No trailer, no WritesDone: a server that waits for the end of the stream before
   // counting would only answer at the client's deadline.
-  const auto s = complete(w, l.shard(), rows, reply, /*finish_early=*/true);
+  const auto s = complete(w, l.shard(), rows, reply, StreamEnd::Open);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << s.error_message();
   EXPECT_NE(s.error_message().find("rows"), std::string::npos) << s.error_message();
 }

@@ -57,35 +57,6 @@ class Coordinator : public mapfw::test::LoopbackCoordinatorTest {
     if (!reply.has_shard()) return std::nullopt;
     return reply.lease();
   }
-
-  // Streams a completion; `with_trailer` false cuts it short like a dying worker.
-  grpc::Status complete(int64_t worker, const v1::ShardRef& ref, const std::vector<v1::EpisodeRow>& rows,
-                        bool with_trailer, v1::CompleteReply& reply) {
-    grpc::ClientContext c;
-    call(c);
-    auto writer = work_->CompleteShard(&c, &reply);
-    v1::CompleteChunk header;
-    *header.mutable_header()->mutable_shard() = ref;
-    header.mutable_header()->set_worker_id(worker);
-    writer->Write(header);
-    v1::CompleteChunk batch;
-    for (const auto& r : rows) *batch.mutable_rows()->add_rows() = r;
-    writer->Write(batch);
-    if (with_trailer) {
-      v1::CompleteChunk trailer;
-      trailer.mutable_trailer()->set_row_count(static_cast<int64_t>(rows.size()));
-      writer->Write(trailer);
-    }
-    writer->WritesDone();
-    return writer->Finish();
-  }
-
-  std::vector<v1::EpisodeRow> run(const v1::JobSpec& spec_in, const v1::ShardLease& l) {
-    const auto spec = mapfw::service::with_defaults(spec_in);
-    const auto maps = mapfw::service::load_job_maps(spec);
-    mapfw::worker::ShardWork work{&spec, &maps, l.first_episode(), l.episode_count(), l.shard().shard_index()};
-    return mapfw::worker::run_eval_shard(work, {});
-  }
 };
 
 TEST_F(Coordinator, CallsWithoutTheTokenAreRefusedAndCounted) {
@@ -151,21 +122,21 @@ TEST_F(Coordinator, DuplicateAndTruncatedCompletionsKeepEveryEpisodeOnce) {
   EXPECT_TRUE(a->has_spec());
   const auto rows_a = run(spec, *a), rows_b = run(spec, *b);
   v1::CompleteReply reply;
-  ASSERT_TRUE(complete(w, a->shard(), rows_a, true, reply).ok());
+  ASSERT_TRUE(complete(w, a->shard(), rows_a, reply).ok());
   EXPECT_TRUE(reply.accepted());
   // The same shard reported again (a worker retrying after a lost reply): dropped.
   reply.Clear();
-  ASSERT_TRUE(complete(w, a->shard(), rows_a, true, reply).ok());
+  ASSERT_TRUE(complete(w, a->shard(), rows_a, reply).ok());
   EXPECT_TRUE(reply.duplicate());
   EXPECT_FALSE(reply.accepted());
   // A stream cut before its trailer stores nothing...
   reply.Clear();
-  EXPECT_EQ(complete(w, b->shard(), {rows_b.begin(), rows_b.begin() + 3}, false, reply).error_code(),
+  EXPECT_EQ(complete(w, b->shard(), {rows_b.begin(), rows_b.begin() + 3}, reply, StreamEnd::NoTrailer).error_code(),
             grpc::StatusCode::DATA_LOSS);
   EXPECT_EQ(c.get(submitted.job_id()).shards_completed(), 1);
   // ...and the whole result sent again is accepted.
   reply.Clear();
-  ASSERT_TRUE(complete(w, b->shard(), rows_b, true, reply).ok());
+  ASSERT_TRUE(complete(w, b->shard(), rows_b, reply).ok());
   EXPECT_TRUE(reply.accepted());
 
   const auto status = c.get(submitted.job_id());

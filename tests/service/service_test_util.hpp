@@ -1,7 +1,8 @@
 #pragma once
 // Helpers of the service tests: job specs on generated maps, a coordinator on
-// loopback for in-process RPC fixtures, loopback HTTP scrapes, and row
-// comparison that ignores wall time.
+// loopback for in-process RPC fixtures (with the one completion stream and the one
+// in-process shard run they share), loopback HTTP scrapes, and row comparison that
+// ignores wall time. Tests that include it link mapfw_server and mapfw_worker.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -16,10 +17,12 @@
 #include <vector>
 
 #include "mapfw/eval/solver_registry.hpp"
+#include "mapfw/proto/job_spec.hpp"
 #include "mapfw/proto/security.hpp"
 #include "mapfw/server/server.hpp"
 #include "mapfw/v1/service.grpc.pb.h"
 #include "mapfw/v1/service.pb.h"
+#include "mapfw/worker/shard_runner.hpp"
 #include "process.hpp"
 
 namespace mapfw::test {
@@ -77,6 +80,42 @@ class LoopbackCoordinatorTest : public ::testing::Test {
   void call(grpc::ClientContext& c) { call(c, token_); }
   void call(grpc::ClientContext& c, const std::string& token) {
     service::prepare_call(c, token, std::chrono::seconds(10));
+  }
+
+  // How complete() ends its CompleteShard stream.
+  enum class StreamEnd {
+    Trailer,    // the trailer (row count) and WritesDone: a worker's whole completion
+    NoTrailer,  // WritesDone without the trailer: a worker that died mid-stream
+    Open,       // neither: only a server that refuses as the rows arrive answers at once
+  };
+  // Streams one completion as `worker`: the header, the rows in one message, then `end`.
+  grpc::Status complete(int64_t worker, const v1::ShardRef& ref, const std::vector<v1::EpisodeRow>& rows,
+                        v1::CompleteReply& reply, StreamEnd end = StreamEnd::Trailer) {
+    grpc::ClientContext c;
+    call(c);
+    auto writer = work_->CompleteShard(&c, &reply);
+    v1::CompleteChunk header;
+    *header.mutable_header()->mutable_shard() = ref;
+    header.mutable_header()->set_worker_id(worker);
+    writer->Write(header);
+    v1::CompleteChunk batch;
+    for (const auto& r : rows) *batch.mutable_rows()->add_rows() = r;
+    writer->Write(batch);
+    if (end == StreamEnd::Trailer) {
+      v1::CompleteChunk trailer;
+      trailer.mutable_trailer()->set_row_count(static_cast<int64_t>(rows.size()));
+      writer->Write(trailer);
+    }
+    if (end != StreamEnd::Open) writer->WritesDone();
+    return writer->Finish();
+  }
+
+  // The rows of a leased shard of `spec`, run in this process by the worker's shard runner.
+  static std::vector<v1::EpisodeRow> run(const v1::JobSpec& spec_in, const v1::ShardLease& lease) {
+    const auto spec = service::with_defaults(spec_in);
+    const auto maps = service::load_job_maps(spec);
+    worker::ShardWork work{&spec, &maps, lease.first_episode(), lease.episode_count(), lease.shard().shard_index()};
+    return worker::run_eval_shard(work, {});
   }
 
   std::string token_;
