@@ -4,7 +4,8 @@ project(mapfw VERSION 0.1.0 LANGUAGES CXX)
 # mapfw: learning-based multi-agent path finding (MAPF-World), see README.md and docs/.
 # Layers (SPEC §2), each depending only on the ones listed before it:
 #   core -> solvers -> tokens -> arrow -> model -> interop (checkpoints) -> train (optional, libtorch) -> osm (libosmium)
-#   -> eval -> report -> storage/server/worker/client (the service) -> app (the `mapfw` binary)
+#   -> eval -> report -> proto/storage/server/worker/client (the service) -> embedded (coordinator + workers
+#   in this process) -> app (the `mapfw` binary)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -44,7 +45,7 @@ find_package(Threads REQUIRED)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 # Every layer folder with a CMakeLists.txt is added in dependency order.
-set(MAPFW_LAYERS core solvers tokens arrow model interop train osm eval report proto storage server worker client app)
+set(MAPFW_LAYERS core solvers tokens arrow model interop train osm eval report proto storage server worker client embedded app)
 if(MAPFW_LEAN)
   set(MAPFW_LAYERS core solvers tokens arrow model interop train)
 endif()

@@ -8,7 +8,7 @@ target_include_directories(mapfw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mapfw PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json mapfw_core mapfw_eval)
 # Layers that exist are linked in (they are added before app, see top-level CMakeLists.txt).
 foreach(lib mapfw_solvers mapfw_tokens mapfw_dataset mapfw_arrow mapfw_model mapfw_interop mapfw_osm mapfw_eval mapfw_report
-            mapfw_storage mapfw_server mapfw_worker mapfw_client)
+            mapfw_storage mapfw_server mapfw_worker mapfw_client mapfw_embedded)
   if(TARGET ${lib})
     target_link_libraries(mapfw PRIVATE ${lib})
   endif()

@@ -5,12 +5,13 @@
 #include <iostream>
 
 #include "cli_util.hpp"
-#include "mapfw/client/embedded.hpp"
+#include "mapfw/client/eval_job.hpp"
 #include "mapfw/client/episode_rows.hpp"
 #include "mapfw/client/job_runner.hpp"
+#include "mapfw/embedded/embedded.hpp"
 #include "mapfw/eval/solver_registry.hpp"
-#include "mapfw/proto/job_spec.hpp"
 #include "mapfw/proto/episode_row.hpp"
+#include "mapfw/proto/job_spec.hpp"
 #include "service_cli.hpp"
 
 namespace mapfw::app {
@@ -100,16 +101,16 @@ EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vec
   EvalServiceRun run;
   service_cli::with_rpc_errors([&] {
     if (o.workers > 0) {
-      client::EmbeddedOptions eo;
+      embedded::EmbeddedOptions eo;
       eo.workers = o.workers;
       eo.worker_threads = o.worker_threads;
       eo.db_path = o.db;
       eo.model_path = o.model;
       eo.progress = std::ref(progress);
       std::cerr << "embedded coordinator with " << o.workers << " worker process(es)\n";
-      client::EmbeddedResult result;
+      embedded::EmbeddedResult result;
       try {
-        result = client::run_embedded(specs, eo);
+        result = embedded::run_embedded(specs, eo);
       } catch (const client::RpcError&) {
         throw;  // refused spec, token: mapped to exit codes by with_rpc_errors
       } catch (const std::runtime_error& e) {

@@ -8,7 +8,7 @@
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
-#include "mapfw/client/stored_results.hpp"
+#include "mapfw/embedded/stored_results.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/report/html_report.hpp"
 
@@ -32,7 +32,7 @@ void run(const Options& o) {
     }
     if (!o.db.empty()) {
       const std::optional<int64_t> job = o.job > 0 ? std::optional<int64_t>(o.job) : std::nullopt;
-      rows = mapfw::client::read_stored_results(o.db, job);
+      rows = mapfw::embedded::read_stored_results(o.db, job);
       source = o.db + (job ? " (job " + std::to_string(*job) + ")" : "");
     }
   } catch (const mapfw::InputError& e) {

@@ -7,6 +7,7 @@
 
 #include "cli_util.hpp"
 #include "mapfw/eval/solver_registry.hpp"
+#include "mapfw/proto/job_spec.hpp"
 #include "command_registry.hpp"
 #include "service_cli.hpp"
 
@@ -100,7 +101,7 @@ void run(const Options& o) {
       const auto uploaded = client.upload_model(o.model);
       // The model goes to every MAPF-World solver of the job.
       for (auto& s : *spec.mutable_solvers())
-        if (mapfw::eval::solver_is_model(s.name())) s.set_model_hash(uploaded.sha256());
+        if (mapfw::service::solver_takes_model(s.name())) s.set_model_hash(uploaded.sha256());
       std::cerr << "model " << o.model << ": sha256 " << uploaded.sha256() << (uploaded.already_present() ? " (already on the coordinator)" : " (uploaded)") << "\n";
     }
     const auto reply = client.submit(spec);

@@ -14,7 +14,7 @@
 #include <mutex>
 
 #include "mapfw/client/client.hpp"
-#include "mapfw/client/embedded.hpp"
+#include "mapfw/embedded/embedded.hpp"
 #include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/proto/security.hpp"
 #include "mapfw/server/server.hpp"
@@ -172,14 +172,14 @@ void BM_EmbeddedEpisodes(benchmark::State& state) {
   // PIBT when the eval registry has it (solvers layer), else the greedy baseline.
   spec.add_solvers()->set_name(mapfw::eval::solver_exists("pibt") ? "pibt" : "greedy");
   spec.set_shard_size(16);
-  mapfw::client::EmbeddedOptions o;
+  mapfw::embedded::EmbeddedOptions o;
   o.workers = static_cast<int>(state.range(0));
   o.worker_program = std::string(MAPFW_BINARY_DIR) + "/app/mapfw";
   int64_t episodes = 0;
   for (auto _ : state) {
     o.db_path = (coordinator().dir / ("embedded-" + std::to_string(o.workers) + ".sqlite")).string();
     for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(o.db_path + suffix);
-    episodes += static_cast<int64_t>(mapfw::client::run_embedded(spec, o).jobs.at(0).rows.size());
+    episodes += static_cast<int64_t>(mapfw::embedded::run_embedded(spec, o).jobs.at(0).rows.size());
   }
   state.counters["episodes_per_s"] = benchmark::Counter(static_cast<double>(episodes), benchmark::Counter::kIsRate);
 }

@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <string_view>
 
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/generators.hpp"
@@ -293,6 +294,14 @@ JobMaps validate_job_spec(const v1::JobSpec& spec, const std::function<bool(cons
     }
   }
   return maps;
+}
+
+bool solver_takes_model(const std::string& solver) {
+  std::string_view name = solver;
+  if (name.starts_with("mapfw-")) name.remove_prefix(6);
+  const size_t word_end = std::min(name.size(), name.find_first_not_of("abcdefghijklmnopqrstuvwxyz"));
+  const std::string_view word = name.substr(0, word_end);
+  return word == "fast" || word == "slow" || word == "think" || word == "thinking";
 }
 
 bool is_model_hash(const std::string& s) {

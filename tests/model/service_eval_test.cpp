@@ -16,7 +16,7 @@
 #include <utility>
 
 #include "mapfw/client/client.hpp"
-#include "mapfw/client/embedded.hpp"
+#include "mapfw/client/eval_job.hpp"
 #include "mapfw/core/generators.hpp"
 #include "mapfw/eval/runner.hpp"
 #include "mapfw/model/weights.hpp"

@@ -1,6 +1,7 @@
 # The service: storage state machine, job specs, gRPC over loopback, real
 # `mapfw serve` / `mapfw work` processes, faults, deploy files. Tests that include
-# service_test_util.hpp (its fixture runs shards in process) link mapfw_worker.
+# service_test_util.hpp (its fixture is a coordinator that runs shards in process) link
+# mapfw_server and mapfw_worker; the client library links neither.
 if(NOT TARGET mapfw_client)
   return()
 endif()
@@ -9,26 +10,26 @@ find_package(yaml-cpp REQUIRED)
 mapfw_add_test(NAME service_unit_test LABELS unit
   SOURCES storage_test.cpp job_spec_test.cpp job_spec_limits_test.cpp results_table_test.cpp episode_row_test.cpp
     ../allocation_cap.cpp
-  LIBS mapfw_storage mapfw_client mapfw_worker nlohmann_json::nlohmann_json)
+  LIBS mapfw_storage mapfw_client mapfw_server mapfw_worker nlohmann_json::nlohmann_json)
 mapfw_add_test(NAME service_rpc_test LABELS e2e
   SOURCES rpc_test.cpp rpc_limits_test.cpp worker_distrust_test.cpp
   LIBS mapfw_client mapfw_worker mapfw_server)
 mapfw_add_test(NAME service_process_test LABELS e2e fault
   SOURCES process_test.cpp disk_full_test.cpp
-  LIBS mapfw_client mapfw_worker nlohmann_json::nlohmann_json)
+  LIBS mapfw_client mapfw_embedded mapfw_server mapfw_worker nlohmann_json::nlohmann_json)
 # The process tests run the real binary.
 add_dependencies(service_process_test mapfw)
 mapfw_add_test(NAME service_deploy_test LABELS unit
   SOURCES deploy_test.cpp
-  LIBS mapfw_client mapfw_worker yaml-cpp nlohmann_json::nlohmann_json)
+  LIBS mapfw_client mapfw_server mapfw_worker yaml-cpp nlohmann_json::nlohmann_json)
 mapfw_add_test(NAME service_eval_test LABELS e2e
   SOURCES eval_service_test.cpp
-  LIBS mapfw_client mapfw_worker nlohmann_json::nlohmann_json)
+  LIBS mapfw_client mapfw_server mapfw_worker nlohmann_json::nlohmann_json)
 add_dependencies(service_eval_test mapfw)
 if(TARGET mapfw_dataset)
   mapfw_add_test(NAME service_datagen_test LABELS e2e
     SOURCES datagen_service_test.cpp
-    LIBS mapfw_client mapfw_storage mapfw_dataset nlohmann_json::nlohmann_json)
+    LIBS mapfw_client mapfw_server mapfw_storage mapfw_dataset nlohmann_json::nlohmann_json)
   add_dependencies(service_datagen_test mapfw)
 endif()
 mapfw_add_test(NAME service_health_test LABELS e2e

@@ -3,6 +3,7 @@
 
 #include <set>
 
+#include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/proto/job_spec.hpp"
 #include "service_test_util.hpp"
 
@@ -108,6 +109,28 @@ TEST(JobSpec, EnumerationCoversEveryCombinationOnce) {
   // Solvers innermost, maps outermost.
   EXPECT_EQ(mapfw::service::episode_key(spec, 1).solver, 1);
   EXPECT_EQ(mapfw::service::episode_key(spec, 8).map, 1);
+}
+
+}  // namespace
+
+namespace {
+
+// The protocol's rule for which solvers take a job's model agrees with the solver registry
+// on every solver it lists and every spelling the model layer accepts.
+TEST(JobSpec, SolversThatTakeTheModelAreThoseTheRegistryRunsOnIt) {
+  std::vector<std::string> names;
+  for (const auto& s : mapfw::eval::list_solvers()) names.push_back(s.name);
+  for (const char* spelling : {"fast", "slow", "slow:3", "thinking:2", "think2", "mapfw-slow2+sample", "fast+argmax",
+                               "fast+shield", "slow:2+sample+shield", "mapfw-think4", "fastest", "slowpoke", "mapfw-x"})
+    names.push_back(spelling);
+  int models = 0;
+  for (const auto& n : names) {
+    EXPECT_EQ(mapfw::service::solver_takes_model(n), mapfw::eval::solver_is_model(n)) << n;
+    models += mapfw::service::solver_takes_model(n) ? 1 : 0;
+  }
+  EXPECT_GE(models, 10);
+  EXPECT_FALSE(mapfw::service::solver_takes_model("pibt"));
+  EXPECT_FALSE(mapfw::service::solver_takes_model("lacam"));
 }
 
 }  // namespace

@@ -14,7 +14,8 @@
 #include <thread>
 
 #include "mapfw/client/client.hpp"
-#include "mapfw/client/embedded.hpp"
+#include "mapfw/client/eval_job.hpp"
+#include "mapfw/embedded/embedded.hpp"
 #include "mapfw/core/generators.hpp"
 #include "mapfw/eval/runner.hpp"
 #include "mapfw/worker/shard_runner.hpp"
@@ -246,11 +247,11 @@ TEST_F(Service, EmbeddedEvalJobEqualsTheInProcessEval) {
   job.solvers = {mapfw::test::stepwise_solver()};
   job.horizon = 96;
   job.shard_size = 5;
-  mapfw::client::EmbeddedOptions o;
+  mapfw::embedded::EmbeddedOptions o;
   o.workers = 2;
   o.worker_program = mapfw::test::mapfw_binary();
   o.db_path = (dir_ / "embedded-eval.sqlite").string();
-  const auto run = mapfw::client::run_embedded(mapfw::client::make_eval_spec(job), o);
+  const auto run = mapfw::embedded::run_embedded(mapfw::client::make_eval_spec(job), o);
   ASSERT_EQ(run.jobs.size(), 1u);
   const auto& result = run.jobs[0];
   ASSERT_EQ(result.rows.size(), 18u);
@@ -275,11 +276,11 @@ TEST_F(Service, EmbeddedEvalJobEqualsTheInProcessEval) {
 
 TEST_F(Service, EmbeddedModeRunsWorkerProcessesAndMatchesInProcess) {
   const auto spec = mapfw::test::generated_job("random", 3, {8, 16}, 4, {mapfw::test::stepwise_solver(), "greedy"}, 6);  // 48 episodes
-  mapfw::client::EmbeddedOptions o;
+  mapfw::embedded::EmbeddedOptions o;
   o.workers = 2;
   o.worker_program = mapfw::test::mapfw_binary();
   o.db_path = (dir_ / "embedded.sqlite").string();
-  const auto run = mapfw::client::run_embedded(spec, o);
+  const auto run = mapfw::embedded::run_embedded(spec, o);
   ASSERT_EQ(run.jobs.size(), 1u);
   const auto& result = run.jobs[0];
   EXPECT_EQ(result.status.state(), v1::DONE);

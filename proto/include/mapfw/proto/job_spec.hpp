@@ -59,6 +59,14 @@ JobMaps load_job_maps(const v1::JobSpec& spec);
 // solver is known to `solver_known` (when given). Returns the job's maps.
 JobMaps validate_job_spec(const v1::JobSpec& spec, const std::function<bool(const std::string&)>& solver_known = {});
 
+// Whether a solver of a job takes the job's model (its SolverSpec.model_hash): the
+// protocol's rule, so a client attaches an uploaded model without knowing the model layer.
+// The MAPF-World solvers are named by a mode word, optionally after "mapfw-": fast,
+// slow, think or thinking, then anything (a horizon, "+sample", ...), e.g. "mapfw-slow2",
+// "fast+shield", "thinking:3". Whether the rest is well-formed is the solver registry's
+// to say (the coordinator refuses an unknown name either way).
+bool solver_takes_model(const std::string& solver);
+
 // A model's name: its sha256 in 64 lower-case hex digits. Nothing else may name a
 // file in a model cache or store (a hash from the wire could be "../x").
 bool is_model_hash(const std::string& s);

@@ -1,4 +1,4 @@
-#include "mapfw/client/embedded.hpp"
+#include "mapfw/embedded/embedded.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -12,18 +12,16 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include "mapfw/client/client.hpp"
-#include "mapfw/core/map_io.hpp"
 #include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/server/server.hpp"
 
 extern char** environ;
 
-namespace mapfw::client {
+namespace mapfw::embedded {
 namespace {
 
 std::string random_hex(size_t bytes) {
@@ -92,28 +90,6 @@ class WorkerProcesses {
 
 }  // namespace
 
-v1::JobSpec make_eval_spec(const EvalJob& job) {
-  v1::JobSpec spec;
-  spec.set_spec_version(1);
-  spec.set_kind(v1::EVAL);
-  spec.set_name(job.name);
-  auto* files = spec.mutable_instances()->mutable_files();
-  files->set_family(job.family);
-  std::ostringstream yaml;
-  write_maps_yaml(job.maps, yaml);
-  auto* file = files->add_maps();
-  file->set_name("maps.yaml");
-  file->set_content(yaml.str());
-  for (int a : job.agents) spec.add_agents(a);
-  for (uint64_t s : job.seeds) spec.add_seeds(s);
-  for (const auto& name : job.solvers) spec.add_solvers()->set_name(name);
-  spec.set_time_limit_ms(job.time_limit_ms);
-  spec.set_horizon(job.horizon);
-  spec.set_on_target_finish(job.finish);
-  spec.set_shard_size(job.shard_size);
-  return spec;
-}
-
 EmbeddedResult run_embedded(const std::vector<v1::JobSpec>& specs, const EmbeddedOptions& options) {
   if (options.workers < 1) throw std::runtime_error("--workers must be at least 1");
   EmbeddedResult result;
@@ -145,10 +121,10 @@ EmbeddedResult run_embedded(const std::vector<v1::JobSpec>& specs, const Embedde
   so.solver_model_problem = eval::solver_model_problem;
   server::Server server(so);
   const std::string address = "127.0.0.1:" + std::to_string(server.port());
-  Client client({address, token, {}, 15000});
+  client::Client client({address, token, {}, 15000});
   // Submitted before the workers start, so their first lease finds work (and a
   // refused spec starts no process). An RpcError keeps its code for the caller.
-  result.jobs = submit_jobs(client, specs, options.model_path);
+  result.jobs = client::submit_jobs(client, specs, options.model_path);
 
   const std::string program = options.worker_program.empty() ? self_executable() : options.worker_program;
   WorkerProcesses workers;
@@ -157,16 +133,16 @@ EmbeddedResult run_embedded(const std::vector<v1::JobSpec>& specs, const Embedde
                    std::to_string(options.worker_threads), "--name", "embedded-" + std::to_string(i), "--parent-pid",
                    std::to_string(getpid())});
 
-  RunJobsOptions ro;
+  client::RunJobsOptions ro;
   ro.progress = options.progress;
   ro.poll_ms = 50;  // the job's end is noticed within 50 ms
   ro.check = [&] {
     if (workers.alive() == 0) throw std::runtime_error("every worker process exited before the jobs ended");
   };
-  wait_for_jobs(client, result.jobs, ro);
+  client::wait_for_jobs(client, result.jobs, ro);
   workers.stop();
   server.shutdown();
   return result;
 }
 
-}  // namespace mapfw::client
+}  // namespace mapfw::embedded

@@ -1,4 +1,4 @@
-#include "mapfw/client/stored_results.hpp"
+#include "mapfw/embedded/stored_results.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -9,7 +9,7 @@
 #include "mapfw/proto/job_spec.hpp"
 #include "mapfw/storage/store.hpp"
 
-namespace mapfw::client {
+namespace mapfw::embedded {
 namespace {
 
 constexpr int kPage = 5000;
@@ -23,7 +23,7 @@ void append_job(storage::Store& store, int64_t job_id, const v1::JobSpec& spec, 
     after = page.back().episode_index();
     rows.insert(rows.end(), std::make_move_iterator(page.begin()), std::make_move_iterator(page.end()));
   }
-  for (const auto& r : in_eval_order(spec, std::move(rows))) out.push_back(service::to_suite_record(r, spec.name(), spec.horizon()));
+  for (const auto& r : client::in_eval_order(spec, std::move(rows))) out.push_back(service::to_suite_record(r, spec.name(), spec.horizon()));
 }
 
 }  // namespace
@@ -51,4 +51,4 @@ std::vector<eval::SuiteRecord> read_stored_results(const std::string& db_path, s
   return out;
 }
 
-}  // namespace mapfw::client
+}  // namespace mapfw::embedded

@@ -9,7 +9,7 @@
 
 #include "mapfw/eval/episode_results.hpp"
 
-namespace mapfw::client {
+namespace mapfw::embedded {
 
 // The rows of one eval job, or of every eval job in the file (in job order).
 // Each row's suite is its job's name and max_steps its job's horizon. Throws
@@ -17,4 +17,4 @@ namespace mapfw::client {
 // an eval job.
 std::vector<eval::SuiteRecord> read_stored_results(const std::string& db_path, std::optional<int64_t> job_id = {});
 
-}  // namespace mapfw::client
+}  // namespace mapfw::embedded

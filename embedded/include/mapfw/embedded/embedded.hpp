@@ -2,34 +2,17 @@
 // Embedded mode (`mapfw eval ... --workers N`): a coordinator in this process on
 // loopback, N `mapfw work` processes, one job, its rows, then everything shut
 // down. The SQLite file stays (a temporary one unless db_path is given), so a
-// run can be queried or resumed like any served job.
+// run can be queried or resumed like any served job. (Library mapfw_embedded:
+// the client library, a thin client of the protocol, holds no server.)
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "mapfw/client/job_runner.hpp"
-#include "mapfw/core/map_spec.hpp"
 #include "mapfw/v1/service.pb.h"
 
-namespace mapfw::client {
-
-// What `mapfw eval` knows about a run, as a job spec: the maps travel with the
-// job as one maps.yaml (so generated, MovingAI and POGEMA maps all work), and
-// the episodes are the same (map, agents, seed) runs as eval::run_eval's.
-struct EvalJob {
-  std::string name = "eval";
-  std::string family = "custom";  // results label
-  std::vector<MapSpec> maps;
-  std::vector<int> agents;
-  std::vector<uint64_t> seeds = {0};
-  std::vector<std::string> solvers;
-  int horizon = 128;
-  bool finish = false;      // on_target = finish
-  int time_limit_ms = 0;    // 0: the solvers' default
-  int shard_size = 16;
-};
-v1::JobSpec make_eval_spec(const EvalJob& job);
+namespace mapfw::embedded {
 
 struct EmbeddedOptions {
   int workers = 2;              // worker processes
@@ -47,7 +30,7 @@ struct EmbeddedOptions {
 
 struct EmbeddedResult {
   std::string db_path;
-  std::vector<JobOutcome> jobs;  // one per spec, in order
+  std::vector<client::JobOutcome> jobs;  // one per spec, in order
 };
 
 // Runs every spec as one job (all submitted at once, so the workers share one
@@ -59,4 +42,4 @@ inline EmbeddedResult run_embedded(const v1::JobSpec& spec, const EmbeddedOption
   return run_embedded(std::vector<v1::JobSpec>{spec}, options);
 }
 
-}  // namespace mapfw::client
+}  // namespace mapfw::embedded
