@@ -16,6 +16,7 @@
 #include "mapfw/client/client.hpp"
 #include "mapfw/embedded/embedded.hpp"
 #include "mapfw/eval/solver_registry.hpp"
+#include "mapfw/proto/job_spec.hpp"
 #include "mapfw/proto/security.hpp"
 #include "mapfw/server/server.hpp"
 #include "mapfw/v1/service.grpc.pb.h"
@@ -94,7 +95,7 @@ struct SimWorker {
     grpc::ClientContext c;
     mapfw::service::prepare_call(c, kToken, std::chrono::seconds(10));
     v1::RegisterRequest req;
-    req.set_protocol_version(1);
+    req.set_protocol_version(mapfw::service::kProtocolVersion);
     v1::RegisterReply reply;
     stub->Register(&c, req, &reply);
     id = reply.worker_id();

@@ -92,6 +92,19 @@ class HostileCalls : public mapfw::test::LoopbackCoordinatorTest {
   v1::JobSpec spec_ = mapfw::test::generated_job("random", 1, {4}, 6, {"greedy"}, 6);  // one shard of 6 episodes
 };
 
+TEST_F(HostileCalls, AWorkerOfAnotherProtocolVersionIsRefusedNamingIt) {
+  // A version-1 worker reads no budget from a version-2 spec (time_limit_ms): refused, not run.
+  grpc::ClientContext c;
+  call(c);
+  v1::RegisterRequest req;
+  req.set_name("old");
+  req.set_protocol_version(1);
+  v1::RegisterReply reply;
+  const auto s = work_->Register(&c, req, &reply);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << s.error_message();
+  EXPECT_EQ(s.error_message().rfind("protocol_version", 0), 0u) << s.error_message();
+}
+
 TEST_F(HostileCalls, CompletionFromAWorkerThatDoesNotHoldTheLeaseIsRefused) {
   const int64_t job = submit(spec_);
   const int64_t holder = worker(), other = worker();

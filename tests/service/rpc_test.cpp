@@ -70,7 +70,7 @@ TEST_F(Coordinator, CallsWithoutTheTokenAreRefusedAndCounted) {
     grpc::ClientContext c;
     call(c, "wrong-token");
     v1::RegisterRequest req;
-    req.set_protocol_version(1);
+    req.set_protocol_version(mapfw::service::kProtocolVersion);
     v1::RegisterReply reply;
     EXPECT_EQ(work_->Register(&c, req, &reply).error_code(), grpc::StatusCode::UNAUTHENTICATED);
   }

@@ -20,7 +20,10 @@
 namespace mapfw::service {
 
 inline constexpr uint32_t kSpecVersion = 1;
-inline constexpr uint32_t kProtocolVersion = 1;
+// 2: a job's budget is JobSpec.time_limit_ms. The coordinator stores specs with the older
+// budget fields folded into it, so a version-1 worker would read no budget at all and run
+// with its default: it is refused at Register instead.
+inline constexpr uint32_t kProtocolVersion = 2;
 // Free texts a worker sends (its name, a failure's error): longer ones are refused
 // by the coordinator, so a worker cuts its own before sending.
 inline constexpr size_t kMaxNameTextBytes = 256;
