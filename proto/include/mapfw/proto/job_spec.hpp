@@ -20,7 +20,10 @@
 namespace mapfw::service {
 
 inline constexpr uint32_t kSpecVersion = 1;
-inline constexpr uint32_t kProtocolVersion = 1;
+// 2: a job's budget is JobSpec.time_limit_ms. The coordinator stores specs with the older
+// budget fields folded into it, so a version-1 worker would read no budget at all and run
+// with its default: it is refused at Register instead.
+inline constexpr uint32_t kProtocolVersion = 2;
 // Free texts a worker sends (its name, a failure's error): longer ones are refused
 // by the coordinator, so a worker cuts its own before sending.
 inline constexpr size_t kMaxNameTextBytes = 256;
@@ -37,7 +40,11 @@ class SpecError : public std::invalid_argument {
   std::string field_;
 };
 
-// Fills the defaults of unset fields (version 1, horizon 128, shard size 16, 3 attempts, seed 0).
+// Fills the defaults of unset fields (version 1, horizon 128, shard size 16, 3 attempts, seed 0),
+// and reads an older spec's budget (time_limit_s, per-solver params["time_limit_ms"]) into the
+// one budget field, time_limit_ms, when they name one budget (validate_job_spec refuses them,
+// naming the field, when they do not). Every reader of a spec (coordinator, worker, client)
+// calls it first, so the runners read only time_limit_ms.
 v1::JobSpec with_defaults(v1::JobSpec spec);
 
 // The maps of a job, in enumeration order. A map sent with a `.scen` carries
@@ -54,6 +61,14 @@ JobMaps load_job_maps(const v1::JobSpec& spec);
 // in range, maps parse, the largest agent count fits every map, and every
 // solver is known to `solver_known` (when given). Returns the job's maps.
 JobMaps validate_job_spec(const v1::JobSpec& spec, const std::function<bool(const std::string&)>& solver_known = {});
+
+// Whether a solver of a job takes the job's model (its SolverSpec.model_hash): the
+// protocol's rule, so a client attaches an uploaded model without knowing the model layer.
+// The MAPF-World solvers are named by a mode word, optionally after "mapfw-": fast,
+// slow, think or thinking, then anything (a horizon, "+sample", ...), e.g. "mapfw-slow2",
+// "fast+shield", "thinking:3". Whether the rest is well-formed is the solver registry's
+// to say (the coordinator refuses an unknown name either way).
+bool solver_takes_model(const std::string& solver);
 
 // A model's name: its sha256 in 64 lower-case hex digits. Nothing else may name a
 // file in a model cache or store (a hash from the wire could be "../x").
