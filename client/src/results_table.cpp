@@ -7,8 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "mapfw/client/episode_rows.hpp"
+#include "mapfw/proto/episode_row.hpp"
 #include "mapfw/eval/text_table.hpp"
+#include "mapfw/core/csv_field.hpp"
 #include "mapfw/core/sha256.hpp"
 
 namespace mapfw::client {
@@ -22,14 +23,6 @@ std::string fixed(double v, int digits) {
 
 std::string pm(const Summary& s, int digits) { return fixed(s.mean, digits) + " ± " + fixed(s.ci95, digits); }
 
-// CSV fields: quoted only when needed.
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
 // A row's instance scheme; empty (a worker older than the field) is the old one.
 std::string scheme_of(const v1::EpisodeRow& r) {
   return r.instance_scheme().empty() ? std::string(kLegacyInstanceScheme) : r.instance_scheme();
@@ -40,7 +33,7 @@ std::string scheme_of(const v1::EpisodeRow& r) {
 std::vector<report::FamilySummary> group_results(const std::vector<v1::EpisodeRow>& rows) {
   std::vector<eval::SuiteRecord> episodes;
   episodes.reserve(rows.size());
-  for (const auto& r : rows) episodes.push_back(to_result_row(r, "", 0));
+  for (const auto& r : rows) episodes.push_back(service::to_suite_record(r, "", 0));
   auto families = report::summarize_results(episodes);
   std::sort(families.begin(), families.end(), [](const auto& a, const auto& b) { return a.family < b.family; });
   return families;
