@@ -8,11 +8,6 @@ target_include_directories(mapfw_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 find_package(yaml-cpp REQUIRED)
 # The results JSON lines (episode_results.cpp) are read, and their strings escaped, with nlohmann-json.
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(mapfw_eval PUBLIC mapfw_core mapfw_solvers mapfw_model PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 # A model is named by the SHA-256 of its weight file (model_identity): core's
-# (mapfw/core/sha256.hpp). mapfw_osm is only for the europe suites' OSM extracts
-# (suite_osm.cpp); without it eval still builds and those suites say why they cannot load.
-if(TARGET mapfw_osm)
-  target_link_libraries(mapfw_eval PRIVATE mapfw_osm)
-  target_compile_definitions(mapfw_eval PRIVATE MAPFW_OSM_AVAILABLE=1)
-endif()
+# (mapfw/core/sha256.hpp). mapfw_osm reads the europe suites' OSM extracts (suite_osm.cpp).
+target_link_libraries(mapfw_eval PUBLIC mapfw_core mapfw_solvers mapfw_model PRIVATE mapfw_osm yaml-cpp nlohmann_json::nlohmann_json)

@@ -7,8 +7,6 @@ target_link_libraries(mapfw_tokens PUBLIC mapfw_core Threads::Threads)
 
 # mapfw_dataset: the expert pipeline (LaCAM* plans -> rows -> shards or a row
 # stream). Kept apart so that the tokenizer itself carries no solver code.
-if(TARGET mapfw_solvers)
-  file(GLOB MAPFW_DATASET_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dataset/*.cpp)
-  add_library(mapfw_dataset STATIC ${MAPFW_DATASET_SOURCES})
-  target_link_libraries(mapfw_dataset PUBLIC mapfw_tokens mapfw_solvers)
-endif()
+file(GLOB MAPFW_DATASET_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dataset/*.cpp)
+add_library(mapfw_dataset STATIC ${MAPFW_DATASET_SOURCES})
+target_link_libraries(mapfw_dataset PUBLIC mapfw_tokens mapfw_solvers)

@@ -3,9 +3,7 @@
 #include <filesystem>
 
 #include "mapfw/core/errors.hpp"
-#if defined(MAPFW_OSM_AVAILABLE)
 #include "mapfw/osm/dataset.hpp"
-#endif
 
 namespace mapfw::eval::detail {
 
@@ -23,15 +21,11 @@ std::string extract_name(const std::string& path) {
 
 std::vector<MapSpec> load_osm_maps(const OsmSuiteSource& source, const std::string& where) {
   const std::string name = source.name.empty() ? extract_name(source.path) : source.name;
-#if defined(MAPFW_OSM_AVAILABLE)
   osm::GenerateOptions options = osm::GenerateOptions::for_preset(osm::parse_preset(source.preset));
   options.name = name;
   auto maps = osm::european_suite_maps(source.path, options, source.size, source.max_tiles);
   if (maps.empty()) throw InputError(where, 0, "'" + source.path + "' gave no tile that passes the map filter");
   return maps;
-#else
-  throw InputError(where, 0, "this build has no osm layer (libosmium); cannot read '" + source.path + "' (" + name + ")");
-#endif
 }
 
 }  // namespace mapfw::eval::detail

@@ -17,8 +17,7 @@ struct OsmSuiteSource {
 };
 
 // `name` defaults to the file name without its .osm / .osm.pbf / .osm.bz2 ending.
-// Throws InputError naming `where` when this build has no osm layer or the
-// extract yields no map.
+// Throws InputError naming `where` when the extract yields no map.
 std::vector<MapSpec> load_osm_maps(const OsmSuiteSource& source, const std::string& where);
 
 }  // namespace mapfw::eval::detail

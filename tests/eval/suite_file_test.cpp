@@ -202,7 +202,6 @@ namespace {
 TEST(BuiltinSuites, EuropeMapsComeFromTheOsmExtract) {
   SuiteOptions opts;
   opts.vars["osm"] = std::string(MAPFW_SHARED_DIR) + "/data/osm/helsinki.osm.pbf";
-#if defined(MAPFW_OSM_AVAILABLE)
   const Suite s = load_suite("europe-quick", opts);
   const SuiteFamily& f = s.families.at(0);
   EXPECT_EQ(f.name, "europe");
@@ -214,9 +213,6 @@ TEST(BuiltinSuites, EuropeMapsComeFromTheOsmExtract) {
     EXPECT_EQ(m.name.rfind("helsinki-tile_", 0), 0u) << m.name;
   }
   EXPECT_EQ(f.agents, (std::vector<int>{64, 96}));
-#else
-  EXPECT_THROW(load_suite("europe-quick", opts), InputError);
-#endif
 }
 
 }  // namespace

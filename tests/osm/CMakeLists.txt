@@ -8,9 +8,7 @@ mapfw_add_test(NAME osm_data_test LABELS unit
   SOURCES small_files_test.cpp helsinki_test.cpp errors_test.cpp
   LIBS mapfw_osm BZip2::BZip2)
 # Generated maps must be usable: the simulator loads them and LaCAM* solves them.
-if(TARGET mapfw_solvers)
-  mapfw_add_test(NAME osm_solve_test LABELS unit SOURCES solve_generated_test.cpp LIBS mapfw_osm mapfw_solvers)
-endif()
+mapfw_add_test(NAME osm_solve_test LABELS unit SOURCES solve_generated_test.cpp LIBS mapfw_osm mapfw_solvers)
 # The command itself, as a user runs it (real process, real files).
 if(TARGET mapfw)
   mapfw_add_test(NAME osm_cli_test LABELS e2e SOURCES cli_test.cpp LIBS mapfw_osm)

@@ -19,9 +19,7 @@
 #include "mapfw/core/errors.hpp"
 #include "mapfw/train/options.hpp"
 #include "mapfw/train/shard_source.hpp"
-#ifdef MAPFW_TRAIN_HAVE_STREAM
 #include "mapfw/train/stream_source.hpp"
-#endif
 
 namespace mapfw::train {
 
@@ -256,7 +254,6 @@ std::vector<Row> collect_rows(const std::vector<std::string>& shards, int count,
     out << "bench train: " << count << " rows from " << source.describe() << std::endl;
     return rows;
   }
-#ifdef MAPFW_TRAIN_HAVE_STREAM
   tokens::StreamOptions o;
   o.families = {"random", "mazes"};
   o.agents = {16, 24, 32};
@@ -269,9 +266,6 @@ std::vector<Row> collect_rows(const std::vector<std::string>& shards, int count,
   StreamRowSource source(o, "bench instances");
   source.next(rows);
   return rows;
-#else
-  throw std::invalid_argument("this build has no LaCAM* rows (mapfw_dataset): pass --shards");
-#endif
 }
 
 }  // namespace

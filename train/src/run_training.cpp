@@ -6,9 +6,7 @@
 
 #include "mapfw/train/options.hpp"
 #include "mapfw/train/shard_source.hpp"
-#ifdef MAPFW_TRAIN_HAVE_STREAM
 #include "mapfw/train/stream_source.hpp"
-#endif
 #include "mapfw/train/trainer.hpp"
 
 namespace mapfw::train {
@@ -18,7 +16,6 @@ namespace {
 // Independent seeds for the parts of a run that draw random numbers.
 enum SeedTag : uint64_t { kTrainShardOrder = 1, kValShardOrder = 2, kMixOrder = 3, kTrainStream = 4, kValStream = 5 };
 
-#ifdef MAPFW_TRAIN_HAVE_STREAM
 std::vector<int> parse_agents(const std::string& text) {
   std::vector<int> agents;
   std::stringstream in(text);
@@ -61,18 +58,10 @@ tokens::StreamOptions stream_options(const TrainConfig& c, uint64_t seed) {
   o.shuffle_rows = static_cast<size_t>(std::max(0, c.stream_shuffle_rows));
   return o;
 }
-#endif
 
-// The online stream, or a clear refusal where this build has no expert (no solvers layer).
+// The online stream: LaCAM* solves instances as training goes.
 std::unique_ptr<RowSource> make_stream(const TrainConfig& config, uint64_t seed, const std::string& name) {
-#ifdef MAPFW_TRAIN_HAVE_STREAM
   return std::make_unique<StreamRowSource>(stream_options(config, seed), name);
-#else
-  (void)config;
-  (void)seed;
-  throw std::invalid_argument(name + " needs LaCAM* (mapfw_dataset), which this build lacks: pass --shards and "
-                              "--val-shards, with --stream-ratio 0");
-#endif
 }
 
 }  // namespace
