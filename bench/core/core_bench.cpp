@@ -1,4 +1,4 @@
-// Core throughput (issue 2 targets): simulator agent-steps per second on
+// Core throughput: simulator agent-steps per second on
 // random-64-64-10 with 1000 agents and random joint actions, against the
 // literal POGEMA procedure (tests/core/pogema_reference.hpp) in the same run;
 // full BFS cells per second on den520d, against a textbook std::queue BFS.

@@ -1,4 +1,4 @@
-// End-to-end expert data generation (issue 4 target: >= 5,000 rows per
+// End-to-end expert data generation (target: >= 5,000 rows per
 // core-second at an expert budget whose SoC stays within 2% of the 10 s
 // result). The same training-distribution instances (random and maze maps
 // 17-21, 16/24/32 agents) are solved with the reference budget (10 s, the

@@ -1,4 +1,4 @@
-// Tokenizer throughput (issue 4 target: >= 200,000 observations per core-second
+// Tokenizer throughput (target: >= 200,000 observations per core-second
 // on a 64x64 city crop with 256 agents), against a naive encoder in the same
 // run: the same observation built from two fresh full-map BFS per observer
 // (goal field and observer field, no shared tables, no incremental state),

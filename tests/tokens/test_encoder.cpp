@@ -1,4 +1,4 @@
-// Hand-worked observation cases (issue 4): a corner agent, unreachable and
+// Hand-worked observation cases: a corner agent, unreachable and
 // out-of-window neighbours, clipped goal offsets and cost-to-go, history before
 // t = 0 and executed (reverted) moves, greedy bits at the goal, BFS ordering.
 #include <gtest/gtest.h>
