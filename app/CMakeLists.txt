@@ -2,10 +2,14 @@
 # itself (see command_registry.hpp), so adding a command touches no shared file.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# The helpers the commands share (comma lists, whole numbers, map loading, child processes), a
+# library of their own because the harnesses in bench/ that run mapfw binaries use them too.
+add_library(mapfw_cli STATIC cli_util.cpp child_process.cpp)
+target_include_directories(mapfw_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mapfw_cli PUBLIC CLI11::CLI11 mapfw_core)
 file(GLOB MAPFW_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
-add_executable(mapfw main.cpp command_registry.cpp cli_util.cpp ${MAPFW_COMMAND_SOURCES})
-target_include_directories(mapfw PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mapfw PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json mapfw_core mapfw_eval)
+add_executable(mapfw main.cpp command_registry.cpp ${MAPFW_COMMAND_SOURCES})
+target_link_libraries(mapfw PRIVATE mapfw_cli nlohmann_json::nlohmann_json mapfw_core mapfw_eval)
 # Layers that exist are linked in (they are added before app, see top-level CMakeLists.txt).
 foreach(lib mapfw_solvers mapfw_tokens mapfw_dataset mapfw_arrow mapfw_model mapfw_interop mapfw_osm mapfw_eval mapfw_report
             mapfw_storage mapfw_server mapfw_worker mapfw_client)

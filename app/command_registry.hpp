@@ -19,7 +19,7 @@ struct CommandSpec {
 bool register_command(CommandSpec spec);
 std::vector<CommandSpec>& registered_commands();
 
-// A subcommand that groups others (e.g. `bench`: `bench solve`, `bench training`):
+// A subcommand that groups others (e.g. `bench`: `bench solve`, `bench soak`):
 // the one already added to `root` under `name`, else a new one that requires a
 // subcommand. Commands registering into one group call this with the same name.
 CLI::App& command_group(CLI::App& root, const std::string& name, const std::string& description);

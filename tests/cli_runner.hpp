@@ -32,13 +32,15 @@ inline CommandResult run_shell(const std::string& shell_command) { return stdout
 
 inline CommandResult run_mapfw(const std::string& args) { return run_shell(mapfw_binary() + " " + args); }
 
-// Runs `mapfw args` with stdout in `out` and stderr in `err` (tests that parse stdout).
-inline CommandResult run_mapfw_split(const std::string& args) {
+// Runs `program args` with stdout in `out` and stderr in `err` (tests that parse stdout).
+inline CommandResult run_split(const std::string& program, const std::string& args) {
   const auto err_file = std::filesystem::temp_directory_path() / ("mapfw-cli-" + std::to_string(getpid()) + ".err");
-  CommandResult r = stdout_of(mapfw_binary() + " " + args + " 2>" + err_file.string());
+  CommandResult r = stdout_of(program + " " + args + " 2>" + err_file.string());
   r.err = read_file_bytes(err_file);
   std::filesystem::remove(err_file);
   return r;
 }
+
+inline CommandResult run_mapfw_split(const std::string& args) { return run_split(mapfw_binary(), args); }
 
 }  // namespace mapfw::test

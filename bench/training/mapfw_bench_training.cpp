@@ -1,5 +1,5 @@
-// mapfw bench training: short-budget quality on the paper's training distribution (issue 3, goal 3).
-// Runs `BINARY solve --family F --seed S --agents N --solver lacam --time-limit-ms T --cpu-clock --json`
+// mapfw-bench-training: short-budget quality on the paper's training distribution, binary against binary.
+// A program of its own (not a mapfw command): it runs other mapfw builds. Runs `BINARY solve --family F --seed S --agents N --solver lacam --time-limit-ms T --cpu-clock --json`
 // (one thread) for every binary, family, agent count, seed and both budgets, as child processes, K at a time,
 // the binaries alternating job by job so that machine noise hits all of them alike. Prints one JSON line per
 // row, then a table, per binary: one row per (family, agent count), one per family over all agent counts (when
@@ -20,9 +20,14 @@
 #include <sstream>
 #include <thread>
 
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
 #include "child_process.hpp"
 #include "cli_util.hpp"
-#include "solve_common.hpp"
+#include "command_registry.hpp"
+#include "mapfw/core/errors.hpp"
+#include "mapfw/core/generators.hpp"
 
 namespace {
 
@@ -57,7 +62,7 @@ int positive_int(const std::string& text) {
 Plan check_options(const Options& o) {
   Plan plan;
   const std::vector<std::string> specs = o.binaries.empty()
-      ? std::vector<std::string>{"this=" + std::filesystem::read_symlink("/proc/self/exe").string()}
+      ? std::vector<std::string>{std::string("this=") + MAPFW_BINARY}
       : o.binaries;
   std::set<std::string> names;
   for (const auto& spec : specs) {
@@ -507,27 +512,46 @@ void run(const Options& o) {
   report(plan, o, runs);
 }
 
-const bool registered = mapfw::app::register_command({"bench-training", [](CLI::App& root) {
-  CLI::App* bench = &mapfw::app::command_group(root, "bench", "Benchmarks (`mapfw bench <what> --help`)");
-  auto o = std::make_shared<Options>();
-  auto* cmd = bench->add_subcommand(
-      "training",
-      "Short-budget SoC on the training distribution (issue 3, goal 3): `mapfw solve` children at two budgets, "
-      "JSON line per row (binary x family x agents, family totals, all), then a table; exit 1 if a run fails or finds no plan");
-  cmd->add_option("--binary", o->binaries,
-                  "NAME=PATH of a mapfw binary to run, repeatable (the first is the baseline); default: this mapfw");
-  cmd->add_option("--families", o->families, "comma list of map families")->capture_default_str();
-  cmd->add_option("--seeds", o->seeds, "seeds (map, instance and solver), e.g. 0-15 or 0,3,7")->capture_default_str();
-  cmd->add_option("--agents", o->agents, "agents per instance: one count or a list, e.g. 16,24,32")->capture_default_str();
-  cmd->add_option("--budgets", o->budgets, "SHORT,LONG budgets in ms of CPU time")->capture_default_str();
-  cmd->add_option("--jobs", o->jobs, "solver processes at a time (one thread each)")
+void add_options(CLI::App& cmd, Options& o) {
+  cmd.add_option("--binary", o.binaries,
+                 "NAME=PATH of a mapfw binary to run, repeatable (the first is the baseline); default: this build's mapfw");
+  cmd.add_option("--families", o.families, "comma list of map families")->capture_default_str();
+  cmd.add_option("--seeds", o.seeds, "seeds (map, instance and solver), e.g. 0-15 or 0,3,7")->capture_default_str();
+  cmd.add_option("--agents", o.agents, "agents per instance: one count or a list, e.g. 16,24,32")->capture_default_str();
+  cmd.add_option("--budgets", o.budgets, "SHORT,LONG budgets in ms of CPU time")->capture_default_str();
+  cmd.add_option("--jobs", o.jobs, "solver processes at a time (one thread each)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
-  cmd->add_option("--raw", o->raw, "write one JSON line per run (binary, family, agents, seed, budget_ms, result) here");
-  cmd->add_option("--reuse", o->reuse, "take the runs found in this --raw file (same binary names; runs of other agent counts, seeds, budgets are left out) instead of running them")
+  cmd.add_option("--raw", o.raw, "write one JSON line per run (binary, family, agents, seed, budget_ms, result) here");
+  cmd.add_option("--reuse", o.reuse, "take the runs found in this --raw file (same binary names; runs of other agent counts, seeds, budgets are left out) instead of running them")
       ->check(CLI::ExistingFile);
-  cmd->add_flag("--per-instance", o->per_instance, "also print every instance's SoC at both budgets");
-  cmd->callback([o] { run(*o); });
-}, 91});
+  cmd.add_flag("--per-instance", o.per_instance, "also print every instance's SoC at both budgets");
+}
 
 }  // namespace
+
+// Exit codes as mapfw's (app/main.cpp): 2 for a bad command line, 1 for a failed or unsolved run.
+int main(int argc, char** argv) {
+  CLI::App cmd{
+      "Short-budget SoC on the training distribution: `mapfw solve` children at two budgets, "
+      "JSON line per row (binary x family x agents, family totals, all), then a table; exit 1 if a run fails or finds no plan",
+      "mapfw-bench-training"};
+  Options o;
+  add_options(cmd, o);
+  try {
+    cmd.parse(argc, argv);
+    run(o);
+  } catch (const CLI::ParseError& e) {
+    return cmd.exit(e) == static_cast<int>(CLI::ExitCodes::Success) ? 0 : 2;
+  } catch (const CommandFailed& e) {
+    std::cerr << "mapfw-bench-training: " << e.what() << "\n";
+    return e.exit_code;
+  } catch (const InputError& e) {
+    std::cerr << "mapfw-bench-training: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "mapfw-bench-training: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

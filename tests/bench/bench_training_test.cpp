@@ -1,4 +1,4 @@
-// `mapfw bench training` run for real on tiny budgets: its JSON lines, table, per-instance lines and
+// mapfw-bench-training (bench/training) run for real on tiny budgets: its JSON lines, table, per-instance lines and
 // --raw file agree with each other, also over several agent counts (aggregate rows = sums of the cells);
 // --reuse of old --raw lines without an agent count; failed and unsolved runs are reported and fail the command;
 // bad options name the option.
@@ -42,6 +42,10 @@ long number(std::string text) {
   return std::stol(text);
 }
 
+CommandResult run_bench_training(const std::string& args) {
+  return run_split(std::string(MAPFW_BINARY_DIR) + "/bench/training/mapfw-bench-training", args);
+}
+
 // A stand-in for a mapfw binary: a shell script that prints `stdout_text` and exits with `code`.
 std::string fake_binary(const TempDir& dir, const std::string& name, const std::string& stdout_text, int code) {
   const std::string path = dir.write(name, "#!/bin/sh\necho '" + stdout_text + "'\nexit " + std::to_string(code) + "\n");
@@ -53,7 +57,7 @@ TEST(BenchTraining, ShortRealRunIsConsistentAcrossJsonTableAndPerInstanceLines) 
   TempDir dir;
   const std::string raw = dir.file("runs.jsonl");
   // The same build under two names: two rows, the second compared with the first.
-  const auto r = run_mapfw_split("bench training --binary a=" + mapfw_binary() + " --binary b=" + mapfw_binary() +
+  const auto r = run_bench_training("--binary a=" + mapfw_binary() + " --binary b=" + mapfw_binary() +
                                  " --seeds 0-1 --agents 8 --budgets 5,20 --families random --per-instance --raw " + raw);
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.err.find("[8/8]"), std::string::npos) << r.err;
@@ -149,7 +153,7 @@ json sum_of_cells(const std::vector<json>& cells) {
 TEST(BenchTraining, SeveralAgentCountsGiveCellFamilyAndAllRowsThatAreSumsOfTheCells) {
   TempDir dir;
   const std::string raw = dir.file("runs.jsonl");
-  const auto r = run_mapfw_split("bench training --seeds 0-1 --agents 4,8 --budgets 5,20 --families random,mazes "
+  const auto r = run_bench_training("--seeds 0-1 --agents 4,8 --budgets 5,20 --families random,mazes "
                                  "--per-instance --raw " + raw);
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.err.find("[16/16]"), std::string::npos) << r.err;
@@ -218,7 +222,7 @@ TEST(BenchTraining, SeveralAgentCountsGiveCellFamilyAndAllRowsThatAreSumsOfTheCe
     EXPECT_TRUE(n == 4 || n == 8) << line;
   }
   EXPECT_EQ(raw_lines, 16);
-  const auto again = run_mapfw_split("bench training --seeds 0-1 --agents 4,8 --budgets 5,20 --families random,mazes "
+  const auto again = run_bench_training("--seeds 0-1 --agents 4,8 --budgets 5,20 --families random,mazes "
                                      "--reuse " + raw);
   ASSERT_EQ(again.code, 0) << again.out << again.err;
   EXPECT_NE(again.err.find("bench training: 0 runs"), std::string::npos) << again.err;
@@ -234,14 +238,14 @@ TEST(BenchTraining, RawLinesWithoutAnAgentCountTakeTheSingleAgentsValueOrAreRefu
       R"({"binary":"this","family":"random","seed":0,"budget_ms":20,"status":"solved","exit_code":0,"wall_ms":30,)"
       R"("result":{"solved":true,"soc":77,"makespan":9,"sum_of_loss":70,"soc_lb":60,"makespan_lb":8,"time_first_ms":1,"time_total_ms":20,"iterations":3}})"
       "\n");
-  const auto single = run_mapfw_split("bench training --seeds 0 --agents 4 --budgets 5,20 --families random --per-instance "
+  const auto single = run_bench_training("--seeds 0 --agents 4 --budgets 5,20 --families random --per-instance "
                                       "--reuse " + old_raw);
   ASSERT_EQ(single.code, 0) << single.out << single.err;
   EXPECT_NE(single.err.find("1 runs (1 binaries"), std::string::npos) << single.err;  // only the 5 ms run is new
   EXPECT_NE(single.out.find("| this | random | 4 | 0 | "), std::string::npos) << single.out;
   EXPECT_NE(single.out.find(" | 77 | "), std::string::npos) << single.out;  // the reused 20 ms SoC
 
-  const auto several = run_mapfw_split("bench training --seeds 0 --agents 4,8 --budgets 5,20 --families random --reuse " +
+  const auto several = run_bench_training("--seeds 0 --agents 4,8 --budgets 5,20 --families random --reuse " +
                                        old_raw);
   EXPECT_EQ(several.code, 2) << several.out << several.err;
   EXPECT_NE(several.err.find(old_raw + ":1"), std::string::npos) << several.err;
@@ -255,7 +259,7 @@ TEST(BenchTraining, FailedAndUnsolvedRunsAreListedAndFailTheCommand) {
   const std::string unsolved = fake_binary(
       dir, "unsolved", R"({"solved":false,"soc":0,"makespan":0,"sum_of_loss":0,"soc_lb":9,"makespan_lb":3,"time_first_ms":-1,"time_total_ms":5,"iterations":1})",
       1);
-  const auto r = run_mapfw_split("bench training --binary x=" + broken + " --binary y=" + unsolved +
+  const auto r = run_bench_training("--binary x=" + broken + " --binary y=" + unsolved +
                                  " --seeds 3 --agents 8 --budgets 5,20 --families mazes");
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("failed: x mazes 8 agents seed 3 at 5 ms: exit 0, no JSON result"), std::string::npos) << r.out;
@@ -270,7 +274,7 @@ TEST(BenchTraining, ABinaryThatIsNotExecutableIsNamed) {
   const std::string missing = dir.file("no-such-mapfw");
   const std::string plain = dir.write("not-executable", "#!/bin/sh\n");
   for (const auto& path : {missing, plain}) {
-    const auto r = run_mapfw_split("bench training --binary old=" + path + " --seeds 0 --agents 8");
+    const auto r = run_bench_training("--binary old=" + path + " --seeds 0 --agents 8");
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_NE(r.err.find("--binary"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
@@ -280,19 +284,19 @@ TEST(BenchTraining, ABinaryThatIsNotExecutableIsNamed) {
 
 TEST(BenchTraining, BadBudgetsFamiliesAndSeedsNameTheOption) {
   for (const std::string budgets : {"100", "100,abc", "0,100", "200,100", "5,10,20"}) {
-    const auto r = run_mapfw_split("bench training --budgets " + budgets);
+    const auto r = run_bench_training("--budgets " + budgets);
     EXPECT_EQ(r.code, 2) << budgets << ": " << r.err;
     EXPECT_NE(r.err.find("--budgets"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("'" + budgets + "'"), std::string::npos) << r.err;
   }
-  const auto family = run_mapfw_split("bench training --families random,forest");
+  const auto family = run_bench_training("--families random,forest");
   EXPECT_EQ(family.code, 2);
   EXPECT_NE(family.err.find("--families: unknown family 'forest'"), std::string::npos) << family.err;
-  const auto seeds = run_mapfw_split("bench training --seeds 0,x");
+  const auto seeds = run_bench_training("--seeds 0,x");
   EXPECT_EQ(seeds.code, 2);
   EXPECT_NE(seeds.err.find("--seeds"), std::string::npos) << seeds.err;
   for (const std::string agents : {"16,x", "0,16", "16,16"}) {
-    const auto r = run_mapfw_split("bench training --agents " + agents);
+    const auto r = run_bench_training("--agents " + agents);
     EXPECT_EQ(r.code, 2) << agents << ": " << r.err;
     EXPECT_NE(r.err.find("--agents"), std::string::npos) << r.err;
   }
