@@ -1,6 +1,6 @@
 #include "mapfw/eval/greedy_policy.hpp"
 
-namespace mapfw {
+namespace mapfw::eval {
 
 void GreedyPolicy::reset(const Simulator& sim, uint64_t) {
   cache_ = DistanceCache::for_grid(sim.grid());
@@ -27,4 +27,4 @@ void GreedyPolicy::act(const Simulator& sim, std::vector<Action>& actions) {
   }
 }
 
-}  // namespace mapfw
+}  // namespace mapfw::eval

@@ -1,7 +1,7 @@
 #pragma once
 // Large-neighbourhood search on a complete plan (MAPF-LNS, Li et al. IJCAI-21;
 // lacam3's iterative refinement): remove the paths of a few agents, replan them
-// one by one with SIPP around everybody else (reservations.hpp), keep the new paths when
+// one by one with SIPP around everybody else (sipp.hpp, reservations.hpp), keep the new paths when
 // the objective does not get worse. Neighbourhoods: uniformly random agents, or
 // one much-delayed agent with the agents met along its path; chosen adaptively.
 #include <vector>
@@ -12,6 +12,7 @@
 #include "layered_planner.hpp"
 #include "lns_exchange.hpp"
 #include "reservations.hpp"
+#include "sipp.hpp"
 
 namespace mapfw::lns {
 

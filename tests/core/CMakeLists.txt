@@ -5,10 +5,7 @@ mapfw_add_test(NAME core_tests LABELS unit
           episode_grid_test.cpp ../allocation_cap.cpp
   LIBS mapfw_core)
 mapfw_add_test(NAME core_atomic_file_tests LABELS unit fault SOURCES atomic_file_test.cpp LIBS mapfw_core)
-# The eval layer and the binary are not part of the lean (std + Eigen) build.
-if(TARGET mapfw_eval)
-  mapfw_add_test(NAME eval_tests LABELS unit SOURCES eval_test.cpp LIBS mapfw_eval)
-endif()
+# The binary is not part of the lean (std + Eigen) build.
 if(TARGET mapfw)
   mapfw_add_test(NAME cli_core_tests LABELS e2e SOURCES cli_test.cpp LIBS mapfw_core)
   add_dependencies(cli_core_tests mapfw)

@@ -7,7 +7,7 @@
 #include "mapfw/core/distance.hpp"
 #include "mapfw/core/policy.hpp"
 
-namespace mapfw {
+namespace mapfw::eval {
 
 class GreedyPolicy final : public Policy {
  public:
@@ -19,4 +19,4 @@ class GreedyPolicy final : public Policy {
   std::vector<const DistanceTable*> tables_;
 };
 
-}  // namespace mapfw
+}  // namespace mapfw::eval

@@ -9,6 +9,7 @@
 #include "mapfw/core/rng.hpp"
 #include "layered_planner.hpp"
 #include "reservations.hpp"
+#include "sipp.hpp"
 
 namespace mapfw::lns {
 namespace {

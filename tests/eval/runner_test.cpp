@@ -1,3 +1,4 @@
+// The episode runner: greedy episodes run and aggregated.
 #include <gtest/gtest.h>
 
 #include "mapfw/core/generators.hpp"
