@@ -95,7 +95,7 @@ std::vector<Row> read_rows(const std::string& path, const std::string& default_s
   return rows;
 }
 
-void run(const std::string& list, const std::string& default_solver, bool cpu_clock) {
+void run(const std::string& list, const std::string& default_solver, bool cpu_clock, bool stats) {
   using namespace mapfw;
   const auto rows = read_rows(list, default_solver);
   struct Line {
@@ -138,6 +138,7 @@ void run(const std::string& list, const std::string& default_solver, bool cpu_cl
     j["seed"] = row.seed;
     j["wall_ms"] = wall;
     j["clock"] = cpu_clock ? "cpu" : "wall";
+    if (stats) j["stats"] = app::stats_json(r.stats);
     std::cout << j.dump() << std::endl;
     done.push_back({std::filesystem::path(row.map).stem().string(), std::move(r), wall});
   }
@@ -169,7 +170,9 @@ const bool registered = mapfw::app::register_command({"bench-solve", [](CLI::App
   cmd->add_option("--solver", *solver, "solver for rows that name none")->check(CLI::IsMember({"lacam", "pibt"}));
   auto cpu_clock = std::make_shared<bool>(false);
   cmd->add_flag("--cpu-clock", *cpu_clock, "budgets and times in process CPU time / threads (shared machines)");
-  cmd->callback([list, solver, cpu_clock] { run(*list, *solver, *cpu_clock); });
+  auto stats = std::make_shared<bool>(false);
+  cmd->add_flag("--stats", *stats, "LaCAM*: each JSON line also holds the search statistics (\"stats\", as mapfw solve --json --stats)");
+  cmd->callback([list, solver, cpu_clock, stats] { run(*list, *solver, *cpu_clock, *stats); });
 }, 90});
 
 }  // namespace

@@ -12,7 +12,7 @@ struct Options {
   double time_limit_ms = 1000;
   int threads = 1, samples = 0;
   uint64_t seed = 0;
-  bool json = false, first_only = false, cpu_clock = false;
+  bool json = false, first_only = false, cpu_clock = false, stats = false;
 };
 
 void run(const Options& o) {
@@ -59,8 +59,13 @@ void run(const Options& o) {
     if (!file) throw app::CommandFailed("error while writing " + o.out);
   }
   if (o.json) {
-    std::cout << app::result_json(r).dump() << "\n";
-  } else if (r.solved()) {
+    nlohmann::json j = app::result_json(r);
+    if (o.stats) j["stats"] = app::stats_json(r.stats);
+    std::cout << j.dump() << "\n";
+  } else if (o.stats) {
+    app::print_stats(std::cerr, r.stats);
+  }
+  if (!o.json && r.solved()) {
     std::cout << "solved" << (!r.optimal ? "" : r.cost.soc == r.soc_lb ? " (optimal: SoC equals the lower bound)" : " (optimal for sum-of-loss)") << ": SoC " << r.cost.soc << " (LB "
               << r.soc_lb << "), makespan " << r.cost.makespan << " (LB " << r.makespan_lb << "), sum-of-loss "
               << r.cost.sum_of_loss << "; first solution " << r.time_first_ms << " ms, total " << r.time_total_ms
@@ -89,6 +94,9 @@ const bool registered = mapfw::app::register_command({"solve", [](CLI::App& root
   cmd->add_option("--out", opts->out, "write the plan (lacam3 `solution=` format)");
   cmd->add_option("--save-scen", opts->save_scen, "write the instance as a MovingAI .scen file (e.g. a sampled one)");
   cmd->add_flag("--json", opts->json, "print one JSON object");
+  cmd->add_flag("--stats", opts->stats,
+                "LaCAM*: the search statistics per worker and how the best plan improved (on stderr; with --json, "
+                "in its \"stats\" key)");
   cmd->callback([opts] { run(*opts); });
 }, 20});
 

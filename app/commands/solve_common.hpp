@@ -2,7 +2,9 @@
 // Shared by `mapfw solve` and `mapfw bench solve`: building an instance from
 // the command line's map/scenario/family options, and the result as JSON.
 #include <memory>
+#include <ostream>
 #include <string>
+#include <utility>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -89,6 +91,69 @@ inline nlohmann::json result_json(const SolveResult& r) {
                         {"time_first_ms", r.time_first_ms},
                         {"time_total_ms", r.time_total_ms},
                         {"iterations", r.iterations}};
+}
+
+// LaCAM*'s search statistics (SolveResult::stats) as JSON: one object per worker, and the
+// improvements of the best plan as [value, ms, "search" | "lns"] triples.
+inline nlohmann::json stats_json(const SearchStats& stats) {
+  nlohmann::json workers = nlohmann::json::array();
+  for (const WorkerStats& w : stats.workers) {
+    const RefinerStats& r = w.refiner;
+    workers.push_back({{"iterations", w.iterations},
+                       {"guidance_passes", w.guidance_passes},
+                       {"guidance_collisions", w.guidance_collisions},
+                       {"refine_rounds", r.rounds},
+                       {"refine_accepted", r.accepted},
+                       {"refine_improved", r.improved},
+                       {"refiner_cost", w.refiner_cost},
+                       {"planner_calls", r.plans},
+                       {"planner_failed", r.failed_plans},
+                       {"planner_expansions", r.expansions},
+                       {"planner_failed_expansions", r.failed_expansions},
+                       {"kept_old_path", r.kept_old},
+                       {"rounds_adopted", r.adopted},
+                       {"rounds_offered", r.offered},
+                       {"rounds_lost", r.lost_races},
+                       {"rejoins", r.rejoins},
+                       {"rounds_timed_out", r.timed_out},
+                       {"rounds_cut_short", r.cut_short},
+                       {"weights", {{"kinds", w.kind_weights}, {"sizes", w.size_weights}, {"caps", w.cap_weights},
+                                    {"orders", w.order_weights}}}});
+  }
+  nlohmann::json improvements = nlohmann::json::array();
+  for (const Improvement& i : stats.improvements)
+    improvements.push_back(nlohmann::json::array({i.value, i.at_ms, i.from_search ? "search" : "lns"}));
+  return {{"workers", workers}, {"improvements", improvements}};
+}
+
+// The same as lines for a person: one per worker, then how the best plan improved.
+inline void print_stats(std::ostream& out, const SearchStats& stats) {
+  for (size_t k = 0; k < stats.workers.size(); ++k) {
+    const WorkerStats& w = stats.workers[k];
+    const RefinerStats& r = w.refiner;
+    out << "lacam worker " << k << ": guidance " << w.guidance_passes << " passes, " << w.guidance_collisions
+        << " collisions; " << w.iterations << " search iterations, " << r.rounds << " refine rounds (" << r.accepted
+        << " accepted, " << r.improved << " improving), refiner cost " << w.refiner_cost << "; planner " << r.plans
+        << " calls, " << r.failed_plans << " failed, " << r.expansions << " expansions (" << r.failed_expansions
+        << " in failed calls, " << r.kept_old << " kept the old path); applied " << r.adopted << " of " << r.offered
+        << " others' rounds, " << r.lost_races << " own lost, " << r.rejoins << " rejoins, " << r.timed_out
+        << " cut at the deadline, " << r.cut_short << " given up early\n";
+    out << "  weights:";
+    for (const auto& [name, weights] : {std::pair{" kinds", &w.kind_weights}, {"; sizes", &w.size_weights},
+                                        {"; caps", &w.cap_weights}, {"; orders", &w.order_weights}}) {
+      out << name;
+      for (double x : *weights) out << " " << x;
+    }
+    out << "\n";
+  }
+  if (stats.improvements.empty()) return;
+  const Improvement& first = stats.improvements.front();
+  const Improvement& last = stats.improvements.back();
+  long by_search = 0;
+  for (const Improvement& i : stats.improvements) by_search += i.from_search ? 1 : 0;
+  out << "best plan: " << stats.improvements.size() << " improvements (" << by_search << " by a search, "
+      << stats.improvements.size() - by_search << " by the LNS), " << first.value << " at " << first.at_ms << " ms to "
+      << last.value << " at " << last.at_ms << " ms\n";
 }
 
 inline Objective parse_objective(const std::string& name) {

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cstdio>
-#include <cstdlib>
 
 namespace mapfw::lacam {
 
@@ -13,8 +11,7 @@ void SharedIncumbent::offer(const Solution& plan, long objective_value, double e
   std::lock_guard lock(mutex_);
   if (first_ms_ < 0) first_ms_ = elapsed_ms;
   if (value_ >= 0 && objective_value >= value_) return;
-  static const bool trace = std::getenv("MAPFW_SOLVER_DEBUG") != nullptr;
-  if (trace) std::fprintf(stderr, "incumbent %ld at %.0f ms from %s\n", objective_value, elapsed_ms, from_search ? "search" : "lns");
+  improvements_.push_back({objective_value, elapsed_ms, from_search});
   plan_ = plan;
   value_ = objective_value;
   from_search_ = from_search;
@@ -45,6 +42,11 @@ long SharedIncumbent::best_value() const {
 double SharedIncumbent::first_ms() const {
   std::lock_guard lock(mutex_);
   return first_ms_;
+}
+
+std::vector<Improvement> SharedIncumbent::improvements() const {
+  std::lock_guard lock(mutex_);
+  return improvements_;
 }
 
 Solution SharedIncumbent::take() {

@@ -33,6 +33,8 @@ class SharedIncumbent {
   uint64_t version() const { return version_.load(std::memory_order_acquire); }
   long best_value() const;
   double first_ms() const;
+  // Every plan kept, in order: its value, when, and from a search or not.
+  std::vector<Improvement> improvements() const;
   Solution take();
 
   // A plan whose objective equals this bound is optimal: offering it stops every worker.
@@ -47,6 +49,7 @@ class SharedIncumbent {
   long value_ = -1;
   bool from_search_ = false;
   double first_ms_ = -1.0;
+  std::vector<Improvement> improvements_;
   long lower_bound_ = -1;
   std::atomic<bool> reached_lower_bound_{false};
   std::atomic<uint64_t> version_{0};

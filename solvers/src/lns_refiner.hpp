@@ -16,19 +16,7 @@
 
 namespace mapfw::lns {
 
-// Where the refiner's time goes (printed with MAPFW_SOLVER_DEBUG).
-struct RefinerStats {
-  long rounds = 0, accepted = 0, improved = 0;
-  long plans = 0, failed_plans = 0;  // SIPP calls, and those that found no path
-  long kept_old = 0;                 // failed calls whose agent kept its old path
-  long expansions = 0, failed_expansions = 0;
-  long adopted = 0, offered = 0;     // other refiners' rounds applied here / received
-  long lost_races = 0;               // own rounds dropped: they clashed with others' commits
-  long timed_out = 0;                // rounds dropped at the deadline
-  long cut_short = 0;                // rounds given up early: their bound could not be met
-  long rejoins = 0;                  // loads of a new common plan
-};
-
+// Its counters are RefinerStats (solve_types.hpp): SolveResult::stats carries them.
 class Refiner {
  public:
   Refiner(const Grid& grid, const Instance& inst, const AgentDistances& dist, const Adjacency& adjacency,

@@ -133,6 +133,42 @@ TEST(Lacam, DeterministicWithOneThread) {
   EXPECT_LE(a.cost.sum_of_loss, c.cost.sum_of_loss);  // refinement never makes it worse
 }
 
+// The search statistics come back with the result: one entry per worker whose
+// iterations add up to the result's, and the best plan's improvements, the first
+// at the first solution's time, each better than the one before, the last the plan returned.
+TEST(Lacam, ReturnsItsSearchStatistics) {
+  const Grid g = generate_random_map({}, 4).grid;
+  const Instance inst = sample_instance(g, 32, 4);
+  SolveOptions opt;
+  opt.time_limit_ms = 60000;
+  opt.max_iterations = 3000;
+  opt.seed = 9;
+  const SolveResult r = solve_lacam(g, inst, opt);
+  ASSERT_TRUE(r.solved());
+  ASSERT_EQ(r.stats.workers.size(), 1u);
+  const WorkerStats& w = r.stats.workers[0];
+  EXPECT_EQ(w.iterations, r.iterations);
+  EXPECT_GT(w.refiner.rounds, 0);  // an anytime run refines its plan
+  EXPECT_GE(w.refiner.rounds, w.refiner.accepted);
+  EXPECT_GE(w.refiner.accepted, w.refiner.improved);
+  EXPECT_FALSE(w.kind_weights.empty());
+  ASSERT_FALSE(r.stats.improvements.empty());
+  EXPECT_TRUE(r.stats.improvements.front().from_search);  // the first plan is a search's
+  EXPECT_DOUBLE_EQ(r.stats.improvements.front().at_ms, r.time_first_ms);
+  for (size_t k = 1; k < r.stats.improvements.size(); ++k)
+    EXPECT_LT(r.stats.improvements[k].value, r.stats.improvements[k - 1].value) << k;
+  EXPECT_EQ(r.stats.improvements.back().value, r.cost.soc);
+
+  opt.threads = 2;
+  opt.max_iterations = 0;
+  opt.time_limit_ms = 200;
+  const SolveResult two = solve_lacam(g, inst, opt);
+  ASSERT_TRUE(two.solved());
+  ASSERT_EQ(two.stats.workers.size(), 2u);
+  EXPECT_EQ(two.stats.workers[0].iterations + two.stats.workers[1].iterations, two.iterations);
+  EXPECT_TRUE(solve_pibt(g, inst, SolveOptions{}).stats.workers.empty());
+}
+
 TEST(Lacam, BudgetIsHonoured) {
   // A dense instance that the anytime search cannot finish: it must return
   // close to the 50 ms budget (generous bound: loaded CI machines).

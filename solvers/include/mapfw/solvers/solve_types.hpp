@@ -2,6 +2,7 @@
 // Options and results shared by the centralised solvers (PIBT, LaCAM*).
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "mapfw/core/plan.hpp"
 
@@ -38,6 +39,43 @@ struct SolveOptions {
   int max_steps = 0;
 };
 
+// Where one LNS refiner's rounds went (solvers/src/lns_refiner.cpp).
+struct RefinerStats {
+  long rounds = 0, accepted = 0, improved = 0;
+  long plans = 0, failed_plans = 0;  // single-agent planner (SIPP or layered) calls, and those that found no path
+  long kept_old = 0;                 // failed calls whose agent kept its old path
+  long expansions = 0, failed_expansions = 0;
+  long adopted = 0, offered = 0;     // other refiners' rounds applied here / received
+  long lost_races = 0;               // own rounds dropped: they clashed with others' commits
+  long timed_out = 0;                // rounds dropped at the deadline
+  long cut_short = 0;                // rounds given up early: their bound could not be met
+  long rejoins = 0;                  // loads of a new common plan
+};
+
+// What one LaCAM* worker (one search thread) did.
+struct WorkerStats {
+  long iterations = 0;           // high-level search iterations, those of a replaced search included
+  int guidance_passes = 0;       // of its guide paths at the end (0: it searched without)
+  long guidance_collisions = 0;
+  RefinerStats refiner;
+  long refiner_cost = 0;         // objective value of the refiner's plan at the end
+  // The refiner's adaptive weights at the end: neighbourhood kinds, sizes, caps, agent orders.
+  std::vector<double> kind_weights, size_weights, cap_weights, order_weights;
+};
+
+// The best known plan got better: its objective value, when (ms from the start of the call), found by a search or by the LNS.
+struct Improvement {
+  long value = 0;
+  double at_ms = 0;
+  bool from_search = false;
+};
+
+// LaCAM*'s search statistics, one entry per worker (empty for PIBT).
+struct SearchStats {
+  std::vector<WorkerStats> workers;
+  std::vector<Improvement> improvements;  // in the order they happened
+};
+
 struct SolveResult {
   // "solved", "no solution" (proved: the search space is exhausted, or PIBT is
   // stuck for good), or "timeout" (budget spent without a solution).
@@ -54,6 +92,7 @@ struct SolveResult {
   double time_first_ms = -1.0;  // first solution, from the start of the call
   double time_total_ms = 0.0;
   long iterations = 0;   // LaCAM*: high-level iterations (all threads); PIBT: steps
+  SearchStats stats;
 };
 
 }  // namespace mapfw
