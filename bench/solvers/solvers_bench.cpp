@@ -29,14 +29,13 @@ void first_solution(benchmark::State& state, const std::string& map, bool eager)
   opt.time_limit_ms = 60000;
   opt.anytime = false;
   for (auto _ : state) {
-    // The tables live as long as someone holds the map's cache: each iteration
-    // starts cold because nothing outside the solver holds it.
+    // Each iteration starts cold: a new cache, its tables completed first when eager.
     std::shared_ptr<mapfw::DistanceCache> cache;
     if (eager) {
-      cache = mapfw::DistanceCache::for_grid(p.grid);
+      cache = std::make_shared<mapfw::DistanceCache>(p.grid);
       for (mapfw::CellId g : p.inst.goals) cache->table(g).complete();
     }
-    const auto r = mapfw::solve_lacam(p.grid, p.inst, opt);
+    const auto r = mapfw::solve_lacam(p.grid, p.inst, opt, cache);
     if (!r.solved()) state.SkipWithError("not solved");
     state.counters["soc"] = static_cast<double>(r.cost.soc);
   }

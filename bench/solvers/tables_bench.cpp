@@ -104,7 +104,7 @@ void dense_tiled_arena(benchmark::State& state, const std::string& map) {
   std::vector<std::unique_ptr<DistanceCache>> caches;
   malloc_trim(0);
   for (auto _ : state) {
-    // A private cache per iteration (not the process-wide one).
+    // A new cache per iteration.
     DistanceCache& cache = *caches.emplace_back(std::make_unique<DistanceCache>(std::make_shared<const Grid>(g)));
     std::vector<const DistanceTable*> tables;
     for (CellId goal : w.inst.goals) {

@@ -42,12 +42,14 @@ Run run_all(const std::vector<MapSpec>& maps, const std::vector<int>& agents, do
   std::vector<double> cpu(threads, 0.0);
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> pool;
+  DistanceCaches distances;  // as generate_dataset's threads share them
   for (int w = 0; w < threads; ++w)
     pool.emplace_back([&, w] {
       const double c0 = thread_cpu_s();
       ExpertOptions e;
       e.time_ms = budget_ms;
-      for (size_t k = w; k < maps.size(); k += threads) run.episodes[k] = expert_episode(maps[k], agents[k], k, 128, e);
+      for (size_t k = w; k < maps.size(); k += threads)
+        run.episodes[k] = expert_episode(maps[k], agents[k], k, 128, e, distances);
       cpu[w] = thread_cpu_s() - c0;
     });
   for (auto& t : pool) t.join();

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <map>
 #include <new>
 
 #include "table_arena.hpp"
@@ -127,6 +126,8 @@ size_t DistanceTable::settled() const {
 DistanceCache::DistanceCache(std::shared_ptr<const Grid> grid)
     : grid_(std::move(grid)), cells_(std::make_shared<const FreeCells>(*grid_)), arena_(std::make_unique<TableArena>()) {}
 
+DistanceCache::DistanceCache(const Grid& grid) : DistanceCache(std::make_shared<const Grid>(grid)) {}
+
 DistanceCache::~DistanceCache() = default;
 
 const DistanceTable& DistanceCache::table(CellId goal) {
@@ -144,22 +145,20 @@ size_t DistanceCache::tables() const {
   return tables_.size();
 }
 
-std::shared_ptr<DistanceCache> DistanceCache::for_grid(const Grid& grid) {
-  static std::mutex registry_mutex;
-  static std::multimap<uint64_t, std::weak_ptr<DistanceCache>> registry;
-  std::lock_guard lock(registry_mutex);
-  auto [lo, hi] = registry.equal_range(grid.hash());
+std::shared_ptr<DistanceCache> DistanceCaches::of(const Grid& grid) {
+  std::lock_guard lock(mutex_);
+  auto [lo, hi] = caches_.equal_range(grid.hash());
   for (auto it = lo; it != hi;) {
     if (auto cache = it->second.lock()) {
       const Grid& g = cache->grid();
       if (g.rows() == grid.rows() && g.cols() == grid.cols() && g.free_mask() == grid.free_mask()) return cache;
       ++it;
     } else {
-      it = registry.erase(it);
+      it = caches_.erase(it);
     }
   }
-  auto cache = std::make_shared<DistanceCache>(std::make_shared<const Grid>(grid));
-  registry.emplace(grid.hash(), cache);
+  auto cache = std::make_shared<DistanceCache>(grid);
+  caches_.emplace(grid.hash(), cache);
   return cache;
 }
 

@@ -138,7 +138,7 @@ void check_instance(const Grid& grid, const Instance& inst, const std::string& s
 }
 
 std::vector<ScenEntry> instance_to_scen(const Grid& grid, const Instance& inst, const std::string& map_file) {
-  auto cache = DistanceCache::for_grid(grid);
+  DistanceCache cache(grid);
   std::vector<ScenEntry> out;
   for (int i = 0; i < inst.size(); ++i) {
     ScenEntry e;
@@ -147,7 +147,7 @@ std::vector<ScenEntry> instance_to_scen(const Grid& grid, const Instance& inst, 
     e.height = grid.rows();
     e.start = grid.cell(inst.starts[i]);
     e.goal = grid.cell(inst.goals[i]);
-    e.optimal_length = cache->table(inst.goals[i]).get(inst.starts[i]);
+    e.optimal_length = cache.table(inst.goals[i]).get(inst.starts[i]);
     out.push_back(std::move(e));
   }
   return out;

@@ -4,8 +4,10 @@
 
 namespace mapfw {
 
-Simulator::Simulator(const Grid& grid, Instance instance, SimConfig config)
-    : grid_(&grid), instance_(std::move(instance)), config_(config) {
+Simulator::Simulator(const Grid& grid, Instance instance, SimConfig config, std::shared_ptr<DistanceCache> distances)
+    : grid_(&grid), distances_(std::move(distances)), instance_(std::move(instance)), config_(config) {
+  if (distances_ && (distances_->grid().rows() != grid.rows() || distances_->grid().cols() != grid.cols()))
+    throw std::invalid_argument("Simulator: the distance cache is of another map");
   const int n = instance_.size();
   if (static_cast<int>(instance_.goals.size()) != n) throw std::invalid_argument("Simulator: starts and goals differ in number");
   positions_ = instance_.starts;
@@ -22,6 +24,10 @@ Simulator::Simulator(const Grid& grid, Instance instance, SimConfig config)
       ++on_goal_count_;
     }
   }
+}
+
+std::shared_ptr<DistanceCache> Simulator::distances_or_new() const {
+  return distances_ ? distances_ : std::make_shared<DistanceCache>(*grid_);
 }
 
 bool Simulator::done() const {

@@ -3,7 +3,7 @@
 namespace mapfw::eval {
 
 void GreedyPolicy::reset(const Simulator& sim, uint64_t) {
-  cache_ = DistanceCache::for_grid(sim.grid());
+  cache_ = sim.distances_or_new();
   tables_.clear();
   for (CellId g : sim.goals()) tables_.push_back(&cache_->table(g));
 }

@@ -41,11 +41,15 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
     threads = 1;
     batch = std::max<size_t>(batch, 64);
   }
-  // The solvers are built first, so the model hash is read while they hold their
-  // engine: the name recorded is that of the bytes they run on.
+  // The solvers share one engine (and its identity, the name recorded: that of the
+  // bytes they run on) through the run's model cache.
+  ModelCache models;
   std::vector<std::unique_ptr<BatchPolicy>> solvers;
-  for (int t = 0; t < threads; ++t) solvers.push_back(make_solver(config.solver, options));
-  const std::string model_hash = solver_model_hash(config.solver, options);
+  for (int t = 0; t < threads; ++t) solvers.push_back(make_solver(config.solver, options, models));
+  const std::string model_hash = solver_model_hash(config.solver, options, models);
+  // The episodes of one map that run at the same time read one distance cache, which their
+  // simulators carry to the solver (its planner, encoder, shield).
+  DistanceCaches distances;
   auto worker = [&](BatchPolicy& solver) {
     try {
       std::vector<Simulator> sims;
@@ -70,7 +74,7 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
           r.seed = task.seed;
           r.max_steps = config.sim.max_steps;
           try {
-            sims.emplace_back(map.grid, make_instance(map, task.agents, task.seed), config.sim);
+            sims.emplace_back(map.grid, make_instance(map, task.agents, task.seed), config.sim, distances.of(map.grid));
             seeds.push_back(task.seed);
             index.push_back(k);
           } catch (const std::invalid_argument& e) {

@@ -19,49 +19,24 @@ namespace {
 
 struct Entry {
   SolverInfo info;
-  std::function<std::unique_ptr<BatchPolicy>(const SolverOptions&)> make;
+  std::function<std::unique_ptr<BatchPolicy>(const SolverOptions&, ModelCache&)> make;
 };
 
 std::unique_ptr<BatchPolicy> per_episode(PolicyFactory f) { return std::make_unique<PerEpisodeBatch>(std::move(f)); }
 
-// A loaded weight file and its identity, hashed over the very bytes the engine
-// was built from (read_weights keeps the file), so a file replaced while an
-// evaluation runs cannot give its rows another model's name.
-struct LoadedModel {
-  std::shared_ptr<model::Engine> engine;
-  std::string identity;
-};
-
-// One engine per (weight file, threads) in the process: every batch of an
-// evaluation shares the loaded weights, and the hash is computed once per load.
-LoadedModel model_for(const SolverOptions& o) {
-  static std::mutex mutex;
-  struct Slot {
-    std::weak_ptr<model::Engine> engine;
-    std::string identity;
-  };
-  static std::map<std::pair<std::string, int>, Slot> cache;
-  std::lock_guard lock(mutex);
-  Slot& slot = cache[{o.model_path, o.threads}];
-  if (auto e = slot.engine.lock()) return {e, slot.identity};
-  model::EngineOptions eo;
-  eo.threads = o.threads;
-  auto e = model::load_engine(o.model_path, eo);
-  slot = {e, model_identity(e->weights().file_bytes())};
-  return {e, slot.identity};
+std::shared_ptr<model::Engine> engine_for(const SolverOptions& o, ModelCache& models) {
+  return models.get(o.model_path, o.threads).engine;
 }
-
-std::shared_ptr<model::Engine> engine_for(const SolverOptions& o) { return model_for(o).engine; }
 
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> all = [] {
     std::vector<Entry> e;
     e.push_back({{"greedy", "each agent steps along its own shortest path, ignoring the others"},
-                 [](const SolverOptions&) { return per_episode([] { return std::make_unique<GreedyPolicy>(); }); }});
+                 [](const SolverOptions&, ModelCache&) { return per_episode([] { return std::make_unique<GreedyPolicy>(); }); }});
     e.push_back({{"pibt", "PIBT with swap, one step per simulator step (priorities carried over)"},
-                 [](const SolverOptions&) { return per_episode([] { return make_pibt_policy(); }); }});
+                 [](const SolverOptions&, ModelCache&) { return per_episode([] { return make_pibt_policy(); }); }});
     e.push_back({{"lacam", "LaCAM* plans once per episode within the time limit, then the agents follow the plan"},
-                 [](const SolverOptions& o) {
+                 [](const SolverOptions& o, ModelCache&) {
                    SolveOptions so;
                    so.time_limit_ms = o.time_limit_ms;
                    so.threads = o.threads;
@@ -72,17 +47,17 @@ const std::vector<Entry>& entries() {
       e.push_back({{n, "MAPF-World (needs --model): " + std::string(n == std::string("mapfw-fast") ? "Fast, policy head only"
                                                               : n == std::string("mapfw-slow2") ? "Slow(2), world-predicted neighbour greedy bits"
                                                                                                : "Thinking(2), acts on its own predicted observation")},
-                   [n](const SolverOptions& o) {
+                   [n](const SolverOptions& o, ModelCache& models) {
                      if (o.model_path.empty()) throw std::invalid_argument(std::string("solver '") + n + "' needs --model FILE");
-                     return std::unique_ptr<BatchPolicy>(model::make_model_batch_policy(n, engine_for(o)));
+                     return std::unique_ptr<BatchPolicy>(model::make_model_batch_policy(n, engine_for(o, models)));
                    }});
     // Not one of the paper's modes, so listed (and recorded) under its own name.
     e.push_back({{"mapfw-fast+shield",
                   "MAPF-World Fast behind a collision shield (needs --model): the action logits are the agents' "
                   "preferences in one PIBT step, so no move is ever reverted"},
-                 [](const SolverOptions& o) {
+                 [](const SolverOptions& o, ModelCache& models) {
                    if (o.model_path.empty()) throw std::invalid_argument("solver 'mapfw-fast+shield' needs --model FILE");
-                   return std::unique_ptr<BatchPolicy>(model::make_model_batch_policy("mapfw-fast+shield", engine_for(o)));
+                   return std::unique_ptr<BatchPolicy>(model::make_model_batch_policy("mapfw-fast+shield", engine_for(o, models)));
                  }});
     return e;
   }();
@@ -115,8 +90,28 @@ std::string solver_model_problem(const std::string& solver, std::string_view wei
   return "";
 }
 
-std::string solver_model_hash(const std::string& name, const SolverOptions& options) {
-  if (model::is_model_solver(name) && !options.model_path.empty()) return model_for(options).identity;
+ModelCache::ModelCache() = default;
+ModelCache::~ModelCache() = default;
+
+ModelCache::Loaded ModelCache::get(const std::string& path, int threads) {
+  std::lock_guard lock(mutex_);
+  Loaded& slot = loaded_[{path, threads}];
+  if (!slot.engine) {
+    model::EngineOptions eo;
+    eo.threads = threads;
+    auto engine = model::load_engine(path, eo);
+    slot = {engine, model_identity(engine->weights().file_bytes())};
+  }
+  return slot;
+}
+
+size_t ModelCache::loaded() const {
+  std::lock_guard lock(mutex_);
+  return loaded_.size();
+}
+
+std::string solver_model_hash(const std::string& name, const SolverOptions& options, ModelCache& models) {
+  if (model::is_model_solver(name) && !options.model_path.empty()) return models.get(options.model_path, options.threads).identity;
   return "";
 }
 
@@ -134,12 +129,17 @@ bool solver_exists(const std::string& name) {
 }
 
 std::unique_ptr<BatchPolicy> make_solver(const std::string& name, const SolverOptions& options) {
+  ModelCache models;  // the solver keeps its engine
+  return make_solver(name, options, models);
+}
+
+std::unique_ptr<BatchPolicy> make_solver(const std::string& name, const SolverOptions& options, ModelCache& models) {
   for (const auto& e : entries())
-    if (e.info.name == name) return e.make(options);
+    if (e.info.name == name) return e.make(options, models);
   if (model::is_model_solver(name)) {
     if (options.model_path.empty())
       throw std::invalid_argument("solver '" + name + "' needs a MAPF-World weight file (--model FILE)");
-    return model::make_model_batch_policy(name, engine_for(options));
+    return model::make_model_batch_policy(name, engine_for(options, models));
   }
   std::string known;
   for (const auto& e : entries()) known += (known.empty() ? "" : ", ") + e.info.name;

@@ -67,12 +67,13 @@ void ModelPolicy::reset(std::span<const Simulator* const> sims, std::span<const 
   episodes_.reserve(sims.size());
   for (size_t i = 0; i < sims.size(); ++i) {
     const Simulator& sim = *sims[i];
-    Episode e{tokens::ObservationEncoder(sim.grid()), Rng(seeds[i])};
+    const auto distances = sim.distances_or_new();  // the encoder's and the shield's
+    Episode e{tokens::ObservationEncoder(distances), Rng(seeds[i])};
     e.encoder.reset(sim);
     e.agents = sim.num_agents();
     e.start_t = sim.t();
     e.predicted.assign(static_cast<size_t>(e.agents) * kSeq, tokens::kTokPad);
-    if (spec_.shield) e.shield = std::make_unique<PibtStepper>(sim, seeds[i], /*swap=*/false);
+    if (spec_.shield) e.shield = std::make_unique<PibtStepper>(sim, seeds[i], /*swap=*/false, distances);
     episodes_.push_back(std::move(e));
   }
 }

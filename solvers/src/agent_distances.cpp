@@ -5,7 +5,9 @@
 namespace mapfw {
 
 AgentDistances::AgentDistances(const Grid& grid, const Instance& inst)
-    : cache_(DistanceCache::for_grid(grid)) {
+    : AgentDistances(std::make_shared<DistanceCache>(grid), inst) {}
+
+AgentDistances::AgentDistances(std::shared_ptr<DistanceCache> cache, const Instance& inst) : cache_(std::move(cache)) {
   tables_.reserve(inst.goals.size());
   // Tables are only looked up here; their BFS runs lazily on the first queries.
   for (CellId goal : inst.goals) tables_.push_back(&cache_->table(goal));

@@ -7,6 +7,7 @@
 // optimality, and improves slowly) with slices of LNS refinement on the best
 // plan known to all workers (which improves fast). The best plan is shared.
 #include <functional>
+#include <stdexcept>
 #include <thread>
 
 #include "lacam_search.hpp"
@@ -316,10 +317,13 @@ void collect_result(const std::vector<Worker>& workers, lacam::SharedIncumbent& 
 
 }  // namespace
 
-SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptions& options) {
+SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptions& options,
+                        std::shared_ptr<DistanceCache> distances) {
   const Deadline deadline(options.time_limit_ms, options.cpu_clock, std::max(1, options.threads));
   SolveResult result;
-  const AgentDistances dist(grid, inst);
+  if (distances && (distances->grid().rows() != grid.rows() || distances->grid().cols() != grid.cols()))
+    throw std::invalid_argument("solve_lacam: the distance cache is of another map");
+  const AgentDistances dist = distances ? AgentDistances(std::move(distances), inst) : AgentDistances(grid, inst);
   const Adjacency adjacency(grid);
   long soc_lb = 0;
   int makespan_lb = 0;

@@ -28,9 +28,10 @@ class LacamPolicy final : public Policy {
     // Plan from where the agents stand now (normally the instance's starts).
     Instance inst = sim.instance();
     inst.starts = sim.positions();
-    plan_ = solve_lacam(sim.grid(), inst, options).solution;
+    const auto distances = sim.distances_or_new();  // the plan's and the fallback's
+    plan_ = solve_lacam(sim.grid(), inst, options, distances).solution;
     start_t_ = sim.t();
-    fallback_.emplace(sim, seed, /*swap=*/true);
+    fallback_.emplace(sim, seed, /*swap=*/true, distances);
   }
 
   void act(const Simulator& sim, std::vector<Action>& actions) override {

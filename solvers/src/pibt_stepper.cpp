@@ -5,9 +5,9 @@
 
 namespace mapfw {
 
-PibtStepper::PibtStepper(const Simulator& sim, uint64_t seed, bool swap)
+PibtStepper::PibtStepper(const Simulator& sim, uint64_t seed, bool swap, std::shared_ptr<DistanceCache> distances)
     : goals_(sim.goals()),
-      dist_(sim.grid(), sim.instance()),
+      dist_(distances ? std::move(distances) : sim.distances_or_new(), sim.instance()),
       adjacency_(sim.grid()),
       step_(sim.grid(), adjacency_, goals_, dist_, seed, swap),
       priorities_(sim.grid(), sim.instance(), dist_) {}

@@ -125,9 +125,10 @@ TEST(DistanceCache, ManyTablesFromTheArenaMatchFullBfs) {
 
 TEST(DistanceCache, SharedPerGridAndThreadSafe) {
   const MapSpec map = generate_random_map({}, 11);
-  auto a = DistanceCache::for_grid(map.grid);
+  DistanceCaches caches;
+  auto a = caches.of(map.grid);
   const Grid copy = map.grid;
-  auto b = DistanceCache::for_grid(copy);
+  auto b = caches.of(copy);
   EXPECT_EQ(a.get(), b.get());
   CellId goal = 0;
   while (!map.grid.is_free(goal)) ++goal;
@@ -145,6 +146,26 @@ TEST(DistanceCache, SharedPerGridAndThreadSafe) {
   for (auto& t : threads) t.join();
   EXPECT_EQ(mismatches.load(), 0);
   EXPECT_EQ(a->tables(), 1u);
+}
+
+// A DistanceCaches hands equal grids one cache while somebody holds it, other grids another, and
+// a new one once nobody holds the old (its tables never outlive their episodes); another owner's
+// DistanceCaches shares nothing with it.
+TEST(DistanceCaches, OneCachePerMapWhileHeld) {
+  const MapSpec map = generate_random_map({}, 11);
+  const MapSpec other = generate_random_map({}, 12);
+  DistanceCaches caches;
+  auto a = caches.of(map.grid);
+  EXPECT_NE(caches.of(other.grid).get(), a.get());
+  CellId goal = 0;
+  while (!map.grid.is_free(goal)) ++goal;
+  a->table(goal).get(goal);
+  EXPECT_EQ(caches.of(Grid(map.grid))->tables(), 1u);  // the same cache, its table included
+  DistanceCaches elsewhere;
+  EXPECT_NE(elsewhere.of(map.grid).get(), a.get());
+  a.reset();
+  auto fresh = caches.of(map.grid);
+  EXPECT_EQ(fresh->tables(), 0u);  // not the dropped one's tables
 }
 
 }  // namespace

@@ -115,6 +115,21 @@ BatchRun run_batch(const std::string& solver, std::shared_ptr<Network> net, std:
   return out;
 }
 
+// One episode's encoder and shield read the distance cache its simulator carries (the runner hands
+// the episodes of one map the same one): each holds it, and each goal's table exists once.
+TEST(Shield, EncoderAndShieldReadTheSimulatorsDistanceCache) {
+  const Grid grid = generate_random_map({}, 40).grid;
+  const auto distances = std::make_shared<DistanceCache>(grid);
+  const Simulator sim(grid, sample_instance(grid, 16, 40), SimConfig{OnTarget::Nothing, 32}, distances);
+  auto policy = make_model_batch_policy("fast+shield", std::make_shared<PresetNetwork>());
+  const Simulator* ptrs[] = {&sim};
+  const uint64_t seeds[] = {1};
+  const long before = distances.use_count();  // this test's and the simulator's
+  policy->reset(ptrs, seeds);
+  EXPECT_EQ(distances.use_count(), before + 2);  // + the encoder's, + the shield's
+  EXPECT_EQ(distances->tables(), 16u);
+}
+
 TEST(Shield, NamesAreTheirOwn) {
   EXPECT_EQ(PolicySpec::parse("fast+shield").solver_name(), "mapfw-fast+shield");
   EXPECT_EQ(PolicySpec::parse("slow:2+sample+shield").solver_name(), "mapfw-slow2+sample+shield");

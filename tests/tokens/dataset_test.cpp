@@ -8,6 +8,7 @@
 
 #include "test_files.hpp"
 #include "mapfw/core/generators.hpp"
+#include "mapfw/solvers/solvers.hpp"
 #include "mapfw/tokens/dataset.hpp"
 #include "mapfw/tokens/world_targets.hpp"
 
@@ -72,8 +73,9 @@ TEST(Dataset, RejectedPlans) {
 }
 
 TEST(Dataset, ExpertEpisodeOnTrainingMaps) {
+  DistanceCaches distances;
   for (const MapSpec& map : {generate_random_map({}, 1), generate_maze({}, 2)}) {
-    const EpisodeRows ep = expert_episode(map, 16, 3, 128, fixed_expert());
+    const EpisodeRows ep = expert_episode(map, 16, 3, 128, fixed_expert(), distances);
     ASSERT_TRUE(ep.ok()) << map.name << ": " << ep.status;
     EXPECT_EQ(ep.rows.size(), 16u * ep.episode.steps);
     EXPECT_EQ(ep.episode.instance, instance_id(map.name, 16, 3));
@@ -81,6 +83,28 @@ TEST(Dataset, ExpertEpisodeOnTrainingMaps) {
     EXPECT_GE(ep.episode.soc, static_cast<int64_t>(ep.episode.steps));
     check_rows(ep.rows);
   }
+}
+
+// The expert's solver and encoder read the cache that the caller's DistanceCaches holds for the map
+// (what the other episodes on it get): their tables are there afterwards, one per goal.
+TEST(Dataset, ExpertEpisodeReadsTheCallersDistanceCache) {
+  const MapSpec map = generate_maze({}, 2);
+  DistanceCaches distances;
+  const auto held = distances.of(map.grid);
+  const EpisodeRows ep = expert_episode(map, 16, 3, 128, fixed_expert(), distances);
+  ASSERT_TRUE(ep.ok()) << ep.status;
+  EXPECT_EQ(held->tables(), 16u);
+  // Each part on its own: the solver and the replay's encoder fill the cache they are given.
+  const Instance inst = make_instance(map, 16, 3);
+  const auto for_solver = std::make_shared<DistanceCache>(map.grid);
+  const auto for_rows = std::make_shared<DistanceCache>(map.grid);
+  SolveOptions first;
+  first.anytime = false;
+  const SolveResult plan = solve_lacam(map.grid, inst, first, for_solver);
+  ASSERT_TRUE(plan.solved());
+  EXPECT_EQ(for_solver->tables(), 16u);
+  EXPECT_TRUE(rows_from_plan(map.grid, inst, plan.solution, 128, {}, for_rows).ok());
+  EXPECT_EQ(for_rows->tables(), 16u);
 }
 
 TEST(Dataset, GenerationIsDeterministicAndResumable) {

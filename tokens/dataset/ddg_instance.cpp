@@ -32,7 +32,7 @@ DdgInstanceResult label_instance(const std::vector<RolloutState>& states, bool m
     o.seed = Rng::derive(Rng::derive(seed, tag), static_cast<uint64_t>(sim.t()));
     o.threads = 1;
     const Instance from{sim.positions(), sim.goals()};
-    SolveResult res = solve_lacam(sim.grid(), from, o);
+    SolveResult res = solve_lacam(sim.grid(), from, o, sim.distances_or_new());
     r.expert_ms += res.time_total_ms;
     return res;
   };

@@ -14,9 +14,13 @@ std::vector<Rollout> rollout_episodes(const std::vector<const Grid*>& grids, con
   std::vector<ObservationEncoder> encoders;
   sims.reserve(n);
   encoders.reserve(n);
+  // One cache per map, carried by its episodes' simulators (to the policy, and to the expert
+  // that labels their states later) and read by their encoders.
+  DistanceCaches distances;
   for (size_t i = 0; i < n; ++i) {
-    sims.emplace_back(*grids[i], instances[i], SimConfig{OnTarget::Nothing, options.horizon + options.label_steps});
-    encoders.emplace_back(*grids[i]);
+    sims.emplace_back(*grids[i], instances[i], SimConfig{OnTarget::Nothing, options.horizon + options.label_steps},
+                      distances.of(*grids[i]));
+    encoders.emplace_back(sims.back().distances_or_new());
     encoders.back().reset(sims.back());
   }
   std::vector<Rollout> out(n);

@@ -47,7 +47,7 @@ std::string append_plan_rows(Simulator& sim, ObservationEncoder& enc, const Solu
 }
 
 EpisodeRows rows_from_plan(const Grid& grid, const Instance& inst, const Solution& sol, int horizon,
-                           ShardEpisode meta) {
+                           ShardEpisode meta, std::shared_ptr<DistanceCache> distances) {
   EpisodeRows out;
   out.episode = std::move(meta);
   const auto violations = validate_solution(grid, inst, sol, 1);
@@ -60,8 +60,8 @@ EpisodeRows rows_from_plan(const Grid& grid, const Instance& inst, const Solutio
     out.status = "plan of " + std::to_string(plan_steps) + " steps exceeds the horizon of " + std::to_string(horizon);
     return out;
   }
-  Simulator sim(grid, inst, SimConfig{OnTarget::Nothing, horizon});
-  ObservationEncoder enc(grid);
+  Simulator sim(grid, inst, SimConfig{OnTarget::Nothing, horizon}, std::move(distances));
+  ObservationEncoder enc(sim.distances_or_new());
   enc.reset(sim);
   out.status = append_plan_rows(sim, enc, sol, plan_steps, 0, out.rows);
   if (!out.status.empty()) {
@@ -82,7 +82,8 @@ EpisodeRows rows_from_plan(const Grid& grid, const Instance& inst, const Solutio
   return out;
 }
 
-EpisodeRows expert_episode(const MapSpec& map, int agents, uint64_t seed, int horizon, const ExpertOptions& expert) {
+EpisodeRows expert_episode(const MapSpec& map, int agents, uint64_t seed, int horizon, const ExpertOptions& expert,
+                           DistanceCaches& distances) {
   ShardEpisode meta;
   meta.instance = instance_id(map.name, agents, seed);
   meta.map_name = map.name;
@@ -92,21 +93,21 @@ EpisodeRows expert_episode(const MapSpec& map, int agents, uint64_t seed, int ho
   EpisodeRows out;
   try {
     const Instance inst = make_instance(map, agents, seed);
-    // Held for the whole episode so the encoder reuses the solver's distance tables.
-    const auto cache = DistanceCache::for_grid(map.grid);
+    // The encoder reads the tables the solver computed.
+    const std::shared_ptr<DistanceCache> cache = distances.of(map.grid);
     SolveOptions options;
     options.time_limit_ms = expert.time_ms;
     options.max_iterations = expert.max_iterations;
     options.seed = seed;
     options.threads = 1;
-    const SolveResult result = solve_lacam(map.grid, inst, options);
+    const SolveResult result = solve_lacam(map.grid, inst, options, cache);
     if (!result.solved()) {
       out.episode = meta;
       out.status = "expert: " + result.status;
       out.expert_ms = result.time_total_ms;
       return out;
     }
-    out = rows_from_plan(map.grid, inst, result.solution, horizon, meta);
+    out = rows_from_plan(map.grid, inst, result.solution, horizon, meta, cache);
     out.expert_ms = result.time_total_ms;
   } catch (const std::exception& e) {
     out.episode = meta;

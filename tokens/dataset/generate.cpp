@@ -63,6 +63,7 @@ GenerateSummary generate_dataset(const std::vector<MapSpec>& maps, const std::ve
   };
 
   std::exception_ptr failure;
+  DistanceCaches distances;  // the threads' episodes on one map share its tables
   auto worker = [&] {
     try {
       for (size_t g; (g = next_group++) < groups;) {
@@ -84,7 +85,7 @@ GenerateSummary generate_dataset(const std::vector<MapSpec>& maps, const std::ve
         ShardWriter writer(path, options.block_rows);
         for (size_t k = begin; k < end; ++k) {
           const DatasetTask& t = tasks[k];
-          const EpisodeRows ep = expert_episode(maps[t.map], t.agents, t.seed, options.horizon, options.expert);
+          const EpisodeRows ep = expert_episode(maps[t.map], t.agents, t.seed, options.horizon, options.expert, distances);
           if (ep.ok()) {
             const uint32_t index = writer.add_episode(ep.episode);
             ShardRows rows = ep.rows;

@@ -71,7 +71,7 @@ void RowStream::work() {
     auto ep = std::make_shared<EpisodeRows>();
     try {
       const MapSpec map = generate_family(family, 1, map_seed).front();
-      *ep = expert_episode(map, agents, inst_seed, options_.horizon, options_.expert);
+      *ep = expert_episode(map, agents, inst_seed, options_.horizon, options_.expert, distances_);
     } catch (const std::exception& e) {
       ep->status = std::string("error: ") + e.what();
     }

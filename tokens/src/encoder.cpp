@@ -47,7 +47,7 @@ ObservationEncoder::ObservationEncoder(std::shared_ptr<DistanceCache> cache) : c
   cache_->grid().components();  // computed once here, read concurrently later
 }
 
-ObservationEncoder::ObservationEncoder(const Grid& grid) : ObservationEncoder(DistanceCache::for_grid(grid)) {}
+ObservationEncoder::ObservationEncoder(const Grid& grid) : ObservationEncoder(std::make_shared<DistanceCache>(grid)) {}
 
 void ObservationEncoder::reset(std::span<const CellId> positions, std::span<const CellId> goals) {
   const Grid& g = grid();

@@ -1,11 +1,14 @@
 #pragma once
 // Exact BFS distances to one goal, computed lazily: a query expands the BFS
-// only until the asked cell is reached, and later queries resume it. Tables are
-// shared per (map, goal) through DistanceCache by every user in the process:
-// the simulator's metrics, the solvers and the tokenizer.
+// only until the asked cell is reached, and later queries resume it. A map's
+// tables live in one DistanceCache, which its users share by passing it on: an
+// episode's simulator carries it (Simulator::distances) to the solvers, the
+// tokenizer and the model's shield; who runs many episodes at once owns a
+// DistanceCaches, which hands the episodes of one map the same cache.
 #include <atomic>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <unordered_map>
@@ -96,6 +99,7 @@ class DistanceTable {
 class DistanceCache {
  public:
   explicit DistanceCache(std::shared_ptr<const Grid> grid);
+  explicit DistanceCache(const Grid& grid);  // of a copy of `grid`
   ~DistanceCache();
   const Grid& grid() const { return *grid_; }
   const std::shared_ptr<const Grid>& grid_ptr() const { return grid_; }
@@ -103,16 +107,25 @@ class DistanceCache {
   const DistanceTable& table(CellId goal);
   size_t tables() const;
 
-  // The process-wide cache of a map: every caller with an equal grid (same
-  // hash and cells) shares one cache while any of them holds it.
-  static std::shared_ptr<DistanceCache> for_grid(const Grid& grid);
-
  private:
   std::shared_ptr<const Grid> grid_;
   std::shared_ptr<const FreeCells> cells_;
   mutable std::mutex mutex_;
   std::unique_ptr<TableArena> arena_;  // the tables' storage; declared first, destroyed last
   std::unordered_map<CellId, std::unique_ptr<DistanceTable>> tables_;
+};
+
+// The distance caches of the maps that one owner's episodes run on (an evaluation's runner, dataset
+// generation): every caller with an equal grid (same hash and cells) gets the same cache while any
+// of them holds it; a cache nobody holds is dropped, so its tables never outlive their episodes.
+// Thread-safe.
+class DistanceCaches {
+ public:
+  std::shared_ptr<DistanceCache> of(const Grid& grid);
+
+ private:
+  std::mutex mutex_;
+  std::multimap<uint64_t, std::weak_ptr<DistanceCache>> caches_;  // by grid hash
 };
 
 }  // namespace mapfw

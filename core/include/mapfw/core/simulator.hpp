@@ -3,8 +3,10 @@
 // §1.5, SPEC §3). Positions are the only state; occupancy is derived from them
 // at every step.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
+#include "mapfw/core/distance.hpp"
 #include "mapfw/core/grid.hpp"
 #include "mapfw/core/instance.hpp"
 #include "mapfw/core/metrics.hpp"
@@ -20,7 +22,9 @@ struct SimConfig {
 
 class Simulator {
  public:
-  Simulator(const Grid& grid, Instance instance, SimConfig config = {});
+  // `distances`: the cache of `grid` that what acts in this episode (solvers, the tokenizer, a
+  // shield) reads its tables from; none: each of them makes its own (see distances_or_new).
+  Simulator(const Grid& grid, Instance instance, SimConfig config = {}, std::shared_ptr<DistanceCache> distances = nullptr);
 
   // Resolves one joint action (one entry per agent, values 0..4) and applies it.
   // Returns the actions actually executed: wait where a move was reverted.
@@ -29,6 +33,9 @@ class Simulator {
   const Grid& grid() const { return *grid_; }
   const Instance& instance() const { return instance_; }
   const SimConfig& config() const { return config_; }
+  // The episode's distance cache, or a new one of the grid where it was given none. A caller
+  // whose parts must share tables calls this once and hands the result to each.
+  std::shared_ptr<DistanceCache> distances_or_new() const;
   int num_agents() const { return instance_.size(); }
   const std::vector<CellId>& positions() const { return positions_; }
   const std::vector<CellId>& goals() const { return instance_.goals; }
@@ -48,6 +55,7 @@ class Simulator {
   void resolve(const std::vector<Action>& actions);
 
   const Grid* grid_;
+  std::shared_ptr<DistanceCache> distances_;
   Instance instance_;
   SimConfig config_;
   std::vector<CellId> positions_;

@@ -5,11 +5,17 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <utility>
 #include <string_view>
 #include <vector>
 
 #include "mapfw/core/policy.hpp"
+
+namespace mapfw::model {
+class Engine;
+}
 
 namespace mapfw::eval {
 
@@ -24,10 +30,35 @@ struct SolverInfo {
   std::string description;
 };
 
+// Loaded MAPF-World engines, one per (weight file, threads), each with its identity hashed over
+// the very bytes the engine was built from (read_weights keeps the file), so that a file replaced
+// while an evaluation runs cannot give its rows another model's name. An evaluation owns one and
+// passes it to every solver it makes: its batches share the loaded weights, and the file is
+// hashed once. An engine stays loaded as long as the cache or a solver holds it. Thread-safe.
+class ModelCache {
+ public:
+  struct Loaded {
+    std::shared_ptr<model::Engine> engine;
+    std::string identity;  // model_identity of the bytes the engine was built from
+  };
+  ModelCache();
+  ~ModelCache();
+  // Loads the weight file at the first call for (path, threads); throws InputError as load_engine.
+  Loaded get(const std::string& path, int threads);
+  size_t loaded() const;  // engines loaded so far
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::pair<std::string, int>, Loaded> loaded_;
+};
+
 // Known solver names (e.g. "greedy", "pibt", "lacam", "mapfw-fast", ...).
 std::vector<SolverInfo> list_solvers();
 bool solver_exists(const std::string& name);
-// Throws std::invalid_argument naming the solver when it is unknown or cannot be built.
+// Throws std::invalid_argument naming the solver when it is unknown or cannot be built. A
+// MAPF-World solver's engine comes from `models`.
+std::unique_ptr<BatchPolicy> make_solver(const std::string& name, const SolverOptions& options, ModelCache& models);
+// One solver with a model cache of its own.
 std::unique_ptr<BatchPolicy> make_solver(const std::string& name, const SolverOptions& options);
 // MAPF-World solvers batch every agent of every episode into one forward pass
 // and run multi-threaded themselves: the runner gives them one large batch.
@@ -45,8 +76,9 @@ std::string canonical_solver_name(const std::string& name);
 // (The FNV-1a checksum inside the file is an integrity check, not a name.)
 std::string model_identity(std::string_view weight_file_bytes);
 // model_identity of the weight file a solver's engine runs on ("" for solvers
-// without a model). Computed once per loaded engine, over the bytes it was built
-// from; called while the solver lives, it names exactly what the solver runs.
-std::string solver_model_hash(const std::string& name, const SolverOptions& options);
+// without a model): the identity `models` holds for it, computed once per loaded
+// engine over the bytes it was built from, so with the cache the solver was made
+// with it names exactly what the solver runs.
+std::string solver_model_hash(const std::string& name, const SolverOptions& options, ModelCache& models);
 
 }  // namespace mapfw::eval

@@ -1,7 +1,7 @@
 #pragma once
 // Per-agent view of the core's lazy distance tables: agent i's table is the
-// one of its goal, shared through the process-wide DistanceCache, so solvers,
-// the simulator's metrics and the tokenizer never compute a BFS twice.
+// one of its goal in the DistanceCache it is given, so that the solvers, the
+// tokenizer and a shield handed the same cache never compute a BFS twice.
 #include <memory>
 #include <vector>
 
@@ -13,6 +13,9 @@ namespace mapfw {
 
 class AgentDistances {
  public:
+  // `cache` is of the instance's map.
+  AgentDistances(std::shared_ptr<DistanceCache> cache, const Instance& inst);
+  // With a cache of its own.
   AgentDistances(const Grid& grid, const Instance& inst);
   // BFS distance from cell v to agent i's goal (kUnreachable if none).
   int get(int agent, CellId v) const { return tables_[agent]->get(v); }

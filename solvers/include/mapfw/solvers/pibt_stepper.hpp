@@ -4,6 +4,7 @@
 // PIBT and LaCAM* policies act through it, and so does the collision shield of
 // the learned policies, which hands in each agent's action preferences.
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -16,7 +17,8 @@ namespace mapfw {
 
 class PibtStepper {
  public:
-  PibtStepper(const Simulator& sim, uint64_t seed, bool swap);
+  // Distances from `distances` (a cache of the simulator's map), by default the simulator's own.
+  PibtStepper(const Simulator& sim, uint64_t seed, bool swap, std::shared_ptr<DistanceCache> distances = nullptr);
 
   // One PIBT step for every active agent of `sim` (absent agents wait); the
   // joint move has no vertex and no swap conflict. With `action_scores` (5 per

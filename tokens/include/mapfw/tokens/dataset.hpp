@@ -47,11 +47,15 @@ std::string append_plan_rows(Simulator& sim, ObservationEncoder& enc, const Solu
                              uint32_t episode, ShardRows& out);
 // Rows of any plan: validated, replayed step by step in the simulator (every
 // move must execute, CSR = 1 within `horizon`), encoded with the observation
-// encoder. status says why a plan was rejected.
+// encoder. status says why a plan was rejected. The encoder reads `distances` (a cache of
+// `grid`; by default one of its own).
 EpisodeRows rows_from_plan(const Grid& grid, const Instance& inst, const Solution& sol, int horizon,
-                           ShardEpisode meta);
-// The instance of (map, agents, seed) solved by LaCAM* (seeded by `seed`), then rows_from_plan.
-EpisodeRows expert_episode(const MapSpec& map, int agents, uint64_t seed, int horizon, const ExpertOptions& expert);
+                           ShardEpisode meta, std::shared_ptr<DistanceCache> distances = nullptr);
+// The instance of (map, agents, seed) solved by LaCAM* (seeded by `seed`), then rows_from_plan. The
+// solver and the encoder read one cache of the map, from `distances`: the episodes on one map
+// that run at the same time (threads of generate_dataset, of the row stream) share it.
+EpisodeRows expert_episode(const MapSpec& map, int agents, uint64_t seed, int horizon, const ExpertOptions& expert,
+                           DistanceCaches& distances);
 
 // "map-name/a16/s3": the instance id recorded in shards.
 std::string instance_id(const std::string& map_name, int agents, uint64_t seed);
@@ -136,6 +140,7 @@ class RowStream {
   bool refill();  // pulls the next episode into the pool; false when exhausted
 
   StreamOptions options_;
+  DistanceCaches distances_;  // the workers' episodes on one map share its tables
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable produced_, consumed_;

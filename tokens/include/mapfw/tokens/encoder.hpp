@@ -2,9 +2,10 @@
 // The MAPF-GPT observation encoder (SPEC §4, docs/tokens.md). It keeps the state
 // of one episode (positions, executed-move histories, greedy bits, occupancy)
 // and encodes the 256-token observation of any agent, or of all agents of a
-// step in one call. Cost-to-go comes from the shared lazy per-goal
-// DistanceTables of core's DistanceCache, so nothing is computed all-pairs and
-// tables are shared between agents and episodes on the same map.
+// step in one call. Cost-to-go comes from the lazy per-goal DistanceTables of
+// the core DistanceCache it is given, so nothing is computed all-pairs and
+// tables are shared between agents, and with whoever else holds the cache (the
+// episode's solver, a shield, other episodes on the same map).
 #include <array>
 #include <memory>
 #include <span>
@@ -20,7 +21,7 @@ namespace mapfw::tokens {
 class ObservationEncoder {
  public:
   explicit ObservationEncoder(std::shared_ptr<DistanceCache> cache);
-  // Uses the process-wide cache of `grid` (DistanceCache::for_grid).
+  // With a cache of its own.
   explicit ObservationEncoder(const Grid& grid);
 
   // Starts an episode at t = 0: every history is `n n n n n`.
