@@ -107,6 +107,31 @@ TEST(Dataset, ExpertEpisodeReadsTheCallersDistanceCache) {
   EXPECT_EQ(for_rows->tables(), 16u);
 }
 
+// Generation into a sink: a shard written to memory holds the bytes generate_dataset writes to its
+// file (a worker can send it without a scratch file), and the callback sees every task in order.
+TEST(Dataset, GenerateIntoAShardInMemoryGivesTheFilesBytes) {
+  const std::vector<MapSpec> maps = {generate_random_map({}, 4), generate_maze({}, 5)};
+  const auto tasks = plan_tasks(maps.size(), {4, 8}, {0});
+  GenerateOptions opt;
+  opt.instances_per_shard = static_cast<int>(tasks.size());
+  opt.expert = fixed_expert();
+  opt.block_rows = 64;
+  const fs::path dir = test::fresh_temp_dir("mapfw-tokens-gen_sink");
+  opt.out_dir = dir.string();
+  const GenerateSummary file = generate_dataset(maps, tasks, opt);
+  ASSERT_EQ(file.shards, 1u);
+  std::string bytes = "left over";
+  ShardWriter writer(&bytes, opt.block_rows);
+  ShardSink sink(writer);
+  DistanceCaches distances;
+  std::vector<std::string> seen;
+  generate_into(maps, tasks, opt.horizon, opt.expert, distances, sink,
+                [&](const EpisodeRows& ep) { seen.push_back(ep.episode.instance); });
+  EXPECT_EQ(bytes, test::read_file_bytes(shard_path(dir.string(), 0)));
+  ASSERT_EQ(seen.size(), tasks.size());
+  EXPECT_EQ(seen[1], instance_id(maps[0].name, 8, 0));
+}
+
 TEST(Dataset, GenerationIsDeterministicAndResumable) {
   const std::vector<MapSpec> maps = {generate_random_map({}, 4), generate_maze({}, 5)};
   const auto tasks = plan_tasks(maps.size(), {4, 8}, {0, 1});

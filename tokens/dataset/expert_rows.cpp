@@ -46,15 +46,14 @@ std::string append_plan_rows(Simulator& sim, ObservationEncoder& enc, const Solu
   return "";
 }
 
-EpisodeRows rows_from_plan(const Grid& grid, const Instance& inst, const Solution& sol, int horizon,
-                           ShardEpisode meta, std::shared_ptr<DistanceCache> distances) {
+namespace {
+
+// rows_from_plan after the validation: for a plan known to be valid (a solver's, which
+// finish_result has validated), so that no plan is validated twice.
+EpisodeRows rows_from_valid_plan(const Grid& grid, const Instance& inst, const Solution& sol, int horizon,
+                                 ShardEpisode meta, std::shared_ptr<DistanceCache> distances) {
   EpisodeRows out;
   out.episode = std::move(meta);
-  const auto violations = validate_solution(grid, inst, sol, 1);
-  if (!violations.empty()) {
-    out.status = "invalid plan: " + violations.front().message;
-    return out;
-  }
   const int plan_steps = static_cast<int>(sol.size()) - 1;
   if (plan_steps > horizon) {
     out.status = "plan of " + std::to_string(plan_steps) + " steps exceeds the horizon of " + std::to_string(horizon);
@@ -82,6 +81,20 @@ EpisodeRows rows_from_plan(const Grid& grid, const Instance& inst, const Solutio
   return out;
 }
 
+}  // namespace
+
+EpisodeRows rows_from_plan(const Grid& grid, const Instance& inst, const Solution& sol, int horizon,
+                           ShardEpisode meta, std::shared_ptr<DistanceCache> distances) {
+  const auto violations = validate_solution(grid, inst, sol, 1);
+  if (!violations.empty()) {
+    EpisodeRows out;
+    out.episode = std::move(meta);
+    out.status = "invalid plan: " + violations.front().message;
+    return out;
+  }
+  return rows_from_valid_plan(grid, inst, sol, horizon, std::move(meta), std::move(distances));
+}
+
 EpisodeRows expert_episode(const MapSpec& map, int agents, uint64_t seed, int horizon, const ExpertOptions& expert,
                            DistanceCaches& distances) {
   ShardEpisode meta;
@@ -107,7 +120,8 @@ EpisodeRows expert_episode(const MapSpec& map, int agents, uint64_t seed, int ho
       out.expert_ms = result.time_total_ms;
       return out;
     }
-    out = rows_from_plan(map.grid, inst, result.solution, horizon, meta, cache);
+    // solve_lacam has validated the plan (finish_result).
+    out = rows_from_valid_plan(map.grid, inst, result.solution, horizon, meta, cache);
     out.expert_ms = result.time_total_ms;
   } catch (const std::exception& e) {
     out.episode = meta;

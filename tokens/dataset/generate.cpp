@@ -1,4 +1,5 @@
-// Dataset generation into resumable shard files, groups of tasks in parallel.
+// Dataset generation: tasks into a sink (generate_into), and into resumable shard files, groups of
+// tasks in parallel (generate_dataset).
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -29,6 +30,24 @@ std::string shard_path(const std::string& out_dir, size_t group) {
   char name[32];
   std::snprintf(name, sizeof name, "shard-%05zu.mapfw", group);
   return (std::filesystem::path(out_dir) / name).string();
+}
+
+void ShardSink::add(const EpisodeRows& episode) {
+  const uint32_t index = writer_.add_episode(episode.episode);
+  ShardRows rows = episode.rows;
+  for (uint32_t& e : rows.episode) e = index;
+  writer_.add_rows(rows);
+}
+
+void generate_into(const std::vector<MapSpec>& maps, std::span<const DatasetTask> tasks, int horizon,
+                   const ExpertOptions& expert, DistanceCaches& distances, DatasetSink& sink,
+                   const std::function<void(const EpisodeRows&)>& done) {
+  for (const DatasetTask& t : tasks) {
+    const EpisodeRows ep = expert_episode(maps.at(static_cast<size_t>(t.map)), t.agents, t.seed, horizon, expert, distances);
+    if (ep.ok()) sink.add(ep);
+    if (done) done(ep);
+  }
+  sink.close();
 }
 
 GenerateSummary generate_dataset(const std::vector<MapSpec>& maps, const std::vector<DatasetTask>& tasks,
@@ -83,18 +102,9 @@ GenerateSummary generate_dataset(const std::vector<MapSpec>& maps, const std::ve
           }
         }
         ShardWriter writer(path, options.block_rows);
-        for (size_t k = begin; k < end; ++k) {
-          const DatasetTask& t = tasks[k];
-          const EpisodeRows ep = expert_episode(maps[t.map], t.agents, t.seed, options.horizon, options.expert, distances);
-          if (ep.ok()) {
-            const uint32_t index = writer.add_episode(ep.episode);
-            ShardRows rows = ep.rows;
-            for (uint32_t& e : rows.episode) e = index;
-            writer.add_rows(rows);
-          }
-          report(1, ep.ok() ? 1 : 0, ep.rows.size(), true);
-        }
-        writer.close();
+        ShardSink sink(writer);
+        generate_into(maps, std::span(tasks).subspan(begin, end - begin), options.horizon, options.expert, distances,
+                      sink, [&](const EpisodeRows& ep) { report(1, ep.ok() ? 1 : 0, ep.rows.size(), true); });
       }
     } catch (...) {
       std::lock_guard lock(mutex);

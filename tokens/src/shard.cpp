@@ -158,17 +158,62 @@ void ShardRows::append(const ShardRows& other, uint32_t episode_offset) {
 
 // ---- writer -----------------------------------------------------------------
 
+// Where the bytes go. The header is written first and rewritten at close (its counts), so an
+// output can overwrite what it holds; commit() makes it complete.
+class ShardWriter::Output {
+ public:
+  virtual ~Output() = default;
+  virtual void write(const void* data, size_t bytes) = 0;
+  virtual void write_at(uint64_t offset, const void* data, size_t bytes) = 0;
+  virtual uint64_t size() const = 0;
+  virtual void commit() = 0;
+};
+
+class ShardWriter::FileOutput final : public ShardWriter::Output {
+ public:
+  explicit FileOutput(const std::string& path) : file_(path) {}
+  void write(const void* data, size_t bytes) override { file_.write(data, bytes); }
+  void write_at(uint64_t offset, const void* data, size_t bytes) override { file_.write_at(offset, data, bytes); }
+  uint64_t size() const override { return file_.size(); }
+  void commit() override { file_.commit(); }
+
+ private:
+  AtomicFile file_;
+};
+
+class ShardWriter::MemoryOutput final : public ShardWriter::Output {
+ public:
+  explicit MemoryOutput(std::string* bytes) : bytes_(bytes) { bytes_->clear(); }
+  void write(const void* data, size_t bytes) override { bytes_->append(static_cast<const char*>(data), bytes); }
+  void write_at(uint64_t offset, const void* data, size_t bytes) override {
+    std::memcpy(bytes_->data() + offset, data, bytes);
+  }
+  uint64_t size() const override { return bytes_->size(); }
+  void commit() override {}
+
+ private:
+  std::string* bytes_;
+};
+
 ShardWriter::ShardWriter(std::string path, uint32_t block_rows)
-    : path_(std::move(path)), block_rows_(std::max<uint32_t>(block_rows, 1)), out_(path_) {
+    : block_rows_(std::max<uint32_t>(block_rows, 1)), out_(std::make_unique<FileOutput>(path)) {
   write_header();  // placeholder counts, rewritten by close()
   pending_.reserve(block_rows_);
 }
 
+ShardWriter::ShardWriter(std::string* bytes, uint32_t block_rows)
+    : block_rows_(std::max<uint32_t>(block_rows, 1)), out_(std::make_unique<MemoryOutput>(bytes)) {
+  write_header();
+  pending_.reserve(block_rows_);
+}
+
+ShardWriter::~ShardWriter() = default;
+
 void ShardWriter::write_header() {
   const Bytes h = header_bytes(rows_, block_rows_, static_cast<uint32_t>(block_offsets_.size()),
                                static_cast<uint32_t>(episodes_.size()));
-  if (out_.size() == 0) out_.write(h.data.data(), h.data.size());
-  else out_.write_at(0, h.data.data(), h.data.size());  // same size: only the counts differ
+  if (out_->size() == 0) out_->write(h.data.data(), h.data.size());
+  else out_->write_at(0, h.data.data(), h.data.size());  // same size: only the counts differ
 }
 
 uint32_t ShardWriter::add_episode(const ShardEpisode& e) {
@@ -203,15 +248,15 @@ void ShardWriter::flush_block() {
   for (uint16_t a : pending_.agent) b.u16(a);
   for (uint16_t s : pending_.step) b.u16(s);
   b.crc();
-  block_offsets_.push_back(out_.size());
-  out_.write(b.data.data(), b.data.size());
+  block_offsets_.push_back(out_->size());
+  out_->write(b.data.data(), b.data.size());
   pending_.clear();
 }
 
 void ShardWriter::close() {
   if (closed_) return;
   flush_block();
-  const uint64_t episodes_offset = out_.size();
+  const uint64_t episodes_offset = out_->size();
   Bytes e;
   e.u32(static_cast<uint32_t>(episodes_.size()));
   for (const ShardEpisode& ep : episodes_) {
@@ -224,12 +269,12 @@ void ShardWriter::close() {
     e.u64(static_cast<uint64_t>(ep.soc));
   }
   e.crc();
-  out_.write(e.data.data(), e.data.size());
-  const uint64_t index_offset = out_.size();
+  out_->write(e.data.data(), e.data.size());
+  const uint64_t index_offset = out_->size();
   Bytes idx;
   for (uint64_t off : block_offsets_) idx.u64(off);
   idx.crc();
-  out_.write(idx.data.data(), idx.data.size());
+  out_->write(idx.data.data(), idx.data.size());
   Bytes f;
   f.u64(episodes_offset);
   f.u64(index_offset);
@@ -237,9 +282,9 @@ void ShardWriter::close() {
   f.u32(static_cast<uint32_t>(block_offsets_.size()));
   f.crc();
   f.raw(kShardEndMagic, 8);
-  out_.write(f.data.data(), f.data.size());
+  out_->write(f.data.data(), f.data.size());
   write_header();
-  out_.commit();
+  out_->commit();
   closed_ = true;
 }
 

@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -68,6 +69,33 @@ struct DatasetTask {
 // Every (map, agent count, seed), map-major, in a fixed order: core's EpisodeGrid with one
 // solver, the numbering of a datagen job's episodes.
 std::vector<DatasetTask> plan_tasks(size_t maps, const std::vector<int>& agents, const std::vector<uint64_t>& seeds);
+
+// Where generated expert episodes go (generate_into): add() gets every solved episode in task
+// order (its rows' episode index 0), close() follows the last.
+class DatasetSink {
+ public:
+  virtual ~DatasetSink() = default;
+  virtual void add(const EpisodeRows& episode) = 0;
+  virtual void close() = 0;
+};
+
+// A shard as the sink, a file or bytes in memory (ShardWriter's two forms; a worker can send the
+// bytes without a scratch file): each episode gets the shard's next episode index.
+class ShardSink final : public DatasetSink {
+ public:
+  explicit ShardSink(ShardWriter& writer) : writer_(writer) {}
+  void add(const EpisodeRows& episode) override;
+  void close() override { writer_.close(); }
+
+ private:
+  ShardWriter& writer_;
+};
+
+// The expert episodes of `tasks` (expert_episode, one after the other) into `sink`, closed after
+// the last; `done`, when given, is called after each task with its episode, solved or not.
+void generate_into(const std::vector<MapSpec>& maps, std::span<const DatasetTask> tasks, int horizon,
+                   const ExpertOptions& expert, DistanceCaches& distances, DatasetSink& sink,
+                   const std::function<void(const EpisodeRows&)>& done = {});
 
 struct GenerateProgress {
   size_t instances_done = 0, instances_total = 0, solved = 0;

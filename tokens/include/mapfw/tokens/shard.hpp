@@ -2,10 +2,12 @@
 // Dataset shard files (docs/shards.md): rows (o_t, o_{t+1}, a_t) with their
 // provenance, in CRC-checked column-major blocks, plus an episode table. The
 // writer writes through mapfw::AtomicFile (temporary file, fsync, rename on
-// close()), so a shard is either complete or absent; the reader rejects a truncated or
+// close()), so a shard is either complete or absent, or into memory (a shard to
+// send without a file); the reader rejects a truncated or
 // corrupt file with an InputError naming the file and what is wrong.
 #include <cstdint>
 #include <fstream>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -51,7 +53,10 @@ class ShardWriter {
  public:
   // Writes to a temporary file beside `path` until close(). Throws mapfw::WriteError if it cannot be created.
   explicit ShardWriter(std::string path, uint32_t block_rows = kDefaultBlockRows);
-  ~ShardWriter() = default;  // without close(): the temporary file is removed, `path` untouched
+  // Writes into `*bytes` (what it held is replaced), the same bytes a file would hold, complete
+  // once close() returns.
+  explicit ShardWriter(std::string* bytes, uint32_t block_rows = kDefaultBlockRows);
+  ~ShardWriter();  // without close(): the temporary file is removed, `path` untouched
   ShardWriter(const ShardWriter&) = delete;
   ShardWriter& operator=(const ShardWriter&) = delete;
 
@@ -69,9 +74,12 @@ class ShardWriter {
   void flush_block();
   void write_header();
 
-  std::string path_;
+  class Output;  // a file or memory (shard.cpp)
+  class FileOutput;
+  class MemoryOutput;
+
   uint32_t block_rows_;
-  AtomicFile out_;
+  std::unique_ptr<Output> out_;
   ShardRows pending_;
   std::vector<ShardEpisode> episodes_;
   std::vector<uint64_t> block_offsets_;
