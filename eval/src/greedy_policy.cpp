@@ -1,9 +1,9 @@
 #include "mapfw/eval/greedy_policy.hpp"
 
-namespace mapfw {
+namespace mapfw::eval {
 
 void GreedyPolicy::reset(const Simulator& sim, uint64_t) {
-  cache_ = DistanceCache::for_grid(sim.grid());
+  cache_ = sim.distances_or_new();
   tables_.clear();
   for (CellId g : sim.goals()) tables_.push_back(&cache_->table(g));
 }
@@ -27,4 +27,4 @@ void GreedyPolicy::act(const Simulator& sim, std::vector<Action>& actions) {
   }
 }
 
-}  // namespace mapfw
+}  // namespace mapfw::eval

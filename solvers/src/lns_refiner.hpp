@@ -1,7 +1,7 @@
 #pragma once
 // Large-neighbourhood search on a complete plan (MAPF-LNS, Li et al. IJCAI-21;
 // lacam3's iterative refinement): remove the paths of a few agents, replan them
-// one by one with SIPP around everybody else (reservations.hpp), keep the new paths when
+// one by one with SIPP around everybody else (sipp.hpp, reservations.hpp), keep the new paths when
 // the objective does not get worse. Neighbourhoods: uniformly random agents, or
 // one much-delayed agent with the agents met along its path; chosen adaptively.
 #include <vector>
@@ -12,22 +12,11 @@
 #include "layered_planner.hpp"
 #include "lns_exchange.hpp"
 #include "reservations.hpp"
+#include "sipp.hpp"
 
 namespace mapfw::lns {
 
-// Where the refiner's time goes (printed with MAPFW_SOLVER_DEBUG).
-struct RefinerStats {
-  long rounds = 0, accepted = 0, improved = 0;
-  long plans = 0, failed_plans = 0;  // SIPP calls, and those that found no path
-  long kept_old = 0;                 // failed calls whose agent kept its old path
-  long expansions = 0, failed_expansions = 0;
-  long adopted = 0, offered = 0;     // other refiners' rounds applied here / received
-  long lost_races = 0;               // own rounds dropped: they clashed with others' commits
-  long timed_out = 0;                // rounds dropped at the deadline
-  long cut_short = 0;                // rounds given up early: their bound could not be met
-  long rejoins = 0;                  // loads of a new common plan
-};
-
+// Its counters are RefinerStats (solve_types.hpp): SolveResult::stats carries them.
 class Refiner {
  public:
   Refiner(const Grid& grid, const Instance& inst, const AgentDistances& dist, const Adjacency& adjacency,

@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
@@ -47,11 +48,15 @@ std::string append_plan_rows(Simulator& sim, ObservationEncoder& enc, const Solu
                              uint32_t episode, ShardRows& out);
 // Rows of any plan: validated, replayed step by step in the simulator (every
 // move must execute, CSR = 1 within `horizon`), encoded with the observation
-// encoder. status says why a plan was rejected.
+// encoder. status says why a plan was rejected. The encoder reads `distances` (a cache of
+// `grid`; by default one of its own).
 EpisodeRows rows_from_plan(const Grid& grid, const Instance& inst, const Solution& sol, int horizon,
-                           ShardEpisode meta);
-// The instance of (map, agents, seed) solved by LaCAM* (seeded by `seed`), then rows_from_plan.
-EpisodeRows expert_episode(const MapSpec& map, int agents, uint64_t seed, int horizon, const ExpertOptions& expert);
+                           ShardEpisode meta, std::shared_ptr<DistanceCache> distances = nullptr);
+// The instance of (map, agents, seed) solved by LaCAM* (seeded by `seed`), then rows_from_plan. The
+// solver and the encoder read one cache of the map, from `distances`: the episodes on one map
+// that run at the same time (threads of generate_dataset, of the row stream) share it.
+EpisodeRows expert_episode(const MapSpec& map, int agents, uint64_t seed, int horizon, const ExpertOptions& expert,
+                           DistanceCaches& distances);
 
 // "map-name/a16/s3": the instance id recorded in shards.
 std::string instance_id(const std::string& map_name, int agents, uint64_t seed);
@@ -64,6 +69,33 @@ struct DatasetTask {
 // Every (map, agent count, seed), map-major, in a fixed order: core's EpisodeGrid with one
 // solver, the numbering of a datagen job's episodes.
 std::vector<DatasetTask> plan_tasks(size_t maps, const std::vector<int>& agents, const std::vector<uint64_t>& seeds);
+
+// Where generated expert episodes go (generate_into): add() gets every solved episode in task
+// order (its rows' episode index 0), close() follows the last.
+class DatasetSink {
+ public:
+  virtual ~DatasetSink() = default;
+  virtual void add(const EpisodeRows& episode) = 0;
+  virtual void close() = 0;
+};
+
+// A shard as the sink, a file or bytes in memory (ShardWriter's two forms; a worker can send the
+// bytes without a scratch file): each episode gets the shard's next episode index.
+class ShardSink final : public DatasetSink {
+ public:
+  explicit ShardSink(ShardWriter& writer) : writer_(writer) {}
+  void add(const EpisodeRows& episode) override;
+  void close() override { writer_.close(); }
+
+ private:
+  ShardWriter& writer_;
+};
+
+// The expert episodes of `tasks` (expert_episode, one after the other) into `sink`, closed after
+// the last; `done`, when given, is called after each task with its episode, solved or not.
+void generate_into(const std::vector<MapSpec>& maps, std::span<const DatasetTask> tasks, int horizon,
+                   const ExpertOptions& expert, DistanceCaches& distances, DatasetSink& sink,
+                   const std::function<void(const EpisodeRows&)>& done = {});
 
 struct GenerateProgress {
   size_t instances_done = 0, instances_total = 0, solved = 0;
@@ -136,6 +168,7 @@ class RowStream {
   bool refill();  // pulls the next episode into the pool; false when exhausted
 
   StreamOptions options_;
+  DistanceCaches distances_;  // the workers' episodes on one map share its tables
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable produced_, consumed_;

@@ -8,6 +8,7 @@
 
 #include "test_files.hpp"
 #include "mapfw/core/generators.hpp"
+#include "mapfw/solvers/solvers.hpp"
 #include "mapfw/tokens/dataset.hpp"
 #include "mapfw/tokens/world_targets.hpp"
 
@@ -72,8 +73,9 @@ TEST(Dataset, RejectedPlans) {
 }
 
 TEST(Dataset, ExpertEpisodeOnTrainingMaps) {
+  DistanceCaches distances;
   for (const MapSpec& map : {generate_random_map({}, 1), generate_maze({}, 2)}) {
-    const EpisodeRows ep = expert_episode(map, 16, 3, 128, fixed_expert());
+    const EpisodeRows ep = expert_episode(map, 16, 3, 128, fixed_expert(), distances);
     ASSERT_TRUE(ep.ok()) << map.name << ": " << ep.status;
     EXPECT_EQ(ep.rows.size(), 16u * ep.episode.steps);
     EXPECT_EQ(ep.episode.instance, instance_id(map.name, 16, 3));
@@ -81,6 +83,53 @@ TEST(Dataset, ExpertEpisodeOnTrainingMaps) {
     EXPECT_GE(ep.episode.soc, static_cast<int64_t>(ep.episode.steps));
     check_rows(ep.rows);
   }
+}
+
+// The expert's solver and encoder read the cache that the caller's DistanceCaches holds for the map
+// (what the other episodes on it get): their tables are there afterwards, one per goal.
+TEST(Dataset, ExpertEpisodeReadsTheCallersDistanceCache) {
+  const MapSpec map = generate_maze({}, 2);
+  DistanceCaches distances;
+  const auto held = distances.of(map.grid);
+  const EpisodeRows ep = expert_episode(map, 16, 3, 128, fixed_expert(), distances);
+  ASSERT_TRUE(ep.ok()) << ep.status;
+  EXPECT_EQ(held->tables(), 16u);
+  // Each part on its own: the solver and the replay's encoder fill the cache they are given.
+  const Instance inst = make_instance(map, 16, 3);
+  const auto for_solver = std::make_shared<DistanceCache>(map.grid);
+  const auto for_rows = std::make_shared<DistanceCache>(map.grid);
+  SolveOptions first;
+  first.anytime = false;
+  const SolveResult plan = solve_lacam(map.grid, inst, first, for_solver);
+  ASSERT_TRUE(plan.solved());
+  EXPECT_EQ(for_solver->tables(), 16u);
+  EXPECT_TRUE(rows_from_plan(map.grid, inst, plan.solution, 128, {}, for_rows).ok());
+  EXPECT_EQ(for_rows->tables(), 16u);
+}
+
+// Generation into a sink: a shard written to memory holds the bytes generate_dataset writes to its
+// file (a worker can send it without a scratch file), and the callback sees every task in order.
+TEST(Dataset, GenerateIntoAShardInMemoryGivesTheFilesBytes) {
+  const std::vector<MapSpec> maps = {generate_random_map({}, 4), generate_maze({}, 5)};
+  const auto tasks = plan_tasks(maps.size(), {4, 8}, {0});
+  GenerateOptions opt;
+  opt.instances_per_shard = static_cast<int>(tasks.size());
+  opt.expert = fixed_expert();
+  opt.block_rows = 64;
+  const fs::path dir = test::fresh_temp_dir("mapfw-tokens-gen_sink");
+  opt.out_dir = dir.string();
+  const GenerateSummary file = generate_dataset(maps, tasks, opt);
+  ASSERT_EQ(file.shards, 1u);
+  std::string bytes = "left over";
+  ShardWriter writer(&bytes, opt.block_rows);
+  ShardSink sink(writer);
+  DistanceCaches distances;
+  std::vector<std::string> seen;
+  generate_into(maps, tasks, opt.horizon, opt.expert, distances, sink,
+                [&](const EpisodeRows& ep) { seen.push_back(ep.episode.instance); });
+  EXPECT_EQ(bytes, test::read_file_bytes(shard_path(dir.string(), 0)));
+  ASSERT_EQ(seen.size(), tasks.size());
+  EXPECT_EQ(seen[1], instance_id(maps[0].name, 8, 0));
 }
 
 TEST(Dataset, GenerationIsDeterministicAndResumable) {
