@@ -130,6 +130,7 @@ void run(const Options& o) {
     // A solver that cannot run the model (e.g. Slow on a model without a world head)
     // is refused before any episode runs, here and through the service alike.
     std::ifstream model(o.model, std::ios::binary);
+    if (!model) throw mapfw::app::CommandFailed("--model " + o.model + ": cannot open the weight file", 2);
     const std::string bytes((std::istreambuf_iterator<char>(model)), std::istreambuf_iterator<char>());
     for (const auto& name : solvers)
       if (const std::string problem = ev::solver_model_problem(name, bytes); !problem.empty())

@@ -77,4 +77,14 @@ TEST(EvalCli, UsageErrorsExitTwoAndHelpExitsZero) {
   EXPECT_EQ(run_mapfw("--version").code, 0);
 }
 
+// A weight file that is not there is named as missing, not as a file of the wrong kind.
+TEST(EvalCli, MissingModelFileIsNamedAsMissing) {
+  mapfw::test::TempDir dir;
+  const CommandResult r =
+      run_mapfw("eval --family random --count 1 --agents 2 --solver mapfw-fast --model " + dir.file("absent.mfw"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("absent.mfw: cannot open the weight file"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("bad magic"), std::string::npos) << r.out;
+}
+
 }  // namespace
