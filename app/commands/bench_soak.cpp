@@ -57,7 +57,7 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 v1::JobSpec eval_spec(const Options& o) {
   v1::JobSpec spec;
-  spec.set_spec_version(mapfw::service::kSpecVersion);
+  spec.set_spec_version(mapfw::proto::kSpecVersion);
   spec.set_kind(v1::EVAL);
   spec.set_name("soak-eval");
   auto* g = spec.mutable_instances()->mutable_generated();
@@ -70,12 +70,12 @@ v1::JobSpec eval_spec(const Options& o) {
   spec.set_horizon(64);
   spec.set_shard_size(o.shard_size);
   spec.set_max_attempts(o.max_attempts);
-  return mapfw::service::with_defaults(spec);
+  return mapfw::proto::with_defaults(spec);
 }
 
 v1::JobSpec datagen_spec(const Options& o) {
   v1::JobSpec spec;
-  spec.set_spec_version(mapfw::service::kSpecVersion);
+  spec.set_spec_version(mapfw::proto::kSpecVersion);
   spec.set_kind(v1::DATAGEN);
   spec.set_name("soak-datagen");
   auto* g = spec.mutable_instances()->mutable_generated();
@@ -88,7 +88,7 @@ v1::JobSpec datagen_spec(const Options& o) {
   spec.set_shard_size(4);
   spec.set_max_attempts(o.max_attempts);
   spec.set_time_limit_ms(50);
-  return mapfw::service::with_defaults(spec);
+  return mapfw::proto::with_defaults(spec);
 }
 
 // The coordinator and the workers, each a real `mapfw` process of this binary.
@@ -288,7 +288,7 @@ void verify(const Options& o, const std::string& db_path, int64_t eval_job, cons
       const std::string path = (fs::path(db_path + ".files") / st.text(1)).string();
       const std::string where = "datagen shard " + std::to_string(st.int64(0)) + " (" + path + ")";
       try {
-        const std::string bytes = mapfw::service::read_file_bytes(path);
+        const std::string bytes = mapfw::proto::read_file_bytes(path);
         if (static_cast<int64_t>(bytes.size()) != st.int64(2) || mapfw::sha256_hex(bytes) != st.text(3))
           problem(where + ": size or SHA-256 differs from its row");
         const mapfw::tokens::ShardReader reader(path);

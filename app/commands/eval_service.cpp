@@ -138,17 +138,17 @@ EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vec
     const auto& job = jobs[f];
     if (job.status.state() != v1::DONE) {
       std::string failure = "job " + std::to_string(job.job_id) + " (" + suite.families[f].name + ") ended " +
-                            service::job_state_name(job.status.state());
+                            proto::job_state_name(job.status.state());
       for (const auto& e : job.status.errors()) failure += ": " + e;
       run.failures.push_back(failure);
     }
     const int horizon = suite.families[f].sim.max_steps;
     auto& records = run.families.emplace_back();
-    for (const auto& row : client::in_eval_order(service::with_defaults(job.spec), job.rows)) {
+    for (const auto& row : client::in_eval_order(proto::with_defaults(job.spec), job.rows)) {
       // The row's model_hash is the SHA-256 the model was uploaded by, the same
       // name the in-process run records (eval::model_identity): kept as it is.
       // The family is the suite's (the job's family label is the same name).
-      records.push_back({suite.name, suite.families[f].name, service::to_episode_record(row, horizon)});
+      records.push_back({suite.name, suite.families[f].name, proto::to_episode_record(row, horizon)});
     }
   }
   return run;

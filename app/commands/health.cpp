@@ -16,7 +16,7 @@ struct Options {
 };
 
 void run(const Options& o) {
-  mapfw::service::TlsFiles tls;
+  mapfw::proto::TlsFiles tls;
   tls.ca_file = o.connection.tls_ca;
   const auto answer = mapfw::client::check_health(o.connection.coordinator, tls, o.connection.timeout_ms);
   if (!answer.status.ok())

@@ -39,9 +39,9 @@ inline void add_connection_options(CLI::App* cmd, Connection& c) {
 
 inline std::string token_or_fail(const std::string& token_file) {
   try {
-    if (const std::string warning = service::token_file_warning(token_file); !warning.empty())
+    if (const std::string warning = proto::token_file_warning(token_file); !warning.empty())
       std::cerr << "mapfw: " << warning << "\n";
-    return service::load_token(token_file);
+    return proto::load_token(token_file);
   } catch (const std::exception& e) {
     throw CommandFailed(e.what(), 4);
   }
@@ -86,7 +86,7 @@ inline std::string progress_line(const v1::JobStatus& s) {
                 static_cast<long long>(s.job_id()), bar.c_str(), 100.0 * fraction, s.shards_completed(), s.shards_total(),
                 s.shards_leased(), s.shards_failed(), static_cast<long long>(s.episodes_done()),
                 static_cast<long long>(s.episodes_total()), s.episodes_per_second(), eta.c_str(),
-                service::job_state_name(s.state()));
+                proto::job_state_name(s.state()));
   return buf;
 }
 

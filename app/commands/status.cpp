@@ -38,7 +38,7 @@ void run(const Options& o) {
       }
       if (jobs.empty()) std::cout << "no jobs\n";
       for (const auto& j : jobs)
-        std::cout << sc::progress_line(j) << "  " << mapfw::service::job_kind_name(j.kind()) << " '" << j.name() << "'\n";
+        std::cout << sc::progress_line(j) << "  " << mapfw::proto::job_kind_name(j.kind()) << " '" << j.name() << "'\n";
       return;
     }
     const auto s = client.get(sc::parse_job_id(o.job));

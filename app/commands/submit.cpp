@@ -25,7 +25,7 @@ struct Options {
 
 // "lacam:key=value" -> name lacam, params {key: value}. The only key an older coordinator knew,
 // time_limit_ms, is now the job's --time-limit-ms; as a parameter it is folded into that
-// (service::with_defaults) or refused when two solvers give two budgets.
+// (proto::with_defaults) or refused when two solvers give two budgets.
 mapfw::v1::SolverSpec parse_solver(const std::string& text) {
   mapfw::v1::SolverSpec s;
   const size_t colon = text.find(':');
@@ -41,7 +41,7 @@ mapfw::v1::SolverSpec parse_solver(const std::string& text) {
 
 mapfw::v1::JobSpec spec_from_flags(const Options& o) {
   mapfw::v1::JobSpec spec;
-  spec.set_spec_version(mapfw::service::kSpecVersion);
+  spec.set_spec_version(mapfw::proto::kSpecVersion);
   if (o.kind == "eval") spec.set_kind(mapfw::v1::EVAL);
   else if (o.kind == "datagen") spec.set_kind(mapfw::v1::DATAGEN);
   else throw mapfw::app::CommandFailed("--kind: must be eval or datagen", 2);
@@ -52,14 +52,14 @@ mapfw::v1::JobSpec spec_from_flags(const Options& o) {
     for (const auto& path : o.maps) {
       auto* f = files->add_maps();
       f->set_name(std::filesystem::path(path).filename().string());
-      f->set_content(mapfw::service::read_file_bytes(path));
+      f->set_content(mapfw::proto::read_file_bytes(path));
     }
     for (const auto& entry : o.scens) {
       const size_t eq = entry.find('=');
       if (eq == std::string::npos) throw mapfw::app::CommandFailed("--scen: expected MAP=FILE, got '" + entry + "'", 2);
       auto* s = files->add_scens();
       s->set_map_name(entry.substr(0, eq));
-      s->set_content(mapfw::service::read_file_bytes(entry.substr(eq + 1)));
+      s->set_content(mapfw::proto::read_file_bytes(entry.substr(eq + 1)));
     }
   } else {
     if (o.family.empty()) throw mapfw::app::CommandFailed("give --family (generated maps) or --maps FILE", 2);
@@ -83,14 +83,14 @@ void run(const Options& o) {
   namespace sc = mapfw::app::service_cli;
   mapfw::v1::JobSpec spec;
   if (!o.spec_file.empty()) {
-    const auto status = google::protobuf::util::JsonStringToMessage(mapfw::service::read_file_bytes(o.spec_file), &spec);
+    const auto status = google::protobuf::util::JsonStringToMessage(mapfw::proto::read_file_bytes(o.spec_file), &spec);
     if (!status.ok()) throw mapfw::app::CommandFailed(o.spec_file + ": not a JobSpec: " + status.ToString(), 2);
   } else {
     spec = spec_from_flags(o);
   }
   if (!o.model.empty()) {
     // Refused here, before anything is uploaded, as the coordinator would refuse it.
-    const std::string bytes = mapfw::service::read_file_bytes(o.model);
+    const std::string bytes = mapfw::proto::read_file_bytes(o.model);
     for (const auto& s : spec.solvers())
       if (const std::string problem = mapfw::eval::solver_model_problem(s.name(), bytes); !problem.empty())
         throw mapfw::app::CommandFailed("--model " + o.model + ": " + problem, 2);
@@ -101,7 +101,7 @@ void run(const Options& o) {
       const auto uploaded = client.upload_model(o.model);
       // The model goes to every MAPF-World solver of the job.
       for (auto& s : *spec.mutable_solvers())
-        if (mapfw::service::solver_takes_model(s.name())) s.set_model_hash(uploaded.sha256());
+        if (mapfw::proto::solver_takes_model(s.name())) s.set_model_hash(uploaded.sha256());
       std::cerr << "model " << o.model << ": sha256 " << uploaded.sha256() << (uploaded.already_present() ? " (already on the coordinator)" : " (uploaded)") << "\n";
     }
     const auto reply = client.submit(spec);

@@ -93,9 +93,9 @@ struct SimWorker {
   explicit SimWorker(const std::string& address)
       : stub(v1::Work::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()))) {
     grpc::ClientContext c;
-    mapfw::service::prepare_call(c, kToken, std::chrono::seconds(10));
+    mapfw::proto::prepare_call(c, kToken, std::chrono::seconds(10));
     v1::RegisterRequest req;
-    req.set_protocol_version(mapfw::service::kProtocolVersion);
+    req.set_protocol_version(mapfw::proto::kProtocolVersion);
     v1::RegisterReply reply;
     stub->Register(&c, req, &reply);
     id = reply.worker_id();
@@ -112,7 +112,7 @@ void BM_LeaseComplete(benchmark::State& state) {
     v1::LeaseReply lease;
     {
       grpc::ClientContext ctx;
-      mapfw::service::prepare_call(ctx, kToken, std::chrono::seconds(10));
+      mapfw::proto::prepare_call(ctx, kToken, std::chrono::seconds(10));
       v1::LeaseRequest req;
       req.set_worker_id(w.id);
       req.add_known_jobs(1);
@@ -123,7 +123,7 @@ void BM_LeaseComplete(benchmark::State& state) {
       break;
     }
     grpc::ClientContext ctx;
-    mapfw::service::prepare_call(ctx, kToken, std::chrono::seconds(10));
+    mapfw::proto::prepare_call(ctx, kToken, std::chrono::seconds(10));
     v1::CompleteReply reply;
     auto writer = w.stub->CompleteShard(&ctx, &reply);
     v1::CompleteChunk header, rows, trailer;
@@ -149,7 +149,7 @@ void BM_Heartbeat(benchmark::State& state) {
   const CpuRate cpu(state);
   for (auto _ : state) {
     grpc::ClientContext ctx;
-    mapfw::service::prepare_call(ctx, kToken, std::chrono::seconds(10));
+    mapfw::proto::prepare_call(ctx, kToken, std::chrono::seconds(10));
     v1::HeartbeatRequest req;
     req.set_worker_id(w.id);
     v1::HeartbeatReply reply;

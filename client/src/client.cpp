@@ -30,10 +30,10 @@ int exit_code_for(grpc::StatusCode code) {
 bool job_finished(v1::JobState state) { return state == v1::DONE || state == v1::FAILED || state == v1::CANCELLED; }
 
 Client::Client(ClientOptions options)
-    : options_(std::move(options)), stub_(v1::Jobs::NewStub(service::make_channel(options_.coordinator, options_.tls))) {}
+    : options_(std::move(options)), stub_(v1::Jobs::NewStub(proto::make_channel(options_.coordinator, options_.tls))) {}
 
 void Client::prepare(grpc::ClientContext& context, int timeout_ms) const {
-  service::prepare_call(context, options_.token, std::chrono::milliseconds(timeout_ms > 0 ? timeout_ms : options_.timeout_ms));
+  proto::prepare_call(context, options_.token, std::chrono::milliseconds(timeout_ms > 0 ? timeout_ms : options_.timeout_ms));
 }
 
 v1::SubmitJobReply Client::submit(const v1::JobSpec& spec) {

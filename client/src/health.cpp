@@ -6,9 +6,9 @@
 
 namespace mapfw::client {
 
-HealthAnswer check_health(const std::string& address, const service::TlsFiles& tls, int timeout_ms) {
+HealthAnswer check_health(const std::string& address, const proto::TlsFiles& tls, int timeout_ms) {
   namespace h = grpc::health::v1;
-  auto stub = h::Health::NewStub(service::make_channel(address, tls));
+  auto stub = h::Health::NewStub(proto::make_channel(address, tls));
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(timeout_ms));
   h::HealthCheckRequest request;

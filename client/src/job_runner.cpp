@@ -22,7 +22,7 @@ std::vector<JobOutcome> submit_jobs(Client& client, const std::vector<v1::JobSpe
     jobs[i].spec = specs[i];
     if (!model_hash.empty())
       for (auto& s : *jobs[i].spec.mutable_solvers())
-        if (service::solver_takes_model(s.name())) s.set_model_hash(model_hash);
+        if (proto::solver_takes_model(s.name())) s.set_model_hash(model_hash);
     jobs[i].job_id = client.submit(jobs[i].spec).job_id();
   }
   return jobs;

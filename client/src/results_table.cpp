@@ -33,7 +33,7 @@ std::string scheme_of(const v1::EpisodeRow& r) {
 std::vector<report::FamilySummary> group_results(const std::vector<v1::EpisodeRow>& rows) {
   std::vector<eval::SuiteRecord> episodes;
   episodes.reserve(rows.size());
-  for (const auto& r : rows) episodes.push_back(service::to_suite_record(r, "", 0));
+  for (const auto& r : rows) episodes.push_back(proto::to_suite_record(r, "", 0));
   auto families = report::summarize_results(episodes);
   std::sort(families.begin(), families.end(), [](const auto& a, const auto& b) { return a.family < b.family; });
   return families;

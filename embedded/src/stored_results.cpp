@@ -23,7 +23,7 @@ void append_job(storage::Store& store, int64_t job_id, const v1::JobSpec& spec, 
     after = page.back().episode_index();
     rows.insert(rows.end(), std::make_move_iterator(page.begin()), std::make_move_iterator(page.end()));
   }
-  for (const auto& r : client::in_eval_order(spec, std::move(rows))) out.push_back(service::to_suite_record(r, spec.name(), spec.horizon()));
+  for (const auto& r : client::in_eval_order(spec, std::move(rows))) out.push_back(proto::to_suite_record(r, spec.name(), spec.horizon()));
 }
 
 }  // namespace
@@ -38,15 +38,15 @@ std::vector<eval::SuiteRecord> read_stored_results(const std::string& db_path, s
     if (!spec) throw InputError(db_path, 0, "--job: no job " + std::to_string(*job_id) + " in this database");
     if (spec->kind() != v1::EVAL)
       throw InputError(db_path, 0, "--job: job " + std::to_string(*job_id) + " is a " +
-                                       service::job_kind_name(spec->kind()) + " job, not an eval job");
-    append_job(store, *job_id, service::with_defaults(*spec), out);
+                                       proto::job_kind_name(spec->kind()) + " job, not an eval job");
+    append_job(store, *job_id, proto::with_defaults(*spec), out);
     return out;
   }
   auto jobs = store.list_jobs(1 << 30);
   std::sort(jobs.begin(), jobs.end(), [](const auto& a, const auto& b) { return a.job_id() < b.job_id(); });
   for (const auto& status : jobs) {
     const auto spec = store.job_spec(status.job_id());
-    if (spec && spec->kind() == v1::EVAL) append_job(store, status.job_id(), service::with_defaults(*spec), out);
+    if (spec && spec->kind() == v1::EVAL) append_job(store, status.job_id(), proto::with_defaults(*spec), out);
   }
   return out;
 }

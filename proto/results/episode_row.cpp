@@ -5,7 +5,7 @@
 
 #include "mapfw/core/grid.hpp"
 
-namespace mapfw::service {
+namespace mapfw::proto {
 
 v1::EpisodeRow to_episode_row(const eval::SuiteRecord& record, int64_t episode_index, int32_t shard_index) {
   const eval::EpisodeRecord& e = record.episode;
@@ -54,4 +54,4 @@ eval::SuiteRecord to_suite_record(const v1::EpisodeRow& row, const std::string& 
   return {suite, row.family(), to_episode_record(row, max_steps)};
 }
 
-}  // namespace mapfw::service
+}  // namespace mapfw::proto

@@ -15,7 +15,7 @@
 #include "mapfw/core/map_io.hpp"
 #include "mapfw/core/scen_io.hpp"
 
-namespace mapfw::service {
+namespace mapfw::proto {
 namespace {
 
 // Bounds that keep one job's bookkeeping small enough for one coordinator (and
@@ -360,4 +360,4 @@ const char* job_state_name(v1::JobState state) {
   }
 }
 
-}  // namespace mapfw::service
+}  // namespace mapfw::proto

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace mapfw::service {
+namespace mapfw::proto {
 namespace {
 
 std::string trim(std::string s) {
@@ -93,4 +93,4 @@ void prepare_call(grpc::ClientContext& context, const std::string& token, std::c
   context.set_deadline(std::chrono::system_clock::now() + deadline);
 }
 
-}  // namespace mapfw::service
+}  // namespace mapfw::proto

@@ -21,13 +21,13 @@ constexpr int kMinWatchIntervalMs = 50, kDefaultWatchIntervalMs = 500, kMaxWatch
 grpc::Status JobsService::SubmitJob(grpc::ServerContext* context, const v1::SubmitJobRequest* request,
                                     v1::SubmitJobReply* reply) {
   return handle(state_, context, "SubmitJob", [&]() -> grpc::Status {
-    const v1::JobSpec spec = service::with_defaults(request->spec());
-    service::JobMaps maps;
+    const v1::JobSpec spec = proto::with_defaults(request->spec());
+    proto::JobMaps maps;
     // One validation at a time: each may hold a job's maps (up to its cell limit) in memory.
     std::lock_guard validating(submit_mutex_);
     try {
-      maps = service::validate_job_spec(spec, state_.options.solver_known);
-    } catch (const service::SpecError& e) {
+      maps = proto::validate_job_spec(spec, state_.options.solver_known);
+    } catch (const proto::SpecError& e) {
       return {grpc::StatusCode::INVALID_ARGUMENT, e.what()};
     }
     for (int i = 0; i < spec.solvers_size(); ++i) {
@@ -42,7 +42,7 @@ grpc::Status JobsService::SubmitJob(grpc::ServerContext* context, const v1::Subm
           return {grpc::StatusCode::INVALID_ARGUMENT, "solvers[" + std::to_string(i) + "] (model " + hash + "): " + problem};
       }
     }
-    const int64_t episodes = service::episode_count(spec, maps.maps.size());
+    const int64_t episodes = proto::episode_count(spec, maps.maps.size());
     std::vector<storage::NewShard> shards;
     for (int64_t first = 0; first < episodes; first += spec.shard_size())
       shards.push_back({first, static_cast<int32_t>(std::min<int64_t>(spec.shard_size(), episodes - first))});

@@ -198,7 +198,7 @@ void CoordinatorMetrics::serve(const std::string& address, const std::string& to
   impl_->exposer = std::make_unique<prometheus::Exposer>(address);
   if (!token.empty())
     impl_->exposer->RegisterAuth(
-        [token](const std::string&, const std::string& password) { return service::same_secret(password, token); },
+        [token](const std::string&, const std::string& password) { return proto::same_secret(password, token); },
         "mapfw");
   impl_->exposer->RegisterCollectable(impl_->registry);
   impl_->exposer->RegisterCollectable(impl_->collector);

@@ -62,7 +62,7 @@ Server::Server(ServerOptions options) {
   // token check: Kubernetes' and grpc_health_probe's probes carry no token).
   grpc::EnableDefaultHealthCheckService(true);
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(o.address, service::server_credentials(o.tls), &impl_->port);
+  builder.AddListeningPort(o.address, proto::server_credentials(o.tls), &impl_->port);
   builder.SetMaxReceiveMessageSize(o.max_message_bytes);
   builder.SetMaxSendMessageSize(64 << 20);
   builder.RegisterService(&impl_->jobs);

@@ -59,7 +59,7 @@ struct State {
 template <class Body>
 grpc::Status handle(State& state, grpc::ServerContext* context, const char* method, Body&& body) {
   state.metrics.rpc(method);
-  if (!service::token_matches(*context, state.options.token)) {
+  if (!proto::token_matches(*context, state.options.token)) {
     state.metrics.unauthenticated(method);  // counted in memory: a refused call writes nothing
     return {grpc::StatusCode::UNAUTHENTICATED, "missing or wrong bearer token"};
   }

@@ -23,7 +23,7 @@ grpc::Status invalid(const std::string& message) { return {grpc::StatusCode::INV
 std::string row_error(const v1::JobSpec& spec, const v1::EpisodeRow& r, size_t i) {
   const std::string at = "rows[" + std::to_string(i) + "].";
   const auto in01 = [](double v) { return v >= 0 && v <= 1; };  // false for NaN
-  const auto text_ok = [](const std::string& t) { return t.size() <= service::kMaxNameTextBytes; };
+  const auto text_ok = [](const std::string& t) { return t.size() <= proto::kMaxNameTextBytes; };
   if (!in01(r.csr())) return at + "csr: " + std::to_string(r.csr()) + " is not in [0, 1]";
   if (!in01(r.isr())) return at + "isr: " + std::to_string(r.isr()) + " is not in [0, 1]";
   if (r.soc() < 0) return at + "soc: negative";
@@ -32,8 +32,8 @@ std::string row_error(const v1::JobSpec& spec, const v1::EpisodeRow& r, size_t i
   if (!(r.wall_ms() >= 0 && r.wall_ms() < 1e12)) return at + "wall_ms: not a time";
   if (!text_ok(r.solver()) || !text_ok(r.model_hash()) || !text_ok(r.family()) || !text_ok(r.map_name()) ||
       !text_ok(r.map_hash()))
-    return at + "a text field is longer than " + std::to_string(service::kMaxNameTextBytes) + " bytes";
-  const auto key = service::episode_key(spec, r.episode_index());
+    return at + "a text field is longer than " + std::to_string(proto::kMaxNameTextBytes) + " bytes";
+  const auto key = proto::episode_key(spec, r.episode_index());
   if (r.agents() != key.agents) return at + "agents: episode " + std::to_string(r.episode_index()) + " has " +
                                         std::to_string(key.agents) + " agents, not " + std::to_string(r.agents());
   if (r.seed() != key.seed) return at + "seed: not the episode's seed";
@@ -75,12 +75,12 @@ bool WorkService::touch_worker_on_lease(int64_t worker_id, int64_t now_ms) {
 grpc::Status WorkService::Register(grpc::ServerContext* context, const v1::RegisterRequest* request,
                                    v1::RegisterReply* reply) {
   return handle(state_, context, "Register", [&]() -> grpc::Status {
-    if (request->protocol_version() != service::kProtocolVersion)
+    if (request->protocol_version() != proto::kProtocolVersion)
       return {grpc::StatusCode::FAILED_PRECONDITION,
               "protocol_version: worker speaks " + std::to_string(request->protocol_version()) + ", coordinator " +
-                  std::to_string(service::kProtocolVersion)};
-    if (request->name().size() > service::kMaxNameTextBytes)
-      return invalid("name: longer than " + std::to_string(service::kMaxNameTextBytes) + " bytes");
+                  std::to_string(proto::kProtocolVersion)};
+    if (request->name().size() > proto::kMaxNameTextBytes)
+      return invalid("name: longer than " + std::to_string(proto::kMaxNameTextBytes) + " bytes");
     const int64_t now = State::now_ms();
     int64_t id = request->worker_id();
     if (id == 0 || !state_.store.touch_worker(id, now))
@@ -162,7 +162,7 @@ grpc::Status WorkService::CompleteShard(grpc::ServerContext* context, grpc::Serv
     const bool eval = check.kind == v1::EVAL;
     if (eval && !header.file_name().empty()) return invalid("file_name: an eval shard has no file");
     if (!eval && header.file_name().empty()) return invalid("file_name: a datagen shard needs its shard file");
-    if (header.file_name().size() > service::kMaxNameTextBytes) return invalid("file_name: too long");
+    if (header.file_name().size() > proto::kMaxNameTextBytes) return invalid("file_name: too long");
     const size_t max_rows = eval ? static_cast<size_t>(check.episode_count) : 0;
     std::vector<v1::EpisodeRow> rows;
     std::string file;
@@ -246,8 +246,8 @@ grpc::Status WorkService::CompleteShard(grpc::ServerContext* context, grpc::Serv
 
 grpc::Status WorkService::FailShard(grpc::ServerContext* context, const v1::FailRequest* request, v1::FailReply* reply) {
   return handle(state_, context, "FailShard", [&]() -> grpc::Status {
-    if (request->error().size() > service::kMaxErrorTextBytes)
-      return invalid("error: longer than " + std::to_string(service::kMaxErrorTextBytes) + " bytes");
+    if (request->error().size() > proto::kMaxErrorTextBytes)
+      return invalid("error: longer than " + std::to_string(proto::kMaxErrorTextBytes) + " bytes");
     reply->set_recorded(state_.store.fail_shard(request->shard(), request->worker_id(), request->error(),
                                                 request->give_back(), State::now_ms()));
     return grpc::Status::OK;

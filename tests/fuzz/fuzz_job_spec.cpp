@@ -16,14 +16,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } else if (!spec.ParseFromArray(data, static_cast<int>(size))) {
     return 0;
   }
-  mapfw::fuzz::refusals_allowed<mapfw::service::SpecError>([&] {
-    spec = mapfw::service::with_defaults(spec);
-    const auto maps = mapfw::service::validate_job_spec(spec, [](const std::string& n) { return mapfw::eval::solver_exists(n); });
-    const int64_t episodes = mapfw::service::episode_count(spec, maps.maps.size());
+  mapfw::fuzz::refusals_allowed<mapfw::proto::SpecError>([&] {
+    spec = mapfw::proto::with_defaults(spec);
+    const auto maps = mapfw::proto::validate_job_spec(spec, [](const std::string& n) { return mapfw::eval::solver_exists(n); });
+    const int64_t episodes = mapfw::proto::episode_count(spec, maps.maps.size());
     if (episodes <= 0) std::abort();  // a valid job has episodes
     for (const int64_t e : {int64_t{0}, episodes - 1}) {
-      const auto key = mapfw::service::episode_key(spec, e);
-      (void)mapfw::service::episode_instance(maps, key);
+      const auto key = mapfw::proto::episode_key(spec, e);
+      (void)mapfw::proto::episode_instance(maps, key);
     }
   });
   return 0;

@@ -66,7 +66,7 @@ TEST(DatagenThroughService, ShardFilesArriveWholeWithTheirHashAndEveryInstanceOn
     auto st = sql.prepare("SELECT sha256, size FROM shard_files WHERE job_id=? AND shard_index=?");
     st.bind(1, job).bind(2, shard);
     ASSERT_TRUE(st.step());
-    const std::string bytes = mapfw::service::read_file_bytes(*path);
+    const std::string bytes = mapfw::proto::read_file_bytes(*path);
     EXPECT_EQ(mapfw::sha256_hex(bytes), st.text(0)) << *path;
     EXPECT_EQ(static_cast<int64_t>(bytes.size()), st.int64(1));
 

@@ -35,13 +35,13 @@ mapfw::eval::SuiteRecord full_record() {
 
 TEST(EpisodeRow, EveryFieldOfARecordRoundTrips) {
   const auto record = full_record();
-  const v1::EpisodeRow row = mapfw::service::to_episode_row(record, 41, 7);
+  const v1::EpisodeRow row = mapfw::proto::to_episode_row(record, 41, 7);
   EXPECT_EQ(row.episode_index(), 41);
   EXPECT_EQ(row.shard_index(), 7);
   EXPECT_EQ(row.map_hash(), "0123456789abcdef");
   EXPECT_EQ(row.family(), "mazes");
   // max_steps and suite are the job's (horizon, name): given back by the reader.
-  const auto back = mapfw::service::to_suite_record(row, record.suite, record.episode.max_steps);
+  const auto back = mapfw::proto::to_suite_record(row, record.suite, record.episode.max_steps);
   const auto &a = record.episode, &b = back.episode;
   EXPECT_EQ(back.suite, record.suite);
   EXPECT_EQ(back.family, record.family);
@@ -61,14 +61,14 @@ TEST(EpisodeRow, EveryFieldOfARecordRoundTrips) {
   EXPECT_EQ(b.metrics.wall_ms, a.metrics.wall_ms);
   EXPECT_EQ(b.error, "");
   // ...and the row again, byte for byte.
-  EXPECT_EQ(mapfw::service::to_episode_row(back, 41, 7).SerializeAsString(), row.SerializeAsString());
+  EXPECT_EQ(mapfw::proto::to_episode_row(back, 41, 7).SerializeAsString(), row.SerializeAsString());
 }
 
 TEST(EpisodeRow, ARowWithoutSchemeIsTheLegacyScheme) {
-  v1::EpisodeRow row = mapfw::service::to_episode_row(full_record(), 0, 0);
+  v1::EpisodeRow row = mapfw::proto::to_episode_row(full_record(), 0, 0);
   row.clear_instance_scheme();
   row.clear_map_hash();
-  const auto e = mapfw::service::to_episode_record(row, 64);
+  const auto e = mapfw::proto::to_episode_record(row, 64);
   EXPECT_EQ(e.instance_scheme, mapfw::kLegacyInstanceScheme);
   EXPECT_EQ(e.map_hash, 0u);
   EXPECT_EQ(e.max_steps, 64);
@@ -78,7 +78,7 @@ TEST(EpisodeRow, AnEpisodeThatDidNotRunIsNoRow) {
   auto record = full_record();
   record.episode.error = "32 agents do not fit";
   try {
-    mapfw::service::to_episode_row(record, 5, 0);
+    mapfw::proto::to_episode_row(record, 5, 0);
     ADD_FAILURE() << "a record with an error became a row";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("episode 5: 32 agents do not fit"), std::string::npos) << e.what();

@@ -33,10 +33,10 @@ mapfw::server::ServerOptions options(const std::filesystem::path& dir) {
 
 int64_t register_worker(v1::Work::Stub& work) {
   grpc::ClientContext c;
-  mapfw::service::prepare_call(c, kToken, 10s);
+  mapfw::proto::prepare_call(c, kToken, 10s);
   v1::RegisterRequest req;
   req.set_name("probe");
-  req.set_protocol_version(mapfw::service::kProtocolVersion);
+  req.set_protocol_version(mapfw::proto::kProtocolVersion);
   v1::RegisterReply reply;
   EXPECT_TRUE(work.Register(&c, req, &reply).ok());
   return reply.worker_id();
@@ -44,7 +44,7 @@ int64_t register_worker(v1::Work::Stub& work) {
 
 v1::LeaseReply lease(v1::Work::Stub& work, int64_t worker) {
   grpc::ClientContext c;
-  mapfw::service::prepare_call(c, kToken, 10s);
+  mapfw::proto::prepare_call(c, kToken, 10s);
   v1::LeaseRequest req;
   req.set_worker_id(worker);
   v1::LeaseReply reply;
@@ -88,7 +88,7 @@ TEST(Health, ServingWhileAcceptingWorkNotServingWhileDrainingGoneWhenStopped) {
   EXPECT_FALSE(lease(*work, worker).has_shard());
   {
     grpc::ClientContext c;
-    mapfw::service::prepare_call(c, kToken, 10s);
+    mapfw::proto::prepare_call(c, kToken, 10s);
     v1::HeartbeatRequest req;
     req.set_worker_id(worker);
     *req.add_held() = first.lease().shard();

@@ -12,14 +12,14 @@
 namespace {
 
 namespace v1 = mapfw::v1;
-using mapfw::service::SpecError;
+using mapfw::proto::SpecError;
 
-v1::JobSpec small_spec() { return mapfw::service::with_defaults(mapfw::test::eval_job("random", 2, {4}, 0, {"pibt"})); }
+v1::JobSpec small_spec() { return mapfw::proto::with_defaults(mapfw::test::eval_job("random", 2, {4}, 0, {"pibt"})); }
 
 // The field a validation error names, "" when the spec is accepted.
 std::string refused_field(const v1::JobSpec& spec) {
   try {
-    mapfw::service::validate_job_spec(spec);
+    mapfw::proto::validate_job_spec(spec);
   } catch (const SpecError& e) {
     return e.field();
   }
@@ -36,7 +36,7 @@ TEST(JobSpecLimits, EpisodeProductNeverWraps) {
   for (int i = 0; i < 100000; ++i) spec.add_seeds(i);
   spec.clear_solvers();
   for (int i = 0; i < 100000; ++i) spec.add_solvers()->set_name("pibt");
-  const int64_t n = mapfw::service::episode_count(spec, 1000);
+  const int64_t n = mapfw::proto::episode_count(spec, 1000);
   EXPECT_GT(n, 50000000) << "a product beyond int64 must read as too many, not as " << n;
   EXPECT_NE(refused_field(spec), "");
 }
@@ -124,13 +124,13 @@ TEST(JobSpecBudget, NewFieldIsBoundedAndNamed) {
   EXPECT_EQ(refused_field(spec), "time_limit_ms");
   spec.set_time_limit_ms(250);
   EXPECT_EQ(refused_field(spec), "");
-  EXPECT_EQ(mapfw::service::with_defaults(spec).time_limit_ms(), 250);
+  EXPECT_EQ(mapfw::proto::with_defaults(spec).time_limit_ms(), 250);
 }
 
 TEST(JobSpecBudget, OlderSecondsBecomeMilliseconds) {
   v1::JobSpec eval = mapfw::test::eval_job("random", 2, {4}, 0, {"pibt"});
   eval.set_time_limit_s(0.2);
-  const auto read = mapfw::service::with_defaults(eval);
+  const auto read = mapfw::proto::with_defaults(eval);
   EXPECT_EQ(read.time_limit_ms(), 200);
   EXPECT_EQ(read.time_limit_s(), 0.0);
   EXPECT_EQ(refused_field(read), "");
@@ -138,17 +138,17 @@ TEST(JobSpecBudget, OlderSecondsBecomeMilliseconds) {
   v1::JobSpec datagen = mapfw::test::eval_job("random", 2, {4}, 0, {});
   datagen.set_kind(v1::DATAGEN);
   datagen.set_time_limit_s(1.5);
-  EXPECT_EQ(mapfw::service::with_defaults(datagen).time_limit_ms(), 1500);
+  EXPECT_EQ(mapfw::proto::with_defaults(datagen).time_limit_ms(), 1500);
   // A value the old validation refused is left as it is, and refused naming the old field.
   datagen.set_time_limit_s(std::numeric_limits<double>::infinity());
-  EXPECT_EQ(refused_field(mapfw::service::with_defaults(datagen)), "time_limit_s");
+  EXPECT_EQ(refused_field(mapfw::proto::with_defaults(datagen)), "time_limit_s");
 }
 
 TEST(JobSpecBudget, OlderSolverParametersFoldWhenTheyNameOneBudget) {
   // The docs' example of an older spec: only lacam names a budget, pibt reads none.
   v1::JobSpec spec = mapfw::test::eval_job("random", 2, {4}, 0, {"pibt", "lacam"});
   (*spec.mutable_solvers(1)->mutable_params())["time_limit_ms"] = "500";
-  auto read = mapfw::service::with_defaults(spec);
+  auto read = mapfw::proto::with_defaults(spec);
   EXPECT_EQ(read.time_limit_ms(), 500);
   EXPECT_TRUE(read.solvers(1).params().empty());
   EXPECT_EQ(refused_field(read), "");
@@ -156,7 +156,7 @@ TEST(JobSpecBudget, OlderSolverParametersFoldWhenTheyNameOneBudget) {
   // giving one, the seconds reached no solver.
   (*spec.mutable_solvers(0)->mutable_params())["time_limit_ms"] = "500";
   spec.set_time_limit_s(10);
-  read = mapfw::service::with_defaults(spec);
+  read = mapfw::proto::with_defaults(spec);
   EXPECT_EQ(read.time_limit_ms(), 500);
   EXPECT_EQ(read.time_limit_s(), 0.0);
 }
@@ -165,10 +165,10 @@ TEST(JobSpecBudget, TwoBudgetsInOneOlderSpecAreRefusedNamingTheField) {
   v1::JobSpec spec = mapfw::test::eval_job("random", 2, {4}, 0, {"pibt", "lacam"});
   spec.set_time_limit_s(2);  // pibt's budget
   (*spec.mutable_solvers(1)->mutable_params())["time_limit_ms"] = "500";
-  const auto read = mapfw::service::with_defaults(spec);
+  const auto read = mapfw::proto::with_defaults(spec);
   EXPECT_EQ(read.time_limit_ms(), 0);  // left as it came, for the refusal to name
   try {
-    mapfw::service::validate_job_spec(read);
+    mapfw::proto::validate_job_spec(read);
     ADD_FAILURE() << "two budgets were accepted";
   } catch (const SpecError& e) {
     EXPECT_EQ(e.field(), "solvers[1].params.time_limit_ms");
@@ -178,5 +178,5 @@ TEST(JobSpecBudget, TwoBudgetsInOneOlderSpecAreRefusedNamingTheField) {
   v1::JobSpec both = mapfw::test::eval_job("random", 2, {4}, 0, {"lacam"});
   both.set_time_limit_ms(300);
   (*both.mutable_solvers(0)->mutable_params())["time_limit_ms"] = "400";
-  EXPECT_EQ(refused_field(mapfw::service::with_defaults(both)), "solvers[0].params.time_limit_ms");
+  EXPECT_EQ(refused_field(mapfw::proto::with_defaults(both)), "solvers[0].params.time_limit_ms");
 }

@@ -10,15 +10,15 @@
 namespace {
 
 namespace v1 = mapfw::v1;
-using mapfw::service::SpecError;
+using mapfw::proto::SpecError;
 
 v1::JobSpec good_spec() {
-  return mapfw::service::with_defaults(mapfw::test::eval_job("random", 3, {4, 8}, 2, {"greedy", "pibt"}));
+  return mapfw::proto::with_defaults(mapfw::test::eval_job("random", 3, {4, 8}, 2, {"greedy", "pibt"}));
 }
 
 std::string field_of(const v1::JobSpec& spec) {
   try {
-    mapfw::service::validate_job_spec(spec, [](const std::string& n) { return n == "greedy" || n == "pibt"; });
+    mapfw::proto::validate_job_spec(spec, [](const std::string& n) { return n == "greedy" || n == "pibt"; });
   } catch (const SpecError& e) {
     return e.field();
   }
@@ -31,10 +31,10 @@ TEST(JobSpec, DefaultsAndAValidSpec) {
   EXPECT_EQ(spec.horizon(), 128);
   EXPECT_EQ(spec.max_attempts(), 3);
   EXPECT_EQ(field_of(spec), "");
-  const auto maps = mapfw::service::validate_job_spec(spec);
+  const auto maps = mapfw::proto::validate_job_spec(spec);
   EXPECT_EQ(maps.maps.size(), 3u);
   EXPECT_EQ(maps.family, "random");
-  EXPECT_EQ(mapfw::service::episode_count(spec, maps.maps.size()), 3 * 2 * 2 * 2);
+  EXPECT_EQ(mapfw::proto::episode_count(spec, maps.maps.size()), 3 * 2 * 2 * 2);
 }
 
 TEST(JobSpec, BadFieldsAreNamed) {
@@ -78,13 +78,13 @@ TEST(JobSpec, MapFilesAndScenariosAreParsedWithTheirErrorsNamed) {
   auto* scen = files->add_scens();
   scen->set_map_name("tiny");
   scen->set_content("version 1\n0\ttiny.map\t4\t3\t0\t0\t3\t2\t5\n0\ttiny.map\t4\t3\t3\t0\t0\t2\t5\n");
-  s = mapfw::service::with_defaults(s);
+  s = mapfw::proto::with_defaults(s);
   map = s.mutable_instances()->mutable_files()->mutable_maps(0);  // with_defaults returned a new message
   scen = s.mutable_instances()->mutable_files()->mutable_scens(0);
-  const auto maps = mapfw::service::validate_job_spec(s);
+  const auto maps = mapfw::proto::validate_job_spec(s);
   ASSERT_EQ(maps.maps.size(), 1u);
   EXPECT_EQ(maps.family, "custom");
-  const auto inst = mapfw::service::episode_instance(maps, {0, 2, 5, 0});
+  const auto inst = mapfw::proto::episode_instance(maps, {0, 2, 5, 0});
   EXPECT_EQ(inst.starts[0], maps.maps[0].grid.id(0, 0));  // from the scenario, whatever the seed
   EXPECT_EQ(inst.goals[1], maps.maps[0].grid.id(2, 0));
 
@@ -100,15 +100,15 @@ TEST(JobSpec, MapFilesAndScenariosAreParsedWithTheirErrorsNamed) {
 TEST(JobSpec, EnumerationCoversEveryCombinationOnce) {
   const auto spec = good_spec();
   std::set<std::tuple<int, int, uint64_t, int>> seen;
-  const int64_t n = mapfw::service::episode_count(spec, 3);
+  const int64_t n = mapfw::proto::episode_count(spec, 3);
   for (int64_t e = 0; e < n; ++e) {
-    const auto k = mapfw::service::episode_key(spec, e);
+    const auto k = mapfw::proto::episode_key(spec, e);
     seen.insert({k.map, k.agents, k.seed, k.solver});
   }
   EXPECT_EQ(static_cast<int64_t>(seen.size()), n);
   // Solvers innermost, maps outermost.
-  EXPECT_EQ(mapfw::service::episode_key(spec, 1).solver, 1);
-  EXPECT_EQ(mapfw::service::episode_key(spec, 8).map, 1);
+  EXPECT_EQ(mapfw::proto::episode_key(spec, 1).solver, 1);
+  EXPECT_EQ(mapfw::proto::episode_key(spec, 8).map, 1);
 }
 
 }  // namespace
@@ -125,12 +125,12 @@ TEST(JobSpec, SolversThatTakeTheModelAreThoseTheRegistryRunsOnIt) {
     names.push_back(spelling);
   int models = 0;
   for (const auto& n : names) {
-    EXPECT_EQ(mapfw::service::solver_takes_model(n), mapfw::eval::solver_is_model(n)) << n;
-    models += mapfw::service::solver_takes_model(n) ? 1 : 0;
+    EXPECT_EQ(mapfw::proto::solver_takes_model(n), mapfw::eval::solver_is_model(n)) << n;
+    models += mapfw::proto::solver_takes_model(n) ? 1 : 0;
   }
   EXPECT_GE(models, 10);
-  EXPECT_FALSE(mapfw::service::solver_takes_model("pibt"));
-  EXPECT_FALSE(mapfw::service::solver_takes_model("lacam"));
+  EXPECT_FALSE(mapfw::proto::solver_takes_model("pibt"));
+  EXPECT_FALSE(mapfw::proto::solver_takes_model("lacam"));
 }
 
 }  // namespace

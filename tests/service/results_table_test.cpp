@@ -78,7 +78,7 @@ TEST(ResultsTable, GroupsEqualEvalAggregate) {
   const auto rows = sample_rows();
   std::vector<mapfw::eval::EpisodeRecord> random;
   for (const auto& r : rows)
-    if (r.family() == "random") random.push_back(mapfw::service::to_episode_record(r, 64));
+    if (r.family() == "random") random.push_back(mapfw::proto::to_episode_record(r, 64));
   const auto expected = mapfw::eval::aggregate(random);
   const auto groups = mapfw::client::group_results(rows);
   ASSERT_EQ(groups[1].rows.size(), expected.size());

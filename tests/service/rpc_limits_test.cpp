@@ -53,7 +53,7 @@ class HostileCalls : public mapfw::test::LoopbackCoordinatorTest {
     call(c);
     v1::RegisterRequest req;
     req.set_name(name);
-    req.set_protocol_version(mapfw::service::kProtocolVersion);
+    req.set_protocol_version(mapfw::proto::kProtocolVersion);
     v1::RegisterReply reply;
     const auto status = work_->Register(&c, req, &reply);
     id = reply.worker_id();
@@ -224,7 +224,7 @@ TEST_F(HostileCalls, WatchIntervalIsBoundedAndShutdownDoesNotWaitForIt) {
   }
   // The longest interval allowed (a minute), then shutdown: the watch ends at once, not a minute later.
   grpc::ClientContext c;
-  mapfw::service::prepare_call(c, kToken, 300s);
+  mapfw::proto::prepare_call(c, kToken, 300s);
   v1::WatchJobRequest req;
   req.set_job_id(job);
   req.set_interval_ms(60000);
@@ -304,12 +304,12 @@ TEST(TokenFile, ReadableByOthersIsWarnedAbout) {
   const auto path = (dir / "token").string();
   { std::ofstream(path) << "secret\n"; }
   ::chmod(path.c_str(), 0644);
-  const std::string warning = mapfw::service::token_file_warning(path);
+  const std::string warning = mapfw::proto::token_file_warning(path);
   EXPECT_NE(warning.find(path), std::string::npos) << warning;
   EXPECT_NE(warning.find("0644"), std::string::npos) << warning;
   ::chmod(path.c_str(), 0600);
-  EXPECT_EQ(mapfw::service::token_file_warning(path), "");
-  EXPECT_EQ(mapfw::service::load_token(path), "secret");
+  EXPECT_EQ(mapfw::proto::token_file_warning(path), "");
+  EXPECT_EQ(mapfw::proto::load_token(path), "secret");
 }
 
 }  // namespace

@@ -41,7 +41,7 @@ class Coordinator : public mapfw::test::LoopbackCoordinatorTest {
     call(c);
     v1::RegisterRequest req;
     req.set_name("sim");
-    req.set_protocol_version(mapfw::service::kProtocolVersion);
+    req.set_protocol_version(mapfw::proto::kProtocolVersion);
     v1::RegisterReply reply;
     EXPECT_TRUE(work_->Register(&c, req, &reply).ok());
     return reply.worker_id();
@@ -70,7 +70,7 @@ TEST_F(Coordinator, CallsWithoutTheTokenAreRefusedAndCounted) {
     grpc::ClientContext c;
     call(c, "wrong-token");
     v1::RegisterRequest req;
-    req.set_protocol_version(mapfw::service::kProtocolVersion);
+    req.set_protocol_version(mapfw::proto::kProtocolVersion);
     v1::RegisterReply reply;
     EXPECT_EQ(work_->Register(&c, req, &reply).error_code(), grpc::StatusCode::UNAUTHENTICATED);
   }

@@ -79,7 +79,7 @@ class LoopbackCoordinatorTest : public ::testing::Test {
   // Sets up a call with the fixture's token (or another) and a 10 s deadline.
   void call(grpc::ClientContext& c) { call(c, token_); }
   void call(grpc::ClientContext& c, const std::string& token) {
-    service::prepare_call(c, token, std::chrono::seconds(10));
+    proto::prepare_call(c, token, std::chrono::seconds(10));
   }
 
   // How complete() ends its CompleteShard stream.
@@ -112,8 +112,8 @@ class LoopbackCoordinatorTest : public ::testing::Test {
 
   // The rows of a leased shard of `spec`, run in this process by the worker's shard runner.
   static std::vector<v1::EpisodeRow> run(const v1::JobSpec& spec_in, const v1::ShardLease& lease) {
-    const auto spec = service::with_defaults(spec_in);
-    const auto maps = service::load_job_maps(spec);
+    const auto spec = proto::with_defaults(spec_in);
+    const auto maps = proto::load_job_maps(spec);
     worker::ShardWork work{&spec, &maps, lease.first_episode(), lease.episode_count(), lease.shard().shard_index()};
     return worker::run_eval_shard(work, {});
   }

@@ -111,7 +111,7 @@ void run_worker_against(HostileCoordinator& fake, const std::string& name) {
 }
 
 v1::JobSpec two_episode_job() {
-  return mapfw::service::with_defaults(mapfw::test::generated_job("random", 1, {2}, 2, {"greedy"}, 2));
+  return mapfw::proto::with_defaults(mapfw::test::generated_job("random", 1, {2}, 2, {"greedy"}, 2));
 }
 
 TEST(HostileCoordinator, LeaseOutsideTheJobIsRefused) {

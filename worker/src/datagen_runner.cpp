@@ -16,7 +16,7 @@ DatagenOutput run_datagen_shard(const ShardWork& work, int64_t job_id, const std
   const v1::JobSpec& spec = *work.spec;
   std::vector<tokens::DatasetTask> tasks;
   for (int64_t e = work.first_episode; e < work.first_episode + work.episode_count; ++e) {
-    const auto key = service::episode_key(spec, e);
+    const auto key = proto::episode_key(spec, e);
     tasks.push_back({key.map, key.agents, key.seed});
   }
   // One folder per run: workers on one machine share the cache folder, and a
@@ -48,7 +48,7 @@ DatagenOutput run_datagen_shard(const ShardWork& work, int64_t job_id, const std
   char name[64];
   std::snprintf(name, sizeof(name), "job-%lld-shard-%05d.mapfw", static_cast<long long>(job_id), work.shard_index);
   out.file_name = name;
-  out.bytes = service::read_file_bytes(summary.shard_paths.front());
+  out.bytes = proto::read_file_bytes(summary.shard_paths.front());
   out.rows = static_cast<int64_t>(summary.rows);
   out.solved = static_cast<int64_t>(summary.solved);
   return out;

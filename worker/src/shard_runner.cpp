@@ -34,7 +34,7 @@ std::vector<v1::EpisodeRow> run_eval_shard(const ShardWork& work, const ModelLoc
   // The shard's episodes grouped by solver, each group in episode order.
   std::map<int, std::vector<int64_t>> by_solver;
   for (int64_t e = work.first_episode; e < work.first_episode + work.episode_count; ++e)
-    by_solver[service::episode_key(spec, e).solver].push_back(e);
+    by_solver[proto::episode_key(spec, e).solver].push_back(e);
 
   std::vector<v1::EpisodeRow> rows;
   for (const auto& [solver_index, episodes] : by_solver) {
@@ -43,7 +43,7 @@ std::vector<v1::EpisodeRow> run_eval_shard(const ShardWork& work, const ModelLoc
     // Only the maps this group touches (consecutive episodes share maps).
     std::map<int, int> local;
     for (int64_t e : episodes) {
-      const int m = service::episode_key(spec, e).map;
+      const int m = proto::episode_key(spec, e).map;
       if (local.emplace(m, static_cast<int>(config.maps.size())).second) config.maps.push_back(work.maps->maps[m]);
     }
     config.sim.max_steps = spec.horizon();
@@ -57,7 +57,7 @@ std::vector<v1::EpisodeRow> run_eval_shard(const ShardWork& work, const ModelLoc
       const size_t end = std::min(episodes.size(), begin + kBatch);
       std::vector<eval::EpisodeTask> tasks;
       for (size_t k = begin; k < end; ++k) {
-        const auto key = service::episode_key(spec, episodes[k]);
+        const auto key = proto::episode_key(spec, episodes[k]);
         tasks.push_back({local.at(key.map), key.agents, key.seed});
       }
       const auto records = eval::run_tasks(config, tasks);
@@ -66,7 +66,7 @@ std::vector<v1::EpisodeRow> run_eval_shard(const ShardWork& work, const ModelLoc
         // The model is named by the hash the job asked for (the file was fetched and checked by it).
         rec.episode.model_hash = solver.model_hash();
         // An episode that did not run (a record with an error) throws: it fails the shard.
-        rows.push_back(service::to_episode_row(rec, episodes[k], work.shard_index));
+        rows.push_back(proto::to_episode_row(rec, episodes[k], work.shard_index));
         if (pause_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms));
         if (abort && abort->load() && k + 1 < episodes.size()) return rows;  // partial: the caller gives it back
       }
@@ -77,9 +77,9 @@ std::vector<v1::EpisodeRow> run_eval_shard(const ShardWork& work, const ModelLoc
 }
 
 std::vector<v1::EpisodeRow> run_eval_job(const v1::JobSpec& spec_in, const ModelLocator& models) {
-  const v1::JobSpec spec = service::with_defaults(spec_in);
-  const service::JobMaps maps = service::validate_job_spec(spec);
-  ShardWork work{&spec, &maps, 0, static_cast<int32_t>(service::episode_count(spec, maps.maps.size())), 0};
+  const v1::JobSpec spec = proto::with_defaults(spec_in);
+  const proto::JobMaps maps = proto::validate_job_spec(spec);
+  ShardWork work{&spec, &maps, 0, static_cast<int32_t>(proto::episode_count(spec, maps.maps.size())), 0};
   return run_eval_shard(work, models);
 }
 

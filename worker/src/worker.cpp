@@ -53,7 +53,7 @@ struct Worker::Impl {
     if (options.cache_dir.empty())
       options.cache_dir = (std::filesystem::temp_directory_path() / "mapfw-worker-cache").string();
     options.threads = std::max(1, options.threads);
-    stub = v1::Work::NewStub(service::make_channel(options.coordinator, options.tls));
+    stub = v1::Work::NewStub(proto::make_channel(options.coordinator, options.tls));
   }
 
   WorkerOptions options;
@@ -77,7 +77,7 @@ struct Worker::Impl {
 
   struct JobCache {
     v1::JobSpec spec;
-    service::JobMaps maps;
+    proto::JobMaps maps;
   };
   std::mutex jobs_mutex;
   std::map<int64_t, std::shared_ptr<JobCache>> jobs;
@@ -135,13 +135,13 @@ struct Worker::Impl {
     int backoff = 100;
     while (!stopping) {
       v1::RegisterRequest request;
-      request.set_name(options.name.substr(0, service::kMaxNameTextBytes));
+      request.set_name(options.name.substr(0, proto::kMaxNameTextBytes));
       request.set_threads(options.threads);
-      request.set_protocol_version(service::kProtocolVersion);
+      request.set_protocol_version(proto::kProtocolVersion);
       request.set_worker_id(id());
       v1::RegisterReply reply;
       grpc::ClientContext context;
-      service::prepare_call(context, options.token, std::chrono::milliseconds(options.rpc_timeout_ms));
+      proto::prepare_call(context, options.token, std::chrono::milliseconds(options.rpc_timeout_ms));
       const auto status = stub->Register(&context, request, &reply);
       if (status.ok()) {
         std::lock_guard lock(id_mutex);
@@ -168,7 +168,7 @@ struct Worker::Impl {
       }
       v1::HeartbeatReply reply;
       grpc::ClientContext context;
-      service::prepare_call(context, options.token, std::chrono::milliseconds(options.rpc_timeout_ms));
+      proto::prepare_call(context, options.token, std::chrono::milliseconds(options.rpc_timeout_ms));
       const auto status = stub->Heartbeat(&context, request, &reply);
       if (!status.ok()) {
         if (check_fatal(status)) return;
@@ -192,13 +192,13 @@ struct Worker::Impl {
     if (!slot) {
       if (!lease.has_spec()) throw std::runtime_error("coordinator sent no spec for an unknown job");
       auto cache = std::make_shared<JobCache>();
-      cache->spec = service::with_defaults(lease.spec());  // a job stored by an older coordinator too
+      cache->spec = proto::with_defaults(lease.spec());  // a job stored by an older coordinator too
       // The coordinator validated it, but a worker runs what arrives over the wire: the same
       // checks here keep a compromised or buggy coordinator from making it spin or allocate.
-      cache->maps = service::validate_job_spec(cache->spec, eval::solver_exists);
+      cache->maps = proto::validate_job_spec(cache->spec, eval::solver_exists);
       slot = cache;
     }
-    service::check_episode_range(slot->spec, slot->maps.maps.size(), lease.first_episode(), lease.episode_count());
+    proto::check_episode_range(slot->spec, slot->maps.maps.size(), lease.first_episode(), lease.episode_count());
     return slot;
   }
 
@@ -206,7 +206,7 @@ struct Worker::Impl {
   // A file already in the cache is re-hashed once per process before it is trusted: the cache
   // is a plain folder that other processes, a full disk or a user may have left damaged.
   std::string model_path(const std::string& sha256) {
-    if (!service::is_model_hash(sha256)) throw std::runtime_error("model hash '" + sha256.substr(0, 80) + "' is not 64 hex digits");
+    if (!proto::is_model_hash(sha256)) throw std::runtime_error("model hash '" + sha256.substr(0, 80) + "' is not 64 hex digits");
     std::lock_guard lock(models_mutex);
     const auto path = std::filesystem::path(options.cache_dir) / "models" / sha256;
     // Only a plain file counts: a link planted in a shared cache folder is replaced, not followed.
@@ -228,7 +228,7 @@ struct Worker::Impl {
     v1::FetchModelRequest request;
     request.set_sha256(sha256);
     grpc::ClientContext context;
-    service::prepare_call(context, options.token, std::chrono::minutes(10));
+    proto::prepare_call(context, options.token, std::chrono::minutes(10));
     auto reader = stub->FetchModel(&context, request);
     Sha256 hash;
     // A temporary file of its own (created exclusively) per fetch: workers on one machine share
@@ -253,7 +253,7 @@ struct Worker::Impl {
   grpc::Status send_completion(const v1::ShardRef& ref, const std::vector<v1::EpisodeRow>& rows, const DatagenOutput* file,
                                v1::CompleteReply& reply) {
     grpc::ClientContext context;
-    service::prepare_call(context, options.token, std::chrono::milliseconds(options.rpc_timeout_ms * 6));
+    proto::prepare_call(context, options.token, std::chrono::milliseconds(options.rpc_timeout_ms * 6));
     auto writer = stub->CompleteShard(&context, &reply);
     v1::CompleteChunk chunk;
     chunk.mutable_header()->mutable_shard()->CopyFrom(ref);
@@ -288,11 +288,11 @@ struct Worker::Impl {
     v1::FailRequest request;
     request.set_worker_id(id());
     *request.mutable_shard() = ref;
-    request.set_error(error.substr(0, service::kMaxErrorTextBytes));
+    request.set_error(error.substr(0, proto::kMaxErrorTextBytes));
     request.set_give_back(give_back);
     v1::FailReply reply;
     grpc::ClientContext context;
-    service::prepare_call(context, options.token, std::chrono::milliseconds(options.rpc_timeout_ms));
+    proto::prepare_call(context, options.token, std::chrono::milliseconds(options.rpc_timeout_ms));
     stub->FailShard(&context, request, &reply);  // best effort: an unrecorded failure expires as a lease
   }
 
@@ -387,7 +387,7 @@ struct Worker::Impl {
       }
       v1::LeaseReply reply;
       grpc::ClientContext context;
-      service::prepare_call(context, options.token, std::chrono::milliseconds(options.rpc_timeout_ms));
+      proto::prepare_call(context, options.token, std::chrono::milliseconds(options.rpc_timeout_ms));
       const auto status = stub->LeaseShard(&context, request, &reply);
       if (!status.ok()) {
         if (check_fatal(status)) return;

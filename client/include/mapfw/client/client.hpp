@@ -31,7 +31,7 @@ int exit_code_for(grpc::StatusCode code);
 struct ClientOptions {
   std::string coordinator;  // host:port
   std::string token;
-  service::TlsFiles tls;
+  proto::TlsFiles tls;
   int timeout_ms = 15000;
 };
 

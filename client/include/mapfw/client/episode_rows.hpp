@@ -1,6 +1,6 @@
 #pragma once
 // Service result rows in the order an in-process `mapfw eval` lists its episodes. (A row's
-// conversion to the eval layer's record is the protocol's: service::to_suite_record in
+// conversion to the eval layer's record is the protocol's: proto::to_suite_record in
 // mapfw/proto/episode_row.hpp.)
 #include <vector>
 

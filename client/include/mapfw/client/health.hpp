@@ -16,6 +16,6 @@ struct HealthAnswer {
 };
 
 // One Check call for the whole server ("" service), bounded by timeout_ms.
-HealthAnswer check_health(const std::string& address, const service::TlsFiles& tls, int timeout_ms);
+HealthAnswer check_health(const std::string& address, const proto::TlsFiles& tls, int timeout_ms);
 
 }  // namespace mapfw::client

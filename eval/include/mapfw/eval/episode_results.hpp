@@ -1,6 +1,6 @@
 #pragma once
 // One episode's result, the one record every results user shares: `mapfw eval` (in-process or
-// through the service, whose rows service::to_episode_record converts), its `--out` file, and what
+// through the service, whose rows proto::to_episode_record converts), its `--out` file, and what
 // `mapfw results` and `mapfw report` summarise; and the one JSON-lines codec of that file.
 #include <cstdint>
 #include <iosfwd>

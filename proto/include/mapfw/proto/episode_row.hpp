@@ -18,7 +18,7 @@
 #include "mapfw/eval/episode_results.hpp"
 #include "mapfw/v1/service.pb.h"
 
-namespace mapfw::service {
+namespace mapfw::proto {
 
 // Throws std::invalid_argument when the record has an error: such an episode did not run.
 v1::EpisodeRow to_episode_row(const eval::SuiteRecord& record, int64_t episode_index, int32_t shard_index);
@@ -28,4 +28,4 @@ v1::EpisodeRow to_episode_row(const eval::SuiteRecord& record, int64_t episode_i
 eval::EpisodeRecord to_episode_record(const v1::EpisodeRow& row, int max_steps);
 eval::SuiteRecord to_suite_record(const v1::EpisodeRow& row, const std::string& suite, int max_steps);
 
-}  // namespace mapfw::service
+}  // namespace mapfw::proto

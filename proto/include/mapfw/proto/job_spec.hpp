@@ -17,7 +17,7 @@
 #include "mapfw/core/map_spec.hpp"
 #include "mapfw/v1/service.pb.h"
 
-namespace mapfw::service {
+namespace mapfw::proto {
 
 inline constexpr uint32_t kSpecVersion = 1;
 // 2: a job's budget is JobSpec.time_limit_ms. The coordinator stores specs with the older
@@ -97,4 +97,4 @@ Instance episode_instance(const JobMaps& maps, const EpisodeKey& key);
 const char* job_kind_name(v1::JobKind kind);
 const char* job_state_name(v1::JobState state);
 
-}  // namespace mapfw::service
+}  // namespace mapfw::proto

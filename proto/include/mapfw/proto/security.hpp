@@ -13,7 +13,7 @@
 
 #include <grpcpp/grpcpp.h>
 
-namespace mapfw::service {
+namespace mapfw::proto {
 
 inline constexpr const char* kTokenEnv = "MAPFW_TOKEN";
 inline constexpr const char* kAuthMetadata = "authorization";  // value: "Bearer <token>"
@@ -46,4 +46,4 @@ void prepare_call(grpc::ClientContext& context, const std::string& token, std::c
 
 std::string read_file_bytes(const std::string& path);
 
-}  // namespace mapfw::service
+}  // namespace mapfw::proto

@@ -19,7 +19,7 @@ struct ServerOptions {
   std::string metrics_address;          // e.g. "127.0.0.1:9464"; empty: no metrics endpoint
   std::string metrics_token;            // when set, scrapes need HTTP basic auth with it as the password
   std::string token;                    // every RPC must carry it
-  service::TlsFiles tls;
+  proto::TlsFiles tls;
   int lease_ms = 30000;                 // a lease not renewed for this long expires
   int heartbeat_ms = 5000;              // what workers are told to use
   int max_message_bytes = 16 << 20;     // bound on one request message

@@ -15,8 +15,8 @@ namespace mapfw::worker {
 using ModelLocator = std::function<std::string(const std::string& sha256)>;
 
 struct ShardWork {
-  const v1::JobSpec* spec = nullptr;  // after service::with_defaults (its budget is time_limit_ms)
-  const service::JobMaps* maps = nullptr;
+  const v1::JobSpec* spec = nullptr;  // after proto::with_defaults (its budget is time_limit_ms)
+  const proto::JobMaps* maps = nullptr;
   int64_t first_episode = 0;
   int32_t episode_count = 0;
   int32_t shard_index = 0;

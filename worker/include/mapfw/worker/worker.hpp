@@ -15,7 +15,7 @@ namespace mapfw::worker {
 struct WorkerOptions {
   std::string coordinator;  // host:port
   std::string token;
-  service::TlsFiles tls;
+  proto::TlsFiles tls;
   int threads = 1;
   std::string name;       // shown by the coordinator (default: host name and pid)
   std::string cache_dir;  // models fetched from the coordinator (default: $TMPDIR/mapfw-worker-cache)
