@@ -2,11 +2,14 @@
 // processes, LaCAM* expert data for every instance, each shard file streamed to
 // the coordinator and stored with its SHA-256, then read back with the tokens
 // layer's strict reader: every instance of the job is in exactly one file, and
-// the rows are exactly agents x steps per solved episode.
+// the rows are exactly agents x steps per solved episode. The workers write the
+// files in memory: the stored bytes are what a ShardWriter writes for the same
+// episodes and rows, and no worker leaves a scratch folder behind.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -78,8 +81,20 @@ TEST(DatagenThroughService, ShardFilesArriveWholeWithTheirHashAndEveryInstanceOn
       expected_rows += static_cast<uint64_t>(e.agents) * e.steps;  // one row per agent per step
     }
     rows += reader.rows();
-    EXPECT_EQ(reader.read_all().size(), reader.rows());
+    const mapfw::tokens::ShardRows all = reader.read_all();
+    EXPECT_EQ(all.size(), reader.rows());
+
+    // The same episodes and rows through a ShardWriter (the writer `mapfw dataset` puts its
+    // files through) give these bytes exactly: the worker's in-memory shard is that format.
+    std::string rewritten;
+    mapfw::tokens::ShardWriter writer(&rewritten);
+    for (const auto& e : reader.episodes()) writer.add_episode(e);
+    writer.add_rows(all);
+    writer.close();
+    EXPECT_EQ(rewritten, bytes) << *path;
   }
+  // The shards were generated in memory: the workers' cache folders got no datagen scratch.
+  for (const char* name : {"a", "b"}) EXPECT_FALSE(std::filesystem::exists(dir / name / "datagen")) << name;
   EXPECT_EQ(instances.size(), 12u);
   EXPECT_GT(rows, 0u);
   EXPECT_EQ(rows, expected_rows);

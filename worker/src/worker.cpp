@@ -315,7 +315,7 @@ struct Worker::Impl {
       auto cache = job(lease);
       ShardWork work{&cache->spec, &cache->maps, lease.first_episode(), lease.episode_count(), lease.shard().shard_index()};
       if (cache->spec.kind() == v1::DATAGEN) {
-        file = run_datagen_shard(work, slot.ref.job_id(), (std::filesystem::path(options.cache_dir) / "datagen").string());
+        file = run_datagen_shard(work, slot.ref.job_id());
         log("shard " + key + ": " + std::to_string(file->rows) + " rows from " + std::to_string(file->solved) + "/" +
             std::to_string(lease.episode_count()) + " solved instances");
       } else {

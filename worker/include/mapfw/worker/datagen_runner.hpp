@@ -1,8 +1,7 @@
 #pragma once
 // Runs one datagen shard: the shard's (map, agents, seed) instances solved by
-// LaCAM* and turned into rows by the tokens layer's dataset writer, as one
-// shard file whose bytes the worker streams to the coordinator.
-#include <atomic>
+// LaCAM* and turned into rows by the tokens layer's dataset generation, written
+// in memory as one shard file whose bytes the worker streams to the coordinator.
 #include <cstdint>
 #include <string>
 
@@ -17,7 +16,7 @@ struct DatagenOutput {
   int64_t solved = 0;     // instances that gave rows
 };
 
-// `scratch_dir` holds the file while it is written.
-DatagenOutput run_datagen_shard(const ShardWork& work, int64_t job_id, const std::string& scratch_dir);
+// Nothing is written to disk: the file is built in `bytes` as it is generated.
+DatagenOutput run_datagen_shard(const ShardWork& work, int64_t job_id);
 
 }  // namespace mapfw::worker
