@@ -1,6 +1,6 @@
 // The service as users run it: `mapfw serve`, `mapfw work`, `mapfw submit /
-// watch / status / results` as real processes over loopback, and the faults
-// of issue 7: a worker SIGKILLed holding a lease, the coordinator SIGKILLed
+// watch / status / results` as real processes over loopback, and the faults a
+// deployment meets: a worker SIGKILLed holding a lease, the coordinator SIGKILLed
 // mid-job and restarted, SIGTERM giving a lease back, missing tokens, bad specs.
 // Every run ends with every episode stored exactly once.
 #include <gtest/gtest.h>
