@@ -1,9 +1,10 @@
 // A training run from its configuration: the row sources (stored shards, the online
 // expert stream, their mix; held-out rows for validation), then the trainer's loop.
 #include <iostream>
-#include <sstream>
+#include <stdexcept>
 #include <thread>
 
+#include "mapfw/core/comma_list.hpp"
 #include "mapfw/train/options.hpp"
 #include "mapfw/train/shard_source.hpp"
 #include "mapfw/train/stream_source.hpp"
@@ -16,11 +17,11 @@ namespace {
 // Independent seeds for the parts of a run that draw random numbers.
 enum SeedTag : uint64_t { kTrainShardOrder = 1, kValShardOrder = 2, kMixOrder = 3, kTrainStream = 4, kValStream = 5 };
 
+// The lists are split by core's comma-list rule (an empty list or item is an error naming the
+// option), then each item is checked.
 std::vector<int> parse_agents(const std::string& text) {
   std::vector<int> agents;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
+  for (const std::string& item : split_comma_list(text, "--stream-agents")) {
     try {
       const int n = std::stoi(item);
       if (n <= 0) throw std::invalid_argument(item);
@@ -29,21 +30,14 @@ std::vector<int> parse_agents(const std::string& text) {
       throw std::invalid_argument("--stream-agents: '" + item + "' is not a positive agent count");
     }
   }
-  if (agents.empty()) throw std::invalid_argument("--stream-agents is empty");
   return agents;
 }
 
 std::vector<std::string> parse_families(const std::string& text) {
-  std::vector<std::string> families;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (item != "random" && item != "mazes") {
+  std::vector<std::string> families = split_comma_list(text, "--stream-families");
+  for (const std::string& item : families)
+    if (item != "random" && item != "mazes")
       throw std::invalid_argument("--stream-families: '" + item + "' is not a family (random, mazes)");
-    }
-    families.push_back(item);
-  }
-  if (families.empty()) throw std::invalid_argument("--stream-families is empty");
   return families;
 }
 
