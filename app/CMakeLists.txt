@@ -2,9 +2,10 @@
 # itself (see command_registry.hpp), so adding a command touches no shared file.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-# The helpers the commands share (comma lists, whole numbers, map loading, child processes), a
-# library of their own because the harnesses in bench/ that run mapfw binaries use them too.
-add_library(mapfw_cli STATIC cli_util.cpp child_process.cpp)
+# The helpers the commands share (comma lists, whole numbers, map loading, child processes, the
+# exit codes of main), a library of their own because the harnesses in bench/ that run mapfw
+# binaries use them too.
+add_library(mapfw_cli STATIC cli_main.cpp cli_util.cpp child_process.cpp)
 target_include_directories(mapfw_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mapfw_cli PUBLIC CLI11::CLI11 mapfw_core)
 file(GLOB MAPFW_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)

@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 
 #include "child_process.hpp"
+#include "cli_main.hpp"
 #include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "mapfw/core/errors.hpp"
@@ -530,7 +531,7 @@ void add_options(CLI::App& cmd, Options& o) {
 
 }  // namespace
 
-// Exit codes as mapfw's (app/main.cpp): 2 for a bad command line, 1 for a failed or unsolved run.
+// Exit codes as mapfw's (run_cli): 2 for a bad command line, 1 for a failed or unsolved run.
 int main(int argc, char** argv) {
   CLI::App cmd{
       "Short-budget SoC on the training distribution: `mapfw solve` children at two budgets, "
@@ -538,20 +539,5 @@ int main(int argc, char** argv) {
       "mapfw-bench-training"};
   Options o;
   add_options(cmd, o);
-  try {
-    cmd.parse(argc, argv);
-    run(o);
-  } catch (const CLI::ParseError& e) {
-    return cmd.exit(e) == static_cast<int>(CLI::ExitCodes::Success) ? 0 : 2;
-  } catch (const CommandFailed& e) {
-    std::cerr << "mapfw-bench-training: " << e.what() << "\n";
-    return e.exit_code;
-  } catch (const InputError& e) {
-    std::cerr << "mapfw-bench-training: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "mapfw-bench-training: error: " << e.what() << "\n";
-    return 1;
-  }
-  return 0;
+  return mapfw::app::run_cli(cmd, argc, argv, "mapfw-bench-training", [&] { run(o); });
 }
