@@ -6,9 +6,17 @@
 
 #include "command_registry.hpp"
 #include "mapfw/client/results_table.hpp"
+#include "mapfw/proto/episode_row.hpp"
+#include "mapfw/report/results.hpp"
 #include "service_cli.hpp"
 
 namespace {
+
+// The rows as the results module's records, summarised by the report layer (as `mapfw report`
+// does), families by name.
+std::vector<mapfw::report::FamilySummary> summaries(const std::vector<mapfw::v1::EpisodeRow>& rows) {
+  return mapfw::report::summarize_by_family(mapfw::proto::to_suite_records(rows, "", 0));
+}
 
 struct Options {
   mapfw::app::service_cli::Connection connection;
@@ -24,9 +32,9 @@ void run(const Options& o) {
   const int64_t id = sc::parse_job_id(o.job);
   sc::with_rpc_errors([&] { rows = client.results(id); });
   std::string text;
-  if (o.format == "table") text = mc::format_table(mc::group_results(rows));
-  else if (o.format == "csv") text = o.summary ? mc::groups_csv(mc::group_results(rows)) : mc::rows_csv(rows);
-  else text = o.summary ? mc::groups_json(mc::group_results(rows)) : mc::rows_json(rows);
+  if (o.format == "table") text = mapfw::report::summary_table(summaries(rows));
+  else if (o.format == "csv") text = o.summary ? mapfw::report::summary_csv(summaries(rows)) : mc::rows_csv(rows);
+  else text = o.summary ? mapfw::report::summary_json(summaries(rows)) : mc::rows_json(rows);
   if (o.output.empty()) {
     std::cout << text;
   } else {

@@ -1,15 +1,13 @@
 #include "mapfw/client/results_table.hpp"
 
-#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
-#include "mapfw/proto/episode_row.hpp"
-#include "mapfw/eval/text_table.hpp"
 #include "mapfw/core/csv_field.hpp"
+#include "mapfw/core/instance.hpp"
 #include "mapfw/core/sha256.hpp"
 
 namespace mapfw::client {
@@ -21,46 +19,12 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
-std::string pm(const Summary& s, int digits) { return fixed(s.mean, digits) + " ± " + fixed(s.ci95, digits); }
-
 // A row's instance scheme; empty (a worker older than the field) is the old one.
 std::string scheme_of(const v1::EpisodeRow& r) {
   return r.instance_scheme().empty() ? std::string(kLegacyInstanceScheme) : r.instance_scheme();
 }
 
 }  // namespace
-
-std::vector<report::FamilySummary> group_results(const std::vector<v1::EpisodeRow>& rows) {
-  std::vector<eval::SuiteRecord> episodes;
-  episodes.reserve(rows.size());
-  for (const auto& r : rows) episodes.push_back(proto::to_suite_record(r, "", 0));
-  auto families = report::summarize_results(episodes);
-  std::sort(families.begin(), families.end(), [](const auto& a, const auto& b) { return a.family < b.family; });
-  return families;
-}
-
-std::string format_table(const std::vector<report::FamilySummary>& groups) {
-  std::vector<std::vector<std::string>> cells = {{"family", "solver", "agents", "episodes", "CSR", "ISR", "SoC", "makespan"}};
-  for (const auto& f : groups)
-    for (const auto& g : f.rows)
-      cells.push_back({f.family, g.solver, std::to_string(g.agents), std::to_string(g.episodes), pm(g.csr, 3), pm(g.isr, 3),
-                       pm(g.soc, 1), pm(g.makespan, 1)});
-  return eval::format_text_table(cells, "ll");
-}
-
-std::string groups_csv(const std::vector<report::FamilySummary>& groups) { return report::summary_csv(groups); }
-
-std::string groups_json(const std::vector<report::FamilySummary>& groups) {
-  nlohmann::json out = nlohmann::json::array();
-  auto summary = [](const Summary& s) { return nlohmann::json{{"mean", s.mean}, {"ci95", s.ci95}}; };
-  for (const auto& f : groups)
-    for (const auto& g : f.rows)
-      out.push_back({{"family", f.family}, {"solver", g.solver}, {"instance_scheme", g.instance_scheme},
-                     {"agents", g.agents}, {"episodes", g.episodes},
-                     {"csr", summary(g.csr)}, {"isr", summary(g.isr)}, {"soc", summary(g.soc)},
-                     {"makespan", summary(g.makespan)}});
-  return out.dump(2) + "\n";
-}
 
 std::string rows_csv(const std::vector<v1::EpisodeRow>& rows) {
   std::ostringstream out;

@@ -54,4 +54,12 @@ eval::SuiteRecord to_suite_record(const v1::EpisodeRow& row, const std::string& 
   return {suite, row.family(), to_episode_record(row, max_steps)};
 }
 
+std::vector<eval::SuiteRecord> to_suite_records(const std::vector<v1::EpisodeRow>& rows, const std::string& suite,
+                                                int max_steps) {
+  std::vector<eval::SuiteRecord> records;
+  records.reserve(rows.size());
+  for (const auto& r : rows) records.push_back(to_suite_record(r, suite, max_steps));
+  return records;
+}
+
 }  // namespace mapfw::proto

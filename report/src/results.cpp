@@ -5,7 +5,10 @@
 #include <map>
 #include <set>
 
+#include <nlohmann/json.hpp>
+
 #include "mapfw/core/csv_field.hpp"
+#include "mapfw/eval/text_table.hpp"
 
 namespace mapfw::report {
 
@@ -25,6 +28,14 @@ size_t distinguishing_prefix(const std::set<std::string>& hashes) {
   }
   return len;
 }
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+std::string pm(const Summary& s, int digits) { return fixed(s.mean, digits) + " ± " + fixed(s.ci95, digits); }
 
 }  // namespace
 
@@ -78,6 +89,33 @@ std::vector<FamilySummary> summarize_results(const std::vector<eval::SuiteRecord
     out.push_back(std::move(f));
   }
   return out;
+}
+
+std::vector<FamilySummary> summarize_by_family(const std::vector<eval::SuiteRecord>& rows) {
+  std::vector<FamilySummary> families = summarize_results(rows);
+  std::sort(families.begin(), families.end(), [](const auto& a, const auto& b) { return a.family < b.family; });
+  return families;
+}
+
+std::string summary_table(const std::vector<FamilySummary>& families) {
+  std::vector<std::vector<std::string>> cells = {{"family", "solver", "agents", "episodes", "CSR", "ISR", "SoC", "makespan"}};
+  for (const auto& f : families)
+    for (const auto& g : f.rows)
+      cells.push_back({f.family, g.solver, std::to_string(g.agents), std::to_string(g.episodes), pm(g.csr, 3), pm(g.isr, 3),
+                       pm(g.soc, 1), pm(g.makespan, 1)});
+  return eval::format_text_table(cells, "ll");
+}
+
+std::string summary_json(const std::vector<FamilySummary>& families) {
+  nlohmann::json out = nlohmann::json::array();
+  auto summary = [](const Summary& s) { return nlohmann::json{{"mean", s.mean}, {"ci95", s.ci95}}; };
+  for (const auto& f : families)
+    for (const auto& g : f.rows)
+      out.push_back({{"family", f.family}, {"solver", g.solver}, {"instance_scheme", g.instance_scheme},
+                     {"agents", g.agents}, {"episodes", g.episodes},
+                     {"csr", summary(g.csr)}, {"isr", summary(g.isr)}, {"soc", summary(g.soc)},
+                     {"makespan", summary(g.makespan)}});
+  return out.dump(2) + "\n";
 }
 
 std::string summary_csv(const std::vector<FamilySummary>& families) {

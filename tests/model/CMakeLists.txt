@@ -12,6 +12,6 @@ mapfw_add_test(NAME model_allocation_test LABELS unit SOURCES allocation_test.cp
 target_link_options(model_allocation_test PRIVATE -Wl,--wrap=malloc)
 # A model eval job through the service (embedded coordinator + `mapfw work` processes).
 if(TARGET mapfw_client AND TARGET mapfw)
-  mapfw_add_test(NAME model_service_eval_test LABELS e2e SOURCES service_eval_test.cpp LIBS mapfw_client mapfw_model)
+  mapfw_add_test(NAME model_service_eval_test LABELS e2e SOURCES service_eval_test.cpp LIBS mapfw_client mapfw_eval mapfw_model)
   add_dependencies(model_service_eval_test mapfw)
 endif()

@@ -7,8 +7,14 @@
 #include "mapfw/client/results_table.hpp"
 #include "mapfw/eval/runner.hpp"
 #include "mapfw/proto/episode_row.hpp"
+#include "mapfw/report/results.hpp"
 
 namespace {
+
+// `mapfw results`' grouping: the rows as records, the report layer's summaries by family.
+std::vector<mapfw::report::FamilySummary> group_results(const std::vector<mapfw::v1::EpisodeRow>& rows) {
+  return mapfw::report::summarize_by_family(mapfw::proto::to_suite_records(rows, "", 0));
+}
 
 std::vector<mapfw::v1::EpisodeRow> sample_rows() {
   std::vector<mapfw::v1::EpisodeRow> rows;
@@ -27,7 +33,7 @@ std::vector<mapfw::v1::EpisodeRow> sample_rows() {
 }
 
 TEST(ResultsTable, GroupsByFamilySolverAndAgents) {
-  const auto groups = mapfw::client::group_results(sample_rows());
+  const auto groups = group_results(sample_rows());
   ASSERT_EQ(groups.size(), 2u);
   EXPECT_EQ(groups[0].family, "mazes");
   ASSERT_EQ(groups[1].family, "random");
@@ -35,7 +41,7 @@ TEST(ResultsTable, GroupsByFamilySolverAndAgents) {
   EXPECT_EQ(groups[1].rows[0].agents, 8);
   EXPECT_EQ(groups[1].rows[0].episodes, 2);
   EXPECT_DOUBLE_EQ(groups[1].rows[0].csr.mean, 0.5);
-  const std::string table = mapfw::client::format_table(groups);
+  const std::string table = mapfw::report::summary_table(groups);
   EXPECT_NE(table.find("0.500 ± "), std::string::npos);
 }
 
@@ -64,10 +70,10 @@ TEST(ResultsTable, CsvAndJsonCarryEveryRow) {
   const auto json = nlohmann::json::parse(mapfw::client::rows_json(rows));
   ASSERT_EQ(json.size(), 6u);
   EXPECT_EQ(json[5]["soc"], 50);
-  const auto summary = nlohmann::json::parse(mapfw::client::groups_json(mapfw::client::group_results(rows)));
+  const auto summary = nlohmann::json::parse(mapfw::report::summary_json(group_results(rows)));
   EXPECT_EQ(summary.size(), 4u);
   // The summary CSV is the report's: one line per family x solver x agents.
-  const std::string groups = mapfw::client::groups_csv(mapfw::client::group_results(rows));
+  const std::string groups = mapfw::report::summary_csv(group_results(rows));
   EXPECT_EQ(groups.rfind("family,solver,agents,episodes,skipped,csr", 0), 0u) << groups;
   EXPECT_EQ(std::count(groups.begin(), groups.end(), '\n'), 5);
 }
@@ -80,7 +86,7 @@ TEST(ResultsTable, GroupsEqualEvalAggregate) {
   for (const auto& r : rows)
     if (r.family() == "random") random.push_back(mapfw::proto::to_episode_record(r, 64));
   const auto expected = mapfw::eval::aggregate(random);
-  const auto groups = mapfw::client::group_results(rows);
+  const auto groups = group_results(rows);
   ASSERT_EQ(groups[1].rows.size(), expected.size());
   for (size_t i = 0; i < expected.size(); ++i) {
     EXPECT_EQ(groups[1].rows[i].agents, expected[i].agents);

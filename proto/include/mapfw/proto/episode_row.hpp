@@ -1,8 +1,8 @@
 #pragma once
 // The one conversion between the protocol's result row (v1::EpisodeRow) and the eval
 // layer's episode record (eval::SuiteRecord / EpisodeRecord), both ways: a worker turns the
-// records its runner returns into rows, the client (results tables, `mapfw eval --workers`,
-// `mapfw report --db`) turns rows back into records. Library mapfw_proto_results (its own
+// records its runner returns into rows; the readers of rows (`mapfw results`, `mapfw eval
+// --workers`, `mapfw report --db`) turn them back into records. Library mapfw_proto_results (its own
 // target, so the coordinator and the store, which never see a record, do not link eval).
 //
 // What travels: solver, model_hash, family, map_name, map_hash (16 hex digits on the wire),
@@ -14,6 +14,7 @@
 //   - error: a record with an error is never a row (the worker fails the shard instead).
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "mapfw/eval/episode_results.hpp"
 #include "mapfw/v1/service.pb.h"
@@ -27,5 +28,8 @@ v1::EpisodeRow to_episode_row(const eval::SuiteRecord& record, int64_t episode_i
 // instance_scheme (a worker older than the field) gets kLegacyInstanceScheme.
 eval::EpisodeRecord to_episode_record(const v1::EpisodeRow& row, int max_steps);
 eval::SuiteRecord to_suite_record(const v1::EpisodeRow& row, const std::string& suite, int max_steps);
+// to_suite_record of every row, in order.
+std::vector<eval::SuiteRecord> to_suite_records(const std::vector<v1::EpisodeRow>& rows, const std::string& suite,
+                                                int max_steps);
 
 }  // namespace mapfw::proto

@@ -28,6 +28,15 @@ struct FamilySummary {
 std::vector<FamilySummary> summarize_results(const std::vector<eval::SuiteRecord>& rows);
 // The label summarize_results gives `record`'s episodes (see above), for every record of `rows`.
 std::vector<std::string> solver_labels(const std::vector<eval::SuiteRecord>& rows);
+// summarize_results with the families sorted by name (the order of `mapfw results`).
+std::vector<FamilySummary> summarize_by_family(const std::vector<eval::SuiteRecord>& rows);
+
+// The success-rate table of `mapfw results`: family, solver, agents, episodes, then CSR, ISR,
+// SoC and makespan as mean ± 95% confidence interval, one line per row of every family.
+std::string summary_table(const std::vector<FamilySummary>& families);
+// The same rows as a JSON array: family, solver, instance_scheme, agents, episodes, and
+// {mean, ci95} of csr, isr, soc and makespan.
+std::string summary_json(const std::vector<FamilySummary>& families);
 
 // family,solver,agents,episodes,skipped,csr,csr_ci95,isr,isr_ci95,soc,soc_ci95,makespan,makespan_ci95,wall_ms,wall_ms_ci95,
 // instance_scheme (a solver whose rows are of another scheme than core's kInstanceScheme is labelled "NAME [scheme]")
