@@ -9,7 +9,7 @@
 
 #include "command_registry.hpp"
 #include "mapfw/core/errors.hpp"
-#include "mapfw/osm/dataset.hpp"
+#include "mapfw/osm/map_set.hpp"
 
 namespace mapfw::app {
 namespace {
@@ -80,7 +80,7 @@ void run_osm(const OsmArgs& a, const Given& given) {
     o.name = o.name.substr(0, o.name.find('.'));
   }
 
-  osm::DatasetOptions out;
+  osm::MapSetOptions out;
   out.out_dir = a.out;
   out.max_tiles = a.max_tiles;
   out.downsample = a.downsample;
@@ -93,7 +93,7 @@ void run_osm(const OsmArgs& a, const Given& given) {
     if (!ec) std::fprintf(stderr, "[osm] reading %s (%.1f MB), preset %s\n", a.input.c_str(), bytes / 1e6, a.preset.c_str());
   }
   const auto start = std::chrono::steady_clock::now();
-  const osm::DatasetSummary s = osm::write_dataset(a.input, o, out, std::ref(bar));
+  const osm::MapSetSummary s = osm::write_map_set(a.input, o, out, std::ref(bar));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   int kept = 0;
   for (const auto& t : s.tiles) kept += t.kept() ? 1 : 0;

@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "mapfw/core/errors.hpp"
-#include "mapfw/osm/dataset.hpp"
+#include "mapfw/osm/map_set.hpp"
 
 namespace mapfw::eval::detail {
 

@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "mapfw/core/errors.hpp"
-#include "mapfw/osm/dataset.hpp"
+#include "mapfw/osm/map_set.hpp"
 #include "osm_test_util.hpp"
 
 using namespace mapfw;
@@ -81,10 +81,10 @@ TEST(OsmErrors, BboxCropsTheRegion) {
 }
 
 TEST(OsmErrors, DownsampleLargerThanATile) {
-  DatasetOptions out;
+  MapSetOptions out;
   out.out_dir = osm_test::fresh_dir("errors_downsample");
   out.downsample = 300;
   const std::string message = input_error(
-      [&] { write_dataset(osm_test::data("helsinki.osm.pbf"), GenerateOptions::for_preset(Preset::Paper), out); });
+      [&] { write_map_set(osm_test::data("helsinki.osm.pbf"), GenerateOptions::for_preset(Preset::Paper), out); });
   EXPECT_EQ(message.rfind("--downsample", 0), 0u) << message;
 }

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "mapfw/core/map_io.hpp"
-#include "mapfw/osm/dataset.hpp"
+#include "mapfw/osm/map_set.hpp"
 #include "mapfw/osm/downsample.hpp"
 #include "osm_test_util.hpp"
 
@@ -19,12 +19,12 @@ GenerateOptions paper() {
 }
 
 // One run shared by the tests below (about a second).
-const DatasetSummary& run_once() {
-  static const DatasetSummary summary = [] {
-    DatasetOptions out;
+const MapSetSummary& run_once() {
+  static const MapSetSummary summary = [] {
+    MapSetOptions out;
     out.out_dir = osm_test::fresh_dir("helsinki_a");
     out.downsample = 60;
-    return write_dataset(kHelsinki, paper(), out);
+    return write_map_set(kHelsinki, paper(), out);
   }();
   return summary;
 }
@@ -46,7 +46,7 @@ TEST(OsmHelsinki, KnownBuildingsBlockedAndFootwayFree) {
 }
 
 TEST(OsmHelsinki, TilesAreCountedKeptAndConnected) {
-  const DatasetSummary& s = run_once();
+  const MapSetSummary& s = run_once();
   // The region is about 1.0 x 1.66 km: 3 x 6 tiles of 256 m side by side.
   EXPECT_EQ(s.tiles.size(), 18u);
   ASSERT_FALSE(s.selected.empty());
@@ -72,7 +72,7 @@ TEST(OsmHelsinki, TilesAreCountedKeptAndConnected) {
 }
 
 TEST(OsmHelsinki, OutputsCarryAttributionAndProvenance) {
-  const DatasetSummary& s = run_once();
+  const MapSetSummary& s = run_once();
   const std::string yaml = osm_test::slurp(s.maps_yaml);
   EXPECT_EQ(yaml.rfind("# © OpenStreetMap contributors, ODbL 1.0", 0), 0u);
   const std::string provenance = osm_test::slurp(s.provenance_json);
@@ -85,11 +85,11 @@ TEST(OsmHelsinki, OutputsCarryAttributionAndProvenance) {
 }
 
 TEST(OsmHelsinki, SameInputSameBytes) {
-  const DatasetSummary& a = run_once();
-  DatasetOptions out;
+  const MapSetSummary& a = run_once();
+  MapSetOptions out;
   out.out_dir = osm_test::fresh_dir("helsinki_b");
   out.downsample = 60;
-  const DatasetSummary b = write_dataset(kHelsinki, paper(), out);
+  const MapSetSummary b = write_map_set(kHelsinki, paper(), out);
   EXPECT_EQ(osm_test::slurp(a.maps_yaml), osm_test::slurp(b.maps_yaml));
   EXPECT_EQ(osm_test::slurp(a.provenance_json), osm_test::slurp(b.provenance_json));
   EXPECT_EQ(osm_test::slurp(a.preview_png), osm_test::slurp(b.preview_png));
@@ -97,7 +97,7 @@ TEST(OsmHelsinki, SameInputSameBytes) {
 }
 
 TEST(OsmHelsinki, EuropeanSuiteMapsAre60x60AndConnected) {
-  const DatasetSummary& s = run_once();
+  const MapSetSummary& s = run_once();
   const std::vector<MapSpec> small = european_suite_maps(kHelsinki, paper());
   ASSERT_EQ(small.size(), s.selected.size());
   const std::vector<MapSpec> written = read_maps_yaml(s.downsampled_yaml);
@@ -121,7 +121,7 @@ TEST(OsmHelsinki, EuropeanSuiteMapsAre60x60AndConnected) {
 }
 
 TEST(OsmHelsinki, MaxTilesPicksTheBestSpreadOut) {
-  const DatasetSummary& s = run_once();
+  const MapSetSummary& s = run_once();
   const std::vector<size_t> two = select_tiles(s.tiles, 2, 256, 256);
   ASSERT_EQ(two.size(), std::min<size_t>(2, s.selected.size()));
   double best = -1;
@@ -134,10 +134,10 @@ TEST(OsmHelsinki, LargestComponentOnlyLeavesOnePieceAndMaxTilesCapsTheOutput) {
   GenerateOptions o = paper();
   o.largest_component_only = true;
   o.cleanup.smooth_passes = 1;
-  DatasetOptions out;
+  MapSetOptions out;
   out.out_dir = osm_test::fresh_dir("helsinki_lcc");
   out.max_tiles = 3;
-  const DatasetSummary s = write_dataset(kHelsinki, o, out);
+  const MapSetSummary s = write_map_set(kHelsinki, o, out);
   const std::vector<MapSpec> maps = read_maps_yaml(s.maps_yaml);
   ASSERT_EQ(maps.size(), 3u);
   for (const MapSpec& m : maps) EXPECT_EQ(component_sizes(m.grid).size(), 1u) << m.name;

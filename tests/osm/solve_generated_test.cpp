@@ -4,7 +4,7 @@
 #include "mapfw/core/instance.hpp"
 #include "mapfw/core/map_io.hpp"
 #include "mapfw/core/simulator.hpp"
-#include "mapfw/osm/dataset.hpp"
+#include "mapfw/osm/map_set.hpp"
 #include "mapfw/solvers/solvers.hpp"
 #include "osm_test_util.hpp"
 
@@ -40,10 +40,10 @@ void solve_each(const std::string& maps_yaml, int max_maps) {
 
 TEST(OsmSolveGenerated, PaperPresetHelsinki) {
   GenerateOptions o = GenerateOptions::for_preset(Preset::Paper);
-  DatasetOptions out;
+  MapSetOptions out;
   out.out_dir = osm_test::fresh_dir("solve_paper");
   out.max_tiles = 2;
-  const DatasetSummary s = write_dataset(osm_test::data("helsinki.osm.pbf"), o, out);
+  const MapSetSummary s = write_map_set(osm_test::data("helsinki.osm.pbf"), o, out);
   solve_each(s.maps_yaml, 2);
 }
 
@@ -57,9 +57,9 @@ TEST(OsmSolveGenerated, RoadsPresetKarhula) {
   o.stride = 64;
   o.filter.min_free = 0.10;
   o.filter.min_coverage = 0.5;
-  DatasetOptions out;
+  MapSetOptions out;
   out.out_dir = osm_test::fresh_dir("solve_roads");
   out.max_tiles = 2;
-  const DatasetSummary s = write_dataset(osm_test::data("karhula.osm.pbf"), o, out);
+  const MapSetSummary s = write_map_set(osm_test::data("karhula.osm.pbf"), o, out);
   solve_each(s.maps_yaml, 2);
 }

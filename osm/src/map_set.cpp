@@ -1,4 +1,4 @@
-#include "mapfw/osm/dataset.hpp"
+#include "mapfw/osm/map_set.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -162,13 +162,13 @@ std::vector<size_t> select_tiles(const std::vector<TileRecord>& tiles, int max_t
   return chosen;
 }
 
-DatasetSummary write_dataset(const std::string& input, const GenerateOptions& options, const DatasetOptions& output,
+MapSetSummary write_map_set(const std::string& input, const GenerateOptions& options, const MapSetOptions& output,
                              const Progress& progress) {
   if (output.out_dir.empty()) throw InputError("--out", 0, "an output directory is required");
   if (output.downsample < 0 || output.downsample > options.tile)
     throw InputError("--downsample", 0, "must be between 1 and the tile size (" + std::to_string(options.tile) +
                                             "), got " + std::to_string(output.downsample));
-  DatasetSummary summary;
+  MapSetSummary summary;
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
   const FeatureSet features = read_features(input, options.read);  // first: it explains a bad file best

@@ -1,5 +1,5 @@
 #pragma once
-// A whole run: OSM file -> tiles -> selected maps on disk, with provenance,
+// The map set of an OSM extract, a whole run: file -> tiles -> selected maps on disk, with provenance,
 // attribution and a preview; and the 60 x 60 European-suite maps in memory.
 #include <functional>
 #include <string>
@@ -15,7 +15,7 @@ namespace mapfw::osm {
 inline constexpr const char* kAttribution = "© OpenStreetMap contributors, ODbL 1.0";
 inline constexpr const char* kAttributionUrl = "https://www.openstreetmap.org/copyright";
 
-struct DatasetOptions {
+struct MapSetOptions {
   std::string out_dir;
   int max_tiles = 0;      // 0: every tile that passes the filter
   int preview_tiles = 9;  // tiles shown in preview.png
@@ -25,7 +25,7 @@ struct DatasetOptions {
 // Called after each tile: tiles done, tiles in all, tiles kept so far.
 using Progress = std::function<void(int done, int total, int kept)>;
 
-struct DatasetSummary {
+struct MapSetSummary {
   FileDigest input;
   GeoBox region;
   int grid_rows = 0, grid_cols = 0;
@@ -44,8 +44,8 @@ struct DatasetSummary {
 // <out>/provenance.json, <out>/preview.png, <out>/ATTRIBUTION.txt and, when
 // asked, <out>/maps_<n>x<n>.yaml. Tiles stream to disk as they are made; only
 // their measures stay in memory. The same input and options give the same bytes.
-DatasetSummary write_dataset(const std::string& input, const GenerateOptions& options,
-                             const DatasetOptions& output, const Progress& progress = {});
+MapSetSummary write_map_set(const std::string& input, const GenerateOptions& options,
+                             const MapSetOptions& output, const Progress& progress = {});
 
 // Chooses up to `max_tiles` kept tiles by score, greedily, with centres at least
 // 0.6 tile sides apart, then fills up with the best remaining ones (the
