@@ -14,7 +14,7 @@
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
-#include "mapfw/arrow/datasets.hpp"
+#include "mapfw/arrow/trainer_schemas.hpp"
 #include "mapfw/core/generators.hpp"
 #include "mapfw/core/map_io.hpp"
 #include "mapfw/tokens/dataset.hpp"
@@ -162,7 +162,7 @@ void export_command(const ExportArgs& a) {
   }
   namespace ar = mapfw::arrow;
   ar::ArrowExportOptions o;
-  o.schema = ar::parse_dataset_schema(a.schema);
+  o.schema = ar::parse_trainer_schema(a.schema);
   o.out_dir = a.out;
   o.rows_per_file = a.rows_per_file;
   o.drop_remainder = a.drop_remainder;
@@ -183,7 +183,7 @@ void export_command(const ExportArgs& a) {
             << ", " << wall << " s";
   if (s.rows_dropped) std::cerr << "; " << s.rows_dropped << " rows left out (--drop-remainder)";
   std::cerr << "\n";
-  if (o.schema == ar::DatasetSchema::MapfGpt && !a.drop_remainder && s.rows % s.rows_per_file != 0 && s.files.size() > 1)
+  if (o.schema == ar::TrainerSchema::MapfGpt && !a.drop_remainder && s.rows % s.rows_per_file != 0 && s.files.size() > 1)
     std::cerr << "export: note: the last file is shorter; MAPF-GPT's loader sizes its buffers by the first file "
                  "(rerun with --drop-remainder for equal files)\n";
   std::cout << nlohmann::json({{"rows", s.rows},

@@ -1,4 +1,4 @@
-// Shards -> Arrow datasets (mapf-world, mapf-gpt), streamed; see datasets.hpp.
+// Shards -> Arrow files of the trainers' schemas (mapf-world, mapf-gpt), streamed; see trainer_schemas.hpp.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "json_lite.hpp"
-#include "mapfw/arrow/datasets.hpp"
+#include "mapfw/arrow/trainer_schemas.hpp"
 #include "mapfw/core/atomic_file.hpp"
 #include "mapfw/core/errors.hpp"
 
@@ -16,30 +16,30 @@ namespace mapfw::arrow {
 namespace fs = std::filesystem;
 using tokens::kSeqLen;
 
-DatasetSchema parse_dataset_schema(const std::string& name) {
-  if (name == "mapf-world") return DatasetSchema::MapfWorld;
-  if (name == "mapf-gpt") return DatasetSchema::MapfGpt;
+TrainerSchema parse_trainer_schema(const std::string& name) {
+  if (name == "mapf-world") return TrainerSchema::MapfWorld;
+  if (name == "mapf-gpt") return TrainerSchema::MapfGpt;
   throw std::invalid_argument("unknown Arrow schema '" + name + "' (mapf-world or mapf-gpt)");
 }
 
-const char* schema_name(DatasetSchema s) { return s == DatasetSchema::MapfWorld ? "mapf-world" : "mapf-gpt"; }
+const char* schema_name(TrainerSchema s) { return s == TrainerSchema::MapfWorld ? "mapf-world" : "mapf-gpt"; }
 
-Schema dataset_schema(DatasetSchema s) {
-  if (s == DatasetSchema::MapfWorld) {
+Schema schema_of(TrainerSchema s) {
+  if (s == TrainerSchema::MapfWorld) {
     return {fixed_list_field("obs", kSeqLen), fixed_list_field("next_obs", kSeqLen), int8_field("next_action")};
   }
   return {list_field("input_tensors"), int8_field("gt_actions")};
 }
 
-uint64_t default_rows_per_file(DatasetSchema s) { return s == DatasetSchema::MapfWorld ? 10000 : uint64_t{1} << 21; }
+uint64_t default_rows_per_file(TrainerSchema s) { return s == TrainerSchema::MapfWorld ? 10000 : uint64_t{1} << 21; }
 
 namespace {
 
 void write_text_atomically(const fs::path& path, const std::string& text) { write_file_atomically(path, text); }
 
-std::string file_name(DatasetSchema s, size_t index) {
+std::string file_name(TrainerSchema s, size_t index) {
   char name[64];
-  if (s == DatasetSchema::MapfWorld) std::snprintf(name, sizeof name, "train-%05zu.arrow", index);
+  if (s == TrainerSchema::MapfWorld) std::snprintf(name, sizeof name, "train-%05zu.arrow", index);
   else std::snprintf(name, sizeof name, "chunk_0_part_%05zu.arrow", index);
   return name;
 }
@@ -62,9 +62,9 @@ std::string run_json(const ArrowExportOptions& o, const std::vector<std::string>
 // Rows gathered into one record batch, then written.
 class BatchBuffer {
  public:
-  BatchBuffer(DatasetSchema s, size_t capacity) : schema_(s) {
+  BatchBuffer(TrainerSchema s, size_t capacity) : schema_(s) {
     obs_.resize(capacity * kSeqLen);
-    if (s == DatasetSchema::MapfWorld) next_.resize(capacity * kSeqLen);
+    if (s == TrainerSchema::MapfWorld) next_.resize(capacity * kSeqLen);
     action_.resize(capacity);
   }
   size_t size() const { return n_; }
@@ -72,7 +72,7 @@ class BatchBuffer {
   void append(const tokens::ShardRows& rows, size_t first, size_t count) {
     std::copy_n(rows.obs.begin() + static_cast<std::ptrdiff_t>(first * kSeqLen), count * kSeqLen,
                 obs_.begin() + static_cast<std::ptrdiff_t>(n_ * kSeqLen));
-    if (schema_ == DatasetSchema::MapfWorld) {
+    if (schema_ == TrainerSchema::MapfWorld) {
       std::copy_n(rows.next_obs.begin() + static_cast<std::ptrdiff_t>(first * kSeqLen), count * kSeqLen,
                   next_.begin() + static_cast<std::ptrdiff_t>(n_ * kSeqLen));
     }
@@ -83,7 +83,7 @@ class BatchBuffer {
   // Token ids 0..66 and actions 0..4 are the same bytes as uint8 and as int8.
   void write_to(FileWriter& w) {
     const std::span<const uint8_t> obs(obs_.data(), n_ * kSeqLen), act(action_.data(), n_);
-    if (schema_ == DatasetSchema::MapfWorld) {
+    if (schema_ == TrainerSchema::MapfWorld) {
       w.write_batch(static_cast<int64_t>(n_), {obs, std::span<const uint8_t>(next_.data(), n_ * kSeqLen), act});
     } else {
       w.write_batch(static_cast<int64_t>(n_), {obs, act}, {static_cast<int32_t>(kSeqLen), 0});
@@ -92,7 +92,7 @@ class BatchBuffer {
   }
 
  private:
-  DatasetSchema schema_;
+  TrainerSchema schema_;
   std::vector<uint8_t> obs_, next_, action_;
   size_t n_ = 0;
 };
@@ -137,7 +137,7 @@ ArrowExportSummary export_arrow(const std::vector<std::string>& shard_paths, con
       if (batch.size() == 0) return;
       if (!writer) {
         summary.files.push_back((dir / file_name(o.schema, summary.files.size())).string());
-        writer = std::make_unique<FileWriter>(summary.files.back(), dataset_schema(o.schema));
+        writer = std::make_unique<FileWriter>(summary.files.back(), schema_of(o.schema));
       }
       file_rows += batch.size();
       batch.write_to(*writer);
@@ -195,7 +195,7 @@ ArrowExportSummary export_arrow(const std::vector<std::string>& shard_paths, con
     }
     write_text_atomically(dir / "episodes.jsonl", ledger);
     summary.side_files.push_back((dir / "episodes.jsonl").string());
-    if (o.schema == DatasetSchema::MapfWorld) {
+    if (o.schema == TrainerSchema::MapfWorld) {
       // The manifest the release's loader reads: split, files (relative), rows.
       std::string m = "{\n  \"split\": \"train\",\n  \"files\": [";
       for (size_t i = 0; i < summary.files.size(); ++i)

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "mapfw/arrow/datasets.hpp"
+#include "mapfw/arrow/trainer_schemas.hpp"
 #include "mapfw/core/rng.hpp"
 #include "mapfw/tokens/npy_export.hpp"
 #include "mapfw/tokens/shard.hpp"
@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
       {"arrow mapf-gpt",
        [&](const fs::path& out) {
          arrow::ArrowExportOptions o;
-         o.schema = arrow::DatasetSchema::MapfGpt;
+         o.schema = arrow::TrainerSchema::MapfGpt;
          o.out_dir = out.string();
          arrow::export_arrow(shards, o);
        }},

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "arrow_test_util.hpp"
-#include "mapfw/arrow/datasets.hpp"
+#include "mapfw/arrow/trainer_schemas.hpp"
 #include "mapfw/arrow/flatbuffer.hpp"
 #include "mapfw/arrow/ipc.hpp"
 #include "mapfw/core/errors.hpp"
@@ -36,7 +36,7 @@ bool same_rows(const tokens::ShardRows& a, const tokens::ShardRows& b) {
 // All rows of a MAPF-World dataset, batch by batch, in file order.
 tokens::ShardRows read_world(const std::string& dataset) {
   tokens::ShardRows all;
-  for (const auto& f : world_dataset_files(dataset)) {
+  for (const auto& f : world_arrow_files(dataset)) {
     const WorldArrowFile file(f);
     for (size_t b = 0; b < file.batches(); ++b) all.append(file.read_batch(b));
   }
@@ -74,15 +74,15 @@ TEST(FlatBuffer, WrittenTablesReadBack) {
 TEST(ArrowIpc, WriterAndReaderAgreeOnBothSchemas) {
   test::TempDir dir;
   const tokens::ShardRows rows = test::random_shard_rows(300, 3, 1);
-  for (const auto schema : {DatasetSchema::MapfWorld, DatasetSchema::MapfGpt}) {
+  for (const auto schema : {TrainerSchema::MapfWorld, TrainerSchema::MapfGpt}) {
     const std::string path = dir.file(std::string(schema_name(schema)) + ".arrow");
     {
-      FileWriter w(path, dataset_schema(schema));
+      FileWriter w(path, schema_of(schema));
       // Two batches: 200 and 100 rows.
       for (const auto [first, n] : {std::pair<size_t, size_t>{0, 200}, {200, 100}}) {
         const std::span<const uint8_t> obs(rows.obs.data() + first * 256, n * 256), next(rows.next_obs.data() + first * 256, n * 256),
             act(rows.action.data() + first, n);
-        if (schema == DatasetSchema::MapfWorld) w.write_batch(static_cast<int64_t>(n), {obs, next, act});
+        if (schema == TrainerSchema::MapfWorld) w.write_batch(static_cast<int64_t>(n), {obs, next, act});
         else w.write_batch(static_cast<int64_t>(n), {obs, act}, {256, 0});
       }
       EXPECT_FALSE(fs::exists(path));  // only the temporary file until close()
@@ -90,7 +90,7 @@ TEST(ArrowIpc, WriterAndReaderAgreeOnBothSchemas) {
     }
     EXPECT_EQ((fs::file_size(path) - 10) % 8, 0u);  // everything before the footer size and end magic is 8-aligned
     const FileReader r(path);
-    EXPECT_EQ(r.schema(), dataset_schema(schema)) << describe(r.schema());
+    EXPECT_EQ(r.schema(), schema_of(schema)) << describe(r.schema());
     ASSERT_EQ(r.batches(), 2u);
     EXPECT_EQ(r.rows(), 300);
     const Batch b = r.read_batch(1);
@@ -100,7 +100,7 @@ TEST(ArrowIpc, WriterAndReaderAgreeOnBothSchemas) {
     EXPECT_EQ(obs.values.size(), 100u * 256);
     const auto& act = b.columns.back();
     EXPECT_TRUE(std::equal(act.values.begin(), act.values.end(), rows.action.begin() + 200));
-    if (schema == DatasetSchema::MapfGpt) {
+    if (schema == TrainerSchema::MapfGpt) {
       ASSERT_EQ(obs.offsets.size(), 101u);
       EXPECT_EQ(obs.offsets[100], 100 * 256);
     } else {
@@ -108,13 +108,13 @@ TEST(ArrowIpc, WriterAndReaderAgreeOnBothSchemas) {
       EXPECT_TRUE(std::equal(next.values.begin(), next.values.end(), rows.next_obs.begin() + 200 * 256));
     }
   }
-  EXPECT_EQ(describe(dataset_schema(DatasetSchema::MapfWorld)),
+  EXPECT_EQ(describe(schema_of(TrainerSchema::MapfWorld)),
             "obs: fixed_size_list<item: int8>[256], next_obs: fixed_size_list<item: int8>[256], next_action: int8");
 }
 
 TEST(ArrowIpc, WriterDestroyedWithoutCloseLeavesNothing) {
   test::TempDir dir;
-  { FileWriter w(dir.file("x.arrow"), dataset_schema(DatasetSchema::MapfWorld)); }
+  { FileWriter w(dir.file("x.arrow"), schema_of(TrainerSchema::MapfWorld)); }
   EXPECT_TRUE(fs::is_empty(dir.path()));
 }
 
@@ -123,7 +123,7 @@ TEST(ArrowIpc, TruncatedAndCorruptFilesAreRefusedNamingTheFile) {
   const tokens::ShardRows rows = test::random_shard_rows(2, 1, 2);
   const std::string path = dir.file("a.arrow");
   {
-    FileWriter w(path, dataset_schema(DatasetSchema::MapfWorld));
+    FileWriter w(path, schema_of(TrainerSchema::MapfWorld));
     w.write_batch(2, {rows.obs, rows.next_obs, rows.action});
     w.close();
   }
@@ -169,14 +169,14 @@ TEST(ArrowIpc, OutOfRangeTokensAndForeignSchemasAreRefused) {
   tokens::ShardRows rows = test::random_shard_rows(5, 1, 3);
   rows.obs[3 * 256 + 17] = 0xFF;  // -1 as int8
   {
-    FileWriter w(dir.file("neg.arrow"), dataset_schema(DatasetSchema::MapfWorld));
+    FileWriter w(dir.file("neg.arrow"), schema_of(TrainerSchema::MapfWorld));
     w.write_batch(5, {rows.obs, rows.next_obs, rows.action});
     w.close();
   }
   EXPECT_NE(error_of([&] { WorldArrowFile(dir.file("neg.arrow")).read_batch(0); }).find("row 3: obs token -1 outside 0..66"),
             std::string::npos);
   {
-    FileWriter w(dir.file("gpt.arrow"), dataset_schema(DatasetSchema::MapfGpt));
+    FileWriter w(dir.file("gpt.arrow"), schema_of(TrainerSchema::MapfGpt));
     w.write_batch(5, {rows.obs, rows.action}, {256, 0});
     w.close();
   }
@@ -245,7 +245,7 @@ TEST(ArrowExport, MapfGptFilesAndDropRemainder) {
   const tokens::ShardRows a = test::random_shard_rows(1000, 2, 6);
   test::write_random_shard(dir.file("a.mapfw"), a, 2, "a", 300);
   ArrowExportOptions o;
-  o.schema = DatasetSchema::MapfGpt;
+  o.schema = TrainerSchema::MapfGpt;
   o.out_dir = dir.file("gpt");
   o.rows_per_file = 300;
   o.drop_remainder = true;
@@ -287,15 +287,15 @@ TEST(ArrowDataset, ManifestsAreCheckedNamingTheField) {
   test::TempDir dir;
   const tokens::ShardRows a = test::random_shard_rows(10, 1, 8);
   {
-    FileWriter w(dir.file("train-00000.arrow"), dataset_schema(DatasetSchema::MapfWorld));
+    FileWriter w(dir.file("train-00000.arrow"), schema_of(TrainerSchema::MapfWorld));
     w.write_batch(10, {a.obs, a.next_obs, a.action});
     w.close();
   }
   // Without a manifest, a folder means its .arrow files.
-  EXPECT_EQ(world_dataset_files(dir.path()).size(), 1u);
+  EXPECT_EQ(world_arrow_files(dir.path()).size(), 1u);
   const auto manifest_error = [&](const std::string& text) {
     dir.write("train.json", text);
-    return error_of([&] { world_dataset_files(dir.path()); });
+    return error_of([&] { world_arrow_files(dir.path()); });
   };
   EXPECT_EQ(manifest_error(R"({"split": "train", "files": ["train-00000.arrow"], "rows": 10})"), "");
   EXPECT_NE(manifest_error(R"({"split": "train", "files": ["train-00000.arrow"], "rows": 11})").find("'rows' says 11"),
@@ -307,5 +307,5 @@ TEST(ArrowDataset, ManifestsAreCheckedNamingTheField) {
   EXPECT_NE(manifest_error(R"({"files": ["train-00000.arrow"]})").find("field 'split'"), std::string::npos);
   const std::string syntax = manifest_error("{\n\"split\": \"train\",\n \"files\": [\"a.arrow\" \"b\"]}");
   EXPECT_NE(syntax.find("train.json:3:"), std::string::npos) << syntax;
-  EXPECT_NE(error_of([&] { world_dataset_files(dir.file("nope")); }).find("no such Arrow dataset"), std::string::npos);
+  EXPECT_NE(error_of([&] { world_arrow_files(dir.file("nope")); }).find("no such Arrow dataset"), std::string::npos);
 }

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "arrow_test_util.hpp"
-#include "mapfw/arrow/datasets.hpp"
+#include "mapfw/arrow/trainer_schemas.hpp"
 #include "cli_runner.hpp"
 
 using namespace mapfw;
@@ -117,7 +117,7 @@ TEST_F(NodeArrowReader, ReadsManyBatchesPerFile) {
   const fs::path out = dir_.file("multi");
   fs::create_directories(out);
   {
-    arrow::FileWriter w((out / "m.arrow").string(), arrow::dataset_schema(arrow::DatasetSchema::MapfWorld));
+    arrow::FileWriter w((out / "m.arrow").string(), arrow::schema_of(arrow::TrainerSchema::MapfWorld));
     for (size_t first = 0; first < all_.size(); first += 7000) {
       const size_t n = std::min<size_t>(7000, all_.size() - first);
       w.write_batch(static_cast<int64_t>(n), {std::span<const uint8_t>(all_.obs).subspan(first * 256, n * 256),
@@ -142,7 +142,7 @@ TEST_F(NodeArrowReader, OurReaderReadsAFileTheArrowPackageWrote) {
                                  " " + dir_.file("js.bin") + " " + (dataset / "train-00000.arrow").string() + " 10000");
   ASSERT_EQ(w.code, 0) << w.out;
   std::ofstream(dataset / "train.json") << R"({"split": "train", "files": ["train-00000.arrow"], "rows": 21000})";
-  const auto files = arrow::world_dataset_files(dataset.string());
+  const auto files = arrow::world_arrow_files(dataset.string());
   ASSERT_EQ(files.size(), 1u);
   const arrow::WorldArrowFile file(files[0]);
   ASSERT_EQ(file.batches(), 3u);  // 10,000 + 10,000 + 1,000

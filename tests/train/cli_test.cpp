@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "mapfw/arrow/datasets.hpp"
+#include "mapfw/arrow/trainer_schemas.hpp"
 #include "mapfw/model/weights.hpp"
 #include "mapfw/tokens/shard.hpp"
 #include "cli_runner.hpp"

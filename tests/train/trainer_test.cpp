@@ -9,7 +9,7 @@
 #include <set>
 #include <sstream>
 
-#include "mapfw/arrow/datasets.hpp"
+#include "mapfw/arrow/trainer_schemas.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/model/engine.hpp"
 #include "mapfw/model/weights.hpp"
@@ -354,7 +354,7 @@ TEST(TrainData, BadArrowInputIsRefusedNamingTheFile) {
   const auto dir = fresh_dir("arrow-bad");
   write_shard((dir / "a.mapfw").string(), testing::random_rows(20, 10));
   arrow::ArrowExportOptions o;
-  o.schema = arrow::DatasetSchema::MapfGpt;  // no next_obs: not trainable
+  o.schema = arrow::TrainerSchema::MapfGpt;  // no next_obs: not trainable
   o.out_dir = (dir / "gpt").string();
   arrow::export_arrow({(dir / "a.mapfw").string()}, o);
   try {

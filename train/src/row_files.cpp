@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "mapfw/arrow/datasets.hpp"
+#include "mapfw/arrow/trainer_schemas.hpp"
 #include "mapfw/core/errors.hpp"
 
 namespace mapfw::train {
@@ -62,13 +62,13 @@ std::vector<std::unique_ptr<RowFile>> open_row_files(const std::vector<std::stri
       const auto shards = sorted_files(path, ".mapfw");
       for (const auto& f : shards) files.push_back(std::make_unique<ShardFile>(f));
       const bool has_arrow = fs::exists(fs::path(path) / "train.json") || !sorted_files(path, ".arrow").empty();
-      if (has_arrow) add_arrow(arrow::world_dataset_files(path));
+      if (has_arrow) add_arrow(arrow::world_arrow_files(path));
       if (shards.empty() && !has_arrow)
         throw InputError(path, 0, "folder holds no .mapfw shard files, no train.json and no .arrow files");
     } else if (!fs::exists(path)) {
       throw InputError(path, 0, "no such shard file, Arrow dataset or folder");
     } else if (const auto ext = fs::path(path).extension(); ext == ".arrow" || ext == ".json") {
-      add_arrow(arrow::world_dataset_files(path));
+      add_arrow(arrow::world_arrow_files(path));
     } else {
       files.push_back(std::make_unique<ShardFile>(path));
     }

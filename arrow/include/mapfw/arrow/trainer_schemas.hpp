@@ -1,6 +1,6 @@
 #pragma once
-// Our expert shards as the Arrow datasets of the field's trainers, and back
-// (docs/interop.md, "Arrow datasets"):
+// The Arrow schemas of the field's trainers, and our expert shards written in them and
+// read back (docs/interop.md, "Arrow datasets"):
 //   mapf-world: the MAPF-World release's layout: train-00000.arrow, ... of 10,000
 //               rows, schema obs fixed_size_list<int8>[256], next_obs
 //               fixed_size_list<int8>[256], next_action int8; train.json (the
@@ -17,18 +17,19 @@
 
 namespace mapfw::arrow {
 
-enum class DatasetSchema { MapfWorld, MapfGpt };
+enum class TrainerSchema { MapfWorld, MapfGpt };
 // "mapf-world" or "mapf-gpt"; throws std::invalid_argument otherwise.
-DatasetSchema parse_dataset_schema(const std::string& name);
-const char* schema_name(DatasetSchema s);
-Schema dataset_schema(DatasetSchema s);
+TrainerSchema parse_trainer_schema(const std::string& name);
+const char* schema_name(TrainerSchema s);
+// The columns of the schema's Arrow files.
+Schema schema_of(TrainerSchema s);
 // Rows per file when none is given: the release's 10,000; MAPF-GPT's 2^21.
-uint64_t default_rows_per_file(DatasetSchema s);
+uint64_t default_rows_per_file(TrainerSchema s);
 // Record batches hold at most this many rows (the export's memory bound).
 inline constexpr uint64_t kMaxBatchRows = 1 << 16;
 
 struct ArrowExportOptions {
-  DatasetSchema schema = DatasetSchema::MapfWorld;
+  TrainerSchema schema = TrainerSchema::MapfWorld;
   std::string out_dir;
   uint64_t rows_per_file = 0;   // 0: default_rows_per_file
   bool drop_remainder = false;  // drop the rows that would make the last file shorter
@@ -71,7 +72,7 @@ class WorldArrowFile {
 // (train.json or any *.json of the release's form), a folder holding
 // train.json, a folder of .arrow files (name order), or one .arrow file.
 // Throws mapfw::InputError naming the path and what is wrong.
-std::vector<std::string> world_dataset_files(const std::string& path);
+std::vector<std::string> world_arrow_files(const std::string& path);
 
 // A release manifest: {"split": ..., "files": [names relative to it], "rows": N, ...}.
 struct Manifest {

@@ -7,7 +7,7 @@
 #include <set>
 
 #include "json_lite.hpp"
-#include "mapfw/arrow/datasets.hpp"
+#include "mapfw/arrow/trainer_schemas.hpp"
 #include "mapfw/core/errors.hpp"
 
 namespace mapfw::arrow {
@@ -31,7 +31,7 @@ bool same_types(const Field& a, const Field& b) {
 }  // namespace
 
 WorldArrowFile::WorldArrowFile(std::string path) : reader_(std::move(path)) {
-  const Schema want = dataset_schema(DatasetSchema::MapfWorld);
+  const Schema want = schema_of(TrainerSchema::MapfWorld);
   const Schema& got = reader_.schema();
   bool ok = got.size() == want.size();
   for (size_t i = 0; ok && i < want.size(); ++i) ok = same_types(got[i], want[i]);
@@ -122,7 +122,7 @@ std::vector<std::string> manifest_files(const std::string& path) {
 
 }  // namespace
 
-std::vector<std::string> world_dataset_files(const std::string& path) {
+std::vector<std::string> world_arrow_files(const std::string& path) {
   if (fs::is_directory(path)) {
     const fs::path manifest = fs::path(path) / "train.json";
     if (fs::exists(manifest)) return manifest_files(manifest.string());
