@@ -13,8 +13,8 @@ add_executable(mapfw main.cpp command_registry.cpp ${MAPFW_COMMAND_SOURCES})
 # The commands reach every layer. All of them exist wherever app is built (the lean build, which
 # lacks the service layers, builds no app); only the trainer is optional, below.
 target_link_libraries(mapfw PRIVATE mapfw_cli nlohmann_json::nlohmann_json mapfw_core mapfw_solvers mapfw_tokens
-                      mapfw_dataset mapfw_arrow mapfw_model mapfw_interop mapfw_osm mapfw_eval mapfw_report mapfw_storage
-                      mapfw_server mapfw_worker mapfw_client mapfw_embedded)
+                      mapfw_expert_data mapfw_arrow mapfw_model mapfw_interop mapfw_osm mapfw_eval mapfw_report
+                      mapfw_storage mapfw_server mapfw_worker mapfw_client mapfw_embedded)
 # The trainer stays a separate executable (see commands/train.cpp): `mapfw train` runs it.
 if(TARGET mapfw-train)
   target_compile_definitions(mapfw PRIVATE MAPFW_TRAIN_BINARY="$<TARGET_FILE:mapfw-train>")

@@ -5,8 +5,8 @@ add_library(mapfw_tokens STATIC ${MAPFW_TOKENS_SOURCES})
 target_include_directories(mapfw_tokens PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapfw_tokens PUBLIC mapfw_core Threads::Threads)
 
-# mapfw_dataset: the expert pipeline (LaCAM* plans -> rows -> shards or a row
+# mapfw_expert_data: the expert pipeline (LaCAM* plans -> rows -> shards or a row
 # stream). Kept apart so that the tokenizer itself carries no solver code.
-file(GLOB MAPFW_DATASET_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dataset/*.cpp)
-add_library(mapfw_dataset STATIC ${MAPFW_DATASET_SOURCES})
-target_link_libraries(mapfw_dataset PUBLIC mapfw_tokens mapfw_solvers)
+file(GLOB MAPFW_EXPERT_DATA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/expert_data/*.cpp)
+add_library(mapfw_expert_data STATIC ${MAPFW_EXPERT_DATA_SOURCES})
+target_link_libraries(mapfw_expert_data PUBLIC mapfw_tokens mapfw_solvers)

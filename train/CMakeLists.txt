@@ -73,9 +73,9 @@ target_link_libraries(mapfw_train PRIVATE Eigen3::Eigen)
 if(MAPFW_NATIVE AND MAPFW_HAS_MARCH_NATIVE)
   set_source_files_properties(src/softmax_kernels.cpp src/attention_kernels.cpp src/gelu_kernels.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-Wno-maybe-uninitialized")
 endif()
-# The online expert stream: LaCAM* rows (mapfw_dataset = tokens + solvers).
+# The online expert stream: LaCAM* rows (mapfw_expert_data = tokens + solvers).
 target_sources(mapfw_train PRIVATE src/stream_source.cpp)
-target_link_libraries(mapfw_train PUBLIC mapfw_dataset)
+target_link_libraries(mapfw_train PUBLIC mapfw_expert_data)
 # The app compiles `mapfw train` only when this target exists.
 target_compile_definitions(mapfw_train INTERFACE MAPFW_HAVE_TRAIN=1)
 if(MAPFW_TRAIN_AUTOCAST)

@@ -17,7 +17,7 @@
 #include "mapfw/arrow/trainer_schemas.hpp"
 #include "mapfw/core/generators.hpp"
 #include "mapfw/core/map_io.hpp"
-#include "mapfw/tokens/dataset.hpp"
+#include "mapfw/tokens/expert_data.hpp"
 #include "mapfw/tokens/decoder.hpp"
 #include "mapfw/tokens/npy_export.hpp"
 #include "mapfw/tokens/shard.hpp"
@@ -62,7 +62,7 @@ void generate(const GenerateArgs& a) {
   std::cerr << "dataset: " << maps.size() << " maps x " << agents.size() << " agent counts x " << seeds.size()
             << " seeds = " << tasks.size() << " instances, " << a.threads << " threads, expert " << a.expert_ms
             << " ms -> " << a.out << "\n";
-  const tk::GenerateSummary s = tk::generate_dataset(maps, tasks, opt);
+  const tk::GenerateSummary s = tk::generate_expert_shards(maps, tasks, opt);
   line.finish();
   std::cerr << "dataset: " << s.solved << "/" << s.instances << " instances solved, " << s.rows << " rows in "
             << s.shards << " shards (" << s.shards_skipped << " already done), " << s.wall_s << " s\n";

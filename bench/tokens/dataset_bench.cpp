@@ -17,7 +17,7 @@
 #include "mapfw/core/generators.hpp"
 #include "mapfw/core/instance.hpp"
 #include "mapfw/solvers/solvers.hpp"
-#include "mapfw/tokens/dataset.hpp"
+#include "mapfw/tokens/expert_data.hpp"
 
 namespace {
 
@@ -42,7 +42,7 @@ Run run_all(const std::vector<MapSpec>& maps, const std::vector<int>& agents, do
   std::vector<double> cpu(threads, 0.0);
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> pool;
-  DistanceCaches distances;  // as generate_dataset's threads share them
+  DistanceCaches distances;  // as generate_expert_shards's threads share them
   for (int w = 0; w < threads; ++w)
     pool.emplace_back([&, w] {
       const double c0 = thread_cpu_s();

@@ -6,8 +6,8 @@ if(TARGET mapfw)
   mapfw_add_test(NAME model_cli_test LABELS e2e SOURCES cli_test.cpp LIBS mapfw_model)
   add_dependencies(model_cli_test mapfw)
 endif()
-# On-policy rows: the dataset pipeline (mapfw_dataset) rolling out models/tiny.
-mapfw_add_test(NAME model_ddg_test LABELS unit SOURCES ddg_test.cpp LIBS mapfw_model mapfw_dataset)
+# On-policy rows: the dataset pipeline (mapfw_expert_data) rolling out models/tiny.
+mapfw_add_test(NAME model_ddg_test LABELS unit SOURCES ddg_test.cpp LIBS mapfw_model mapfw_expert_data)
 mapfw_add_test(NAME model_allocation_test LABELS unit SOURCES allocation_test.cpp LIBS mapfw_model)
 target_link_options(model_allocation_test PRIVATE -Wl,--wrap=malloc)
 # A model eval job through the service (embedded coordinator + `mapfw work` processes).

@@ -28,7 +28,7 @@ mapfw_add_test(NAME service_eval_test LABELS e2e
 add_dependencies(service_eval_test mapfw)
 mapfw_add_test(NAME service_datagen_test LABELS e2e
   SOURCES datagen_service_test.cpp
-  LIBS mapfw_client mapfw_server mapfw_storage mapfw_dataset nlohmann_json::nlohmann_json)
+  LIBS mapfw_client mapfw_server mapfw_storage mapfw_expert_data nlohmann_json::nlohmann_json)
 add_dependencies(service_datagen_test mapfw)
 mapfw_add_test(NAME service_health_test LABELS e2e
   SOURCES health_test.cpp

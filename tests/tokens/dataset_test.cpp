@@ -9,7 +9,7 @@
 #include "test_files.hpp"
 #include "mapfw/core/generators.hpp"
 #include "mapfw/solvers/solvers.hpp"
-#include "mapfw/tokens/dataset.hpp"
+#include "mapfw/tokens/expert_data.hpp"
 #include "mapfw/tokens/world_targets.hpp"
 
 using namespace mapfw;
@@ -107,7 +107,7 @@ TEST(Dataset, ExpertEpisodeReadsTheCallersDistanceCache) {
   EXPECT_EQ(for_rows->tables(), 16u);
 }
 
-// Generation into a sink: a shard written to memory holds the bytes generate_dataset writes to its
+// Generation into a sink: a shard written to memory holds the bytes generate_expert_shards writes to its
 // file (a worker can send it without a scratch file), and the callback sees every task in order.
 TEST(Dataset, GenerateIntoAShardInMemoryGivesTheFilesBytes) {
   const std::vector<MapSpec> maps = {generate_random_map({}, 4), generate_maze({}, 5)};
@@ -118,7 +118,7 @@ TEST(Dataset, GenerateIntoAShardInMemoryGivesTheFilesBytes) {
   opt.block_rows = 64;
   const fs::path dir = test::fresh_temp_dir("mapfw-tokens-gen_sink");
   opt.out_dir = dir.string();
-  const GenerateSummary file = generate_dataset(maps, tasks, opt);
+  const GenerateSummary file = generate_expert_shards(maps, tasks, opt);
   ASSERT_EQ(file.shards, 1u);
   std::string bytes = "left over";
   ShardWriter writer(&bytes, opt.block_rows);
@@ -143,10 +143,10 @@ TEST(Dataset, GenerationIsDeterministicAndResumable) {
   opt.block_rows = 64;
   const fs::path a = test::fresh_temp_dir("mapfw-tokens-gen_a"), b = test::fresh_temp_dir("mapfw-tokens-gen_b");
   opt.out_dir = a.string();
-  const GenerateSummary sa = generate_dataset(maps, tasks, opt);
+  const GenerateSummary sa = generate_expert_shards(maps, tasks, opt);
   opt.threads = 1;
   opt.out_dir = b.string();
-  const GenerateSummary sb = generate_dataset(maps, tasks, opt);
+  const GenerateSummary sb = generate_expert_shards(maps, tasks, opt);
   EXPECT_EQ(sa.shards, 3u);
   EXPECT_EQ(sa.instances, 8u);
   EXPECT_EQ(sa.solved, 8u);
@@ -165,7 +165,7 @@ TEST(Dataset, GenerationIsDeterministicAndResumable) {
     out << good.substr(0, good.size() / 2);
   }
   opt.out_dir = a.string();
-  const GenerateSummary again = generate_dataset(maps, tasks, opt);
+  const GenerateSummary again = generate_expert_shards(maps, tasks, opt);
   EXPECT_EQ(again.shards_skipped, 2u);
   EXPECT_EQ(again.rows, sa.rows);
   EXPECT_EQ(test::read_file_bytes(shard_path(a.string(), 1)), good);

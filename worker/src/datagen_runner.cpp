@@ -2,13 +2,13 @@
 
 #include <cstdio>
 
-#include "mapfw/tokens/dataset.hpp"
+#include "mapfw/tokens/expert_data.hpp"
 
 namespace mapfw::worker {
 
 DatagenOutput run_datagen_shard(const ShardWork& work, int64_t job_id) {
   const v1::JobSpec& spec = *work.spec;
-  std::vector<tokens::DatasetTask> tasks;
+  std::vector<tokens::ExpertTask> tasks;
   for (int64_t e = work.first_episode; e < work.first_episode + work.episode_count; ++e) {
     const auto key = proto::episode_key(spec, e);
     tasks.push_back({key.map, key.agents, key.seed});

@@ -1,6 +1,6 @@
 #pragma once
 // On-policy expert rows, the "delta data generation" of MAPF-GPT-DDG
-// (docs/shards.md, "On-policy rows"), in library mapfw_dataset. A policy (the
+// (docs/shards.md, "On-policy rows"), in library mapfw_expert_data. A policy (the
 // current model, through core's BatchPolicy interface, so that this layer needs
 // no model code) is rolled out on training instances; LaCAM* probes estimate the
 // makespan the expert still needs from every probe_every-th state it reached;
@@ -21,7 +21,7 @@
 
 #include "mapfw/core/map_spec.hpp"
 #include "mapfw/core/policy.hpp"
-#include "mapfw/tokens/dataset.hpp"
+#include "mapfw/tokens/expert_data.hpp"
 #include "mapfw/tokens/shard.hpp"
 
 namespace mapfw::tokens {
@@ -142,7 +142,7 @@ std::vector<Rollout> rollout_episodes(const std::vector<const Grid*>& grids, con
 // naming the folder) an out_dir that already holds shards. An instance that
 // cannot be placed throws std::invalid_argument before any rollout. Deterministic
 // for fixed inputs when expert_iterations bounds LaCAM* and no budget cuts in.
-DdgSummary generate_ddg(const std::vector<MapSpec>& maps, const std::vector<DatasetTask>& tasks, BatchPolicy& policy,
+DdgSummary generate_ddg(const std::vector<MapSpec>& maps, const std::vector<ExpertTask>& tasks, BatchPolicy& policy,
                         const DdgOptions& options, const std::function<void(const DdgProgress&)>& progress = {});
 
 }  // namespace mapfw::tokens

@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "mapfw/tokens/dataset.hpp"
+#include "mapfw/tokens/expert_data.hpp"
 #include "mapfw/train/rows.hpp"
 
 namespace mapfw::train {

@@ -1,5 +1,5 @@
 #pragma once
-// Expert dataset pipeline (library mapfw_dataset: tokens + solvers), SPEC §6:
+// Expert data generation (library mapfw_expert_data: tokens + solvers), SPEC §6:
 // LaCAM* plans, validated and replayed in the simulator to CSR = 1 within the
 // horizon, turned into rows (o_t, o_{t+1}, a_t) for every agent and step
 // (waits at the goal kept), written to shard files or streamed to a trainer.
@@ -54,34 +54,34 @@ EpisodeRows rows_from_plan(const Grid& grid, const Instance& inst, const Solutio
                            ShardEpisode meta, std::shared_ptr<DistanceCache> distances = nullptr);
 // The instance of (map, agents, seed) solved by LaCAM* (seeded by `seed`), then rows_from_plan. The
 // solver and the encoder read one cache of the map, from `distances`: the episodes on one map
-// that run at the same time (threads of generate_dataset, of the row stream) share it.
+// that run at the same time (threads of generate_expert_shards, of the row stream) share it.
 EpisodeRows expert_episode(const MapSpec& map, int agents, uint64_t seed, int horizon, const ExpertOptions& expert,
                            DistanceCaches& distances);
 
 // "map-name/a16/s3": the instance id recorded in shards.
 std::string instance_id(const std::string& map_name, int agents, uint64_t seed);
 
-struct DatasetTask {
+struct ExpertTask {
   int map = 0;  // index into the map list
   int agents = 0;
   uint64_t seed = 0;
 };
 // Every (map, agent count, seed), map-major, in a fixed order: core's EpisodeGrid with one
 // solver, the numbering of a datagen job's episodes.
-std::vector<DatasetTask> plan_tasks(size_t maps, const std::vector<int>& agents, const std::vector<uint64_t>& seeds);
+std::vector<ExpertTask> plan_tasks(size_t maps, const std::vector<int>& agents, const std::vector<uint64_t>& seeds);
 
 // Where generated expert episodes go (generate_into): add() gets every solved episode in task
 // order (its rows' episode index 0), close() follows the last.
-class DatasetSink {
+class ExpertSink {
  public:
-  virtual ~DatasetSink() = default;
+  virtual ~ExpertSink() = default;
   virtual void add(const EpisodeRows& episode) = 0;
   virtual void close() = 0;
 };
 
 // A shard as the sink, a file or bytes in memory (ShardWriter's two forms; a worker can send the
 // bytes without a scratch file): each episode gets the shard's next episode index.
-class ShardSink final : public DatasetSink {
+class ShardSink final : public ExpertSink {
  public:
   explicit ShardSink(ShardWriter& writer) : writer_(writer) {}
   void add(const EpisodeRows& episode) override;
@@ -93,8 +93,8 @@ class ShardSink final : public DatasetSink {
 
 // The expert episodes of `tasks` (expert_episode, one after the other) into `sink`, closed after
 // the last; `done`, when given, is called after each task with its episode, solved or not.
-void generate_into(const std::vector<MapSpec>& maps, std::span<const DatasetTask> tasks, int horizon,
-                   const ExpertOptions& expert, DistanceCaches& distances, DatasetSink& sink,
+void generate_into(const std::vector<MapSpec>& maps, std::span<const ExpertTask> tasks, int horizon,
+                   const ExpertOptions& expert, DistanceCaches& distances, ExpertSink& sink,
                    const std::function<void(const EpisodeRows&)>& done = {});
 
 struct GenerateProgress {
@@ -128,7 +128,7 @@ std::string shard_path(const std::string& out_dir, size_t group);
 // Generates every task into shard files, `threads` groups at a time. A group
 // whose shard already exists and opens cleanly is skipped (resumable).
 // Deterministic for fixed inputs when expert.max_iterations bounds the search.
-GenerateSummary generate_dataset(const std::vector<MapSpec>& maps, const std::vector<DatasetTask>& tasks,
+GenerateSummary generate_expert_shards(const std::vector<MapSpec>& maps, const std::vector<ExpertTask>& tasks,
                                  const GenerateOptions& options);
 
 // ---- streaming ---------------------------------------------------------------

@@ -1,5 +1,5 @@
-// Dataset generation: tasks into a sink (generate_into), and into resumable shard files, groups of
-// tasks in parallel (generate_dataset).
+// Expert data generation: tasks into a sink (generate_into), and into resumable shard files, groups of
+// tasks in parallel (generate_expert_shards).
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -9,15 +9,15 @@
 #include <thread>
 
 #include "mapfw/core/episode_grid.hpp"
-#include "mapfw/tokens/dataset.hpp"
+#include "mapfw/tokens/expert_data.hpp"
 
 namespace mapfw::tokens {
 
-std::vector<DatasetTask> plan_tasks(size_t maps, const std::vector<int>& agents, const std::vector<uint64_t>& seeds) {
+std::vector<ExpertTask> plan_tasks(size_t maps, const std::vector<int>& agents, const std::vector<uint64_t>& seeds) {
   // The service's numbering with one solver, so a datagen job's episode i is task i here.
   const EpisodeGrid grid{static_cast<int64_t>(maps), static_cast<int64_t>(agents.size()),
                          static_cast<int64_t>(seeds.size()), 1};
-  std::vector<DatasetTask> tasks;
+  std::vector<ExpertTask> tasks;
   tasks.reserve(static_cast<size_t>(grid.count()));
   for (int64_t i = 0; i < grid.count(); ++i) {
     const EpisodePlace p = grid.at(i);
@@ -39,10 +39,10 @@ void ShardSink::add(const EpisodeRows& episode) {
   writer_.add_rows(rows);
 }
 
-void generate_into(const std::vector<MapSpec>& maps, std::span<const DatasetTask> tasks, int horizon,
-                   const ExpertOptions& expert, DistanceCaches& distances, DatasetSink& sink,
+void generate_into(const std::vector<MapSpec>& maps, std::span<const ExpertTask> tasks, int horizon,
+                   const ExpertOptions& expert, DistanceCaches& distances, ExpertSink& sink,
                    const std::function<void(const EpisodeRows&)>& done) {
-  for (const DatasetTask& t : tasks) {
+  for (const ExpertTask& t : tasks) {
     const EpisodeRows ep = expert_episode(maps.at(static_cast<size_t>(t.map)), t.agents, t.seed, horizon, expert, distances);
     if (ep.ok()) sink.add(ep);
     if (done) done(ep);
@@ -50,12 +50,12 @@ void generate_into(const std::vector<MapSpec>& maps, std::span<const DatasetTask
   sink.close();
 }
 
-GenerateSummary generate_dataset(const std::vector<MapSpec>& maps, const std::vector<DatasetTask>& tasks,
+GenerateSummary generate_expert_shards(const std::vector<MapSpec>& maps, const std::vector<ExpertTask>& tasks,
                                  const GenerateOptions& options) {
   std::filesystem::create_directories(options.out_dir);
   const size_t per_shard = static_cast<size_t>(std::max(options.instances_per_shard, 1));
   const size_t groups = (tasks.size() + per_shard - 1) / per_shard;
-  for (const DatasetTask& t : tasks)
+  for (const ExpertTask& t : tasks)
     if (t.map < 0 || static_cast<size_t>(t.map) >= maps.size())
       throw std::invalid_argument("dataset task refers to map " + std::to_string(t.map) + " of " + std::to_string(maps.size()));
 

@@ -5,7 +5,7 @@
 
 #include "mapfw/core/generators.hpp"
 #include "mapfw/core/rng.hpp"
-#include "mapfw/tokens/dataset.hpp"
+#include "mapfw/tokens/expert_data.hpp"
 
 namespace mapfw::tokens {
 namespace {

@@ -45,13 +45,13 @@ void check_out_dir(const std::string& dir) {
 
 }  // namespace
 
-DdgSummary generate_ddg(const std::vector<MapSpec>& maps, const std::vector<DatasetTask>& tasks, BatchPolicy& policy,
+DdgSummary generate_ddg(const std::vector<MapSpec>& maps, const std::vector<ExpertTask>& tasks, BatchPolicy& policy,
                         const DdgOptions& options, const std::function<void(const DdgProgress&)>& progress) {
   check_options(options);
   // Every instance first, so that a bad one stops the run before any work.
   std::vector<Instance> instances;
   instances.reserve(tasks.size());
-  for (const DatasetTask& t : tasks) {
+  for (const ExpertTask& t : tasks) {
     if (t.map < 0 || static_cast<size_t>(t.map) >= maps.size())
       throw std::invalid_argument("on-policy rows: task refers to map " + std::to_string(t.map) + " of " +
                                   std::to_string(maps.size()));
@@ -117,7 +117,7 @@ DdgSummary generate_ddg(const std::vector<MapSpec>& maps, const std::vector<Data
     // Filtering and writing in instance order keep the output independent of the thread count.
     for (size_t k = 0; k < results.size(); ++k) {
       const size_t index = begin + k;
-      const DatasetTask& t = tasks[index];
+      const ExpertTask& t = tasks[index];
       const MapSpec& map = maps[t.map];
       const DdgInstanceResult& res = results[k];
       if (!writer || writer_group != index / per_shard) {

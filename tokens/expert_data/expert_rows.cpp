@@ -6,7 +6,7 @@
 #include "mapfw/core/instance.hpp"
 #include "mapfw/core/simulator.hpp"
 #include "mapfw/solvers/solvers.hpp"
-#include "mapfw/tokens/dataset.hpp"
+#include "mapfw/tokens/expert_data.hpp"
 #include "mapfw/tokens/encoder.hpp"
 
 namespace mapfw::tokens {
