@@ -38,7 +38,10 @@ TEST(SimulatorProperties, NoSharedCellsNoSwapsAllWaitIsIdentity) {
         for (int j = i + 1; j < agents; ++j)
           ASSERT_FALSE(after[i] == before[j] && after[j] == before[i] && before[i] != before[j]) << "swap of " << i << " and " << j;
       }
-      if (all_wait) ASSERT_EQ(before, after);
+      // Braced: a gtest assertion expands to an if/else of its own.
+      if (all_wait) {
+        ASSERT_EQ(before, after);
+      }
     }
   }
   EXPECT_GT(moves, 10000);  // the random actions really moved agents

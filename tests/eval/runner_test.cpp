@@ -19,7 +19,10 @@ TEST(Eval, GreedySolvesASingleAgentAndAggregates) {
   ASSERT_EQ(records.size(), 24u);
   for (const auto& r : records) {
     EXPECT_TRUE(r.error.empty());
-    if (r.agents == 1) EXPECT_EQ(r.metrics.csr, 1.0) << "a lone agent on its shortest path must arrive";
+    // Braced: a gtest assertion expands to an if/else of its own.
+    if (r.agents == 1) {
+      EXPECT_EQ(r.metrics.csr, 1.0) << "a lone agent on its shortest path must arrive";
+    }
   }
   const auto rows = aggregate(records);
   ASSERT_EQ(rows.size(), 2u);
