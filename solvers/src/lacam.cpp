@@ -319,7 +319,7 @@ void collect_result(const std::vector<Worker>& workers, lacam::SharedIncumbent& 
 
 SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptions& options,
                         std::shared_ptr<DistanceCache> distances) {
-  const Deadline deadline(options.time_limit_ms, options.cpu_clock, std::max(1, options.threads));
+  const Deadline deadline(options.time_limit_ms, options.cpu_clock, std::max(1, options.threads), options.clock);
   SolveResult result;
   if (distances && (distances->grid().rows() != grid.rows() || distances->grid().cols() != grid.cols()))
     throw std::invalid_argument("solve_lacam: the distance cache is of another map");

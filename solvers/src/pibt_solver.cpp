@@ -9,7 +9,7 @@
 namespace mapfw {
 
 SolveResult solve_pibt(const Grid& grid, const Instance& inst, const SolveOptions& options) {
-  const Deadline deadline(options.time_limit_ms, options.cpu_clock, 1);
+  const Deadline deadline(options.time_limit_ms, options.cpu_clock, 1, options.clock);
   SolveResult result;
   const AgentDistances dist(grid, inst);
   const Adjacency adjacency(grid);

@@ -2,7 +2,8 @@
 // determinism, budget, threads. The validator runs on every plan.
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <atomic>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -171,17 +172,28 @@ TEST(Lacam, ReturnsItsSearchStatistics) {
 
 TEST(Lacam, BudgetIsHonoured) {
   // A dense instance that the anytime search cannot finish: it must return
-  // close to the 50 ms budget (generous bound: loaded CI machines).
+  // once its 50 ms budget is spent, and promptly. The budget runs on a clock
+  // the test drives (each reading moves it on by 10 us), so the check is the
+  // same on an idle and on a loaded machine; the search reads the clock every
+  // iteration, so stopping within 100 readings of the limit means the run
+  // ends about as soon as the budget does.
   const Grid g = read_movingai_map(std::string(MAPFW_SHARED_DIR) + "/data/maps/movingai/random-32-32-20.map");
   const Instance inst = sample_instance(g, 200, 1);
+  std::atomic<long> readings{0};
   SolveOptions opt;
   opt.time_limit_ms = 50;
-  const auto t0 = std::chrono::steady_clock::now();
-  const SolveResult r = solve_lacam(g, inst, opt);
-  const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  opt.clock = [&readings] {
+    const long n = readings.fetch_add(1);
+    // A run that went on far past its budget: fail the test instead of hanging it.
+    if (n > 100000) throw std::runtime_error("the search carried on long past its budget");
+    return 0.01 * static_cast<double>(n);
+  };
+  SolveResult r;
+  ASSERT_NO_THROW(r = solve_lacam(g, inst, opt));
   expect_valid(g, inst, r);
+  EXPECT_GE(readings.load(), 5000) << "the budget ran on another clock than the one given";
   EXPECT_GE(r.time_total_ms, 50.0);
-  EXPECT_LT(wall, 50.0 + 1000.0);
+  EXPECT_LT(r.time_total_ms, 50.0 + 1.0);
   EXPECT_FALSE(r.optimal);
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Options and results shared by the centralised solvers (PIBT, LaCAM*).
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,9 @@ struct SolveOptions {
   // Measure the budget and the reported times in process CPU time / threads
   // instead of wall time (for benchmarks on a loaded machine; see deadline.hpp).
   bool cpu_clock = false;
+  // The clock of the budget and the reported times, replacing both of the
+  // above where set (see Deadline::Clock): lets a test drive the budget.
+  std::function<double()> clock;
   // One-shot PIBT: give up after this many steps (0 = automatic from the map size).
   int max_steps = 0;
 };
