@@ -55,25 +55,26 @@ ConstVec vec_if(const Weights& w, const std::string& name) {
   return w.has(name) ? vec(w, name) : ConstVec(nullptr, 0);
 }
 
-// One thread's scratch, sized for one tile at construction.
+// One thread's scratch for one observation, allocated at construction.
 struct Workspace {
   RowMat x, h, qkv, att, hidden, scores, rope_tmp;
-  // The readout rows (position 255 of every observation) of the last fast block.
+  // The readout row (position 255) of the last fast block: one-row matrices,
+  // not vectors, so that their products take the same Eigen kernels as ever.
   RowMat x_out, h_out, q_out, att_out, hidden_out;
-  Workspace(const ModelConfig& c, int tile) {
-    const int n = tile * c.seq_len, d = c.d_model;
-    x.resize(n, d);
-    h.resize(n, d);
-    qkv.resize(n, 3 * d);
-    att.resize(n, d);
-    hidden.resize(n, c.mlp_width());
-    scores.resize(c.seq_len, c.seq_len);
-    rope_tmp.resize(c.seq_len, c.world_head_dim() / 2);
-    x_out.resize(tile, d);
-    h_out.resize(tile, d);
-    q_out.resize(tile, d);
-    att_out.resize(tile, d);
-    hidden_out.resize(tile, c.mlp_width());
+  explicit Workspace(const ModelConfig& c) {
+    const int L = c.seq_len, d = c.d_model;
+    x.resize(L, d);
+    h.resize(L, d);
+    qkv.resize(L, 3 * d);
+    att.resize(L, d);
+    hidden.resize(L, c.mlp_width());
+    scores.resize(L, L);
+    rope_tmp.resize(L, c.world_head_dim() / 2);
+    x_out.resize(1, d);
+    h_out.resize(1, d);
+    q_out.resize(1, d);
+    att_out.resize(1, d);
+    hidden_out.resize(1, c.mlp_width());
   }
 };
 
@@ -82,7 +83,6 @@ struct Workspace {
 struct Engine::Impl {
   std::shared_ptr<const Weights> weights;
   ModelConfig c;
-  static constexpr int tile = 1;  // observations per tile (see the top of this file)
   // The world tensors are bound only when the model has them (null maps otherwise).
   ConstMat fast_tok, fast_pos, world_tok, sre_w, head_w;
   ConstVec fast_ln_f, sre_b, norm_f, head_b;
@@ -123,19 +123,19 @@ struct Engine::Impl {
                        mat(wt, p + "attn.qkv.weight"), mat(wt, p + "attn.proj.weight"), mat(wt, p + "mlp.fc.weight"),
                        mat(wt, p + "mlp.proj.weight")});
     }
-    for (int t = 0; t < pool.size(); ++t) spaces.emplace_back(c, tile);
+    for (int t = 0; t < pool.size(); ++t) spaces.emplace_back(c);
   }
 
   // ---- the two input encodings ------------------------------------------------
 
-  void embed_fast(const uint8_t* tokens, int n, Workspace& ws) const {
-    for (int r = 0; r < n; ++r) ws.x.row(r) = fast_tok.row(tokens[r]) + fast_pos.row(r % c.seq_len);
+  void embed_fast(const uint8_t* tokens, Workspace& ws) const {
+    for (int r = 0; r < c.seq_len; ++r) ws.x.row(r) = fast_tok.row(tokens[r]) + fast_pos.row(r);
   }
 
-  void embed_world(const uint8_t* tokens, const float* sre, int n, Workspace& ws) const {
-    for (int r = 0; r < n; ++r) {
+  void embed_world(const uint8_t* tokens, const float* sre, Workspace& ws) const {
+    for (int r = 0; r < c.seq_len; ++r) {
       ws.x.row(r) = world_tok.row(tokens[r]);
-      if (r % c.seq_len >= kFirstPad) continue;  // SRE is zero on the pads
+      if (r >= kFirstPad) continue;  // SRE is zero on the pads
       const float* f = sre + static_cast<size_t>(r) * kSreFeatures;
       ws.x.row(r) += sre_b + f[0] * sre_w.col(0).transpose() + f[1] * sre_w.col(1).transpose() +
                      f[2] * sre_w.col(2).transpose();
@@ -144,116 +144,87 @@ struct Engine::Impl {
 
   // ---- blocks -------------------------------------------------------------------
 
-  // Pre-norm GPT block (LayerNorm, no biases) over `seqs` whole observations.
-  void backbone_block(const BackboneBlock& b, int seqs, Workspace& ws) const {
-    const int n = seqs * c.seq_len, L = c.seq_len;
-    auto x = ws.x.topRows(n);
-    auto h = ws.h.topRows(n);
-    auto qkv = ws.qkv.topRows(n);
-    auto att = ws.att.topRows(n);
-    auto hidden = ws.hidden.topRows(n);
-    layer_norm(x, b.ln1, c.ln_eps, h);
-    qkv.noalias() = h * b.qkv.transpose();
-    for (int s = 0; s < seqs; ++s)
-      attention(qkv.middleRows(s * L, L), c.backbone_heads, att.middleRows(s * L, L), ws.scores);
-    x.noalias() += att * b.proj.transpose();
-    layer_norm(x, b.ln2, c.ln_eps, h);
-    hidden.noalias() = h * b.fc.transpose();
-    gelu(hidden);
-    x.noalias() += hidden * b.fc_proj.transpose();
+  // Pre-norm GPT block (LayerNorm, no biases) over the observation in ws.x.
+  void backbone_block(const BackboneBlock& b, Workspace& ws) const {
+    layer_norm(ws.x, b.ln1, c.ln_eps, ws.h);
+    ws.qkv.noalias() = ws.h * b.qkv.transpose();
+    attention(ws.qkv, c.backbone_heads, ws.att, ws.scores);
+    ws.x.noalias() += ws.att * b.proj.transpose();
+    layer_norm(ws.x, b.ln2, c.ln_eps, ws.h);
+    ws.hidden.noalias() = ws.h * b.fc.transpose();
+    gelu(ws.hidden);
+    ws.x.noalias() += ws.hidden * b.fc_proj.transpose();
   }
 
   // The last backbone block of the fast path: only position 255 is read out, so
   // keys and values are computed for every position but the query, attention
   // output and MLP for the readout position alone. Result in ws.x_out.
-  void backbone_block_readout(const BackboneBlock& b, int seqs, Workspace& ws) const {
-    const int n = seqs * c.seq_len, L = c.seq_len, d = c.d_model;
-    auto h = ws.h.topRows(n);
-    auto kv = ws.qkv.topRows(n).rightCols(2 * d);
-    layer_norm(ws.x.topRows(n), b.ln1, c.ln_eps, h);
-    kv.noalias() = h * b.qkv.bottomRows(2 * d).transpose();
-    auto x_out = ws.x_out.topRows(seqs);
-    auto h_out = ws.h_out.topRows(seqs);
-    for (int s = 0; s < seqs; ++s) {
-      x_out.row(s) = ws.x.row(s * L + kReadoutPosition);
-      h_out.row(s) = h.row(s * L + kReadoutPosition);
-    }
-    auto q_out = ws.q_out.topRows(seqs);
-    q_out.noalias() = h_out * b.qkv.topRows(d).transpose();
-    auto att_out = ws.att_out.topRows(seqs);
-    for (int s = 0; s < seqs; ++s)
-      attention_one(q_out.row(s), kv.middleRows(s * L, L), c.backbone_heads, att_out.row(s), ws.scores.topRows(1));
-    x_out.noalias() += att_out * b.proj.transpose();
-    layer_norm(x_out, b.ln2, c.ln_eps, h_out);
-    auto hidden_out = ws.hidden_out.topRows(seqs);
-    hidden_out.noalias() = h_out * b.fc.transpose();
-    gelu(hidden_out);
-    x_out.noalias() += hidden_out * b.fc_proj.transpose();
+  void backbone_block_readout(const BackboneBlock& b, Workspace& ws) const {
+    const int d = c.d_model;
+    auto kv = ws.qkv.rightCols(2 * d);
+    layer_norm(ws.x, b.ln1, c.ln_eps, ws.h);
+    kv.noalias() = ws.h * b.qkv.bottomRows(2 * d).transpose();
+    ws.x_out.row(0) = ws.x.row(kReadoutPosition);
+    ws.h_out.row(0) = ws.h.row(kReadoutPosition);
+    ws.q_out.noalias() = ws.h_out * b.qkv.topRows(d).transpose();
+    attention_one(ws.q_out, kv, c.backbone_heads, ws.att_out, ws.scores.topRows(1));
+    ws.x_out.noalias() += ws.att_out * b.proj.transpose();
+    layer_norm(ws.x_out, b.ln2, c.ln_eps, ws.h_out);
+    ws.hidden_out.noalias() = ws.h_out * b.fc.transpose();
+    gelu(ws.hidden_out);
+    ws.x_out.noalias() += ws.hidden_out * b.fc_proj.transpose();
   }
 
   // Pre-norm block of the world branch: RMSNorm, Linear with biases, RoPE on q and k.
-  void world_block(const WorldBlock& b, int seqs, Workspace& ws) const {
-    const int n = seqs * c.seq_len, L = c.seq_len, d = c.d_model, hd = c.world_head_dim();
-    auto x = ws.x.topRows(n);
-    auto h = ws.h.topRows(n);
-    auto qkv = ws.qkv.topRows(n);
-    auto att = ws.att.topRows(n);
-    auto hidden = ws.hidden.topRows(n);
-    rms_norm(x, b.norm1, c.rms_eps, h);
-    qkv.noalias() = h * b.qkv.transpose();
-    qkv.rowwise() += b.qkv_b;
-    for (int s = 0; s < seqs; ++s) {
-      auto seq = qkv.middleRows(s * L, L);
-      for (int head = 0; head < c.world_heads; ++head) {
-        apply_rope(seq.middleCols(head * hd, hd), rope, ws.rope_tmp);      // q
-        apply_rope(seq.middleCols(d + head * hd, hd), rope, ws.rope_tmp);  // k
-      }
-      attention(seq, c.world_heads, att.middleRows(s * L, L), ws.scores);
+  void world_block(const WorldBlock& b, Workspace& ws) const {
+    const int d = c.d_model, hd = c.world_head_dim();
+    rms_norm(ws.x, b.norm1, c.rms_eps, ws.h);
+    ws.qkv.noalias() = ws.h * b.qkv.transpose();
+    ws.qkv.rowwise() += b.qkv_b;
+    for (int head = 0; head < c.world_heads; ++head) {
+      apply_rope(ws.qkv.middleCols(head * hd, hd), rope, ws.rope_tmp);      // q
+      apply_rope(ws.qkv.middleCols(d + head * hd, hd), rope, ws.rope_tmp);  // k
     }
-    x.noalias() += att * b.proj.transpose();
-    x.rowwise() += b.proj_b;
-    rms_norm(x, b.norm2, c.rms_eps, h);
-    hidden.noalias() = h * b.fc.transpose();
-    hidden.rowwise() += b.fc_b;
-    gelu(hidden);
-    x.noalias() += hidden * b.fc_proj.transpose();
-    x.rowwise() += b.fc_proj_b;
+    attention(ws.qkv, c.world_heads, ws.att, ws.scores);
+    ws.x.noalias() += ws.att * b.proj.transpose();
+    ws.x.rowwise() += b.proj_b;
+    rms_norm(ws.x, b.norm2, c.rms_eps, ws.h);
+    ws.hidden.noalias() = ws.h * b.fc.transpose();
+    ws.hidden.rowwise() += b.fc_b;
+    gelu(ws.hidden);
+    ws.x.noalias() += ws.hidden * b.fc_proj.transpose();
+    ws.x.rowwise() += b.fc_proj_b;
   }
 
-  // ---- the two paths over one tile ----------------------------------------------
+  // ---- the two paths over one observation ---------------------------------------
 
-  void fast_tile(const uint8_t* tokens, int seqs, float* logits, Workspace& ws) const {
-    embed_fast(tokens, seqs * c.seq_len, ws);
-    for (int i = 0; i + 1 < c.backbone_layers; ++i) backbone_block(backbone[i], seqs, ws);
-    backbone_block_readout(backbone.back(), seqs, ws);
-    auto h_out = ws.h_out.topRows(seqs);
-    layer_norm(ws.x_out.topRows(seqs), fast_ln_f, c.ln_eps, h_out);
-    Eigen::Map<RowMat> out(logits, seqs, kFastActionLogits);
-    out.noalias() = h_out * fast_tok.topRows(kFastActionLogits).transpose();  // tied head
+  // tokens: the observation's 256 ids; logits: its 5 action logits.
+  void fast_one(const uint8_t* tokens, float* logits, Workspace& ws) const {
+    embed_fast(tokens, ws);
+    for (int i = 0; i + 1 < c.backbone_layers; ++i) backbone_block(backbone[i], ws);
+    backbone_block_readout(backbone.back(), ws);
+    layer_norm(ws.x_out, fast_ln_f, c.ln_eps, ws.h_out);
+    Eigen::Map<RowMat> out(logits, 1, kFastActionLogits);
+    out.noalias() = ws.h_out * fast_tok.topRows(kFastActionLogits).transpose();  // tied head
   }
 
-  void world_tile(const uint8_t* tokens, const float* sre, int seqs, float* logits, Workspace& ws) const {
-    const int n = seqs * c.seq_len;
-    embed_world(tokens, sre, n, ws);
-    for (const BackboneBlock& b : backbone) backbone_block(b, seqs, ws);
-    for (const WorldBlock& b : world) world_block(b, seqs, ws);
-    auto h = ws.h.topRows(n);
-    rms_norm(ws.x.topRows(n), norm_f, c.rms_eps, h);
-    Eigen::Map<RowMat> out(logits, n, c.vocab);
-    out.noalias() = h * head_w.transpose();
+  // sre: the observation's 256 x 3 features; logits: its 256 x vocab world logits.
+  void world_one(const uint8_t* tokens, const float* sre, float* logits, Workspace& ws) const {
+    embed_world(tokens, sre, ws);
+    for (const BackboneBlock& b : backbone) backbone_block(b, ws);
+    for (const WorldBlock& b : world) world_block(b, ws);
+    rms_norm(ws.x, norm_f, c.rms_eps, ws.h);
+    Eigen::Map<RowMat> out(logits, c.seq_len, c.vocab);
+    out.noalias() = ws.h * head_w.transpose();
     out.rowwise() += head_b;
   }
 
-  // Runs fn(first, count, workspace) on every tile of the batch, the tiles
-  // shared out over the pool's threads.
+  // Runs fn(observation, workspace) on every observation of the batch, shared
+  // out over the pool's threads.
   template <class F>
-  void for_tiles(int batch, F&& fn) {
-    const int tiles = (batch + tile - 1) / tile;
-    auto task = [&](int t, int worker) {
-      const int first = t * tile;
-      fn(first, std::min(tile, batch - first), spaces[worker]);
-    };
-    pool.run(tiles, task);
+  void for_each_observation(int batch, F&& fn) {
+    auto task = [&](int observation, int worker) { fn(observation, spaces[worker]); };
+    pool.run(batch, task);
   }
 
   int check_batch(std::span<const uint8_t> tokens) const {
@@ -288,9 +259,9 @@ void Engine::fast(std::span<const uint8_t> tokens, std::span<float> action_logit
   const int batch = m.check_batch(tokens);
   check_size("action_logits", action_logits.size(), static_cast<size_t>(batch) * kFastActionLogits);
   std::lock_guard lock(m.call_mutex);
-  m.for_tiles(batch, [&](int first, int count, Workspace& ws) {
-    m.fast_tile(tokens.data() + static_cast<size_t>(first) * m.c.seq_len, count,
-                action_logits.data() + static_cast<size_t>(first) * kFastActionLogits, ws);
+  m.for_each_observation(batch, [&](int i, Workspace& ws) {
+    m.fast_one(tokens.data() + static_cast<size_t>(i) * m.c.seq_len,
+               action_logits.data() + static_cast<size_t>(i) * kFastActionLogits, ws);
   });
 }
 
@@ -308,10 +279,10 @@ void Engine::hybrid(std::span<const uint8_t> tokens, std::span<const float> sre,
   check_size("action_logits", action_logits.size(), static_cast<size_t>(batch) * kFastActionLogits);
   check_size("world_logits", world_logits.size(), positions * m.c.vocab);
   std::lock_guard lock(m.call_mutex);
-  m.for_tiles(batch, [&](int first, int count, Workspace& ws) {
-    const size_t at = static_cast<size_t>(first) * m.c.seq_len;
-    m.fast_tile(tokens.data() + at, count, action_logits.data() + static_cast<size_t>(first) * kFastActionLogits, ws);
-    m.world_tile(tokens.data() + at, sre.data() + at * kSreFeatures, count, world_logits.data() + at * m.c.vocab, ws);
+  m.for_each_observation(batch, [&](int i, Workspace& ws) {
+    const size_t at = static_cast<size_t>(i) * m.c.seq_len;
+    m.fast_one(tokens.data() + at, action_logits.data() + static_cast<size_t>(i) * kFastActionLogits, ws);
+    m.world_one(tokens.data() + at, sre.data() + at * kSreFeatures, world_logits.data() + at * m.c.vocab, ws);
   });
 }
 
