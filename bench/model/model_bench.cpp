@@ -40,7 +40,6 @@ struct Setup {
   ModelConfig config = mapfw::bench::bench_config();
   int batch = env_int("MAPFW_BENCH_BATCH", 256);
   int threads = env_int("MAPFW_BENCH_THREADS", std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
-  int tile = 1;  // the engine's: one observation per tile
   std::shared_ptr<Engine> engine;
   std::vector<uint8_t> tokens;
   std::vector<float> sre, actions, world;
@@ -99,77 +98,64 @@ void BM_EngineSlow2Cycle(benchmark::State& state) {
   report(state, 3 * n, n * flops, process_cpu_seconds() - cpu0);
 }
 
-// The fast path's matrix products alone, same shapes, same tiles, same threads:
-// what Eigen's GEMM does with no norms, softmax, GELU or copies in between.
+// The fast path's matrix products alone, same shapes, same threads, one
+// observation at a time like the engine: what Eigen's GEMM does with no norms,
+// softmax, GELU or copies in between.
 void BM_PlainGemmFastShapes(benchmark::State& state) {
   Setup& s = setup();
   const ModelConfig& c = s.config;
-  const int L = c.seq_len, d = c.d_model, f = c.mlp_width(), tile = s.tile;
+  const int L = c.seq_len, d = c.d_model, f = c.mlp_width();
   const int hb = c.backbone_heads, hd = d / hb;
   struct Space {
     RowMat x, qkv, att, hidden, scores, w_qkv, w_proj, w_fc, w_fc_proj, x_out, q_out, hidden_out, head;
   };
   std::vector<Space> spaces(s.threads);
   for (Space& sp : spaces) {
-    const int n = tile * L;
-    sp.x = RowMat::Random(n, d);
-    sp.qkv = RowMat::Random(n, 3 * d);
-    sp.att = RowMat::Random(n, d);
-    sp.hidden = RowMat::Random(n, f);
+    sp.x = RowMat::Random(L, d);
+    sp.qkv = RowMat::Random(L, 3 * d);
+    sp.att = RowMat::Random(L, d);
+    sp.hidden = RowMat::Random(L, f);
     sp.scores = RowMat::Random(L, L);
     sp.w_qkv = RowMat::Random(3 * d, d);
     sp.w_proj = RowMat::Random(d, d);
     sp.w_fc = RowMat::Random(f, d);
     sp.w_fc_proj = RowMat::Random(d, f);
-    sp.x_out = RowMat::Random(tile, d);
-    sp.q_out = RowMat::Random(tile, d);
-    sp.hidden_out = RowMat::Random(tile, f);
+    sp.x_out = RowMat::Random(1, d);
+    sp.q_out = RowMat::Random(1, d);
+    sp.hidden_out = RowMat::Random(1, f);
     sp.head = RowMat::Random(5, d);
   }
-  auto run_tile = [&](Space& sp, int seqs) {
-    const int n = seqs * L;
-    auto x = sp.x.topRows(n);
-    auto qkv = sp.qkv.topRows(n);
-    auto att = sp.att.topRows(n);
-    auto hidden = sp.hidden.topRows(n);
+  auto run_one = [&](Space& sp) {
     for (int layer = 0; layer + 1 < c.backbone_layers; ++layer) {
-      qkv.noalias() = x * sp.w_qkv.transpose();
-      for (int q = 0; q < seqs; ++q)
-        for (int h = 0; h < hb; ++h) {
-          sp.scores.noalias() = qkv.block(q * L, h * hd, L, hd) * qkv.block(q * L, d + h * hd, L, hd).transpose();
-          att.block(q * L, h * hd, L, hd).noalias() = sp.scores * qkv.block(q * L, 2 * d + h * hd, L, hd);
-        }
-      x.noalias() += att * sp.w_proj.transpose();
-      hidden.noalias() = x * sp.w_fc.transpose();
-      x.noalias() += hidden * sp.w_fc_proj.transpose();
-    }
-    qkv.rightCols(2 * d).noalias() = x * sp.w_qkv.bottomRows(2 * d).transpose();
-    auto x_out = sp.x_out.topRows(seqs);
-    auto q_out = sp.q_out.topRows(seqs);
-    q_out.noalias() = x_out * sp.w_qkv.topRows(d).transpose();
-    for (int q = 0; q < seqs; ++q)
+      sp.qkv.noalias() = sp.x * sp.w_qkv.transpose();
       for (int h = 0; h < hb; ++h) {
-        sp.scores.topRows(1).noalias() = q_out.row(q).segment(h * hd, hd) * qkv.block(q * L, d + h * hd, L, hd).transpose();
-        x_out.row(q).segment(h * hd, hd).noalias() = sp.scores.topRows(1) * qkv.block(q * L, 2 * d + h * hd, L, hd);
+        sp.scores.noalias() = sp.qkv.block(0, h * hd, L, hd) * sp.qkv.block(0, d + h * hd, L, hd).transpose();
+        sp.att.block(0, h * hd, L, hd).noalias() = sp.scores * sp.qkv.block(0, 2 * d + h * hd, L, hd);
       }
-    x_out.noalias() += q_out * sp.w_proj.transpose();
-    auto hidden_out = sp.hidden_out.topRows(seqs);
-    hidden_out.noalias() = x_out * sp.w_fc.transpose();
-    x_out.noalias() += hidden_out * sp.w_fc_proj.transpose();
-    RowMat logits = x_out * sp.head.transpose();
+      sp.x.noalias() += sp.att * sp.w_proj.transpose();
+      sp.hidden.noalias() = sp.x * sp.w_fc.transpose();
+      sp.x.noalias() += sp.hidden * sp.w_fc_proj.transpose();
+    }
+    sp.qkv.rightCols(2 * d).noalias() = sp.x * sp.w_qkv.bottomRows(2 * d).transpose();
+    sp.q_out.noalias() = sp.x_out * sp.w_qkv.topRows(d).transpose();
+    for (int h = 0; h < hb; ++h) {
+      sp.scores.topRows(1).noalias() = sp.q_out.row(0).segment(h * hd, hd) * sp.qkv.block(0, d + h * hd, L, hd).transpose();
+      sp.x_out.row(0).segment(h * hd, hd).noalias() = sp.scores.topRows(1) * sp.qkv.block(0, 2 * d + h * hd, L, hd);
+    }
+    sp.x_out.noalias() += sp.q_out * sp.w_proj.transpose();
+    sp.hidden_out.noalias() = sp.x_out * sp.w_fc.transpose();
+    sp.x_out.noalias() += sp.hidden_out * sp.w_fc_proj.transpose();
+    RowMat logits = sp.x_out * sp.head.transpose();
     benchmark::DoNotOptimize(logits.data());
   };
-  // The engine's split: at least one tile per thread, each at most `tile` long.
-  const int tiles = std::max(std::min(s.batch, s.threads), (s.batch + tile - 1) / tile);
+  // The observations dealt out round-robin over the threads: as many each as
+  // the engine's pool hands out when observations cost the same.
   const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
     std::vector<std::thread> pool;
     for (int t = 0; t < s.threads; ++t)
       pool.emplace_back([&, t] {
-        for (int i = t; i < tiles; i += s.threads) {
-          const int first = s.batch * i / tiles, last = s.batch * (i + 1) / tiles;
-          run_tile(spaces[t], last - first);
-        }
+        for (int i = t; i < s.batch; i += s.threads) run_one(spaces[t]);
       });
     for (auto& th : pool) th.join();
   }
@@ -224,7 +210,7 @@ void BM_PolicySlow2Steps(benchmark::State& state) {
 void print_summary(const mapfw::bench::BenchResults& r) {
   using mapfw::bench::ratio;
   const Setup& s = setup();
-  std::printf("\nconfig %s, batch %d, %d threads, tile %d\n", s.config.describe().c_str(), s.batch, s.threads, s.tile);
+  std::printf("\nconfig %s, batch %d, %d threads\n", s.config.describe().c_str(), s.batch, s.threads);
   const double fast = r.counter("BM_EngineFast", "decisions/s"), slow = r.counter("BM_EngineSlow2Cycle", "decisions/s");
   const double fast_gf = r.counter("BM_EngineFast", "GFLOP/s"), gemm_gf = r.counter("BM_PlainGemmFastShapes", "GFLOP/s");
   std::printf("engine fast path:  %8.1f decisions/s  %7.1f GFLOP/s\n", fast, fast_gf);
