@@ -100,7 +100,7 @@ void run(const std::string& list, const std::string& default_solver, bool cpu_cl
   const auto rows = read_rows(list, default_solver);
   struct Line {
     std::string name;
-    SolveResult r;
+    solvers::SolveResult r;
     double wall_ms;
   };
   std::vector<Line> done;
@@ -120,13 +120,13 @@ void run(const std::string& list, const std::string& default_solver, bool cpu_cl
     } catch (const InputError& e) {
       throw InputError(list, row.line, e.what());
     }
-    SolveOptions opt;
+    solvers::SolveOptions opt;
     opt.time_limit_ms = row.time_limit_ms;
     opt.threads = row.threads;
     opt.seed = row.seed;
     opt.cpu_clock = cpu_clock;
     const auto t0 = std::chrono::steady_clock::now();
-    SolveResult r = solve(row.solver, p.map.grid, p.inst, opt);
+    solvers::SolveResult r = solvers::solve(row.solver, p.map.grid, p.inst, opt);
     const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     nlohmann::json j = app::result_json(r);
     j["map"] = row.map;

@@ -21,7 +21,7 @@ void run(const Options& o) {
   src.seed = o.seed;
   const app::Problem p = app::load_problem(src);
   if (!o.save_scen.empty()) write_scen(instance_to_scen(p.map.grid, p.inst, p.map_label), o.save_scen);
-  SolveOptions opt;
+  solvers::SolveOptions opt;
   opt.time_limit_ms = o.time_limit_ms;
   opt.seed = o.seed;
   opt.threads = o.threads;
@@ -33,9 +33,9 @@ void run(const Options& o) {
     std::cerr << "solving " << p.inst.size() << " agents on " << p.map_label << " (" << p.map.grid.rows() << "x"
               << p.map.grid.cols() << ") with " << o.solver << ", " << o.time_limit_ms << " ms...\n";
   }
-  SolveResult r;
+  solvers::SolveResult r;
   try {
-    r = solve(o.solver, p.map.grid, p.inst, opt);
+    r = solvers::solve(o.solver, p.map.grid, p.inst, opt);
   } catch (const std::invalid_argument& e) {
     throw InputError("--solver", 0, e.what());
   }

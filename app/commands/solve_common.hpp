@@ -81,7 +81,7 @@ inline void add_problem_options(CLI::App* cmd, ProblemSource& src) {
   cmd->add_option("--agents", src.agents, "number of agents")->required();
 }
 
-inline nlohmann::json result_json(const SolveResult& r) {
+inline nlohmann::json result_json(const solvers::SolveResult& r) {
   return nlohmann::json{{"solved", r.solved()},
                         {"soc", r.cost.soc},
                         {"makespan", r.cost.makespan},
@@ -95,10 +95,10 @@ inline nlohmann::json result_json(const SolveResult& r) {
 
 // LaCAM*'s search statistics (SolveResult::stats) as JSON: one object per worker, and the
 // improvements of the best plan as [value, ms, "search" | "lns"] triples.
-inline nlohmann::json stats_json(const SearchStats& stats) {
+inline nlohmann::json stats_json(const solvers::SearchStats& stats) {
   nlohmann::json workers = nlohmann::json::array();
-  for (const WorkerStats& w : stats.workers) {
-    const RefinerStats& r = w.refiner;
+  for (const solvers::WorkerStats& w : stats.workers) {
+    const solvers::RefinerStats& r = w.refiner;
     workers.push_back({{"iterations", w.iterations},
                        {"guidance_passes", w.guidance_passes},
                        {"guidance_collisions", w.guidance_collisions},
@@ -121,16 +121,16 @@ inline nlohmann::json stats_json(const SearchStats& stats) {
                                     {"orders", w.order_weights}}}});
   }
   nlohmann::json improvements = nlohmann::json::array();
-  for (const Improvement& i : stats.improvements)
+  for (const solvers::Improvement& i : stats.improvements)
     improvements.push_back(nlohmann::json::array({i.value, i.at_ms, i.from_search ? "search" : "lns"}));
   return {{"workers", workers}, {"improvements", improvements}};
 }
 
 // The same as lines for a person: one per worker, then how the best plan improved.
-inline void print_stats(std::ostream& out, const SearchStats& stats) {
+inline void print_stats(std::ostream& out, const solvers::SearchStats& stats) {
   for (size_t k = 0; k < stats.workers.size(); ++k) {
-    const WorkerStats& w = stats.workers[k];
-    const RefinerStats& r = w.refiner;
+    const solvers::WorkerStats& w = stats.workers[k];
+    const solvers::RefinerStats& r = w.refiner;
     out << "lacam worker " << k << ": guidance " << w.guidance_passes << " passes, " << w.guidance_collisions
         << " collisions; " << w.iterations << " search iterations, " << r.rounds << " refine rounds (" << r.accepted
         << " accepted, " << r.improved << " improving), refiner cost " << w.refiner_cost << "; planner " << r.plans
@@ -147,18 +147,18 @@ inline void print_stats(std::ostream& out, const SearchStats& stats) {
     out << "\n";
   }
   if (stats.improvements.empty()) return;
-  const Improvement& first = stats.improvements.front();
-  const Improvement& last = stats.improvements.back();
+  const solvers::Improvement& first = stats.improvements.front();
+  const solvers::Improvement& last = stats.improvements.back();
   long by_search = 0;
-  for (const Improvement& i : stats.improvements) by_search += i.from_search ? 1 : 0;
+  for (const solvers::Improvement& i : stats.improvements) by_search += i.from_search ? 1 : 0;
   out << "best plan: " << stats.improvements.size() << " improvements (" << by_search << " by a search, "
       << stats.improvements.size() - by_search << " by the LNS), " << first.value << " at " << first.at_ms << " ms to "
       << last.value << " at " << last.at_ms << " ms\n";
 }
 
-inline Objective parse_objective(const std::string& name) {
-  if (name == "soc") return Objective::SumOfCosts;
-  if (name == "sum-of-loss" || name == "sol") return Objective::SumOfLoss;
+inline solvers::Objective parse_objective(const std::string& name) {
+  if (name == "soc") return solvers::Objective::SumOfCosts;
+  if (name == "sum-of-loss" || name == "sol") return solvers::Objective::SumOfLoss;
   throw InputError("--objective", 0, "expected soc or sum-of-loss, got '" + name + "'");
 }
 

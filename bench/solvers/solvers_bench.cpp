@@ -25,7 +25,7 @@ Problem load(const std::string& map, int agents) {
 
 void first_solution(benchmark::State& state, const std::string& map, bool eager) {
   const Problem p = load(map, static_cast<int>(state.range(0)));
-  mapfw::SolveOptions opt;
+  mapfw::solvers::SolveOptions opt;
   opt.time_limit_ms = 60000;
   opt.anytime = false;
   for (auto _ : state) {
@@ -35,7 +35,7 @@ void first_solution(benchmark::State& state, const std::string& map, bool eager)
       cache = std::make_shared<mapfw::DistanceCache>(p.grid);
       for (mapfw::CellId g : p.inst.goals) cache->table(g).complete();
     }
-    const auto r = mapfw::solve_lacam(p.grid, p.inst, opt, cache);
+    const auto r = mapfw::solvers::solve_lacam(p.grid, p.inst, opt, cache);
     if (!r.solved()) state.SkipWithError("not solved");
     state.counters["soc"] = static_cast<double>(r.cost.soc);
   }
@@ -43,11 +43,11 @@ void first_solution(benchmark::State& state, const std::string& map, bool eager)
 
 void pibt_solve(benchmark::State& state, const std::string& map) {
   const Problem p = load(map, static_cast<int>(state.range(0)));
-  mapfw::SolveOptions opt;
+  mapfw::solvers::SolveOptions opt;
   opt.time_limit_ms = 60000;
   long steps = 0;
   for (auto _ : state) {
-    const auto r = mapfw::solve_pibt(p.grid, p.inst, opt);
+    const auto r = mapfw::solvers::solve_pibt(p.grid, p.inst, opt);
     steps += r.iterations;
   }
   state.counters["steps/s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);

@@ -112,10 +112,10 @@ int main(int argc, char** argv) {
   double cpu = 0;
   for (int k = 0; k < n; ++k) {
     const Instance inst = make_instance(maps[k], agents[k], k);
-    SolveOptions o;
+    solvers::SolveOptions o;
     o.time_limit_ms = 100;
     o.seed = k;
-    const SolveResult plan = solve_lacam(maps[k].grid, inst, o);
+    const solvers::SolveResult plan = solvers::solve_lacam(maps[k].grid, inst, o);
     if (!plan.solved()) continue;
     const double c0 = thread_cpu_s();
     const EpisodeRows ep = rows_from_plan(maps[k].grid, inst, plan.solution, 128, {});

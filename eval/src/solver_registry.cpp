@@ -34,13 +34,13 @@ const std::vector<Entry>& entries() {
     e.push_back({{"greedy", "each agent steps along its own shortest path, ignoring the others"},
                  [](const SolverOptions&, ModelCache&) { return per_episode([] { return std::make_unique<GreedyPolicy>(); }); }});
     e.push_back({{"pibt", "PIBT with swap, one step per simulator step (priorities carried over)"},
-                 [](const SolverOptions&, ModelCache&) { return per_episode([] { return make_pibt_policy(); }); }});
+                 [](const SolverOptions&, ModelCache&) { return per_episode([] { return solvers::make_pibt_policy(); }); }});
     e.push_back({{"lacam", "LaCAM* plans once per episode within the time limit, then the agents follow the plan"},
                  [](const SolverOptions& o, ModelCache&) {
-                   SolveOptions so;
+                   solvers::SolveOptions so;
                    so.time_limit_ms = o.time_limit_ms;
                    so.threads = o.threads;
-                   return per_episode([so] { return make_lacam_policy(so); });
+                   return per_episode([so] { return solvers::make_lacam_policy(so); });
                  }});
     // Listed for --list-solvers; make_solver also accepts any H, "+sample" and "+shield" (policy_spec.hpp).
     for (const char* n : {"mapfw-fast", "mapfw-slow2", "mapfw-think2"})

@@ -73,7 +73,7 @@ void ModelPolicy::reset(std::span<const Simulator* const> sims, std::span<const 
     e.agents = sim.num_agents();
     e.start_t = sim.t();
     e.predicted.assign(static_cast<size_t>(e.agents) * kSeq, tokens::kTokPad);
-    if (spec_.shield) e.shield = std::make_unique<PibtStepper>(sim, seeds[i], /*swap=*/false, distances);
+    if (spec_.shield) e.shield = std::make_unique<solvers::PibtStepper>(sim, seeds[i], /*swap=*/false, distances);
     episodes_.push_back(std::move(e));
   }
 }

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 AgentDistances::AgentDistances(const Grid& grid, const Instance& inst)
     : AgentDistances(std::make_shared<DistanceCache>(grid), inst) {}
@@ -37,4 +37,4 @@ bool AgentDistances::lower_bounds(const Instance& inst, const Deadline& deadline
   return true;
 }
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <queue>
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 namespace {
 constexpr int kNoTime = 1 << 30;
@@ -145,4 +145,4 @@ void Guidance::build(const Deadline& deadline, double until_ms, int max_passes) 
   for (int i = 0; i < n_; ++i) index(i);
 }
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

@@ -15,7 +15,7 @@
 #include "mapfw/solvers/guidance.hpp"
 #include "mapfw/solvers/solvers.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 namespace {
 
 // Slice lengths of the anytime phase: 1/5 of the time for the search. With an
@@ -343,4 +343,4 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
   return result;
 }
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

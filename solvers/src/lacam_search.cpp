@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <array>
 
-namespace mapfw::lacam {
+namespace mapfw::solvers::lacam {
 
 // ---- SharedIncumbent ------------------------------------------------------
 
@@ -341,4 +341,4 @@ Outcome Search::run(double until_ms, bool stop_at_goal, long max_steps) {
   return Outcome::Exhausted;
 }
 
-}  // namespace mapfw::lacam
+}  // namespace mapfw::solvers::lacam

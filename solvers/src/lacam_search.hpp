@@ -18,7 +18,7 @@
 #include "mapfw/solvers/priorities.hpp"
 #include "mapfw/solvers/solve_types.hpp"
 
-namespace mapfw::lacam {
+namespace mapfw::solvers::lacam {
 
 // The best plan any search has found, for all searches of one solve call.
 class SharedIncumbent {
@@ -139,4 +139,4 @@ class Search {
   Config constrained_, candidate_, sample_;
 };
 
-}  // namespace mapfw::lacam
+}  // namespace mapfw::solvers::lacam

@@ -5,7 +5,7 @@
 #include <utility>
 #include <stdexcept>
 
-namespace mapfw::lns {
+namespace mapfw::solvers::lns {
 
 namespace {
 constexpr int kMaxWords = (Reservations::kLayeredMaxCells + 63) / 64;
@@ -194,4 +194,4 @@ Path LayeredPlanner::plan(int agent, CellId start, CellId goal, const AgentDista
   return path;
 }
 
-}  // namespace mapfw::lns
+}  // namespace mapfw::solvers::lns

@@ -13,7 +13,7 @@
 
 #include "reservations.hpp"
 
-namespace mapfw::lns {
+namespace mapfw::solvers::lns {
 
 class LayeredPlanner {
  public:
@@ -40,4 +40,4 @@ class LayeredPlanner {
   bool timed_out_ = false;
 };
 
-}  // namespace mapfw::lns
+}  // namespace mapfw::solvers::lns

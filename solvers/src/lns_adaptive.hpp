@@ -10,7 +10,7 @@
 
 #include "mapfw/core/rng.hpp"
 
-namespace mapfw::lns {
+namespace mapfw::solvers::lns {
 
 class AdaptiveChoice {
  public:
@@ -44,4 +44,4 @@ class AdaptiveChoice {
   double reaction_;
 };
 
-}  // namespace mapfw::lns
+}  // namespace mapfw::solvers::lns

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace mapfw::lns {
+namespace mapfw::solvers::lns {
 
 bool Exchange::rebase(const Solution& plan, long cost) {
   if (cost_ >= 0 && cost >= cost_) return false;
@@ -29,4 +29,4 @@ void Exchange::trim() {
   }
 }
 
-}  // namespace mapfw::lns
+}  // namespace mapfw::solvers::lns

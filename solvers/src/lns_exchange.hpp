@@ -19,7 +19,7 @@
 
 #include "reservations.hpp"
 
-namespace mapfw::lns {
+namespace mapfw::solvers::lns {
 
 struct Delta {
   int author = -1;
@@ -71,4 +71,4 @@ class Exchange {
   std::vector<size_t> seen_;  // per reader
 };
 
-}  // namespace mapfw::lns
+}  // namespace mapfw::solvers::lns

@@ -11,7 +11,7 @@
 
 #include "lns_refiner.hpp"
 
-namespace mapfw::lns {
+namespace mapfw::solvers::lns {
 
 namespace {
 // The most goal-delayed of this many random agents (64 was worse: the same few
@@ -52,4 +52,4 @@ void Refiner::pick_goal_blockers(int k, std::vector<int>& out) {
   }
 }
 
-}  // namespace mapfw::lns
+}  // namespace mapfw::solvers::lns

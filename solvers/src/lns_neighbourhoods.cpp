@@ -6,7 +6,7 @@
 
 #include "lns_refiner.hpp"
 
-namespace mapfw::lns {
+namespace mapfw::solvers::lns {
 
 namespace {
 constexpr int kDelayedSamples = 16;  // the most delayed of this many random agents
@@ -83,4 +83,4 @@ void Refiner::pick_at_intersection(int k, std::vector<int>& out) {
   }
 }
 
-}  // namespace mapfw::lns
+}  // namespace mapfw::solvers::lns

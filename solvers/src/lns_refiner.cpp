@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace mapfw::lns {
+namespace mapfw::solvers::lns {
 
 namespace {
 // Neighbourhood sizes by class, and SIPP expansion caps (options of the adaptive choices).
@@ -294,4 +294,4 @@ bool Refiner::step() {
   return total_ < start_total;
 }
 
-}  // namespace mapfw::lns
+}  // namespace mapfw::solvers::lns

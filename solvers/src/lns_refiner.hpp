@@ -14,7 +14,7 @@
 #include "reservations.hpp"
 #include "sipp.hpp"
 
-namespace mapfw::lns {
+namespace mapfw::solvers::lns {
 
 // Its counters are RefinerStats (solve_types.hpp): SolveResult::stats carries them.
 class Refiner {
@@ -100,4 +100,4 @@ class Refiner {
   size_t seen_ = 0;     // deltas before this sequence number are applied here
 };
 
-}  // namespace mapfw::lns
+}  // namespace mapfw::solvers::lns

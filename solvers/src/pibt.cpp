@@ -5,7 +5,7 @@
 
 #include "mapfw/solvers/guidance.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 Adjacency::Adjacency(const Grid& grid)
     : neighbors_(static_cast<size_t>(grid.size()) * 4, kNoCell), degree_(grid.size(), 0) {
@@ -244,4 +244,4 @@ int PibtStep::swap_partner(int i, const std::array<CellId, 5>& cand, const Confi
   return kNone;
 }
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

@@ -6,7 +6,7 @@
 #include "mapfw/solvers/pibt_stepper.hpp"
 #include "mapfw/solvers/solvers.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 namespace {
 
 class PibtPolicy final : public Policy {
@@ -63,4 +63,4 @@ std::unique_ptr<Policy> make_lacam_policy(const SolveOptions& options) {
   return std::make_unique<LacamPolicy>(options);
 }
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

@@ -6,7 +6,7 @@
 #include "mapfw/solvers/priorities.hpp"
 #include "mapfw/solvers/solvers.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 SolveResult solve_pibt(const Grid& grid, const Instance& inst, const SolveOptions& options) {
   const Deadline deadline(options.time_limit_ms, options.cpu_clock, 1, options.clock);
@@ -53,4 +53,4 @@ SolveResult solve_pibt(const Grid& grid, const Instance& inst, const SolveOption
   return result;
 }
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 PibtStepper::PibtStepper(const Simulator& sim, uint64_t seed, bool swap, std::shared_ptr<DistanceCache> distances)
     : goals_(sim.goals()),
@@ -34,4 +34,4 @@ void PibtStepper::act(const Simulator& sim, std::vector<Action>& actions, std::s
   priorities_.advance(to_, goals_);
 }
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 Priorities::Priorities(const Grid& grid, const Instance& inst, const AgentDistances& dist)
     : values_(inst.size()) {
@@ -75,4 +75,4 @@ void Priorities::advance(const Config& config, const std::vector<CellId>& goals,
   }
 }
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

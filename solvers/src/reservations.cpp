@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <bit>
 
-namespace mapfw::lns {
+namespace mapfw::solvers::lns {
 
 void Reservations::grow(int horizon) {
   if (horizon <= horizon_) return;
@@ -127,4 +127,4 @@ void Reservations::safe_intervals(CellId v, std::vector<std::pair<int, int>>& ou
   }
 }
 
-}  // namespace mapfw::lns
+}  // namespace mapfw::solvers::lns

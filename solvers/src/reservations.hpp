@@ -11,7 +11,7 @@
 #include "mapfw/solvers/deadline.hpp"
 #include "mapfw/solvers/pibt.hpp"
 
-namespace mapfw::lns {
+namespace mapfw::solvers::lns {
 
 using Path = std::vector<CellId>;  // path[t] for t = 0 .. arrival time
 
@@ -132,4 +132,4 @@ class Reservations {
   std::vector<uint64_t> parked_layer_, quiet_layer_;
 };
 
-}  // namespace mapfw::lns
+}  // namespace mapfw::solvers::lns

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace mapfw::lns {
+namespace mapfw::solvers::lns {
 
 int SafeIntervalPlanner::intervals_of(CellId v, const Reservations& res) {
   if (stamp_[v] != generation_) {
@@ -93,4 +93,4 @@ Path SafeIntervalPlanner::plan(int agent, CellId start, CellId goal, const Agent
   return {};
 }
 
-}  // namespace mapfw::lns
+}  // namespace mapfw::solvers::lns

@@ -10,7 +10,7 @@
 #include "mapfw/solvers/pibt.hpp"
 #include "reservations.hpp"
 
-namespace mapfw::lns {
+namespace mapfw::solvers::lns {
 
 // SIPP (Phillips & Likhachev 2011): A* over (cell, safe interval) with the
 // earliest arrival in each interval, which dominates later arrivals because the
@@ -68,4 +68,4 @@ class SafeIntervalPlanner {
   std::priority_queue<Entry> open_;
 };
 
-}  // namespace mapfw::lns
+}  // namespace mapfw::solvers::lns

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 const std::vector<std::string>& solver_names() {
   static const std::vector<std::string> names = {"lacam", "pibt"};
@@ -32,4 +32,4 @@ void finish_result(const Grid& grid, const Instance& inst, double elapsed_ms, lo
   result.cost = plan_cost(inst, result.solution);
 }
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

@@ -56,11 +56,11 @@ class ExpertPlanPolicy final : public BatchPolicy {
   void reset(std::span<const Simulator* const> sims, std::span<const uint64_t> seeds) override {
     plans_.clear();
     for (size_t i = 0; i < sims.size(); ++i) {
-      SolveOptions o;
+      solvers::SolveOptions o;
       o.time_limit_ms = 60000;
       o.max_iterations = 200;
       o.seed = seeds[i];
-      const SolveResult r = solve_lacam(sims[i]->grid(), sims[i]->instance(), o);
+      const solvers::SolveResult r = solvers::solve_lacam(sims[i]->grid(), sims[i]->instance(), o);
       ASSERT_TRUE(r.solved()) << r.status;
       plans_.push_back(r.solution);
     }

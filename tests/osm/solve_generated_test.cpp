@@ -20,10 +20,10 @@ void solve_each(const std::string& maps_yaml, int max_maps) {
     const Instance inst = make_instance(map, 64, 0);
     ASSERT_EQ(inst.size(), 64);
     check_instance(map.grid, inst, map.name);
-    SolveOptions options;
+    solvers::SolveOptions options;
     options.time_limit_ms = 30000;
     options.anytime = false;
-    const SolveResult result = solve_lacam(map.grid, inst, options);
+    const solvers::SolveResult result = solvers::solve_lacam(map.grid, inst, options);
     ASSERT_TRUE(result.solved()) << map.name << ": " << result.status;
     // Replay the plan through the simulator: every agent must end on its goal.
     Simulator sim(map.grid, inst, SimConfig{OnTarget::Nothing, static_cast<int>(result.solution.size()) + 1});

@@ -12,7 +12,7 @@
 #include "mapfw/core/map_io.hpp"
 #include "solver_test_util.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 namespace {
 
 using test::ascii_grid;
@@ -279,4 +279,4 @@ TEST(Lacam, SolvesTrainingDistribution) {
 }
 
 }  // namespace
-}  // namespace mapfw
+}  // namespace mapfw::solvers

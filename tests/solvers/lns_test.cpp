@@ -12,7 +12,7 @@
 #include "mapfw/core/generators.hpp"
 #include "solver_test_util.hpp"
 
-namespace mapfw::lns {
+namespace mapfw::solvers::lns {
 namespace {
 
 RandomMapParams sides(int side) {
@@ -164,4 +164,4 @@ TEST(LnsRefiner, TwoRefinersShareOneCommonPlan) {
 }
 
 }  // namespace
-}  // namespace mapfw::lns
+}  // namespace mapfw::solvers::lns

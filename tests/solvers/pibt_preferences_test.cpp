@@ -14,7 +14,7 @@
 #include "mapfw/solvers/pibt_stepper.hpp"
 #include "solver_test_util.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 namespace {
 
 // Cells after `actions`, or a failure message for a move into a wall, a vertex
@@ -174,4 +174,4 @@ TEST(PibtPreferences, WrongNumberOfScoresIsRejected) {
 }
 
 }  // namespace
-}  // namespace mapfw
+}  // namespace mapfw::solvers

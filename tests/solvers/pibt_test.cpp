@@ -6,7 +6,7 @@
 #include "mapfw/solvers/priorities.hpp"
 #include "solver_test_util.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 namespace {
 
 using test::ascii_grid;
@@ -93,4 +93,4 @@ TEST(PibtSolver, UnsolvableEndsWithNoSolution) {
 }
 
 }  // namespace
-}  // namespace mapfw
+}  // namespace mapfw::solvers

@@ -7,7 +7,7 @@
 #include "mapfw/solvers/pibt_policy.hpp"
 #include "solver_test_util.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 namespace {
 
 TEST(Policies, PibtPolicySolvesRandomMapsInSimulator) {
@@ -54,4 +54,4 @@ TEST(Policies, LacamPolicyFollowsItsPlan) {
 }
 
 }  // namespace
-}  // namespace mapfw
+}  // namespace mapfw::solvers

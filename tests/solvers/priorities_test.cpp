@@ -5,7 +5,7 @@
 #include "mapfw/core/rng.hpp"
 #include "mapfw/solvers/priorities.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 namespace {
 
 // Random steps in which agents reach, stay on and leave their goals (and, in
@@ -39,4 +39,4 @@ TEST(Priorities, MergedOrderEqualsFullSortAfterEveryStep) {
 }
 
 }  // namespace
-}  // namespace mapfw
+}  // namespace mapfw::solvers

@@ -11,7 +11,7 @@
 #include "reservations.hpp"
 #include "sipp.hpp"
 
-namespace mapfw::lns {
+namespace mapfw::solvers::lns {
 namespace {
 
 // Random walks that never collide with the paths kept before them, each ending
@@ -173,4 +173,4 @@ TEST(SafeIntervalPlanner, ExpiredDeadlineStopsTheSearch) {
 }
 
 }  // namespace
-}  // namespace mapfw::lns
+}  // namespace mapfw::solvers::lns

@@ -28,7 +28,7 @@ inline Instance make_inst(const Grid& g, const std::vector<std::pair<Cell, Cell>
 }
 
 // Every solved result must be a valid plan; unsolved results carry none.
-inline void expect_valid(const Grid& g, const Instance& inst, const SolveResult& r) {
+inline void expect_valid(const Grid& g, const Instance& inst, const solvers::SolveResult& r) {
   if (!r.solved()) {
     EXPECT_TRUE(r.solution.empty());
     return;

@@ -98,9 +98,9 @@ TEST(Dataset, ExpertEpisodeReadsTheCallersDistanceCache) {
   const Instance inst = make_instance(map, 16, 3);
   const auto for_solver = std::make_shared<DistanceCache>(map.grid);
   const auto for_rows = std::make_shared<DistanceCache>(map.grid);
-  SolveOptions first;
+  solvers::SolveOptions first;
   first.anytime = false;
-  const SolveResult plan = solve_lacam(map.grid, inst, first, for_solver);
+  const solvers::SolveResult plan = solvers::solve_lacam(map.grid, inst, first, for_solver);
   ASSERT_TRUE(plan.solved());
   EXPECT_EQ(for_solver->tables(), 16u);
   EXPECT_TRUE(rows_from_plan(map.grid, inst, plan.solution, 128, {}, for_rows).ok());

@@ -26,13 +26,13 @@ DdgInstanceResult label_instance(const std::vector<RolloutState>& states, bool m
   const auto budget_left = [&] { return options.instance_expert_ms - r.expert_ms; };
   // LaCAM* from the state of `sim` with at most `ms` (and the per-instance budget).
   const auto expert = [&](const Simulator& sim, double ms, uint64_t tag) {
-    SolveOptions o;
+    solvers::SolveOptions o;
     o.time_limit_ms = std::min(ms, budget_left());
     o.max_iterations = options.expert_iterations;
     o.seed = Rng::derive(Rng::derive(seed, tag), static_cast<uint64_t>(sim.t()));
     o.threads = 1;
     const Instance from{sim.positions(), sim.goals()};
-    SolveResult res = solve_lacam(sim.grid(), from, o, sim.distances_or_new());
+    solvers::SolveResult res = solvers::solve_lacam(sim.grid(), from, o, sim.distances_or_new());
     r.expert_ms += res.time_total_ms;
     return res;
   };
@@ -50,7 +50,7 @@ DdgInstanceResult label_instance(const std::vector<RolloutState>& states, bool m
       r.probe_makespan.push_back(-1);
       continue;
     }
-    SolveResult res = expert(sim, options.probe_ms, kProbeTag);
+    solvers::SolveResult res = expert(sim, options.probe_ms, kProbeTag);
     r.probe_makespan.push_back(res.solved() ? static_cast<int>(res.solution.size()) - 1 : -1);
     if (res.solved()) probe_plans[k] = std::move(res.solution);
   }
@@ -69,7 +69,7 @@ DdgInstanceResult label_instance(const std::vector<RolloutState>& states, bool m
       r.budget_stopped = true;
       break;
     } else {
-      SolveResult res = expert(from.sim, options.label_ms, kLabelTag);
+      solvers::SolveResult res = expert(from.sim, options.label_ms, kLabelTag);
       if (!res.solved()) {
         r.note = "label at t = " + std::to_string(from.sim.t()) + ": expert " + res.status;
         continue;

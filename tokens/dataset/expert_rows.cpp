@@ -108,12 +108,12 @@ EpisodeRows expert_episode(const MapSpec& map, int agents, uint64_t seed, int ho
     const Instance inst = make_instance(map, agents, seed);
     // The encoder reads the tables the solver computed.
     const std::shared_ptr<DistanceCache> cache = distances.of(map.grid);
-    SolveOptions options;
+    solvers::SolveOptions options;
     options.time_limit_ms = expert.time_ms;
     options.max_iterations = expert.max_iterations;
     options.seed = seed;
     options.threads = 1;
-    const SolveResult result = solve_lacam(map.grid, inst, options, cache);
+    const solvers::SolveResult result = solvers::solve_lacam(map.grid, inst, options, cache);
     if (!result.solved()) {
       out.episode = meta;
       out.status = "expert: " + result.status;

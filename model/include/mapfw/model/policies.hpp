@@ -60,7 +60,7 @@ class ModelPolicy final : public BatchPolicy {
     bool has_prediction = false;
     // The shield's PIBT state (priorities carried between steps); on the heap
     // because it refers to its own members and episodes move.
-    std::unique_ptr<PibtStepper> shield{};
+    std::unique_ptr<solvers::PibtStepper> shield{};
   };
 
   // Step t (since reset) of the mode's cycle; phase 0 acts on the real observation.

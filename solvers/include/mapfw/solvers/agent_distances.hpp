@@ -9,7 +9,7 @@
 #include "mapfw/core/instance.hpp"
 #include "mapfw/solvers/deadline.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 class AgentDistances {
  public:
@@ -34,4 +34,4 @@ class AgentDistances {
   std::vector<const DistanceTable*> tables_;
 };
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

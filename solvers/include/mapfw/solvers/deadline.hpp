@@ -12,7 +12,7 @@
 #include <functional>
 #include <utility>
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 class Deadline {
  public:
@@ -48,4 +48,4 @@ class Deadline {
   double start_ms_;
 };
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

@@ -14,7 +14,7 @@
 #include "mapfw/solvers/deadline.hpp"
 #include "mapfw/solvers/pibt.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 class Guidance {
  public:
@@ -52,4 +52,4 @@ class Guidance {
   int passes_ = 0;
 };
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

@@ -12,7 +12,7 @@
 #include "mapfw/core/rng.hpp"
 #include "mapfw/solvers/agent_distances.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 // Free 4-neighbours of every cell, flat, for the solvers' hot loops.
 class Adjacency {
@@ -74,4 +74,4 @@ class PibtStep {
   std::vector<int32_t> occupied_now_, occupied_next_;
 };
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

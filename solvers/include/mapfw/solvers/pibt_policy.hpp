@@ -11,9 +11,9 @@
 #include "mapfw/core/policy.hpp"
 #include "mapfw/solvers/solve_types.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 std::unique_ptr<Policy> make_pibt_policy();
 std::unique_ptr<Policy> make_lacam_policy(const SolveOptions& options = {});
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

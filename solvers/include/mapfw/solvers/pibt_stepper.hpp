@@ -13,7 +13,7 @@
 #include "mapfw/solvers/pibt.hpp"
 #include "mapfw/solvers/priorities.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 class PibtStepper {
  public:
@@ -36,4 +36,4 @@ class PibtStepper {
   std::vector<int> order_;
 };
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

@@ -8,7 +8,7 @@
 #include "mapfw/core/plan.hpp"
 #include "mapfw/solvers/agent_distances.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 class Priorities {
  public:
@@ -30,4 +30,4 @@ class Priorities {
   std::vector<double> values_;
 };
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

@@ -7,7 +7,7 @@
 
 #include "mapfw/core/plan.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 enum class Objective { SumOfCosts, SumOfLoss };
 
@@ -99,4 +99,4 @@ struct SolveResult {
   SearchStats stats;
 };
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers

@@ -10,7 +10,7 @@
 #include "mapfw/core/instance.hpp"
 #include "mapfw/solvers/solve_types.hpp"
 
-namespace mapfw {
+namespace mapfw::solvers {
 
 // PIBT with swap, run step by step until every agent stands on its goal
 // (incomplete: may end with "no solution" at the step limit).
@@ -29,4 +29,4 @@ const std::vector<std::string>& solver_names();
 void finish_result(const Grid& grid, const Instance& inst, double elapsed_ms, long soc_lb, int makespan_lb,
                    SolveResult& result);
 
-}  // namespace mapfw
+}  // namespace mapfw::solvers
