@@ -189,7 +189,9 @@ TEST(Ddg, RowsAreTheExpertPlanFromTheStatesTheModelReached) {
           s.encoder.encode(i, want);
           EXPECT_EQ(want, o_t) << "row " << row;
           EXPECT_EQ(plan[0][i], s.sim.positions()[i]);
-          if (t > 0) EXPECT_EQ(d.agents[0].history.back(), static_cast<int>(s.sim.executed()[i]));
+          if (t > 0) {
+            EXPECT_EQ(d.agents[0].history.back(), static_cast<int>(s.sim.executed()[i]));
+          }
           ++checked_first;
         }
     }
@@ -256,7 +258,9 @@ TEST(Ddg, ShardsAreDeterministicDeduplicatedAndCapped) {
     }
     EXPECT_EQ(per_action, s[run].rows_per_action);
     if (run == 2)
-      for (uint64_t n : per_action) EXPECT_LE(n, 20u);
+      for (uint64_t n : per_action) {
+        EXPECT_LE(n, 20u);
+      }
   }
   EXPECT_GT(s[2].rows_capped, 0u);
   EXPECT_LT(s[2].rows_kept, s[0].rows_kept);

@@ -68,7 +68,9 @@ TEST(OsmHelsinki, TilesAreCountedKeptAndConnected) {
   }
   // Rejected tiles say why.
   for (const TileRecord& t : s.tiles)
-    if (!t.kept()) EXPECT_FALSE(t.reject.empty());
+    if (!t.kept()) {
+      EXPECT_FALSE(t.reject.empty());
+    }
 }
 
 TEST(OsmHelsinki, OutputsCarryAttributionAndProvenance) {

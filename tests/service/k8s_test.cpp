@@ -172,7 +172,9 @@ Image dockerfile() {
     std::istringstream ports(m[1].str());
     for (std::string p; ports >> p;) image.exposed.insert(p);
   }
-  if (std::regex_search(text, m, std::regex(R"re(ENTRYPOINT \["([^"]+)"\])re"))) EXPECT_EQ(m[1].str(), image.binary);
+  if (std::regex_search(text, m, std::regex(R"re(ENTRYPOINT \["([^"]+)"\])re"))) {
+    EXPECT_EQ(m[1].str(), image.binary);
+  }
   return image;
 }
 

@@ -199,19 +199,26 @@ TEST(Lacam, BudgetIsHonoured) {
 
 TEST(Lacam, StopsOnceThePlanMeetsTheLowerBound) {
   // Agents whose shortest paths never meet: the first plan costs Σ dist, no
-  // budget can improve it, so the run ends long before its 60 s.
+  // budget can improve it, so the run ends long before its 60 s. The budget
+  // runs on a clock the test drives (each reading moves it on by 10 us, as in
+  // BudgetIsHonoured), so "long before" is counted in readings, not timed.
   const Grid g = ascii_grid("......\n######\n......\n######\n......");
   const Instance inst = make_inst(g, {{{0, 0}, {0, 5}}, {{2, 5}, {2, 0}}, {{4, 1}, {4, 3}}});
   for (int threads : {1, 2}) {
+    std::atomic<long> readings{0};
     SolveOptions opt;
     opt.time_limit_ms = 60000;
     opt.threads = threads;
+    opt.clock = [&readings] { return 0.01 * static_cast<double>(readings.fetch_add(1)); };
     const SolveResult r = solve_lacam(g, inst, opt);
     expect_valid(g, inst, r);
     ASSERT_TRUE(r.solved());
     EXPECT_EQ(r.cost.soc, r.soc_lb);
     EXPECT_TRUE(r.optimal);
-    EXPECT_LT(r.time_total_ms, 30000.0);
+    EXPECT_GT(readings.load(), 0) << "the budget ran on another clock than the one given";
+    // Half the budget on the driven clock is 3,000,000 readings; a run that
+    // stops at the bound takes a handful.
+    EXPECT_LT(r.time_total_ms, 30000.0) << threads << " thread(s)";
   }
 }
 
