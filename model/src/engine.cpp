@@ -144,16 +144,22 @@ struct Engine::Impl {
 
   // ---- blocks -------------------------------------------------------------------
 
+  // The second half of a backbone block, on all rows of x (the whole observation, or
+  // the readout row alone): x += fc_proj(gelu(fc(LayerNorm(x)))); h and hidden are scratch.
+  void backbone_mlp(const BackboneBlock& b, RowMat& x, RowMat& h, RowMat& hidden) const {
+    layer_norm(x, b.ln2, c.ln_eps, h);
+    hidden.noalias() = h * b.fc.transpose();
+    gelu(hidden);
+    x.noalias() += hidden * b.fc_proj.transpose();
+  }
+
   // Pre-norm GPT block (LayerNorm, no biases) over the observation in ws.x.
   void backbone_block(const BackboneBlock& b, Workspace& ws) const {
     layer_norm(ws.x, b.ln1, c.ln_eps, ws.h);
     ws.qkv.noalias() = ws.h * b.qkv.transpose();
     attention(ws.qkv, c.backbone_heads, ws.att, ws.scores);
     ws.x.noalias() += ws.att * b.proj.transpose();
-    layer_norm(ws.x, b.ln2, c.ln_eps, ws.h);
-    ws.hidden.noalias() = ws.h * b.fc.transpose();
-    gelu(ws.hidden);
-    ws.x.noalias() += ws.hidden * b.fc_proj.transpose();
+    backbone_mlp(b, ws.x, ws.h, ws.hidden);
   }
 
   // The last backbone block of the fast path: only position 255 is read out, so
@@ -169,10 +175,7 @@ struct Engine::Impl {
     ws.q_out.noalias() = ws.h_out * b.qkv.topRows(d).transpose();
     attention_one(ws.q_out, kv, c.backbone_heads, ws.att_out, ws.scores.topRows(1));
     ws.x_out.noalias() += ws.att_out * b.proj.transpose();
-    layer_norm(ws.x_out, b.ln2, c.ln_eps, ws.h_out);
-    ws.hidden_out.noalias() = ws.h_out * b.fc.transpose();
-    gelu(ws.hidden_out);
-    ws.x_out.noalias() += ws.hidden_out * b.fc_proj.transpose();
+    backbone_mlp(b, ws.x_out, ws.h_out, ws.hidden_out);
   }
 
   // Pre-norm block of the world branch: RMSNorm, Linear with biases, RoPE on q and k.
