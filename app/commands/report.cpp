@@ -2,7 +2,10 @@
 // (success rate, SoC, makespan against agents, per family, one line per solver
 // with 95% bands), a table, and the same numbers as CSV. The episodes come from
 // `mapfw eval --out` JSON-lines files or from a coordinator's results database
-// (`mapfw serve --db`, `mapfw eval --workers N --db`).
+// (`mapfw serve --db`, `mapfw eval --workers N --db`). `--compare A B` adds the paired
+// comparison of two solvers (or one solver on two models) on the episodes both ran.
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 
@@ -11,11 +14,13 @@
 #include "mapfw/embedded/stored_results.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/report/html_report.hpp"
+#include "mapfw/report/paired.hpp"
 
 namespace {
 
 struct Options {
   std::vector<std::string> results;
+  std::vector<std::string> compare;  // pairs of labels: A B [A B ...]
   std::string db, out, title = "mapfw results";
   int64_t job = 0;
 };
@@ -39,6 +44,19 @@ void run(const Options& o) {
     throw mapfw::app::CommandFailed(e.what(), 2);
   }
   if (rows.empty()) throw mapfw::app::CommandFailed("no episode rows in " + source, 2);
+  // The comparisons first: a label that names nothing fails before any file is written.
+  std::vector<std::pair<std::string, std::vector<rp::PairedCell>>> comparisons;
+  std::string paired_csv = rp::paired_csv_header();
+  for (size_t i = 0; i + 1 < o.compare.size(); i += 2) {
+    const std::string &a = o.compare[i], &b = o.compare[i + 1];
+    try {
+      auto cells = rp::compare_paired(rows, a, b);
+      paired_csv += rp::paired_csv(cells, a, b);
+      comparisons.emplace_back(rp::paired_table(cells, a, b), std::move(cells));
+    } catch (const std::invalid_argument& e) {
+      throw mapfw::app::CommandFailed(std::string("--compare: ") + e.what(), 2);
+    }
+  }
   rp::ReportOptions options;
   options.title = o.title;
   options.source = source;
@@ -53,7 +71,16 @@ void run(const Options& o) {
   for (const auto& f : families) {
     std::cout << "\n" << (f.family.empty() ? "(no family)" : f.family) << "\n" << mapfw::eval::format_table(f.rows);
   }
-  std::cout << "\nwrote " << files.html << ", " << files.summary_csv << ", " << files.episodes_csv << "\n";
+  std::string paired_path;
+  if (!comparisons.empty()) {
+    paired_path = (std::filesystem::path(o.out) / "paired.csv").string();
+    std::ofstream out(paired_path, std::ios::binary);
+    out << paired_csv;
+    if (!out.flush()) throw mapfw::app::CommandFailed("cannot write " + paired_path);
+  }
+  for (const auto& [table, cells] : comparisons) std::cout << "\npaired: " << table;
+  std::cout << "\nwrote " << files.html << ", " << files.summary_csv << ", " << files.episodes_csv
+            << (paired_path.empty() ? "" : ", " + paired_path) << "\n";
 }
 
 const bool registered = mapfw::app::register_command({"report", [](CLI::App& root) {
@@ -67,7 +94,16 @@ const bool registered = mapfw::app::register_command({"report", [](CLI::App& roo
       ->check(CLI::PositiveNumber);
   cmd->add_option("--out", opts->out, "output folder (index.html, summary.csv, episodes.csv)")->required();
   cmd->add_option("--title", opts->title, "page title");
+  cmd->add_option("--compare", opts->compare,
+                  "A B: the paired difference A - B (ISR, CSR) on the episodes both ran, per family and agents, "
+                  "with 95% intervals; labels as in the table (\"NAME @HASH\" for one solver on several models); "
+                  "repeatable; also written to paired.csv")
+      ->expected(2)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->callback([opts] {
+    if (opts->compare.size() % 2 != 0)
+      throw mapfw::app::CommandFailed("--compare takes two labels, A and B (got " + std::to_string(opts->compare.size()) +
+                                          " in all)", 2);
     if (opts->results.empty() && opts->db.empty())
       throw mapfw::app::CommandFailed("give the episodes: --results FILE.jsonl or --db FILE.sqlite", 2);
     run(*opts);

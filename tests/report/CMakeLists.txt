@@ -1,4 +1,4 @@
-mapfw_add_test(NAME report_tests LABELS unit SOURCES results_test.cpp plot_test.cpp episode_render_test.cpp world_prediction_test.cpp
+mapfw_add_test(NAME report_tests LABELS unit SOURCES results_test.cpp paired_test.cpp plot_test.cpp episode_render_test.cpp world_prediction_test.cpp
   LIBS mapfw_report)
 
 # The report and the episode animation rendered by a real browser (Debian
@@ -18,3 +18,7 @@ if(TARGET mapfw AND TARGET mapfw_model)
   mapfw_add_test(NAME render_cli_tests LABELS e2e SOURCES render_cli_test.cpp)
   add_dependencies(render_cli_tests mapfw)
 endif()
+
+# `mapfw report --compare` run as a user would, on a real `mapfw eval --out` file.
+mapfw_add_test(NAME report_cli_tests LABELS e2e SOURCES report_cli_test.cpp)
+add_dependencies(report_cli_tests mapfw)
