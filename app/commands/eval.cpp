@@ -9,12 +9,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 #include <thread>
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "eval_service.hpp"
+#include "model_check.hpp"
 #include "mapfw/eval/runner.hpp"
 #include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/eval/suite.hpp"
@@ -126,16 +126,9 @@ void run(const Options& o) {
   for (const auto& note : suite.notes) std::cerr << "note: " << note << "\n";
   apply_overrides(o, suite);
   const std::vector<std::string> solvers = choose_solvers(o, suite);
-  if (!o.model.empty()) {
-    // A solver that cannot run the model (e.g. Slow on a model without a world head)
-    // is refused before any episode runs, here and through the service alike.
-    std::ifstream model(o.model, std::ios::binary);
-    if (!model) throw mapfw::app::CommandFailed("--model " + o.model + ": cannot open the weight file", 2);
-    const std::string bytes((std::istreambuf_iterator<char>(model)), std::istreambuf_iterator<char>());
-    for (const auto& name : solvers)
-      if (const std::string problem = ev::solver_model_problem(name, bytes); !problem.empty())
-        throw mapfw::app::CommandFailed("--model " + o.model + ": " + problem, 2);
-  }
+  // A solver that cannot run the model (e.g. Slow on a model without a world head)
+  // is refused before any episode runs, here and through the service alike.
+  if (!o.model.empty()) mapfw::app::check_model_for_solvers(o.model, solvers);
 
   std::ofstream out;
   if (!o.out.empty()) {

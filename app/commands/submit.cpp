@@ -6,9 +6,9 @@
 #include <google/protobuf/util/json_util.h>
 
 #include "cli_util.hpp"
-#include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/proto/job_spec.hpp"
 #include "command_registry.hpp"
+#include "model_check.hpp"
 #include "service_cli.hpp"
 
 namespace {
@@ -89,11 +89,10 @@ void run(const Options& o) {
     spec = spec_from_flags(o);
   }
   if (!o.model.empty()) {
-    // Refused here, before anything is uploaded, as the coordinator would refuse it.
-    const std::string bytes = mapfw::proto::read_file_bytes(o.model);
-    for (const auto& s : spec.solvers())
-      if (const std::string problem = mapfw::eval::solver_model_problem(s.name(), bytes); !problem.empty())
-        throw mapfw::app::CommandFailed("--model " + o.model + ": " + problem, 2);
+    // Refused here, before connecting or uploading anything, as the coordinator would refuse it.
+    std::vector<std::string> solvers;
+    for (const auto& s : spec.solvers()) solvers.push_back(s.name());
+    mapfw::app::check_model_for_solvers(o.model, solvers);
   }
   auto client = sc::connect(o.connection);
   sc::with_rpc_errors([&] {

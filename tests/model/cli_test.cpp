@@ -86,6 +86,22 @@ TEST(ModelCli, BadWeightFilesAndMissingModelFailClearly) {
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.out.find(file), std::string::npos) << r.out;
 }
+
+// One check of --model for both commands: the same message naming the file and exit 2.
+// `mapfw submit` makes it before it connects: no coordinator listens on port 1 and the
+// empty token file would fail with exit 4, so exit 2 shows that nothing was tried first.
+TEST(ModelCli, EvalAndSubmitRefuseAMissingWeightFileAlike) {
+  const fs::path d = temp_dir("missing");
+  const std::string missing = (d / "absent.mfw").string();
+  const std::string message = "--model " + missing + ": cannot open the weight file";
+  CommandResult r = run("eval --family random --count 1 --agents 2 --max-steps 4 --solver mapfw-fast --model " + missing);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(message), std::string::npos) << r.out;
+  r = run("submit --coordinator 127.0.0.1:1 --token-file /dev/null --family random --count 1 --agents 2 --solver mapfw-fast --model " +
+          missing);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(message), std::string::npos) << r.out;
+}
 }  // namespace mapfw
 
 namespace mapfw {
