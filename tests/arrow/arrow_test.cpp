@@ -283,7 +283,7 @@ TEST(ArrowExport, ADamagedShardFailsNamingItAndLeavesNoHalfDataset) {
   EXPECT_NE(test::read_file_bytes(o.out_dir + "/run.json").find("\"status\": \"failed\""), std::string::npos);
 }
 
-TEST(ArrowDataset, ManifestsAreCheckedNamingTheField) {
+TEST(ArrowTrainerSchemas, ManifestsAreCheckedNamingTheField) {
   test::TempDir dir;
   const tokens::ShardRows a = test::random_shard_rows(10, 1, 8);
   {

@@ -9,7 +9,7 @@ using mapfw::test::CommandResult;
 using mapfw::test::run_mapfw;
 }  // namespace
 
-TEST(OsmCli, WritesADatasetAndASummary) {
+TEST(OsmCli, WritesAMapSetAndASummary) {
   const std::string out = osm_test::fresh_dir("cli_run");
   const CommandResult r = run_mapfw("osm --input " + osm_test::data("helsinki.osm.pbf") +
                       " --preset paper --resolution-m 1 --tile 256 --downsample 60 --out " + out);

@@ -5,7 +5,7 @@
 // paper's) and with smaller ones; for each budget it prints the SoC relative
 // to the reference and the rows per CPU second of the whole pipeline (LaCAM*,
 // validation, replay, encoding) on one thread.
-//   build/bench/tokens/dataset_bench [instances=8] [reference_ms=10000] [budgets_ms=10,30,100,300]
+//   build/bench/tokens/expert_data_bench [instances=8] [reference_ms=10000] [budgets_ms=10,30,100,300]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>

@@ -40,7 +40,7 @@ void check_rows(const ShardRows& rows) {
 
 }  // namespace
 
-TEST(Dataset, RowsFromAHandPlan) {
+TEST(ExpertData, RowsFromAHandPlan) {
   // 1x5 corridor: agent 0 walks from col 0 to col 2 while agent 1 waits on its goal at col 4.
   const Grid g = Grid::empty(1, 5);
   const Instance inst{{0, 4}, {2, 4 - 1}};
@@ -60,7 +60,7 @@ TEST(Dataset, RowsFromAHandPlan) {
   check_rows(ep.rows);
 }
 
-TEST(Dataset, RejectedPlans) {
+TEST(ExpertData, RejectedPlans) {
   const Grid g = Grid::empty(1, 5);
   const Instance inst{{0, 2}, {1, 3}};
   // Vertex conflict at t=1.
@@ -72,7 +72,7 @@ TEST(Dataset, RejectedPlans) {
   EXPECT_EQ(late.rows.size(), 0u);
 }
 
-TEST(Dataset, ExpertEpisodeOnTrainingMaps) {
+TEST(ExpertData, ExpertEpisodeOnTrainingMaps) {
   DistanceCaches distances;
   for (const MapSpec& map : {generate_random_map({}, 1), generate_maze({}, 2)}) {
     const EpisodeRows ep = expert_episode(map, 16, 3, 128, fixed_expert(), distances);
@@ -87,7 +87,7 @@ TEST(Dataset, ExpertEpisodeOnTrainingMaps) {
 
 // The expert's solver and encoder read the cache that the caller's DistanceCaches holds for the map
 // (what the other episodes on it get): their tables are there afterwards, one per goal.
-TEST(Dataset, ExpertEpisodeReadsTheCallersDistanceCache) {
+TEST(ExpertData, ExpertEpisodeReadsTheCallersDistanceCache) {
   const MapSpec map = generate_maze({}, 2);
   DistanceCaches distances;
   const auto held = distances.of(map.grid);
@@ -109,7 +109,7 @@ TEST(Dataset, ExpertEpisodeReadsTheCallersDistanceCache) {
 
 // Generation into a sink: a shard written to memory holds the bytes generate_expert_shards writes to its
 // file (a worker can send it without a scratch file), and the callback sees every task in order.
-TEST(Dataset, GenerateIntoAShardInMemoryGivesTheFilesBytes) {
+TEST(ExpertData, GenerateIntoAShardInMemoryGivesTheFilesBytes) {
   const std::vector<MapSpec> maps = {generate_random_map({}, 4), generate_maze({}, 5)};
   const auto tasks = plan_tasks(maps.size(), {4, 8}, {0});
   GenerateOptions opt;
@@ -132,7 +132,7 @@ TEST(Dataset, GenerateIntoAShardInMemoryGivesTheFilesBytes) {
   EXPECT_EQ(seen[1], instance_id(maps[0].name, 8, 0));
 }
 
-TEST(Dataset, GenerationIsDeterministicAndResumable) {
+TEST(ExpertData, GenerationIsDeterministicAndResumable) {
   const std::vector<MapSpec> maps = {generate_random_map({}, 4), generate_maze({}, 5)};
   const auto tasks = plan_tasks(maps.size(), {4, 8}, {0, 1});
   ASSERT_EQ(tasks.size(), 8u);
@@ -171,7 +171,7 @@ TEST(Dataset, GenerationIsDeterministicAndResumable) {
   EXPECT_EQ(test::read_file_bytes(shard_path(a.string(), 1)), good);
 }
 
-TEST(Dataset, StreamIsDeterministicWithAnyThreadCount) {
+TEST(ExpertData, StreamIsDeterministicWithAnyThreadCount) {
   StreamOptions opt;
   opt.agents = {4, 8};
   opt.expert = fixed_expert();
@@ -203,7 +203,7 @@ TEST(Dataset, StreamIsDeterministicWithAnyThreadCount) {
   check_rows(s1);
 }
 
-TEST(Dataset, StreamStopsCleanlyWhenDestroyedEarly) {
+TEST(ExpertData, StreamStopsCleanlyWhenDestroyedEarly) {
   StreamOptions opt;
   opt.agents = {8};
   opt.expert = fixed_expert();
