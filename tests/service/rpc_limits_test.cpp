@@ -222,7 +222,11 @@ TEST_F(HostileCalls, WatchIntervalIsBoundedAndShutdownDoesNotWaitForIt) {
     }
     EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   }
-  // The longest interval allowed (a minute), then shutdown: the watch ends at once, not a minute later.
+  // The longest interval allowed (a minute), then shutdown: the watch's wait ends by itself and
+  // the handler returns OK. A wait that slept through the interval would still be asleep when
+  // gRPC's shutdown gives up on its in-flight calls and cancels them, so the stream would end
+  // with gRPC's error ("Cancelling all calls") instead; the status says which happened,
+  // without timing anything.
   grpc::ClientContext c;
   mapfw::proto::prepare_call(c, kToken, 300s);
   v1::WatchJobRequest req;
@@ -231,14 +235,12 @@ TEST_F(HostileCalls, WatchIntervalIsBoundedAndShutdownDoesNotWaitForIt) {
   auto reader = jobs_->WatchJob(&c, req);
   v1::JobStatus first;
   ASSERT_TRUE(reader->Read(&first));
-  const auto t0 = std::chrono::steady_clock::now();
   server_->shutdown();
-  const auto waited = std::chrono::steady_clock::now() - t0;
-  // Not a timing figure: the bound is half the interval the old code slept through.
-  EXPECT_LT(waited, 30s) << "shutdown waited for the watch interval";
-  while (reader->Read(&first)) {
-  }
-  reader->Finish();
+  v1::JobStatus after;
+  EXPECT_FALSE(reader->Read(&after)) << "the job did not change: nothing more to send";
+  const grpc::Status end = reader->Finish();
+  EXPECT_EQ(end.error_code(), grpc::StatusCode::OK) << "the watch did not end when the coordinator stopped: "
+                                                    << end.error_message();
 }
 
 TEST_F(HostileCalls, RefusedCallsDoNotEachWriteTheDatabase) {
