@@ -151,9 +151,12 @@ json sum_of_cells(const std::vector<json>& cells) {
 }
 
 TEST(BenchTraining, SeveralAgentCountsGiveCellFamilyAndAllRowsThatAreSumsOfTheCells) {
+  // Every instance must be solved by both budgets here (the sums are over solved runs), so the short
+  // budget is well above what LaCAM* needs on these small mazes even on a loaded machine: at 5 ms of
+  // CPU, mazes seed 1 with 4 agents went unsolved once while other jobs shared the cores.
   TempDir dir;
   const std::string raw = dir.file("runs.jsonl");
-  const auto r = run_bench_training("--seeds 0-1 --agents 4,8 --budgets 5,20 --families random,mazes "
+  const auto r = run_bench_training("--seeds 0-1 --agents 4,8 --budgets 25,100 --families random,mazes "
                                  "--per-instance --raw " + raw);
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.err.find("[16/16]"), std::string::npos) << r.err;
@@ -222,7 +225,7 @@ TEST(BenchTraining, SeveralAgentCountsGiveCellFamilyAndAllRowsThatAreSumsOfTheCe
     EXPECT_TRUE(n == 4 || n == 8) << line;
   }
   EXPECT_EQ(raw_lines, 16);
-  const auto again = run_bench_training("--seeds 0-1 --agents 4,8 --budgets 5,20 --families random,mazes "
+  const auto again = run_bench_training("--seeds 0-1 --agents 4,8 --budgets 25,100 --families random,mazes "
                                      "--reuse " + raw);
   ASSERT_EQ(again.code, 0) << again.out << again.err;
   EXPECT_NE(again.err.find("bench training: 0 runs"), std::string::npos) << again.err;
