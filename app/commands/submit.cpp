@@ -79,11 +79,25 @@ mapfw::v1::JobSpec spec_from_flags(const Options& o) {
   return spec;
 }
 
+// The text of --spec FILE. A file that cannot be read is bad input, like a bad flag: exit 2
+// naming the file, before anything connects (a malformed one is refused the same way, with the
+// JSON parser's own account of it: the field, or the text around a syntax error).
+std::string read_spec_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw mapfw::app::CommandFailed("--spec " + path + ": is a directory, not a job spec file", 2);
+  try {
+    return mapfw::proto::read_file_bytes(path);
+  } catch (const std::exception&) {
+    throw mapfw::app::CommandFailed("--spec " + path + ": cannot open the job spec", 2);
+  }
+}
+
 void run(const Options& o) {
   namespace sc = mapfw::app::service_cli;
   mapfw::v1::JobSpec spec;
   if (!o.spec_file.empty()) {
-    const auto status = google::protobuf::util::JsonStringToMessage(mapfw::proto::read_file_bytes(o.spec_file), &spec);
+    const auto status = google::protobuf::util::JsonStringToMessage(read_spec_file(o.spec_file), &spec);
     if (!status.ok()) throw mapfw::app::CommandFailed(o.spec_file + ": not a JobSpec: " + status.ToString(), 2);
   } else {
     spec = spec_from_flags(o);

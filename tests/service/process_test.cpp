@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
+#include <fstream>
 #include <map>
 #include <tuple>
 #include <set>
@@ -234,6 +235,49 @@ TEST_F(Service, SubmitWithABadFieldExitsSixNamingIt) {
   EXPECT_NE(out.find("agents[1]"), std::string::npos) << out;
   auto [rc2, out2] = cli({"status", "999", "--coordinator", address(), "--token-file", token_file_}, "status-missing.log");
   EXPECT_EQ(rc2, 5) << out2;
+}
+
+// A --spec file that cannot be read, or is not a JobSpec, is bad input: exit 2 naming the
+// file, before any connection. No coordinator listens on port 1 and the empty token file
+// would fail with exit 4, so exit 2 shows that nothing was tried first.
+TEST_F(Service, SubmitWithAnUnreadableOrMalformedSpecExitsTwoBeforeConnecting) {
+  const std::vector<std::string> head{"submit", "--coordinator", "127.0.0.1:1", "--token-file", "/dev/null", "--spec"};
+  auto submit = [&](const std::string& spec, const std::string& log) {
+    std::vector<std::string> args = head;
+    args.push_back(spec);
+    return cli(args, log);
+  };
+  const std::string missing = (dir_ / "absent.json").string();
+  auto [rc, out] = submit(missing, "submit-missing-spec.log");
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("--spec " + missing + ": cannot open"), std::string::npos) << out;
+
+  auto [rc_dir, out_dir] = submit(dir_.string(), "submit-dir-spec.log");
+  EXPECT_EQ(rc_dir, 2) << out_dir;
+  EXPECT_NE(out_dir.find("--spec " + dir_.string() + ": is a directory"), std::string::npos) << out_dir;
+
+  // A field the message does not have: the parser names it.
+  const std::string unknown = (dir_ / "unknown-field.json").string();
+  std::ofstream(unknown) << "{\n  \"kind\": \"EVAL\",\n  \"horizonn\": 64\n}\n";
+  auto [rc_field, out_field] = submit(unknown, "submit-unknown-field.log");
+  EXPECT_EQ(rc_field, 2) << out_field;
+  EXPECT_NE(out_field.find(unknown + ": not a JobSpec"), std::string::npos) << out_field;
+  EXPECT_NE(out_field.find("horizonn"), std::string::npos) << out_field;
+
+  // A value of the wrong type: the parser names the field too.
+  const std::string wrong = (dir_ / "wrong-type.json").string();
+  std::ofstream(wrong) << "{\"kind\": \"EVAL\", \"horizon\": \"long\"}\n";
+  auto [rc_type, out_type] = submit(wrong, "submit-wrong-type.log");
+  EXPECT_EQ(rc_type, 2) << out_type;
+  EXPECT_NE(out_type.find(wrong + ": not a JobSpec"), std::string::npos) << out_type;
+  EXPECT_NE(out_type.find("horizon"), std::string::npos) << out_type;
+
+  // Not JSON at all.
+  const std::string broken = (dir_ / "broken.json").string();
+  std::ofstream(broken) << "{\"kind\": \"EVAL\",,}\n";
+  auto [rc_syntax, out_syntax] = submit(broken, "submit-broken.log");
+  EXPECT_EQ(rc_syntax, 2) << out_syntax;
+  EXPECT_NE(out_syntax.find(broken + ": not a JobSpec"), std::string::npos) << out_syntax;
 }
 
 // What `mapfw eval --workers N` does: the eval command's maps and episodes as a
