@@ -135,7 +135,8 @@ std::string summary_csv(const std::vector<FamilySummary>& families) {
 
 std::string episodes_csv(const std::vector<eval::SuiteRecord>& rows) {
   std::string out =
-      "suite,family,solver,map,map_hash,agents,seed,max_steps,csr,isr,soc,makespan,steps,wall_ms,skipped,instance_scheme\n";
+      "suite,family,solver,map,map_hash,agents,seed,max_steps,csr,isr,soc,makespan,steps,wall_ms,skipped,instance_scheme,"
+      "model_hash\n";
   char buf[512];
   for (const auto& r : rows) {
     const eval::EpisodeRecord& e = r.episode;
@@ -143,7 +144,7 @@ std::string episodes_csv(const std::vector<eval::SuiteRecord>& rows) {
                   e.agents, static_cast<unsigned long long>(e.seed), e.max_steps, e.metrics.csr, e.metrics.isr, e.metrics.soc,
                   e.metrics.makespan, e.metrics.steps, e.metrics.wall_ms, e.error.empty() ? 0 : 1);
     out += csv_field(r.suite) + "," + csv_field(r.family) + "," + csv_field(e.solver) + "," + csv_field(e.map_name) + buf +
-           csv_field(e.instance_scheme) + "\n";
+           csv_field(e.instance_scheme) + "," + csv_field(e.model_hash) + "\n";
   }
   return out;
 }

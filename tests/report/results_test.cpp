@@ -115,7 +115,8 @@ TEST(Results, InstanceSchemesAreNeverAveragedTogether) {
   const std::string csv = summary_csv(fams);
   EXPECT_NE(csv.find(",pogema-numpy\n"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",mapfw-xoshiro\n"), std::string::npos) << csv;
-  EXPECT_NE(episodes_csv(rows).find(",mapfw-xoshiro\n"), std::string::npos);
+  // episodes.csv: the scheme column, then the (here empty) model_hash column last.
+  EXPECT_NE(episodes_csv(rows).find(",mapfw-xoshiro,\n"), std::string::npos) << episodes_csv(rows);
 }
 
 TEST(Results, TwoModelsWithTheSameSolverNamesAreTwoCells) {
@@ -158,6 +159,26 @@ TEST(Results, TwoModelsWithTheSameSolverNamesAreTwoCells) {
   EXPECT_NE(html.find("<tr data-model-of=\"mapfw-fast @3fbbbbbb\"><td>mapfw-fast @3fbbbbbb</td><td class=\"model\">" + model_b),
             std::string::npos);
   EXPECT_NE(html.find("<g class=\"series\" data-solver=\"mapfw-slow2 @3faaaaaa\""), std::string::npos);
+  // episodes.csv tells the two models apart too: model_hash is its last column, after
+  // instance_scheme, the full SHA-256 on a model's rows and empty on a row without a model.
+  const std::string episodes = episodes_csv(rows);
+  std::istringstream lines(episodes);
+  std::string line;
+  ASSERT_TRUE(std::getline(lines, line));
+  EXPECT_EQ(line.substr(line.rfind(",instance_scheme,") + 1), "instance_scheme,model_hash") << line;
+  const std::string scheme = kInstanceScheme;
+  int with_a = 0, with_b = 0, without = 0;
+  while (std::getline(lines, line)) {
+    const bool is_pibt = line.rfind("s,random,pibt,", 0) == 0;
+    if (line.ends_with("," + scheme + "," + model_a)) ++with_a;
+    else if (line.ends_with("," + scheme + "," + model_b)) ++with_b;
+    else if (is_pibt && line.ends_with("," + scheme + ",")) ++without;
+    else ADD_FAILURE() << "a row without its model in the last column: " << line;
+    EXPECT_EQ(is_pibt, line.find(model_a) == std::string::npos && line.find(model_b) == std::string::npos) << line;
+  }
+  EXPECT_EQ(with_a, 32);  // mapfw-fast and mapfw-slow2, 16 episodes each
+  EXPECT_EQ(with_b, 32);
+  EXPECT_EQ(without, 1);
 }
 
 TEST(Results, OneModelPerSolverKeepsThePlainNames) {

@@ -41,7 +41,9 @@ std::string summary_json(const std::vector<FamilySummary>& families);
 // family,solver,agents,episodes,skipped,csr,csr_ci95,isr,isr_ci95,soc,soc_ci95,makespan,makespan_ci95,wall_ms,wall_ms_ci95,
 // instance_scheme (a solver whose rows are of another scheme than core's kInstanceScheme is labelled "NAME [scheme]")
 std::string summary_csv(const std::vector<FamilySummary>& families);
-// suite,family,solver,map,map_hash,agents,seed,max_steps,csr,isr,soc,makespan,steps,wall_ms,skipped,instance_scheme
+// suite,family,solver,map,map_hash,agents,seed,max_steps,csr,isr,soc,makespan,steps,wall_ms,skipped,instance_scheme,
+// model_hash (the SHA-256 of a MAPF-World solver's weight file; empty for a solver without a model). New columns
+// go last, so a reader of the first ones is unaffected.
 std::string episodes_csv(const std::vector<eval::SuiteRecord>& rows);
 
 }  // namespace mapfw::report
