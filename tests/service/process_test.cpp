@@ -240,7 +240,7 @@ TEST_F(Service, SubmitWithABadFieldExitsSixNamingIt) {
 // A --spec file that cannot be read, or is not a JobSpec, is bad input: exit 2 naming the
 // file, before any connection. No coordinator listens on port 1 and the empty token file
 // would fail with exit 4, so exit 2 shows that nothing was tried first.
-TEST_F(Service, SubmitWithAnUnreadableOrMalformedSpecExitsTwoBeforeConnecting) {
+TEST_F(Service, SubmitWithUnreadableFilesOrAMalformedSpecExitsTwoBeforeConnecting) {
   const std::vector<std::string> head{"submit", "--coordinator", "127.0.0.1:1", "--token-file", "/dev/null", "--spec"};
   auto submit = [&](const std::string& spec, const std::string& log) {
     std::vector<std::string> args = head;
@@ -278,6 +278,28 @@ TEST_F(Service, SubmitWithAnUnreadableOrMalformedSpecExitsTwoBeforeConnecting) {
   auto [rc_syntax, out_syntax] = submit(broken, "submit-broken.log");
   EXPECT_EQ(rc_syntax, 2) << out_syntax;
   EXPECT_NE(out_syntax.find(broken + ": not a JobSpec"), std::string::npos) << out_syntax;
+
+  // The map and scenario files of a job built from flags are read the same way.
+  const std::vector<std::string> flags{"submit", "--coordinator", "127.0.0.1:1", "--token-file", "/dev/null",
+                                       "--solver", "pibt", "--agents", "4"};
+  auto submit_flags = [&](std::vector<std::string> extra, const std::string& log) {
+    std::vector<std::string> args = flags;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return cli(args, log);
+  };
+  const std::string absent_map = (dir_ / "absent.map").string();
+  auto [rc_map, out_map] = submit_flags({"--maps", absent_map}, "submit-missing-map.log");
+  EXPECT_EQ(rc_map, 2) << out_map;
+  EXPECT_NE(out_map.find("--maps " + absent_map + ": cannot open the map"), std::string::npos) << out_map;
+  auto [rc_map_dir, out_map_dir] = submit_flags({"--maps", dir_.string()}, "submit-dir-map.log");
+  EXPECT_EQ(rc_map_dir, 2) << out_map_dir;
+  EXPECT_NE(out_map_dir.find("--maps " + dir_.string() + ": is a directory"), std::string::npos) << out_map_dir;
+  const std::string map = (dir_ / "tiny.map").string();
+  std::ofstream(map) << "type octile\nheight 2\nwidth 3\nmap\n...\n...\n";
+  const std::string absent_scen = (dir_ / "absent.scen").string();
+  auto [rc_scen, out_scen] = submit_flags({"--maps", map, "--scen", "tiny.map=" + absent_scen}, "submit-missing-scen.log");
+  EXPECT_EQ(rc_scen, 2) << out_scen;
+  EXPECT_NE(out_scen.find("--scen " + absent_scen + ": cannot open the scenario"), std::string::npos) << out_scen;
 }
 
 // What `mapfw eval --workers N` does: the eval command's maps and episodes as a
