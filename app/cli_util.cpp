@@ -3,7 +3,9 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "command_registry.hpp"
@@ -155,6 +157,15 @@ std::vector<std::vector<Action>> read_joint_actions(const std::string& path, int
     steps.push_back(std::move(step));
   }
   return steps;
+}
+
+std::string read_input_file(const std::string& option, const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw CommandFailed(option + " " + path + ": is a directory, not a file", 2);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CommandFailed(option + " " + path + ": cannot open " + what, 2);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 }  // namespace mapfw::app

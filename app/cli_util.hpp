@@ -54,6 +54,12 @@ std::vector<MapSpec> load_or_generate_maps(const std::string& maps_path, const s
 // CommandFailed (exit 2) for an unknown family or no maps.
 std::vector<MapSpec> training_maps(const std::string& maps_file, const std::string& families, int count, uint64_t seed);
 
+// The bytes of a file named on the command line by `option` (--spec, --maps, --model, ...). One
+// that cannot be read is bad input, like a bad flag: CommandFailed (exit 2) naming the option and
+// the file, "OPTION PATH: cannot open WHAT" ("the job spec", "the weight file"), or "is a
+// directory, not a file".
+std::string read_input_file(const std::string& option, const std::string& path, const std::string& what);
+
 // A joint-action file: one line per step, either N digits "01234..." or N
 // whitespace-separated actions 0-4; blank lines skipped. Throws InputError naming file and line.
 std::vector<std::vector<Action>> read_joint_actions(const std::string& path, int agents);

@@ -39,20 +39,6 @@ mapfw::v1::SolverSpec parse_solver(const std::string& text) {
   return s;
 }
 
-// The bytes of a file named on the command line (--spec, --maps, --scen). One that cannot be
-// read is bad input, like a bad flag: exit 2 naming the option and the file, before anything
-// connects. `what` names what the file holds in the message ("the job spec", "the map").
-std::string read_input_file(const std::string& option, const std::string& path, const std::string& what) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw mapfw::app::CommandFailed(option + " " + path + ": is a directory, not a file", 2);
-  try {
-    return mapfw::proto::read_file_bytes(path);
-  } catch (const std::exception&) {
-    throw mapfw::app::CommandFailed(option + " " + path + ": cannot open " + what, 2);
-  }
-}
-
 mapfw::v1::JobSpec spec_from_flags(const Options& o) {
   mapfw::v1::JobSpec spec;
   spec.set_spec_version(mapfw::proto::kSpecVersion);
@@ -66,14 +52,14 @@ mapfw::v1::JobSpec spec_from_flags(const Options& o) {
     for (const auto& path : o.maps) {
       auto* f = files->add_maps();
       f->set_name(std::filesystem::path(path).filename().string());
-      f->set_content(read_input_file("--maps", path, "the map"));
+      f->set_content(mapfw::app::read_input_file("--maps", path, "the map"));
     }
     for (const auto& entry : o.scens) {
       const size_t eq = entry.find('=');
       if (eq == std::string::npos) throw mapfw::app::CommandFailed("--scen: expected MAP=FILE, got '" + entry + "'", 2);
       auto* s = files->add_scens();
       s->set_map_name(entry.substr(0, eq));
-      s->set_content(read_input_file("--scen", entry.substr(eq + 1), "the scenario"));
+      s->set_content(mapfw::app::read_input_file("--scen", entry.substr(eq + 1), "the scenario"));
     }
   } else {
     if (o.family.empty()) throw mapfw::app::CommandFailed("give --family (generated maps) or --maps FILE", 2);
@@ -97,7 +83,7 @@ void run(const Options& o) {
   namespace sc = mapfw::app::service_cli;
   mapfw::v1::JobSpec spec;
   if (!o.spec_file.empty()) {
-    const auto status = google::protobuf::util::JsonStringToMessage(read_input_file("--spec", o.spec_file, "the job spec"), &spec);
+    const auto status = google::protobuf::util::JsonStringToMessage(mapfw::app::read_input_file("--spec", o.spec_file, "the job spec"), &spec);
     // A malformed spec is refused the same way, with the JSON parser's own account of it (the
     // field, or the text around a syntax error).
     if (!status.ok()) throw mapfw::app::CommandFailed(o.spec_file + ": not a JobSpec: " + status.ToString(), 2);
