@@ -16,10 +16,7 @@ namespace {
 // What makes two episodes the same instance; the solver and model are what differ.
 using EpisodeKey = std::tuple<uint64_t, uint64_t, int, std::string>;  // map_hash, seed, max_steps, scheme
 using CellKey = std::pair<size_t, int>;                               // family's order, agents
-
-struct Side {
-  std::map<EpisodeKey, const eval::EpisodeRecord*> episodes;
-};
+using CellEpisodes = std::map<EpisodeKey, const eval::EpisodeRecord*>;
 
 std::string fixed(double v) {
   char buf[32];
@@ -40,7 +37,7 @@ std::vector<PairedCell> compare_paired(const std::vector<eval::SuiteRecord>& row
   if (label_a == label_b) throw std::invalid_argument("compare: both sides are '" + label_a + "'");
   const std::vector<std::string> labels = solver_labels(rows);
   std::vector<std::string> families;  // in order of first appearance
-  std::map<CellKey, Side> sides[2];
+  std::map<CellKey, CellEpisodes> sides[2];  // A's and B's episodes, by cell
   std::set<std::string> all_labels;
   bool seen[2] = {false, false};
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -54,7 +51,7 @@ std::vector<PairedCell> compare_paired(const std::vector<eval::SuiteRecord>& row
     if (family == families.size()) families.push_back(r.family);
     const auto& e = r.episode;
     const EpisodeKey key{e.map_hash, e.seed, e.max_steps, e.instance_scheme};
-    auto& slot = sides[side][{family, e.agents}].episodes;
+    auto& slot = sides[side][{family, e.agents}];
     if (!slot.emplace(key, &e).second)
       throw std::invalid_argument("'" + labels[i] + "' ran one episode twice (family " + r.family + ", map " +
                                   e.map_name + ", " + std::to_string(e.agents) + " agents, seed " +
@@ -69,14 +66,14 @@ std::vector<PairedCell> compare_paired(const std::vector<eval::SuiteRecord>& row
   }
   std::set<CellKey> cells;
   for (const auto& s : sides)
-    for (const auto& [key, side] : s) cells.insert(key);
+    for (const auto& [key, episodes] : s) cells.insert(key);
   std::vector<PairedCell> out;
   for (const auto& key : cells) {
     PairedCell cell;
     cell.family = families[key.first];
     cell.agents = key.second;
-    const auto& a = sides[0][key].episodes;
-    const auto& b = sides[1][key].episodes;
+    const auto& a = sides[0][key];
+    const auto& b = sides[1][key];
     std::vector<double> isr, csr;
     double sum[4] = {0, 0, 0, 0};
     for (const auto& [episode, ea] : a) {
