@@ -149,6 +149,53 @@ TEST(TrainCli, CorruptShardAndBadOptionsFailClearly) {
   EXPECT_NE(help.out.find("--stream-ratio"), std::string::npos) << help.out;
 }
 
+// The figures after "eval step N | " (or "eval PATH | ") of the last such line of `text`.
+std::string last_eval_figures(const std::string& text, const std::string& opening) {
+  const size_t at = text.rfind(opening);
+  if (at == std::string::npos) return "";
+  const size_t bar = text.find(" | ", at);
+  return text.substr(bar + 3, text.find('\n', bar) - bar - 3);
+}
+
+TEST(TrainCli, EvalOnlyEvaluatesAWeightFileOnTheRunsHeldOutRowsAndWritesNothing) {
+  const auto dir = fresh_dir("eval-only");
+  write_shard(dir / "train.mapfw", 200, 5);
+  write_shard(dir / "val.mapfw", 40, 6);
+  const std::string data = " --model tiny --micro-batch 8 --eval-batches 2 --dropout 0 --threads 1 --val-shards " +
+                           (dir / "val.mapfw").string();
+  const CommandResult trained =
+      run_shell(kTrainer + data + " --shards " + (dir / "train.mapfw").string() +
+                " --accumulation 2 --warmup 1 --steps 3 --eval-every 3 --log-every 1 --seed 7 --out " + (dir / "run").string());
+  ASSERT_EQ(trained.code, 0) << trained.out;
+  const std::string at_the_end = last_eval_figures(trained.out, "eval step 3");
+  ASSERT_NE(at_the_end.find("16 held-out rows"), std::string::npos) << trained.out;
+
+  // The exported weights on the same held-out rows give the run's last figures, digit for
+  // digit, whatever --seed says: the held-out rows do not depend on the run's seed.
+  const std::string weights = (dir / "run" / "model.mfw").string();
+  for (const char* seed : {"7", "99"}) {
+    const CommandResult eval = run_shell(kTrainer + data + " --eval-only --init " + weights + " --seed " + seed +
+                                         " --out " + (dir / "not-written").string());
+    ASSERT_EQ(eval.code, 0) << eval.out;
+    EXPECT_EQ(last_eval_figures(eval.out, "eval " + weights), at_the_end) << eval.out;
+    EXPECT_NE(eval.out.find("mapfw-train: evaluated " + weights + " on 16 held-out rows"), std::string::npos) << eval.out;
+  }
+  EXPECT_FALSE(fs::exists(dir / "not-written")) << "--eval-only wrote run files";
+
+  // More rows asked for than the held-out shards hold: each row counts once.
+  const CommandResult all = run_shell(kTrainer + data + " --eval-only --init " + weights + " --val-rows 1000");
+  ASSERT_EQ(all.code, 0) << all.out;
+  EXPECT_NE(all.out.find("hold 40 rows, fewer than the 1000 asked for"), std::string::npos) << all.out;
+  EXPECT_NE(last_eval_figures(all.out, "eval " + weights).find("| 40 held-out rows"), std::string::npos) << all.out;
+
+  const CommandResult no_init = run_shell(kTrainer + data + " --eval-only");
+  EXPECT_NE(no_init.code, 0);
+  EXPECT_NE(no_init.out.find("--eval-only needs --init"), std::string::npos) << no_init.out;
+  const CommandResult missing = run_shell(kTrainer + data + " --eval-only --init " + (dir / "absent.mfw").string());
+  EXPECT_NE(missing.code, 0);
+  EXPECT_NE(missing.out.find("absent.mfw"), std::string::npos) << missing.out;
+}
+
 TEST(TrainCli, MapfwTrainCommandIsRegistered) {
   const std::string app = std::string(MAPFW_BINARY_DIR) + "/app/mapfw";
   if (!fs::exists(app)) GTEST_SKIP() << "the mapfw app is not part of this build";

@@ -73,7 +73,7 @@ std::vector<TrainOption> train_options(TrainConfig& c) {
       number("stream-shuffle-rows", c.stream_shuffle_rows, "pool the stream shuffles its rows in"),
       number("shuffle-rows", c.shard_shuffle_rows,
              "rows of --shards (and --val-shards) shuffled together, a window of whole blocks (at least one)"),
-      number("val-rows", c.val_rows, "held-out rows; 0: eval-batches x micro-batch"),
+      number("val-rows", c.val_rows, "held-out rows; 0: eval-batches x micro-batch (at most every --val-shards row)"),
       number("lr", c.lr, "peak learning rate"),
       number("min-lr", c.min_lr, "learning rate at the end of the cosine"),
       number("warmup", c.warmup_steps, "linear warm-up steps"),
@@ -87,6 +87,8 @@ std::vector<TrainOption> train_options(TrainConfig& c) {
       number("beta2", c.beta2, "AdamW beta2"),
       text("weighting", c.weighting, "slow-loss weighting: paper | release (default: the tokens layer's default)"),
       flag("resume", c.resume, "continue from <out>/last.ckpt (optimizer and data position included)"),
+      flag("eval-only", c.eval_only,
+           "evaluate the --init weights on the held-out rows and exit: no training, nothing written, no --out"),
       number("minutes", c.minutes, "wall-clock budget in minutes; 0: none"),
       text("device", c.device, "auto | cpu | cuda | cuda:N"),
       number("threads", c.threads, "torch threads on the CPU"),
@@ -148,25 +150,31 @@ void validate(const TrainConfig& c) {
   const auto require = [](bool ok, const std::string& message) {
     if (!ok) throw std::invalid_argument(message);
   };
-  require(!c.out_dir.empty(), "--out is required");
+  // What an evaluation reads too: the network, its batches and the held-out rows.
   require(c.model_size == "tiny" || c.model_size == "small" || c.model_size == "base",
           "--model must be tiny, small or base, not '" + c.model_size + "'");
-  require(c.dropout >= 0 && c.dropout < 1, "--dropout must lie in [0, 1)");
   require(c.shard_shuffle_rows >= 1, "--shuffle-rows must be at least 1");
+  require(c.micro_batch > 0, "--micro-batch must be positive");
+  require(c.threads > 0, "--threads must be positive");
+  require(c.eval_batches > 0 || c.val_rows > 0, "--eval-batches must be positive");
+  require(c.weighting.empty() || c.weighting == "paper" || c.weighting == "release",
+          "--weighting must be paper or release, not '" + c.weighting + "'");
+  if (c.eval_only) {
+    require(!c.init_weights.empty(), "--eval-only needs --init (the weights to evaluate)");
+    require(!c.resume, "--eval-only and --resume exclude each other");
+    return;
+  }
+  require(!c.out_dir.empty(), "--out is required");
+  require(c.dropout >= 0 && c.dropout < 1, "--dropout must lie in [0, 1)");
   require(c.stream_ratio <= 1, "--stream-ratio must lie in [0, 1]");
   require(c.stream_ratio < 0 || c.stream_ratio > 0 || !c.shards.empty(),
           "--stream-ratio 0 needs --shards (there would be no training rows)");
-  require(c.micro_batch > 0, "--micro-batch must be positive");
   require(c.accumulation > 0, "--accumulation must be positive");
   require(c.lr > 0 && c.min_lr >= 0 && c.min_lr <= c.lr, "--lr must be positive and --min-lr in [0, lr]");
   require(c.warmup_steps >= 0, "--warmup must not be negative");
   require(c.max_steps > 0 || c.minutes > 0, "--steps must be positive (or give --minutes)");
   require(c.minutes >= 0, "--minutes must not be negative");
-  require(c.threads > 0, "--threads must be positive");
   require(c.log_every > 0, "--log-every must be positive");
-  require(c.eval_batches > 0 || c.val_rows > 0, "--eval-batches must be positive");
-  require(c.weighting.empty() || c.weighting == "paper" || c.weighting == "release",
-          "--weighting must be paper or release, not '" + c.weighting + "'");
 }
 
 }  // namespace mapfw::train

@@ -156,6 +156,13 @@ std::string clock_text(double seconds) {
 
 }  // namespace
 
+std::string EvalStats::describe() const {
+  return "loss " + fmt(loss) + " fast " + fmt(fast) + " slow " + fmt(slow) + " | action acc " + fmt(action_accuracy, 3) +
+         " balanced " + fmt(balanced_accuracy, 3) + " | ce cost " + fmt(region_ce[0], 3) + " pos " +
+         fmt(region_ce[1], 3) + " goal " + fmt(region_ce[2], 3) + " hist " + fmt(region_ce[3], 3) + " greedy " +
+         fmt(region_ce[4], 3) + " | " + std::to_string(rows) + " held-out rows";
+}
+
 std::string PhaseSeconds::shares() const {
   const double t = std::max(1e-12, total());
   return "data " + fmt(100 * data / t, 1) + "% forward " + fmt(100 * forward / t, 1) + "% backward " +
@@ -222,6 +229,7 @@ struct Trainer::Impl {
   }
 
   DeviceBatch next_batch() {
+    if (!train_rows) throw std::logic_error("an --eval-only trainer has no training rows to step on");
     rows.resize(cfg.micro_batch);
     train_rows->next(rows);
     assemble_batch(rows, host, train_rows->describe());
@@ -249,7 +257,7 @@ Trainer::Trainer(const TrainConfig& config, std::unique_ptr<RowSource> train_row
   auto& m = *impl_;
   m.log = log;
   m.train_rows = std::move(train_rows);
-  if (!m.train_rows) throw std::invalid_argument("the trainer needs a source of training rows");
+  if (!m.train_rows && !config.eval_only) throw std::invalid_argument("the trainer needs a source of training rows");
   if (config.micro_batch <= 0 || config.accumulation <= 0) throw std::invalid_argument("batch sizes must be positive");
   if (m.device.is_cpu()) {
     torch::set_num_threads(std::max(1, config.threads));
@@ -322,7 +330,8 @@ Trainer::Trainer(const TrainConfig& config, std::unique_ptr<RowSource> train_row
     m.say("mapfw train: warning: this CPU has no AVX512_BF16; bf16 matrix products are emulated and likely "
           "slower than --precision fp32");
   }
-  m.say("mapfw train: data " + m.train_rows->describe() + (val_rows ? "; validation " + val_rows->describe() : "") +
+  m.say("mapfw train: data " + (m.train_rows ? m.train_rows->describe() : std::string("none (--eval-only)")) +
+        (val_rows ? "; validation " + val_rows->describe() : "") +
         "; effective batch " + std::to_string(config.effective_batch()) + " (" + std::to_string(config.micro_batch) +
         " x " + std::to_string(config.accumulation) + ")");
 }
@@ -593,12 +602,7 @@ TrainSummary Trainer::run() {
       eval = evaluate();
       have_eval = true;
       eval_step = m.step;
-      m.say("eval step " + std::to_string(m.step) + " | loss " + fmt(eval.loss) + " fast " + fmt(eval.fast) +
-            " slow " + fmt(eval.slow) + " | action acc " + fmt(eval.action_accuracy, 3) + " balanced " +
-            fmt(eval.balanced_accuracy, 3) + " | ce cost " + fmt(eval.region_ce[0], 3) + " pos " +
-            fmt(eval.region_ce[1], 3) + " goal " + fmt(eval.region_ce[2], 3) + " hist " +
-            fmt(eval.region_ce[3], 3) + " greedy " + fmt(eval.region_ce[4], 3) + " | " +
-            std::to_string(eval.rows) + " held-out rows");
+      m.say("eval step " + std::to_string(m.step) + " | " + eval.describe());
       if (eval.loss < m.best_val) {
         m.best_val = eval.loss;
         save_checkpoint(best.string());
@@ -626,9 +630,7 @@ TrainSummary Trainer::run() {
   if (!m.val_batches.empty() && (!have_eval || eval_step != m.step)) {
     // Stopped by the time budget between evaluations: the final network is still evaluated.
     eval = evaluate();
-    m.say("eval step " + std::to_string(m.step) + " (final) | loss " + fmt(eval.loss) + " fast " + fmt(eval.fast) +
-          " slow " + fmt(eval.slow) + " | action acc " + fmt(eval.action_accuracy, 3) + " balanced " +
-          fmt(eval.balanced_accuracy, 3) + " | " + std::to_string(eval.rows) + " held-out rows");
+    m.say("eval step " + std::to_string(m.step) + " (final) | " + eval.describe());
     if (eval.loss < m.best_val) m.best_val = eval.loss;
   }
   save_checkpoint(last.string());

@@ -26,6 +26,11 @@ int main(int argc, char** argv) {
     mapfw::train::TrainConfig config;
     mapfw::train::parse_train_args(args, config);
     const auto summary = mapfw::train::run_training(config, std::cout);
+    if (config.eval_only) {
+      std::cout << "mapfw-train: evaluated " << config.init_weights << " on " << summary.last_eval.rows
+                << " held-out rows in " << summary.seconds << " s on " << summary.device << "\n";
+      return 0;
+    }
     std::cout << "mapfw-train: " << summary.steps << " steps, " << summary.samples << " samples in "
               << summary.seconds << " s on " << summary.device << "; weights " << summary.weights_path << "\n";
     return 0;

@@ -24,7 +24,7 @@ struct TrainConfig {
   double stream_expert_seconds = 1.0;   // LaCAM* time budget per instance
   int stream_shuffle_rows = 32768;      // rows of consecutive episodes are mixed in a pool this large
   int64_t shard_shuffle_rows = 262144;  // stored rows are shuffled in windows of blocks this large (shard_source.hpp)
-  int val_rows = 0;                     // 0: eval_batches x micro_batch
+  int val_rows = 0;                     // 0: eval_batches x micro_batch; at most the held-out shards' rows
 
   // ---- optimisation
   double lr = 6e-4;
@@ -42,6 +42,7 @@ struct TrainConfig {
   // ---- run
   std::string out_dir;          // train.log, metrics.csv, last.ckpt, best.ckpt, model.mfw
   bool resume = false;          // continue from out_dir/last.ckpt
+  bool eval_only = false;       // evaluate init_weights on the held-out rows; no training, nothing written
   double minutes = 0;           // wall-clock budget; 0: none
   std::string device = "auto";  // auto | cpu | cuda | cuda:N
   int threads = 1;              // torch intra-op threads on the CPU

@@ -45,6 +45,9 @@ struct EvalStats {
   double action_accuracy = 0, balanced_accuracy = 0;
   double region_ce[5] = {0, 0, 0, 0, 0};  // tokens::Region order
   int64_t rows = 0;
+  // "loss L fast F slow S | action acc A balanced B | ce cost .. greedy .. | N held-out rows":
+  // the figures of a train.log eval line.
+  std::string describe() const;
 };
 
 struct TrainSummary {
@@ -67,8 +70,9 @@ double learning_rate(const TrainConfig& config, int64_t step, int64_t decay_step
 
 class Trainer {
  public:
-  // `train_rows` supplies training rows; `val_rows`, if given, a held-out set whose
-  // first `val_rows` rows (config) are cached once. `log` receives progress lines.
+  // `train_rows` supplies training rows (may be null with config.eval_only: then only
+  // evaluate() runs); `val_rows`, if given, a held-out set whose first `val_rows` rows
+  // (config) are cached once. `log` receives progress lines.
   Trainer(const TrainConfig& config, std::unique_ptr<RowSource> train_rows, std::unique_ptr<RowSource> val_rows,
           std::ostream* log);
   ~Trainer();
@@ -102,7 +106,8 @@ class Trainer {
   std::unique_ptr<Impl> impl_;
 };
 
-// Builds the row sources from the config (shards, online stream, their mix) and runs.
+// Builds the row sources from the config (shards, online stream, their mix) and runs;
+// with config.eval_only, evaluates the init weights on the held-out rows instead.
 TrainSummary run_training(const TrainConfig& config, std::ostream& log);
 
 }  // namespace mapfw::train
