@@ -15,8 +15,9 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
+
+#include "eventually.hpp"
 
 extern char** environ;
 
@@ -62,28 +63,28 @@ class Process {
     return s.str();
   }
   // Waits (bounded) for `pattern` in the output; returns the first capture group.
-  std::optional<std::string> wait_for(const std::string& pattern, int timeout_ms = 20000) const {
+  std::optional<std::string> wait_for(const std::string& pattern, int timeout_ms = static_cast<int>(kHangGuard.count())) const {
     const std::regex re(pattern);
-    for (int waited = 0; waited < timeout_ms; waited += 20) {
-      std::smatch m;
-      const std::string out = output();
-      if (std::regex_search(out, m, re)) return m.size() > 1 ? m[1].str() : m[0].str();
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return std::nullopt;
+    std::optional<std::string> found;
+    eventually(
+        [&] {
+          std::smatch m;
+          const std::string out = output();
+          if (std::regex_search(out, m, re)) found = m.size() > 1 ? m[1].str() : m[0].str();
+          return found.has_value();
+        },
+        std::chrono::milliseconds(timeout_ms));
+    return found;
   }
   void signal(int sig) { kill(pid_, sig); }
   // Exit status after the process ends by itself or by signal (bounded wait; -1 if it hangs).
-  int wait(int timeout_ms = 20000) {
-    for (int waited = 0; waited < timeout_ms; waited += 10) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return exit_code_of(status);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return -1;
+  int wait(int timeout_ms = static_cast<int>(kHangGuard.count())) {
+    int status = 0;
+    const bool ended = eventually([&] { return waitpid(pid_, &status, WNOHANG) == pid_; },
+                                  std::chrono::milliseconds(timeout_ms), std::chrono::milliseconds(10));
+    if (!ended) return -1;
+    pid_ = -1;
+    return exit_code_of(status);
   }
   void kill_now() {
     kill(pid_, SIGKILL);
@@ -113,7 +114,7 @@ inline std::string write_token(const std::filesystem::path& dir, const std::stri
 
 // Runs a command to completion; returns its exit code and output.
 inline std::pair<int, std::string> run_command(const std::vector<std::string>& args, const std::filesystem::path& log,
-                                               int timeout_ms = 60000) {
+                                               int timeout_ms = static_cast<int>(kHangGuard.count())) {
   Process p(args, log.string());
   const int rc = p.wait(timeout_ms);
   return {rc, p.output()};
