@@ -14,6 +14,7 @@
 #include "mapfw/client/client.hpp"
 #include "mapfw/server/server.hpp"
 #include "mapfw/worker/worker.hpp"
+#include "eventually.hpp"
 #include "process.hpp"
 #include "service_test_util.hpp"
 
@@ -92,8 +93,8 @@ TEST(Deploy, DashboardPlotsOnlyMetricsTheCoordinatorExposes) {
   wo.cache_dir = (dir / "cache").string();
   mapfw::worker::Worker worker(wo);
   std::thread t([&] { worker.run(); });
-  for (int i = 0; i < 200 && !mapfw::client::job_finished(client.get(job).state()); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  mapfw::test::eventually([&] { return mapfw::client::job_finished(client.get(job).state()); }, mapfw::test::kHangGuard,
+                          std::chrono::milliseconds(50));
   try {
     mapfw::client::Client({address, "wrong", {}, 10000}).list();  // one refused call, for the refusal counter
   } catch (const mapfw::client::RpcError&) {

@@ -12,6 +12,7 @@
 
 #include "mapfw/client/client.hpp"
 #include "mapfw/worker/shard_runner.hpp"
+#include "eventually.hpp"
 #include "process.hpp"
 #include "service_test_util.hpp"
 
@@ -42,10 +43,10 @@ TEST(DiskFull, CoordinatorRefusesWritesClearlyAndTheJobCompletesOnceSpaceIsBack)
                   "--pause-ms", "100"},
                  (dir / "work.log").string());
   v1::JobStatus s;
-  for (int i = 0; i < 6000 && s.shards_completed() < 1; ++i) {  // deadlines only: generous for a loaded machine
-    std::this_thread::sleep_for(20ms);
+  mapfw::test::eventually([&] {
     s = client.get(job);
-  }
+    return s.shards_completed() >= 1;
+  });
   ASSERT_GE(s.shards_completed(), 1) << worker.output();
 
   // The disk is full from now on: no file may grow beyond what it holds.
@@ -67,10 +68,12 @@ TEST(DiskFull, CoordinatorRefusesWritesClearlyAndTheJobCompletesOnceSpaceIsBack)
   // Space is back.
   const rlimit unlimited{RLIM_INFINITY, RLIM_INFINITY};
   ASSERT_EQ(::prlimit(serve.pid(), RLIMIT_FSIZE, &unlimited, nullptr), 0);
-  for (int i = 0; i < 2400 && !mapfw::client::job_finished(s.state()); ++i) {
-    std::this_thread::sleep_for(50ms);
-    s = client.get(job);
-  }
+  mapfw::test::eventually(
+      [&] {
+        s = client.get(job);
+        return mapfw::client::job_finished(s.state());
+      },
+      mapfw::test::kHangGuard, 50ms);
   ASSERT_EQ(s.state(), v1::DONE) << serve.output() << worker.output();
   const auto rows = client.results(job);
   std::set<int64_t> indices;

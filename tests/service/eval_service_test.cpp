@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "cli_runner.hpp"
+#include "eventually.hpp"
 #include "mapfw/storage/sqlite.hpp"
 #include "process.hpp"
 #include "service_test_util.hpp"
@@ -246,19 +247,18 @@ TEST_F(EvalThroughService, WorkersStopWhenTheEmbeddedCoordinatorIsKilled) {
                (dir_ / "killed-eval.log").string());
   const pid_t parent = eval.pid();
   std::vector<pid_t> workers;
-  for (int waited = 0; waited < 30000 && workers.size() < 2; waited += 50) {
-    workers = embedded_workers_of(parent);
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
+  mapfw::test::eventually(
+      [&] {
+        workers = embedded_workers_of(parent);
+        return workers.size() >= 2;
+      },
+      mapfw::test::kHangGuard, std::chrono::milliseconds(50));
   ASSERT_EQ(workers.size(), 2u) << eval.output();
   // Killed once the workers are at work (a worker that cannot register exits anyway).
   ASSERT_TRUE(eval.wait_for("service [1-9][0-9]*/12000", 60000)) << eval.output();
   eval.kill_now();  // SIGKILL: no destructor stops the workers
-  bool gone = false;
-  for (int waited = 0; waited < 30000 && !gone; waited += 50) {
-    gone = embedded_workers_of(parent).empty();
-    if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
+  const bool gone = mapfw::test::eventually([&] { return embedded_workers_of(parent).empty(); }, mapfw::test::kHangGuard,
+                                            std::chrono::milliseconds(50));
   EXPECT_TRUE(gone) << "the workers outlived their coordinator";
   for (pid_t p : embedded_workers_of(parent)) kill(p, SIGKILL);  // never leave them behind
 }

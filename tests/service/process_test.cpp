@@ -20,6 +20,7 @@
 #include "mapfw/core/generators.hpp"
 #include "mapfw/eval/runner.hpp"
 #include "mapfw/worker/shard_runner.hpp"
+#include "eventually.hpp"
 #include "process.hpp"
 #include "service_test_util.hpp"
 
@@ -73,17 +74,18 @@ class Service : public ::testing::Test {
   mapfw::client::Client client() { return mapfw::client::Client({address(), "test-secret-token", {}, 10000}); }
 
   // Polls (bounded) until `pred(status)` holds; returns the last status.
-  v1::JobStatus wait_job(int64_t job, const std::function<bool(const v1::JobStatus&)>& pred, int timeout_ms = 60000) {
+  v1::JobStatus wait_job(int64_t job, const std::function<bool(const v1::JobStatus&)>& pred) {
     v1::JobStatus s;
-    for (int waited = 0; waited < timeout_ms; waited += 50) {
-      try {
-        s = client().get(job);
-        if (pred(s)) return s;
-      } catch (const mapfw::client::RpcError&) {
-        // coordinator restarting
-      }
-      std::this_thread::sleep_for(50ms);
-    }
+    mapfw::test::eventually(
+        [&] {
+          try {
+            s = client().get(job);
+            return pred(s);
+          } catch (const mapfw::client::RpcError&) {
+            return false;  // coordinator restarting
+          }
+        },
+        mapfw::test::kHangGuard, 50ms);
     return s;
   }
 
@@ -109,11 +111,9 @@ TEST_F(Service, ThreeWorkerProcessesMatchTheInProcessEvaluation) {
   for (int i = 0; i < 3; ++i) workers.push_back(work("w" + std::to_string(i)));
   // All three registered before the job exists (on a loaded machine one worker
   // could otherwise finish the whole job before the others have started).
-  bool all_registered = false;
-  for (int waited = 0; waited < 30000 && !all_registered; waited += 50) {
-    all_registered = mapfw::test::http_get(metrics_port_).find("mapfw_workers_live 3") != std::string::npos;
-    if (!all_registered) std::this_thread::sleep_for(50ms);
-  }
+  const bool all_registered = mapfw::test::eventually(
+      [&] { return mapfw::test::http_get(metrics_port_).find("mapfw_workers_live 3") != std::string::npos; },
+      mapfw::test::kHangGuard, 50ms);
   ASSERT_TRUE(all_registered) << workers[0]->output() << workers[1]->output() << workers[2]->output();
   // 8 maps x 3 agent counts x 9 seeds = 216 episodes in 22 shards.
   auto [rc, out] = cli({"submit", "--coordinator", address(), "--token-file", token_file_, "--family", "random", "--count",

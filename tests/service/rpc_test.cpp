@@ -16,6 +16,7 @@
 #include "mapfw/v1/service.grpc.pb.h"
 #include "mapfw/worker/shard_runner.hpp"
 #include "mapfw/worker/worker.hpp"
+#include "eventually.hpp"
 #include "process.hpp"
 #include "service_test_util.hpp"
 
@@ -156,12 +157,17 @@ TEST_F(Coordinator, SilentWorkerLosesItsLeaseAndCancelledShardsAreReportedLost) 
   auto first = lease(silent);
   ASSERT_TRUE(first);
   // No heartbeat: the reaper returns the shard to the queue after the lease time.
+  // This bound is part of the test, not a hang guard: 25 of the fixture's 600 ms
+  // leases, room for a loaded machine, yet half the default lease (30 s), so a reaper
+  // that ignored the configured lease time would fail here.
   std::optional<v1::ShardLease> again;
-  for (int i = 0; i < 100 && !again; ++i) {
-    std::this_thread::sleep_for(50ms);
-    auto l = lease(other);
-    if (l && l->shard().shard_index() == first->shard().shard_index()) again = l;
-  }
+  mapfw::test::eventually(
+      [&] {
+        auto l = lease(other);
+        if (l && l->shard().shard_index() == first->shard().shard_index()) again = l;
+        return again.has_value();
+      },
+      15s, 50ms);
   ASSERT_TRUE(again);
   EXPECT_EQ(again->shard().attempt(), 2);
   c.cancel(job);
@@ -214,10 +220,12 @@ TEST_F(Coordinator, InProcessWorkersFinishAJobWithTheInProcessResults) {
     threads.emplace_back([w = workers.back().get()] { w->run(); });
   }
   v1::JobStatus last;
-  for (int i = 0; i < 400 && !mapfw::client::job_finished(last.state()); ++i) {
-    std::this_thread::sleep_for(50ms);
-    last = c.get(job);
-  }
+  mapfw::test::eventually(
+      [&] {
+        last = c.get(job);
+        return mapfw::client::job_finished(last.state());
+      },
+      mapfw::test::kHangGuard, 50ms);
   for (auto& w : workers) w->stop();
   for (auto& t : threads) t.join();
   ASSERT_EQ(last.state(), v1::DONE);

@@ -14,13 +14,13 @@
 #include "mapfw/proto/job_spec.hpp"
 #include "mapfw/v1/service.grpc.pb.h"
 #include "mapfw/worker/worker.hpp"
+#include "eventually.hpp"
 #include "process.hpp"
 #include "service_test_util.hpp"
 
 namespace {
 
 namespace v1 = mapfw::v1;
-using namespace std::chrono_literals;
 
 class HostileCoordinator final : public v1::Work::Service {
  public:
@@ -104,7 +104,7 @@ void run_worker_against(HostileCoordinator& fake, const std::string& name) {
   o.cache_dir = mapfw::test::scratch_dir(name).string();
   mapfw::worker::Worker worker(o);
   std::thread t([&] { worker.run(); });
-  for (int i = 0; i < 1000 && !fake.failed_ && !fake.completed_; ++i) std::this_thread::sleep_for(20ms);
+  mapfw::test::eventually([&] { return fake.failed_ || fake.completed_; });
   worker.stop();
   t.join();
   server->Shutdown();
