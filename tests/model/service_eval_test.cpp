@@ -11,7 +11,6 @@
 #include <map>
 #include <memory>
 #include <sstream>
-#include <thread>
 #include <tuple>
 #include <utility>
 
@@ -22,6 +21,7 @@
 #include "mapfw/model/weights.hpp"
 #include "mapfw/core/sha256.hpp"
 #include "cli_runner.hpp"
+#include "eventually.hpp"
 #include "process.hpp"
 #include "test_files.hpp"
 
@@ -35,6 +35,10 @@ std::string metrics_text(double csr, double isr, long soc, int makespan, int ste
   s << "csr " << csr << " isr " << isr << " soc " << soc << " makespan " << makespan << " steps " << steps;
   return s.str();
 }
+
+// How long a model job may run before the test counts it as hung: above the default hang
+// guard, since every episode runs the model (slow in a sanitizer build).
+constexpr std::chrono::milliseconds kJobHangGuard = std::chrono::minutes(5);
 
 // A random-weights tiny model written into `dir`, with the SHA-256 the service names it by.
 struct ModelFile {
@@ -78,11 +82,12 @@ std::pair<int64_t, mapfw::v1::JobStatus> run_model_job(mapfw::client::Client& cl
   for (auto& s : *spec.mutable_solvers()) s.set_model_hash(model.sha);
   const int64_t id = client.submit(spec).job_id();
   mapfw::v1::JobStatus status;
-  for (int waited = 0; waited < 300000; waited += 100) {
-    status = client.get(id);
-    if (mapfw::client::job_finished(status.state())) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
+  mapfw::test::eventually(
+      [&] {
+        status = client.get(id);
+        return mapfw::client::job_finished(status.state());
+      },
+      kJobHangGuard, std::chrono::milliseconds(100));
   return {id, status};
 }
 
@@ -249,10 +254,12 @@ TEST(ModelServiceEval, AMixedJobOfOurModelAndAnImportedCheckpointRunsThroughWork
 
   const int64_t id = client.submit(spec).job_id();
   mapfw::v1::JobStatus status;
-  for (int waited = 0; waited < 300000 && !mapfw::client::job_finished(status.state()); waited += 100) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    status = client.get(id);
-  }
+  mapfw::test::eventually(
+      [&] {
+        status = client.get(id);
+        return mapfw::client::job_finished(status.state());
+      },
+      kJobHangGuard, std::chrono::milliseconds(100));
   ASSERT_EQ(status.state(), mapfw::v1::DONE) << status.DebugString() << workers[0]->output() << workers[1]->output();
   const auto rows = client.results(id);
   ASSERT_EQ(rows.size(), 16u);
