@@ -82,6 +82,7 @@ TEST(Trainer, ResumeGivesTheSameNextLoss) {
   const auto dir = fresh_dir("resume");
   auto c = tiny_config();
   c.dropout = 0.1;  // the dropout generator's state must travel with the checkpoint, too
+  c.history_dropout = 0.5;  // and the rows whose history is blanked follow the sample count
   c.out_dir = dir.string();
   Trainer first(c, memory_rows(40, 2), nullptr, nullptr);
   for (int i = 0; i < 3; ++i) first.step();
@@ -415,6 +416,63 @@ TEST(TrainData, MixedSourceFollowsTheRatioAndRestartsExactly) {
   for (size_t i = 0; i < 20; ++i) EXPECT_EQ(again[i].obs, tail[i].obs) << i;
 }
 
+TEST(TrainData, HistoryDropoutBlanksOnlyTheObserversHistoryOfAShareOfRowsByPosition) {
+  using namespace mapfw::tokens;
+  const std::vector<Row> original = testing::random_rows(4000, 21);
+  std::vector<Row> rows = original;
+  drop_own_history(rows, 0.5, 77, 1000);
+  size_t dropped = 0;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    bool blank = true;
+    for (int h = 0; h < kHistoryLen; ++h) blank = blank && rows[i].obs[block_pos(0, kOffHistory + h)] == kTokNoAction;
+    const bool was_blank = [&] {
+      for (int h = 0; h < kHistoryLen; ++h)
+        if (original[i].obs[block_pos(0, kOffHistory + h)] != kTokNoAction) return false;
+      return true;
+    }();
+    if (blank && !was_blank) ++dropped;
+    // Everything but the observer's five history tokens of o_t is untouched, o_{t+1} and the action too.
+    for (int p = 0; p < kSeqLen; ++p) {
+      if (p >= block_pos(0, kOffHistory) && p < block_pos(0, kOffHistory + kHistoryLen)) continue;
+      ASSERT_EQ(rows[i].obs[p], original[i].obs[p]) << "row " << i << " position " << p;
+    }
+    ASSERT_EQ(rows[i].next, original[i].next) << i;
+    ASSERT_EQ(rows[i].action, original[i].action) << i;
+    if (!blank) {
+      ASSERT_EQ(rows[i].obs, original[i].obs) << i;
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(dropped) / rows.size(), 0.5, 0.04);
+
+  // The choice is by row position: the same rows dropped in two halves as in one call.
+  std::vector<Row> halves = original;
+  drop_own_history(std::span<Row>(halves).first(1500), 0.5, 77, 1000);
+  drop_own_history(std::span<Row>(halves).subspan(1500), 0.5, 77, 2500);
+  for (size_t i = 0; i < rows.size(); ++i) ASSERT_EQ(halves[i].obs, rows[i].obs) << i;
+  // Another seed drops other rows; 0 drops none, 1 drops all.
+  std::vector<Row> other = original;
+  drop_own_history(other, 0.5, 78, 1000);
+  size_t differ = 0;
+  for (size_t i = 0; i < rows.size(); ++i) differ += other[i].obs != rows[i].obs;
+  EXPECT_GT(differ, rows.size() / 4);
+  std::vector<Row> none = original, all = original;
+  drop_own_history(none, 0.0, 77, 0);
+  drop_own_history(all, 1.0, 77, 0);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    ASSERT_EQ(none[i].obs, original[i].obs);
+    for (int h = 0; h < kHistoryLen; ++h) ASSERT_EQ(all[i].obs[block_pos(0, kOffHistory + h)], kTokNoAction);
+  }
+}
+
+// The trainer's batches get it: the same init and rows, every history blanked, another loss.
+TEST(Trainer, HistoryDropoutReachesTheTrainingBatches) {
+  auto c = tiny_config();
+  Trainer plain(c, memory_rows(40, 2), nullptr, nullptr);
+  c.history_dropout = 1.0;
+  Trainer blanked(c, memory_rows(40, 2), nullptr, nullptr);
+  EXPECT_NE(plain.peek_loss(), blanked.peek_loss());
+}
+
 TEST(TrainOptions, ParseAndRefuse) {
   TrainConfig c;
   parse_train_args({"--out", "x", "--model=tiny", "--steps", "12", "--shards", "a,b", "--shards", "c", "--resume",
@@ -432,6 +490,10 @@ TEST(TrainOptions, ParseAndRefuse) {
   EXPECT_THROW(parse_train_args({"--out", "x", "--model", "huge"}, d), std::invalid_argument);
   EXPECT_THROW(parse_train_args({"--steps", "3"}, d), std::invalid_argument);  // no --out
   EXPECT_THROW(parse_train_args({"--out", "x", "--shards", "a,,b"}, d), std::invalid_argument);  // never a dropped item
+  EXPECT_THROW(parse_train_args({"--out", "x", "--history-dropout", "1.5"}, d), std::invalid_argument);
+  TrainConfig h;
+  parse_train_args({"--out", "x", "--history-dropout", "0.5"}, h);
+  EXPECT_DOUBLE_EQ(h.history_dropout, 0.5);
   EXPECT_NE(train_usage("mapfw-train").find("--micro-batch"), std::string::npos);
 }
 

@@ -17,6 +17,15 @@ void MemoryRowSource::next(std::span<Row> out) {
   }
 }
 
+void drop_own_history(std::span<Row> rows, double p, uint64_t seed, uint64_t first_row) {
+  if (p <= 0) return;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const uint64_t h = Rng::derive(seed, first_row + i);
+    if (static_cast<double>(h >> 11) * 0x1.0p-53 >= p) continue;
+    for (int j = 0; j < tokens::kHistoryLen; ++j) rows[i].obs[tokens::block_pos(0, tokens::kOffHistory + j)] = tokens::kTokNoAction;
+  }
+}
+
 std::string MemoryRowSource::describe() const { return name_ + " (" + std::to_string(rows_.size()) + " rows)"; }
 
 MixedRowSource::MixedRowSource(std::unique_ptr<RowSource> a, std::unique_ptr<RowSource> b, double ratio_a,

@@ -64,4 +64,13 @@ class MixedRowSource : public RowSource {
   uint64_t consumed_ = 0;
 };
 
+// History dropout: each row, chosen with probability `p` by a hash of (seed, first_row + its
+// index), gets the observer's own five history tokens in o_t replaced by `n` (no action), the
+// token of an episode's first steps. A policy that sees its previous moves can learn to repeat
+// them (copycat: in expert rows consecutive actions agree, most of all the waits at the goal),
+// then, once a collision or a sampled wait puts a `w` there, keeps waiting next to a free path.
+// Without its history half of the time it must read the cost-to-go. o_{t+1} is left as it is.
+// By row position, so a resumed run drops the same rows.
+void drop_own_history(std::span<Row> rows, double p, uint64_t seed, uint64_t first_row);
+
 }  // namespace mapfw::train
