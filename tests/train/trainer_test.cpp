@@ -464,6 +464,53 @@ TEST(TrainData, HistoryDropoutBlanksOnlyTheObserversHistoryOfAShareOfRowsByPosit
   }
 }
 
+TEST(TrainData, WaitHistoryGoesOnlyToLoneMovingRowsAwayFromTheGoal) {
+  using namespace mapfw::tokens;
+  std::vector<Row> original = testing::random_rows(6000, 31);
+  // random_rows fills 1..13 slots: make a third of the rows lone and some of those at the goal.
+  for (size_t i = 0; i < original.size(); i += 3) {
+    for (int p = block_pos(1, 0); p < kAgentsEnd; ++p) original[i].obs[p] = kTokPad;
+    if (i % 9 == 0) {
+      original[i].obs[block_pos(0, kOffGoalRow)] = kTokValueZero;
+      original[i].obs[block_pos(0, kOffGoalCol)] = kTokValueZero;
+    }
+  }
+  std::vector<Row> rows = original;
+  add_wait_history(rows, 0.5, 5, 0);
+  size_t eligible = 0, changed = 0;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const Observation& o = original[i].obs;
+    const bool lone = o[block_pos(1, kOffRelRow)] == kTokPad;
+    const bool at_goal = o[block_pos(0, kOffGoalRow)] == kTokValueZero && o[block_pos(0, kOffGoalCol)] == kTokValueZero;
+    const bool ok = lone && !at_goal && original[i].action != 0;
+    eligible += ok;
+    ASSERT_EQ(rows[i].next, original[i].next);
+    ASSERT_EQ(rows[i].action, original[i].action);
+    if (rows[i].obs == o) continue;
+    ASSERT_TRUE(ok) << "row " << i << " is not a lone moving row away from its goal";
+    ++changed;
+    // Only the newest history tokens changed, each to `w`, the waits ending at the newest.
+    int waits = 0;
+    for (int p = 0; p < kSeqLen; ++p) {
+      const bool history = p >= block_pos(0, kOffHistory) && p < block_pos(0, kOffHistory + kHistoryLen);
+      if (!history) {
+        ASSERT_EQ(rows[i].obs[p], o[p]) << i << " " << p;
+      }
+    }
+    for (int j = kHistoryLen - 1; j >= 0 && rows[i].obs[block_pos(0, kOffHistory + j)] == action_token(0); --j) ++waits;
+    ASSERT_GE(waits, 1);
+    for (int j = 0; j < kHistoryLen - waits; ++j) {
+      ASSERT_EQ(rows[i].obs[block_pos(0, kOffHistory + j)], o[block_pos(0, kOffHistory + j)]) << i;
+    }
+  }
+  ASSERT_GT(eligible, 1000u);
+  EXPECT_NEAR(static_cast<double>(changed) / eligible, 0.5, 0.06);  // a row already ending in `w` may look unchanged
+  std::vector<Row> again = original;
+  add_wait_history(std::span<Row>(again).first(2500), 0.5, 5, 0);
+  add_wait_history(std::span<Row>(again).subspan(2500), 0.5, 5, 2500);
+  for (size_t i = 0; i < rows.size(); ++i) ASSERT_EQ(again[i].obs, rows[i].obs) << i;
+}
+
 // The trainer's batches get it: the same init and rows, every history blanked, another loss.
 TEST(Trainer, HistoryDropoutReachesTheTrainingBatches) {
   auto c = tiny_config();
@@ -491,6 +538,7 @@ TEST(TrainOptions, ParseAndRefuse) {
   EXPECT_THROW(parse_train_args({"--steps", "3"}, d), std::invalid_argument);  // no --out
   EXPECT_THROW(parse_train_args({"--out", "x", "--shards", "a,,b"}, d), std::invalid_argument);  // never a dropped item
   EXPECT_THROW(parse_train_args({"--out", "x", "--history-dropout", "1.5"}, d), std::invalid_argument);
+  EXPECT_THROW(parse_train_args({"--out", "x", "--wait-history", "-0.1"}, d), std::invalid_argument);
   TrainConfig h;
   parse_train_args({"--out", "x", "--history-dropout", "0.5"}, h);
   EXPECT_DOUBLE_EQ(h.history_dropout, 0.5);

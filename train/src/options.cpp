@@ -73,6 +73,8 @@ std::vector<TrainOption> train_options(TrainConfig& c) {
       number("stream-shuffle-rows", c.stream_shuffle_rows, "pool the stream shuffles its rows in"),
       number("shuffle-rows", c.shard_shuffle_rows,
              "rows of --shards (and --val-shards) shuffled together, a window of whole blocks (at least one)"),
+      number("wait-history", c.wait_history,
+             "share of rows (observer alone, away from its goal, moving) whose newest history becomes waits"),
       number("history-dropout", c.history_dropout,
              "share of training rows whose own five history tokens become `n` (against copying the last move)"),
       number("val-rows", c.val_rows, "held-out rows; 0: eval-batches x micro-batch (at most every --val-shards row)"),
@@ -169,6 +171,7 @@ void validate(const TrainConfig& c) {
   require(!c.out_dir.empty(), "--out is required");
   require(c.dropout >= 0 && c.dropout < 1, "--dropout must lie in [0, 1)");
   require(c.history_dropout >= 0 && c.history_dropout <= 1, "--history-dropout must lie in [0, 1]");
+  require(c.wait_history >= 0 && c.wait_history <= 1, "--wait-history must lie in [0, 1]");
   require(c.stream_ratio <= 1, "--stream-ratio must lie in [0, 1]");
   require(c.stream_ratio < 0 || c.stream_ratio > 0 || !c.shards.empty(),
           "--stream-ratio 0 needs --shards (there would be no training rows)");

@@ -26,6 +26,21 @@ void drop_own_history(std::span<Row> rows, double p, uint64_t seed, uint64_t fir
   }
 }
 
+void add_wait_history(std::span<Row> rows, double p, uint64_t seed, uint64_t first_row) {
+  using namespace tokens;
+  if (p <= 0) return;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    Observation& o = rows[i].obs;
+    const bool alone = o[block_pos(1, kOffRelRow)] == kTokPad;
+    const bool at_goal = o[block_pos(0, kOffGoalRow)] == kTokValueZero && o[block_pos(0, kOffGoalCol)] == kTokValueZero;
+    if (!alone || at_goal || rows[i].action == 0) continue;
+    const uint64_t h = Rng::derive(seed, first_row + i);
+    if (static_cast<double>(h >> 11) * 0x1.0p-53 >= p) continue;
+    const int waits = 1 + static_cast<int>(h % kHistoryLen);
+    for (int j = kHistoryLen - waits; j < kHistoryLen; ++j) o[block_pos(0, kOffHistory + j)] = action_token(0);
+  }
+}
+
 std::string MemoryRowSource::describe() const { return name_ + " (" + std::to_string(rows_.size()) + " rows)"; }
 
 MixedRowSource::MixedRowSource(std::unique_ptr<RowSource> a, std::unique_ptr<RowSource> b, double ratio_a,

@@ -43,6 +43,7 @@ constexpr const char* kCheckpointFormat = "mapfw-train-checkpoint-1";
 // The seed of --history-dropout's row choice: rows are chosen by their position in the run
 // alone (not by --seed), so a checkpoint resumed under any configuration drops the same rows.
 constexpr uint64_t kHistoryDropoutSeed = 0x68697374;
+constexpr uint64_t kWaitHistorySeed = 0x77616974;  // --wait-history's row choice, the same way
 
 // CPU training allocates the same large activations every step. glibc hands blocks above
 // its mmap threshold straight back to the kernel, so each step page-faults them in again
@@ -235,6 +236,7 @@ struct Trainer::Impl {
     if (!train_rows) throw std::logic_error("an --eval-only trainer has no training rows to step on");
     rows.resize(cfg.micro_batch);
     train_rows->next(rows);
+    add_wait_history(rows, cfg.wait_history, kWaitHistorySeed, static_cast<uint64_t>(samples));
     drop_own_history(rows, cfg.history_dropout, kHistoryDropoutSeed, static_cast<uint64_t>(samples));
     assemble_batch(rows, host, train_rows->describe());
     samples += cfg.micro_batch;

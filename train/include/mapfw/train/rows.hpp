@@ -73,4 +73,12 @@ class MixedRowSource : public RowSource {
 // By row position, so a resumed run drops the same rows.
 void drop_own_history(std::span<Row> rows, double p, uint64_t seed, uint64_t first_row);
 
+// Wait-history augmentation, aimed at the state drop_own_history's comment describes: each row
+// where the observer stands alone (no neighbour slot filled), away from its goal, and moves is
+// chosen with probability `p` (hash of seed and position, as above); its newest 1..5 history
+// tokens in o_t (how many: from the same hash) become `w`. The expert's move does not depend on
+// the observer's own past (the MAPF state is the positions), so the label stays right, and the
+// rows show what the expert rows never do: an agent that waited, alone, then moves on.
+void add_wait_history(std::span<Row> rows, double p, uint64_t seed, uint64_t first_row);
+
 }  // namespace mapfw::train

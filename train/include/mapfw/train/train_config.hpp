@@ -24,6 +24,7 @@ struct TrainConfig {
   double stream_expert_seconds = 1.0;   // LaCAM* time budget per instance
   int stream_shuffle_rows = 32768;      // rows of consecutive episodes are mixed in a pool this large
   int64_t shard_shuffle_rows = 262144;  // stored rows are shuffled in windows of blocks this large (shard_source.hpp)
+  double wait_history = 0;              // share of lone moving rows given a history ending in waits (rows.hpp)
   double history_dropout = 0;           // share of training rows whose own history in o_t becomes `n` (rows.hpp)
   int val_rows = 0;                     // 0: eval_batches x micro_batch; at most the held-out shards' rows
 
