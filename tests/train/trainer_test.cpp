@@ -83,6 +83,7 @@ TEST(Trainer, ResumeGivesTheSameNextLoss) {
   auto c = tiny_config();
   c.dropout = 0.1;  // the dropout generator's state must travel with the checkpoint, too
   c.history_dropout = 0.5;  // and the rows whose history is blanked follow the sample count
+  c.wait_history = 0.5;     // as do the rows given a history of waits
   c.out_dir = dir.string();
   Trainer first(c, memory_rows(40, 2), nullptr, nullptr);
   for (int i = 0; i < 3; ++i) first.step();
