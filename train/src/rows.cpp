@@ -20,8 +20,7 @@ void MemoryRowSource::next(std::span<Row> out) {
 void drop_own_history(std::span<Row> rows, double p, uint64_t seed, uint64_t first_row) {
   if (p <= 0) return;
   for (size_t i = 0; i < rows.size(); ++i) {
-    const uint64_t h = Rng::derive(seed, first_row + i);
-    if (static_cast<double>(h >> 11) * 0x1.0p-53 >= p) continue;
+    if (Rng::unit(Rng::derive(seed, first_row + i)) >= p) continue;
     for (int j = 0; j < tokens::kHistoryLen; ++j) rows[i].obs[tokens::block_pos(0, tokens::kOffHistory + j)] = tokens::kTokNoAction;
   }
 }
@@ -35,7 +34,7 @@ void add_wait_history(std::span<Row> rows, double p, uint64_t seed, uint64_t fir
     const bool at_goal = o[block_pos(0, kOffGoalRow)] == kTokValueZero && o[block_pos(0, kOffGoalCol)] == kTokValueZero;
     if (!alone || at_goal || rows[i].action == 0) continue;
     const uint64_t h = Rng::derive(seed, first_row + i);
-    if (static_cast<double>(h >> 11) * 0x1.0p-53 >= p) continue;
+    if (Rng::unit(h) >= p) continue;
     const int waits = 1 + static_cast<int>(h % kHistoryLen);
     for (int j = kHistoryLen - waits; j < kHistoryLen; ++j) o[block_pos(0, kOffHistory + j)] = action_token(0);
   }
@@ -55,7 +54,7 @@ bool MixedRowSource::block_from_a(uint64_t block_index) const {
   // A hash of (seed, block) rather than a running generator: any block's source is
   // known without replaying the ones before it, so restart_at is exact.
   const uint64_t h = Rng::derive(seed_, block_index);
-  return static_cast<double>(h >> 11) * 0x1.0p-53 < ratio_a_;
+  return Rng::unit(h) < ratio_a_;
 }
 
 void MixedRowSource::next(std::span<Row> out) {

@@ -75,7 +75,7 @@ std::unique_ptr<RowSource> held_out_rows(const TrainConfig& config, int& val_row
   }
   auto shards = std::make_unique<ShardRowSource>(config.val_shards, Rng::derive(kHeldOutSeed, kValShardOrder),
                                                  static_cast<uint64_t>(config.shard_shuffle_rows));
-  const int asked = config.val_rows > 0 ? config.val_rows : config.eval_batches * config.micro_batch;
+  const int asked = config.val_row_count();
   if (static_cast<uint64_t>(asked) > shards->rows()) {
     val_rows = static_cast<int>(shards->rows());
     log << "mapfw train: the held-out shards hold " << shards->rows() << " rows, fewer than the " << asked

@@ -316,7 +316,7 @@ Trainer::Trainer(const TrainConfig& config, std::unique_ptr<RowSource> train_row
   }
 
   if (val_rows) {
-    const int total = config.val_rows > 0 ? config.val_rows : config.eval_batches * config.micro_batch;
+    const int total = config.val_row_count();
     std::vector<Row> rows(static_cast<size_t>(total));
     val_rows->next(rows);
     for (int begin = 0; begin < total; begin += config.micro_batch) {

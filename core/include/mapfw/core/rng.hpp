@@ -19,7 +19,10 @@ class Rng {
   // Uniform integer in [lo, hi].
   int64_t range(int64_t lo, int64_t hi) { return lo + static_cast<int64_t>(below(static_cast<uint64_t>(hi - lo + 1))); }
   // Uniform double in [0, 1).
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  double uniform() { return unit(next()); }
+  // The top 53 bits of `bits` as a double in [0, 1): of a draw (uniform), or of a derive()
+  // hash where a position decides, not a running stream (a resumed run recomputes it).
+  static double unit(uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
   template <class T>
   void shuffle(std::vector<T>& v) {
     for (size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[below(i)]);

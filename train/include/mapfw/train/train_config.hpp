@@ -57,6 +57,8 @@ struct TrainConfig {
   int64_t checkpoint_every = 500;
 
   int64_t effective_batch() const { return static_cast<int64_t>(micro_batch) * accumulation; }
+  // Held-out rows asked for: val_rows, else eval_batches micro-batches.
+  int val_row_count() const { return val_rows > 0 ? val_rows : eval_batches * micro_batch; }
 };
 
 }  // namespace mapfw::train
