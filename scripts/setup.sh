@@ -55,13 +55,13 @@ case "$mode" in
   run)
     # The main job: a small evaluation on generated maps through the embedded service (a
     # coordinator on loopback and 2 worker processes; results kept in build/main-job.sqlite),
-    # success-rate table at the end. The trained checkpoint (models/tiny-long) runs in Fast mode
+    # success-rate table at the end. The trained checkpoint (models/tiny-long-wait) runs in Fast mode
     # with argmax and with seeded sampling (the decoding of MAPF-GPT's published numbers), and in
     # Slow(2) mode sampled, beside greedy, PIBT and LaCAM*; the model is uploaded to the
     # coordinator and named in every row by its SHA-256.
     rm -f "$build_dir/main-job.sqlite" "$build_dir/main-job.sqlite-wal" "$build_dir/main-job.sqlite-shm"
     "$build_dir/app/mapfw" eval --family random --count 16 --seed 0 --agents 8,16,32 --max-steps 128 \
-      --solver greedy,pibt,lacam,mapfw-fast,mapfw-fast+sample,mapfw-slow2+sample --model models/tiny-long/model.mfw \
+      --solver greedy,pibt,lacam,mapfw-fast,mapfw-fast+sample,mapfw-slow2+sample --model models/tiny-long-wait/model.mfw \
       --time-limit-ms 200 --workers 2 --db "$build_dir/main-job.sqlite"
     ;;
   test)

@@ -66,6 +66,42 @@ TEST(CommittedModel, TinyCheckpointBeatsAnUntrainedNetwork) {
   EXPECT_LT(untrained_isr, 0.25);
 }
 
+// The checkpoint to evaluate (models/tiny-long-wait) through the real binary: its hash is the one
+// its README names, and with sampling it solves 16-agent random instances that models/tiny does
+// not. Measured: all 4 of the first four 16-map cells against models/tiny's 1 of 4 (the README's
+// 16-map table), so the thresholds leave room for a changed draw or two; a broken weight file,
+// loader or engine does not.
+TEST(CommittedModel, TinyLongWaitSolvesWhatModelsTinyDoesNotWithSampling) {
+  const auto dir = mapfw::test::fresh_temp_dir("committed-model-long");
+  const std::string models = std::string(MAPFW_SOURCE_DIR) + "/models/";
+  const std::string eval = "eval --family random --count 4 --seed 0 --agents 16 --max-steps 128 --threads 1 "
+                           "--solver mapfw-fast+sample --out ";
+  const auto checkpoint =
+      mapfw::test::run_mapfw(eval + (dir / "long.jsonl").string() + " --model " + models + "tiny-long-wait/model.mfw");
+  ASSERT_EQ(checkpoint.code, 0) << checkpoint.out;
+  const auto tiny = mapfw::test::run_mapfw(eval + (dir / "tiny.jsonl").string() + " --model " + models + "tiny/model.mfw");
+  ASSERT_EQ(tiny.code, 0) << tiny.out;
+
+  auto solved = [](const std::string& jsonl, std::string* hash) {
+    std::ifstream in(jsonl);
+    int n = 0, episodes = 0;
+    for (std::string line; std::getline(in, line); ++episodes) {
+      const auto j = nlohmann::json::parse(line);
+      n += j.at("csr").get<double>() == 1.0;
+      *hash = j.at("model_hash").get<std::string>();
+    }
+    EXPECT_EQ(episodes, 4) << jsonl;
+    return n;
+  };
+  std::string long_hash, tiny_hash;
+  const int long_solved = solved((dir / "long.jsonl").string(), &long_hash);
+  const int tiny_solved = solved((dir / "tiny.jsonl").string(), &tiny_hash);
+  EXPECT_EQ(long_hash, "e931fd0431603171e07a3f3547aa84b9ea8b6d124ee50d090f400e140f433638")
+      << "models/tiny-long-wait/README.md names the model by this SHA-256";
+  EXPECT_GE(long_solved, 3);
+  EXPECT_LE(tiny_solved, 2);
+}
+
 // A sampled or shielded episode is the same whether its cell is evaluated alone or inside a
 // larger suite, where the engine runs it in passes shared with other episodes and every
 // episode keeps its own random stream: a published table's cell can be reproduced by running
