@@ -72,10 +72,29 @@ std::string series_color(size_t i) {
   return buf;
 }
 
+LegendLayout legend_layout(const PlotSpec& spec) {
+  const double left = 62, right = 12;
+  const double pw = spec.width - left - right;
+  size_t longest = 0;
+  for (const auto& s : spec.series) longest = std::max(longest, s.label.size());
+  // An entry is the 16-unit swatch, a gap, and the label at about 6.2 units per character of
+  // the 11-unit sans-serif text, then a gap to the next entry: as many columns as fit, at most 3,
+  // so labels such as "mapfw-fast+sample+shield @e931fd04" do not run into each other.
+  const double entry = 20 + 6.2 * static_cast<double>(longest) + 10;
+  LegendLayout out;
+  out.columns = static_cast<size_t>(std::clamp(std::floor(pw / entry), 1.0, 3.0));
+  out.rows = std::max<size_t>(1, (spec.series.size() + out.columns - 1) / out.columns);
+  out.column_width = pw / static_cast<double>(out.columns);
+  return out;
+}
+
 std::string render_line_plot(const PlotSpec& spec) {
-  const double legend_rows = static_cast<double>(std::max<size_t>(1, (spec.series.size() + 2) / 3));
-  const double left = 62, right = 12, top = 28, bottom = 50 + 14 * legend_rows;
-  const double pw = spec.width - left - right, ph = spec.height - top - bottom;
+  const LegendLayout legend = legend_layout(spec);
+  // spec.height is the picture with one legend row; each further row makes it taller, so the
+  // plot area keeps its size however many series there are.
+  const int height = spec.height + 14 * static_cast<int>(legend.rows - 1);
+  const double left = 62, right = 12, top = 28, bottom = 50 + 14 * static_cast<double>(legend.rows);
+  const double pw = spec.width - left - right, ph = height - top - bottom;
   double x_min = 0, x_max = 1;
   if (!spec.x_ticks.empty()) {
     x_min = *std::min_element(spec.x_ticks.begin(), spec.x_ticks.end());
@@ -96,8 +115,8 @@ std::string render_line_plot(const PlotSpec& spec) {
 
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"" + xml_escape(spec.css_class) + "\"";
   for (const auto& [k, v] : spec.data) svg += " data-" + k + "=\"" + xml_escape(v) + "\"";
-  svg += " width=\"" + std::to_string(spec.width) + "\" height=\"" + std::to_string(spec.height) + "\" viewBox=\"0 0 " +
-         std::to_string(spec.width) + " " + std::to_string(spec.height) + "\" font-family=\"sans-serif\" font-size=\"11\">\n";
+  svg += " width=\"" + std::to_string(spec.width) + "\" height=\"" + std::to_string(height) + "\" viewBox=\"0 0 " +
+         std::to_string(spec.width) + " " + std::to_string(height) + "\" font-family=\"sans-serif\" font-size=\"11\">\n";
   svg += "<title>" + xml_escape(spec.title) + "</title>\n";
   svg += "<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n";
   svg += "<text x=\"" + num(left + pw / 2) + "\" y=\"16\" text-anchor=\"middle\" font-size=\"13\" font-weight=\"bold\">" +
@@ -148,9 +167,10 @@ std::string render_line_plot(const PlotSpec& spec) {
     }
     svg += "</g>\n";
   }
-  // Legend below the x label, in rows of up to three entries.
+  // Legend below the x label, in rows of legend.columns entries.
   for (size_t i = 0; i < spec.series.size(); ++i) {
-    const double lx = left + static_cast<double>(i % 3) * (pw / 3), ly = top + ph + 44 + static_cast<double>(i / 3) * 14;
+    const double lx = left + static_cast<double>(i % legend.columns) * legend.column_width,
+                 ly = top + ph + 44 + static_cast<double>(i / legend.columns) * 14;
     svg += "<g class=\"legend\"><line x1=\"" + num(lx) + "\" x2=\"" + num(lx + 16) + "\" y1=\"" + num(ly - 4) + "\" y2=\"" +
            num(ly - 4) + "\" stroke=\"" + spec.series[i].color + "\" stroke-width=\"3\"/><text x=\"" + num(lx + 20) + "\" y=\"" +
            num(ly) + "\">" + xml_escape(spec.series[i].label) + "</text></g>\n";

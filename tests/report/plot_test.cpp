@@ -57,5 +57,58 @@ TEST(LinePlot, ScalesTheYAxisToTheDataAndEscapesLabels) {
   EXPECT_NE(series_color(7), series_color(8));
 }
 
+
+// The frame of the plot area: <rect x y width height fill="none">.
+double plot_area_height(const std::string& svg) {
+  const std::regex frame("<rect x=\"[0-9.]+\" y=\"[0-9.]+\" width=\"[0-9.]+\" height=\"([0-9.]+)\" fill=\"none\"");
+  std::smatch m;
+  return std::regex_search(svg, m, frame) ? std::stod(m[1].str()) : -1;
+}
+
+// Legend entries as (x, y) of their text, in series order.
+std::vector<std::pair<double, double>> legend_text_positions(const std::string& svg) {
+  const std::regex entry("<g class=\"legend\">.*?<text x=\"([0-9.]+)\" y=\"([0-9.]+)\">");
+  std::vector<std::pair<double, double>> out;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), entry); it != std::sregex_iterator(); ++it)
+    out.push_back({std::stod((*it)[1].str()), std::stod((*it)[2].str())});
+  return out;
+}
+
+// A report comparing two checkpoints names each solver "NAME @HASH": 17 such labels on one plot
+// ran into each other in three columns and squeezed the plot area to nothing.
+TEST(LinePlot, LongLegendLabelsGetTheirOwnRowAndThePlotAreaKeepsItsSize) {
+  auto spec_with = [](size_t n, const std::string& stem) {
+    PlotSpec spec;
+    spec.title = "random: success rate (CSR)";
+    spec.unit_interval = true;
+    spec.x_ticks = {8, 16, 32};
+    for (size_t i = 0; i < n; ++i)
+      spec.series.push_back({stem + std::to_string(i), series_color(i), {{8, 1.0, 0.0}, {16, 0.5, 0.1}, {32, 0.2, 0.1}}});
+    return spec;
+  };
+  const std::string one = render_line_plot(spec_with(1, "pibt"));
+  const std::string many_short = render_line_plot(spec_with(6, "s"));
+  const std::string many_long = render_line_plot(spec_with(17, "mapfw-fast+sample+shield @e931fd04-"));
+
+  EXPECT_EQ(legend_layout(spec_with(6, "s")).columns, 3u);  // short labels: three a row, as before
+  const auto short_pos = legend_text_positions(many_short);
+  ASSERT_EQ(short_pos.size(), 6u);
+  EXPECT_EQ(short_pos[0].second, short_pos[2].second);
+  EXPECT_LT(short_pos[2].second, short_pos[3].second);
+
+  const auto long_pos = legend_text_positions(many_long);
+  ASSERT_EQ(long_pos.size(), 17u);
+  for (size_t i = 1; i < long_pos.size(); ++i) {
+    // A 37-character label is about 230 units wide, more than half the 286-unit plot: one a row.
+    EXPECT_EQ(long_pos[i].first, long_pos[0].first) << i;
+    EXPECT_GT(long_pos[i].second, long_pos[i - 1].second) << i;
+  }
+  // The picture grows with the legend; the plot area does not shrink.
+  EXPECT_GT(plot_area_height(one), 100);
+  EXPECT_EQ(plot_area_height(many_long), plot_area_height(one));
+  EXPECT_EQ(plot_area_height(many_short), plot_area_height(one));
+  EXPECT_NE(many_long.find("height=\"484\""), std::string::npos);  // 260 + 16 further rows of 14
+}
+
 }  // namespace
 }  // namespace mapfw::report

@@ -1,6 +1,7 @@
 #pragma once
 // Line plots with 95% confidence bands as standalone SVG (no scripts, no
 // external fonts), one line per series, x at the given ticks (agent counts).
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,14 @@ struct PlotSpec {
 };
 
 std::string render_line_plot(const PlotSpec& spec);
+
+// Where the legend goes below the plot: up to three entries a row, fewer when the longest label
+// would run into the next entry (many solvers named "NAME @HASH" on one plot).
+struct LegendLayout {
+  size_t columns = 3, rows = 1;
+  double column_width = 0;
+};
+LegendLayout legend_layout(const PlotSpec& spec);
 
 // Colour of series i in every plot of a report (a colour-blind-safe palette, then hues).
 std::string series_color(size_t i);
