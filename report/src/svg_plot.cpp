@@ -72,9 +72,14 @@ std::string series_color(size_t i) {
   return buf;
 }
 
+namespace {
+// Margins around the plot area (tick labels on the left) and the height of one legend row, shared
+// by the legend's layout and the drawing.
+constexpr double kLeft = 62, kRight = 12, kLegendRow = 14;
+}  // namespace
+
 LegendLayout legend_layout(const PlotSpec& spec) {
-  const double left = 62, right = 12;
-  const double pw = spec.width - left - right;
+  const double pw = spec.width - kLeft - kRight;
   size_t longest = 0;
   for (const auto& s : spec.series) longest = std::max(longest, s.label.size());
   // An entry is the 16-unit swatch, a gap, and the label at about 6.2 units per character of
@@ -92,8 +97,8 @@ std::string render_line_plot(const PlotSpec& spec) {
   const LegendLayout legend = legend_layout(spec);
   // spec.height is the picture with one legend row; each further row makes it taller, so the
   // plot area keeps its size however many series there are.
-  const int height = spec.height + 14 * static_cast<int>(legend.rows - 1);
-  const double left = 62, right = 12, top = 28, bottom = 50 + 14 * static_cast<double>(legend.rows);
+  const int height = spec.height + static_cast<int>(kLegendRow) * static_cast<int>(legend.rows - 1);
+  const double left = kLeft, right = kRight, top = 28, bottom = 50 + kLegendRow * static_cast<double>(legend.rows);
   const double pw = spec.width - left - right, ph = height - top - bottom;
   double x_min = 0, x_max = 1;
   if (!spec.x_ticks.empty()) {
@@ -170,7 +175,7 @@ std::string render_line_plot(const PlotSpec& spec) {
   // Legend below the x label, in rows of legend.columns entries.
   for (size_t i = 0; i < spec.series.size(); ++i) {
     const double lx = left + static_cast<double>(i % legend.columns) * legend.column_width,
-                 ly = top + ph + 44 + static_cast<double>(i / legend.columns) * 14;
+                 ly = top + ph + 44 + static_cast<double>(i / legend.columns) * kLegendRow;
     svg += "<g class=\"legend\"><line x1=\"" + num(lx) + "\" x2=\"" + num(lx + 16) + "\" y1=\"" + num(ly - 4) + "\" y2=\"" +
            num(ly - 4) + "\" stroke=\"" + spec.series[i].color + "\" stroke-width=\"3\"/><text x=\"" + num(lx + 20) + "\" y=\"" +
            num(ly) + "\">" + xml_escape(spec.series[i].label) + "</text></g>\n";

@@ -7,6 +7,7 @@
 
 #include <fstream>
 #include <map>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -27,16 +28,26 @@ std::map<std::string, std::string> outcomes(const std::string& jsonl) {
   return out;
 }
 
-double mean_isr(const std::string& jsonl) {
+// Every episode of a JSON-lines file, in order.
+std::vector<nlohmann::json> episodes(const std::string& jsonl) {
+  std::vector<nlohmann::json> out;
   std::ifstream in(jsonl);
+  for (std::string line; std::getline(in, line);) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+double mean_isr(const std::string& jsonl) {
+  const auto eps = episodes(jsonl);
+  EXPECT_EQ(eps.size(), 4u) << jsonl;
   double sum = 0;
+  for (const auto& e : eps) sum += e.at("isr").get<double>();
+  return eps.empty() ? 0 : sum / static_cast<double>(eps.size());
+}
+
+int solved(const std::vector<nlohmann::json>& eps) {
   int n = 0;
-  for (std::string line; std::getline(in, line);) {
-    sum += nlohmann::json::parse(line).at("isr").get<double>();
-    ++n;
-  }
-  EXPECT_EQ(n, 4) << jsonl;
-  return n ? sum / n : 0;
+  for (const auto& e : eps) n += e.at("csr").get<double>() == 1.0;
+  return n;
 }
 
 TEST(CommittedModel, TinyCheckpointBeatsAnUntrainedNetwork) {
@@ -82,22 +93,13 @@ TEST(CommittedModel, TinyLongWaitSolvesWhatModelsTinyDoesNotWithSampling) {
   const auto tiny = mapfw::test::run_mapfw(eval + (dir / "tiny.jsonl").string() + " --model " + models + "tiny/model.mfw");
   ASSERT_EQ(tiny.code, 0) << tiny.out;
 
-  auto solved = [](const std::string& jsonl, std::string* hash) {
-    std::ifstream in(jsonl);
-    int n = 0, episodes = 0;
-    for (std::string line; std::getline(in, line); ++episodes) {
-      const auto j = nlohmann::json::parse(line);
-      n += j.at("csr").get<double>() == 1.0;
-      *hash = j.at("model_hash").get<std::string>();
-    }
-    EXPECT_EQ(episodes, 4) << jsonl;
-    return n;
-  };
-  std::string long_hash, tiny_hash;
-  const int long_solved = solved((dir / "long.jsonl").string(), &long_hash);
-  const int tiny_solved = solved((dir / "tiny.jsonl").string(), &tiny_hash);
-  EXPECT_EQ(long_hash, "e931fd0431603171e07a3f3547aa84b9ea8b6d124ee50d090f400e140f433638")
+  const auto long_eps = episodes((dir / "long.jsonl").string());
+  const auto tiny_eps = episodes((dir / "tiny.jsonl").string());
+  ASSERT_EQ(long_eps.size(), 4u);
+  ASSERT_EQ(tiny_eps.size(), 4u);
+  EXPECT_EQ(long_eps[0].at("model_hash"), "e931fd0431603171e07a3f3547aa84b9ea8b6d124ee50d090f400e140f433638")
       << "models/tiny-long-wait/README.md names the model by this SHA-256";
+  const int long_solved = solved(long_eps), tiny_solved = solved(tiny_eps);
   EXPECT_GE(long_solved, 3);
   EXPECT_LE(tiny_solved, 2);
 }
