@@ -20,6 +20,9 @@ using prometheus::ClientMetric;
 using prometheus::MetricFamily;
 using prometheus::MetricType;
 
+// The job label of every series (docs/deploy.md, "Metrics").
+constexpr const char* kJobLabel = "mapfw_job";
+
 int64_t now_ms() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
@@ -101,28 +104,36 @@ class StoreCollector : public prometheus::Collectable {
 
   std::vector<MetricFamily> Collect() const override {
     std::vector<MetricFamily> out;
+    // Labels: `mapfw_job`, never `job`, which is the scraping Prometheus's own target label
+    // (a `job` label here would arrive renamed to `exported_job`).
     MetricFamily shards{"mapfw_shards", "Shards by job and state", MetricType::Gauge, {}};
     for (const auto& c : store_.shard_state_counts())
-      shards.metric.push_back(gauge(static_cast<double>(c.count), {{"job", std::to_string(c.job_id)}, {"state", c.state}}));
+      shards.metric.push_back(gauge(static_cast<double>(c.count), {{kJobLabel, std::to_string(c.job_id)}, {"state", c.state}}));
     out.push_back(std::move(shards));
 
     out.push_back({"mapfw_rows_stored", "Episode rows in the results database", MetricType::Gauge,
                    {gauge(static_cast<double>(store_.total_rows()))}});
 
-    MetricFamily rate{"mapfw_success_rate", "Mean CSR by job, family, solver and agent count", MetricType::Gauge, {}};
-    MetricFamily isr{"mapfw_isr", "Mean ISR by job, family, solver and agent count", MetricType::Gauge, {}};
-    MetricFamily episodes{"mapfw_episodes", "Stored episodes by job, family, solver and agent count", MetricType::Gauge, {}};
+    // Per group of stored episodes: the mean, and the sum and count that let a dashboard
+    // average groups weighted by their episodes (sum(csr_sum) / sum(episodes)).
+    MetricFamily rate{"mapfw_success_rate", "Mean CSR by job, family, solver, model and agent count", MetricType::Gauge, {}};
+    MetricFamily isr{"mapfw_isr", "Mean ISR by job, family, solver, model and agent count", MetricType::Gauge, {}};
+    MetricFamily csr_sum{"mapfw_csr_sum", "Sum of CSR over the stored episodes of the group", MetricType::Gauge, {}};
+    MetricFamily isr_sum{"mapfw_isr_sum", "Sum of ISR over the stored episodes of the group", MetricType::Gauge, {}};
+    MetricFamily episodes{"mapfw_episodes", "Stored episodes by job, family, solver, model and agent count", MetricType::Gauge, {}};
     for (const auto& r : store_.success_rates()) {
       std::vector<ClientMetric::Label> labels = {
-          {"job", std::to_string(r.job_id)}, {"family", r.family}, {"solver", r.solver},
-          {"agents", std::to_string(r.agents)}, {"instance_scheme", r.instance_scheme}};
-      rate.metric.push_back(gauge(r.csr_mean, labels));
-      isr.metric.push_back(gauge(r.isr_mean, labels));
-      episodes.metric.push_back(gauge(static_cast<double>(r.episodes), labels));
+          {kJobLabel, std::to_string(r.job_id)}, {"family", r.family}, {"solver", r.solver},
+          {"model", r.model_hash.empty() ? "none" : r.model_hash}, {"agents", std::to_string(r.agents)},
+          {"instance_scheme", r.instance_scheme}};
+      const double n = static_cast<double>(r.episodes);
+      rate.metric.push_back(gauge(r.csr_sum / n, labels));
+      isr.metric.push_back(gauge(r.isr_sum / n, labels));
+      csr_sum.metric.push_back(gauge(r.csr_sum, labels));
+      isr_sum.metric.push_back(gauge(r.isr_sum, labels));
+      episodes.metric.push_back(gauge(n, labels));
     }
-    out.push_back(std::move(rate));
-    out.push_back(std::move(isr));
-    out.push_back(std::move(episodes));
+    for (auto* family : {&rate, &isr, &csr_sum, &isr_sum, &episodes}) out.push_back(std::move(*family));
 
     MetricFamily age{"mapfw_worker_heartbeat_age_seconds", "Seconds since each worker's last call", MetricType::Gauge, {}};
     int live = 0;
@@ -135,6 +146,17 @@ class StoreCollector : public prometheus::Collectable {
       }
     }
     out.push_back(std::move(age));
+
+    MetricFamily leases{"mapfw_leases", "Shards each worker holds, by job", MetricType::Gauge, {}};
+    MetricFamily lease_age{"mapfw_lease_age_seconds", "Seconds since the oldest lease each worker holds was handed out",
+                           MetricType::Gauge, {}};
+    for (const auto& l : store_.lease_ages()) {
+      std::vector<ClientMetric::Label> labels = {{kJobLabel, std::to_string(l.job_id)}, {"worker", std::to_string(l.worker_id)}};
+      leases.metric.push_back(gauge(static_cast<double>(l.leases), labels));
+      lease_age.metric.push_back(gauge(static_cast<double>(now - l.oldest_started_ms) / 1000.0, labels));
+    }
+    out.push_back(std::move(leases));
+    out.push_back(std::move(lease_age));
     out.push_back({"mapfw_workers_live", "Workers heard from within one lease period", MetricType::Gauge, {gauge(live)}});
     out.push_back({"mapfw_throughput_episodes_per_second", "Episodes stored per second over the last minute",
                    MetricType::Gauge, {gauge(window_.per_second())}});

@@ -107,6 +107,24 @@ INSERT INTO episode_groups
   SELECT job_id, family, solver, agents, instance_scheme, COUNT(*), SUM(csr), SUM(isr) FROM episodes
   GROUP BY job_id, family, solver, agents, instance_scheme;
 )sql"},
+      {5, "the metric aggregates name the model, so success rates are labelled with it", R"sql(
+CREATE TABLE episode_groups_v5(
+  job_id INTEGER NOT NULL,
+  family TEXT NOT NULL,
+  solver TEXT NOT NULL,
+  model_hash TEXT NOT NULL,
+  agents INTEGER NOT NULL,
+  instance_scheme TEXT NOT NULL,
+  episodes INTEGER NOT NULL,
+  csr_sum REAL NOT NULL,
+  isr_sum REAL NOT NULL,
+  PRIMARY KEY(job_id, family, solver, model_hash, agents, instance_scheme));
+INSERT INTO episode_groups_v5
+  SELECT job_id, family, solver, model_hash, agents, instance_scheme, COUNT(*), SUM(csr), SUM(isr) FROM episodes
+  GROUP BY job_id, family, solver, model_hash, agents, instance_scheme;
+DROP TABLE episode_groups;
+ALTER TABLE episode_groups_v5 RENAME TO episode_groups;
+)sql"},
   };
   return all;
 }

@@ -388,19 +388,20 @@ CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id,
     int64_t episodes = 0;
     double csr = 0, isr = 0;
   };
-  std::map<std::tuple<std::string, std::string, int, std::string>, Group> groups;
+  std::map<std::tuple<std::string, std::string, std::string, int, std::string>, Group> groups;
   for (const auto& r : rows) {
     const std::string scheme = r.instance_scheme().empty() ? std::string(kLegacyInstanceScheme) : r.instance_scheme();
-    Group& g = groups[{r.family(), r.solver(), r.agents(), scheme}];
+    Group& g = groups[{r.family(), r.solver(), r.model_hash(), r.agents(), scheme}];
     ++g.episodes, g.csr += r.csr(), g.isr += r.isr();
   }
   auto group = db_.prepare(
-      "INSERT INTO episode_groups(job_id, family, solver, agents, instance_scheme, episodes, csr_sum, isr_sum) "
-      "VALUES(?,?,?,?,?,?,?,?) ON CONFLICT(job_id, family, solver, agents, instance_scheme) DO UPDATE SET episodes=episodes+excluded.episodes, "
-      "csr_sum=csr_sum+excluded.csr_sum, isr_sum=isr_sum+excluded.isr_sum");
+      "INSERT INTO episode_groups(job_id, family, solver, model_hash, agents, instance_scheme, episodes, csr_sum, isr_sum) "
+      "VALUES(?,?,?,?,?,?,?,?,?) ON CONFLICT(job_id, family, solver, model_hash, agents, instance_scheme) DO UPDATE SET "
+      "episodes=episodes+excluded.episodes, csr_sum=csr_sum+excluded.csr_sum, isr_sum=isr_sum+excluded.isr_sum");
   for (const auto& [key, g] : groups) {
-    group.bind(1, ref.job_id()).bind(2, std::get<0>(key)).bind(3, std::get<1>(key)).bind(4, std::get<2>(key));
-    group.bind(5, std::get<3>(key)).bind(6, g.episodes).bind(7, g.csr).bind(8, g.isr);
+    const auto& [family, solver, model, agents, scheme] = key;
+    group.bind(1, ref.job_id()).bind(2, family).bind(3, solver).bind(4, model).bind(5, agents);
+    group.bind(6, scheme).bind(7, g.episodes).bind(8, g.csr).bind(9, g.isr);
     group.run();
   }
   for (const auto& r : rows) {
@@ -582,11 +583,24 @@ std::vector<SuccessRate> Store::success_rates() {
   std::lock_guard lock(mutex_);
   std::vector<SuccessRate> out;
   auto st = db_.prepare(
-      "SELECT job_id, family, solver, agents, episodes, csr_sum / episodes, isr_sum / episodes, instance_scheme "
-      "FROM episode_groups ORDER BY job_id, family, solver, agents, instance_scheme");
+      "SELECT job_id, family, solver, model_hash, agents, episodes, csr_sum, isr_sum, instance_scheme "
+      "FROM episode_groups ORDER BY job_id, family, solver, model_hash, agents, instance_scheme");
   while (st.step())
-    out.push_back({st.int64(0), st.text(1), st.text(2), static_cast<int>(st.int64(3)), st.int64(4), st.real(5), st.real(6),
-                   st.text(7)});
+    out.push_back({st.int64(0), st.text(1), st.text(2), st.text(3), static_cast<int>(st.int64(4)), st.int64(5), st.real(6),
+                   st.real(7), st.text(8)});
+  return out;
+}
+
+std::vector<LeaseAge> Store::lease_ages() {
+  std::lock_guard lock(mutex_);
+  std::vector<LeaseAge> out;
+  // Leased shards through the state index, each joined with its current attempt (primary key).
+  auto st = db_.prepare(
+      "SELECT s.job_id, s.worker_id, COUNT(*), MIN(a.started_ms) FROM shards s JOIN attempts a "
+      "ON a.job_id=s.job_id AND a.shard_index=s.shard_index AND a.attempt=s.attempts "
+      "WHERE s.state=? GROUP BY s.job_id, s.worker_id ORDER BY s.job_id, s.worker_id");
+  st.bind(1, kLeased);
+  while (st.step()) out.push_back({st.int64(0), st.int64(1), st.int64(2), st.int64(3)});
   return out;
 }
 

@@ -145,7 +145,7 @@ TEST_F(Service, ThreeWorkerProcessesMatchTheInProcessEvaluation) {
   // Every worker took part, and the dashboard's metrics are there.
   const std::string metrics = mapfw::test::http_get(metrics_port_);
   EXPECT_NE(metrics.find("mapfw_workers_live 3"), std::string::npos) << metrics;
-  EXPECT_NE(metrics.find("mapfw_success_rate{job=\"" + std::to_string(job) + "\",family=\"random\",solver=\"" + mapfw::test::stepwise_solver() + "\",agents=\"8\",instance_scheme=\"pogema-numpy\"}"),
+  EXPECT_NE(metrics.find("mapfw_success_rate{mapfw_job=\"" + std::to_string(job) + "\",family=\"random\",solver=\"" + mapfw::test::stepwise_solver() + "\",model=\"none\",agents=\"8\",instance_scheme=\"pogema-numpy\"}"),
             std::string::npos);
   for (auto& w : workers) w->signal(SIGTERM);
   for (auto& w : workers) EXPECT_EQ(w->wait(), 0) << w->output();

@@ -235,10 +235,10 @@ TEST_F(Coordinator, InProcessWorkersFinishAJobWithTheInProcessResults) {
   EXPECT_EQ(episodes, 24);
 
   const std::string metrics = mapfw::test::http_get(server_->metrics_port());
-  EXPECT_NE(metrics.find("mapfw_shards{job=\"" + std::to_string(job) + "\",state=\"completed\"} 5"), std::string::npos)
+  EXPECT_NE(metrics.find("mapfw_shards{mapfw_job=\"" + std::to_string(job) + "\",state=\"completed\"} 5"), std::string::npos)
       << metrics;
-  EXPECT_NE(metrics.find("mapfw_success_rate{job=\"" + std::to_string(job) +
-                         "\",family=\"mazes\",solver=\"greedy\",agents=\"4\",instance_scheme=\"pogema-numpy\"}"),
+  EXPECT_NE(metrics.find("mapfw_success_rate{mapfw_job=\"" + std::to_string(job) +
+                         "\",family=\"mazes\",solver=\"greedy\",model=\"none\",agents=\"4\",instance_scheme=\"pogema-numpy\"}"),
             std::string::npos);
   EXPECT_NE(metrics.find("mapfw_rows_stored 24"), std::string::npos);
   EXPECT_NE(metrics.find("mapfw_workers_live 2"), std::string::npos);

@@ -240,6 +240,48 @@ TEST(Migrations, RowsStoredBeforeTheSchemeColumnReadAsTheOldScheme) {
   EXPECT_EQ(rows[0].instance_scheme(), "mapfw-xoshiro");
 }
 
+TEST(Migrations, AggregatesOfAVersion4FileGainTheirRowsModel) {
+  const std::string path = fresh_db("v4-groups");
+  {
+    mapfw::storage::Database db(path);
+    mapfw::storage::migrate(db, 4);
+    // Two rows of a model solver, one of a solver without a model (an empty hash).
+    for (const char* row : {"0, 'mapfw-fast', 'aa', 1", "1, 'mapfw-fast', 'aa', 0", "2, 'pibt', '', 1"})
+      db.exec(std::string("INSERT INTO episodes(job_id, shard_index, attempt, worker_id, family, map_name, map_hash, agents, "
+                          "seed, isr, soc, makespan, steps, wall_ms, episode_index, solver, model_hash, csr) "
+                          "VALUES(1, 0, 1, 1, 'random', 'm', '00', 8, 0, 1, 10, 5, 5, 1.5, ") + row + ")");
+  }
+  Store store(path);
+  const auto rates = store.success_rates();
+  ASSERT_EQ(rates.size(), 2u);
+  EXPECT_EQ(rates[0].solver, "mapfw-fast");
+  EXPECT_EQ(rates[0].model_hash, "aa");
+  EXPECT_EQ(rates[0].episodes, 2);
+  EXPECT_DOUBLE_EQ(rates[0].csr_sum, 1.0);
+  EXPECT_EQ(rates[1].solver, "pibt");
+  EXPECT_EQ(rates[1].model_hash, "");
+}
+
+TEST(Store, LeaseAgesCountEachWorkersLeasesAndTheirOldestStart) {
+  Store store(fresh_db("lease-ages"));
+  const int64_t job = two_shard_job(store);
+  const int64_t w = store.register_worker("w", 2, 0);
+  EXPECT_TRUE(store.lease_ages().empty());
+  auto a = store.lease_next(w, 100, 1000);
+  auto b = store.lease_next(w, 250, 1000);
+  auto ages = store.lease_ages();
+  ASSERT_EQ(ages.size(), 1u);
+  EXPECT_EQ(ages[0].job_id, job);
+  EXPECT_EQ(ages[0].worker_id, w);
+  EXPECT_EQ(ages[0].leases, 2);
+  EXPECT_EQ(ages[0].oldest_started_ms, 100);
+  ASSERT_EQ(store.complete_shard(a->ref, w, rows_for(0, 3), std::nullopt, 300).outcome, CompleteOutcome::Accepted);
+  ages = store.lease_ages();
+  ASSERT_EQ(ages.size(), 1u);
+  EXPECT_EQ(ages[0].leases, 1);
+  EXPECT_EQ(ages[0].oldest_started_ms, 250);
+}
+
 TEST(Migrations, RefusesAFileFromANewerBuild) {
   const std::string path = fresh_db("newer");
   {
@@ -271,7 +313,7 @@ TEST(Store, MetricAggregatesFollowTheStoredRowsAndSurviveAReopen) {
   ASSERT_EQ(rates.size(), 1u);
   EXPECT_EQ(rates[0].job_id, job);
   EXPECT_EQ(rates[0].episodes, 6);
-  EXPECT_DOUBLE_EQ(rates[0].csr_mean, 2.0 / 6.0);  // csr i % 2 over 0,1,2 twice
+  EXPECT_DOUBLE_EQ(rates[0].csr_sum / rates[0].episodes, 2.0 / 6.0);  // csr i % 2 over 0,1,2 twice
   const auto counts = store.shard_state_counts();
   ASSERT_EQ(counts.size(), 1u);
   EXPECT_EQ(counts[0].state, "completed");

@@ -59,13 +59,19 @@ struct ShardStateCount {
   std::string state;  // pending, leased, completed, failed, cancelled
   int64_t count;
 };
+// One group of stored episodes: sums, so that a mean over several groups weighs each
+// group by its episodes (csr_sum / episodes summed alike).
 struct SuccessRate {
   int64_t job_id;
-  std::string family, solver;
+  std::string family, solver, model_hash;  // model_hash: empty for solvers without a model
   int agents;
   int64_t episodes;
-  double csr_mean, isr_mean;
+  double csr_sum, isr_sum;
   std::string instance_scheme;  // groups of different schemes are never averaged together
+};
+// The shards a worker holds in one job, and when the oldest of those leases was handed out.
+struct LeaseAge {
+  int64_t job_id, worker_id, leases, oldest_started_ms;
 };
 struct WorkerInfo {
   int64_t id;
@@ -130,6 +136,7 @@ class Store {
   int64_t counter(const std::string& name);
   std::vector<ShardStateCount> shard_state_counts();
   std::vector<SuccessRate> success_rates();
+  std::vector<LeaseAge> lease_ages();
   int64_t total_rows();
   int64_t row_changes();  // rows this process has written (a cost gauge for /metrics)
 
