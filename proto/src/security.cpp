@@ -1,6 +1,7 @@
 #include "mapfw/proto/security.hpp"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -43,7 +44,12 @@ std::string load_token(const std::string& token_file) {
 
 std::string token_file_warning(const std::string& token_file) {
   struct stat st {};
-  if (token_file.empty() || ::stat(token_file.c_str(), &st) != 0 || (st.st_mode & 077) == 0) return "";
+  if (token_file.empty() || ::stat(token_file.c_str(), &st) != 0) return "";
+  // Group bits are fine when the group is this process's own: Kubernetes mounts a Secret
+  // group-readable (mode 0440) for the pod's fsGroup, which is the process's group.
+  const bool others = (st.st_mode & 007) != 0;
+  const bool other_group = (st.st_mode & 070) != 0 && st.st_gid != ::getegid();
+  if (!others && !other_group) return "";
   char mode[8];
   std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
   return "warning: " + token_file + " can be read by other users (mode " + mode + "); chmod 600 " + token_file;

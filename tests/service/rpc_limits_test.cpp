@@ -312,6 +312,15 @@ TEST(TokenFile, ReadableByOthersIsWarnedAbout) {
   ::chmod(path.c_str(), 0600);
   EXPECT_EQ(mapfw::proto::token_file_warning(path), "");
   EXPECT_EQ(mapfw::proto::load_token(path), "secret");
+  // Group-readable for this process's own group (a Kubernetes Secret through fsGroup): fine.
+  ::chmod(path.c_str(), 0640);
+  ASSERT_EQ(::chown(path.c_str(), static_cast<uid_t>(-1), ::getegid()), 0);
+  EXPECT_EQ(mapfw::proto::token_file_warning(path), "");
+  // For another group: warned about (changing a file's group to one we are not in needs root).
+  if (::geteuid() == 0) {
+    ASSERT_EQ(::chown(path.c_str(), static_cast<uid_t>(-1), ::getegid() + 4242), 0);
+    EXPECT_NE(mapfw::proto::token_file_warning(path).find("0640"), std::string::npos);
+  }
 }
 
 }  // namespace

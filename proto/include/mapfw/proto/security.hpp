@@ -22,8 +22,9 @@ inline constexpr const char* kAuthMetadata = "authorization";  // value: "Bearer
 // whitespace is dropped. Throws std::runtime_error if neither gives one.
 std::string load_token(const std::string& token_file);
 
-// A warning when `token_file` can be read by other users (group or others bits set),
-// as ssh does for a private key; "" when it cannot (or no file is given).
+// A warning when `token_file` can be read by other users (an others bit set, or a group bit
+// for a group other than this process's own), as ssh does for a private key; "" when it
+// cannot (or no file is given).
 std::string token_file_warning(const std::string& token_file);
 
 // Compares every byte whatever the first difference, so timing tells nothing.
