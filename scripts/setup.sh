@@ -3,7 +3,7 @@
 # main job (`run`) or the test suite (`test`). Safe to re-run: apt-get is only
 # called when a package is missing.
 #   scripts/setup.sh run    # build + small embedded evaluation, prints a success-rate table
-#   scripts/setup.sh test   # build + every CTest suite, then the unit suite under
+#   scripts/setup.sh test   # build + every CTest suite, the deployment check (containers), then the unit suite under
 #                           # ASan + UBSan and every fuzz target for a bounded time
 #                           # (MAPFW_SANITIZE_CHECKS=0 skips that second part)
 set -euo pipefail
@@ -27,7 +27,13 @@ packages=(
   prometheus-cpp-dev libabsl-dev                            # service (absl: the coordinator tunes gRPC's mutexes)
   chromium                                                  # report (headless render test)
   clang libclang-rt-dev                                     # sanitizer build and libFuzzer (scripts/fuzz.sh)
+  ccache                                                    # object files shared between builds and checkouts
+  podman runc docker-compose golang-github-containernetworking-plugin-dnsname  # deploy check: containers, compose, service names
+  debootstrap prometheus curl                               # deploy check: the debian:12 base, a real Prometheus, promtool
 )
+# kubectl for the deploy check's `kubectl kustomize`: Debian's kubernetes-client, unless the
+# machine has a kubectl already (another package's kubectl conflicts with it).
+command -v kubectl >/dev/null 2>&1 || packages+=(kubernetes-client)
 # Debian's nodejs comes without npm (a package of its own); NodeSource's nodejs, which some
 # images carry, ships npm inside it and conflicts with Debian's npm package.
 command -v npm >/dev/null 2>&1 || packages+=(npm)
@@ -48,6 +54,9 @@ build_dir="${MAPFW_BUILD_DIR:-build}"
 # so the sanitizer folder is not reconfigured (and rebuilt) when fuzz.sh runs in it.
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# Paths below the checkout's parent are hashed relative, so another clone (CI's, a worktree)
+# reuses the same cache entries.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$(dirname "$here")}" CCACHE_NOHASHDIR=1
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
 cmake --build "$build_dir" -j"$(nproc)"
 
@@ -72,7 +81,12 @@ case "$mode" in
       npm install --prefix "$arrow_js" --no-audit --no-fund apache-arrow@21.2.0 ||
         echo "setup: npm install apache-arrow failed: the Arrow reader test will be skipped" >&2
     fi
-    ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" --timeout 900
+    ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" --timeout 900 -LE deploy
+    # The deployment check alone (it runs a container stack that wants both cores):
+    # scripts/deploy-check.sh through CTest, docs/deploy.md. MAPFW_DEPLOY_CHECK=0 skips it.
+    if [ "${MAPFW_DEPLOY_CHECK:-1}" != 0 ]; then
+      ctest --test-dir "$build_dir" --output-on-failure -L deploy --timeout 2400
+    fi
     # Part of every test run, so CI (which runs exactly this command) always has it;
     # MAPFW_SANITIZE_CHECKS=0 skips it for a quick local run.
     if [ "${MAPFW_SANITIZE_CHECKS:-1}" != 0 ]; then

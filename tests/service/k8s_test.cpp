@@ -163,7 +163,8 @@ Image dockerfile() {
   const std::string text = slurp(kSource / "deploy/Dockerfile");
   Image image;
   std::smatch m;
-  if (std::regex_search(text, m, std::regex(R"(install -s \S+/app/mapfw (\S+))"))) image.binary = m[1];
+  // The runtime stage copies the binary the build stage made.
+  if (std::regex_search(text, m, std::regex(R"(COPY --from=build \S+ (\S+))"))) image.binary = m[1];
   if (std::regex_search(text, m, std::regex(R"(useradd[^\n]*--uid ([0-9]+))"))) image.uid = m[1];
   const std::regex workdir(R"(\nWORKDIR (\S+))");
   for (std::sregex_iterator it(text.begin(), text.end(), workdir), end; it != end; ++it)
@@ -172,8 +173,11 @@ Image dockerfile() {
     std::istringstream ports(m[1].str());
     for (std::string p; ports >> p;) image.exposed.insert(p);
   }
+  // The entrypoint (deploy/entrypoint.sh, copied in) runs that binary with the arguments.
   if (std::regex_search(text, m, std::regex(R"re(ENTRYPOINT \["([^"]+)"\])re"))) {
-    EXPECT_EQ(m[1].str(), image.binary);
+    std::smatch copy;
+    EXPECT_TRUE(std::regex_search(text, copy, std::regex("COPY deploy/entrypoint.sh " + m[1].str())));
+    EXPECT_NE(slurp(kSource / "deploy/entrypoint.sh").find("exec " + image.binary + " \"$@\""), std::string::npos);
   }
   return image;
 }
@@ -202,8 +206,12 @@ TEST_F(K8s, BaseHasEveryPieceOfAClusterDeployment) {
 
 TEST_F(K8s, ImageUserAndBinaryAreTheDockerfilesAndTheComposeFiles) {
   const YAML::Node compose = YAML::LoadFile((kSource / "docker-compose.yml").string());
-  const std::string image = compose["services"]["coordinator"]["image"].as<std::string>();
-  EXPECT_EQ(compose["services"]["worker"]["image"].as<std::string>(), image);
+  // Compose reads the image from $MAPFW_IMAGE, default after ':-' (the deployment check sets it).
+  const std::string compose_image = compose["services"]["coordinator"]["image"].as<std::string>();
+  EXPECT_EQ(compose["services"]["worker"]["image"].as<std::string>(), compose_image);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(compose_image, m, std::regex(R"(\$\{MAPFW_IMAGE:-(.+)\})"))) << compose_image;
+  const std::string image = m[1];
   for (const auto* set : {&base_, &tls_})
     for (const char* id : {"StatefulSet/mapfw-coordinator", "Deployment/mapfw-worker"}) {
       const YAML::Node w = set->at(id);
@@ -398,6 +406,8 @@ void run_containers(const std::map<std::string, YAML::Node>& rendered, const std
   fs::create_directories(dir / "tls");
   std::ofstream(dir / "secret" / "token") << "k8s-test-token\n";
   fs::permissions(dir / "secret" / "token", fs::perms::owner_read | fs::perms::owner_write);
+  std::ofstream(dir / "secret" / "metrics-token") << "k8s-test-metrics-token\n";
+  fs::permissions(dir / "secret" / "metrics-token", fs::perms::owner_read | fs::perms::owner_write);
   if (tls) {
     // As docs/deploy.md makes them: a CA, and the coordinator's certificate signed by it for
     // the Service's name and the probes' loopback address.

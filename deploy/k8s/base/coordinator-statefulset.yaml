@@ -35,7 +35,11 @@ spec:
           image: mapfw:latest
           imagePullPolicy: IfNotPresent
           args: ["serve", "--db", "/data/mapfw.sqlite", "--bind", "0.0.0.0", "--port", "50051",
-                 "--metrics-bind", "0.0.0.0", "--metrics-port", "9464", "--token-file", "/run/secrets/mapfw/token", "--drain-ms", "5000"]
+                 "--token-file", "/run/secrets/mapfw/token",
+                 "--metrics-bind", "0.0.0.0", "--metrics-port", "9464", "--metrics-token-file", "/run/secrets/mapfw/metrics-token",
+                 "--drain-ms", "5000"]
+          # /metrics listens on the pod's address for the cluster's Prometheus, behind the
+          # metrics token (HTTP basic auth; the scrape config's basic_auth.password_file).
           ports:
             - name: grpc
               containerPort: 50051
@@ -75,6 +79,7 @@ spec:
           secret:
             secretName: mapfw-token
             defaultMode: 288   # 0440: the mapfw user reads it through fsGroup; others cannot
+            # token: the RPC token; metrics-token: the password of /metrics (docs/deploy.md)
   volumeClaimTemplates:
     - metadata:
         name: data

@@ -50,3 +50,6 @@ spec:
           secret:
             secretName: mapfw-token
             defaultMode: 288   # 0440
+            items:             # the RPC token only, not the coordinator's metrics password
+              - key: token
+                path: token
