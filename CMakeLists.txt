@@ -55,6 +55,9 @@ foreach(layer IN LISTS MAPFW_LAYERS)
   endif()
 endforeach()
 
+# The `mapfw` Python module over the layers (docs/python.md), when pybind11 is found.
+add_subdirectory(python)
+
 if(MAPFW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

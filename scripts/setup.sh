@@ -20,6 +20,8 @@ packages=(
   python3-yaml                                              # instance test: POGEMA's procedure in Python reads maps.yaml
   python3-numpy                                             # numpy Generator + tokens .npy tests (numpy run at test time)
   python3-torch                                             # interop tests: PyTorch reference networks and torch.load of our exports
+  pybind11-dev                                              # python: the mapfw Python module (python/, docs/python.md)
+  python3-pytest                                            # python: the module's tests (tests/python) run by CTest
   nodejs                                                    # arrow e2e test: apache-arrow (npm) reads our Arrow files
   libtorch-dev libopenblas0-pthread                         # train (libtorch CPU)
   libosmium2-dev libprotozero-dev libbz2-dev libexpat1-dev zlib1g-dev libpng-dev libssl-dev  # osm

@@ -11,6 +11,7 @@ struct Options {
   std::string solver = "lacam", out, objective = "soc", save_scen;
   double time_limit_ms = 1000;
   int threads = 1, samples = 0;
+  long max_iterations = 0;
   uint64_t seed = 0;
   bool json = false, first_only = false, cpu_clock = false, stats = false;
 };
@@ -27,6 +28,7 @@ void run(const Options& o) {
   opt.threads = o.threads;
   opt.pibt_samples = o.samples;
   opt.anytime = !o.first_only;
+  opt.max_iterations = o.max_iterations;
   opt.cpu_clock = o.cpu_clock;
   opt.objective = app::parse_objective(o.objective);
   if (!o.json) {
@@ -89,6 +91,11 @@ const bool registered = mapfw::app::register_command({"solve", [](CLI::App& root
   cmd->add_option("--objective", opts->objective, "soc (default) or sum-of-loss");
   cmd->add_option("--samples", opts->samples, "LaCAM*: PIBT samples per successor (0 = automatic)");
   cmd->add_flag("--first-only", opts->first_only, "LaCAM*: stop at the first solution");
+  cmd->add_option("--max-iterations", opts->max_iterations,
+                  "LaCAM*: also stop after this many search iterations per thread (0 = no limit; with one thread the "
+                  "same plan on every machine)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_flag("--cpu-clock", opts->cpu_clock,
                 "benchmarks on a shared machine: budget and times in process CPU time / threads, not wall time");
   cmd->add_option("--out", opts->out, "write the plan (lacam3 `solution=` format)");
