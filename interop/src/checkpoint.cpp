@@ -1,7 +1,8 @@
-// Checkpoint import and export (checkpoint.hpp). One table per format maps the
-// checkpoint's tensor names to ours; the release's world attention pairs RoPE
-// dimensions (2i, 2i+1) where we pair (i, i + hd/2), so its q and k rows are
-// permuted head by head (an exact reordering: q.k is unchanged).
+// Checkpoint import and export (checkpoint.hpp). The model layer's tensor table
+// (mapfw/model/tensor_table.hpp) names every tensor in both formats; the import
+// and the export walk it (tensor_entries). The release's world attention pairs
+// RoPE dimensions (2i, 2i+1) where we pair (i, i + hd/2), so its q and k rows
+// are permuted head by head (an exact reordering: q.k is unchanged).
 #include "mapfw/interop/checkpoint.hpp"
 
 #include <cmath>
@@ -14,12 +15,15 @@
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/json_string.hpp"
 #include "mapfw/interop/torch_file.hpp"
+#include "mapfw/model/tensor_table.hpp"
 
 namespace mapfw::interop {
 
 namespace {
 
 using model::ModelConfig;
+using model::Naming;
+using model::TensorId;
 using model::Weights;
 using Shape = std::vector<int64_t>;
 
@@ -36,13 +40,26 @@ std::string shape_text(const Shape& s) {
 }
 
 // One tensor of a format: its name in the checkpoint, ours ("" for a buffer we
-// do not store) and how its rows are reordered on the way in.
+// do not store: optional, torch may or may not save it) and its table row.
 struct Mapping {
   std::string source, target;
   Shape shape;
-  bool optional = false;  // buffers torch may or may not save, the tied head
-  enum class Rows { Same, RopeQK } rows = Rows::Same;
+  const model::TensorRow* row;
+  bool optional() const { return target.empty(); }
+  bool rope_rows() const { return row->release_rope_rows; }
 };
+
+Naming naming_of(CheckpointFormat f) { return f == CheckpointFormat::MapfGpt ? Naming::MapfGpt : Naming::Release; }
+
+// A format's tensors for `c`, in the checkpoint's order (the model layer's table).
+std::vector<Mapping> format_table(const ModelConfig& c, CheckpointFormat format) {
+  std::vector<Mapping> m;
+  for (model::TensorEntry& e : model::tensor_entries(c, naming_of(format))) {
+    const bool stored = e.row->names[static_cast<size_t>(Naming::Mapfw)] != nullptr;
+    m.push_back({std::move(e.name), stored ? model::tensor_name(e.row->id, e.block) : std::string(), std::move(e.shape), e.row});
+  }
+  return m;
+}
 
 // The release's RoPE pairs -> ours, for the rows of a [3D, ...] qkv tensor.
 // to_ours: row r of ours = row perm[r] of theirs; the inverse for export.
@@ -68,63 +85,6 @@ std::vector<float> reorder_rows(const std::vector<float>& in, const std::vector<
     std::copy_n(in.begin() + static_cast<long>(from * width), width, out.begin() + static_cast<long>(to * width));
   }
   return out;
-}
-
-const char* kBlockSuffixes[][2] = {{"ln_1.weight", "ln1.weight"},         {"attn.c_attn.weight", "attn.qkv.weight"},
-                                   {"attn.c_proj.weight", "attn.proj.weight"}, {"ln_2.weight", "ln2.weight"},
-                                   {"mlp.c_fc.weight", "mlp.fc.weight"},  {"mlp.c_proj.weight", "mlp.proj.weight"}};
-
-std::vector<Mapping> gpt_blocks(const ModelConfig& c, const std::string& prefix) {
-  const int64_t d = c.d_model, f = c.mlp_width();
-  const Shape shapes[] = {{d}, {3 * d, d}, {d, d}, {d}, {f, d}, {d, f}};
-  std::vector<Mapping> m;
-  for (int i = 0; i < c.backbone_layers; ++i) {
-    const std::string src = prefix + std::to_string(i) + ".", dst = "backbone." + std::to_string(i) + ".";
-    for (int k = 0; k < 6; ++k) m.push_back({src + kBlockSuffixes[k][0], dst + kBlockSuffixes[k][1], shapes[k]});
-    m.push_back({src + "attn.bias", "", {1, 1, kBlock, kBlock}, true});  // the causal-mask buffer (unused: non-causal)
-  }
-  return m;
-}
-
-std::vector<Mapping> mapf_gpt_table(const ModelConfig& c) {
-  const int64_t d = c.d_model;
-  std::vector<Mapping> m = {{"transformer.wte.weight", "fast.tok_emb", {kVocab, d}},
-                            {"transformer.wpe.weight", "fast.pos_emb", {kBlock, d}}};
-  for (auto& b : gpt_blocks(c, "transformer.h.")) m.push_back(b);
-  m.push_back({"transformer.ln_f.weight", "fast.ln_f.weight", {d}});
-  m.push_back({"lm_head.weight", "", {kVocab, d}, true});  // tied to transformer.wte.weight
-  return m;
-}
-
-std::vector<Mapping> mapf_world_table(const ModelConfig& c) {
-  const int64_t d = c.d_model, f = c.mlp_width(), hd = c.world_head_dim();
-  std::vector<Mapping> m = {{"fast_token_embedding.weight", "fast.tok_emb", {kVocab, d}},
-                            {"fast_position_embedding.weight", "fast.pos_emb", {kBlock, d}}};
-  for (auto& b : gpt_blocks(c, "shared_backbone.")) m.push_back(b);
-  m.push_back({"fast_norm.weight", "fast.ln_f.weight", {d}});
-  m.push_back({"lm_head.weight", "", {kVocab, d}, true});  // tied to fast_token_embedding.weight
-  m.push_back({"world_token_embedding.weight", "world.tok_emb", {kVocab, d}});
-  m.push_back({"world_position_encoding.linear.weight", "world.sre.weight", {d, 3}});
-  m.push_back({"world_position_encoding.linear.bias", "world.sre.bias", {d}});
-  m.push_back({"world_position_encoding.vocab_tensor", "", {kVocab}, true});  // token values (NaN = not a number)
-  for (int j = 0; j < c.world_layers; ++j) {
-    const std::string s = "world_branch." + std::to_string(j) + ".", t = "world." + std::to_string(j) + ".";
-    m.push_back({s + "ln1.weight", t + "norm1.weight", {d}});
-    m.push_back({s + "attn.qkv_proj.weight", t + "attn.qkv.weight", {3 * d, d}, false, Mapping::Rows::RopeQK});
-    m.push_back({s + "attn.qkv_proj.bias", t + "attn.qkv.bias", {3 * d}, false, Mapping::Rows::RopeQK});
-    m.push_back({s + "attn.out_proj.weight", t + "attn.proj.weight", {d, d}});
-    m.push_back({s + "attn.out_proj.bias", t + "attn.proj.bias", {d}});
-    m.push_back({s + "attn.inv_freq", "", {hd / 2}, true});  // RoPE frequencies: checked against rope_base
-    m.push_back({s + "ln2.weight", t + "norm2.weight", {d}});
-    m.push_back({s + "ff.feed.0.weight", t + "mlp.fc.weight", {f, d}});
-    m.push_back({s + "ff.feed.0.bias", t + "mlp.fc.bias", {f}});
-    m.push_back({s + "ff.feed.2.weight", t + "mlp.proj.weight", {d, f}});
-    m.push_back({s + "ff.feed.2.bias", t + "mlp.proj.bias", {d}});
-  }
-  m.push_back({"world_norm.weight", "world.norm_f.weight", {d}});
-  m.push_back({"world_head.weight", "world.head.weight", {kVocab, d}});
-  m.push_back({"world_head.bias", "world.head.bias", {kVocab}});
-  return m;
 }
 
 // The state dict's tensors by name (the torch.compile prefix removed).
@@ -164,8 +124,9 @@ class Importer {
   }
 
   // Copies every mapped tensor into `w` after checking names, shapes and values.
-  void fill(const State& s, const std::vector<Mapping>& table, Weights& w, const std::string& shape_note,
-            const std::string& tied_to) {
+  void fill(const State& s, Weights& w, const std::string& shape_note) {
+    const std::vector<Mapping> table = format_table(w.config(), format_);
+    const Naming naming = naming_of(format_);
     std::set<std::string> known;
     for (const Mapping& m : table) known.insert(m.source);
     for (const std::string& name : s.order)
@@ -179,7 +140,7 @@ class Importer {
     for (const Mapping& m : table) {
       auto it = s.tensors.find(m.source);
       if (it == s.tensors.end()) {
-        if (m.optional) continue;
+        if (m.optional()) continue;
         fail("missing tensor " + m.source + " (expected shape " + shape_text(m.shape) + " for " + shape_note + ")");
       }
       const PyTensor& t = *it->second;
@@ -192,18 +153,20 @@ class Importer {
         continue;
       }
       check_finite(m.source, v);
-      if (m.rows == Mapping::Rows::RopeQK)
+      if (m.rope_rows())
         v = reorder_rows(v, rope_row_order(w.config().d_model, w.config().world_heads), false);
       auto out = w.tensor(m.target);
       std::copy(v.begin(), v.end(), out.begin());
     }
     // The head is tied to the token embedding: a different lm_head would be silently dropped.
-    if (auto it = s.tensors.find("lm_head.weight"); it != s.tensors.end()) {
-      const std::vector<float> head = file_.floats(*it->second, "lm_head.weight");
-      const auto emb = w.tensor("fast.tok_emb");
+    const std::string head_name = model::tensor_name(TensorId::TiedHead, 0, naming);
+    if (auto it = s.tensors.find(head_name); it != s.tensors.end()) {
+      const std::vector<float> head = file_.floats(*it->second, head_name);
+      const auto emb = w.tensor(TensorId::FastTokEmb);
       if (!std::equal(head.begin(), head.end(), emb.begin(), emb.end(),
                       [](float a, float b) { return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b); }))
-        fail("tensor lm_head.weight differs from " + tied_to + ": the fast head must be tied to the token embedding");
+        fail("tensor " + head_name + " differs from " + model::tensor_name(TensorId::FastTokEmb, 0, naming) +
+             ": the fast head must be tied to the token embedding");
     }
   }
 
@@ -215,7 +178,7 @@ class Importer {
   }
 
   void check_buffer(const Mapping& m, const std::vector<float>& v, const ModelConfig& c) const {
-    if (!m.source.ends_with("attn.inv_freq")) return;  // the mask and the value table carry nothing we need
+    if (m.row->id != TensorId::WorldRopeFreq) return;  // the mask and the value table carry nothing we need
     const int hd = c.world_head_dim();
     for (size_t i = 0; i < v.size(); ++i) {
       const double want = std::pow(static_cast<double>(c.rope_base), -2.0 * static_cast<double>(i) / hd);
@@ -286,7 +249,7 @@ Imported import_mapf_gpt(const std::string& path, const ImportOptions& o) {
   const State s = im.state(root);
   const std::string note = "n_layer=" + std::to_string(layers) + " n_head=" + std::to_string(heads) +
                            " n_embd=" + std::to_string(d);
-  im.fill(s, mapf_gpt_table(c), out.weights, "(" + note + ")", "transformer.wte.weight");
+  im.fill(s, out.weights, "(" + note + ")");
   if (const PyValue* dropout = args->get("dropout"); dropout && dropout->kind == PyValue::Kind::Float && dropout->f != 0)
     out.notes.push_back("model_args['dropout'] = " + std::to_string(dropout->f) + " is a training setting; inference runs without dropout");
   std::string extra = R"(, "model_args": {"n_layer": )" + std::to_string(layers) + R"(, "n_head": )" + std::to_string(heads) +
@@ -379,7 +342,7 @@ Imported import_mapf_world(const std::string& path, const ImportOptions& o) {
   Imported out{Weights(c), {}};
   const std::string note = "n_embd=" + std::to_string(d) + ", backbone " + std::to_string(layers) + "x" +
                            std::to_string(heads) + ", world " + std::to_string(world_layers) + "x" + std::to_string(world_heads);
-  im.fill(s, mapf_world_table(c), out.weights, "(" + note + ")", "fast_token_embedding.weight");
+  im.fill(s, out.weights, "(" + note + ")");
   std::string extra = R"(, "backbone_heads": )" + std::to_string(heads);
   if (const PyValue* st = root.get("step"); st && st->kind == PyValue::Kind::Int) extra += R"(, "step": )" + std::to_string(st->i);
   out.weights.metadata = metadata(CheckpointFormat::MapfWorld, path, o, extra);
@@ -394,13 +357,14 @@ class Exporter {
  public:
   explicit Exporter(const Weights& w) : w_(w) {}
 
-  // A tensor of ours under the checkpoint's name; `shared` reuses a storage (a tied tensor).
-  void tensor(const std::string& name, const std::string& ours, Mapping::Rows rows = Mapping::Rows::Same) {
-    const auto data = w_.tensor(ours);
+  // A tensor of ours under the checkpoint's name.
+  void tensor(const Mapping& m) {
+    const auto data = w_.tensor(m.target);
     std::vector<float> v(data.begin(), data.end());
-    if (rows == Mapping::Rows::RopeQK) v = reorder_rows(v, rope_row_order(w_.config().d_model, w_.config().world_heads), true);
-    add(name, w_.spec(ours).shape, std::move(v));
+    if (m.rope_rows()) v = reorder_rows(v, rope_row_order(w_.config().d_model, w_.config().world_heads), true);
+    add(m.source, w_.spec(m.target).shape, std::move(v));
   }
+  // A second name for a storage already added (a tied tensor).
   void tied(const std::string& name, const std::string& to) {
     const auto& [key, shape] = keys_.at(to);
     pickle_entries_.push_back({name, key, shape});
@@ -437,10 +401,39 @@ class Exporter {
   std::vector<Entry> pickle_entries_;
 };
 
-void export_backbone(Exporter& e, const ModelConfig& c, const std::string& prefix) {
-  for (int i = 0; i < c.backbone_layers; ++i)
-    for (const auto& sfx : kBlockSuffixes)
-      e.tensor(prefix + std::to_string(i) + "." + sfx[0], "backbone." + std::to_string(i) + "." + sfx[1]);
+// The release's table of token values: -20..20 for ids 0..40, then -80, -40, 40; NaN: no number.
+std::vector<float> release_token_values() {
+  std::vector<float> values(kVocab, std::nanf(""));
+  for (int t = 0; t <= 40; ++t) values[t] = static_cast<float>(t - 20);
+  values[41] = -80.0f;
+  values[42] = -40.0f;
+  values[43] = 40.0f;
+  return values;
+}
+
+// Every tensor of the format's table, in its order: ours under its name, the
+// buffers made (the tied head shares the token embedding's storage); the causal
+// mask is not written (nanoGPT and the release rebuild it).
+void export_tensors(Exporter& e, const ModelConfig& c, CheckpointFormat format) {
+  const int hd = c.world_head_dim();
+  for (const Mapping& m : format_table(c, format)) {
+    if (!m.optional()) {
+      e.tensor(m);
+      continue;
+    }
+    switch (m.row->id) {
+      case TensorId::TiedHead: e.tied(m.source, model::tensor_name(TensorId::FastTokEmb, 0, naming_of(format))); break;
+      case TensorId::SreTokenValues: e.add(m.source, m.shape, release_token_values()); break;
+      case TensorId::WorldRopeFreq: {
+        std::vector<float> freq(static_cast<size_t>(hd / 2));
+        for (int i = 0; i < hd / 2; ++i)
+          freq[i] = 1.0f / std::pow(c.rope_base, static_cast<float>(2 * i) / static_cast<float>(hd));
+        e.add(m.source, m.shape, std::move(freq));
+        break;
+      }
+      default: break;  // the causal mask
+    }
+  }
 }
 
 }  // namespace
@@ -466,11 +459,7 @@ std::vector<std::string> export_checkpoint(const Weights& w, CheckpointFormat fo
   PickleWriter p;
   p.begin_dict(false);
   if (format == CheckpointFormat::MapfGpt) {
-    e.tensor("transformer.wte.weight", "fast.tok_emb");
-    e.tensor("transformer.wpe.weight", "fast.pos_emb");
-    export_backbone(e, c, "transformer.h.");
-    e.tensor("transformer.ln_f.weight", "fast.ln_f.weight");
-    e.tied("lm_head.weight", "transformer.wte.weight");
+    export_tensors(e, c, format);
     p.str("model");
     e.state_dict(p);
     p.str("model_args");
@@ -497,41 +486,7 @@ std::vector<std::string> export_checkpoint(const Weights& w, CheckpointFormat fo
   } else {
     if (!c.world)
       throw InputError(path, 0, "the model has no world head (a fast-only model): the release's network needs one; export it --to mapf-gpt");
-    e.tensor("fast_token_embedding.weight", "fast.tok_emb");
-    e.tensor("fast_position_embedding.weight", "fast.pos_emb");
-    export_backbone(e, c, "shared_backbone.");
-    e.tensor("fast_norm.weight", "fast.ln_f.weight");
-    e.tied("lm_head.weight", "fast_token_embedding.weight");
-    e.tensor("world_token_embedding.weight", "world.tok_emb");
-    e.tensor("world_position_encoding.linear.weight", "world.sre.weight");
-    e.tensor("world_position_encoding.linear.bias", "world.sre.bias");
-    std::vector<float> values(kVocab, std::nanf(""));  // the release's table of token values
-    for (int t = 0; t <= 40; ++t) values[t] = static_cast<float>(t - 20);
-    values[41] = -80.0f;
-    values[42] = -40.0f;
-    values[43] = 40.0f;
-    e.add("world_position_encoding.vocab_tensor", {kVocab}, std::move(values));
-    const int hd = c.world_head_dim();
-    for (int j = 0; j < c.world_layers; ++j) {
-      const std::string s = "world_branch." + std::to_string(j) + ".", t = "world." + std::to_string(j) + ".";
-      e.tensor(s + "ln1.weight", t + "norm1.weight");
-      e.tensor(s + "attn.qkv_proj.weight", t + "attn.qkv.weight", Mapping::Rows::RopeQK);
-      e.tensor(s + "attn.qkv_proj.bias", t + "attn.qkv.bias", Mapping::Rows::RopeQK);
-      e.tensor(s + "attn.out_proj.weight", t + "attn.proj.weight");
-      e.tensor(s + "attn.out_proj.bias", t + "attn.proj.bias");
-      std::vector<float> freq(static_cast<size_t>(hd / 2));
-      for (int i = 0; i < hd / 2; ++i)
-        freq[i] = 1.0f / std::pow(c.rope_base, static_cast<float>(2 * i) / static_cast<float>(hd));
-      e.add(s + "attn.inv_freq", {hd / 2}, std::move(freq));
-      e.tensor(s + "ln2.weight", t + "norm2.weight");
-      e.tensor(s + "ff.feed.0.weight", t + "mlp.fc.weight");
-      e.tensor(s + "ff.feed.0.bias", t + "mlp.fc.bias");
-      e.tensor(s + "ff.feed.2.weight", t + "mlp.proj.weight");
-      e.tensor(s + "ff.feed.2.bias", t + "mlp.proj.bias");
-    }
-    e.tensor("world_norm.weight", "world.norm_f.weight");
-    e.tensor("world_head.weight", "world.head.weight");
-    e.tensor("world_head.bias", "world.head.bias");
+    export_tensors(e, c, format);
     p.str("format_version");
     p.integer(3);
     p.str("model_layout");

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "mapfw/model/tensor_table.hpp"
+
 namespace mapfw::model {
 
 ModelConfig ModelConfig::small() { return ModelConfig{}; }
@@ -60,19 +62,10 @@ void ModelConfig::validate() const {
   if (world_head_dim() % 2 != 0) fail("world head dimension must be even (RoPE rotates pairs)");
 }
 
-int64_t ModelConfig::fast_parameter_count() const {
-  const int64_t d = d_model, r = mlp_ratio;
-  const int64_t block = 2 * d + 3 * d * d + d * d + 2 * r * d * d;
-  return int64_t{vocab} * d + int64_t{seq_len} * d + d + backbone_layers * block;
-}
+// Counted over the tensor table (tensor_table.hpp), the one list of the file's tensors.
+int64_t ModelConfig::fast_parameter_count() const { return stored_parameter_count(*this, false); }
 
-int64_t ModelConfig::parameter_count() const {
-  if (!world) return fast_parameter_count();
-  const int64_t d = d_model, r = mlp_ratio;
-  const int64_t block = 2 * d + (3 * d * d + 3 * d) + (d * d + d) + (r * d * d + r * d) + (r * d * d + d);
-  const int64_t world = int64_t{vocab} * d + (3 * d + d) + world_layers * block + d + (int64_t{vocab} * d + vocab);
-  return fast_parameter_count() + world;
-}
+int64_t ModelConfig::parameter_count() const { return stored_parameter_count(*this, world); }
 
 std::string ModelConfig::describe() const {
   const std::string w = world ? std::to_string(world_layers) + "x" + std::to_string(world_heads) +

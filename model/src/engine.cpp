@@ -38,22 +38,19 @@ struct WorldBlock {
   ConstMat qkv, proj, fc, fc_proj;
 };
 
-ConstMat mat(const Weights& w, const std::string& name) {
-  const TensorSpec& s = w.spec(name);
-  return ConstMat(w.tensor(name).data(), s.shape[0], s.shape[1]);
+// Bound by the tensor table's ids (tensor_table.hpp); block: backbone or world block.
+ConstMat mat(const Weights& w, TensorId id, int block = 0) {
+  const TensorSpec& s = w.spec(id, block);
+  return ConstMat(w.tensor(id, block).data(), s.shape[0], s.shape[1]);
 }
-ConstVec vec(const Weights& w, const std::string& name) {
-  const auto t = w.tensor(name);
+ConstVec vec(const Weights& w, TensorId id, int block = 0) {
+  const auto t = w.tensor(id, block);
   return ConstVec(t.data(), static_cast<Eigen::Index>(t.size()));
 }
 
 // The world tensors of a fast-only model are absent: empty maps, never read.
-ConstMat mat_if(const Weights& w, const std::string& name) {
-  return w.has(name) ? mat(w, name) : ConstMat(nullptr, 0, 0);
-}
-ConstVec vec_if(const Weights& w, const std::string& name) {
-  return w.has(name) ? vec(w, name) : ConstVec(nullptr, 0);
-}
+ConstMat mat_if(const Weights& w, TensorId id) { return w.config().world ? mat(w, id) : ConstMat(nullptr, 0, 0); }
+ConstVec vec_if(const Weights& w, TensorId id) { return w.config().world ? vec(w, id) : ConstVec(nullptr, 0); }
 
 // One thread's scratch for one observation, allocated at construction.
 struct Workspace {
@@ -98,31 +95,26 @@ struct Engine::Impl {
   Impl(std::shared_ptr<const Weights> w, EngineOptions o)
       : weights(std::move(w)),
         c(weights->config()),
-        fast_tok(mat(*weights, "fast.tok_emb")),
-        fast_pos(mat(*weights, "fast.pos_emb")),
-        world_tok(mat_if(*weights, "world.tok_emb")),
-        sre_w(mat_if(*weights, "world.sre.weight")),
-        head_w(mat_if(*weights, "world.head.weight")),
-        fast_ln_f(vec(*weights, "fast.ln_f.weight")),
-        sre_b(vec_if(*weights, "world.sre.bias")),
-        norm_f(vec_if(*weights, "world.norm_f.weight")),
-        head_b(vec_if(*weights, "world.head.bias")),
+        fast_tok(mat(*weights, TensorId::FastTokEmb)),
+        fast_pos(mat(*weights, TensorId::FastPosEmb)),
+        world_tok(mat_if(*weights, TensorId::WorldTokEmb)),
+        sre_w(mat_if(*weights, TensorId::SreWeight)),
+        head_w(mat_if(*weights, TensorId::WorldHead)),
+        fast_ln_f(vec(*weights, TensorId::FastNorm)),
+        sre_b(vec_if(*weights, TensorId::SreBias)),
+        norm_f(vec_if(*weights, TensorId::WorldNormF)),
+        head_b(vec_if(*weights, TensorId::WorldHeadBias)),
         rope(c.world ? Rope(c.seq_len, c.world_head_dim(), c.rope_base) : Rope()),
         pool(o.threads > 0 ? o.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()))) {
     const Weights& wt = *weights;
-    for (int i = 0; i < c.backbone_layers; ++i) {
-      const std::string p = "backbone." + std::to_string(i) + ".";
-      backbone.push_back({vec(wt, p + "ln1.weight"), vec(wt, p + "ln2.weight"), mat(wt, p + "attn.qkv.weight"),
-                          mat(wt, p + "attn.proj.weight"), mat(wt, p + "mlp.fc.weight"),
-                          mat(wt, p + "mlp.proj.weight")});
-    }
-    for (int j = 0; j < c.world_layers; ++j) {
-      const std::string p = "world." + std::to_string(j) + ".";
-      world.push_back({vec(wt, p + "norm1.weight"), vec(wt, p + "attn.qkv.bias"), vec(wt, p + "attn.proj.bias"),
-                       vec(wt, p + "norm2.weight"), vec(wt, p + "mlp.fc.bias"), vec(wt, p + "mlp.proj.bias"),
-                       mat(wt, p + "attn.qkv.weight"), mat(wt, p + "attn.proj.weight"), mat(wt, p + "mlp.fc.weight"),
-                       mat(wt, p + "mlp.proj.weight")});
-    }
+    using enum TensorId;
+    for (int i = 0; i < c.backbone_layers; ++i)
+      backbone.push_back({vec(wt, BlockLn1, i), vec(wt, BlockLn2, i), mat(wt, BlockQkv, i), mat(wt, BlockProj, i),
+                          mat(wt, BlockFc, i), mat(wt, BlockFcProj, i)});
+    for (int j = 0; j < c.world_layers; ++j)
+      world.push_back({vec(wt, WorldNorm1, j), vec(wt, WorldQkvBias, j), vec(wt, WorldProjBias, j),
+                       vec(wt, WorldNorm2, j), vec(wt, WorldFcBias, j), vec(wt, WorldFcProjBias, j),
+                       mat(wt, WorldQkv, j), mat(wt, WorldProj, j), mat(wt, WorldFc, j), mat(wt, WorldFcProj, j)});
     for (int t = 0; t < pool.size(); ++t) spaces.emplace_back(c);
   }
 

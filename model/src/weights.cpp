@@ -13,6 +13,7 @@
 #include "mapfw/core/atomic_file.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/rng.hpp"
+#include "mapfw/model/tensor_table.hpp"
 
 static_assert(std::endian::native == std::endian::little,
               "the weight file is little-endian and is read without byte swapping");
@@ -127,40 +128,8 @@ int64_t TensorSpec::numel() const {
 }
 
 std::vector<TensorSpec> tensor_specs(const ModelConfig& c) {
-  const int64_t d = c.d_model, v = c.vocab, h = c.mlp_width();
   std::vector<TensorSpec> s;
-  s.push_back({"fast.tok_emb", {v, d}});
-  s.push_back({"fast.pos_emb", {c.seq_len, d}});
-  s.push_back({"fast.ln_f.weight", {d}});
-  for (int i = 0; i < c.backbone_layers; ++i) {
-    const std::string p = "backbone." + std::to_string(i) + ".";
-    s.push_back({p + "ln1.weight", {d}});
-    s.push_back({p + "attn.qkv.weight", {3 * d, d}});
-    s.push_back({p + "attn.proj.weight", {d, d}});
-    s.push_back({p + "ln2.weight", {d}});
-    s.push_back({p + "mlp.fc.weight", {h, d}});
-    s.push_back({p + "mlp.proj.weight", {d, h}});
-  }
-  if (!c.world) return s;  // a fast-only model ends here
-  s.push_back({"world.tok_emb", {v, d}});
-  s.push_back({"world.sre.weight", {d, kSreFeatures}});
-  s.push_back({"world.sre.bias", {d}});
-  for (int j = 0; j < c.world_layers; ++j) {
-    const std::string p = "world." + std::to_string(j) + ".";
-    s.push_back({p + "norm1.weight", {d}});
-    s.push_back({p + "attn.qkv.weight", {3 * d, d}});
-    s.push_back({p + "attn.qkv.bias", {3 * d}});
-    s.push_back({p + "attn.proj.weight", {d, d}});
-    s.push_back({p + "attn.proj.bias", {d}});
-    s.push_back({p + "norm2.weight", {d}});
-    s.push_back({p + "mlp.fc.weight", {h, d}});
-    s.push_back({p + "mlp.fc.bias", {h}});
-    s.push_back({p + "mlp.proj.weight", {d, h}});
-    s.push_back({p + "mlp.proj.bias", {d}});
-  }
-  s.push_back({"world.norm_f.weight", {d}});
-  s.push_back({"world.head.weight", {v, d}});
-  s.push_back({"world.head.bias", {v}});
+  for (TensorEntry& e : tensor_entries(c, Naming::Mapfw)) s.push_back({std::move(e.name), std::move(e.shape)});
   return s;
 }
 
@@ -195,6 +164,9 @@ std::span<const float> Weights::tensor(std::string_view name) const {
 }
 
 const TensorSpec& Weights::spec(std::string_view name) const { return specs_[index_of(name)]; }
+
+std::span<const float> Weights::tensor(TensorId id, int block) const { return tensor(tensor_name(id, block)); }
+const TensorSpec& Weights::spec(TensorId id, int block) const { return spec(tensor_name(id, block)); }
 
 std::string_view Weights::file_bytes() const { return {reinterpret_cast<const char*>(storage_.data()), file_size_}; }
 
@@ -364,23 +336,19 @@ Weights random_weights(const ModelConfig& config, uint64_t seed) {
   };
   auto uniform = [&](float bound) { return static_cast<float>((2.0 * rng.uniform() - 1.0) * bound); };
   const float residual_sd = 0.02f / std::sqrt(2.0f * static_cast<float>(config.backbone_layers));
-  for (const TensorSpec& t : w.specs()) {
-    auto data = w.tensor(t.name);
-    const std::string& n = t.name;
-    const bool norm = n.ends_with("ln_f.weight") || n.ends_with("ln1.weight") || n.ends_with("ln2.weight") ||
-                      n.ends_with("norm1.weight") || n.ends_with("norm2.weight") || n.ends_with("norm_f.weight");
-    if (norm) {
-      std::fill(data.begin(), data.end(), 1.0f);
-    } else if (n.starts_with("world.")) {
-      // PyTorch's default Linear init, as the release keeps for the world branch: a bias
-      // uses the fan-in of its weight.
-      const std::string weight = n.ends_with(".bias") ? n.substr(0, n.size() - 4) + "weight" : n;
-      const float fan_in = static_cast<float>(w.spec(weight).shape.back());
-      const bool embedding = n == "world.tok_emb";
-      for (float& x : data) x = embedding ? normal(0.02f) : uniform(1.0f / std::sqrt(fan_in));
-    } else {
-      const bool residual = n.ends_with("attn.proj.weight") || n.ends_with("mlp.proj.weight");
-      for (float& x : data) x = normal(residual ? residual_sd : 0.02f);
+  for (const TensorEntry& e : tensor_entries(config, Naming::Mapfw)) {
+    auto data = w.tensor(e.name);
+    const Init init = e.row->init;
+    switch (init.kind) {
+      case InitKind::Ones: std::fill(data.begin(), data.end(), 1.0f); break;
+      case InitKind::Normal: for (float& x : data) x = normal(0.02f); break;
+      case InitKind::Residual: for (float& x : data) x = normal(residual_sd); break;
+      case InitKind::Linear: {
+        const float bound = 1.0f / std::sqrt(static_cast<float>(dim_size(init.fan_in, config)));
+        for (float& x : data) x = uniform(bound);
+        break;
+      }
+      case InitKind::None: throw std::logic_error("tensor " + e.name + " has no init rule");
     }
   }
   return w;

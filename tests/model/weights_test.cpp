@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <set>
 
 #include "mapfw/core/errors.hpp"
 #include "mapfw/model/weights.hpp"
@@ -309,4 +310,44 @@ TEST(WeightFile, FastOnlyModelsAreVersion2AndOurModelsStayVersion1) {
   rehash(bytes);
   dump(path, bytes);
   EXPECT_NE(error_of(path).find("config.flags 129"), std::string::npos) << error_of(path);
+}
+
+// The one tensor table (tensor_table.hpp): the file's list, its order, and the
+// two checkpoint namings all come from it, each name once.
+TEST(TensorTable, FileOrderAndCheckpointNamesComeFromOneTable) {
+  const ModelConfig c = ModelConfig::tiny();
+  const auto file = tensor_entries(c, Naming::Mapfw);
+  const auto specs = tensor_specs(c);
+  ASSERT_EQ(file.size(), specs.size());
+  for (size_t i = 0; i < file.size(); ++i) {
+    EXPECT_EQ(file[i].name, specs[i].name);
+    EXPECT_EQ(file[i].shape, specs[i].shape);
+  }
+  // The order version 1 fixed: the fast norm right after the fast embeddings, then the blocks.
+  EXPECT_EQ(specs[0].name, "fast.tok_emb");
+  EXPECT_EQ(specs[2].name, "fast.ln_f.weight");
+  EXPECT_EQ(specs[3].name, "backbone.0.ln1.weight");
+  EXPECT_EQ(specs.back().name, "world.head.bias");
+  // A checkpoint lists the blocks before the fast norm, and its buffers.
+  const auto release = tensor_entries(c, Naming::Release);
+  EXPECT_EQ(release[2].name, "shared_backbone.0.ln_1.weight");
+  std::set<std::string> names;
+  size_t stored = 0;
+  for (const auto& e : release) {
+    EXPECT_TRUE(names.insert(e.name).second) << e.name << " appears twice";
+    if (e.row->names[static_cast<size_t>(Naming::Mapfw)]) ++stored;
+  }
+  EXPECT_EQ(stored, specs.size());  // every tensor of ours has a release name
+  EXPECT_EQ(tensor_name(TensorId::WorldQkv, 0, Naming::Release), "world_branch.0.attn.qkv_proj.weight");
+  EXPECT_EQ(tensor_name(TensorId::BlockFcProj, 1, Naming::MapfGpt), "transformer.h.1.mlp.c_proj.weight");
+  // MAPF-GPT names the fast path only: a world model's MAPF-GPT list is its fast path's.
+  size_t gpt_stored = 0;
+  for (const auto& e : tensor_entries(c, Naming::MapfGpt))
+    if (e.row->names[static_cast<size_t>(Naming::Mapfw)]) ++gpt_stored;
+  EXPECT_EQ(gpt_stored, tensor_specs(c.fast_only()).size());
+  EXPECT_THROW(tensor_name(TensorId::WorldHead, 0, Naming::MapfGpt), std::invalid_argument);
+  // The engine's binding by id reads the same storage as the name.
+  const Weights w = random_weights(c, 3);
+  EXPECT_EQ(w.tensor(TensorId::BlockQkv, 1).data(), w.tensor("backbone.1.attn.qkv.weight").data());
+  EXPECT_EQ(w.spec(TensorId::WorldFcProj, 0).shape, (std::vector<int64_t>{64, 256}));
 }

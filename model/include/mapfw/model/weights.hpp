@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mapfw/model/config.hpp"
+#include "mapfw/model/tensor_table.hpp"
 
 namespace mapfw::model {
 
@@ -28,7 +29,8 @@ struct TensorSpec {
 };
 
 // Every tensor of a configuration, with its shape, in the canonical order
-// (the order of the file's tensor table; the contract in docs/weights.md).
+// (the order of the file's tensor table; the contract in docs/weights.md),
+// made from the one tensor table (tensor_table.hpp).
 std::vector<TensorSpec> tensor_specs(const ModelConfig& config);
 
 class Weights {
@@ -43,6 +45,10 @@ class Weights {
   std::span<float> tensor(std::string_view name);
   std::span<const float> tensor(std::string_view name) const;
   const TensorSpec& spec(std::string_view name) const;
+  // The same by the tensor table's id (tensor_table.hpp); block: which backbone
+  // or world block (ignored for the other tensors).
+  std::span<const float> tensor(TensorId id, int block = 0) const;
+  const TensorSpec& spec(TensorId id, int block = 0) const;
   int64_t parameter_count() const;
 
   // Free text stored with the weights (e.g. the trainer's JSON: steps, loss, data).
