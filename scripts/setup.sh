@@ -83,7 +83,13 @@ case "$mode" in
       npm install --prefix "$arrow_js" --no-audit --no-fund apache-arrow@21.2.0 ||
         echo "setup: npm install apache-arrow failed: the Arrow reader test will be skipped" >&2
     fi
-    ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" --timeout 900 -LE deploy
+    # The long stages (the soak under faults, every fuzz target for a while) run in CI
+    # (CI=true) or with MAPFW_LONG_CHECKS=1; a local run does everything else.
+    long=0
+    [ "${CI:-}" = true ] || [ "${MAPFW_LONG_CHECKS:-0}" = 1 ] && long=1
+    exclude='deploy'
+    ((long)) || exclude='deploy|long'
+    ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" --timeout 900 -LE "$exclude"
     # The deployment check alone (it runs a container stack that wants both cores):
     # scripts/deploy-check.sh through CTest, docs/deploy.md. MAPFW_DEPLOY_CHECK=0 skips it.
     if [ "${MAPFW_DEPLOY_CHECK:-1}" != 0 ]; then
@@ -93,15 +99,21 @@ case "$mode" in
     # MAPFW_SANITIZE_CHECKS=0 skips it for a quick local run.
     if [ "${MAPFW_SANITIZE_CHECKS:-1}" != 0 ]; then
       # The same code under ASan + UBSan (clang, its own build folder, no trainer:
-      # libtorch is not instrumented): the fast unit suite, then every fuzz target
-      # for MAPFW_FUZZ_SECONDS each (docs/fuzzing.md).
+      # libtorch is not instrumented): the unit tests of the folders that read outside
+      # input (parsers, readers, the service; MAPFW_SANITIZE_TEST_LAYERS), then, in CI,
+      # every fuzz target for MAPFW_FUZZ_SECONDS each (docs/fuzzing.md).
       fuzz_dir="${MAPFW_FUZZ_BUILD_DIR:-build-fuzz}"
       cmake -S . -B "$fuzz_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-        -DMAPFW_FUZZ=ON -DMAPFW_BUILD_BENCH=OFF -DCMAKE_DISABLE_FIND_PACKAGE_Torch=ON "${launcher[@]}"
+        -DMAPFW_FUZZ=ON -DMAPFW_BUILD_BENCH=OFF -DCMAKE_DISABLE_FIND_PACKAGE_Torch=ON "${launcher[@]}" \
+        -DMAPFW_TEST_LAYERS="${MAPFW_SANITIZE_TEST_LAYERS:-core;tokens;interop;arrow;osm;eval;service;app;fuzz}"
       cmake --build "$fuzz_dir" -j"$(nproc)"
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
         ctest --test-dir "$fuzz_dir" -L unit --output-on-failure -j"$(nproc)" --timeout 900
-      MAPFW_FUZZ_BUILD_DIR="$fuzz_dir" scripts/fuzz.sh "${MAPFW_FUZZ_SECONDS:-30}"
+      if ((long)); then
+        MAPFW_FUZZ_BUILD_DIR="$fuzz_dir" scripts/fuzz.sh "${MAPFW_FUZZ_SECONDS:-30}"
+      else
+        echo "setup: the fuzz stage and the soak test run in CI (CI=true) or with MAPFW_LONG_CHECKS=1"
+      fi
     fi
     ;;
   *)

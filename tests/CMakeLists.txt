@@ -21,8 +21,16 @@ function(mapfw_add_test)
   gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# MAPFW_TEST_LAYERS: the test folders to build, all when empty. The sanitizer stage of
+# scripts/setup.sh builds only the folders whose tests read outside input (parsers, readers,
+# the service), so it does not compile the whole suite a second time.
+set(MAPFW_TEST_LAYERS "" CACHE STRING "test folders to build (empty: all), e.g. core;tokens;service")
 file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir IN LISTS test_dirs)
+  get_filename_component(layer ${dir} NAME)
+  if(MAPFW_TEST_LAYERS AND NOT layer IN_LIST MAPFW_TEST_LAYERS)
+    continue()
+  endif()
   if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -40,7 +40,8 @@ mapfw_add_test(NAME service_k8s_test LABELS e2e
   LIBS yaml-cpp)
 add_dependencies(service_k8s_test mapfw)
 # A short soak under faults: `mapfw bench soak` with kills and coordinator restarts.
-mapfw_add_test(NAME service_soak_test LABELS fault
+# Label `long`: run by CI (and MAPFW_LONG_CHECKS=1), not by every local test run.
+mapfw_add_test(NAME service_soak_test LABELS fault long
   SOURCES soak_test.cpp
   LIBS mapfw_storage mapfw_proto nlohmann_json::nlohmann_json)
 add_dependencies(service_soak_test mapfw)
