@@ -8,6 +8,7 @@
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
+#include "precision_option.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/model/engine.hpp"
 #include "mapfw/model/policies.hpp"
@@ -19,7 +20,7 @@ using mapfw::app::CommandFailed;
 namespace tk = mapfw::tokens;
 
 struct DdgArgs {
-  std::string model, families = "random,mazes", maps_file, agents = "16,24,32", out;
+  std::string model, families = "random,mazes", maps_file, agents = "16,24,32", out, precision;
   int maps = 8, seeds = 1, threads = 1;
   uint64_t map_seed = 0;
   tk::DdgOptions o;
@@ -36,6 +37,7 @@ void run(DdgArgs& a) {
   try {
     mapfw::model::EngineOptions eo;
     eo.threads = a.threads;
+    eo.precision = mapfw::app::precision_of(a.precision);
     policy = mapfw::model::make_model_batch_policy("mapfw-fast", mapfw::model::load_engine(a.model, eo));
   } catch (const mapfw::InputError& e) {
     throw CommandFailed(std::string("--model: ") + e.what(), 2);
@@ -103,6 +105,7 @@ void setup(CLI::App& root) {
   cmd->footer("Rows are deduplicated by (observation, action) and capped per action class; `mapfw train --shards DIR` "
               "reads the folder as is (docs/shards.md, \"On-policy rows\", has the mixing recipe).");
   cmd->add_option("--model", a->model, "weight file (.mfw) of the model to roll out (Fast, argmax)")->required();
+  mapfw::app::add_precision_option(cmd, a->precision);
   cmd->add_option("--families", a->families, "generated map families, comma list (random, mazes, warehouse, puzzles)")
       ->capture_default_str();
   cmd->add_option("--maps-file", a->maps_file, "use the maps of this .map/maps.yaml instead of generated families")

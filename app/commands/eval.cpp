@@ -13,6 +13,7 @@
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
+#include "precision_option.hpp"
 #include "eval_service.hpp"
 #include "model_check.hpp"
 #include "mapfw/eval/runner.hpp"
@@ -31,6 +32,7 @@ struct Options {
   uint64_t seed = 0;
   int max_steps = 128;
   int threads = 0;
+  std::string precision;
   int time_limit_ms = 1000;
   bool finish = false, json = false, list = false, list_suites = false;
   mapfw::app::EvalServiceOptions service;
@@ -153,6 +155,10 @@ void run(const Options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   size_t episodes = 0;
   if (o.service.enabled()) {
+    // A job's spec does not carry a precision yet: its workers would run fp32 under a bf16 or int8 label.
+    if (mapfw::model::parse_precision(o.precision) != mapfw::model::kDefaultPrecision)
+      throw mapfw::app::CommandFailed("--precision " + o.precision + ": only in-process evaluations run other than fp32 "
+                                      "(not with --workers or --coordinator)", 2);
     mapfw::app::EvalServiceOptions service = o.service;
     service.model = o.model;
     service.time_limit_ms = o.time_limit_ms;
@@ -165,6 +171,7 @@ void run(const Options& o) {
     ev::EvalConfig base;
     base.options.time_limit_ms = o.time_limit_ms;
     base.options.model_path = o.model;
+    base.options.precision = mapfw::app::precision_of(o.precision);
     base.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     for (const auto& fam : suite.families) {
       std::vector<ev::SuiteRecord> family_records;
@@ -201,6 +208,7 @@ const bool registered = mapfw::app::register_command({"eval", [](CLI::App& root)
   opts->steps_opt = cmd->add_option("--max-steps", opts->max_steps, "episode horizon (overrides the suite's)")->check(CLI::PositiveNumber);
   opts->solver_opt = cmd->add_option("--solver", opts->solvers, "solver name(s), comma separated (see --list-solvers)");
   cmd->add_option("--model", opts->model, "weight file for MAPF-World solvers");
+  mapfw::app::add_precision_option(cmd, opts->precision);
   cmd->add_option("--time-limit-ms", opts->time_limit_ms, "planning budget for centralised solvers");
   opts->threads_opt = cmd->add_option("--threads", opts->threads,
                                       "threads (default: all cores; with --workers: shards each worker runs at once, default 1)");

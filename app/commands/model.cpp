@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "command_registry.hpp"
+#include "precision_option.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/interop/checkpoint.hpp"
@@ -29,6 +30,7 @@ struct Options {
   int backbone_heads = 0;
   bool world = false, json = false;
   int threads = 0;
+  std::string precision;
 };
 
 mapfw::interop::CheckpointFormat format_of(const std::string& name, const char* option) {
@@ -65,6 +67,7 @@ void forward_cmd(const Options& o) {
   if (!o.json) throw mapfw::app::CommandFailed("model forward prints JSON lines only: pass --json", 2);
   mapfw::model::EngineOptions eo;
   eo.threads = o.threads;
+  eo.precision = mapfw::app::precision_of(o.precision);
   auto engine = mapfw::model::load_engine(o.file, eo);
   if (o.world && !engine->has_world_head())
     throw mapfw::app::CommandFailed("--world: " + o.file + ": the model has no world head (a fast-only model)", 2);
@@ -169,6 +172,7 @@ const bool registered = mapfw::app::register_command({"model", [](CLI::App& root
   forward_c->add_flag("--world", opts->world, "also run the world head and print each position's argmax token");
   forward_c->add_flag("--json", opts->json, "print one JSON line per observation (the only output format)");
   forward_c->add_option("--threads", opts->threads, "engine threads (0: all)");
+  mapfw::app::add_precision_option(forward_c, opts->precision);
   forward_c->callback([opts] { forward_cmd(*opts); });
 }, 60});
 

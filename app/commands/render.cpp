@@ -7,6 +7,7 @@
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
+#include "precision_option.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/scen_io.hpp"
 #include "mapfw/eval/solver_registry.hpp"
@@ -16,7 +17,7 @@
 namespace {
 
 struct Options {
-  std::string map, map_name, scen, solver = "greedy", out, model;
+  std::string map, map_name, scen, solver = "greedy", out, model, precision;
   int agents = 16, max_steps = 128, time_limit_ms = 1000, threads = 1;
   uint64_t seed = 0;
   double seconds_per_step = 0.2;
@@ -43,6 +44,7 @@ void run(const Options& o) {
   mapfw::eval::SolverOptions so;
   so.time_limit_ms = o.time_limit_ms;
   so.model_path = o.model;
+  so.precision = mapfw::app::precision_of(o.precision);
   so.threads = o.threads;
   auto policy = mapfw::eval::make_solver(o.solver, so);
   mapfw::SimConfig sim;
@@ -87,6 +89,7 @@ const bool registered = mapfw::app::register_command({"render", [](CLI::App& roo
   cmd->add_option("--seed", opts->seed, "instance seed (without --scen) and solver seed");
   cmd->add_option("--solver", opts->solver, "solver name (see `mapfw eval --list-solvers`)");
   cmd->add_option("--model", opts->model, "weight file for MAPF-World solvers");
+  mapfw::app::add_precision_option(cmd, opts->precision);
   cmd->add_option("--threads", opts->threads, "threads of the MAPF-World inference engine")->check(CLI::PositiveNumber);
   cmd->add_option("--time-limit-ms", opts->time_limit_ms, "planning budget for centralised solvers");
   cmd->add_option("--max-steps", opts->max_steps, "episode horizon")->check(CLI::PositiveNumber);

@@ -1,5 +1,7 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 mapfw_add_bench(NAME model_bench SOURCES model_bench.cpp LIBS mapfw_model Eigen3::Eigen Threads::Threads)
+# bf16 and int8 against fp32 on real observations (shards from `mapfw dataset gen`).
+mapfw_add_bench(NAME model_precision_quality SOURCES precision_quality.cpp LIBS mapfw_model)
 # Same code generation as the engine, so the plain-GEMM baseline is a fair yardstick.
 if(MAPFW_NATIVE AND MAPFW_HAS_MARCH_NATIVE)
   target_compile_options(model_bench PRIVATE -march=native -Wno-maybe-uninitialized)

@@ -5,6 +5,9 @@
 //   build/bench/model/model_bench                      # small, batch 256, both cores
 //   MAPFW_BENCH_BATCH=64 MAPFW_BENCH_CONFIG=tiny build/bench/model/model_bench
 //   MAPFW_BENCH_CONFIG=gpt-85m build/bench/model/model_bench   # MAPF-GPT's shapes (fast-only): gpt-2m, gpt-6m, gpt-85m
+// The fast path and the Slow(2) cycle run in fp32, bf16 and int8 (/0, /1, /2), on
+// the same weights in the same run: the summary gives bf16 and int8 per CPU second
+// as ratios to fp32 (docs/model.md, "Precision").
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
@@ -40,12 +43,15 @@ struct Setup {
   ModelConfig config = mapfw::bench::bench_config();
   int batch = env_int("MAPFW_BENCH_BATCH", 256);
   int threads = env_int("MAPFW_BENCH_THREADS", std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
-  std::shared_ptr<Engine> engine;
+  std::shared_ptr<Engine> engine;  // fp32
+  std::shared_ptr<Engine> by_precision[3];  // fp32, bf16, int8 on the same weights
   std::vector<uint8_t> tokens;
   std::vector<float> sre, actions, world;
   Setup() {
-    engine = std::make_shared<Engine>(std::make_shared<const Weights>(random_weights(config, 1)),
-                                      EngineOptions{.threads = threads});
+    const auto weights = std::make_shared<const Weights>(random_weights(config, 1));
+    for (Precision p : {Precision::Fp32, Precision::Bf16, Precision::Int8})
+      by_precision[static_cast<int>(p)] = std::make_shared<Engine>(weights, EngineOptions{.threads = threads, .precision = p});
+    engine = by_precision[0];
     tokens.resize(static_cast<size_t>(batch) * 256);
     for (size_t i = 0; i < tokens.size(); ++i) tokens[i] = static_cast<uint8_t>((i * 7919 + i / 256) % 67);
     sre.assign(tokens.size() * 3, 0.5f);
@@ -74,11 +80,19 @@ void report(benchmark::State& state, double decisions, double flops, double cpu_
   state.counters["GFLOP/cpu-s"] = flops / 1e9 / cpu_seconds;
 }
 
+// Arg: the precision (0 fp32, 1 bf16, 2 int8).
+Engine& engine_of(benchmark::State& state) {
+  Engine& e = *setup().by_precision[state.range(0)];
+  state.SetLabel(precision_name(e.precision()));
+  return e;
+}
+
 void BM_EngineFast(benchmark::State& state) {
   Setup& s = setup();
-  s.engine->fast(s.tokens, s.actions);  // warm-up
+  Engine& engine = engine_of(state);
+  engine.fast(s.tokens, s.actions);  // warm-up
   const double cpu0 = process_cpu_seconds();
-  for (auto _ : state) s.engine->fast(s.tokens, s.actions);
+  for (auto _ : state) engine.fast(s.tokens, s.actions);
   const double n = static_cast<double>(state.iterations()) * s.batch;
   report(state, n, n * Engine::fast_flops(s.config), process_cpu_seconds() - cpu0);
 }
@@ -87,11 +101,12 @@ void BM_EngineFast(benchmark::State& state) {
 void BM_EngineSlow2Cycle(benchmark::State& state) {
   Setup& s = setup();
   if (!s.config.world) return state.SkipWithError("a fast-only model has no world head");
+  Engine& engine = engine_of(state);
   const double cpu0 = process_cpu_seconds();
   for (auto _ : state) {
-    s.engine->hybrid(s.tokens, s.sre, s.actions, s.world);
-    s.engine->hybrid(s.tokens, s.sre, s.actions, s.world);
-    s.engine->fast(s.tokens, s.actions);
+    engine.hybrid(s.tokens, s.sre, s.actions, s.world);
+    engine.hybrid(s.tokens, s.sre, s.actions, s.world);
+    engine.fast(s.tokens, s.actions);
   }
   const double n = static_cast<double>(state.iterations()) * s.batch;
   const double flops = 2 * (Engine::fast_flops(s.config) + Engine::world_flops(s.config)) + Engine::fast_flops(s.config);
@@ -211,8 +226,8 @@ void print_summary(const mapfw::bench::BenchResults& r) {
   using mapfw::bench::ratio;
   const Setup& s = setup();
   std::printf("\nconfig %s, batch %d, %d threads\n", s.config.describe().c_str(), s.batch, s.threads);
-  const double fast = r.counter("BM_EngineFast", "decisions/s"), slow = r.counter("BM_EngineSlow2Cycle", "decisions/s");
-  const double fast_gf = r.counter("BM_EngineFast", "GFLOP/s"), gemm_gf = r.counter("BM_PlainGemmFastShapes", "GFLOP/s");
+  const double fast = r.counter("BM_EngineFast/0", "decisions/s"), slow = r.counter("BM_EngineSlow2Cycle/0", "decisions/s");
+  const double fast_gf = r.counter("BM_EngineFast/0", "GFLOP/s"), gemm_gf = r.counter("BM_PlainGemmFastShapes", "GFLOP/s");
   std::printf("engine fast path:  %8.1f decisions/s  %7.1f GFLOP/s\n", fast, fast_gf);
   if (s.config.world) {
     std::printf("engine Slow(2):    %8.1f decisions/s\n", slow);
@@ -222,19 +237,30 @@ void print_summary(const mapfw::bench::BenchResults& r) {
   std::printf("plain Eigen GEMM, same shapes: %7.1f GFLOP/s -> engine reaches %.0f %% of it\n", gemm_gf,
               100.0 * ratio(fast_gf, gemm_gf));
   // The same per CPU second of the process (robust to other load on the machine).
-  const double cfast = r.counter("BM_EngineFast", "decisions/cpu-s"),
-               cslow = r.counter("BM_EngineSlow2Cycle", "decisions/cpu-s");
-  const double cfast_gf = r.counter("BM_EngineFast", "GFLOP/cpu-s"),
+  const double cfast = r.counter("BM_EngineFast/0", "decisions/cpu-s"),
+               cslow = r.counter("BM_EngineSlow2Cycle/0", "decisions/cpu-s");
+  const double cfast_gf = r.counter("BM_EngineFast/0", "GFLOP/cpu-s"),
                cgemm_gf = r.counter("BM_PlainGemmFastShapes", "GFLOP/cpu-s");
   std::printf("per CPU second: fast %.1f decisions, Slow(2) %.1f decisions; engine %.1f GFLOP vs plain GEMM %.1f GFLOP"
               " -> %.0f %%\n",
               cfast, cslow, cfast_gf, cgemm_gf, 100.0 * ratio(cfast_gf, cgemm_gf));
+  // Precision: decisions per CPU second against fp32 of this run.
+  for (int p = 1; p <= 2; ++p) {
+    const std::string arg = "/" + std::to_string(p);
+    const char* name = precision_name(s.by_precision[p]->precision());
+    std::printf("%s per CPU second: fast %.1f decisions = %.2fx fp32", name, r.counter("BM_EngineFast" + arg, "decisions/cpu-s"),
+                ratio(r.counter("BM_EngineFast" + arg, "decisions/cpu-s"), cfast));
+    if (s.config.world)
+      std::printf(", Slow(2) cycle %.1f decisions = %.2fx fp32", r.counter("BM_EngineSlow2Cycle" + arg, "decisions/cpu-s"),
+                  ratio(r.counter("BM_EngineSlow2Cycle" + arg, "decisions/cpu-s"), cslow));
+    std::printf("\n");
+  }
 }
 
 }  // namespace
 
-BENCHMARK(BM_EngineFast)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-BENCHMARK(BM_EngineSlow2Cycle)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_EngineFast)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_EngineSlow2Cycle)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_PolicySlow2Steps)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_PlainGemmFastShapes)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 

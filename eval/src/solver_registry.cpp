@@ -25,7 +25,7 @@ struct Entry {
 std::unique_ptr<BatchPolicy> per_episode(PolicyFactory f) { return std::make_unique<PerEpisodeBatch>(std::move(f)); }
 
 std::shared_ptr<model::Engine> engine_for(const SolverOptions& o, ModelCache& models) {
-  return models.get(o.model_path, o.threads).engine;
+  return models.get(o.model_path, o.threads, o.precision).engine;
 }
 
 const std::vector<Entry>& entries() {
@@ -93,12 +93,13 @@ std::string solver_model_problem(const std::string& solver, std::string_view wei
 ModelCache::ModelCache() = default;
 ModelCache::~ModelCache() = default;
 
-ModelCache::Loaded ModelCache::get(const std::string& path, int threads) {
+ModelCache::Loaded ModelCache::get(const std::string& path, int threads, model::Precision precision) {
   std::lock_guard lock(mutex_);
-  Loaded& slot = loaded_[{path, threads}];
+  Loaded& slot = loaded_[{path, threads, precision}];
   if (!slot.engine) {
     model::EngineOptions eo;
     eo.threads = threads;
+    eo.precision = precision;
     auto engine = model::load_engine(path, eo);
     slot = {engine, model_identity(engine->weights().file_bytes())};
   }
@@ -111,7 +112,8 @@ size_t ModelCache::loaded() const {
 }
 
 std::string solver_model_hash(const std::string& name, const SolverOptions& options, ModelCache& models) {
-  if (model::is_model_solver(name) && !options.model_path.empty()) return models.get(options.model_path, options.threads).identity;
+  if (model::is_model_solver(name) && !options.model_path.empty())
+    return models.get(options.model_path, options.threads, options.precision).identity;
   return "";
 }
 

@@ -10,6 +10,10 @@
 // observations made Eigen's GEMM round a row differently with the tile's row
 // count, so a sampled or shielded evaluation episode depended on which other
 // episodes shared its pass; one-observation tiles measured as fast, docs/model.md.)
+// Precision (docs/model.md): every product with a weight matrix goes through
+// product(), which is Eigen's fp32 product as ever, or our bf16/int8 kernels
+// (lowp_gemm.hpp) on weights packed at construction; in bf16 and int8 the
+// attention's two products run in bf16. Softmax, the norms and GELU stay fp32.
 #include "mapfw/model/engine.hpp"
 
 #include <algorithm>
@@ -20,6 +24,7 @@
 #include <thread>
 
 #include "layers.hpp"
+#include "lowp_gemm.hpp"
 #include "thread_pool.hpp"
 
 namespace mapfw::model {
@@ -28,14 +33,36 @@ using namespace layers;
 
 namespace {
 
+// A weight matrix [out, in] packed for the engine's precision (empty in fp32).
+struct Packed {
+  lowp::PackedBf16 bf16;
+  lowp::PackedInt8 int8;
+};
+
+Packed pack(ConstMatRef w, Precision p) {
+  Packed out;
+  const int n = static_cast<int>(w.rows()), k = static_cast<int>(w.cols());
+  if (p == Precision::Bf16) lowp::pack_bf16(w.data(), n, k, w.outerStride(), 1, out.bf16);
+  if (p == Precision::Int8) lowp::pack_int8(w.data(), n, k, w.outerStride(), out.int8);
+  return out;
+}
+
+// A block's four weight matrices packed; q and kv: the readout block's query rows
+// and key/value rows of qkv (the last backbone block only).
+struct BlockPacks {
+  Packed qkv, proj, fc, fc_proj, q, kv;
+};
+
 struct BackboneBlock {
   ConstVec ln1, ln2;
   ConstMat qkv, proj, fc, fc_proj;
+  BlockPacks p;
 };
 
 struct WorldBlock {
   ConstVec norm1, qkv_b, proj_b, norm2, fc_b, fc_proj_b;
   ConstMat qkv, proj, fc, fc_proj;
+  BlockPacks p;
 };
 
 // Bound by the tensor table's ids (tensor_table.hpp); block: backbone or world block.
@@ -58,7 +85,10 @@ struct Workspace {
   // The readout row (position 255) of the last fast block: one-row matrices,
   // not vectors, so that their products take the same Eigen kernels as ever.
   RowMat x_out, h_out, q_out, att_out, hidden_out;
-  explicit Workspace(const ModelConfig& c) {
+  // bf16 / int8: the activations in low precision, and one head's keys and values packed.
+  lowp::Scratch scratch;
+  lowp::PackedBf16 keys, values;
+  Workspace(const ModelConfig& c, Precision precision) {
     const int L = c.seq_len, d = c.d_model;
     x.resize(L, d);
     h.resize(L, d);
@@ -72,6 +102,13 @@ struct Workspace {
     q_out.resize(1, d);
     att_out.resize(1, d);
     hidden_out.resize(1, c.mlp_width());
+    if (precision == Precision::Fp32) return;
+    // Sized once for the largest product and head, so that a pass allocates nothing.
+    scratch.reserve(L, std::max({c.mlp_width(), L, d}));
+    const int hd = std::max(c.backbone_head_dim(), c.world_head_dim());
+    const size_t pairs = static_cast<size_t>((hd + 1) / 2), blocks = static_cast<size_t>((hd + lowp::kLanes - 1) / lowp::kLanes);
+    keys.data.resize(static_cast<size_t>((L + lowp::kLanes - 1) / lowp::kLanes) * pairs * lowp::kLanes * 2);
+    values.data.resize(blocks * static_cast<size_t>((L + 1) / 2) * lowp::kLanes * 2);
   }
 };
 
@@ -80,6 +117,10 @@ struct Workspace {
 struct Engine::Impl {
   std::shared_ptr<const Weights> weights;
   ModelConfig c;
+  Precision precision;  // what runs: the one asked for, or fp32 where the CPU lacks its instructions
+  // The attention's two products in bf16 (bf16 and int8 engines, where the CPU has AVX512_BF16).
+  bool bf16_attention;
+  Packed world_head_p;
   // The world tensors are bound only when the model has them (null maps otherwise).
   ConstMat fast_tok, fast_pos, world_tok, sre_w, head_w;
   ConstVec fast_ln_f, sre_b, norm_f, head_b;
@@ -95,6 +136,8 @@ struct Engine::Impl {
   Impl(std::shared_ptr<const Weights> w, EngineOptions o)
       : weights(std::move(w)),
         c(weights->config()),
+        precision(available_precision(o.precision)),
+        bf16_attention(precision != Precision::Fp32 && cpu_supports(Precision::Bf16)),
         fast_tok(mat(*weights, TensorId::FastTokEmb)),
         fast_pos(mat(*weights, TensorId::FastPosEmb)),
         world_tok(mat_if(*weights, TensorId::WorldTokEmb)),
@@ -110,12 +153,24 @@ struct Engine::Impl {
     using enum TensorId;
     for (int i = 0; i < c.backbone_layers; ++i)
       backbone.push_back({vec(wt, BlockLn1, i), vec(wt, BlockLn2, i), mat(wt, BlockQkv, i), mat(wt, BlockProj, i),
-                          mat(wt, BlockFc, i), mat(wt, BlockFcProj, i)});
+                          mat(wt, BlockFc, i), mat(wt, BlockFcProj, i), {}});
     for (int j = 0; j < c.world_layers; ++j)
       world.push_back({vec(wt, WorldNorm1, j), vec(wt, WorldQkvBias, j), vec(wt, WorldProjBias, j),
                        vec(wt, WorldNorm2, j), vec(wt, WorldFcBias, j), vec(wt, WorldFcProjBias, j),
-                       mat(wt, WorldQkv, j), mat(wt, WorldProj, j), mat(wt, WorldFc, j), mat(wt, WorldFcProj, j)});
-    for (int t = 0; t < pool.size(); ++t) spaces.emplace_back(c);
+                       mat(wt, WorldQkv, j), mat(wt, WorldProj, j), mat(wt, WorldFc, j), mat(wt, WorldFcProj, j), {}});
+    if (precision != Precision::Fp32) {
+      const Precision p = precision;
+      auto pack_block = [p](auto& b) {
+        b.p = {pack(b.qkv, p), pack(b.proj, p), pack(b.fc, p), pack(b.fc_proj, p), {}, {}};
+      };
+      for (BackboneBlock& b : backbone) pack_block(b);
+      for (WorldBlock& b : world) pack_block(b);
+      const int d = c.d_model;
+      backbone.back().p.q = pack(backbone.back().qkv.topRows(d), p);
+      backbone.back().p.kv = pack(backbone.back().qkv.bottomRows(2 * d), p);
+      if (c.world) world_head_p = pack(head_w, p);
+    }
+    for (int t = 0; t < pool.size(); ++t) spaces.emplace_back(c, precision);
   }
 
   // ---- the two input encodings ------------------------------------------------
@@ -134,24 +189,85 @@ struct Engine::Impl {
     }
   }
 
+  // ---- products -----------------------------------------------------------------
+
+  // out = x w^T (accumulate: out += x w^T) for a weight w [out, in]: Eigen's fp32
+  // product (the reference, the expression the engine always evaluated), or the
+  // bf16 / int8 kernel on w's packed copy p.
+  template <class W, class X, class Out>
+  void product(const W& w, const Packed& p, const X& x, Out&& out, bool accumulate, Workspace& ws) const {
+    switch (precision) {
+      case Precision::Fp32:
+        if (accumulate)
+          out.noalias() += x * w.transpose();
+        else
+          out.noalias() = x * w.transpose();
+        return;
+      case Precision::Bf16:
+        lowp::gemm_bf16(x.data(), static_cast<int>(x.rows()), x.outerStride(), p.bf16, out.data(), out.outerStride(),
+                        accumulate, ws.scratch);
+        return;
+      case Precision::Int8:
+        lowp::gemm_int8(x.data(), static_cast<int>(x.rows()), x.outerStride(), p.int8, out.data(), out.outerStride(),
+                        accumulate, ws.scratch);
+        return;
+    }
+  }
+
+  // Non-causal attention (layers::attention) with its two products in bf16 when
+  // the engine runs bf16 or int8: q k^T and softmax(.) v, fp32 accumulation.
+  // (int8 would quantize the probabilities of a softmax row to its maximum's 1/127.)
+  void attend(MatRef qkv, int heads, MatRef out, MatRef scores, Workspace& ws) const {
+    if (!bf16_attention) return attention(qkv, heads, out, scores);
+    const int L = static_cast<int>(qkv.rows()), d = static_cast<int>(out.cols()), hd = d / heads;
+    const float scale = 1.0f / std::sqrt(static_cast<float>(hd));
+    for (int h = 0; h < heads; ++h) {
+      const float* q = qkv.data() + h * hd;
+      const float* k = qkv.data() + d + h * hd;
+      const float* v = qkv.data() + 2 * d + h * hd;
+      lowp::pack_bf16(k, L, hd, qkv.outerStride(), 1, ws.keys);
+      lowp::gemm_bf16(q, L, qkv.outerStride(), ws.keys, scores.data(), scores.outerStride(), false, ws.scratch);
+      softmax_rows(scores, scale);
+      lowp::pack_bf16(v, hd, L, 1, qkv.outerStride(), ws.values);  // W[i][j] = v[j][i]
+      lowp::gemm_bf16(scores.data(), L, scores.outerStride(), ws.values, out.data() + h * hd, out.outerStride(), false,
+                      ws.scratch);
+    }
+  }
+
+  // The same for one query row q [1, D] against kv [L, 2D] (layers::attention_one).
+  void attend_one(ConstMatRef q, ConstMatRef kv, int heads, MatRef out, MatRef scores, Workspace& ws) const {
+    if (!bf16_attention) return attention_one(q, kv, heads, out, scores);
+    const int L = static_cast<int>(kv.rows()), d = static_cast<int>(out.cols()), hd = d / heads;
+    const float scale = 1.0f / std::sqrt(static_cast<float>(hd));
+    for (int h = 0; h < heads; ++h) {
+      lowp::pack_bf16(kv.data() + h * hd, L, hd, kv.outerStride(), 1, ws.keys);
+      lowp::gemm_bf16(q.data() + h * hd, 1, q.outerStride(), ws.keys, scores.data(), scores.outerStride(), false,
+                      ws.scratch);
+      softmax_rows(scores, scale);
+      lowp::pack_bf16(kv.data() + d + h * hd, hd, L, 1, kv.outerStride(), ws.values);
+      lowp::gemm_bf16(scores.data(), 1, scores.outerStride(), ws.values, out.data() + h * hd, out.outerStride(), false,
+                      ws.scratch);
+    }
+  }
+
   // ---- blocks -------------------------------------------------------------------
 
   // The second half of a backbone block, on all rows of x (the whole observation, or
   // the readout row alone): x += fc_proj(gelu(fc(LayerNorm(x)))); h and hidden are scratch.
-  void backbone_mlp(const BackboneBlock& b, RowMat& x, RowMat& h, RowMat& hidden) const {
+  void backbone_mlp(const BackboneBlock& b, RowMat& x, RowMat& h, RowMat& hidden, Workspace& ws) const {
     layer_norm(x, b.ln2, c.ln_eps, h);
-    hidden.noalias() = h * b.fc.transpose();
+    product(b.fc, b.p.fc, h, hidden, false, ws);
     gelu(hidden);
-    x.noalias() += hidden * b.fc_proj.transpose();
+    product(b.fc_proj, b.p.fc_proj, hidden, x, true, ws);
   }
 
   // Pre-norm GPT block (LayerNorm, no biases) over the observation in ws.x.
   void backbone_block(const BackboneBlock& b, Workspace& ws) const {
     layer_norm(ws.x, b.ln1, c.ln_eps, ws.h);
-    ws.qkv.noalias() = ws.h * b.qkv.transpose();
-    attention(ws.qkv, c.backbone_heads, ws.att, ws.scores);
-    ws.x.noalias() += ws.att * b.proj.transpose();
-    backbone_mlp(b, ws.x, ws.h, ws.hidden);
+    product(b.qkv, b.p.qkv, ws.h, ws.qkv, false, ws);
+    attend(ws.qkv, c.backbone_heads, ws.att, ws.scores, ws);
+    product(b.proj, b.p.proj, ws.att, ws.x, true, ws);
+    backbone_mlp(b, ws.x, ws.h, ws.hidden, ws);
   }
 
   // The last backbone block of the fast path: only position 255 is read out, so
@@ -161,33 +277,33 @@ struct Engine::Impl {
     const int d = c.d_model;
     auto kv = ws.qkv.rightCols(2 * d);
     layer_norm(ws.x, b.ln1, c.ln_eps, ws.h);
-    kv.noalias() = ws.h * b.qkv.bottomRows(2 * d).transpose();
+    product(b.qkv.bottomRows(2 * d), b.p.kv, ws.h, kv, false, ws);
     ws.x_out.row(0) = ws.x.row(kReadoutPosition);
     ws.h_out.row(0) = ws.h.row(kReadoutPosition);
-    ws.q_out.noalias() = ws.h_out * b.qkv.topRows(d).transpose();
-    attention_one(ws.q_out, kv, c.backbone_heads, ws.att_out, ws.scores.topRows(1));
-    ws.x_out.noalias() += ws.att_out * b.proj.transpose();
-    backbone_mlp(b, ws.x_out, ws.h_out, ws.hidden_out);
+    product(b.qkv.topRows(d), b.p.q, ws.h_out, ws.q_out, false, ws);
+    attend_one(ws.q_out, kv, c.backbone_heads, ws.att_out, ws.scores.topRows(1), ws);
+    product(b.proj, b.p.proj, ws.att_out, ws.x_out, true, ws);
+    backbone_mlp(b, ws.x_out, ws.h_out, ws.hidden_out, ws);
   }
 
   // Pre-norm block of the world branch: RMSNorm, Linear with biases, RoPE on q and k.
   void world_block(const WorldBlock& b, Workspace& ws) const {
     const int d = c.d_model, hd = c.world_head_dim();
     rms_norm(ws.x, b.norm1, c.rms_eps, ws.h);
-    ws.qkv.noalias() = ws.h * b.qkv.transpose();
+    product(b.qkv, b.p.qkv, ws.h, ws.qkv, false, ws);
     ws.qkv.rowwise() += b.qkv_b;
     for (int head = 0; head < c.world_heads; ++head) {
       apply_rope(ws.qkv.middleCols(head * hd, hd), rope, ws.rope_tmp);      // q
       apply_rope(ws.qkv.middleCols(d + head * hd, hd), rope, ws.rope_tmp);  // k
     }
-    attention(ws.qkv, c.world_heads, ws.att, ws.scores);
-    ws.x.noalias() += ws.att * b.proj.transpose();
+    attend(ws.qkv, c.world_heads, ws.att, ws.scores, ws);
+    product(b.proj, b.p.proj, ws.att, ws.x, true, ws);
     ws.x.rowwise() += b.proj_b;
     rms_norm(ws.x, b.norm2, c.rms_eps, ws.h);
-    ws.hidden.noalias() = ws.h * b.fc.transpose();
+    product(b.fc, b.p.fc, ws.h, ws.hidden, false, ws);
     ws.hidden.rowwise() += b.fc_b;
     gelu(ws.hidden);
-    ws.x.noalias() += ws.hidden * b.fc_proj.transpose();
+    product(b.fc_proj, b.p.fc_proj, ws.hidden, ws.x, true, ws);
     ws.x.rowwise() += b.fc_proj_b;
   }
 
@@ -200,7 +316,8 @@ struct Engine::Impl {
     backbone_block_readout(backbone.back(), ws);
     layer_norm(ws.x_out, fast_ln_f, c.ln_eps, ws.h_out);
     Eigen::Map<RowMat> out(logits, 1, kFastActionLogits);
-    out.noalias() = ws.h_out * fast_tok.topRows(kFastActionLogits).transpose();  // tied head
+    // The tied head stays fp32 in every precision: 5 x D multiply-adds, nothing to gain.
+    out.noalias() = ws.h_out * fast_tok.topRows(kFastActionLogits).transpose();
   }
 
   // sre: the observation's 256 x 3 features; logits: its 256 x vocab world logits.
@@ -210,7 +327,7 @@ struct Engine::Impl {
     for (const WorldBlock& b : world) world_block(b, ws);
     rms_norm(ws.x, norm_f, c.rms_eps, ws.h);
     Eigen::Map<RowMat> out(logits, c.seq_len, c.vocab);
-    out.noalias() = ws.h * head_w.transpose();
+    product(head_w, world_head_p, ws.h, out, false, ws);
     out.rowwise() += head_b;
   }
 
@@ -242,6 +359,7 @@ Engine::~Engine() = default;
 const ModelConfig& Engine::config() const { return impl_->c; }
 const Weights& Engine::weights() const { return *impl_->weights; }
 int Engine::threads() const { return impl_->pool.size(); }
+Precision Engine::precision() const { return impl_->precision; }
 
 static void check_size(const char* what, size_t got, size_t want) {
   if (got != want)

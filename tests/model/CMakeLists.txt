@@ -1,5 +1,6 @@
 mapfw_add_test(NAME model_weights_test LABELS unit SOURCES weights_test.cpp LIBS mapfw_model)
 mapfw_add_test(NAME model_engine_test LABELS unit SOURCES engine_test.cpp reference_model.cpp LIBS mapfw_model)
+mapfw_add_test(NAME model_precision_test LABELS unit SOURCES precision_test.cpp LIBS mapfw_model)
 mapfw_add_test(NAME model_policy_test LABELS unit SOURCES policy_test.cpp LIBS mapfw_model)
 mapfw_add_test(NAME model_shield_test LABELS unit SOURCES shield_test.cpp LIBS mapfw_model)
 if(TARGET mapfw)

@@ -32,9 +32,13 @@ void operator delete(void* p, size_t) noexcept { std::free(p); }
 
 using namespace mapfw::model;
 
-TEST(EngineAllocation, NoHeapAllocationPerPassAfterWarmUp) {
+class EngineAllocation : public ::testing::TestWithParam<Precision> {};
+
+// In every precision (bf16 and int8 pack the attention's keys and values per head
+// into scratch sized at construction).
+TEST_P(EngineAllocation, NoHeapAllocationPerPassAfterWarmUp) {
   auto w = std::make_shared<const Weights>(random_weights(ModelConfig::small(), 2));
-  Engine engine(w, {.threads = 2});
+  Engine engine(w, {.threads = 2, .precision = GetParam()});
   const int batch = 9;  // an odd batch: the two threads run unequal shares
   std::vector<uint8_t> tokens(batch * 256);
   for (size_t i = 0; i < tokens.size(); ++i) tokens[i] = static_cast<uint8_t>(i % 67);
@@ -57,3 +61,6 @@ TEST(EngineAllocation, NoHeapAllocationPerPassAfterWarmUp) {
   counting = false;
   EXPECT_EQ(allocations.load(), 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Precisions, EngineAllocation, ::testing::Values(Precision::Fp32, Precision::Bf16, Precision::Int8),
+                         [](const auto& info) { return std::string(precision_name(info.param)); });

@@ -9,9 +9,11 @@
 #include <string>
 #include <utility>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include "mapfw/core/policy.hpp"
+#include "mapfw/model/precision.hpp"
 
 namespace mapfw::model {
 class Engine;
@@ -23,6 +25,7 @@ struct SolverOptions {
   int time_limit_ms = 1000;   // budget of planning solvers per episode
   std::string model_path;     // weight file of MAPF-World solvers
   int threads = 1;            // threads a solver may use inside one batch
+  model::Precision precision = model::kDefaultPrecision;  // MAPF-World solvers' matrix products
 };
 
 struct SolverInfo {
@@ -30,7 +33,7 @@ struct SolverInfo {
   std::string description;
 };
 
-// Loaded MAPF-World engines, one per (weight file, threads), each with its identity hashed over
+// Loaded MAPF-World engines, one per (weight file, threads, precision), each with its identity hashed over
 // the very bytes the engine was built from (read_weights keeps the file), so that a file replaced
 // while an evaluation runs cannot give its rows another model's name. An evaluation owns one and
 // passes it to every solver it makes: its batches share the loaded weights, and the file is
@@ -44,12 +47,12 @@ class ModelCache {
   ModelCache();
   ~ModelCache();
   // Loads the weight file at the first call for (path, threads); throws InputError as load_engine.
-  Loaded get(const std::string& path, int threads);
+  Loaded get(const std::string& path, int threads, model::Precision precision = model::kDefaultPrecision);
   size_t loaded() const;  // engines loaded so far
 
  private:
   mutable std::mutex mutex_;
-  std::map<std::pair<std::string, int>, Loaded> loaded_;
+  std::map<std::tuple<std::string, int, model::Precision>, Loaded> loaded_;
 };
 
 // Known solver names (e.g. "greedy", "pibt", "lacam", "mapfw-fast", ...).

@@ -10,12 +10,16 @@
 #include <span>
 
 #include "mapfw/model/network.hpp"
+#include "mapfw/model/precision.hpp"
 #include "mapfw/model/weights.hpp"
 
 namespace mapfw::model {
 
 struct EngineOptions {
   int threads = 0;  // 0: every hardware thread
+  // The matrix products' arithmetic (precision.hpp); where the CPU lacks the
+  // instructions the engine runs fp32 (Engine::precision() says which ran).
+  Precision precision = kDefaultPrecision;
 };
 
 class Engine final : public Network {
@@ -28,6 +32,8 @@ class Engine final : public Network {
   const ModelConfig& config() const;
   const Weights& weights() const;
   int threads() const;
+  // What the products run in: options.precision, or fp32 where the CPU lacks its instructions.
+  Precision precision() const;
 
   // Fast path only. tokens: batch x 256 ids; action_logits: batch x 5.
   void fast(std::span<const uint8_t> tokens, std::span<float> action_logits) override;
