@@ -145,8 +145,8 @@ EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vec
     const int horizon = suite.families[f].sim.max_steps;
     auto& records = run.families.emplace_back();
     for (const auto& row : client::in_eval_order(proto::with_defaults(job.spec), job.rows)) {
-      // The row's model_hash is the SHA-256 the model was uploaded by, the same
-      // name the in-process run records (eval::model_identity): kept as it is.
+      // The row's model_hash is the model's content SHA-256 (eval::model_identity, computed by
+      // the worker over the weights it ran), the same name the in-process run records.
       // The family is the suite's (the job's family label is the same name).
       records.push_back({suite.name, suite.families[f].name, proto::to_episode_record(row, horizon)});
     }

@@ -5,8 +5,10 @@
 //   mapfw model import --from mapf-gpt ckpt.pt --out gpt.mfw
 //   mapfw model export --to mapf-world model.mfw --out ckpt.pt
 //   mapfw model forward --model gpt.mfw --tokens obs.txt [--world] --json
-// A model's name everywhere (results, reports, logs) is the SHA-256 of its file
-// (eval::model_identity); the FNV-1a checksum is shown as what it is, an integrity check.
+// A model's name everywhere (results, reports, logs) is the SHA-256 of its content
+// (eval::model_identity: configuration and tensors, the same after export and import);
+// the SHA-256 of the file is its provenance (and its key in the service's model store);
+// the FNV-1a checksum is shown as what it is, an integrity check.
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -14,6 +16,7 @@
 #include "command_registry.hpp"
 #include "precision_option.hpp"
 #include "mapfw/core/errors.hpp"
+#include "mapfw/core/sha256.hpp"
 #include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/interop/checkpoint.hpp"
 #include "mapfw/interop/token_lines.hpp"
@@ -41,6 +44,11 @@ mapfw::interop::CheckpointFormat format_of(const std::string& name, const char* 
   }
 }
 
+// "model M (file sha256 F)": the name results use, then the file's provenance.
+std::string names(const mapfw::model::Weights& w) {
+  return "model " + mapfw::eval::model_identity(w) + " (file sha256 " + mapfw::sha256_hex(w.file_bytes()) + ")";
+}
+
 void import_cmd(const Options& o) {
   mapfw::interop::ImportOptions io;
   io.name = o.name;
@@ -51,8 +59,7 @@ void import_cmd(const Options& o) {
   const mapfw::model::Weights back = mapfw::model::read_weights(o.out);  // named by the bytes on disk
   for (const std::string& n : imported.notes) std::cerr << "note: " << n << "\n";
   std::cout << "imported " << o.file << " (" << mapfw::interop::checkpoint_format_name(format) << ") -> " << o.out
-            << ": " << back.config().describe() << ", " << back.parameter_count() << " parameters, sha256 "
-            << mapfw::eval::model_identity(back.file_bytes()) << "\n";
+            << ": " << back.config().describe() << ", " << back.parameter_count() << " parameters, " << names(back) << "\n";
 }
 
 void export_cmd(const Options& o) {
@@ -118,9 +125,8 @@ void init(const Options& o) {
   w.metadata = R"({"init": "random", "preset": ")" + o.config + R"(", "seed": )" + std::to_string(o.seed) + "}";
   mapfw::model::write_weights(o.out, w);
   // Named by the bytes on disk, read back as every evaluation reads them.
-  const std::string sha256 = mapfw::eval::model_identity(mapfw::model::read_weights(o.out).file_bytes());
   std::cout << "wrote " << o.out << ": " << o.config << " (" << config.describe() << "), " << w.parameter_count()
-            << " parameters, random init seed " << o.seed << ", sha256 " << sha256 << "\n";
+            << " parameters, random init seed " << o.seed << ", " << names(mapfw::model::read_weights(o.out)) << "\n";
 }
 
 void info(const Options& o) {
@@ -129,8 +135,11 @@ void info(const Options& o) {
   std::cout << o.file << "\n  config      " << c.describe() << ", mlp_ratio " << c.mlp_ratio << ", ln_eps " << c.ln_eps
             << ", rms_eps " << c.rms_eps << ", rope_base " << c.rope_base << "\n  parameters  " << w.parameter_count()
             << " (fast path " << c.fast_parameter_count() << ")\n  tensors     " << w.specs().size()
-            << "\n  sha256      " << mapfw::eval::model_identity(w.file_bytes())
-            << "   (the model's name in results)\n  checksum    " << w.checksum()
+            << "\n  model       " << mapfw::eval::model_identity(w)
+            << "   (the model's name in results: SHA-256 of its configuration and tensors)"
+            << "\n  file sha256 " << mapfw::sha256_hex(w.file_bytes())
+            << "   (provenance: this file's bytes, as sha256sum prints them; the service stores and fetches it by this)"
+            << "\n  checksum    " << w.checksum()
             << "   (FNV-1a 64, an integrity check; older in-process eval rows, 16 hex digits, name the model by it)"
             << "\n  metadata    " << (w.metadata.empty() ? "-" : w.metadata)
             << "\n";

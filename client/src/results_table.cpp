@@ -61,7 +61,7 @@ std::string model_name_warning(const std::vector<v1::EpisodeRow>& rows) {
     names += (names.empty() ? "" : ", ") + name + " (" + std::to_string(n) + ")";
   }
   return "warning: " + std::to_string(count) + " row(s) name their model by something other than a SHA-256: " + names +
-         ". A model's name is the SHA-256 of its weight file; a 16-hex-digit value is the FNV-1a checksum older "
+         ". A model's name is a SHA-256 (of its content; rows written before 25 Dec 2026: of its weight file); a 16-hex-digit value is the FNV-1a checksum older "
          "in-process evaluations recorded (`mapfw model info FILE` prints both), so a query by SHA-256 misses these "
          "rows. They are left as they are.\n";
 }

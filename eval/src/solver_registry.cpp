@@ -76,7 +76,7 @@ std::string canonical_solver_name(const std::string& name) {
   return name;
 }
 
-std::string model_identity(std::string_view weight_file_bytes) { return sha256_hex(weight_file_bytes); }
+std::string model_identity(const model::Weights& weights) { return model::content_sha256(weights); }
 
 std::string solver_model_problem(const std::string& solver, std::string_view weight_file_bytes) {
   if (!model::is_model_solver(solver)) return "";
@@ -101,7 +101,7 @@ ModelCache::Loaded ModelCache::get(const std::string& path, int threads, model::
     eo.threads = threads;
     eo.precision = precision;
     auto engine = model::load_engine(path, eo);
-    slot = {engine, model_identity(engine->weights().file_bytes())};
+    slot = {engine, model_identity(engine->weights())};
   }
   return slot;
 }

@@ -13,6 +13,7 @@
 #include "mapfw/core/atomic_file.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/rng.hpp"
+#include "mapfw/core/sha256.hpp"
 #include "mapfw/model/tensor_table.hpp"
 
 static_assert(std::endian::native == std::endian::little,
@@ -325,6 +326,37 @@ void parse_weights(Weights& wts, size_t file_bytes, const std::string& path) {
   }
   wts.file_size_ = file_bytes;
   wts.checksum_ = hex64(hash);
+}
+
+std::string content_sha256(const Weights& w) {
+  // The canonical content, independent of the file's layout: a domain tag, the
+  // configuration (every field, flags included, little-endian), then each tensor
+  // in the canonical order as name, shape and float32 bytes. Not hashed: the
+  // version (it follows from the flags), metadata, offsets, padding, the checksum.
+  Sha256 h;
+  ByteWriter head;
+  const std::string_view tag = "mapfw model content 1\n";
+  head.bytes.insert(head.bytes.end(), tag.begin(), tag.end());
+  const ModelConfig& c = w.config();
+  for (int v : {c.vocab, c.seq_len, c.d_model, c.backbone_layers, c.backbone_heads, c.world_layers, c.world_heads,
+                c.mlp_ratio})
+    head.put<uint32_t>(static_cast<uint32_t>(v));
+  head.put<float>(c.ln_eps);
+  head.put<float>(c.rms_eps);
+  head.put<float>(c.rope_base);
+  head.put<uint32_t>(flags_of(c));
+  head.put<uint32_t>(static_cast<uint32_t>(w.specs().size()));
+  h.update({head.bytes.data(), head.bytes.size()});
+  for (const TensorSpec& t : w.specs()) {
+    ByteWriter entry;
+    entry.put_string(t.name);
+    entry.put<uint32_t>(static_cast<uint32_t>(t.shape.size()));
+    for (int64_t d : t.shape) entry.put<uint64_t>(static_cast<uint64_t>(d));
+    h.update({entry.bytes.data(), entry.bytes.size()});
+    const auto data = w.tensor(t.name);
+    h.update({reinterpret_cast<const char*>(data.data()), data.size_bytes()});
+  }
+  return h.hex();
 }
 
 Weights random_weights(const ModelConfig& config, uint64_t seed) {

@@ -68,7 +68,7 @@ std::string table_for(const FamilySummary& f) {
 std::string models_for(const FamilySummary& f) {
   if (f.models.empty()) return "";
   std::string t = "<table class=\"models\" data-family=\"" + xml_escape(f.family) +
-                  "\">\n<thead><tr><th>solver</th><th>model (SHA-256 of the weight file)</th></tr></thead>\n<tbody>\n";
+                  "\">\n<thead><tr><th>solver</th><th>model (SHA-256 of its content)</th></tr></thead>\n<tbody>\n";
   for (const auto& [label, hash] : f.models)
     t += "<tr data-model-of=\"" + xml_escape(label) + "\"><td>" + xml_escape(label) + "</td><td class=\"model\">" +
          xml_escape(hash) + "</td></tr>\n";

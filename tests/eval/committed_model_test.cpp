@@ -68,8 +68,8 @@ TEST(CommittedModel, TinyCheckpointBeatsAnUntrainedNetwork) {
   std::string line;
   ASSERT_TRUE(std::getline(first, line));
   EXPECT_EQ(nlohmann::json::parse(line).at("model_hash"),
-            "a3c3977c02fe35913c3f9598ffe0ad8b8568c3db4b75e005d6a41555689bd533")
-      << "models/tiny/README.md names the model by this SHA-256";
+            "ae09419f1bd6cdd4d38b8acbc668e7d0868198a46317f9a9659bd269ec6fa3ef")
+      << "models/tiny/README.md names the model by this content SHA-256";
 
   const double trained_isr = mean_isr((dir / "trained.jsonl").string());
   const double untrained_isr = mean_isr((dir / "untrained.jsonl").string());
@@ -97,8 +97,8 @@ TEST(CommittedModel, TinyLongWaitSolvesWhatModelsTinyDoesNotWithSampling) {
   const auto tiny_eps = episodes((dir / "tiny.jsonl").string());
   ASSERT_EQ(long_eps.size(), 4u);
   ASSERT_EQ(tiny_eps.size(), 4u);
-  EXPECT_EQ(long_eps[0].at("model_hash"), "e931fd0431603171e07a3f3547aa84b9ea8b6d124ee50d090f400e140f433638")
-      << "models/tiny-long-wait/README.md names the model by this SHA-256";
+  EXPECT_EQ(long_eps[0].at("model_hash"), "2f8cc3f42e1b6054f9948f3ea41cff0267262a34b52aaa2dd2522c8f16ff0647")
+      << "models/tiny-long-wait/README.md names the model by this content SHA-256";
   const int long_solved = solved(long_eps), tiny_solved = solved(tiny_eps);
   EXPECT_GE(long_solved, 3);
   EXPECT_LE(tiny_solved, 2);

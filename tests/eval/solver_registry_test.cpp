@@ -1,23 +1,16 @@
 // The solver registry's model cache: the solvers made with one ModelCache run one loaded engine and
-// are named by the SHA-256 of its weight file; solvers without a model load nothing.
+// are named by the SHA-256 of its content; solvers without a model load nothing.
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <iterator>
 #include <string>
 
-#include "mapfw/core/sha256.hpp"
 #include "mapfw/eval/solver_registry.hpp"
+#include "mapfw/model/weights.hpp"
 
 namespace mapfw::eval {
 namespace {
 
 const std::string kTiny = std::string(MAPFW_SOURCE_DIR) + "/models/tiny/model.mfw";
-
-std::string file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 TEST(ModelCache, SolversOfOneCacheShareOneEngine) {
   SolverOptions o;
@@ -27,7 +20,7 @@ TEST(ModelCache, SolversOfOneCacheShareOneEngine) {
   const auto slow = make_solver("mapfw-slow2", o, models);
   const auto shielded = make_solver("mapfw-fast+shield", o, models);
   EXPECT_EQ(models.loaded(), 1u);
-  EXPECT_EQ(solver_model_hash("mapfw-fast", o, models), sha256_hex(file_bytes(kTiny)));
+  EXPECT_EQ(solver_model_hash("mapfw-fast", o, models), model::content_sha256(model::read_weights(kTiny)));
   EXPECT_EQ(models.loaded(), 1u);
   o.threads = 2;  // another engine: its thread pool differs
   make_solver("mapfw-fast", o, models);

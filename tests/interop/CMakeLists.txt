@@ -1,6 +1,7 @@
 # Checkpoint import/export against PyTorch reference networks (tests/interop/torch_reference.py,
 # run by /usr/bin/python3 with Debian's python3-torch).
 mapfw_add_test(NAME interop_checkpoint_test LABELS e2e SOURCES checkpoint_test.cpp LIBS mapfw_interop mapfw_model)
+mapfw_add_test(NAME interop_identity_test LABELS unit SOURCES identity_test.cpp LIBS mapfw_interop mapfw_model)
 mapfw_add_test(NAME interop_format_test LABELS unit SOURCES format_test.cpp LIBS mapfw_interop mapfw_model)
 if(TARGET mapfw)
   mapfw_add_test(NAME interop_cli_test LABELS e2e SOURCES cli_test.cpp LIBS mapfw_interop mapfw_model)

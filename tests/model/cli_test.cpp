@@ -27,18 +27,21 @@ TEST(ModelCli, InitInfoAndEvalWithEveryMode) {
   const std::string file = (d / "tiny.mapfw").string();
   CommandResult r = run("model init --config tiny --seed 3 -o " + file);
   ASSERT_EQ(r.code, 0) << r.out;
-  // The model's name is the SHA-256 of the file (as sha256sum prints it); the
-  // FNV-1a checksum inside the file is shown by `info` only, as a checksum.
+  // The model's name is the SHA-256 of its content; the file's SHA-256 (as sha256sum
+  // prints it) is shown as its provenance, and the FNV-1a checksum inside the file
+  // by `info` only, as a checksum.
   const CommandResult sum = test::run_shell("sha256sum " + file);
   ASSERT_EQ(sum.code, 0) << sum.out;
   const std::string hash = sum.out.substr(0, 64);
   const std::string checksum = mapfw::model::read_weights(file).checksum();
-  EXPECT_NE(r.out.find("sha256 " + hash), std::string::npos) << r.out;
+  const std::string name = mapfw::model::content_sha256(mapfw::model::read_weights(file));
+  EXPECT_NE(r.out.find("model " + name + " (file sha256 " + hash + ")"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find(checksum), std::string::npos) << r.out;
   r = run("model info " + file);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("178115"), std::string::npos) << r.out;  // tiny's parameter count
-  EXPECT_NE(r.out.find("sha256      " + hash), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("model       " + name), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("file sha256 " + hash), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("checksum    " + checksum), std::string::npos) << r.out;
 
   r = run("eval --family random --count 2 --seed 0 --agents 4 --max-steps 12 --threads 1 --model " + file +
@@ -46,8 +49,9 @@ TEST(ModelCli, InitInfoAndEvalWithEveryMode) {
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* name : {"mapfw-fast", "mapfw-slow2", "mapfw-think2+sample"})
     EXPECT_NE(r.out.find(name), std::string::npos) << name << "\n" << r.out;
-  EXPECT_NE(r.out.find("\"model_hash\":\"" + hash + "\""), std::string::npos)
-      << "the model's SHA-256 is recorded with the episodes\n" << r.out;
+  EXPECT_NE(r.out.find("\"model_hash\":\"" + name + "\""), std::string::npos)
+      << "the model's content SHA-256 is recorded with the episodes\n" << r.out;
+  EXPECT_EQ(r.out.find(hash), std::string::npos) << "the file's SHA-256 names no episode\n" << r.out;
   EXPECT_EQ(r.out.find(checksum), std::string::npos) << "the checksum names no episode\n" << r.out;
 }
 

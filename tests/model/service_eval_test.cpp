@@ -40,15 +40,16 @@ std::string metrics_text(double csr, double isr, long soc, int makespan, int ste
 // guard, since every episode runs the model (slow in a sanitizer build).
 constexpr std::chrono::milliseconds kJobHangGuard = std::chrono::minutes(5);
 
-// A random-weights tiny model written into `dir`, with the SHA-256 the service names it by.
+// A random-weights tiny model written into `dir`: sha, the file's SHA-256 the service
+// stores and fetches it by; name, its content SHA-256 every row names it by.
 struct ModelFile {
-  std::string path, sha;
+  std::string path, sha, name;
 };
 ModelFile write_random_model(const fs::path& dir, uint64_t seed) {
   const std::string path = (dir / "tiny.mapfw").string();
   mapfw::model::Weights weights = mapfw::model::random_weights(mapfw::model::ModelConfig::preset("tiny"), seed);
   mapfw::model::write_weights(path, weights);
-  return {path, mapfw::sha256_file(path).sha256_hex};
+  return {path, mapfw::sha256_file(path).sha256_hex, mapfw::model::content_sha256(mapfw::model::read_weights(path))};
 }
 
 std::unique_ptr<mapfw::test::Process> start_coordinator(const fs::path& dir, const std::string& token_file) {
@@ -115,7 +116,7 @@ std::map<Key, std::string> in_process_by_episode(const mapfw::client::EvalJob& j
     config.options.model_path = model.path;
     for (const auto& r : mapfw::eval::run_eval(config)) {
       EXPECT_EQ(r.error, "");
-      EXPECT_EQ(r.model_hash, model.sha) << r.solver;
+      EXPECT_EQ(r.model_hash, model.name) << r.solver;
       expected[{r.solver, r.map_name, r.agents, r.seed}] =
           metrics_text(r.metrics.csr, r.metrics.isr, r.metrics.soc, r.metrics.makespan, r.metrics.steps);
     }
@@ -147,7 +148,7 @@ TEST(ModelServiceEval, WorkersFetchTheModelByHashAndMatchTheInProcessEval) {
   ASSERT_EQ(status.state(), mapfw::v1::DONE) << status.DebugString() << workers[0]->output() << workers[1]->output();
   const auto rows = client.results(id);
   ASSERT_EQ(rows.size(), 16u);
-  const auto got = rows_by_episode(rows, model.sha);
+  const auto got = rows_by_episode(rows, model.name);
 
   // What a worker fetched lies in its cache under the hash it was checked against.
   int fetched = 0;
@@ -193,7 +194,7 @@ TEST(ModelServiceEval, AWorkerRefetchesACachedModelThatDoesNotMatchItsHash) {
   const auto rows = client.results(id);
   ASSERT_EQ(rows.size(), 1u);
   // The row must come from the real weights, not the damaged file.
-  EXPECT_EQ(rows_by_episode(rows, model.sha), in_process_by_episode(job, model));
+  EXPECT_EQ(rows_by_episode(rows, model.name), in_process_by_episode(job, model));
   EXPECT_EQ(mapfw::test::read_file_bytes(cached), bytes) << "the damaged cache file was not replaced";
   EXPECT_NE(worker->output().find("fetching it again"), std::string::npos) << worker->output();
 }
@@ -218,8 +219,9 @@ TEST(ModelServiceEval, AMixedJobOfOurModelAndAnImportedCheckpointRunsThroughWork
   ASSERT_EQ(r.code, 0) << r.out;
   r = mapfw::test::run_mapfw("model import --from mapf-gpt " + ckpt + " --out " + imported_path + " --name gpt-tiny");
   ASSERT_EQ(r.code, 0) << r.out;
-  const ModelFile imported{imported_path, mapfw::sha256_file(imported_path).sha256_hex};
-  EXPECT_NE(r.out.find("sha256 " + imported.sha), std::string::npos) << r.out;
+  const ModelFile imported{imported_path, mapfw::sha256_file(imported_path).sha256_hex,
+                           mapfw::model::content_sha256(mapfw::model::read_weights(imported_path))};
+  EXPECT_NE(r.out.find("model " + imported.name + " (file sha256 " + imported.sha + ")"), std::string::npos) << r.out;
 
   const auto serve = start_coordinator(dir, token_file);
   const std::string address = coordinator_address(*serve);
@@ -264,14 +266,14 @@ TEST(ModelServiceEval, AMixedJobOfOurModelAndAnImportedCheckpointRunsThroughWork
   const auto rows = client.results(id);
   ASSERT_EQ(rows.size(), 16u);
   std::vector<mapfw::v1::EpisodeRow> ours_rows, imported_rows;
-  for (const auto& row : rows) (row.model_hash() == ours.sha ? ours_rows : imported_rows).push_back(row);
+  for (const auto& row : rows) (row.model_hash() == ours.name ? ours_rows : imported_rows).push_back(row);
   ASSERT_EQ(ours_rows.size(), 8u);
   ASSERT_EQ(imported_rows.size(), 8u);
   mapfw::client::EvalJob ours_job = job, imported_job = job;
   ours_job.solvers = {"mapfw-fast", "mapfw-slow2"};
   imported_job.solvers = {"mapfw-fast", "mapfw-fast+shield"};
-  EXPECT_EQ(rows_by_episode(ours_rows, ours.sha), in_process_by_episode(ours_job, ours));
-  EXPECT_EQ(rows_by_episode(imported_rows, imported.sha), in_process_by_episode(imported_job, imported));
+  EXPECT_EQ(rows_by_episode(ours_rows, ours.name), in_process_by_episode(ours_job, ours));
+  EXPECT_EQ(rows_by_episode(imported_rows, imported.name), in_process_by_episode(imported_job, imported));
 }
 
 }  // namespace

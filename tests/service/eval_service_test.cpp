@@ -17,6 +17,7 @@
 
 #include "cli_runner.hpp"
 #include "eventually.hpp"
+#include "mapfw/model/weights.hpp"
 #include "mapfw/storage/sqlite.hpp"
 #include "process.hpp"
 #include "service_test_util.hpp"
@@ -185,9 +186,9 @@ TEST_F(EvalThroughService, CoordinatorModeEqualsTheInProcessRun) {
 }
 
 // A MAPF-World solver: the weight file is uploaded once, fetched by the worker
-// by its SHA-256, and every row names the model by that one identity: the
-// in-process JSON lines, the service's JSON lines and the rows of its results
-// database all carry the SHA-256 of the file's bytes, as `sha256sum` computes it.
+// by its file SHA-256 (as `sha256sum` computes it), and every row names the model
+// by one identity, the SHA-256 of its content: the in-process JSON lines, the
+// service's JSON lines and the rows of its results database all carry it.
 TEST_F(EvalThroughService, ModelSolverThroughWorkersEqualsTheInProcessRun) {
   const std::string model = (dir_ / "tiny.mfw").string();
   auto [rc0, out0] = mapfw({"model", "init", "--config", "tiny", "--seed", "3", "-o", model}, "model.log");
@@ -197,6 +198,9 @@ TEST_F(EvalThroughService, ModelSolverThroughWorkersEqualsTheInProcessRun) {
   const std::string sha256 = sum.out.substr(0, sum.out.find(' '));
   ASSERT_EQ(sha256.size(), 64u) << sum.out;
   EXPECT_NE(out0.find(sha256), std::string::npos) << "model init names the file by its SHA-256\n" << out0;
+  const std::string name = mapfw::model::content_sha256(mapfw::model::read_weights(model));
+  ASSERT_NE(name, sha256);
+  EXPECT_NE(out0.find("model " + name), std::string::npos) << out0;
 
   const std::vector<std::string> job = {"eval", "--family", "random", "--count", "2", "--agents", "4", "--seeds", "0-1",
                                         "--max-steps", "12", "--solver", "mapfw-fast,slow:2", "--model", model};
@@ -210,14 +214,14 @@ TEST_F(EvalThroughService, ModelSolverThroughWorkersEqualsTheInProcessRun) {
   ASSERT_EQ(rc2, 0) << out2;
   const auto expected = episodes_without_wall(dir_ / "local.jsonl");
   ASSERT_EQ(expected.size(), 8u);  // slow:2, the short spelling, needs the model too
-  for (const auto& row : expected) EXPECT_EQ(row["model_hash"], sha256) << row.dump();
+  for (const auto& row : expected) EXPECT_EQ(row["model_hash"], name) << row.dump();
   EXPECT_EQ(episodes_without_wall(dir_ / "served.jsonl"), expected);
 
   // The results database as the coordinator wrote it (what `mapfw results` and SQL read).
   mapfw::storage::Database sql(db.string());
   auto st = sql.prepare("SELECT model_hash, COUNT(*) FROM episodes GROUP BY model_hash");
   ASSERT_TRUE(st.step());
-  EXPECT_EQ(st.text(0), sha256);
+  EXPECT_EQ(st.text(0), name);
   EXPECT_EQ(st.int64(1), 8);
   EXPECT_FALSE(st.step()) << "one model, one name";
 }

@@ -63,8 +63,9 @@ std::vector<v1::EpisodeRow> run_eval_shard(const ShardWork& work, const ModelLoc
       const auto records = eval::run_tasks(config, tasks);
       for (size_t k = begin; k < end; ++k) {
         eval::SuiteRecord rec{"", work.maps->family, records[k - begin]};
-        // The model is named by the hash the job asked for (the file was fetched and checked by it).
-        rec.episode.model_hash = solver.model_hash();
+        // The record names the model by its content (eval::model_identity of the weights the
+        // engine runs), as an in-process run does; the job's hash is the file's, the key it
+        // was fetched and checked by.
         // An episode that did not run (a record with an error) throws: it fails the shard.
         rows.push_back(proto::to_episode_row(rec, episodes[k], work.shard_index));
         if (pause_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms));

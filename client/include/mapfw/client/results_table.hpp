@@ -12,8 +12,8 @@ namespace mapfw::client {
 std::string rows_csv(const std::vector<v1::EpisodeRow>& rows);
 std::string rows_json(const std::vector<v1::EpisodeRow>& rows);
 
-// A model is named by the SHA-256 of its weight file (docs/weights.md, "Model
-// identity"). A warning naming the rows whose model_hash is anything else (e.g.
+// A model is named by a SHA-256, of its content (docs/weights.md, "Model
+// identity"; older rows: of its weight file). A warning naming the rows whose model_hash is anything else (e.g.
 // the 16-hex FNV-1a checksum an older in-process `mapfw eval` recorded), which a
 // query by SHA-256 would miss; empty when there are none. The rows stay as they are.
 std::string model_name_warning(const std::vector<v1::EpisodeRow>& rows);

@@ -14,7 +14,7 @@ namespace mapfw::eval {
 
 struct EpisodeRecord {
   std::string solver;
-  std::string model_hash;  // MAPF-World solvers: the SHA-256 of the weight file (model_identity); else empty
+  std::string model_hash;  // MAPF-World solvers: the SHA-256 of the model's content (model_identity); else empty
   std::string map_name;
   uint64_t map_hash = 0;
   int agents = 0;

@@ -17,6 +17,7 @@
 
 namespace mapfw::model {
 class Engine;
+class Weights;
 }
 
 namespace mapfw::eval {
@@ -42,7 +43,7 @@ class ModelCache {
  public:
   struct Loaded {
     std::shared_ptr<model::Engine> engine;
-    std::string identity;  // model_identity of the bytes the engine was built from
+    std::string identity;  // model_identity of the weights the engine was built from
   };
   ModelCache();
   ~ModelCache();
@@ -74,13 +75,15 @@ std::string solver_model_problem(const std::string& solver, std::string_view wei
 // The name recorded with results ("slow:2" -> "mapfw-slow2").
 std::string canonical_solver_name(const std::string& name);
 // A MAPF-World model's name in every result row, report, JSON line and log: the
-// SHA-256 (64 lowercase hex digits) of its weight file's bytes -- the identity the
-// service uploads, fetches and caches it by, and what `sha256sum FILE` prints.
-// (The FNV-1a checksum inside the file is an integrity check, not a name.)
-std::string model_identity(std::string_view weight_file_bytes);
-// model_identity of the weight file a solver's engine runs on ("" for solvers
+// SHA-256 of its canonical content (model::content_sha256: configuration and
+// tensors), so a model keeps its name through export and import. The SHA-256 of
+// the weight file, what `sha256sum FILE` prints and the key the service uploads,
+// fetches and caches a model by, is its provenance; the FNV-1a checksum inside
+// the file is an integrity check. Neither is a name.
+std::string model_identity(const model::Weights& weights);
+// model_identity of the weights a solver's engine runs on ("" for solvers
 // without a model): the identity `models` holds for it, computed once per loaded
-// engine over the bytes it was built from, so with the cache the solver was made
+// engine over the weights it was built from, so with the cache the solver was made
 // with it names exactly what the solver runs.
 std::string solver_model_hash(const std::string& name, const SolverOptions& options, ModelCache& models);
 

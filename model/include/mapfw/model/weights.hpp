@@ -4,8 +4,9 @@
 // and an FNV-1a 64 checksum over everything before it. C++ standard library
 // only, so the trainer (train/) can write files through this header.
 // The checksum guards the file against damage; it is not the model's name. A
-// model is named, in results and logs, by the SHA-256 of its weight file,
-// computed above this layer (eval) over file_bytes() (docs/weights.md).
+// model is named, in results and logs, by content_sha256: the SHA-256 of its
+// canonical content (configuration and tensors), which survives an export and
+// import; the SHA-256 of the file is its provenance (docs/weights.md).
 #include <cstdint>
 #include <span>
 #include <string>
@@ -56,13 +57,13 @@ class Weights {
 
   // The file's FNV-1a 64 checksum (16 hex digits) of the file these weights were
   // read from or last written to; empty for weights never read or written. An
-  // integrity check, not the model's identity (that is the file's SHA-256).
+  // integrity check, not the model's identity (that is content_sha256).
   const std::string& checksum() const { return checksum_; }
 
   // Every byte of the file these weights were read from (read_weights keeps the
-  // whole file), so the model's identity can be computed over exactly the bytes
-  // the engine runs on; empty for weights that were not read from a file or were
-  // written since. (Writing through tensor() changes these bytes too.)
+  // whole file; its SHA-256 is the file's provenance); empty for weights that were
+  // not read from a file or were written since. (Writing through tensor() changes
+  // these bytes too.)
   std::string_view file_bytes() const;
 
  private:
@@ -100,6 +101,14 @@ std::string write_weights(const std::string& path, Weights& weights);
 // weights N(0, 0.02) (residual projections 0.02/sqrt(2*layers)), SRE and
 // biases small uniform, norm weights 1. For tests and as a trainer start.
 Weights random_weights(const ModelConfig& config, uint64_t seed);
+
+// The model's name (docs/weights.md, "Model identity"): the SHA-256, 64 lowercase
+// hex digits, of its canonical content: a domain tag, every configuration field
+// (flags included) and every tensor's name, shape and float32 bytes in the
+// canonical order, little-endian. Not part of it: the metadata, the file version,
+// offsets, padding and checksum, so the same network has the same name in a file
+// `model init` wrote and in one `model import` made of its export.
+std::string content_sha256(const Weights& weights);
 
 // FNV-1a 64 over bytes (the weight file's checksum).
 uint64_t fnv1a64(const void* data, size_t bytes, uint64_t h = 0xcbf29ce484222325ull);
