@@ -301,7 +301,9 @@ def get(path, **params):
 def query(expr):
     return get("query", query=expr)["result"]
 def over_the_jobs(expr):   # what a time-series panel draws from the jobs' start to now
-    return [r for r in get("query_range", query=expr, start=start, end=time.time(), step=5)["result"] if r["values"]]
+    end = time.time()   # an evaluation point: the steps are counted back from it
+    first = end - 5 * int((end - float(start)) // 5 + 1)
+    return [r for r in get("query_range", query=expr, start=first, end=end, step=5)["result"] if r["values"]]
 dashboard = json.load(open(board))
 names = [v["name"] for v in dashboard["templating"]["list"]]
 values = {n: ".*" for n in names}
