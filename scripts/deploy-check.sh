@@ -150,7 +150,7 @@ say "images built in $(($(date +%s) - build_start)) s; $MAPFW_IMAGE is $image_mb
 "$engine" run --rm --entrypoint /bin/sh "$MAPFW_IMAGE" -c \
   'find / -xdev \( -path /proc -o -path /sys -o -path /dev \) -prune -o -print' >"$work/image-files.txt"
 bad=$(grep -E '(^/src(/|$)|/CMakeCache\.txt$|/CMakeFiles(/|$)|\.o$|mapfw_token|metrics_token|/\.cache(/|$)|/\.git(/|$)|\.sqlite$|/build/app/)' "$work/image-files.txt" || true)
-[ -z "$bad" ] || fail "the image holds files it must not: $(echo "$bad" | head -5 | tr '\n' ' ')"
+[ -z "$bad" ] || fail "the image holds files it must not: $(echo "$bad" | sed -n 1,5p | tr '\n' ' ')"
 for tool in g++ gcc c++ cc cmake ninja; do
   ! grep -qE "^/usr/bin/$tool$" "$work/image-files.txt" || fail "the runtime image holds a compiler ($tool)"
 done
@@ -204,7 +204,7 @@ fi
 job_args=(--family random --count 96 --agents 16,32,48,64 --seeds 0 --time-limit-ms 200)
 job_start=$(date +%s)
 model=models/tiny-long-wait/model.mfw
-victim=$(dc ps -q worker | head -1)
+victim=$(dc ps -q worker | sed -n 1p)   # sed reads to the end: head would leave compose a broken pipe (pipefail)
 db_query() { dc exec -T --user mapfw coordinator sqlite3 -readonly /data/mapfw.sqlite "$1" | tr -d '\r'; }
 job_a=$(cli submit "${job_args[@]}" --solver pibt --solver lacam --shard-size 8 --name deploy-check-classic --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["job_id"])')
 job_b=$(cli submit --family random --count 6 --agents 8,16 --seeds 0 --solver mapfw-fast --model "$model" --name deploy-check-model --json |
