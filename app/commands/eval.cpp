@@ -155,11 +155,9 @@ void run(const Options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   size_t episodes = 0;
   if (o.service.enabled()) {
-    // A job's spec does not carry a precision yet: its workers would run fp32 under a bf16 or int8 label.
-    if (mapfw::model::parse_precision(o.precision) != mapfw::model::kDefaultPrecision)
-      throw mapfw::app::CommandFailed("--precision " + o.precision + ": only in-process evaluations run other than fp32 "
-                                      "(not with --workers or --coordinator)", 2);
     mapfw::app::EvalServiceOptions service = o.service;
+    // In the jobs' spec; fp32 (the default) as an empty field, as a spec without it reads.
+    if (mapfw::model::parse_precision(o.precision) != mapfw::model::kDefaultPrecision) service.precision = o.precision;
     service.model = o.model;
     service.time_limit_ms = o.time_limit_ms;
     service.worker_threads = o.threads_opt->count() > 0 ? o.threads : 1;

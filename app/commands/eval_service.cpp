@@ -31,6 +31,7 @@ std::vector<v1::JobSpec> family_specs(const eval::Suite& suite, const std::vecto
     job.horizon = fam.sim.max_steps;
     job.finish = fam.sim.on_target == OnTarget::Finish;
     job.time_limit_ms = o.time_limit_ms;
+    job.precision = o.precision;
     job.shard_size = o.shard_size;
     specs.push_back(client::make_eval_spec(job));
   }
@@ -148,7 +149,9 @@ EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vec
       // The row's model_hash is the model's content SHA-256 (eval::model_identity, computed by
       // the worker over the weights it ran), the same name the in-process run records.
       // The family is the suite's (the job's family label is the same name).
-      records.push_back({suite.name, suite.families[f].name, proto::to_episode_record(row, horizon)});
+      auto& r = records.emplace_back(eval::SuiteRecord{suite.name, suite.families[f].name, proto::to_episode_record(row, horizon)});
+      // The job's precision is every model row's (a worker that cannot run it fails the shard).
+      if (!r.episode.model_hash.empty()) r.episode.precision = job.spec.precision().empty() ? "fp32" : job.spec.precision();
     }
   }
   return run;

@@ -23,6 +23,7 @@ struct EvalServiceOptions {
   // Filled by eval from its own flags.
   std::string model;
   int time_limit_ms = 0;
+  std::string precision;  // --precision: the jobs' spec field (empty: fp32)
   int worker_threads = 1;
   bool enabled() const { return workers > 0 || !coordinator.empty(); }
 };

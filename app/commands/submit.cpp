@@ -7,6 +7,7 @@
 
 #include "cli_util.hpp"
 #include "mapfw/proto/job_spec.hpp"
+#include "precision_option.hpp"
 #include "command_registry.hpp"
 #include "model_check.hpp"
 #include "service_cli.hpp"
@@ -20,6 +21,7 @@ struct Options {
   int count = 16, horizon = 128, shard_size = 16, max_attempts = 3;
   uint64_t map_seed = 0;
   int time_limit_ms = 0;
+  std::string precision;
   bool finish = false, json = false;
 };
 
@@ -76,6 +78,8 @@ mapfw::v1::JobSpec spec_from_flags(const Options& o) {
   spec.set_max_attempts(o.max_attempts);
   spec.set_on_target_finish(o.finish);
   spec.set_time_limit_ms(o.time_limit_ms);
+  // fp32 (the default) as an empty field, as a spec without it reads.
+  if (mapfw::model::parse_precision(o.precision) != mapfw::model::kDefaultPrecision) spec.set_precision(o.precision);
   return spec;
 }
 
@@ -134,6 +138,7 @@ const bool registered = mapfw::app::register_command({"submit", [](CLI::App& roo
   cmd->add_option("--horizon", o->horizon, "episode horizon (max steps)");
   cmd->add_option("--solver", o->solvers, "solver[:key=value,...] (repeatable; see mapfw eval --list-solvers)");
   cmd->add_option("--model", o->model, "weight file for MAPF-World solvers (uploaded, referenced by hash)");
+  mapfw::app::add_precision_option(cmd, o->precision);
   cmd->add_option("--shard-size", o->shard_size, "episodes per shard");
   cmd->add_option("--max-attempts", o->max_attempts, "a shard failing this often is marked failed");
   cmd->add_option("--time-limit-ms", o->time_limit_ms, "planning budget per instance in ms (lacam, datagen; 0: the solvers' default)")

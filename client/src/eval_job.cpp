@@ -22,6 +22,7 @@ v1::JobSpec make_eval_spec(const EvalJob& job) {
   for (uint64_t s : job.seeds) spec.add_seeds(s);
   for (const auto& name : job.solvers) spec.add_solvers()->set_name(name);
   spec.set_time_limit_ms(job.time_limit_ms);
+  spec.set_precision(job.precision);
   spec.set_horizon(job.horizon);
   spec.set_on_target_finish(job.finish);
   spec.set_shard_size(job.shard_size);

@@ -37,6 +37,7 @@ std::string episode_fields(const EpisodeRecord& r) {
          ",\"isr\":" + number("%g", r.metrics.isr) + ",\"soc\":" + std::to_string(r.metrics.soc) +
          ",\"makespan\":" + std::to_string(r.metrics.makespan) + ",\"steps\":" + std::to_string(r.metrics.steps) +
          ",\"wall_ms\":" + number("%.3f", r.metrics.wall_ms) + ",\"model_hash\":" + text(r.model_hash) +
+         (r.precision.empty() || r.precision == "fp32" ? "" : ",\"precision\":" + text(r.precision)) +
          (r.error.empty() ? "" : ",\"skipped\":true");
 }
 
@@ -86,6 +87,8 @@ std::vector<SuiteRecord> parse_results_jsonl(std::istream& in, const std::string
     EpisodeRecord& e = r.episode;
     e.solver = field<std::string>(j, "solver", source, line);
     e.model_hash = optional_string(j, "model_hash");
+    e.precision = optional_string(j, "precision");
+    if (e.precision.empty() && !e.model_hash.empty()) e.precision = "fp32";  // lines of fp32 runs omit it
     e.map_name = field<std::string>(j, "map", source, line);
     const std::string hash = optional_string(j, "map_hash");
     e.map_hash = hash.empty() ? 0 : std::strtoull(hash.c_str(), nullptr, 16);

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "mapfw/core/instance.hpp"
+#include "mapfw/model/engine.hpp"
 #include "mapfw/eval/text_table.hpp"
 
 namespace mapfw::eval {
@@ -47,6 +48,9 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
   std::vector<std::unique_ptr<BatchPolicy>> solvers;
   for (int t = 0; t < threads; ++t) solvers.push_back(make_solver(config.solver, options, models));
   const std::string model_hash = solver_model_hash(config.solver, options, models);
+  // What the engine runs (fp32 where the CPU lacks the instructions asked for).
+  const std::string precision =
+      model_hash.empty() ? "" : model::precision_name(models.get(options.model_path, options.threads, options.precision).engine->precision());
   // The episodes of one map that run at the same time read one distance cache, which their
   // simulators carry to the solver (its planner, encoder, shield).
   DistanceCaches distances;
@@ -68,6 +72,7 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
           EpisodeRecord& r = records[k];
           r.solver = solver_name;
           r.model_hash = model_hash;
+          r.precision = precision;
           r.map_name = map.name;
           r.map_hash = map.grid.hash();
           r.agents = task.agents;

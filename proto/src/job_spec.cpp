@@ -250,6 +250,8 @@ JobMaps validate_job_spec(const v1::JobSpec& spec, const std::function<bool(cons
   require(spec.time_limit_ms() >= 0 && spec.time_limit_ms() <= kMaxTimeLimitMs, "time_limit_ms",
           "must be a whole number of milliseconds in [0, " + std::to_string(kMaxTimeLimitMs) + "], got " +
               std::to_string(spec.time_limit_ms()));
+  require(spec.precision().empty() || spec.precision() == "fp32" || spec.precision() == "bf16" || spec.precision() == "int8",
+          "precision", "'" + spec.precision().substr(0, 32) + "' is not fp32, bf16 or int8");
   if (spec.kind() == v1::EVAL) require(spec.solvers_size() > 0, "solvers", "an eval job needs at least one solver");
   require(spec.solvers_size() <= kMaxSolvers, "solvers",
           "give at most " + std::to_string(kMaxSolvers) + " solvers, got " + std::to_string(spec.solvers_size()));

@@ -104,7 +104,8 @@ std::map<Key, std::string> rows_by_episode(const std::vector<mapfw::v1::EpisodeR
 
 // The same episodes run by eval::run_eval in this process with the model file;
 // every record must name the model as the service does, by the file's SHA-256.
-std::map<Key, std::string> in_process_by_episode(const mapfw::client::EvalJob& job, const ModelFile& model) {
+std::map<Key, std::string> in_process_by_episode(const mapfw::client::EvalJob& job, const ModelFile& model,
+                                                 mapfw::model::Precision precision = mapfw::model::Precision::Fp32) {
   std::map<Key, std::string> expected;
   for (const std::string& solver : job.solvers) {
     mapfw::eval::EvalConfig config;
@@ -114,8 +115,10 @@ std::map<Key, std::string> in_process_by_episode(const mapfw::client::EvalJob& j
     config.sim.max_steps = job.horizon;
     config.solver = solver;
     config.options.model_path = model.path;
+    config.options.precision = precision;
     for (const auto& r : mapfw::eval::run_eval(config)) {
       EXPECT_EQ(r.error, "");
+      EXPECT_EQ(r.precision, mapfw::model::precision_name(precision)) << r.solver;
       EXPECT_EQ(r.model_hash, model.name) << r.solver;
       expected[{r.solver, r.map_name, r.agents, r.seed}] =
           metrics_text(r.metrics.csr, r.metrics.isr, r.metrics.soc, r.metrics.makespan, r.metrics.steps);
@@ -161,6 +164,47 @@ TEST(ModelServiceEval, WorkersFetchTheModelByHashAndMatchTheInProcessEval) {
   EXPECT_GE(fetched, 1);
 
   EXPECT_EQ(got, in_process_by_episode(job, model));
+}
+
+// A job's precision (JobSpec.precision): the workers run its model solvers in bf16, and
+// their rows are the in-process bf16 evaluation's, which on these episodes differs from
+// fp32 (sampled actions follow the logits' last bits), so fp32 rows would not pass.
+TEST(ModelServiceEval, ABf16JobRunsInBf16OnTheWorkers) {
+  if (!mapfw::model::cpu_supports(mapfw::model::Precision::Bf16)) GTEST_SKIP() << "this CPU has no AVX512_BF16";
+  const fs::path dir = mapfw::test::scratch_dir("model-service-bf16");
+  const std::string token_file = mapfw::test::write_token(dir);
+  // The committed checkpoint: an untrained network fails every episode alike in any precision.
+  const std::string path = std::string(MAPFW_SOURCE_DIR) + "/models/tiny/model.mfw";
+  const ModelFile model{path, mapfw::sha256_file(path).sha256_hex, mapfw::model::content_sha256(mapfw::model::read_weights(path))};
+  const auto serve = start_coordinator(dir, token_file);
+  const std::string address = coordinator_address(*serve);
+  ASSERT_FALSE(address.empty()) << serve->output();
+  const auto worker = start_worker(dir, address, token_file, "w1");
+  mapfw::client::EvalJob job;
+  job.family = "random";
+  job.maps = mapfw::generate_family("random", 2, 3);
+  job.agents = {16};
+  job.seeds = {0, 1, 2};
+  job.solvers = {"mapfw-fast+sample", "mapfw-slow2"};
+  job.horizon = 64;
+  job.precision = "bf16";
+  mapfw::client::Client client({address, "test-secret-token", {}, 15000});
+  const auto [id, status] = run_model_job(client, job, model);
+  ASSERT_EQ(status.state(), mapfw::v1::DONE) << status.DebugString() << worker->output();
+  const auto got = rows_by_episode(client.results(id), model.name);
+  EXPECT_EQ(got, in_process_by_episode(job, model, mapfw::model::Precision::Bf16));
+  EXPECT_NE(got, in_process_by_episode(job, model)) << "bf16 and fp32 agree on every episode: the check shows nothing";
+
+  // A precision the spec does not know is refused naming the field.
+  mapfw::v1::JobSpec bad = mapfw::client::make_eval_spec(job);
+  for (auto& s : *bad.mutable_solvers()) s.set_model_hash(model.sha);
+  bad.set_precision("fp16");
+  try {
+    client.submit(bad);
+    ADD_FAILURE() << "precision fp16 was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("precision"), std::string::npos) << e.what();
+  }
 }
 
 // A damaged file in the worker's model cache, under the right hash's name (a

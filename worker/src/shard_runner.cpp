@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "mapfw/eval/runner.hpp"
+#include "mapfw/model/precision.hpp"
 #include "mapfw/proto/episode_row.hpp"
 
 namespace mapfw::worker {
@@ -23,6 +24,12 @@ eval::SolverOptions solver_options(const v1::JobSpec& spec, const v1::SolverSpec
     options.model_path = models(solver.model_hash());
   }
   options.threads = 1;
+  if (!spec.precision().empty()) {
+    options.precision = model::parse_precision(spec.precision());  // validated with the spec
+    if (!model::cpu_supports(options.precision))
+      throw std::runtime_error("precision " + spec.precision() + ": this worker's CPU lacks the instructions (" +
+                               (options.precision == model::Precision::Bf16 ? "AVX512_BF16" : "AVX512_VNNI") + ")");
+  }
   return options;
 }
 

@@ -22,6 +22,7 @@ struct EvalJob {
   int horizon = 128;
   bool finish = false;      // on_target = finish
   int time_limit_ms = 0;    // 0: the solvers' default
+  std::string precision;    // MAPF-World solvers' matrix products: "" (fp32), "fp32", "bf16", "int8"
   int shard_size = 16;
 };
 v1::JobSpec make_eval_spec(const EvalJob& job);

@@ -25,6 +25,9 @@ struct EpisodeRecord {
   std::string instance_scheme = kInstanceScheme;
   EpisodeMetrics metrics;
   std::string error;  // non-empty when the instance could not be built (the episode did not run)
+  // MAPF-World solvers: the precision the engine ran ("fp32", "bf16", "int8"); else empty.
+  // Written to JSON lines only when not fp32, so fp32 lines read as before.
+  std::string precision;
 };
 
 // One episode of a suite run: the record plus where it belongs (family "" for a line
