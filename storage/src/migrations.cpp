@@ -107,6 +107,41 @@ INSERT INTO episode_groups
   SELECT job_id, family, solver, agents, instance_scheme, COUNT(*), SUM(csr), SUM(isr) FROM episodes
   GROUP BY job_id, family, solver, agents, instance_scheme;
 )sql"},
+      {5, "the results as people query them: a job's spec as columns, views with states and kinds as words", R"sql(
+CREATE TABLE job_spec_columns(
+  job_id INTEGER PRIMARY KEY REFERENCES jobs(id),
+  suite TEXT NOT NULL,           -- the job's name: the suite of `mapfw eval` (or the family)
+  horizon INTEGER NOT NULL,      -- max episode steps
+  time_limit_ms INTEGER NOT NULL,-- the planning budget per instance (0: the solvers' default)
+  solvers TEXT NOT NULL,         -- comma list, in the spec's order
+  model_hash TEXT NOT NULL,      -- the model(s) its MAPF-World solvers ran (comma list; '' for none)
+  agents TEXT NOT NULL,          -- comma list
+  seeds TEXT NOT NULL,           -- comma list
+  maps TEXT NOT NULL,            -- 'generated random x16 from seed 0' or 'files NAME: a.map, b.map'
+  on_target TEXT NOT NULL,       -- 'nothing' or 'finish'
+  shard_size INTEGER NOT NULL);
+CREATE VIEW jobs_v AS
+  SELECT j.id AS job_id, j.name AS name,
+         CASE j.kind WHEN 1 THEN 'eval' WHEN 2 THEN 'datagen' ELSE 'unknown' END AS kind,
+         CASE j.state WHEN 1 THEN 'queued' WHEN 2 THEN 'running' WHEN 3 THEN 'done' WHEN 4 THEN 'failed'
+                      WHEN 5 THEN 'cancelled' ELSE 'unknown' END AS state,
+         j.family AS family, c.suite AS suite, c.horizon AS horizon, c.time_limit_ms AS time_limit_ms,
+         c.solvers AS solvers, c.model_hash AS model_hash, c.agents AS agents, c.seeds AS seeds, c.maps AS maps,
+         c.on_target AS on_target, j.shards AS shards, j.episodes AS episodes,
+         (SELECT COUNT(*) FROM episodes e WHERE e.job_id = j.id) AS episodes_stored,
+         datetime(j.created_ms / 1000, 'unixepoch') AS created_utc,
+         datetime(j.started_ms / 1000, 'unixepoch') AS started_utc,
+         datetime(j.finished_ms / 1000, 'unixepoch') AS finished_utc,
+         (j.finished_ms - j.started_ms) / 1000.0 AS run_s
+  FROM jobs j LEFT JOIN job_spec_columns c ON c.job_id = j.id;
+CREATE VIEW episodes_v AS
+  SELECT e.job_id AS job_id, v.state AS job_state, v.suite AS suite, e.family AS family, e.solver AS solver,
+         e.model_hash AS model_hash, e.map_name AS map_name, e.map_hash AS map_hash, e.agents AS agents,
+         e.seed AS seed, v.horizon AS horizon, v.time_limit_ms AS time_limit_ms, e.instance_scheme AS instance_scheme,
+         e.csr AS csr, e.isr AS isr, e.csr = 1.0 AS solved, e.soc AS soc, e.makespan AS makespan, e.steps AS steps,
+         e.wall_ms AS wall_ms, e.episode_index AS episode_index, e.shard_index AS shard_index, e.worker_id AS worker_id
+  FROM episodes e JOIN jobs_v v ON v.job_id = e.job_id;
+)sql"},
   };
   return all;
 }

@@ -10,6 +10,7 @@
 
 #include "mapfw/core/atomic_file.hpp"
 #include "mapfw/core/instance.hpp"
+#include "job_spec_columns.hpp"
 #include "mapfw/storage/migrations.hpp"
 
 namespace mapfw::storage {
@@ -36,7 +37,10 @@ const char* shard_state_label(int state) {
   }
 }
 
-Store::Store(const std::string& path) : db_(path) { migrate(db_); }
+Store::Store(const std::string& path) : db_(path) {
+  migrate(db_);
+  backfill_job_spec_columns(db_);  // jobs stored before the views existed
+}
 
 int64_t Store::create_job(const v1::JobSpec& spec, const std::string& family, int64_t episodes,
                           const std::vector<NewShard>& shards, int64_t now_ms) {
@@ -50,6 +54,7 @@ int64_t Store::create_job(const v1::JobSpec& spec, const std::string& family, in
   job.bind(7, episodes).bind(8, spec.max_attempts()).bind(9, now_ms);
   job.run();
   const int64_t job_id = db_.last_insert_id();
+  insert_job_spec_columns(db_, job_id, spec);
   auto shard = db_.prepare(
       "INSERT INTO shards(job_id, shard_index, first_episode, episode_count, state) VALUES(?,?,?,?,?)");
   for (size_t i = 0; i < shards.size(); ++i) {

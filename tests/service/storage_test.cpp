@@ -279,3 +279,87 @@ TEST(Store, MetricAggregatesFollowTheStoredRowsAndSurviveAReopen) {
 }
 
 }  // namespace
+
+namespace {
+
+// The results database as people query it with sqlite3: words for states and kinds, the spec's
+// fields as columns (not only jobs.spec, a protobuf blob), and the queries docs/service.md gives.
+TEST(Store, ViewsAnswerTheCommonQuestionsInWords) {
+  const std::string path = fresh_db("views");
+  Store store(path);
+  v1::JobSpec spec = eval_spec();
+  spec.set_name("quick");
+  spec.set_horizon(96);
+  spec.set_time_limit_ms(250);
+  spec.add_agents(8);
+  spec.add_seeds(0);
+  spec.add_seeds(1);
+  spec.add_solvers()->set_name("greedy");
+  auto* fast = spec.add_solvers();
+  fast->set_name("mapfw-fast");
+  fast->set_model_hash(std::string(64, 'a'));
+  spec.mutable_instances()->mutable_generated()->set_family("random");
+  spec.mutable_instances()->mutable_generated()->set_count(3);
+  const int64_t job = store.create_job(spec, "random", 6, {{0, 3}, {3, 3}}, 1000);
+  const int64_t w = store.register_worker("w", 1, 1000);
+  auto a = store.lease_next(w, 1000, 500);
+  ASSERT_EQ(store.complete_shard(a->ref, w, rows_for(0, 3), std::nullopt, 1200).outcome, CompleteOutcome::Accepted);
+  store.cancel_job(job, 1500);
+
+  mapfw::storage::Database db(path);
+  auto j = db.prepare("SELECT kind, state, suite, horizon, time_limit_ms, solvers, model_hash, agents, seeds, maps, "
+                      "episodes, episodes_stored FROM jobs_v WHERE job_id = ?");
+  j.bind(1, job);
+  ASSERT_TRUE(j.step());
+  EXPECT_EQ(j.text(0), "eval");
+  EXPECT_EQ(j.text(1), "cancelled");
+  EXPECT_EQ(j.text(2), "quick");
+  EXPECT_EQ(j.int64(3), 96);
+  EXPECT_EQ(j.int64(4), 250);
+  EXPECT_EQ(j.text(5), "greedy,mapfw-fast");
+  EXPECT_EQ(j.text(6), std::string(64, 'a'));
+  EXPECT_EQ(j.text(7), "8");
+  EXPECT_EQ(j.text(8), "0,1");
+  EXPECT_EQ(j.text(9), "generated random x3 from seed 0");
+  EXPECT_EQ(j.int64(10), 6);
+  EXPECT_EQ(j.int64(11), 3);  // a partial job says so
+
+  // docs/service.md, "Querying the results database": CSR per solver and agents for a job.
+  auto csr = db.prepare("SELECT solver, agents, COUNT(*) AS episodes, AVG(csr) AS csr FROM episodes_v "
+                        "WHERE job_id = ? GROUP BY solver, agents ORDER BY solver, agents");
+  csr.bind(1, job);
+  ASSERT_TRUE(csr.step());
+  EXPECT_EQ(csr.text(0), "greedy");
+  EXPECT_EQ(csr.int64(1), 8);
+  EXPECT_EQ(csr.int64(2), 3);
+  EXPECT_DOUBLE_EQ(csr.real(3), 1.0 / 3);
+  auto state = db.prepare("SELECT job_state, horizon, solved FROM episodes_v WHERE job_id = ? ORDER BY episode_index");
+  state.bind(1, job);
+  ASSERT_TRUE(state.step());
+  EXPECT_EQ(state.text(0), "cancelled");
+  EXPECT_EQ(state.int64(1), 96);
+  EXPECT_EQ(state.int64(2), 0);  // csr 0
+}
+
+// A file written before the views existed gets its jobs' columns when it is opened.
+TEST(Migrations, JobsOfAnOlderFileGetTheirSpecColumns) {
+  const std::string path = fresh_db("views-backfill");
+  {
+    mapfw::storage::Database db(path);
+    mapfw::storage::migrate(db, 4);
+    v1::JobSpec spec = eval_spec();
+    spec.set_horizon(64);
+    auto st = db.prepare("INSERT INTO jobs(name, kind, state, family, spec, shards, episodes, max_attempts, created_ms) "
+                         "VALUES('old', 1, 3, 'random', ?, 0, 0, 3, 0)");
+    st.bind_blob(1, spec.SerializeAsString());
+    st.run();
+  }
+  Store store(path);
+  mapfw::storage::Database db(path);
+  auto j = db.prepare("SELECT state, horizon FROM jobs_v WHERE name = 'old'");
+  ASSERT_TRUE(j.step());
+  EXPECT_EQ(j.text(0), "done");
+  EXPECT_EQ(j.int64(1), 64);
+}
+
+}  // namespace
