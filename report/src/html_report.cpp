@@ -1,5 +1,6 @@
 #include "mapfw/report/html_report.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -11,17 +12,34 @@ namespace mapfw::report {
 
 namespace {
 
+// How a metric's band is drawn: a rate of episodes (CSR: 0 or 1 each) gets its Wilson score
+// interval; a mean of fractions (ISR) mean ± 1.96 standard errors cut to [0, 1]; the rest mean ±.
+enum class Band { Wilson, UnitClipped, Normal };
 struct Metric {
   const char* key;
   const char* label;
   bool unit_interval;
+  Band band;
   Summary eval::TableRow::*field;
 };
 const Metric kMetrics[] = {
-    {"csr", "success rate (CSR)", true, &eval::TableRow::csr},
-    {"soc", "sum of costs (SoC)", false, &eval::TableRow::soc},
-    {"makespan", "makespan", false, &eval::TableRow::makespan},
+    {"csr", "success rate (CSR)", true, Band::Wilson, &eval::TableRow::csr},
+    {"isr", "agents on goal (ISR)", true, Band::UnitClipped, &eval::TableRow::isr},
+    {"soc", "sum of costs (SoC)", false, Band::Normal, &eval::TableRow::soc},
+    {"makespan", "makespan", false, Band::Normal, &eval::TableRow::makespan},
+    {"wall_ms", "runtime (ms per episode)", false, Band::Normal, &eval::TableRow::wall_ms},
 };
+
+PlotPoint point_of(double x, const Summary& v, Band band) {
+  PlotPoint p{x, v.mean, v.ci95};
+  if (band == Band::Wilson) {
+    const Interval w = wilson_interval(v.mean, v.n);
+    p.has_bounds = true, p.lo = w.lo, p.hi = w.hi;
+  } else if (band == Band::UnitClipped) {
+    p.has_bounds = true, p.lo = std::max(0.0, v.mean - v.ci95), p.hi = std::min(1.0, v.mean + v.ci95);
+  }
+  return p;
+}
 
 std::string plot_for(const FamilySummary& f, const Metric& m) {
   PlotSpec spec;
@@ -31,6 +49,8 @@ std::string plot_for(const FamilySummary& f, const Metric& m) {
   spec.unit_interval = m.unit_interval;
   spec.data = {{"family", f.family}, {"metric", m.key}};
   for (int a : f.agents) spec.x_ticks.push_back(a);
+  spec.log_x = geometric(spec.x_ticks);
+  if (spec.log_x) spec.x_label = "agents (log scale)";
   for (size_t i = 0; i < f.solvers.size(); ++i) {
     PlotSeries s;
     s.label = f.solvers[i];
@@ -38,7 +58,7 @@ std::string plot_for(const FamilySummary& f, const Metric& m) {
     for (const auto& row : f.rows)
       if (row.solver == f.solvers[i] && row.episodes > 0) {
         const Summary& v = row.*(m.field);
-        s.points.push_back({static_cast<double>(row.agents), v.mean, v.ci95});
+        s.points.push_back(point_of(static_cast<double>(row.agents), v, m.band));
       }
     spec.series.push_back(std::move(s));
   }
@@ -50,6 +70,13 @@ std::string cell(const char* cls, const Summary& v) {
          "</span></td>";
 }
 
+// CSR with its Wilson interval, which stays inside [0, 1].
+std::string rate_cell(const Summary& v) {
+  const Interval w = wilson_interval(v.mean, v.n);
+  return "<td class=\"csr\">" + format_number(v.mean) + "<span class=\"ci\"> [" + format_number(w.lo) + ", " +
+         format_number(w.hi) + "]</span></td>";
+}
+
 std::string table_for(const FamilySummary& f) {
   std::string t = "<table class=\"summary\" data-family=\"" + xml_escape(f.family) +
                   "\">\n<thead><tr><th>solver</th><th>agents</th><th>episodes</th><th>CSR</th><th>ISR</th><th>SoC</th>"
@@ -58,7 +85,7 @@ std::string table_for(const FamilySummary& f) {
     t += "<tr data-solver=\"" + xml_escape(r.solver) + "\" data-agents=\"" + std::to_string(r.agents) + "\"><td>" +
          xml_escape(r.solver) + "</td><td class=\"agents\">" + std::to_string(r.agents) + "</td><td class=\"episodes\">" +
          std::to_string(r.episodes) + (r.skipped ? " (+" + std::to_string(r.skipped) + " skipped)" : "") + "</td>" +
-         cell("csr", r.csr) + cell("isr", r.isr) + cell("soc", r.soc) + cell("makespan", r.makespan) + cell("wall_ms", r.wall_ms) +
+         rate_cell(r.csr) + cell("isr", r.isr) + cell("soc", r.soc) + cell("makespan", r.makespan) + cell("wall_ms", r.wall_ms) +
          "</tr>\n";
   }
   return t + "</tbody></table>\n";
@@ -80,7 +107,7 @@ h1{font-size:22px}h2{font-size:18px;margin-top:32px;border-bottom:1px solid #ccc
 .plots{display:flex;flex-wrap:wrap;gap:12px}
 table{border-collapse:collapse;margin-top:12px;font-size:13px}
 th,td{border:1px solid #ccc;padding:3px 8px;text-align:right}th{background:#f3f3f3}
-td:first-child{text-align:left}.ci{color:#777;font-size:11px}.meta{color:#555;font-size:13px})";
+td:first-child{text-align:left}table.run td{text-align:left}.ci{color:#777;font-size:11px}.meta{color:#555;font-size:13px})";
 
 void write_file(const std::filesystem::path& path, const std::string& text) { write_file_atomically(path, text); }
 
@@ -94,8 +121,16 @@ std::string render_report_html(const std::vector<FamilySummary>& families, const
                      "</title>\n<style>" + kStyle + "</style></head>\n<body>\n<h1>" + xml_escape(options.title) + "</h1>\n";
   html += "<p class=\"meta\">" + std::to_string(episodes) + " episodes in " + std::to_string(families.size()) + " famil" +
           (families.size() == 1 ? "y" : "ies") + (options.source.empty() ? "" : " from " + xml_escape(options.source)) +
-          ". Bands and ± are 95% confidence intervals (1.96 standard errors). SoC and makespan count the full horizon "
-          "for agents that did not stay on their goal.</p>\n";
+          ". CSR intervals are 95% Wilson score intervals over the episodes; the other bands and ± are 95% confidence "
+          "intervals (1.96 standard errors), ISR's cut to [0, 1]. Markers differ by solver and lines are drawn a few "
+          "pixels apart, so equal lines stay visible. SoC and makespan count the full horizon for agents that did "
+          "not stay on their goal.</p>\n";
+  if (!options.metadata.empty()) {
+    html += "<table class=\"run\">\n<tbody>\n";
+    for (const auto& [key, value] : options.metadata)
+      html += "<tr data-key=\"" + xml_escape(key) + "\"><th>" + xml_escape(key) + "</th><td>" + xml_escape(value) + "</td></tr>\n";
+    html += "</tbody></table>\n";
+  }
   for (const auto& f : families) {
     html += "<section class=\"family\" data-family=\"" + xml_escape(f.family) + "\">\n<h2>" +
             xml_escape(f.family.empty() ? "(no family)" : f.family) + "</h2>\n<div class=\"plots\">\n";

@@ -109,11 +109,18 @@ std::string summary_table(const std::vector<FamilySummary>& families) {
 std::string summary_json(const std::vector<FamilySummary>& families) {
   nlohmann::json out = nlohmann::json::array();
   auto summary = [](const Summary& s) { return nlohmann::json{{"mean", s.mean}, {"ci95", s.ci95}}; };
+  auto csr = [&](const Summary& s) {  // also its Wilson score interval, inside [0, 1]
+    const Interval w = wilson_interval(s.mean, s.n);
+    nlohmann::json j = summary(s);
+    j["lo"] = w.lo;
+    j["hi"] = w.hi;
+    return j;
+  };
   for (const auto& f : families)
     for (const auto& g : f.rows)
       out.push_back({{"family", f.family}, {"solver", g.solver}, {"instance_scheme", g.instance_scheme},
                      {"agents", g.agents}, {"episodes", g.episodes},
-                     {"csr", summary(g.csr)}, {"isr", summary(g.isr)}, {"soc", summary(g.soc)},
+                     {"csr", csr(g.csr)}, {"isr", summary(g.isr)}, {"soc", summary(g.soc)},
                      {"makespan", summary(g.makespan)}});
   return out.dump(2) + "\n";
 }
@@ -121,14 +128,17 @@ std::string summary_json(const std::vector<FamilySummary>& families) {
 std::string summary_csv(const std::vector<FamilySummary>& families) {
   std::string out =
       "family,solver,agents,episodes,skipped,csr,csr_ci95,isr,isr_ci95,soc,soc_ci95,makespan,makespan_ci95,wall_ms,wall_ms_ci95,"
-      "instance_scheme\n";
+      "instance_scheme,csr_lo,csr_hi\n";
   char buf[512];
   for (const auto& f : families)
     for (const auto& r : f.rows) {
       std::snprintf(buf, sizeof buf, ",%d,%d,%d,%.4f,%.4f,%.4f,%.4f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,", r.agents, r.episodes,
                     r.skipped, r.csr.mean, r.csr.ci95, r.isr.mean, r.isr.ci95, r.soc.mean, r.soc.ci95, r.makespan.mean,
                     r.makespan.ci95, r.wall_ms.mean, r.wall_ms.ci95);
-      out += csv_field(f.family) + "," + csv_field(r.solver) + buf + csv_field(r.instance_scheme) + "\n";
+      const Interval w = wilson_interval(r.csr.mean, r.csr.n);
+      char wilson[64];
+      std::snprintf(wilson, sizeof wilson, ",%.4f,%.4f", w.lo, w.hi);
+      out += csv_field(f.family) + "," + csv_field(r.solver) + buf + csv_field(r.instance_scheme) + wilson + "\n";
     }
   return out;
 }

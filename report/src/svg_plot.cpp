@@ -78,6 +78,43 @@ namespace {
 constexpr double kLeft = 62, kRight = 12, kLegendRow = 14;
 }  // namespace
 
+bool geometric(const std::vector<double>& ticks) {
+  std::vector<double> t = ticks;
+  std::sort(t.begin(), t.end());
+  if (t.size() < 3 || t.front() <= 0) return false;
+  const double first = t[1] / t[0];
+  if (first < 1.5) return false;
+  for (size_t i = 2; i < t.size(); ++i)
+    if (std::fabs(t[i] / t[i - 1] - first) > 0.1 * first) return false;
+  return true;
+}
+
+namespace {
+// A marker of series i at (x, y): circle, square, triangle, diamond, then again.
+std::string marker(size_t i, double x, double y, const std::string& color) {
+  const double r = 3.2;
+  switch (i % 4) {
+    case 0:
+      return "<circle cx=\"" + num(x) + "\" cy=\"" + num(y) + "\" r=\"3\" fill=\"" + color + "\">";
+    case 1:
+      return "<rect x=\"" + num(x - r) + "\" y=\"" + num(y - r) + "\" width=\"" + num(2 * r) + "\" height=\"" + num(2 * r) +
+             "\" fill=\"" + color + "\">";
+    case 2:
+      return "<polygon points=\"" + xy(x, y - r - 0.8) + xy(x - r, y + r) + xy(x + r, y + r) + "\" fill=\"" + color + "\">";
+    default:
+      return "<polygon points=\"" + xy(x, y - r - 0.6) + xy(x + r + 0.6, y) + xy(x, y + r + 0.6) + xy(x - r - 0.6, y) +
+             "\" fill=\"" + color + "\">";
+  }
+}
+const char* marker_end(size_t i) {
+  switch (i % 4) {
+    case 0: return "</circle>";
+    case 1: return "</rect>";
+    default: return "</polygon>";
+  }
+}
+}  // namespace
+
 LegendLayout legend_layout(const PlotSpec& spec) {
   const double pw = spec.width - kLeft - kRight;
   size_t longest = 0;
@@ -106,16 +143,26 @@ std::string render_line_plot(const PlotSpec& spec) {
     x_max = *std::max_element(spec.x_ticks.begin(), spec.x_ticks.end());
   }
   if (x_max <= x_min) x_max = x_min + 1;
+  const bool log_x = spec.log_x && x_min > 0;
   double y_max = 1;
   if (!spec.unit_interval) {
     double hi = 0;
     for (const auto& s : spec.series)
-      for (const auto& p : s.points) hi = std::max(hi, p.mean + p.ci95);
+      for (const auto& p : s.points) hi = std::max(hi, p.has_bounds ? p.hi : p.mean + p.ci95);
     const double step = nice_step(std::max(hi, 1e-9) / 5);
     y_max = std::max(step, std::ceil(hi / step) * step);
   }
   const double y_step = spec.unit_interval ? 0.2 : nice_step(y_max / 5);
-  auto sx = [&](double x) { return left + (x - x_min) / (x_max - x_min) * pw; };
+  auto sx = [&](double x) {
+    if (log_x) return left + std::log(x / x_min) / std::log(x_max / x_min) * pw;
+    return left + (x - x_min) / (x_max - x_min) * pw;
+  };
+  // Series i is drawn dodge(i) units off its x, centred on the true position, so that equal lines
+  // lie side by side instead of on top of each other.
+  const size_t n_series = spec.series.size();
+  auto dodge = [&](size_t i) { return n_series < 2 ? 0.0 : (static_cast<double>(i) - (n_series - 1) / 2.0) * 2.5; };
+  auto band_hi = [](const PlotPoint& p) { return p.has_bounds ? p.hi : p.mean + p.ci95; };
+  auto band_lo = [](const PlotPoint& p) { return p.has_bounds ? p.lo : p.mean - p.ci95; };
   auto sy = [&](double y) { return top + ph - std::clamp(y, 0.0, y_max) / y_max * ph; };
 
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"" + xml_escape(spec.css_class) + "\"";
@@ -147,28 +194,33 @@ std::string render_line_plot(const PlotSpec& spec) {
   svg += "<text transform=\"translate(14 " + num(top + ph / 2) + ") rotate(-90)\" text-anchor=\"middle\">" +
          xml_escape(spec.y_label) + "</text>\n";
   // Bands first, then lines and points on top of every band.
-  for (const auto& s : spec.series) {
+  for (size_t i = 0; i < n_series; ++i) {
+    const auto& s = spec.series[i];
     if (s.points.empty()) continue;
     std::string d = "M";
-    for (const auto& p : s.points) d += xy(sx(p.x), sy(p.mean + p.ci95));
+    for (const auto& p : s.points) d += xy(sx(p.x) + dodge(i), sy(band_hi(p)));
     for (auto it = s.points.rbegin(); it != s.points.rend(); ++it) {
       d.push_back('L');
-      d += xy(sx(it->x), sy(it->mean - it->ci95));
+      d += xy(sx(it->x) + dodge(i), sy(band_lo(*it)));
     }
     svg += "<path class=\"band\" data-solver=\"" + xml_escape(s.label) + "\" d=\"" + d + "Z\" fill=\"" + s.color +
            "\" fill-opacity=\"0.18\" stroke=\"none\"/>\n";
   }
-  for (const auto& s : spec.series) {
+  for (size_t i = 0; i < n_series; ++i) {
+    const auto& s = spec.series[i];
     svg += "<g class=\"series\" data-solver=\"" + xml_escape(s.label) + "\">\n<polyline class=\"line\" fill=\"none\" stroke=\"" +
            s.color + "\" stroke-width=\"2\" points=\"";
-    for (const auto& p : s.points) svg += xy(sx(p.x), sy(p.mean));
+    for (const auto& p : s.points) svg += xy(sx(p.x) + dodge(i), sy(p.mean));
     svg += "\"/>\n";
     for (const auto& p : s.points) {
-      char tip[160];
-      std::snprintf(tip, sizeof tip, "%s, %g agents: %s ± %s", s.label.c_str(), p.x, format_number(p.mean).c_str(),
-                    format_number(p.ci95).c_str());
-      svg += "<circle cx=\"" + num(sx(p.x)) + "\" cy=\"" + num(sy(p.mean)) + "\" r=\"3\" fill=\"" + s.color + "\"><title>" +
-             xml_escape(tip) + "</title></circle>\n";
+      char tip[200];
+      if (p.has_bounds)
+        std::snprintf(tip, sizeof tip, "%s, %g agents: %s [%s, %s]", s.label.c_str(), p.x, format_number(p.mean).c_str(),
+                      format_number(p.lo).c_str(), format_number(p.hi).c_str());
+      else
+        std::snprintf(tip, sizeof tip, "%s, %g agents: %s ± %s", s.label.c_str(), p.x, format_number(p.mean).c_str(),
+                      format_number(p.ci95).c_str());
+      svg += marker(i, sx(p.x) + dodge(i), sy(p.mean), s.color) + "<title>" + xml_escape(tip) + "</title>" + marker_end(i) + "\n";
     }
     svg += "</g>\n";
   }
@@ -177,7 +229,8 @@ std::string render_line_plot(const PlotSpec& spec) {
     const double lx = left + static_cast<double>(i % legend.columns) * legend.column_width,
                  ly = top + ph + 44 + static_cast<double>(i / legend.columns) * kLegendRow;
     svg += "<g class=\"legend\"><line x1=\"" + num(lx) + "\" x2=\"" + num(lx + 16) + "\" y1=\"" + num(ly - 4) + "\" y2=\"" +
-           num(ly - 4) + "\" stroke=\"" + spec.series[i].color + "\" stroke-width=\"3\"/><text x=\"" + num(lx + 20) + "\" y=\"" +
+           num(ly - 4) + "\" stroke=\"" + spec.series[i].color + "\" stroke-width=\"3\"/>" +
+           marker(i, lx + 8, ly - 4, spec.series[i].color) + marker_end(i) + "<text x=\"" + num(lx + 20) + "\" y=\"" +
            num(ly) + "\">" + xml_escape(spec.series[i].label) + "</text></g>\n";
   }
   return svg + "</svg>\n";

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <regex>
 
+#include "mapfw/core/metrics.hpp"
 #include "mapfw/report/svg_plot.hpp"
 
 namespace mapfw::report {
@@ -108,6 +110,68 @@ TEST(LinePlot, LongLegendLabelsGetTheirOwnRowAndThePlotAreaKeepsItsSize) {
   EXPECT_EQ(plot_area_height(many_long), plot_area_height(one));
   EXPECT_EQ(plot_area_height(many_short), plot_area_height(one));
   EXPECT_NE(many_long.find("height=\"484\""), std::string::npos);  // 260 + 16 further rows of 14
+}
+
+// CSR's interval is Wilson's: 7 of 8 episodes was 0.875 ± 0.245 (up to 1.12), now inside [0, 1].
+TEST(Wilson, IntervalsStayInTheUnitIntervalAndAreNotEmptyAtTheEnds) {
+  const Interval w = wilson_interval(0.875, 8);
+  EXPECT_NEAR(w.lo, 0.529, 0.001);
+  EXPECT_NEAR(w.hi, 0.978, 0.001);
+  const Interval all = wilson_interval(1.0, 8);
+  EXPECT_DOUBLE_EQ(all.hi, 1.0);
+  EXPECT_NEAR(all.lo, 0.676, 0.001);
+  const Interval none = wilson_interval(0.0, 20);
+  EXPECT_DOUBLE_EQ(none.lo, 0.0);
+  EXPECT_GT(none.hi, 0.1);
+  EXPECT_DOUBLE_EQ(wilson_interval(0.5, 0).lo, 0.0);
+  EXPECT_DOUBLE_EQ(wilson_interval(0.5, 0).hi, 1.0);
+}
+
+TEST(LinePlot, GeometricAgentCountsGetALogAxis) {
+  EXPECT_TRUE(geometric({8, 16, 32, 64}));
+  EXPECT_TRUE(geometric({64, 128, 192}) == false);  // 2 then 1.5: not one ratio
+  EXPECT_FALSE(geometric({8, 16}));                 // two points say nothing
+  EXPECT_FALSE(geometric({8, 16, 24, 32}));
+  PlotSpec spec;
+  spec.title = "t";
+  spec.unit_interval = true;
+  spec.log_x = true;
+  spec.x_ticks = {8, 16, 32, 64};
+  spec.series.push_back({"a", series_color(0), {{8, 1, 0}, {16, 1, 0}, {32, 1, 0}, {64, 1, 0}}});
+  const auto pts = polyline_points(render_line_plot(spec));
+  ASSERT_EQ(pts.size(), 4u);
+  EXPECT_NEAR(pts[1].first - pts[0].first, pts[3].first - pts[2].first, 0.11);  // doublings evenly spaced
+}
+
+// Every solver at CSR 1.0: the lines are drawn side by side with their own markers, not on top of one another.
+TEST(LinePlot, CoincidingLinesStayVisible) {
+  PlotSpec spec;
+  spec.title = "t";
+  spec.unit_interval = true;
+  spec.x_ticks = {8, 16};
+  spec.series.push_back({"a", series_color(0), {{8, 1, 0}, {16, 1, 0}}});
+  spec.series.push_back({"b", series_color(1), {{8, 1, 0}, {16, 1, 0}}});
+  const std::string svg = render_line_plot(spec);
+  const std::regex line("<polyline class=\"line\"[^>]*points=\"([0-9.]+),");
+  std::vector<double> first_x;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), line); it != std::sregex_iterator(); ++it)
+    first_x.push_back(std::stod((*it)[1].str()));
+  ASSERT_EQ(first_x.size(), 2u);
+  EXPECT_GE(std::fabs(first_x[0] - first_x[1]), 2.0);
+  EXPECT_NE(svg.find("<circle"), std::string::npos);
+  EXPECT_NE(svg.find("<rect x="), std::string::npos);  // b's markers are squares
+}
+
+// A band given as bounds (a Wilson interval) is drawn as given, and the tooltip says so.
+TEST(LinePlot, BoundsBandsAreDrawnAsGiven) {
+  PlotSpec spec;
+  spec.title = "t";
+  spec.unit_interval = true;
+  spec.x_ticks = {8, 16};
+  PlotPoint p{8, 0.875, 0.245, true, 0.529, 0.978};
+  spec.series.push_back({"a", series_color(0), {p, {16, 0.5, 0.1}}});
+  const std::string svg = render_line_plot(spec);
+  EXPECT_NE(svg.find("a, 8 agents: 0.875 [0.529, 0.978]"), std::string::npos) << svg;
 }
 
 }  // namespace

@@ -25,6 +25,13 @@ TEST(ReportCli, ComparesTwoSolversEpisodeByEpisode) {
   const auto r = mapfw::test::run_mapfw("report --results " + results + " --out " + out + " --compare pibt greedy");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("paired: A = pibt, B = greedy"), std::string::npos) << r.out;
+  // ISR and runtime are plotted too; the run's metadata heads the page; CSR has its Wilson interval.
+  const std::string html = mapfw::test::read_file_bytes(out + "/index.html");
+  for (const char* metric : {"csr", "isr", "soc", "makespan", "wall_ms"})
+    EXPECT_NE(html.find("data-metric=\"" + std::string(metric) + "\""), std::string::npos) << metric;
+  for (const char* key : {"report by", "made", "machine", "suites", "horizons", "models (SHA-256)"})
+    EXPECT_NE(html.find("<tr data-key=\"" + std::string(key) + "\">"), std::string::npos) << key;
+  EXPECT_NE(html.find("Wilson score intervals"), std::string::npos);
   const auto csv = lines_of(out + "/paired.csv");
   ASSERT_EQ(csv.size(), 3u);  // the header, then 8 and 16 agents
   EXPECT_EQ(csv[0].rfind("a,b,family,agents,pairs,unpaired,isr_a,isr_b,isr_diff,", 0), 0u);

@@ -113,8 +113,8 @@ TEST(Results, InstanceSchemesAreNeverAveragedTogether) {
   EXPECT_EQ(fams[0].solvers, (std::vector<std::string>{"pibt", "pibt [mapfw-xoshiro]"}));
   for (const auto& r : fams[0].rows) EXPECT_EQ(r.episodes, 1);
   const std::string csv = summary_csv(fams);
-  EXPECT_NE(csv.find(",pogema-numpy\n"), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",mapfw-xoshiro\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",pogema-numpy,"), std::string::npos) << csv;  // then CSR's Wilson interval, last
+  EXPECT_NE(csv.find(",mapfw-xoshiro,"), std::string::npos) << csv;
   // episodes.csv: the scheme column, then the (here empty) model_hash column last.
   EXPECT_NE(episodes_csv(rows).find(",mapfw-xoshiro,\n"), std::string::npos) << episodes_csv(rows);
 }
@@ -203,7 +203,7 @@ TEST(Results, OneModelPerSolverKeepsThePlainNames) {
   EXPECT_EQ(labels.back(), "mapfw-fast @dddddddd");
 }
 
-TEST(Report, WritesHtmlWithThreePlotsPerFamilyAndTheCsvFiles) {
+TEST(Report, WritesHtmlWithFivePlotsPerFamilyAndTheCsvFiles) {
   std::vector<eval::SuiteRecord> rows;
   for (int n : {4, 8})
     for (const char* fam : {"random", "warehouse"})
@@ -220,9 +220,11 @@ TEST(Report, WritesHtmlWithThreePlotsPerFamilyAndTheCsvFiles) {
     for (size_t p = html.find(needle); p != std::string::npos; p = html.find(needle, p + 1)) ++n;
     return n;
   };
-  EXPECT_EQ(count("<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\""), 6u);
+  EXPECT_EQ(count("<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"plot\""), 10u);
   EXPECT_EQ(count("data-metric=\"csr\""), 2u);
-  EXPECT_EQ(count("<polyline class=\"line\""), 12u);  // 2 families x 3 metrics x 2 solvers
+  EXPECT_EQ(count("data-metric=\"isr\""), 2u);
+  EXPECT_EQ(count("data-metric=\"wall_ms\""), 2u);
+  EXPECT_EQ(count("<polyline class=\"line\""), 20u);  // 2 families x 5 metrics (CSR, ISR, SoC, makespan, runtime) x 2 solvers
   EXPECT_EQ(count("<title>T &lt;1&gt;</title>"), 1u);
   EXPECT_EQ(count("<tr data-solver="), 8u);
   EXPECT_EQ(html.find("http://") , html.find("http://www.w3.org/2000/svg"));  // no other URL: nothing fetched

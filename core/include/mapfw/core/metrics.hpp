@@ -24,4 +24,12 @@ struct Summary {
 
 Summary summarize(const std::vector<double>& values);
 
+// The Wilson score interval of a proportion (95%, z = 1.96): `rate` observed over `n` trials. It
+// stays inside [0, 1] and is not empty at 0 or 1, unlike mean ± 1.96 sd / sqrt(n) (a 0.875 ± 0.245
+// band over 8 episodes reaches 1.12). {0, 1} for n = 0.
+struct Interval {
+  double lo = 0, hi = 1;
+};
+Interval wilson_interval(double rate, int n, double z = 1.96);
+
 }  // namespace mapfw

@@ -4,6 +4,7 @@
 // SoC and makespan against agents (one line per solver, 95% confidence bands)
 // and a table; plus the same numbers as CSV.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mapfw/report/results.hpp"
@@ -13,6 +14,9 @@ namespace mapfw::report {
 struct ReportOptions {
   std::string title = "mapfw results";
   std::string source;  // where the rows came from, shown on the page
+  // The run's metadata, shown as a table under the title (mapfw version, date, machine, the
+  // suites, horizons, budgets and models of the rows): label -> value, in this order.
+  std::vector<std::pair<std::string, std::string>> metadata;
 };
 
 std::string render_report_html(const std::vector<FamilySummary>& families, const ReportOptions& options);

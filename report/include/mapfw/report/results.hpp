@@ -35,11 +35,12 @@ std::vector<FamilySummary> summarize_by_family(const std::vector<eval::SuiteReco
 // SoC and makespan as mean ± 95% confidence interval, one line per row of every family.
 std::string summary_table(const std::vector<FamilySummary>& families);
 // The same rows as a JSON array: family, solver, instance_scheme, agents, episodes, and
-// {mean, ci95} of csr, isr, soc and makespan.
+// {mean, ci95} of csr, isr, soc and makespan (csr also {lo, hi}, its 95% Wilson score interval).
 std::string summary_json(const std::vector<FamilySummary>& families);
 
 // family,solver,agents,episodes,skipped,csr,csr_ci95,isr,isr_ci95,soc,soc_ci95,makespan,makespan_ci95,wall_ms,wall_ms_ci95,
-// instance_scheme (a solver whose rows are of another scheme than core's kInstanceScheme is labelled "NAME [scheme]")
+// instance_scheme (a solver whose rows are of another scheme than core's kInstanceScheme is labelled "NAME [scheme]"),
+// csr_lo,csr_hi (CSR's 95% Wilson score interval; new columns go last)
 std::string summary_csv(const std::vector<FamilySummary>& families);
 // suite,family,solver,map,map_hash,agents,seed,max_steps,csr,isr,soc,makespan,steps,wall_ms,skipped,instance_scheme,
 // model_hash (the SHA-256 of a MAPF-World solver's weight file; empty for a solver without a model). New columns

@@ -8,7 +8,9 @@
 namespace mapfw::report {
 
 struct PlotPoint {
-  double x = 0, mean = 0, ci95 = 0;  // the band is mean ± ci95, clipped to the y range
+  double x = 0, mean = 0, ci95 = 0;  // the band is mean ± ci95, clipped to the y range ...
+  bool has_bounds = false;           // ... or, when set, [lo, hi] (a Wilson interval of a rate)
+  double lo = 0, hi = 0;
 };
 
 struct PlotSeries {
@@ -23,11 +25,18 @@ struct PlotSpec {
   std::vector<std::pair<std::string, std::string>> data;  // extra data-* attributes of the <svg>
   std::vector<double> x_ticks;
   bool unit_interval = false;  // y from 0 to 1 (rates); otherwise 0 to a rounded-up maximum
+  bool log_x = false;          // x on a log scale (agent counts that double: 8, 16, 32, 64)
   std::vector<PlotSeries> series;
   int width = 360, height = 260;
 };
 
+// Each series has its own marker shape and is drawn a few units apart from the others along x
+// (a dodge), so lines that coincide (every solver at CSR 1) all stay visible.
 std::string render_line_plot(const PlotSpec& spec);
+
+// Whether agent counts grow geometrically (each about the same ratio of at least 1.5 over the one
+// before, as in MAPF-GPT's configs: 8, 16, 32, 64), for which a log axis spaces them evenly.
+bool geometric(const std::vector<double>& ticks);
 
 // Where the legend goes below the plot: up to three entries a row, fewer when the longest label
 // would run into the next entry (many solvers named "NAME @HASH" on one plot).
