@@ -2,6 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -65,18 +68,85 @@ std::vector<int> parse_int_list(const std::string& text, const std::string& what
   return out;
 }
 
+namespace {
+CLI::Validator number_check(const std::string& words, bool (*ok)(double)) {
+  return CLI::Validator(
+      [words, ok](std::string& text) -> std::string {
+        const std::optional<double> v = whole_double(text);
+        if (!v) return "'" + text + "' is not a number";
+        return ok(*v) ? std::string() : "'" + text + "': " + words;
+      },
+      "", "");
+}
+}  // namespace
+
+CLI::Validator positive_number() {
+  return number_check("must be above 0", [](double v) { return v > 0; });
+}
+CLI::Validator non_negative_number() {
+  return number_check("must be 0 or more", [](double v) { return v >= 0; });
+}
+
+std::string nearest_name(const std::string& typed, const std::vector<std::string>& names) {
+  // Edit distance with transpositions (optimal string alignment): "gne" is one step from "gen".
+  auto distance = [](const std::string& a, const std::string& b) {
+    std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+    for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (size_t i = 1; i <= a.size(); ++i)
+      for (size_t j = 1; j <= b.size(); ++j) {
+        d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    return d[a.size()][b.size()];
+  };
+  std::string best;
+  size_t best_distance = std::string::npos;
+  for (const auto& name : names) {
+    const size_t d = distance(typed, name);
+    if (d < best_distance) best_distance = d, best = name;
+  }
+  // A typo is a letter or two, or a prefix ("sub" -> "submit").
+  const bool prefix = !best.empty() && typed.size() >= 2 && best.rfind(typed, 0) == 0;
+  return best_distance <= std::max<size_t>(1, std::min<size_t>(2, typed.size() / 3)) || prefix ? best : "";
+}
+
+namespace {
+double monotonic_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+// "ETA 1m20s" from the rate so far; "" before there is one.
+std::string eta(size_t done, size_t total, double elapsed_s) {
+  if (done == 0 || done >= total || elapsed_s <= 0) return "";
+  const double left = elapsed_s / static_cast<double>(done) * static_cast<double>(total - done);
+  const long s = static_cast<long>(left + 0.5);
+  char buf[48];
+  if (s >= 3600) std::snprintf(buf, sizeof buf, "ETA %ldh%02ldm", s / 3600, s / 60 % 60);
+  else if (s >= 60) std::snprintf(buf, sizeof buf, "ETA %ldm%02lds", s / 60, s % 60);
+  else std::snprintf(buf, sizeof buf, "ETA %lds", s);
+  return buf;
+}
+}  // namespace
+
+ProgressLine::ProgressLine(std::string label) : label_(std::move(label)), start_s_(monotonic_s()), last_line_s_(start_s_) {}
+
 void ProgressLine::update(size_t done, size_t total, const std::string& extra) {
   if (total == 0) return;
+  const double now = monotonic_s();
+  const std::string left = eta(done, total, now - start_s_);
+  std::string tail = extra;
+  if (!left.empty()) tail += (tail.empty() ? "" : ", ") + left;
   if (isatty(STDERR_FILENO)) {
-    std::fprintf(stderr, "\r%s %zu/%zu (%.0f%%)%s%s", label_.c_str(), done, total, 100.0 * done / total,
-                 extra.empty() ? "" : "  ", extra.c_str());
+    std::fprintf(stderr, "\r%s %zu/%zu (%.0f%%)%s%s\033[K", label_.c_str(), done, total, 100.0 * done / total,
+                 tail.empty() ? "" : "  ", tail.c_str());
     drawn_ = true;
   } else {
     const int decile = static_cast<int>(10 * done / total);
-    if (decile != last_decile_) {
+    if (decile != last_decile_ || now - last_line_s_ >= 5.0) {
       last_decile_ = decile;
-      std::fprintf(stderr, "%s %zu/%zu (%d%%)%s%s\n", label_.c_str(), done, total, decile * 10,
-                   extra.empty() ? "" : "  ", extra.c_str());
+      last_line_s_ = now;
+      std::fprintf(stderr, "%s %zu/%zu (%.0f%%)%s%s\n", label_.c_str(), done, total, 100.0 * done / total,
+                   tail.empty() ? "" : "  ", tail.c_str());
     }
   }
 }

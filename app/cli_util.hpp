@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "mapfw/core/grid.hpp"
 #include "mapfw/core/map_spec.hpp"
 
@@ -27,10 +29,21 @@ std::vector<std::string> split_list(const std::string& text, const std::string& 
 // "8,16,32" -> {8, 16, 32}; "0-3" ranges allowed ("0-3,7" -> {0,1,2,3,7}). Throws CommandFailed naming `what`.
 std::vector<int> parse_int_list(const std::string& text, const std::string& what);
 
-// A one-line progress indicator on stderr (only when stderr is a terminal, else every 10%).
+// Option checks that say their bound in words: CLI11's PositiveNumber and NonNegativeNumber
+// name theirs as "2.22507e-308 to 1.79769e+308".
+CLI::Validator positive_number();      // "must be above 0"
+CLI::Validator non_negative_number();  // "must be 0 or more"
+
+// The name in `names` nearest to `typed` (edit distance), when it is near enough to be a likely
+// typo ("evl" -> "eval"); "" otherwise.
+std::string nearest_name(const std::string& typed, const std::vector<std::string>& names);
+
+// A one-line progress indicator on stderr with the time left at the rate so far ("ETA 1m20s"):
+// redrawn in place on a terminal; elsewhere (a log file) a line at every tenth of the work and at
+// least every 5 seconds while updates come.
 class ProgressLine {
  public:
-  explicit ProgressLine(std::string label) : label_(std::move(label)) {}
+  explicit ProgressLine(std::string label);
   // `extra` (e.g. a rate) is shown after the count.
   void update(size_t done, size_t total, const std::string& extra = "");
   void finish();
@@ -39,6 +52,7 @@ class ProgressLine {
   std::string label_;
   int last_decile_ = -1;
   bool drawn_ = false;
+  double start_s_ = 0, last_line_s_ = 0;
 };
 
 // One map of a .map or maps.yaml file given with option `option` (named in errors): the one

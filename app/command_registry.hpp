@@ -10,6 +10,9 @@
 
 namespace mapfw::app {
 
+// What `mapfw --version` prints, and reports name as their maker.
+inline constexpr const char* kMapfwVersion = "mapfw 0.1.0";
+
 struct CommandSpec {
   std::string name;
   std::function<void(CLI::App& root)> setup;

@@ -7,7 +7,9 @@
 int main(int argc, char** argv) {
   CLI::App root{"mapfw: MAPF-World and LaCAM* for learning-based multi-agent path finding"};
   root.require_subcommand(1);
-  root.set_version_flag("--version", "mapfw 0.1.0");
+  // Every option's default in --help, for every subcommand (they inherit these option defaults).
+  root.option_defaults()->always_capture_default();
+  root.set_version_flag("--version", mapfw::app::kMapfwVersion);
   auto commands = mapfw::app::registered_commands();
   std::stable_sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.order < b.order; });
   for (const auto& command : commands) command.setup(root);

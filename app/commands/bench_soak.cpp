@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "child_process.hpp"
+#include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "mapfw/client/client.hpp"
 #include "mapfw/core/sha256.hpp"
@@ -438,18 +439,18 @@ const bool registered = mapfw::app::register_command({"bench-soak", [](CLI::App&
   auto* cmd = bench->add_subcommand(
       "soak", "The service under faults: workers SIGKILLed holding leases, the coordinator SIGKILLed and restarted; "
               "checks that every episode is stored exactly once and every shard file verifies");
-  cmd->add_option("--episodes", o->episodes, "eval episodes (rounded up to a multiple of 10)")->check(CLI::PositiveNumber);
-  cmd->add_option("--datagen-episodes", o->datagen_episodes, "datagen instances (0: no datagen job)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--workers", o->workers, "worker processes kept running")->check(CLI::PositiveNumber);
-  cmd->add_option("--worker-kills", o->worker_kills, "workers SIGKILLed while holding a lease")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--episodes", o->episodes, "eval episodes (rounded up to a multiple of 10)")->check(mapfw::app::positive_number());
+  cmd->add_option("--datagen-episodes", o->datagen_episodes, "datagen instances (0: no datagen job)")->check(mapfw::app::non_negative_number());
+  cmd->add_option("--workers", o->workers, "worker processes kept running")->check(mapfw::app::positive_number());
+  cmd->add_option("--worker-kills", o->worker_kills, "workers SIGKILLed while holding a lease")->check(mapfw::app::non_negative_number());
   cmd->add_option("--coordinator-restarts", o->coordinator_restarts, "coordinator SIGKILLs, each restarted on the same files")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--shard-size", o->shard_size, "eval episodes per shard")->check(CLI::PositiveNumber);
-  cmd->add_option("--pause-ms", o->pause_ms, "workers sleep this long after each episode (paces the job)")->check(CLI::NonNegativeNumber);
+      ->check(mapfw::app::non_negative_number());
+  cmd->add_option("--shard-size", o->shard_size, "eval episodes per shard")->check(mapfw::app::positive_number());
+  cmd->add_option("--pause-ms", o->pause_ms, "workers sleep this long after each episode (paces the job)")->check(mapfw::app::non_negative_number());
   cmd->add_option("--lease-ms", o->lease_ms, "coordinator lease time")->check(CLI::Range(200, 600000));
   cmd->add_option("--max-attempts", o->max_attempts, "attempts before a shard is failed")->check(CLI::Range(1, 100));
   cmd->add_option("--seed", o->seed, "seed of the choice of victims");
-  cmd->add_option("--time-limit-s", o->time_limit_s, "give up (and fail) after this long")->check(CLI::PositiveNumber);
+  cmd->add_option("--time-limit-s", o->time_limit_s, "give up (and fail) after this long")->check(mapfw::app::positive_number());
   cmd->add_option("--dir", o->dir, "working folder (wiped first; default: a fresh one in the temporary directory)");
   cmd->add_flag("--json", o->json, "one JSON line of figures instead of the table");
   cmd->add_flag("!--no-recheck", o->recheck, "skip re-running the eval job in process to compare outcomes");

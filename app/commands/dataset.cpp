@@ -14,6 +14,9 @@
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
+#include "dataset_manifest.hpp"
+#include "training_set_options.hpp"
+#include "mapfw/core/sha256.hpp"
 #include "mapfw/arrow/trainer_schemas.hpp"
 #include "mapfw/core/generators.hpp"
 #include "mapfw/core/map_io.hpp"
@@ -31,18 +34,46 @@ namespace fs = std::filesystem;
 // ---- generate ----------------------------------------------------------------
 
 struct GenerateArgs {
-  std::string families = "random,mazes", maps_file, agents = "16,24,32", out;
-  int maps = 8, seeds = 1, steps = 128, threads = 1, per_shard = 64;
-  uint64_t map_seed = 0;
-  double expert_ms = 1000;
+  mapfw::app::TrainingSetArgs set;
+  std::string out;
+  int steps = 128, threads = 1, per_shard = 64;
+  int expert_ms = 1000;
   long expert_iterations = 0;
 };
 
+template <class Values>
+std::string joined(const Values& values) {
+  std::string out;
+  for (const auto& v : values) out += (out.empty() ? "" : ",") + std::to_string(v);
+  return out;
+}
+
+// Every option that decides what the shards hold (not --threads), as the folder's manifest records them.
+std::vector<mapfw::app::DatasetParameter> shard_parameters(const GenerateArgs& a, const mapfw::app::TrainingSet& set) {
+  std::vector<mapfw::app::DatasetParameter> p;
+  if (!a.set.maps_file.empty() && !set.maps.empty() && std::filesystem::is_regular_file(a.set.maps_file)) {
+    p.push_back({"--maps", "sha256 " + mapfw::sha256_file(a.set.maps_file).sha256_hex});  // its content, wherever it lies
+  } else {
+    p.push_back({"--families", a.set.families});
+    p.push_back({"--map-seed", std::to_string(a.set.map_seed)});
+  }
+  p.push_back({"--count", std::to_string(set.maps.size())});
+  p.push_back({"--agents", joined(set.agents)});
+  p.push_back({"--seeds", joined(set.seeds)});
+  p.push_back({"--max-steps", std::to_string(a.steps)});
+  p.push_back({"--time-limit-ms", std::to_string(a.expert_ms)});
+  p.push_back({"--expert-iterations", std::to_string(a.expert_iterations)});
+  p.push_back({"--instances-per-shard", std::to_string(a.per_shard)});
+  return p;
+}
+
 void generate(const GenerateArgs& a) {
-  const std::vector<mapfw::MapSpec> maps = mapfw::app::training_maps(a.maps_file, a.families, a.maps, a.map_seed);
-  const std::vector<int> agents = mapfw::app::parse_int_list(a.agents, "--agents");
-  std::vector<uint64_t> seeds;
-  for (int s = 0; s < a.seeds; ++s) seeds.push_back(static_cast<uint64_t>(s));
+  const mapfw::app::TrainingSet set = mapfw::app::training_set(a.set);
+  const std::vector<mapfw::MapSpec>& maps = set.maps;
+  const std::vector<int>& agents = set.agents;
+  const std::vector<uint64_t>& seeds = set.seeds;
+  // Before any shard is skipped or written: a folder is resumed only with its own parameters.
+  mapfw::app::claim_dataset_folder(a.out, shard_parameters(a, set));
   const auto tasks = tk::plan_tasks(maps.size(), agents, seeds);
 
   tk::GenerateOptions opt;
@@ -111,7 +142,7 @@ void inspect(const std::string& path, int show_rows, bool json) {
   const size_t ep_show = std::min<size_t>(r.episodes().size(), 5);
   for (size_t e = 0; e < ep_show; ++e) {
     const auto& ep = r.episodes()[e];
-    std::cout << "episode " << e << ": " << ep.instance << "  map hash " << std::hex << ep.map_hash << std::dec
+    std::cout << "episode " << e << ": " << ep.instance << "  map hash " << mapfw::hash_hex(ep.map_hash)
               << "  agents " << ep.agents << "  steps " << ep.steps << "  SoC " << ep.soc << "\n";
   }
   if (r.episodes().size() > ep_show) std::cout << "... " << r.episodes().size() - ep_show << " more episodes\n";
@@ -206,18 +237,16 @@ const bool registered = mapfw::app::register_command({"dataset", [](CLI::App& ro
   auto g = std::make_shared<GenerateArgs>();
   auto* gen = cmd->add_subcommand("generate", "Solve instances with LaCAM* and write rows (o_t, o_t+1, a_t) to shard files");
   gen->alias("gen");
-  gen->add_option("--families", g->families, "generated map families, comma list (random, mazes, warehouse, puzzles)")
-      ->capture_default_str();
-  gen->add_option("--maps-file", g->maps_file, "use the maps of this .map/maps.yaml instead of generated families")
-      ->check(CLI::ExistingFile);
-  gen->add_option("--maps", g->maps, "maps per family (or the first K of --maps-file)")->capture_default_str();
-  gen->add_option("--map-seed", g->map_seed, "seed of the first generated map")->capture_default_str();
-  gen->add_option("--seeds", g->seeds, "instance seeds per map and agent count (0..S-1)")->capture_default_str();
-  gen->add_option("--agents", g->agents, "agent counts, comma list")->capture_default_str();
-  gen->add_option("--steps", g->steps, "horizon: plans longer than this are dropped")->capture_default_str();
-  gen->add_option("--expert-ms", g->expert_ms, "LaCAM* time budget per instance (ms)")->capture_default_str();
+  mapfw::app::add_training_set_options(gen, g->set);
+  gen->add_option("--max-steps,--steps", g->steps, "horizon: plans longer than this are dropped (--steps: older spelling)")
+      ->capture_default_str()
+      ->check(mapfw::app::positive_number());
+  gen->add_option("--time-limit-ms,--expert-ms", g->expert_ms,
+                  "LaCAM* time budget per instance, whole ms (--expert-ms: older spelling)")
+      ->capture_default_str()
+      ->check(mapfw::app::positive_number());
   gen->add_option("--expert-iterations", g->expert_iterations, "also stop LaCAM* after this many iterations (reproducible)");
-  gen->add_option("--threads", g->threads, "worker threads")->capture_default_str()->check(CLI::PositiveNumber);
+  gen->add_option("--threads", g->threads, "worker threads")->capture_default_str()->check(mapfw::app::positive_number());
   gen->add_option("--instances-per-shard", g->per_shard, "instances per shard file")->capture_default_str();
   gen->add_option("--out", g->out, "output directory")->required();
   gen->callback([g] { generate(*g); });
@@ -240,7 +269,7 @@ const bool registered = mapfw::app::register_command({"dataset", [](CLI::App& ro
       ->check(CLI::IsMember({"mapf-world", "mapf-gpt"}))
       ->capture_default_str();
   exp->add_option("--rows-per-file", ex->rows_per_file, "arrow: rows per .arrow file (default 10000 for mapf-world, 2097152 for mapf-gpt)")
-      ->check(CLI::PositiveNumber);
+      ->check(mapfw::app::positive_number());
   exp->add_flag("--drop-remainder", ex->drop_remainder,
                 "arrow: leave out the rows that would make the last file shorter (MAPF-GPT's loader needs equal files)");
   exp->add_option("--out", ex->out, "output directory")->required();

@@ -8,6 +8,7 @@
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
+#include "training_set_options.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/model/engine.hpp"
 #include "mapfw/model/policies.hpp"
@@ -19,17 +20,17 @@ using mapfw::app::CommandFailed;
 namespace tk = mapfw::tokens;
 
 struct DdgArgs {
-  std::string model, families = "random,mazes", maps_file, agents = "16,24,32", out;
-  int maps = 8, seeds = 1, threads = 1;
-  uint64_t map_seed = 0;
+  std::string model;
+  mapfw::app::TrainingSetArgs set;
+  int threads = 1;
   tk::DdgOptions o;
 };
 
 void run(DdgArgs& a) {
-  const std::vector<mapfw::MapSpec> maps = mapfw::app::training_maps(a.maps_file, a.families, a.maps, a.map_seed);
-  const std::vector<int> agents = mapfw::app::parse_int_list(a.agents, "--agents");
-  std::vector<uint64_t> seeds;
-  for (int s = 0; s < a.seeds; ++s) seeds.push_back(static_cast<uint64_t>(s));
+  const mapfw::app::TrainingSet set = mapfw::app::training_set(a.set);
+  const std::vector<mapfw::MapSpec>& maps = set.maps;
+  const std::vector<int>& agents = set.agents;
+  const std::vector<uint64_t>& seeds = set.seeds;
   const auto tasks = tk::plan_tasks(maps.size(), agents, seeds);
 
   std::unique_ptr<mapfw::model::ModelPolicy> policy;
@@ -103,36 +104,31 @@ void setup(CLI::App& root) {
   cmd->footer("Rows are deduplicated by (observation, action) and capped per action class; `mapfw train --shards DIR` "
               "reads the folder as is (docs/shards.md, \"On-policy rows\", has the mixing recipe).");
   cmd->add_option("--model", a->model, "weight file (.mfw) of the model to roll out (Fast, argmax)")->required();
-  cmd->add_option("--families", a->families, "generated map families, comma list (random, mazes, warehouse, puzzles)")
-      ->capture_default_str();
-  cmd->add_option("--maps-file", a->maps_file, "use the maps of this .map/maps.yaml instead of generated families")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--maps", a->maps, "maps per family (or the first K of --maps-file)")->capture_default_str();
-  cmd->add_option("--map-seed", a->map_seed, "seed of the first generated map")->capture_default_str();
-  cmd->add_option("--seeds", a->seeds, "instance seeds per map and agent count (0..S-1)")->capture_default_str();
-  cmd->add_option("--agents", a->agents, "agent counts, comma list")->capture_default_str();
-  cmd->add_option("--steps", a->o.horizon, "rollout horizon")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--probe-every", a->o.probe_every, "steps between LaCAM* probes")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--probe-ms", a->o.probe_ms, "LaCAM* budget of one probe (ms)")->capture_default_str()->check(CLI::PositiveNumber);
+  mapfw::app::add_training_set_options(cmd, a->set);
+  cmd->add_option("--max-steps,--steps", a->o.horizon, "rollout horizon (--steps: older spelling)")
+      ->capture_default_str()
+      ->check(mapfw::app::positive_number());
+  cmd->add_option("--probe-every", a->o.probe_every, "steps between LaCAM* probes")->capture_default_str()->check(mapfw::app::positive_number());
+  cmd->add_option("--probe-ms", a->o.probe_ms, "LaCAM* budget of one probe (ms)")->capture_default_str()->check(mapfw::app::positive_number());
   cmd->add_option("--label-ms", a->o.label_ms, "LaCAM* budget of a labelled plan (ms); <= --probe-ms reuses the probe's plan")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(mapfw::app::positive_number());
   cmd->add_option("--expert-iterations", a->o.expert_iterations, "also stop every LaCAM* run after this many iterations (reproducible)");
   cmd->add_option("--min-jump", a->o.min_jump, "a segment diverges when the projected makespan grows by more than this")
       ->capture_default_str();
   cmd->add_option("--divergences", a->o.max_divergences, "divergence points labelled per instance, largest jumps first, starts --label-steps apart")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(mapfw::app::non_negative_number());
   cmd->add_option("--label-steps", a->o.label_steps, "expert steps labelled from each divergence point")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(mapfw::app::positive_number());
   cmd->add_option("--instance-expert-ms", a->o.instance_expert_ms, "LaCAM* budget per instance, probes and labels (ms)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(mapfw::app::positive_number());
   cmd->add_option("--total-expert-s", a->o.total_expert_s, "LaCAM* budget of the run (s): no new batch once spent; 0 = none")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(mapfw::app::non_negative_number());
   cmd->add_option("--max-per-action", a->o.max_per_action, "rows kept per action class; 0 = no cap")->capture_default_str();
   cmd->add_option("--batch", a->o.batch, "instances rolled out together (one forward pass per step)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--threads", a->threads, "engine and expert threads")->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(mapfw::app::positive_number());
+  cmd->add_option("--threads", a->threads, "engine and expert threads")->capture_default_str()->check(mapfw::app::positive_number());
   cmd->add_option("--instances-per-shard", a->o.instances_per_shard, "instances per shard file")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(mapfw::app::positive_number());
   cmd->add_option("--out", a->o.out_dir, "output folder (new, or without shards)")->required();
   cmd->callback([a] { run(*a); });
 }

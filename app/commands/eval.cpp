@@ -9,11 +9,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
+#include "eval_out.hpp"
 #include "eval_service.hpp"
+#include "interrupt.hpp"
 #include "model_check.hpp"
 #include "mapfw/eval/runner.hpp"
 #include "mapfw/eval/solver_registry.hpp"
@@ -32,7 +35,7 @@ struct Options {
   int max_steps = 128;
   int threads = 0;
   int time_limit_ms = 1000;
-  bool finish = false, json = false, list = false, list_suites = false;
+  bool finish = false, json = false, list = false, list_suites = false, resume = false, force = false;
   mapfw::app::EvalServiceOptions service;
   CLI::Option *agents_opt = nullptr, *seeds_opt = nullptr, *steps_opt = nullptr, *solver_opt = nullptr,
               *threads_opt = nullptr;
@@ -88,21 +91,76 @@ std::vector<std::string> choose_solvers(const Options& o, const ev::Suite& suite
   return names;
 }
 
+// A list whose every value is at least `least`: an episode of 0 agents or a negative seed means
+// nothing, and must not run and report CSR 1.000.
+std::vector<int> values_at_least(const std::string& text, const std::string& what, int least, const char* meaning) {
+  const std::vector<int> values = mapfw::app::parse_int_list(text, what);
+  for (int v : values)
+    if (v < least)
+      throw mapfw::app::CommandFailed(what + " " + text + ": " + std::to_string(v) + " is not " + meaning + " (at least " +
+                                          std::to_string(least) + ")", 2);
+  return values;
+}
+
 void apply_overrides(const Options& o, ev::Suite& suite) {
   for (auto& fam : suite.families) {
-    if (o.suite.empty() || o.agents_opt->count() > 0) fam.agents = mapfw::app::parse_int_list(o.agents, "--agents");
+    if (o.suite.empty() || o.agents_opt->count() > 0) fam.agents = values_at_least(o.agents, "--agents", 1, "a number of agents");
     if (o.suite.empty() || o.seeds_opt->count() > 0) {
       fam.seeds.clear();
-      for (int s : mapfw::app::parse_int_list(o.seeds, "--seeds")) fam.seeds.push_back(static_cast<uint64_t>(s));
+      for (int s : values_at_least(o.seeds, "--seeds", 0, "an instance seed")) fam.seeds.push_back(static_cast<uint64_t>(s));
     }
     if (o.suite.empty() || o.steps_opt->count() > 0) fam.sim.max_steps = o.max_steps;
     if (o.finish) fam.sim.on_target = mapfw::OnTarget::Finish;
   }
 }
 
+// The identity fields of one episode of this run (what --resume matches the file's lines by).
+ev::SuiteRecord episode_of(const ev::Suite& suite, const ev::SuiteFamily& fam, const std::string& solver,
+                           const std::string& model_hash, const ev::EpisodeTask& t) {
+  ev::SuiteRecord r{suite.name, fam.name, {}};
+  r.episode.solver = solver;
+  r.episode.model_hash = model_hash;
+  r.episode.map_name = fam.maps.at(static_cast<size_t>(t.map_index)).name;
+  r.episode.map_hash = fam.maps.at(static_cast<size_t>(t.map_index)).grid.hash();
+  r.episode.agents = t.agents;
+  r.episode.seed = t.seed;
+  r.episode.max_steps = fam.sim.max_steps;
+  return r;
+}
+
+// Every episode this run makes, identity fields only (for checking a file to resume).
+std::vector<ev::SuiteRecord> run_episodes(const ev::Suite& suite, const std::vector<std::string>& solvers,
+                                          const std::string& model) {
+  std::vector<ev::SuiteRecord> all;
+  ev::ModelCache models;
+  ev::SolverOptions options;
+  options.model_path = model;
+  for (const auto& name : solvers) {
+    const std::string solver = ev::canonical_solver_name(name), model_hash = ev::solver_model_hash(name, options, models);
+    for (const auto& fam : suite.families) {
+      ev::EvalConfig cfg;
+      cfg.maps = fam.maps;
+      cfg.agents = fam.agents;
+      cfg.seeds = fam.seeds;
+      for (const auto& t : ev::expand_tasks(cfg)) all.push_back(episode_of(suite, fam, solver, model_hash, t));
+    }
+  }
+  return all;
+}
+
 void run(const Options& o) {
   if (o.list) {
     for (const auto& s : ev::list_solvers()) std::cout << s.name << "\t" << s.description << "\n";
+    // The names above are the bases; model/policy_spec.hpp parses the rest.
+    std::cout << "\nMAPF-World solvers (with --model) are named MODE[H][+sample][+shield]:\n"
+                 "  mapfw-fast           the fast head on the real observation, every step\n"
+                 "  mapfw-slowH          Slow(H): H steps on the world head's predicted neighbours, then one fast step\n"
+                 "  mapfw-thinkH         Thinking(H): one real step, then H-1 on the model's own predictions\n"
+                 "  +sample              seeded sampling instead of argmax\n"
+                 "  +shield              collision shield: the action logits as each agent's preferences in a PIBT step\n"
+                 "  other spellings: fast, slow, slow:3, thinking:2, think2, fast+argmax (e.g. slow:2+sample+shield)\n"
+                 "Through `mapfw submit`, NAME:key=value[,key=value] gives a solver parameters (e.g. lacam:time_limit_ms=500,\n"
+                 "folded into the job's --time-limit-ms).\n";
     return;
   }
   if (o.list_suites) {
@@ -129,25 +187,44 @@ void run(const Options& o) {
   // A solver that cannot run the model (e.g. Slow on a model without a world head)
   // is refused before any episode runs, here and through the service alike.
   if (!o.model.empty()) mapfw::app::check_model_for_solvers(o.model, solvers);
+  for (const auto& name : solvers)
+    if (o.model.empty() && ev::solver_is_model(name))
+      throw mapfw::app::CommandFailed("--solver " + name + " needs a MAPF-World weight file: give --model FILE", 2);
 
-  std::ofstream out;
+  std::unique_ptr<mapfw::app::EpisodeFile> out;
   if (!o.out.empty()) {
-    out.open(o.out, std::ios::trunc);
-    if (!out) throw mapfw::app::CommandFailed("--out: cannot write '" + o.out + "'");
+    using Mode = mapfw::app::EpisodeFile::Mode;
+    out = std::make_unique<mapfw::app::EpisodeFile>(o.out, o.resume ? Mode::Resume : o.force ? Mode::Force : Mode::Create);
+    if (o.resume) {
+      out->check_belongs_to(run_episodes(suite, solvers, o.model));
+      if (!out->earlier().empty())
+        std::cerr << "resume: " << out->earlier().size() << " episode(s) already in " << o.out << " are not run again\n";
+    }
   }
-  // Every family's records in the in-process order, whichever way they ran.
+  // Ctrl-C stops at the next batch; every finished episode is in --out by then.
+  mapfw::app::Interrupt::arm();
+  auto interrupted = [&](size_t kept) {
+    std::string how = o.out.empty() ? "" : "; " + std::to_string(out->appended()) + " episode(s) of this run are in " + o.out +
+                                                 ": run the same command with --resume to finish the rest";
+    return mapfw::app::CommandFailed("interrupted after " + std::to_string(kept) + " episode(s)" + how,
+                                     128 + mapfw::app::Interrupt::signal());
+  };
+  // An episode ends: its line goes to --out at once (and to stdout with --json).
+  auto keep = [&](const ev::SuiteRecord& r) {
+    if (out && !out->holds(mapfw::app::episode_identity(r))) out->append(r);
+    if (o.json) std::cout << ev::episode_json(r.episode) << "\n" << std::flush;
+  };
+  // A family's table: this run's episodes and, on a resume, those the file already held.
   auto report_family = [&](const ev::SuiteFamily& fam, const std::vector<ev::SuiteRecord>& records) {
     std::vector<ev::EpisodeRecord> family_records;
-    for (const auto& r : records) {
-      if (out.is_open()) out << ev::suite_record_json(r) << "\n";
-      if (o.json) std::cout << ev::episode_json(r.episode) << "\n";
-      family_records.push_back(r.episode);
-    }
-    out.flush();
+    if (out)
+      for (const auto& r : out->earlier())
+        if (r.family == fam.name) family_records.push_back(r.episode);
+    for (const auto& r : records) family_records.push_back(r.episode);
     std::cout << "\n" << fam.name << ": " << fam.maps.size() << " map(s) x " << fam.seeds.size() << " seed(s), horizon "
               << fam.sim.max_steps << "\n"
               << ev::format_table(ev::aggregate(family_records));
-    return family_records.size();
+    return records.size();
   };
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -157,28 +234,55 @@ void run(const Options& o) {
     service.model = o.model;
     service.time_limit_ms = o.time_limit_ms;
     service.worker_threads = o.threads_opt->count() > 0 ? o.threads : 1;
+    service.interrupted = [] { return mapfw::app::Interrupt::requested(); };
+    if (out && !out->earlier().empty())
+      std::cerr << "note: a job runs every episode of its family: those already in " << o.out << " run again and are not written twice\n";
     const auto run = mapfw::app::run_eval_through_service(suite, solvers, service);
-    for (size_t f = 0; f < suite.families.size(); ++f) episodes += report_family(suite.families[f], run.families[f]);
+    for (size_t f = 0; f < run.families.size(); ++f) {
+      std::vector<ev::SuiteRecord> fresh;  // not already in the file
+      for (const auto& r : run.families[f])
+        if (!out || !out->holds(mapfw::app::episode_identity(r))) fresh.push_back(r);
+      for (const auto& r : fresh) keep(r);
+      episodes += report_family(suite.families[f], fresh);
+    }
     if (!run.where.empty()) std::cout << "\nresults stored in " << run.where << "\n";
+    if (run.interrupted) throw interrupted(episodes);
     run.throw_if_failed();
   } else {
     ev::EvalConfig base;
     base.options.time_limit_ms = o.time_limit_ms;
     base.options.model_path = o.model;
     base.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    base.stop = [] { return mapfw::app::Interrupt::requested(); };
     for (const auto& fam : suite.families) {
       std::vector<ev::SuiteRecord> family_records;
       for (const auto& name : solvers) {
         base.solver = name;
+        std::string model_hash;
+        if (out && !out->earlier().empty()) {
+          ev::ModelCache models;
+          model_hash = ev::solver_model_hash(name, base.options, models);
+        }
+        const std::string solver = ev::canonical_solver_name(name);
+        base.skip = [&](const ev::EpisodeTask& t) {
+          return out && out->holds(mapfw::app::episode_identity(episode_of(suite, fam, solver, model_hash, t)));
+        };
+        base.on_record = [&](size_t, const ev::EpisodeRecord& r) {
+          family_records.push_back({suite.name, fam.name, r});
+          keep(family_records.back());
+        };
         mapfw::app::ProgressLine progress(fam.name + " " + name);
-        auto records = ev::run_suite_family(suite, fam, base, [&](size_t done, size_t total) { progress.update(done, total); });
+        try {
+          ev::run_suite_family(suite, fam, base, [&](size_t done, size_t total) { progress.update(done, total); });
+        } catch (const ev::Interrupted&) {
+          progress.finish();
+          throw interrupted(episodes + family_records.size());
+        }
         progress.finish();
-        family_records.insert(family_records.end(), records.begin(), records.end());
       }
       episodes += report_family(fam, family_records);
     }
   }
-  if (out.is_open() && !out) throw mapfw::app::CommandFailed("--out: writing '" + o.out + "' failed");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "\n" << episodes << " episode(s) in " << seconds << " s" << (o.out.empty() ? "" : ", written to " + o.out) << "\n";
 }
@@ -186,19 +290,38 @@ void run(const Options& o) {
 const bool registered = mapfw::app::register_command({"eval", [](CLI::App& root) {
   auto opts = std::make_shared<Options>();
   auto* cmd = root.add_subcommand("eval", "Evaluate step-wise solvers on a suite or on maps; prints CSR/ISR/SoC/makespan tables");
-  cmd->add_option("--suite", opts->suite, "built-in suite (see --list-suites) or suite / pogema-toolbox config file");
-  cmd->add_option("--out", opts->out, "write one JSON line per episode to this file (input of `mapfw report`)");
-  cmd->add_option("--maps-dir", opts->maps_dir, "folder of .map files for suites that use ${maps_dir} (movingai)");
-  cmd->add_option("--osm", opts->osm, "OSM extract for suites that use ${osm} (europe)");
-  cmd->add_option("--set", opts->sets, "NAME=VALUE for ${NAME} in a suite file (repeatable)");
-  cmd->add_option("--crop", opts->crop, "with a pogema config: cut --maps / --maps-dir maps into NxN tiles first");
-  cmd->add_option("--family", opts->family, "without --suite: generate maps of this family (random, mazes, warehouse, puzzles, empty)");
+  auto* suite_opt =
+      cmd->add_option("--suite", opts->suite, "built-in suite (see --list-suites) or suite / pogema-toolbox config file");
+  auto* out_opt = cmd->add_option("--out", opts->out,
+                                  "write one JSON line per episode to this file as each ends (input of `mapfw report`); "
+                                  "an existing file is refused unless --resume or --force");
+  auto* resume_opt = cmd->add_flag("--resume", opts->resume,
+                                   "with --out: run only the episodes the file does not hold yet (after checking that it "
+                                   "holds this run's episodes), append them")
+                         ->needs(out_opt);
+  cmd->add_flag("--force", opts->force, "with --out: overwrite an existing file")->needs(out_opt)->excludes(resume_opt);
+  // Options that only mean something with a suite, and those that only mean something without
+  // one: given with the other, they would be ignored, so they are usage errors.
+  cmd->add_option("--maps-dir", opts->maps_dir, "with --suite: folder of .map files for suites that use ${maps_dir} (movingai)")
+      ->needs(suite_opt);
+  cmd->add_option("--osm", opts->osm, "with --suite: OSM extract for suites that use ${osm} (europe)")->needs(suite_opt);
+  cmd->add_option("--set", opts->sets, "with --suite: NAME=VALUE for ${NAME} in a suite file (repeatable)")->needs(suite_opt);
+  cmd->add_option("--crop", opts->crop, "with a pogema config: cut --maps / --maps-dir maps into NxN tiles first")
+      ->needs(suite_opt)
+      ->check(mapfw::app::positive_number());
+  cmd->add_option("--family", opts->family, "without --suite: generate maps of this family (random, mazes, warehouse, puzzles, empty)")
+      ->excludes(suite_opt);
   cmd->add_option("--maps", opts->maps, "without --suite: a .map or maps.yaml file; with a pogema config: where its maps are");
-  cmd->add_option("--count", opts->count, "number of maps (generated, or first K of --maps)");
-  cmd->add_option("--seed", opts->seed, "first map seed of --family");
+  cmd->add_option("--count", opts->count, "without --suite: number of maps (generated, or the first K of --maps)")
+      ->capture_default_str()
+      ->excludes(suite_opt)
+      ->check(mapfw::app::positive_number());
+  cmd->add_option("--map-seed,--seed", opts->seed, "without --suite: seed of the first map of --family (--seed: older spelling)")
+      ->capture_default_str()
+      ->excludes(suite_opt);
   opts->agents_opt = cmd->add_option("--agents", opts->agents, "agent counts, e.g. 8,16,32 (overrides the suite's)");
   opts->seeds_opt = cmd->add_option("--seeds", opts->seeds, "instance seeds, e.g. 0 or 0-9 (overrides the suite's)");
-  opts->steps_opt = cmd->add_option("--max-steps", opts->max_steps, "episode horizon (overrides the suite's)")->check(CLI::PositiveNumber);
+  opts->steps_opt = cmd->add_option("--max-steps", opts->max_steps, "episode horizon (overrides the suite's)")->check(mapfw::app::positive_number());
   opts->solver_opt = cmd->add_option("--solver", opts->solvers, "solver name(s), comma separated (see --list-solvers)");
   cmd->add_option("--model", opts->model, "weight file for MAPF-World solvers");
   cmd->add_option("--time-limit-ms", opts->time_limit_ms, "planning budget for centralised solvers");

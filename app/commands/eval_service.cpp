@@ -52,13 +52,21 @@ class JobsProgress {
       failed += s.shards_failed();
       rate += s.episodes_per_second();
     }
-    char extra[160];
-    std::snprintf(extra, sizeof extra, "shards %d/%d, %d failed, %.0f ep/s", shards_done, shards, failed, rate);
+    char extra[200];
+    std::snprintf(extra, sizeof extra, "shards %d/%d, %d failed, %.0f ep/s%s", shards_done, shards, failed, rate,
+                  earlier_.c_str());
     line_.update(static_cast<size_t>(done), static_cast<size_t>(total), extra);
   }
   void finish() { line_.finish(); }
+  // Jobs of earlier runs the same workers also run, shown on every line.
+  void earlier_jobs(const std::vector<v1::JobStatus>& jobs) {
+    int64_t left = 0;
+    for (const auto& j : jobs) left += j.episodes_total() - j.episodes_done();
+    earlier_ = ", +" + std::to_string(jobs.size()) + " earlier job(s) with " + std::to_string(left) + " episode(s) left";
+  }
 
  private:
+  std::string earlier_;
   ProgressLine line_{"service"};
 };
 
@@ -73,7 +81,7 @@ std::string job_range(const std::vector<client::JobOutcome>& jobs) {
 void add_eval_service_options(CLI::App* cmd, EvalServiceOptions& o) {
   auto* workers = cmd->add_option("--workers", o.workers,
                                   "run through an embedded coordinator and N local worker processes on loopback")
-                      ->check(CLI::PositiveNumber);
+                      ->check(mapfw::app::positive_number());
   cmd->add_option("--db", o.db, "with --workers: keep the results database here (default: a temporary file)")
       ->needs(workers);
   auto* coordinator = cmd->add_option("--coordinator", o.coordinator, "submit to a running coordinator HOST:PORT and wait")
@@ -83,7 +91,7 @@ void add_eval_service_options(CLI::App* cmd, EvalServiceOptions& o) {
   cmd->add_option("--tls-ca", o.tls_ca, "with --coordinator: speak TLS, verifying the coordinator with this CA")
       ->needs(coordinator);
   cmd->add_option("--shard-size", o.shard_size, "with --workers/--coordinator: episodes per shard")
-      ->check(CLI::PositiveNumber);
+      ->check(mapfw::app::positive_number());
 }
 
 void EvalServiceRun::throw_if_failed() const {
@@ -107,6 +115,14 @@ EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vec
       eo.db_path = o.db;
       eo.model_path = o.model;
       eo.progress = std::ref(progress);
+      eo.interrupted = o.interrupted;
+      eo.earlier_jobs = [&](const std::vector<v1::JobStatus>& earlier) {
+        std::string ids;
+        for (const auto& j : earlier) ids += (ids.empty() ? "" : ", ") + std::to_string(j.job_id());
+        std::cerr << "note: " << o.db << " holds " << earlier.size() << " unfinished job(s) of an earlier run (" << ids
+                  << "), which the workers run too (as they take the queue in order, first)\n";
+        progress.earlier_jobs(earlier);
+      };
       std::cerr << "embedded coordinator with " << o.workers << " worker process(es)\n";
       embedded::EmbeddedResult result;
       try {
@@ -117,7 +133,8 @@ EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vec
         throw CommandFailed(e.what(), 1);  // a worker could not start or every worker died
       }
       jobs = std::move(result.jobs);
-      run.where = result.db_path + " (" + job_range(jobs) + ")";
+      run.interrupted = result.interrupted;
+      run.where = result.db_path + " (" + job_range(jobs) + (run.interrupted ? ", cancelled at the interruption" : "") + ")";
     } else {
       service_cli::Connection connection;
       connection.coordinator = o.coordinator;
@@ -128,15 +145,28 @@ EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vec
       ro.model_path = o.model;
       ro.progress = std::ref(progress);
       ro.poll_ms = 250;
-      jobs = client::run_jobs(client, specs, ro);
+      struct StopWaiting {};
+      ro.check = [&] {
+        if (o.interrupted && o.interrupted()) throw StopWaiting{};
+      };
+      jobs = client::submit_jobs(client, specs, o.model);
       run.where = o.coordinator + " (" + job_range(jobs) + ")";
+      try {
+        client::wait_for_jobs(client, jobs, ro);
+      } catch (const StopWaiting&) {
+        progress.finish();
+        run.interrupted = true;
+        std::cerr << "stopped waiting: " << job_range(jobs) << " keep running on " << o.coordinator
+                  << " (`mapfw watch`, `mapfw results`, `mapfw cancel`)\n";
+        jobs.clear();
+      }
     }
   });
   progress.finish();
 
   for (size_t f = 0; f < jobs.size(); ++f) {
     const auto& job = jobs[f];
-    if (job.status.state() != v1::DONE) {
+    if (job.status.state() != v1::DONE && !run.interrupted) {
       std::string failure = "job " + std::to_string(job.job_id) + " (" + suite.families[f].name + ") ended " +
                             proto::job_state_name(job.status.state());
       for (const auto& e : job.status.errors()) failure += ": " + e;

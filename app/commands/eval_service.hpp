@@ -5,6 +5,7 @@
 // with N local `mapfw work` processes (--workers N) or by a running coordinator
 // (--coordinator HOST:PORT). The rows come back as the same SuiteRecords, in
 // the same order, as the in-process run, so eval prints and writes the same.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,9 @@ struct EvalServiceOptions {
   std::string model;
   int time_limit_ms = 0;
   int worker_threads = 1;
+  // Polled while the jobs run (Ctrl-C): embedded, the run's jobs are cancelled and the rows stored
+  // so far come back; with --coordinator, the wait ends and the jobs keep running there.
+  std::function<bool()> interrupted;
   bool enabled() const { return workers > 0 || !coordinator.empty(); }
 };
 
@@ -33,6 +37,7 @@ struct EvalServiceRun {
   std::vector<std::vector<eval::SuiteRecord>> families;  // one per suite family, in-process order
   std::string where;                                     // "<db> (jobs 1-3)" or "HOST:PORT (jobs ...)"
   std::vector<std::string> failures;                     // jobs that did not end done, with their errors
+  bool interrupted = false;                              // options.interrupted ended the run early
   // Throws CommandFailed (exit 7) when a job failed or was cancelled.
   void throw_if_failed() const;
 };

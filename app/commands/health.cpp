@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "mapfw/client/health.hpp"
 #include "service_cli.hpp"
@@ -33,7 +34,7 @@ const bool registered = mapfw::app::register_command({"health", [](CLI::App& roo
   cmd->add_option("--coordinator", o->connection.coordinator, "coordinator address HOST:PORT")->envname("MAPFW_COORDINATOR");
   cmd->add_option("--tls-ca", o->connection.tls_ca, "root certificate: speak TLS and verify the coordinator with it");
   o->connection.timeout_ms = 2000;
-  cmd->add_option("--timeout-ms", o->connection.timeout_ms, "deadline of the call")->check(CLI::PositiveNumber);
+  cmd->add_option("--timeout-ms", o->connection.timeout_ms, "deadline of the call")->check(mapfw::app::positive_number());
   cmd->add_flag("--quiet", o->quiet, "print nothing (exit code only)");
   cmd->callback([o] { run(*o); });
 }, 67});

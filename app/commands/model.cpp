@@ -62,7 +62,6 @@ void export_cmd(const Options& o) {
 }
 
 void forward_cmd(const Options& o) {
-  if (!o.json) throw mapfw::app::CommandFailed("model forward prints JSON lines only: pass --json", 2);
   mapfw::model::EngineOptions eo;
   eo.threads = o.threads;
   auto engine = mapfw::model::load_engine(o.file, eo);
@@ -167,7 +166,8 @@ const bool registered = mapfw::app::register_command({"model", [](CLI::App& root
   forward_c->add_option("--tokens", opts->tokens, "one observation per line: 256 token ids separated by spaces")
       ->required()->check(CLI::ExistingFile);
   forward_c->add_flag("--world", opts->world, "also run the world head and print each position's argmax token");
-  forward_c->add_flag("--json", opts->json, "print one JSON line per observation (the only output format)");
+  // JSON lines are its one format, so they are the default; --json stays accepted for older scripts.
+  forward_c->add_flag("--json", opts->json, "print one JSON line per observation (the default and only format)");
   forward_c->add_option("--threads", opts->threads, "engine threads (0: all)");
   forward_c->callback([opts] { forward_cmd(*opts); });
 }, 60});

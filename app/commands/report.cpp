@@ -4,10 +4,14 @@
 // `mapfw eval --out` JSON-lines files or from a coordinator's results database
 // (`mapfw serve --db`, `mapfw eval --workers N --db`). `--compare A B` adds the paired
 // comparison of two solvers (or one solver on two models) on the episodes both ran.
+#include <unistd.h>
+
+#include <ctime>
 #include <filesystem>
+#include <set>
+#include <thread>
 #include <fstream>
 #include <iostream>
-#include <optional>
 
 #include "cli_util.hpp"
 #include "command_registry.hpp"
@@ -22,8 +26,45 @@ struct Options {
   std::vector<std::string> results;
   std::vector<std::string> compare;  // pairs of labels: A B [A B ...]
   std::string db, out, title = "mapfw results";
-  int64_t job = 0;
+  std::vector<int64_t> jobs;
 };
+
+// What the page says about the run: this mapfw, when and where the report was made, and what the
+// rows (and, from a database, their jobs) say about the runs behind them.
+std::vector<std::pair<std::string, std::string>> run_metadata(const Options& o,
+                                                               const std::vector<mapfw::eval::SuiteRecord>& rows) {
+  std::set<std::string> suites, horizons, models, schemes, solvers;
+  for (const auto& r : rows) {
+    suites.insert(r.suite.empty() ? "(none)" : r.suite);
+    horizons.insert(std::to_string(r.episode.max_steps));
+    if (!r.episode.model_hash.empty()) models.insert(r.episode.model_hash);
+    schemes.insert(r.episode.instance_scheme);
+    solvers.insert(r.episode.solver);
+  }
+  auto joined = [](const std::set<std::string>& values) {
+    std::string out;
+    for (const auto& v : values) out += (out.empty() ? "" : ", ") + v;
+    return out;
+  };
+  char host[256] = "";
+  gethostname(host, sizeof host - 1);
+  const std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
+  std::vector<std::pair<std::string, std::string>> m = {
+      {"report by", mapfw::app::kMapfwVersion},
+      {"made", date},
+      {"machine", std::string(host) + ", " + std::to_string(std::thread::hardware_concurrency()) + " hardware threads"},
+      {"suites", joined(suites)},
+      {"solvers", joined(solvers)},
+      {"horizons", joined(horizons)},
+      {"models (SHA-256)", models.empty() ? "none" : joined(models)},
+      {"instance schemes", joined(schemes)},
+  };
+  if (!o.db.empty())
+    for (const auto& line : mapfw::embedded::stored_job_lines(o.db, o.jobs)) m.emplace_back("job", line);
+  return m;
+}
 
 void run(const Options& o) {
   namespace rp = mapfw::report;
@@ -36,9 +77,10 @@ void run(const Options& o) {
       source += (source.empty() ? "" : ", ") + path;
     }
     if (!o.db.empty()) {
-      const std::optional<int64_t> job = o.job > 0 ? std::optional<int64_t>(o.job) : std::nullopt;
-      rows = mapfw::embedded::read_stored_results(o.db, job);
-      source = o.db + (job ? " (job " + std::to_string(*job) + ")" : "");
+      rows = mapfw::embedded::read_stored_results(o.db, o.jobs);
+      std::string ids;
+      for (int64_t id : o.jobs) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+      source = o.db + (o.jobs.empty() ? "" : (o.jobs.size() == 1 ? " (job " : " (jobs ") + ids + ")");
     }
   } catch (const mapfw::InputError& e) {
     throw mapfw::app::CommandFailed(e.what(), 2);
@@ -60,6 +102,7 @@ void run(const Options& o) {
   rp::ReportOptions options;
   options.title = o.title;
   options.source = source;
+  options.metadata = run_metadata(o, rows);
   rp::ReportFiles files;
   try {
     files = rp::write_report(rows, o.out, options);
@@ -89,9 +132,12 @@ const bool registered = mapfw::app::register_command({"report", [](CLI::App& roo
   auto* results = cmd->add_option("--results", opts->results, "JSON-lines file(s) written by `mapfw eval --out` (repeatable)");
   auto* db = cmd->add_option("--db", opts->db, "a coordinator's results database (mapfw serve --db, mapfw eval --workers N --db)")
                  ->excludes(results);
-  cmd->add_option("--job", opts->job, "with --db: only this job (default: every eval job in the file)")
+  cmd->add_option("--job", opts->jobs,
+                  "with --db: only these jobs, a comma list (default: every eval job in the file; jobs whose families "
+                  "share a name are reported apart, as 'FAMILY (job N)')")
       ->needs(db)
-      ->check(CLI::PositiveNumber);
+      ->delimiter(',')
+      ->check(mapfw::app::positive_number());
   cmd->add_option("--out", opts->out, "output folder (index.html, summary.csv, episodes.csv)")->required();
   cmd->add_option("--title", opts->title, "page title");
   cmd->add_option("--compare", opts->compare,

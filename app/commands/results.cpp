@@ -13,9 +13,13 @@
 namespace {
 
 // The rows as the results module's records, summarised by the report layer (as `mapfw report`
-// does), families by name.
-std::vector<mapfw::report::FamilySummary> summaries(const std::vector<mapfw::v1::EpisodeRow>& rows) {
-  return mapfw::report::summarize_by_family(mapfw::proto::to_suite_records(rows, "", 0));
+// does), families by name; a job that is not done with every episode has its families marked
+// (client::partial_job_mark) in the table, CSV and JSON alike.
+std::vector<mapfw::report::FamilySummary> summaries(const std::vector<mapfw::v1::EpisodeRow>& rows,
+                                                    const std::string& mark) {
+  auto records = mapfw::proto::to_suite_records(rows, "", 0);
+  for (auto& r : records) r.family += mark;
+  return mapfw::report::summarize_by_family(records);
 }
 
 struct Options {
@@ -30,11 +34,16 @@ void run(const Options& o) {
   auto client = sc::connect(o.connection);
   std::vector<mapfw::v1::EpisodeRow> rows;
   const int64_t id = sc::parse_job_id(o.job);
-  sc::with_rpc_errors([&] { rows = client.results(id); });
+  mapfw::v1::JobStatus status;
+  sc::with_rpc_errors([&] {
+    status = client.get(id);
+    rows = client.results(id);
+  });
+  const std::string mark = mc::partial_job_mark(status);
   std::string text;
-  if (o.format == "table") text = mapfw::report::summary_table(summaries(rows));
-  else if (o.format == "csv") text = o.summary ? mapfw::report::summary_csv(summaries(rows)) : mc::rows_csv(rows);
-  else text = o.summary ? mapfw::report::summary_json(summaries(rows)) : mc::rows_json(rows);
+  if (o.format == "table") text = mapfw::report::summary_table(summaries(rows, mark));
+  else if (o.format == "csv") text = o.summary ? mapfw::report::summary_csv(summaries(rows, mark)) : mc::rows_csv(rows);
+  else text = o.summary ? mapfw::report::summary_json(summaries(rows, mark)) : mc::rows_json(rows);
   if (o.output.empty()) {
     std::cout << text;
   } else {
@@ -42,7 +51,7 @@ void run(const Options& o) {
     out << text;
     if (!out) throw mapfw::app::CommandFailed(o.output + ": cannot write", 1);
   }
-  std::cerr << "job " << id << ": " << rows.size() << " episode row(s)\n" << mc::model_name_warning(rows);
+  std::cerr << "job " << id << ": " << rows.size() << " episode row(s)" << mark << "\n" << mc::model_name_warning(rows);
 }
 
 const bool registered = mapfw::app::register_command({"results", [](CLI::App& root) {

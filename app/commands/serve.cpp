@@ -6,6 +6,7 @@
 #include <memory>
 #include <thread>
 
+#include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/server/server.hpp"
@@ -89,13 +90,13 @@ const bool registered = mapfw::app::register_command({"serve", [](CLI::App& root
   cmd->add_option("--tls-cert", o->tls_cert, "PEM certificate: serve TLS");
   cmd->add_option("--tls-key", o->tls_key, "PEM private key of --tls-cert");
   cmd->add_option("--lease-ms", o->lease_ms, "a lease not renewed for this long returns its shard to the queue")
-      ->check(CLI::PositiveNumber);
+      ->check(mapfw::app::positive_number());
   cmd->add_option("--heartbeat-ms", o->heartbeat_ms, "heartbeat interval the workers are told to use")
-      ->check(CLI::PositiveNumber);
+      ->check(mapfw::app::positive_number());
   cmd->add_option("--drain-ms", o->drain_ms,
                   "on SIGTERM, report NOT_SERVING and hand out no new leases for this long before stopping, "
                   "so results in flight still land (0: stop at once)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(mapfw::app::non_negative_number());
   cmd->callback([o] { run(*o); });
 }, 60});
 

@@ -34,7 +34,7 @@ inline void add_connection_options(CLI::App* cmd, Connection& c) {
   cmd->add_option("--coordinator", c.coordinator, "coordinator address HOST:PORT")->envname("MAPFW_COORDINATOR");
   cmd->add_option("--token-file", c.token_file, "file holding the bearer token (else $MAPFW_TOKEN)");
   cmd->add_option("--tls-ca", c.tls_ca, "root certificate: speak TLS and verify the coordinator with it");
-  cmd->add_option("--timeout-ms", c.timeout_ms, "deadline of each call")->check(CLI::PositiveNumber);
+  cmd->add_option("--timeout-ms", c.timeout_ms, "deadline of each call")->check(mapfw::app::positive_number());
 }
 
 inline std::string token_or_fail(const std::string& token_file) {

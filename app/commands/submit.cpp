@@ -23,20 +23,35 @@ struct Options {
   bool finish = false, json = false;
 };
 
-// "lacam:key=value" -> name lacam, params {key: value}. The only key an older coordinator knew,
-// time_limit_ms, is now the job's --time-limit-ms; as a parameter it is folded into that
-// (proto::with_defaults) or refused when two solvers give two budgets.
-mapfw::v1::SolverSpec parse_solver(const std::string& text) {
-  mapfw::v1::SolverSpec s;
-  const size_t colon = text.find(':');
-  s.set_name(text.substr(0, colon));
-  if (colon == std::string::npos) return s;
-  for (const std::string& kv : mapfw::app::split_list(text.substr(colon + 1), "--solver")) {
-    const size_t eq = kv.find('=');
-    if (eq == std::string::npos) throw mapfw::app::CommandFailed("--solver: '" + kv + "' is not key=value", 2);
-    (*s.mutable_params())[kv.substr(0, eq)] = kv.substr(eq + 1);
+// The solvers of --solver values: each a comma list as in `mapfw eval` ("pibt,greedy"), an item
+// "NAME:key=value" giving a solver its parameters; an item "key=value" with no name goes on with
+// the parameters of the solver before it ("lacam:a=1,b=2,pibt" is lacam {a, b} and pibt). The only
+// key an older coordinator knew, time_limit_ms, is now the job's --time-limit-ms; as a parameter
+// it is folded into that (proto::with_defaults) or refused when two solvers give two budgets.
+std::vector<mapfw::v1::SolverSpec> parse_solvers(const std::vector<std::string>& values) {
+  std::vector<mapfw::v1::SolverSpec> out;
+  for (const std::string& value : values) {
+    bool params_go_on = false;  // within this value, after a NAME:key=value item
+    for (const std::string& item : mapfw::app::split_list(value, "--solver")) {
+      const size_t colon = item.find(':'), eq = item.find('=');
+      if (eq == std::string::npos) {  // a name alone (also "slow:2", eval's spelling of mapfw-slow2)
+        out.emplace_back().set_name(item);
+        params_go_on = false;
+        continue;
+      }
+      const bool named = colon != std::string::npos && colon < eq;  // NAME:key=value
+      if (!named && !params_go_on)
+        throw mapfw::app::CommandFailed("--solver " + value + ": '" + item + "' is a parameter without a solver (NAME:" +
+                                            item + ")", 2);
+      if (named) out.emplace_back().set_name(item.substr(0, colon));
+      params_go_on = true;
+      const std::string kv = named ? item.substr(colon + 1) : item;
+      const size_t at = kv.find('=');
+      if (at == 0) throw mapfw::app::CommandFailed("--solver " + value + ": '" + kv + "' is not key=value", 2);
+      (*out.back().mutable_params())[kv.substr(0, at)] = kv.substr(at + 1);
+    }
   }
-  return s;
+  return out;
 }
 
 mapfw::v1::JobSpec spec_from_flags(const Options& o) {
@@ -71,7 +86,7 @@ mapfw::v1::JobSpec spec_from_flags(const Options& o) {
   for (int a : mapfw::app::parse_int_list(o.agents, "--agents")) spec.add_agents(a);
   for (int s : mapfw::app::parse_int_list(o.seeds, "--seeds")) spec.add_seeds(static_cast<uint64_t>(s));
   spec.set_horizon(o.horizon);
-  for (const auto& s : o.solvers) *spec.add_solvers() = parse_solver(s);
+  for (auto& s : parse_solvers(o.solvers)) *spec.add_solvers() = std::move(s);
   spec.set_shard_size(o.shard_size);
   spec.set_max_attempts(o.max_attempts);
   spec.set_on_target_finish(o.finish);
@@ -131,13 +146,16 @@ const bool registered = mapfw::app::register_command({"submit", [](CLI::App& roo
   cmd->add_option("--scen", o->scens, "MAP=FILE: a .scen for the map named MAP (repeatable)");
   cmd->add_option("--agents", o->agents, "agent counts, e.g. 8,16,32");
   cmd->add_option("--seeds", o->seeds, "instance seeds, e.g. 0-9");
-  cmd->add_option("--horizon", o->horizon, "episode horizon (max steps)");
-  cmd->add_option("--solver", o->solvers, "solver[:key=value,...] (repeatable; see mapfw eval --list-solvers)");
+  cmd->add_option("--max-steps,--horizon", o->horizon, "episode horizon, as in eval (--horizon: older spelling)")
+      ->capture_default_str();
+  cmd->add_option("--solver", o->solvers,
+                  "solver names, a comma list as in eval (pibt,greedy); NAME:key=value[,key=value] gives one its "
+                  "parameters (repeatable; see mapfw eval --list-solvers)");
   cmd->add_option("--model", o->model, "weight file for MAPF-World solvers (uploaded, referenced by hash)");
   cmd->add_option("--shard-size", o->shard_size, "episodes per shard");
   cmd->add_option("--max-attempts", o->max_attempts, "a shard failing this often is marked failed");
   cmd->add_option("--time-limit-ms", o->time_limit_ms, "planning budget per instance in ms (lacam, datagen; 0: the solvers' default)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(mapfw::app::non_negative_number());
   cmd->add_flag("--finish", o->finish, "POGEMA on_target=finish (agents leave at their goal)");
   cmd->add_flag("--json", o->json, "print {job_id, shards, episodes} as JSON");
   cmd->callback([o] { run(*o); });

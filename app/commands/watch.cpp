@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "service_cli.hpp"
 
@@ -39,7 +40,7 @@ const bool registered = mapfw::app::register_command({"watch", [](CLI::App& root
   auto* cmd = root.add_subcommand("watch", "Follow a job until it ends (exit 0 done, 7 failed/cancelled)");
   mapfw::app::service_cli::add_connection_options(cmd, o->connection);
   cmd->add_option("JOB", o->job, "job id")->required();
-  cmd->add_option("--interval-ms", o->interval_ms, "at most one update per interval")->check(CLI::PositiveNumber);
+  cmd->add_option("--interval-ms", o->interval_ms, "at most one update per interval")->check(mapfw::app::positive_number());
   cmd->callback([o] { run(*o); });
 }, 64});
 

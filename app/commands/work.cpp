@@ -10,6 +10,7 @@
 #include <memory>
 #include <mutex>
 
+#include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "mapfw/worker/worker.hpp"
 #include "service_cli.hpp"
@@ -84,13 +85,13 @@ const bool registered = mapfw::app::register_command({"work", [](CLI::App& root)
   auto o = std::make_shared<Options>();
   auto* cmd = root.add_subcommand("work", "Run a worker: lease shards from a coordinator and run them");
   mapfw::app::service_cli::add_connection_options(cmd, o->connection);
-  cmd->add_option("--threads", o->threads, "shards run at once")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", o->threads, "shards run at once")->check(mapfw::app::positive_number());
   cmd->add_option("--name", o->name, "name shown by the coordinator (default host:pid)");
-  cmd->add_option("--cache-dir", o->cache_dir, "where fetched models are kept");
+  cmd->add_option("--cache-dir", o->cache_dir, "where fetched models are kept (default: $TMPDIR/mapfw-worker-cache)");
   cmd->add_option("--pause-ms", o->pause_ms, "sleep after each episode (emulates a slow solver for demos and fault drills)");
   cmd->add_flag("--quiet", o->quiet, "no log lines");
   cmd->add_option("--parent-pid", o->parent_pid, "stop (giving leases back) when this parent process exits (embedded mode)")
-      ->check(CLI::PositiveNumber);
+      ->check(mapfw::app::positive_number());
   cmd->callback([o] { run(*o); });
 }, 61});
 

@@ -9,6 +9,7 @@
 #include "json_lite.hpp"
 #include "mapfw/arrow/trainer_schemas.hpp"
 #include "mapfw/core/atomic_file.hpp"
+#include "mapfw/core/grid.hpp"
 #include "mapfw/core/errors.hpp"
 
 namespace mapfw::arrow {
@@ -188,7 +189,7 @@ ArrowExportSummary export_arrow(const std::vector<std::string>& shard_paths, con
                   ", \"num_agents\": " + std::to_string(e.agents) + ", \"seed\": " + std::to_string(e.seed) +
                   "}, \"status\": \"solved\", \"rows\": " + std::to_string(episode_rows[index]) +
                   ", \"steps\": " + std::to_string(e.steps) + ", \"instance\": " + json::quote(e.instance) +
-                  ", \"map_hash\": \"" + std::to_string(e.map_hash) + "\", \"soc\": " + std::to_string(e.soc) +
+                  ", \"map_hash\": \"" + hash_hex(e.map_hash) + "\", \"soc\": " + std::to_string(e.soc) +
                   ", \"shard\": " + json::quote(shard->path()) + "}\n";
         ++index;
       }

@@ -66,4 +66,18 @@ std::string model_name_warning(const std::vector<v1::EpisodeRow>& rows) {
          "rows. They are left as they are.\n";
 }
 
+std::string partial_job_mark(const v1::JobStatus& status) {
+  const int64_t done = status.episodes_done(), total = status.episodes_total();
+  if (status.state() == v1::DONE && done >= total) return "";
+  const char* state = status.state() == v1::CANCELLED ? "cancelled"
+                      : status.state() == v1::FAILED  ? "failed"
+                      : status.state() == v1::DONE    ? "done"
+                      : status.state() == v1::RUNNING ? "running"
+                                                      : "queued";
+  char share[32];
+  std::snprintf(share, sizeof share, "%.0f%%", total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 0.0);
+  return std::string(" [") + state + ": " + std::to_string(done) + " of " + std::to_string(total) + " episodes stored, " +
+         share + "]";
+}
+
 }  // namespace mapfw::client

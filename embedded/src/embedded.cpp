@@ -124,7 +124,11 @@ EmbeddedResult run_embedded(const std::vector<v1::JobSpec>& specs, const Embedde
   client::Client client({address, token, {}, 15000});
   // Submitted before the workers start, so their first lease finds work (and a
   // refused spec starts no process). An RpcError keeps its code for the caller.
+  std::vector<v1::JobStatus> earlier;
+  for (const auto& job : client.list(1 << 20))
+    if (!client::job_finished(job.state())) earlier.push_back(job);
   result.jobs = client::submit_jobs(client, specs, options.model_path);
+  if (!earlier.empty() && options.earlier_jobs) options.earlier_jobs(earlier);
 
   const std::string program = options.worker_program.empty() ? self_executable() : options.worker_program;
   WorkerProcesses workers;
@@ -137,6 +141,14 @@ EmbeddedResult run_embedded(const std::vector<v1::JobSpec>& specs, const Embedde
   ro.progress = options.progress;
   ro.poll_ms = 50;  // the job's end is noticed within 50 ms
   ro.check = [&] {
+    if (!result.interrupted && options.interrupted && options.interrupted()) {
+      // Cancelled, the jobs count as finished: wait_for_jobs then fetches the rows they stored.
+      result.interrupted = true;
+      for (const auto& job : result.jobs)
+        if (!client::job_finished(client.get(job.job_id).state())) client.cancel(job.job_id);
+      return;
+    }
+    if (result.interrupted) return;  // the workers may have had the Ctrl-C too
     if (workers.alive() == 0) throw std::runtime_error("every worker process exited before the jobs ended");
   };
   client::wait_for_jobs(client, result.jobs, ro);

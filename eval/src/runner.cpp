@@ -28,7 +28,21 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
   if (!solver_exists(config.solver)) make_solver(config.solver, config.options);  // throws with the known names
   std::vector<EpisodeRecord> records(tasks.size());
   std::atomic<size_t> next{0}, done{0};
+  std::atomic<bool> stopped{false};
   std::mutex progress_mutex;
+  // Guarded by progress_mutex: which records are finished, and how many lead ones went to on_record.
+  std::vector<char> finished(tasks.size(), 0);
+  size_t handed = 0;
+  auto hand_over = [&](bool with_gaps) {
+    if (!config.on_record) return;
+    for (size_t k = handed; k < tasks.size(); ++k) {
+      if (finished[k] == 0 && !with_gaps) break;
+      if (finished[k] != 1) continue;
+      config.on_record(k, records[k]);
+      finished[k] = 2;  // handed
+    }
+    while (handed < tasks.size() && finished[handed] == 2) ++handed;
+  };
   std::exception_ptr failure;
   int threads = std::max(1, std::min<int>(config.threads, static_cast<int>(tasks.size())));
   size_t batch = static_cast<size_t>(std::max(1, config.batch_size));
@@ -56,6 +70,10 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
       std::vector<uint64_t> seeds;
       std::vector<size_t> index;
       while (true) {
+        if (config.stop && config.stop()) {
+          stopped = true;
+          break;
+        }
         const size_t begin = next.fetch_add(batch);
         if (begin >= tasks.size()) break;
         const size_t end = std::min(tasks.size(), begin + batch);
@@ -85,11 +103,11 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
           const auto metrics = run_episodes(sims, solver, seeds);
           for (size_t j = 0; j < index.size(); ++j) records[index[j]].metrics = metrics[j];
         }
-        const size_t finished = done.fetch_add(end - begin) + (end - begin);
-        if (progress) {
-          std::lock_guard lock(progress_mutex);
-          progress(finished, tasks.size());
-        }
+        const size_t finished_count = done.fetch_add(end - begin) + (end - begin);
+        std::lock_guard lock(progress_mutex);
+        for (size_t k = begin; k < end; ++k) finished[k] = 1;
+        hand_over(false);
+        if (progress) progress(finished_count, tasks.size());
       }
     } catch (...) {
       std::lock_guard lock(progress_mutex);
@@ -102,11 +120,17 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
   worker(*solvers[0]);
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  if (stopped && done < tasks.size()) {
+    hand_over(true);  // nothing finished is lost: the caller keeps it and can resume the rest
+    throw Interrupted();
+  }
   return records;
 }
 
 std::vector<EpisodeRecord> run_eval(const EvalConfig& config, const Progress& progress) {
-  return run_tasks(config, expand_tasks(config), progress);
+  std::vector<EpisodeTask> tasks = expand_tasks(config);
+  if (config.skip) std::erase_if(tasks, config.skip);
+  return run_tasks(config, tasks, progress);
 }
 
 std::vector<TableRow> aggregate(const std::vector<EpisodeRecord>& records) {

@@ -63,6 +63,9 @@ Server::Server(ServerOptions options) {
   grpc::EnableDefaultHealthCheckService(true);
   grpc::ServerBuilder builder;
   builder.AddListeningPort(o.address, proto::server_credentials(o.tls), &impl_->port);
+  // gRPC turns SO_REUSEPORT on by default: a second coordinator on the same port would "listen"
+  // too and the kernel would deal the clients out between two databases. A port in use is an error.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   builder.SetMaxReceiveMessageSize(o.max_message_bytes);
   builder.SetMaxSendMessageSize(64 << 20);
   builder.RegisterService(&impl_->jobs);
@@ -73,9 +76,18 @@ Server::Server(ServerOptions options) {
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MIN_POLLERS, 2);
   builder.SetSyncServerOption(grpc::ServerBuilder::SyncServerOption::MAX_POLLERS, 32);
   impl_->server = builder.BuildAndStart();
-  if (!impl_->server || impl_->port == 0) throw std::runtime_error("cannot listen on " + o.address);
+  if (!impl_->server || impl_->port == 0)
+    throw std::runtime_error("cannot listen on " + o.address + " (is the port in use, by another coordinator?)");
   if (auto* health = impl_->server->GetHealthCheckService()) health->SetServingStatus(true);
-  if (!o.metrics_address.empty()) impl_->state.metrics.serve(o.metrics_address, o.metrics_token);
+  if (!o.metrics_address.empty()) {
+    try {
+      impl_->state.metrics.serve(o.metrics_address, o.metrics_token);
+    } catch (const std::exception& e) {  // CivetServer's words are "null context when constructing CivetServer"
+      impl_->server->Shutdown();
+      throw std::runtime_error("cannot serve metrics on " + o.metrics_address +
+                               " (is the port in use, by another coordinator?): " + e.what());
+    }
+  }
   impl_->reaper = std::thread([this] { impl_->reap(); });
 }
 

@@ -6,7 +6,7 @@ mapfw_add_test(NAME suite_tests LABELS unit SOURCES suite_maps_test.cpp suite_fi
 # The episode runner and its aggregation (run_tasks, aggregate).
 mapfw_add_test(NAME eval_tests LABELS unit SOURCES runner_test.cpp LIBS mapfw_eval)
 if(TARGET mapfw)
-  mapfw_add_test(NAME eval_cli_tests LABELS e2e SOURCES eval_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+  mapfw_add_test(NAME eval_cli_tests LABELS e2e SOURCES eval_cli_test.cpp eval_out_test.cpp LIBS nlohmann_json::nlohmann_json)
   add_dependencies(eval_cli_tests mapfw)
 endif()
 if(TARGET mapfw)

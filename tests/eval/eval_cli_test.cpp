@@ -87,4 +87,22 @@ TEST(EvalCli, MissingModelFileIsNamedAsMissing) {
   EXPECT_EQ(r.out.find("bad magic"), std::string::npos) << r.out;
 }
 
+// An option that cannot apply used to be ignored (`--suite X --count 16` ran the suite's own maps),
+// and a meaningless value ran (`--agents 0` reported CSR 1.000): both are usage errors now.
+TEST(EvalCli, OptionsThatCannotApplyAndMeaninglessValuesAreErrors) {
+  const CommandResult count = run_mapfw("eval --suite puzzles-quick --solver greedy --count 16");
+  EXPECT_EQ(count.code, 2) << count.out;
+  EXPECT_NE(count.out.find("--suite excludes --count"), std::string::npos) << count.out;
+  const CommandResult maps_dir = run_mapfw("eval --family random --count 1 --agents 2 --maps-dir /tmp");
+  EXPECT_EQ(maps_dir.code, 2) << maps_dir.out;
+  EXPECT_NE(maps_dir.out.find("--maps-dir requires --suite"), std::string::npos) << maps_dir.out;
+  const CommandResult zero = run_mapfw("eval --family random --count 1 --agents 0 --solver greedy");
+  EXPECT_EQ(zero.code, 2) << zero.out;
+  EXPECT_NE(zero.out.find("--agents 0: 0 is not a number of agents (at least 1)"), std::string::npos) << zero.out;
+  const CommandResult negative_seed = run_mapfw("eval --family random --count 1 --agents 2 --seeds -1 --solver greedy");
+  EXPECT_EQ(negative_seed.code, 2) << negative_seed.out;
+  const CommandResult no_maps = run_mapfw("eval --family random --count 0 --agents 2 --solver greedy");
+  EXPECT_EQ(no_maps.code, 2) << no_maps.out;
+}
+
 }  // namespace

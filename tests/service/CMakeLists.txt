@@ -16,7 +16,7 @@ mapfw_add_test(NAME service_rpc_test LABELS e2e
   LIBS mapfw_client mapfw_worker mapfw_server)
 mapfw_add_test(NAME service_process_test LABELS e2e fault
   SOURCES process_test.cpp disk_full_test.cpp
-  LIBS mapfw_client mapfw_embedded mapfw_server mapfw_worker nlohmann_json::nlohmann_json)
+  LIBS mapfw_client mapfw_embedded mapfw_server mapfw_storage mapfw_worker nlohmann_json::nlohmann_json)
 # The process tests run the real binary.
 add_dependencies(service_process_test mapfw)
 mapfw_add_test(NAME service_deploy_test LABELS unit

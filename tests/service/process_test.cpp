@@ -19,6 +19,7 @@
 #include "mapfw/embedded/embedded.hpp"
 #include "mapfw/core/generators.hpp"
 #include "mapfw/eval/runner.hpp"
+#include "mapfw/storage/store.hpp"
 #include "mapfw/worker/shard_runner.hpp"
 #include "eventually.hpp"
 #include "process.hpp"
@@ -351,6 +352,167 @@ TEST_F(Service, EmbeddedModeRunsWorkerProcessesAndMatchesInProcess) {
   const auto& result = run.jobs[0];
   EXPECT_EQ(result.status.state(), v1::DONE);
   EXPECT_EQ(mapfw::test::outcomes(result.rows), mapfw::test::outcomes(mapfw::worker::run_eval_job(spec)));
+}
+
+}  // namespace
+
+namespace {
+
+// gRPC's SO_REUSEPORT let a second coordinator on a port in use "listen" too, and clients then
+// alternated between two databases; the metrics port in use failed with CivetServer's
+// "null context when constructing CivetServer". Both are refused, saying which port.
+TEST_F(Service, ACoordinatorOnAPortInUseIsRefused) {
+  auto first = serve(2000);
+  ASSERT_GT(port_, 0);
+  ASSERT_GT(metrics_port_, 0);
+  const std::string other_db = (dir_ / "other.sqlite").string();
+  auto [rc, out] = cli({"serve", "--db", other_db, "--port", std::to_string(port_), "--metrics-port", "0", "--token-file",
+                        token_file_},
+                       "second.log");
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_NE(out.find("cannot listen on 127.0.0.1:" + std::to_string(port_) + " (is the port in use"), std::string::npos)
+      << out;
+  EXPECT_EQ(out.find("listening"), std::string::npos) << out;
+
+  auto [mrc, mout] = cli({"serve", "--db", other_db, "--port", "0", "--metrics-port", std::to_string(metrics_port_),
+                          "--token-file", token_file_},
+                         "third.log");
+  EXPECT_EQ(mrc, 1) << mout;
+  EXPECT_NE(mout.find("cannot serve metrics on 127.0.0.1:" + std::to_string(metrics_port_) + " (is the port in use"),
+            std::string::npos)
+      << mout;
+  EXPECT_EQ(mout.find("listening"), std::string::npos) << mout;
+  // The first one still answers, from its own database.
+  EXPECT_NO_THROW(client().list());
+}
+
+}  // namespace
+
+namespace {
+
+// An interrupted embedded run (Ctrl-C) used to leave its jobs queued in --db, and the next eval
+// on that file ran them first without a word: now they are cancelled, their stored rows kept.
+TEST_F(Service, AnInterruptedEmbeddedRunCancelsItsJobsAndKeepsTheirRows) {
+  const auto spec = mapfw::test::generated_job("random", 4, {8, 16}, 25, {"greedy"}, 2);  // 200 episodes, 100 shards
+  mapfw::embedded::EmbeddedOptions o;
+  o.workers = 1;
+  o.worker_program = mapfw::test::mapfw_binary();
+  o.db_path = db_;
+  int64_t done_seen = 0;
+  o.progress = [&](const std::vector<v1::JobStatus>& s) { done_seen = s.at(0).episodes_done(); };
+  o.interrupted = [&] { return done_seen > 0; };
+  const auto run = mapfw::embedded::run_embedded(spec, o);
+  EXPECT_TRUE(run.interrupted);
+  ASSERT_EQ(run.jobs.size(), 1u);
+  EXPECT_EQ(run.jobs[0].status.state(), v1::CANCELLED);
+  EXPECT_GT(run.jobs[0].rows.size(), 0u);
+  EXPECT_LT(run.jobs[0].rows.size(), 200u);
+  {
+    mapfw::storage::Store store(db_);
+    for (const auto& job : store.list_jobs(100)) EXPECT_EQ(job.state(), v1::CANCELLED) << job.job_id();
+  }
+  // Every summary of it says it is partial, and how much of it is there.
+  const std::string mark = "[cancelled: " + std::to_string(run.jobs[0].rows.size()) + " of 200 episodes stored";
+  auto [rrc, report] = cli({"report", "--db", db_, "--out", (dir_ / "report").string()}, "report.log");
+  EXPECT_EQ(rrc, 0) << report;
+  EXPECT_NE(report.find("random " + mark), std::string::npos) << report;
+  auto coordinator = serve(2000);
+  for (const char* format : {"table", "csv", "json"}) {
+    auto [rc, out] = cli({"results", "1", "--coordinator", address(), "--token-file", token_file_, "--summary", "--format",
+                          format},
+                         std::string("results-") + format + ".log");
+    EXPECT_EQ(rc, 0) << out;
+    EXPECT_NE(out.find("random " + mark), std::string::npos) << format << ": " << out;
+  }
+}
+
+// Two jobs of one family name with other specs (here: horizons) are two cells, never one.
+TEST_F(Service, AReportOfTwoJobsWithOneFamilyNameKeepsThemApart) {
+  mapfw::embedded::EmbeddedOptions o;
+  o.workers = 1;
+  o.worker_program = mapfw::test::mapfw_binary();
+  o.db_path = db_;
+  auto spec = mapfw::test::generated_job("random", 1, {4}, 2, {"greedy"}, 2);
+  mapfw::embedded::run_embedded(spec, o);
+  spec.set_horizon(16);
+  mapfw::embedded::run_embedded(spec, o);
+  auto [rc, out] = cli({"report", "--db", db_, "--out", (dir_ / "report").string()}, "report.log");
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("\nrandom (job 1)\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("\nrandom (job 2)\n"), std::string::npos) << out;
+  auto [one_rc, one] = cli({"report", "--db", db_, "--job", "2", "--out", (dir_ / "report2").string()}, "report2.log");
+  EXPECT_EQ(one_rc, 0) << one;
+  EXPECT_NE(one.find("\nrandom\n"), std::string::npos) << one;  // one job: no label needed
+}
+
+// Jobs an earlier run left unfinished (one killed outright) are shown before the workers start.
+TEST_F(Service, AnEmbeddedRunShowsTheUnfinishedJobsOfEarlierRuns) {
+  int64_t leftover = 0;
+  {
+    auto coordinator = serve(2000);
+    leftover = client().submit(mapfw::test::generated_job("random", 1, {4}, 2, {"greedy"}, 1)).job_id();
+    coordinator->kill_now();  // the job stays queued in the file
+  }
+  mapfw::embedded::EmbeddedOptions o;
+  o.workers = 1;
+  o.worker_program = mapfw::test::mapfw_binary();
+  o.db_path = db_;
+  std::vector<int64_t> shown;
+  o.earlier_jobs = [&](const std::vector<v1::JobStatus>& jobs) {
+    for (const auto& j : jobs) shown.push_back(j.job_id());
+  };
+  const auto run = mapfw::embedded::run_embedded(mapfw::test::generated_job("random", 1, {4}, 2, {"greedy"}, 1), o);
+  EXPECT_EQ(shown, std::vector<int64_t>{leftover});
+  EXPECT_EQ(run.jobs.at(0).status.state(), v1::DONE);
+}
+
+// The same through the command, with a real SIGINT: exit 130, the jobs cancelled in --db.
+TEST_F(Service, SigintToEvalWithWorkersCancelsItsJobs) {
+  const std::string out = (dir_ / "r.jsonl").string();
+  Process eval({mapfw::test::mapfw_binary(), "eval", "--family", "random", "--count", "4", "--agents", "8,16", "--seeds",
+                "0-99", "--solver", "pibt", "--workers", "1", "--shard-size", "2", "--db", db_, "--out", out},
+               (dir_ / "eval.log").string());
+  ASSERT_TRUE(eval.wait_for("service [1-9][0-9]*/800")) << eval.output();
+  eval.signal(SIGINT);
+  EXPECT_EQ(eval.wait(), 130) << eval.output();
+  EXPECT_NE(eval.output().find("cancelled at the interruption"), std::string::npos) << eval.output();
+  mapfw::storage::Store store(db_);
+  const auto jobs = store.list_jobs(100);
+  ASSERT_EQ(jobs.size(), 1u);
+  EXPECT_EQ(jobs[0].state(), v1::CANCELLED);
+}
+
+}  // namespace
+
+namespace {
+
+// `submit --solver` is a comma list as in eval (it was "unknown solver 'pibt,greedy'"), with
+// NAME:key=value parameters, and --max-steps is the horizon's name as in eval (--horizon kept).
+TEST_F(Service, SubmitTakesEvalsSolverListAndHorizonName) {
+  auto server = serve(5000);
+  auto [rc, out] = cli({"submit", "--coordinator", address(), "--token-file", token_file_, "--family", "random", "--count",
+                        "1", "--agents", "4", "--solver", "pibt,greedy", "--solver", "lacam:time_limit_ms=100",
+                        "--max-steps", "48"},
+                       "submit.log");
+  ASSERT_EQ(rc, 0) << out;
+  auto [old_rc, old_out] = cli({"submit", "--coordinator", address(), "--token-file", token_file_, "--family", "random",
+                                "--count", "1", "--agents", "4", "--solver", "greedy", "--horizon", "40"},
+                               "submit-old.log");
+  ASSERT_EQ(old_rc, 0) << old_out;
+  auto [bad_rc, bad_out] = cli({"submit", "--coordinator", address(), "--token-file", token_file_, "--family", "random",
+                                "--agents", "4", "--solver", "time_limit_ms=100"},
+                               "submit-bad.log");
+  EXPECT_EQ(bad_rc, 2) << bad_out;
+  EXPECT_NE(bad_out.find("a parameter without a solver"), std::string::npos) << bad_out;
+  mapfw::storage::Store store(db_);
+  const auto spec = store.job_spec(1);
+  ASSERT_TRUE(spec);
+  ASSERT_EQ(spec->solvers_size(), 3);
+  EXPECT_EQ(spec->solvers(0).name(), "pibt");
+  EXPECT_EQ(spec->solvers(1).name(), "greedy");
+  EXPECT_EQ(spec->solvers(2).name(), "lacam");
+  EXPECT_EQ(spec->horizon(), 48);
+  EXPECT_EQ(store.job_spec(2)->horizon(), 40);
 }
 
 }  // namespace

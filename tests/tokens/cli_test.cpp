@@ -95,7 +95,7 @@ TEST(TokensCli, ReplaysAPlanFile) {
 
 TEST(DatasetCli, GenerateInspectExportAndResume) {
   const fs::path dir = test::fresh_temp_dir("mapfw-tokens-dataset");
-  const std::string gen = "dataset gen --families random,mazes --maps 2 --seeds 1 --agents 8,16 --expert-ms 60000 "
+  const std::string gen = "dataset gen --families random,mazes --count 2 --seeds 0 --agents 8,16 --time-limit-ms 60000 "
                           "--expert-iterations 200 --instances-per-shard 3 --out ";
   const CommandResult a = run_mapfw_split(gen + (dir / "a").string() + " --threads 2");
   ASSERT_EQ(a.code, 0) << a.err;
@@ -147,6 +147,15 @@ TEST(DatasetCli, GenerateInspectExportAndResume) {
   const CommandResult numpy = test::run_shell(check);
   EXPECT_EQ(numpy.code, 0) << numpy.out;
   EXPECT_EQ(numpy.out, "numpy ok\n");
+  // map_hash is 16 hex digits here as in every other output (it was written in decimal).
+  const auto episodes = nlohmann::json::parse(test::read_file_bytes(dir / "npy" / "episodes.json"));
+  ASSERT_FALSE(episodes.empty());
+  for (const auto& e : episodes) {
+    const std::string hash = e.at("map_hash");
+    EXPECT_EQ(hash.size(), 16u) << hash;
+    EXPECT_EQ(hash.find_first_not_of("0123456789abcdef"), std::string::npos) << hash;
+  }
+  EXPECT_NE(text.out.find("map hash " + episodes[0].at("map_hash").get<std::string>()), std::string::npos) << text.out;
 
   // A damaged shard is refused with its name.
   const fs::path victim = dir / "a" / "shard-00001.mapfw";
@@ -156,5 +165,45 @@ TEST(DatasetCli, GenerateInspectExportAndResume) {
   const CommandResult corrupt = run_mapfw_split("dataset inspect " + victim.string());
   EXPECT_NE(corrupt.code, 0);
   EXPECT_NE(corrupt.err.find("shard-00001.mapfw"), std::string::npos) << corrupt.err;
+  fs::remove_all(dir);
+}
+
+// A folder's shards are skipped by name on a resume, so a run with other parameters must be
+// refused (before, it "resumed": skipped every shard, wrote nothing and exited 0).
+TEST(DatasetCli, ResumeWithOtherParametersIsRefusedNamingThem) {
+  const fs::path dir = test::fresh_temp_dir("mapfw-tokens-manifest");
+  const std::string out = (dir / "d").string();
+  const std::string base = "dataset gen --families random --count 1 --time-limit-ms 60000 --expert-iterations 100 "
+                           "--instances-per-shard 4 --out " + out;
+  const CommandResult first = run_mapfw_split(base + " --agents 4,8 --seeds 0");
+  ASSERT_EQ(first.code, 0) << first.err;
+  const auto manifest = nlohmann::json::parse(test::read_file_bytes(dir / "d" / "manifest.json"));
+  EXPECT_EQ(manifest["parameters"]["--agents"], "4,8");
+
+  const CommandResult other = run_mapfw_split(base + " --agents 4,16 --seeds 0-1");
+  EXPECT_EQ(other.code, 2) << other.err;
+  EXPECT_NE(other.err.find("--agents: 4,8 in the folder, 4,16 now"), std::string::npos) << other.err;
+  EXPECT_NE(other.err.find("--seeds: 0 in the folder, 0,1 now"), std::string::npos) << other.err;
+  EXPECT_EQ(other.out, "");  // no summary: nothing ran
+
+  // The same parameters resume (threads do not change the shards), also in older spellings:
+  // --maps K for --count K, --expert-ms for --time-limit-ms, --steps for --max-steps.
+  const CommandResult same = run_mapfw_split(
+      "dataset gen --families random --maps 1 --expert-ms 60000 --expert-iterations 100 --instances-per-shard 4 --steps 128 "
+      "--agents 4,8 --seeds 0 --threads 2 --out " + out);
+  ASSERT_EQ(same.code, 0) << same.err;
+  EXPECT_EQ(nlohmann::json::parse(same.out)["shards_skipped"], 1);
+
+  // Shards without a manifest (an older mapfw's folder) cannot be told apart: refused.
+  fs::remove(dir / "d" / "manifest.json");
+  const CommandResult unknown = run_mapfw_split(base + " --agents 4,8 --seeds 0");
+  EXPECT_EQ(unknown.code, 2) << unknown.err;
+  EXPECT_NE(unknown.err.find("no manifest.json"), std::string::npos) << unknown.err;
+
+  // --seeds is a list as in eval; the count older mapfw read there is refused, never reread as a seed.
+  const CommandResult count =
+      run_mapfw_split("dataset gen --families random --count 1 --agents 4 --seeds 3 --out " + (dir / "e").string());
+  EXPECT_EQ(count.code, 2) << count.err;
+  EXPECT_NE(count.err.find("write --seeds 0-2"), std::string::npos) << count.err;
   fs::remove_all(dir);
 }

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "mapfw/core/atomic_file.hpp"
+#include "mapfw/core/grid.hpp"
 #include "mapfw/core/json_string.hpp"
 #include "mapfw/tokens/shard.hpp"
 
@@ -87,7 +88,7 @@ NpyExportSummary export_npy(const std::vector<std::string>& shard_paths, const s
     }
     for (const ShardEpisode& e : shard->episodes()) {
       episodes_json += std::string(first ? "" : ",\n") + "  {\"instance\": " + json_string(e.instance) +
-                       ", \"map\": " + json_string(e.map_name) + ", \"map_hash\": \"" + std::to_string(e.map_hash) +
+                       ", \"map\": " + json_string(e.map_name) + ", \"map_hash\": \"" + hash_hex(e.map_hash) +
                        "\", \"seed\": " + std::to_string(e.seed) + ", \"agents\": " + std::to_string(e.agents) +
                        ", \"steps\": " + std::to_string(e.steps) + ", \"soc\": " + std::to_string(e.soc) +
                        ", \"shard\": " + json_string(shard->path()) + "}";

@@ -18,4 +18,9 @@ std::string rows_json(const std::vector<v1::EpisodeRow>& rows);
 // query by SHA-256 would miss; empty when there are none. The rows stay as they are.
 std::string model_name_warning(const std::vector<v1::EpisodeRow>& rows);
 
+// How a job's results are marked wherever they are summarised when they are not all of it: ""
+// for a job that is done with every episode stored, else e.g. " [cancelled: 120 of 400 episodes
+// stored, 30%]" (also queued, running, failed), so that a partial table is never read as a whole one.
+std::string partial_job_mark(const v1::JobStatus& status);
+
 }  // namespace mapfw::client

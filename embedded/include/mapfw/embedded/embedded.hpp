@@ -26,11 +26,18 @@ struct EmbeddedOptions {
   std::function<void(const std::vector<v1::JobStatus>&)> progress;
   // Solver names the coordinator accepts (default: the eval layer's registry).
   std::function<bool(const std::string&)> solver_known;
+  // Polled while the jobs run: true (e.g. Ctrl-C) cancels this run's jobs, so that they are not
+  // left queued in db_path for the next run to take up unannounced; the rows stored so far stay.
+  std::function<bool()> interrupted;
+  // Called before the workers start with the unfinished jobs of earlier runs in db_path (a run
+  // that was killed): the workers take them up too, so the caller shows them.
+  std::function<void(const std::vector<v1::JobStatus>&)> earlier_jobs;
 };
 
 struct EmbeddedResult {
   std::string db_path;
-  std::vector<client::JobOutcome> jobs;  // one per spec, in order
+  std::vector<client::JobOutcome> jobs;  // one per spec, in order (cancelled ones when interrupted)
+  bool interrupted = false;              // options.interrupted said so: the unfinished jobs were cancelled
 };
 
 // Runs every spec as one job (all submitted at once, so the workers share one

@@ -4,6 +4,7 @@
 // 95% confidence intervals).
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,19 @@ struct EvalConfig {
   SolverOptions options;
   int threads = 1;       // episodes run on this many threads
   int batch_size = 16;   // episodes a thread hands its solver at once
+  // Called (serialised) with each task's index and record as soon as it and every task before it
+  // have finished, so a caller can keep results while the run goes on, in task order.
+  std::function<void(size_t task, const EpisodeRecord&)> on_record;
+  // Polled before each batch: true ends the run early. The finished records not yet handed to
+  // on_record are handed to it then (in task order, with gaps), and run_tasks throws Interrupted.
+  std::function<bool()> stop;
+  // run_eval leaves out the tasks for which this is true (e.g. already in a results file).
+  std::function<bool(const EpisodeTask&)> skip;
+};
+
+// A run ended early by EvalConfig::stop.
+struct Interrupted : std::runtime_error {
+  Interrupted() : std::runtime_error("interrupted") {}
 };
 
 // Every (map, agents, seed) combination, agents outermost so partial results come per table row.

@@ -1,0 +1,79 @@
+// One flag language across the commands, as a user meets it: defaults in --help, a typo'd
+// command answered with the nearest one, range errors in words, usage errors exit 2, and the
+// solver grammar listed whole.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cli_runner.hpp"
+
+namespace mapfw::test {
+namespace {
+
+TEST(FlagLanguage, HelpShowsEveryDefault) {
+  const auto serve = run_mapfw("serve --help");
+  EXPECT_EQ(serve.code, 0) << serve.out;
+  for (const char* shown : {"50051", "9464", "30000", "5000", "127.0.0.1"})
+    EXPECT_NE(serve.out.find(shown), std::string::npos) << shown << "\n" << serve.out;
+  const auto work = run_mapfw("work --help");
+  EXPECT_EQ(work.code, 0) << work.out;
+  EXPECT_NE(work.out.find("--threads INT=1"), std::string::npos) << work.out;
+  EXPECT_NE(work.out.find("mapfw-worker-cache"), std::string::npos) << work.out;
+  const auto eval = run_mapfw("eval --help");
+  EXPECT_NE(eval.out.find("--time-limit-ms INT=1000"), std::string::npos) << eval.out;
+  EXPECT_NE(eval.out.find("--max-steps INT=128"), std::string::npos) << eval.out;
+}
+
+TEST(FlagLanguage, AnUnknownCommandSuggestsTheNearestOne) {
+  const auto evl = run_mapfw("evl --suite quick");
+  EXPECT_EQ(evl.code, 2) << evl.out;
+  EXPECT_NE(evl.out.find("did you mean eval?"), std::string::npos) << evl.out;
+  const auto gne = run_mapfw("dataset gne --out x");
+  EXPECT_EQ(gne.code, 2) << gne.out;
+  EXPECT_NE(gne.out.find("did you mean generate?"), std::string::npos) << gne.out;
+  const auto far = run_mapfw("xyzzy");
+  EXPECT_EQ(far.code, 2) << far.out;
+  EXPECT_EQ(far.out.find("did you mean"), std::string::npos) << far.out;
+}
+
+TEST(FlagLanguage, RangeErrorsSayTheBoundInWords) {
+  const auto r = run_mapfw("eval --family random --count 1 --agents 2 --max-steps 0");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--max-steps: '0': must be above 0"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("e+308"), std::string::npos) << r.out;
+  const auto lease = run_mapfw("serve --db x.sqlite --lease-ms -5");
+  EXPECT_EQ(lease.code, 2) << lease.out;
+  EXPECT_EQ(lease.out.find("e+308"), std::string::npos) << lease.out;
+}
+
+TEST(FlagLanguage, AModelSolverWithoutAModelIsAUsageError) {
+  const auto r = run_mapfw("eval --family random --count 1 --agents 2 --solver mapfw-fast");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--model"), std::string::npos) << r.out;
+}
+
+TEST(FlagLanguage, ListSolversGivesTheWholeGrammar) {
+  const auto r = run_mapfw("eval --list-solvers");
+  EXPECT_EQ(r.code, 0) << r.out;
+  for (const char* part : {"+sample", "+shield", "mapfw-slowH", "mapfw-thinkH", "NAME:key=value"})
+    EXPECT_NE(r.out.find(part), std::string::npos) << part << "\n" << r.out;
+}
+
+// What one command writes, the next reads: `mapfw replay --plan` takes `mapfw solve --out`'s plan.
+TEST(FlagLanguage, ReplayReadsThePlanSolveWrites) {
+  TempDir dir;
+  const std::string movingai = std::string(MAPFW_SHARED_DIR) + "/data/maps/movingai/";
+  const std::string instance = "--map " + movingai + "random-32-32-10.map --scen " + movingai +
+                               "random-32-32-10-random-1.scen --agents 20";
+  const auto solve = run_mapfw_split("solve " + instance + " --solver lacam --first-only --json --out " + dir.file("plan.txt"));
+  ASSERT_EQ(solve.code, 0) << solve.err;
+  const auto replay = run_mapfw_split("replay " + instance + " --plan " + dir.file("plan.txt") + " --json");
+  ASSERT_EQ(replay.code, 0) << replay.err;
+  EXPECT_NE(replay.out.find("\"csr\":1.0"), std::string::npos) << replay.out;
+  const auto neither = run_mapfw("replay " + instance);
+  EXPECT_EQ(neither.code, 2) << neither.out;
+  EXPECT_NE(neither.out.find("give --actions FILE or --plan FILE"), std::string::npos) << neither.out;
+}
+
+}  // namespace
+}  // namespace mapfw::test
