@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "mapfw/core/errors.hpp"
+#include "mapfw/core/foreign_text.hpp"
 
 namespace mapfw::interop {
 
@@ -54,8 +55,8 @@ std::string PyValue::type_name() const {
     case Kind::Tuple: return "tuple";
     case Kind::List: return "list";
     case Kind::Dict: return "dict";
-    case Kind::Global: return "global " + s;
-    case Kind::Call: return "object " + s + "(...)";
+    case Kind::Global: return "global " + foreign_text(s);  // names come from the file: escaped, cut short
+    case Kind::Call: return "object " + foreign_text(s) + "(...)";
     case Kind::Storage: return "storage";
     case Kind::Tensor: return "tensor";
     case Kind::Opaque: return "object";
@@ -67,9 +68,57 @@ namespace {
 
 PyRef make(PyValue::Kind k) { return std::make_shared<PyValue>(k); }
 
+// Values no opcode can change, shared instead of made once per opcode: a file of one-byte
+// `N` or `K` opcodes then costs a pointer per byte, not a whole PyValue.
+const PyRef& none_value() {
+  static const PyRef v = make(PyValue::Kind::None);
+  return v;
+}
+const PyRef& bool_value(bool b) {
+  static const PyRef t = [] {
+    auto v = make(PyValue::Kind::Bool);
+    v->b = true;
+    return v;
+  }();
+  static const PyRef f = make(PyValue::Kind::Bool);
+  return b ? t : f;
+}
+const PyRef& empty_tuple() {
+  static const PyRef v = make(PyValue::Kind::Tuple);
+  return v;
+}
+const PyRef& small_int(uint8_t i) {
+  static const std::vector<PyRef> ints = [] {
+    std::vector<PyRef> v;
+    for (int k = 0; k < 256; ++k) {
+      v.push_back(make(PyValue::Kind::Int));
+      v.back()->i = k;
+    }
+    return v;
+  }();
+  return ints[i];
+}
+
+// How many values one input may make, hold on its stack or store in its memo: a quarter
+// of its bytes plus a margin. Every opcode that makes a value costs at least one byte; a
+// torch.save pickle spends about five bytes per value (its keys, names and tuples), so the
+// bound is far above what a real checkpoint needs and keeps a hostile one's memory in
+// proportion to its size.
+size_t value_budget(size_t bytes) { return 1024 + bytes / 4; }
+
 class Reader {
  public:
-  Reader(std::string_view b, const std::string& source) : b_(b), source_(source) {}
+  Reader(std::string_view b, const std::string& source) : b_(b), source_(source), budget_(value_budget(b.size())) {}
+  // A parse that did not finish may have left containers that hold themselves (a list
+  // appended to itself): unlinking every container frees them whatever they refer to.
+  ~Reader() {
+    if (finished_) return;
+    for (const auto& weak : containers_)
+      if (PyRef c = weak.lock()) {
+        c->items.clear();
+        c->dict.clear();
+      }
+  }
 
   PyRef run() {
     while (true) {
@@ -80,23 +129,28 @@ class Reader {
         case 0x95: bytes(8); break;        // FRAME
         case '.':                          // STOP
           if (stack_.size() != 1 || !marks_.empty()) fail(at, "STOP with " + std::to_string(stack_.size()) + " values on the stack");
+          if (has_cycle()) fail(at, "a container that holds itself (torch.save writes none)");
+          finished_ = true;
           return stack_.back();
-        case '(': marks_.push_back(stack_.size()); break;  // MARK
+        case '(':                                          // MARK
+          if (marks_.size() >= budget_) fail(at, "more than " + std::to_string(budget_) + " open MARKs");
+          marks_.push_back(stack_.size());
+          break;
         case '0': pop(at); break;                          // POP
         case '1': pop_mark(at); break;                     // POP_MARK
         case '2': push(top(at)); break;                    // DUP
-        case 'N': push(make(PyValue::Kind::None)); break;
+        case 'N': push(none_value()); break;
         case 0x88: push(boolean(true)); break;
         case 0x89: push(boolean(false)); break;
         case 'J': push(integer(static_cast<int32_t>(le<uint32_t>()))); break;  // BININT
-        case 'K': push(integer(byte())); break;                                 // BININT1
+        case 'K': push(small_int(byte())); break;                               // BININT1
         case 'M': push(integer(le<uint16_t>())); break;                         // BININT2
         case 0x8a: push(long_int(byte(), at)); break;                           // LONG1
         case 0x8b: push(long_int(le<uint32_t>(), at)); break;                   // LONG4
         case 'G': {                                                             // BINFLOAT, big-endian
           uint64_t u = 0;
           for (char c : bytes(8)) u = u << 8 | static_cast<uint8_t>(c);
-          auto v = make(PyValue::Kind::Float);
+          auto v = fresh(PyValue::Kind::Float);
           v->f = std::bit_cast<double>(u);
           push(v);
           break;
@@ -109,7 +163,7 @@ class Reader {
         case 'B': push(text(PyValue::Kind::Bytes, le<uint32_t>())); break; // BINBYTES
         case 'C': push(text(PyValue::Kind::Bytes, byte())); break;        // SHORT_BINBYTES
         case 0x8e: push(text(PyValue::Kind::Bytes, le<uint64_t>())); break; // BINBYTES8
-        case ')': push(make(PyValue::Kind::Tuple)); break;                 // EMPTY_TUPLE
+        case ')': push(empty_tuple()); break;                              // EMPTY_TUPLE
         case 't': push(sequence(PyValue::Kind::Tuple, pop_mark(at))); break;
         case 0x85: case 0x86: case 0x87: {                                 // TUPLE1..3
           const size_t n = op - 0x84u;
@@ -119,9 +173,9 @@ class Reader {
           push(sequence(PyValue::Kind::Tuple, std::move(v)));
           break;
         }
-        case ']': push(make(PyValue::Kind::List)); break;   // EMPTY_LIST
+        case ']': push(fresh(PyValue::Kind::List)); break;  // EMPTY_LIST
         case 'l': push(sequence(PyValue::Kind::List, pop_mark(at))); break;  // LIST
-        case 0x8f: push(make(PyValue::Kind::List)); break;  // EMPTY_SET (read as a list)
+        case 0x8f: push(fresh(PyValue::Kind::List)); break;  // EMPTY_SET (read as a list)
         case 'a': {                                         // APPEND
           PyRef v = pop(at);
           PyValue& list = container(at, PyValue::Kind::List);
@@ -135,10 +189,10 @@ class Reader {
           break;
         }
         case 0x91: push(sequence(PyValue::Kind::List, pop_mark(at))); break;  // FROZENSET
-        case '}': push(make(PyValue::Kind::Dict)); break;   // EMPTY_DICT
+        case '}': push(fresh(PyValue::Kind::Dict)); break;  // EMPTY_DICT
         case 'd': {                                         // DICT
           auto v = pop_mark(at);
-          auto d = make(PyValue::Kind::Dict);
+          auto d = fresh(PyValue::Kind::Dict);
           pairs(at, *d, std::move(v));
           push(d);
           break;
@@ -176,9 +230,9 @@ class Reader {
         }
         case 'b': pop(at); top(at); break;                  // BUILD: the state is not needed
         case 'Q': push(persistent(at, pop(at))); break;     // BINPERSID
-        case 'q': memo_[byte()] = top(at); break;           // BINPUT
-        case 'r': memo_[le<uint32_t>()] = top(at); break;   // LONG_BINPUT
-        case 0x94: memo_[static_cast<uint32_t>(memo_.size())] = top(at); break;  // MEMOIZE
+        case 'q': put_memo(at, byte()); break;              // BINPUT
+        case 'r': put_memo(at, le<uint32_t>()); break;      // LONG_BINPUT
+        case 0x94: put_memo(at, static_cast<uint32_t>(memo_.size())); break;  // MEMOIZE
         case 'h': push(memo(at, byte())); break;            // BINGET
         case 'j': push(memo(at, le<uint32_t>())); break;    // LONG_BINGET
         default: {
@@ -218,7 +272,68 @@ class Reader {
     return s;
   }
   size_t floor() const { return marks_.empty() ? 0 : marks_.back(); }
-  void push(PyRef v) { stack_.push_back(std::move(v)); }
+  void push(PyRef v) {
+    if (stack_.size() >= budget_)
+      fail(pos_, "more than " + std::to_string(budget_) + " values on the stack (the bound for " +
+                     std::to_string(b_.size()) + " bytes of pickle)");
+    stack_.push_back(std::move(v));
+  }
+  // A new value, counted against the budget; containers are also remembered for ~Reader.
+  PyRef fresh(PyValue::Kind kind) {
+    if (++made_ > budget_)
+      fail(pos_, "more than " + std::to_string(budget_) + " values (the bound for " + std::to_string(b_.size()) +
+                     " bytes of pickle)");
+    PyRef v = make(kind);
+    if (kind == PyValue::Kind::List || kind == PyValue::Kind::Dict || kind == PyValue::Kind::Tuple)
+      containers_.push_back(v);
+    return v;
+  }
+  void put_memo(size_t at, uint32_t key) {
+    PyRef v = top(at);
+    auto [it, added] = memo_.try_emplace(key, v);
+    if (!added) {
+      it->second = std::move(v);
+    } else if (memo_.size() > budget_) {
+      fail(at, "more than " + std::to_string(budget_) + " memo entries (the bound for " + std::to_string(b_.size()) +
+                   " bytes of pickle)");
+    }
+  }
+  // Whether some container reaches itself: one depth-first walk over every container made,
+  // each visited once (work in proportion to the values and links, so to the input).
+  bool has_cycle() const {
+    enum : uint8_t { kOpen = 1, kDone = 2 };
+    std::unordered_map<const PyValue*, uint8_t> state;
+    std::vector<std::pair<const PyValue*, size_t>> path;  // node, next child
+    auto child = [](const PyValue* v, size_t k) -> const PyValue* {
+      if (k < v->items.size()) return v->items[k].get();
+      k -= v->items.size();
+      if (k < 2 * v->dict.size()) return (k % 2 ? v->dict[k / 2].second : v->dict[k / 2].first).get();
+      return nullptr;
+    };
+    auto children = [](const PyValue* v) { return v->items.size() + 2 * v->dict.size(); };
+    for (const auto& weak : containers_) {
+      const PyRef root = weak.lock();
+      if (!root || state.count(root.get())) continue;
+      state[root.get()] = kOpen;
+      path.emplace_back(root.get(), 0);
+      while (!path.empty()) {
+        auto& [node, next] = path.back();
+        if (next == children(node)) {
+          state[node] = kDone;
+          path.pop_back();
+          continue;
+        }
+        const PyValue* c = child(node, next++);
+        if (!c || (c->items.empty() && c->dict.empty())) continue;
+        uint8_t& st = state[c];
+        if (st == kOpen) return true;
+        if (st == kDone) continue;
+        st = kOpen;
+        path.emplace_back(c, 0);
+      }
+    }
+    return false;
+  }
   PyRef top(size_t at) {
     if (stack_.size() <= floor()) fail(at, "empty stack");
     return stack_.back();
@@ -250,36 +365,33 @@ class Reader {
     if (it == memo_.end()) fail(at, "memo " + std::to_string(key) + " was never stored");
     return it->second;
   }
-  static PyRef boolean(bool v) {
-    auto r = make(PyValue::Kind::Bool);
-    r->b = v;
-    return r;
-  }
-  static PyRef integer(int64_t v) {
-    auto r = make(PyValue::Kind::Int);
+  static PyRef boolean(bool v) { return bool_value(v); }
+  PyRef integer(int64_t v) {
+    if (v >= 0 && v < 256) return small_int(static_cast<uint8_t>(v));
+    auto r = fresh(PyValue::Kind::Int);
     r->i = v;
     return r;
   }
   PyRef long_int(uint64_t n, size_t at) {
     const auto d = bytes(n);
-    if (n > 8) return make(PyValue::Kind::Opaque);  // beyond 64 bits: kept only as "some number"
+    if (n > 8) return fresh(PyValue::Kind::Opaque);  // beyond 64 bits: kept only as "some number"
     uint64_t u = 0;
     for (size_t k = 0; k < n; ++k) u |= static_cast<uint64_t>(static_cast<uint8_t>(d[k])) << (8 * k);
     if (n > 0 && n < 8 && (static_cast<uint8_t>(d[n - 1]) & 0x80)) u |= ~uint64_t{0} << (8 * n);  // sign-extend
     return integer(static_cast<int64_t>(u));
   }
   PyRef text(PyValue::Kind kind, uint64_t n) {
-    auto r = make(kind);
+    auto r = fresh(kind);
     r->s = std::string(bytes(n));
     return r;
   }
-  static PyRef sequence(PyValue::Kind kind, std::vector<PyRef> v) {
-    auto r = make(kind);
+  PyRef sequence(PyValue::Kind kind, std::vector<PyRef> v) {
+    auto r = fresh(kind);
     r->items = std::move(v);
     return r;
   }
-  static PyRef global(std::string name) {
-    auto r = make(PyValue::Kind::Global);
+  PyRef global(std::string name) {
+    auto r = fresh(PyValue::Kind::Global);
     r->s = std::move(name);
     return r;
   }
@@ -289,7 +401,7 @@ class Reader {
     if (pid->kind != PyValue::Kind::Tuple || t.size() < 5 || t[0]->kind != PyValue::Kind::Str || t[0]->s != "storage" ||
         t[1]->kind != PyValue::Kind::Global || t[2]->kind != PyValue::Kind::Str || t[4]->kind != PyValue::Kind::Int)
       fail(at, "a persistent id that is not a torch storage");
-    auto r = make(PyValue::Kind::Storage);
+    auto r = fresh(PyValue::Kind::Storage);
     const std::string& type = t[1]->s;
     r->tensor.storage_type = type.starts_with("torch.") ? type.substr(6) : type;
     r->tensor.key = t[2]->s;
@@ -309,9 +421,9 @@ class Reader {
     const std::string name = callable.kind == PyValue::Kind::Global ? callable.s : "";
     if (args.kind != PyValue::Kind::Tuple) fail(at, "REDUCE with arguments that are not a tuple");
     const auto& a = args.items;
-    if (name == "collections.OrderedDict" && a.empty()) return make(PyValue::Kind::Dict);
+    if (name == "collections.OrderedDict" && a.empty()) return fresh(PyValue::Kind::Dict);
     if (name == "torch._utils._rebuild_tensor_v2") {
-      auto r = make(PyValue::Kind::Tensor);
+      auto r = fresh(PyValue::Kind::Tensor);
       if (a.size() < 4 || a[0]->kind != PyValue::Kind::Storage || a[1]->kind != PyValue::Kind::Int || a[1]->i < 0 ||
           !int_tuple(*a[2], r->tensor.shape) || !int_tuple(*a[3], r->tensor.stride) ||
           r->tensor.shape.size() != r->tensor.stride.size() || r->tensor.shape.size() > 8)
@@ -324,7 +436,7 @@ class Reader {
       return r;
     }
     if (name == "torch._utils._rebuild_parameter" && !a.empty() && a[0]->kind == PyValue::Kind::Tensor) return a[0];
-    auto r = make(PyValue::Kind::Call);
+    auto r = fresh(PyValue::Kind::Call);
     r->s = name.empty() ? callable.type_name() : name;
     return r;
   }
@@ -335,6 +447,10 @@ class Reader {
   std::vector<PyRef> stack_;
   std::vector<size_t> marks_;
   std::unordered_map<uint32_t, PyRef> memo_;
+  size_t budget_;     // values, stack entries and memo entries this input may have
+  size_t made_ = 0;   // values made so far
+  std::vector<std::weak_ptr<PyValue>> containers_;
+  bool finished_ = false;
 };
 
 }  // namespace

@@ -1,37 +1,52 @@
 #include "mapfw/interop/token_lines.hpp"
 
-#include <cerrno>
-#include <cstdlib>
 #include <fstream>
-#include <sstream>
 
 #include "mapfw/core/errors.hpp"
+#include "mapfw/core/foreign_text.hpp"
 
 namespace mapfw::interop {
 
 std::vector<uint8_t> read_token_lines(const std::string& path, int vocab) {
   constexpr int kSeq = 256;
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "cannot open");
   std::vector<uint8_t> out;
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::istringstream fields(line);
-    std::string field;
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // a file written on Windows
+    // Fields are runs of digits separated by spaces or tabs; every other byte (a NUL, a sign,
+    // a letter, a form feed) is refused where it stands, so no byte of a line goes unread.
     int count = 0;
-    while (fields >> field) {
-      if (++count > kSeq) throw InputError(path, number, "more than 256 tokens");
-      char* end = nullptr;
-      errno = 0;
-      const long v = std::strtol(field.c_str(), &end, 10);
-      if (*end != '\0' || errno != 0 || v < 0 || v >= vocab)
-        throw InputError(path, number, "token " + std::to_string(count) + " '" + field + "' is not an id in 0.." +
+    size_t i = 0;
+    while (i < line.size()) {
+      if (line[i] == ' ' || line[i] == '\t') {
+        ++i;
+        continue;
+      }
+      const size_t start = i;
+      long v = 0;
+      while (i < line.size() && line[i] >= '0' && line[i] <= '9') {
+        if (v < vocab) v = v * 10 + (line[i] - '0');  // stays small: past vocab it is refused anyway
+        ++i;
+      }
+      const bool separated = i == line.size() || line[i] == ' ' || line[i] == '\t';
+      if (i == start || !separated) {
+        const size_t bad = i;  // the first byte that is neither a digit nor a separator
+        throw InputError(path, number, "column " + std::to_string(bad + 1) + ": byte " +
+                                           foreign_text(line.substr(bad, 1)) + " in token " + std::to_string(count + 1) +
+                                           " (a token id is digits, separated by spaces or tabs)");
+      }
+      if (++count > kSeq) throw InputError(path, number, "column " + std::to_string(start + 1) + ": more than 256 tokens");
+      if (v >= vocab)
+        throw InputError(path, number, "column " + std::to_string(start + 1) + ": token " + std::to_string(count) + " " +
+                                           foreign_text(line.substr(start, i - start), 16) + " is not an id in 0.." +
                                            std::to_string(vocab - 1));
       out.push_back(static_cast<uint8_t>(v));
     }
+    if (count == 0) continue;  // a blank line
     if (count != kSeq) throw InputError(path, number, std::to_string(count) + " tokens, expected 256");
   }
   if (out.empty()) throw InputError(path, 0, "no observations");

@@ -3,11 +3,13 @@
 // entry 0x02014b50, end of central directory 0x06054b50 and its ZIP64 forms.
 #include "mapfw/interop/zip_store.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <limits>
 
 #include "mapfw/core/errors.hpp"
+#include "mapfw/core/foreign_text.hpp"
 
 namespace mapfw::interop {
 
@@ -84,6 +86,8 @@ ZipReader::ZipReader(std::string bytes, std::string source) : bytes_(std::move(b
   if (!c.fits(cd_offset, cd_size)) fail("the central directory lies outside the file");
   if (count > cd_size / 46) fail("the central directory claims " + std::to_string(count) + " entries in " + std::to_string(cd_size) + " bytes");
   entries_.reserve(count);
+  std::vector<uint32_t> crcs;
+  crcs.reserve(count);
   uint64_t p = cd_offset;
   for (uint64_t i = 0; i < count; ++i) {
     if (c.get<uint32_t>(p, "central directory") != kCentralSig) fail("bad central directory entry " + std::to_string(i));
@@ -98,15 +102,16 @@ ZipReader::ZipReader(std::string bytes, std::string source) : bytes_(std::move(b
     if (!c.fits(p + 46, uint64_t{name_len} + extra_len + comment_len)) fail("central directory entry " + std::to_string(i) + " is truncated");
     ZipEntry e;
     e.name.assign(bytes_.data() + p + 46, name_len);
+    const std::string shown = foreign_text(e.name);
     // ZIP64 extra field (id 1): the 64-bit values of the fields set to 0xffffffff, in order.
     for (uint64_t x = p + 46 + name_len, xe = x + extra_len; x + 4 <= xe;) {
       const uint16_t id = c.get<uint16_t>(x, "extra field"), n = c.get<uint16_t>(x + 2, "extra field");
-      if (n > xe - x - 4) fail("entry " + e.name + ": bad extra field");
+      if (n > xe - x - 4) fail("entry " + shown + ": bad extra field");
       if (id == 1) {
         uint64_t q = x + 4;
         auto next = [&](uint64_t& field) {
           if (field != 0xffffffffu) return;
-          if (q + 8 > x + 4 + n) fail("entry " + e.name + ": short ZIP64 field");
+          if (q + 8 > x + 4 + n) fail("entry " + shown + ": short ZIP64 field");
           field = c.get<uint64_t>(q, "ZIP64 field");
           q += 8;
         };
@@ -117,24 +122,51 @@ ZipReader::ZipReader(std::string bytes, std::string source) : bytes_(std::move(b
       x += 4 + n;
     }
     if (method != 0)
-      fail("entry " + e.name + " is compressed (method " + std::to_string(method) +
+      fail("entry " + shown + " is compressed (method " + std::to_string(method) +
            "); torch.save stores entries uncompressed, and only such archives are read");
-    if (csize != usize) fail("entry " + e.name + ": stored size " + std::to_string(csize) + " != size " + std::to_string(usize));
-    if (c.get<uint32_t>(header, "local header") != kLocalSig) fail("entry " + e.name + ": bad local header");
+    if (csize != usize) fail("entry " + shown + ": stored size " + std::to_string(csize) + " != size " + std::to_string(usize));
+    if (c.get<uint32_t>(header, "local header") != kLocalSig) fail("entry " + shown + ": bad local header");
     const uint64_t data = header + 30 + c.get<uint16_t>(header + 26, "local header") + c.get<uint16_t>(header + 28, "local header");
-    if (!c.fits(data, usize)) fail("entry " + e.name + " (" + std::to_string(usize) + " bytes) lies outside the file");
+    if (!c.fits(data, usize)) fail("entry " + shown + " (" + std::to_string(usize) + " bytes) lies outside the file");
     e.data_offset = data;
     e.size = usize;
-    if (crc32(this->data(e)) != crc) fail("entry " + e.name + ": CRC-32 mismatch (the file is corrupt)");
     entries_.push_back(std::move(e));
+    crcs.push_back(crc);
     p += 46 + uint64_t{name_len} + extra_len + comment_len;
   }
+  // Entries whose data overlap are refused before any CRC is computed: a directory that
+  // points many entries at one payload would otherwise cost its size once per entry (a
+  // 1 MB file, seconds of CRC work). Disjoint data bound the CRC work by the file's size.
+  std::vector<size_t> order;  // entries with data (an empty one shares nothing)
+  for (size_t i = 0; i < entries_.size(); ++i)
+    if (entries_[i].size > 0) order.push_back(i);
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return entries_[a].data_offset != entries_[b].data_offset ? entries_[a].data_offset < entries_[b].data_offset
+                                                             : entries_[a].size < entries_[b].size;
+  });
+  for (size_t k = 1; k < order.size(); ++k) {
+    const ZipEntry &before = entries_[order[k - 1]], &after = entries_[order[k]];
+    if (after.data_offset < before.data_offset + before.size)
+      fail("entries " + foreign_text(before.name) + " and " + foreign_text(after.name) +
+           " share bytes " + std::to_string(after.data_offset) + ".. of the file (a ZIP entry's data is its own)");
+  }
+  for (size_t i = 0; i < entries_.size(); ++i)
+    if (crc32(data(entries_[i])) != crcs[i])
+      fail("entry " + foreign_text(entries_[i].name) + ": CRC-32 mismatch (the file is corrupt)");
+  // Names in order, for lookups in log time (a checkpoint looks one up per tensor); a name
+  // given twice would make which entry is read a matter of search order, so it is refused.
+  by_name_.resize(entries_.size());
+  for (size_t i = 0; i < by_name_.size(); ++i) by_name_[i] = i;
+  std::sort(by_name_.begin(), by_name_.end(), [&](size_t a, size_t b) { return entries_[a].name < entries_[b].name; });
+  for (size_t k = 1; k < by_name_.size(); ++k)
+    if (entries_[by_name_[k - 1]].name == entries_[by_name_[k]].name)
+      fail("entry " + foreign_text(entries_[by_name_[k]].name) + " appears twice in the central directory");
 }
 
 const ZipEntry* ZipReader::find(std::string_view name) const {
-  for (const ZipEntry& e : entries_)
-    if (e.name == name) return &e;
-  return nullptr;
+  const auto it = std::lower_bound(by_name_.begin(), by_name_.end(), name,
+                                   [&](size_t i, std::string_view n) { return entries_[i].name < n; });
+  return it != by_name_.end() && entries_[*it].name == name ? &entries_[*it] : nullptr;
 }
 
 void ZipWriter::add(const std::string& name, std::string_view data) {

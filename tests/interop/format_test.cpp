@@ -87,8 +87,11 @@ TEST(Pickle, HostileInputIsRefusedNotExecuted) {
   EXPECT_THROW(read_pickle("\x80\x02(", "mem"), InputError);                   // no STOP
   EXPECT_THROW(read_pickle("\x80\x02" "a.", "mem"), InputError);                // APPEND on an empty stack
   EXPECT_THROW(read_pickle("\x80\x02\xff.", "mem"), InputError);               // unknown opcode
-  // 200,000 nested lists: built and destroyed without recursion.
+  // 200,000 nested lists: built and destroyed without recursion. A pickle may make a value
+  // per 4 bytes (hostile_test.cpp), so FRAME opcodes (9 bytes, no value) pad it to the size
+  // that justifies so many.
   std::string deep = "\x80\x02";
+  for (int i = 0; i < 45000; ++i) deep += std::string("\x95\0\0\0\0\0\0\0\0", 9);
   for (int i = 0; i < 200000; ++i) deep += "]";
   for (int i = 0; i < 199999; ++i) deep += "a";
   deep += ".";

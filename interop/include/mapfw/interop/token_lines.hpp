@@ -8,9 +8,11 @@
 
 namespace mapfw::interop {
 
-// All observations of the file, concatenated (n x 256 ids). Throws
-// mapfw::InputError naming the file and the line of a bad observation (not
-// 256 fields, or a field that is not an id below `vocab`), or an empty file.
+// All observations of the file, concatenated (n x 256 ids). A field is digits
+// only; fields are separated by spaces or tabs (a line may end in \r). Throws
+// mapfw::InputError naming the file, the line and, for a bad byte or token, the
+// column (1-based byte): not 256 fields, a field that is not an id below
+// `vocab`, any other byte (a NUL, a sign, trailing text), or an empty file.
 std::vector<uint8_t> read_token_lines(const std::string& path, int vocab = 67);
 
 }  // namespace mapfw::interop

@@ -2,7 +2,9 @@
 // ZIP archives whose entries are STORED (not compressed): what torch.save writes
 // (docs/interop.md). The reader checks every offset and size against the
 // archive's length (64-bit, without sums that could wrap) and every entry's
-// CRC-32; the writer aligns each entry's data to 64 bytes as torch does.
+// CRC-32, and refuses entries whose data overlap (so the CRC work is bounded by
+// the archive's size) and names given twice; the writer aligns each entry's data
+// to 64 bytes as torch does.
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -22,7 +24,7 @@ class ZipReader {
  public:
   // Parses the central directory of `bytes`; throws mapfw::InputError naming
   // `source` when the bytes are not a ZIP archive, an entry is compressed, or
-  // an offset, size or CRC-32 is wrong.
+  // an offset, size or CRC-32 is wrong, two entries' data overlap or a name repeats.
   ZipReader(std::string bytes, std::string source);
 
   const std::vector<ZipEntry>& entries() const { return entries_; }
@@ -34,6 +36,7 @@ class ZipReader {
   std::string bytes_;
   std::string source_;
   std::vector<ZipEntry> entries_;
+  std::vector<size_t> by_name_;  // entries_ indices in name order
 };
 
 // Builds an archive in memory; entries STORED, data 64-byte aligned.
