@@ -40,7 +40,7 @@ struct GenerateArgs {
 
 void generate(const GenerateArgs& a) {
   const std::vector<mapfw::MapSpec> maps = mapfw::app::training_maps(a.maps_file, a.families, a.maps, a.map_seed);
-  const std::vector<int> agents = mapfw::app::parse_int_list(a.agents, "--agents");
+  const std::vector<int> agents = mapfw::app::parse_int_list(a.agents, "--agents", mapfw::app::kAgentsBound);
   std::vector<uint64_t> seeds;
   for (int s = 0; s < a.seeds; ++s) seeds.push_back(static_cast<uint64_t>(s));
   const auto tasks = tk::plan_tasks(maps.size(), agents, seeds);
@@ -143,7 +143,7 @@ std::vector<std::string> shard_files(const std::vector<std::string>& inputs) {
 
 struct ExportArgs {
   std::vector<std::string> inputs;
-  std::string out, format = "npy", schema = "mapf-world";
+  std::string out, format = "npy", schema = "mapf-world", split = "train";
   uint64_t rows_per_file = 0;
   bool drop_remainder = false;
 };
@@ -166,7 +166,8 @@ void export_command(const ExportArgs& a) {
   o.out_dir = a.out;
   o.rows_per_file = a.rows_per_file;
   o.drop_remainder = a.drop_remainder;
-  o.command = "mapfw dataset export --format arrow --schema " + a.schema + " --out " + a.out;
+  o.split = ar::parse_split(a.split);
+  o.command = "mapfw dataset export --format arrow --schema " + a.schema + " --split " + a.split + " --out " + a.out;
   for (const auto& in : a.inputs) o.command += " " + in;
   mapfw::app::ProgressLine line("export");
   o.progress = [&](uint64_t done, uint64_t total) {
@@ -210,11 +211,11 @@ const bool registered = mapfw::app::register_command({"dataset", [](CLI::App& ro
       ->capture_default_str();
   gen->add_option("--maps-file", g->maps_file, "use the maps of this .map/maps.yaml instead of generated families")
       ->check(CLI::ExistingFile);
-  gen->add_option("--maps", g->maps, "maps per family (or the first K of --maps-file)")->capture_default_str();
+  gen->add_option("--maps", g->maps, "maps per family (or the first K of --maps-file)")->capture_default_str()->check(mapfw::app::within(mapfw::app::kMapsBound));
   gen->add_option("--map-seed", g->map_seed, "seed of the first generated map")->capture_default_str();
-  gen->add_option("--seeds", g->seeds, "instance seeds per map and agent count (0..S-1)")->capture_default_str();
-  gen->add_option("--agents", g->agents, "agent counts, comma list")->capture_default_str();
-  gen->add_option("--steps", g->steps, "horizon: plans longer than this are dropped")->capture_default_str();
+  gen->add_option("--seeds", g->seeds, "instance seeds per map and agent count (0..S-1)")->capture_default_str()->check(mapfw::app::within(mapfw::app::kSeedCountBound));
+  gen->add_option("--agents", g->agents, mapfw::app::list_help("agent counts, comma list", mapfw::app::kAgentsBound))->capture_default_str();
+  gen->add_option("--steps", g->steps, "horizon: plans longer than this are dropped")->capture_default_str()->check(mapfw::app::within(mapfw::app::kHorizonBound));
   gen->add_option("--expert-ms", g->expert_ms, "LaCAM* time budget per instance (ms)")->capture_default_str();
   gen->add_option("--expert-iterations", g->expert_iterations, "also stop LaCAM* after this many iterations (reproducible)");
   gen->add_option("--threads", g->threads, "worker threads")->capture_default_str()->check(CLI::PositiveNumber);
@@ -241,6 +242,11 @@ const bool registered = mapfw::app::register_command({"dataset", [](CLI::App& ro
       ->capture_default_str();
   exp->add_option("--rows-per-file", ex->rows_per_file, "arrow: rows per .arrow file (default 10000 for mapf-world, 2097152 for mapf-gpt)")
       ->check(CLI::PositiveNumber);
+  exp->add_option("--split", ex->split,
+                  "arrow mapf-world: the split the manifest declares, <split>.json and <split>-NNNNN.arrow "
+                  "(mapfw train reads 'train' from --shards, 'val' from --val-shards)")
+      ->check(CLI::IsMember({"train", "val"}))
+      ->capture_default_str();
   exp->add_flag("--drop-remainder", ex->drop_remainder,
                 "arrow: leave out the rows that would make the last file shorter (MAPF-GPT's loader needs equal files)");
   exp->add_option("--out", ex->out, "output directory")->required();

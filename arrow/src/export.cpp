@@ -37,9 +37,9 @@ namespace {
 
 void write_text_atomically(const fs::path& path, const std::string& text) { write_file_atomically(path, text); }
 
-std::string file_name(TrainerSchema s, size_t index) {
+std::string file_name(TrainerSchema s, Split split, size_t index) {
   char name[64];
-  if (s == TrainerSchema::MapfWorld) std::snprintf(name, sizeof name, "train-%05zu.arrow", index);
+  if (s == TrainerSchema::MapfWorld) std::snprintf(name, sizeof name, "%s-%05zu.arrow", split_name(split), index);
   else std::snprintf(name, sizeof name, "chunk_0_part_%05zu.arrow", index);
   return name;
 }
@@ -49,7 +49,7 @@ std::string file_name(TrainerSchema s, size_t index) {
 std::string run_json(const ArrowExportOptions& o, const std::vector<std::string>& shards, uint64_t rows_per_file,
                      uint64_t episodes, const std::string& status, const std::string& error) {
   std::string j = "{\n  \"generator\": \"mapfw dataset export\",\n  \"schema\": " + json::quote(schema_name(o.schema)) +
-                  ",\n  \"split\": \"train\",\n  \"command\": " + json::quote(o.command) + ",\n  \"shards\": [";
+                  ",\n  \"split\": " + json::quote(split_name(o.split)) + ",\n  \"command\": " + json::quote(o.command) + ",\n  \"shards\": [";
   for (size_t i = 0; i < shards.size(); ++i) j += std::string(i ? ", " : "") + json::quote(shards[i]);
   j += "],\n  \"total_episodes\": " + std::to_string(episodes) + ",\n  \"selected_episodes\": " + std::to_string(episodes) +
        ",\n  \"expert\": \"mapfw LaCAM* (see the shards' episode tables)\",\n  \"coordinate_encoding\": \"clip\",\n"
@@ -122,7 +122,7 @@ ArrowExportSummary export_arrow(const std::vector<std::string>& shard_paths, con
   fs::create_directories(dir);
   for (const auto& entry : fs::directory_iterator(dir)) {
     const auto name = entry.path().filename().string();
-    if (entry.path().extension() == ".arrow" || name == "train.json")
+    if (entry.path().extension() == ".arrow" || name == "train.json" || name == "val.json")
       throw InputError(entry.path().string(), 0, "the output folder already holds a dataset: remove it or choose another --out");
   }
   const fs::path run_path = dir / "run.json";
@@ -136,7 +136,7 @@ ArrowExportSummary export_arrow(const std::vector<std::string>& shard_paths, con
     const auto flush = [&] {
       if (batch.size() == 0) return;
       if (!writer) {
-        summary.files.push_back((dir / file_name(o.schema, summary.files.size())).string());
+        summary.files.push_back((dir / file_name(o.schema, o.split, summary.files.size())).string());
         writer = std::make_unique<FileWriter>(summary.files.back(), schema_of(o.schema));
       }
       file_rows += batch.size();
@@ -197,13 +197,14 @@ ArrowExportSummary export_arrow(const std::vector<std::string>& shard_paths, con
     summary.side_files.push_back((dir / "episodes.jsonl").string());
     if (o.schema == TrainerSchema::MapfWorld) {
       // The manifest the release's loader reads: split, files (relative), rows.
-      std::string m = "{\n  \"split\": \"train\",\n  \"files\": [";
+      std::string m = "{\n  \"split\": " + json::quote(split_name(o.split)) + ",\n  \"files\": [";
       for (size_t i = 0; i < summary.files.size(); ++i)
         m += std::string(i ? ",\n    " : "\n    ") + json::quote(fs::path(summary.files[i]).filename().string());
       m += "\n  ],\n  \"rows\": " + std::to_string(summary.rows) + ",\n  \"solved_episodes\": " + std::to_string(episodes) +
            ",\n  \"coordinate_encoding\": \"clip\"\n}\n";
-      write_text_atomically(dir / "train.json", m);
-      summary.side_files.push_back((dir / "train.json").string());
+      const std::string manifest = std::string(split_name(o.split)) + ".json";
+      write_text_atomically(dir / manifest, m);
+      summary.side_files.push_back((dir / manifest).string());
     }
   } catch (const std::exception& e) {
     // No half dataset is left behind: a loader that globs *.arrow would take it.

@@ -4,8 +4,11 @@
 #include <cstring>
 #include <filesystem>
 
+#include <algorithm>
+
 #include "mapfw/arrow/flatbuffer.hpp"
 #include "mapfw/core/errors.hpp"
+#include "mapfw/core/foreign_text.hpp"
 
 namespace mapfw::arrow {
 
@@ -30,6 +33,10 @@ constexpr int kMaxDepth = 32;      // nested types deeper than this are refused 
 constexpr int kMaxFields = 4096;   // as are schemas of more fields, counting children: offsets in a
                                    // hostile footer can share child tables, so a small file could
                                    // otherwise describe an exponentially large tree
+// A record batch's metadata is its field nodes and buffers (16 bytes each, at most three
+// buffers and two nodes per field) and a few tables: more than this is not a record batch.
+constexpr uint64_t kBatchMetadataBase = 4096, kBatchMetadataPerField = 128;
+constexpr size_t kMaxDescribed = 240;  // bytes of a schema description in a message
 
 uint64_t pad8(uint64_t n) { return (n + 7) / 8 * 8; }
 
@@ -90,12 +97,27 @@ Builder::Writer schema_writer(const Schema& schema) {
 
 // ---- reading helpers ---------------------------------------------------------
 
-Field read_field(const fb::Table& t, int depth, int& budget) {
+// A field name as messages show it: a plain short name as it is, anything else escaped and cut.
+std::string shown(const std::string& name) {
+  const bool plain = name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
+                       return static_cast<unsigned char>(c) >= 0x20 && static_cast<unsigned char>(c) < 0x7f;
+                     });
+  return plain ? name : foreign_text(name);
+}
+
+// `name_bytes`: what the names may still take. Each name's bytes lie in the footer, so
+// together they cannot exceed it, unless a hostile footer points many fields at one long
+// string (4,096 fields on one 200 KB name: 820 MB of names from a 221 KB file).
+Field read_field(const fb::Table& t, int depth, int& budget, uint64_t& name_bytes) {
   const fb::Buffer& buf = t.buffer();
   if (depth > kMaxDepth) buf.fail("schema nested deeper than " + std::to_string(kMaxDepth) + " levels");
   if (--budget < 0) buf.fail("schema of more than " + std::to_string(kMaxFields) + " fields");
   Field f;
   f.name = t.string(kFieldName).value_or("");
+  if (f.name.size() > name_bytes)
+    buf.fail("field names of more bytes than the " + std::to_string(buf.bytes.size()) +
+             "-byte footer holds (fields share one name: corrupt or hostile)");
+  name_bytes -= f.name.size();
   f.nullable = t.u8(kFieldNullable) != 0;
   const uint8_t type = t.u8(kFieldTypeType);
   const auto type_table = t.table(kFieldType);
@@ -122,9 +144,10 @@ Field read_field(const fb::Table& t, int depth, int& budget) {
     f.other = "type #" + std::to_string(type);
   }
   const fb::Vector kids = t.vector(kFieldChildren);
-  for (uint32_t i = 0; i < kids.size(); ++i) f.children.push_back(read_field(kids.table(i), depth + 1, budget));
+  for (uint32_t i = 0; i < kids.size(); ++i)
+    f.children.push_back(read_field(kids.table(i), depth + 1, budget, name_bytes));
   if ((f.kind == TypeKind::List || f.kind == TypeKind::FixedSizeList) && f.children.size() != 1)
-    buf.fail("list column '" + f.name + "' has " + std::to_string(f.children.size()) + " children, not 1");
+    buf.fail("list column " + foreign_text(f.name) + " has " + std::to_string(f.children.size()) + " children, not 1");
   return f;
 }
 
@@ -144,11 +167,17 @@ std::string type_name(const Field& f) {
 
 }  // namespace
 
-std::string Field::describe() const { return name + ": " + type_name(*this) + (nullable ? "" : " not null"); }
+std::string Field::describe() const { return shown(name) + ": " + type_name(*this) + (nullable ? "" : " not null"); }
 
 std::string describe(const Schema& schema) {
   std::string s;
-  for (const auto& f : schema) s += (s.empty() ? "" : ", ") + f.describe();
+  for (size_t i = 0; i < schema.size(); ++i) {
+    if (s.size() > kMaxDescribed) {
+      s += ", ... (" + std::to_string(schema.size()) + " fields)";
+      break;
+    }
+    s += (s.empty() ? "" : ", ") + schema[i].describe();
+  }
   return s;
 }
 
@@ -333,7 +362,9 @@ FileReader::FileReader(std::string path) : path_(std::move(path)) {
   if (schema->i16(kSchemaEndianness) != 0) fbuf.fail("big-endian data is not supported");
   const fb::Vector fields = schema->vector(kSchemaFields);
   int budget = kMaxFields;
-  for (uint32_t i = 0; i < fields.size(); ++i) schema_.push_back(read_field(fields.table(i), 0, budget));
+  uint64_t name_bytes = footer_bytes.size();
+  for (uint32_t i = 0; i < fields.size(); ++i) schema_.push_back(read_field(fields.table(i), 0, budget, name_bytes));
+  const uint64_t max_metadata = kBatchMetadataBase + kBatchMetadataPerField * static_cast<uint64_t>(kMaxFields - budget);
   if (root.vector(kFooterDictionaries).size() > 0) fbuf.fail("dictionary batches are not supported");
   const fb::Vector blocks = root.vector(kFooterRecordBatches);
   for (uint32_t i = 0; i < blocks.size(); ++i) {
@@ -346,7 +377,26 @@ FileReader::FileReader(std::string path) : path_(std::move(path)) {
             footer_at) {
       throw InputError(path_, 0, what + ": its block lies outside the data part of the file (corrupt footer)");
     }
+    if (static_cast<uint64_t>(b.metadata_length) > max_metadata)
+      throw InputError(path_, 0, what + ": " + std::to_string(b.metadata_length) + " bytes of metadata, more than the " +
+                                     std::to_string(max_metadata) + " a batch of this schema needs (corrupt footer)");
     blocks_.push_back(b);
+  }
+  // Every batch has bytes of its own: a footer that names one batch twice (or two that
+  // overlap) would make its rows count, and train, twice (2,000 entries naming one batch
+  // once made 412 rows read as 824,000).
+  std::vector<size_t> order(blocks_.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return blocks_[a].offset < blocks_[b].offset; });
+  for (size_t k = 1; k < order.size(); ++k) {
+    const Block &before = blocks_[order[k - 1]], &after = blocks_[order[k]];
+    const uint64_t end = static_cast<uint64_t>(before.offset) + static_cast<uint64_t>(before.metadata_length) +
+                         static_cast<uint64_t>(before.body_length);
+    if (static_cast<uint64_t>(after.offset) < end)
+      throw InputError(path_, 0, "record batches " + std::to_string(std::min(order[k - 1], order[k])) + " and " +
+                                     std::to_string(std::max(order[k - 1], order[k])) +
+                                     (after.offset == before.offset ? " are the same bytes" : " overlap") +
+                                     " (offset " + std::to_string(after.offset) + "): the footer is corrupt");
   }
   // Each batch's metadata, for its row count (a few hundred bytes per batch).
   for (size_t i = 0; i < blocks_.size(); ++i) {
@@ -360,6 +410,10 @@ FileReader::FileReader(std::string path) : path_(std::move(path)) {
     if (!rb) mbuf.fail("record batch message without a header");
     const int64_t rows = rb->i64(kBatchLength);
     if (rows < 0) mbuf.fail("negative row count");
+    // Every column read takes at least a byte a row, so a body holds at most as many rows as
+    // it has bytes; the batches' bytes are disjoint, so their rows add up within the file.
+    if (!schema_.empty() && rows > blocks_[i].body_length)
+      mbuf.fail(std::to_string(rows) + " rows in a body of " + std::to_string(blocks_[i].body_length) + " bytes");
     batch_rows_.push_back(rows);
   }
 }
@@ -409,37 +463,38 @@ Batch FileReader::read_batch(size_t i) const {
   };
   for (const Field& f : schema_) {
     Column col;
-    const int64_t length = node(f.name);
-    if (length != batch.rows) mbuf.fail("column " + f.name + " has " + std::to_string(length) + " rows, the batch " +
+    const std::string name = shown(f.name);
+    const int64_t length = node(name);
+    if (length != batch.rows) mbuf.fail("column " + name + " has " + std::to_string(length) + " rows, the batch " +
                                         std::to_string(batch.rows));
-    buffer(f.name);  // validity: unused, null_count is 0
+    buffer(name);  // validity: unused, null_count is 0
     if (f.kind == TypeKind::Other || (f.kind != TypeKind::Int8 && f.children.at(0).kind != TypeKind::Int8)) {
       mbuf.fail("column " + f.describe() + ": only int8, list<int8> and fixed_size_list<int8> columns are read");
     }
     int64_t values_needed = length;
     if (f.kind == TypeKind::List) {
-      const auto raw = buffer(f.name);
-      if (static_cast<uint64_t>(length) + 1 > raw.size() / 4) mbuf.fail("column " + f.name + ": offsets buffer too short");
+      const auto raw = buffer(name);
+      if (static_cast<uint64_t>(length) + 1 > raw.size() / 4) mbuf.fail("column " + name + ": offsets buffer too short");
       col.offsets.resize(static_cast<size_t>(length + 1));
       for (size_t r = 0; r < col.offsets.size(); ++r) {
         col.offsets[r] = static_cast<int32_t>(get_le(raw.data() + 4 * r, 4));
         if (col.offsets[r] < 0 || (r > 0 && col.offsets[r] < col.offsets[r - 1]))
-          mbuf.fail("column " + f.name + ": list offsets are not increasing at row " + std::to_string(r));
+          mbuf.fail("column " + name + ": list offsets are not increasing at row " + std::to_string(r));
       }
       values_needed = col.offsets.back();
     } else if (f.kind == TypeKind::FixedSizeList) {
       if (f.list_size > 0 && static_cast<uint64_t>(length) > batch.body.size() / static_cast<uint64_t>(f.list_size))
-        mbuf.fail("column " + f.name + ": more values than the batch body holds");
+        mbuf.fail("column " + name + ": more values than the batch body holds");
       values_needed = length * f.list_size;
     }
     if (f.kind != TypeKind::Int8) {
-      const int64_t child = node(f.name + ".item");
-      if (child < values_needed) mbuf.fail("column " + f.name + ": its values are shorter than the rows need");
-      buffer(f.name);  // the child's validity
+      const int64_t child = node(name + ".item");
+      if (child < values_needed) mbuf.fail("column " + name + ": its values are shorter than the rows need");
+      buffer(name);  // the child's validity
     }
-    col.values = buffer(f.name);
+    col.values = buffer(name);
     if (static_cast<int64_t>(col.values.size()) < values_needed)
-      mbuf.fail("column " + f.name + ": data buffer holds " + std::to_string(col.values.size()) + " bytes, " +
+      mbuf.fail("column " + name + ": data buffer holds " + std::to_string(col.values.size()) + " bytes, " +
                 std::to_string(values_needed) + " needed");
     col.values = col.values.first(static_cast<size_t>(values_needed));
     batch.columns.push_back(std::move(col));

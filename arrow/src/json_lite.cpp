@@ -1,9 +1,12 @@
 // See json_lite.hpp.
 #include "json_lite.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include "mapfw/core/errors.hpp"
+#include "mapfw/core/foreign_text.hpp"
 
 namespace mapfw::arrow::json {
 
@@ -60,9 +63,14 @@ class Parser {
       do {
         skip_space();
         if (pos_ >= s_.size() || s_[pos_] != '"') fail("expected a key string");
+        const size_t key_at = pos_;
         std::string key = string();
         expect(':');
-        v.object[key] = value(depth + 1);
+        Value item = value(depth + 1);
+        if (!v.object.emplace(key, std::move(item)).second) {
+          pos_ = key_at;  // the line of the repeated key
+          fail("key " + foreign_text(key) + " appears twice in one object");
+        }
       } while (take(','));
       expect('}');
     } else if (c == '[') {
@@ -83,15 +91,9 @@ class Parser {
     } else if (word("null")) {
       v.type = Value::Type::Null;
     } else if (c == '-' || (c >= '0' && c <= '9')) {
-      const size_t start = pos_;
-      while (pos_ < s_.size() && std::string("+-0123456789.eE").find(s_[pos_]) != std::string::npos) ++pos_;
-      const std::string text = s_.substr(start, pos_ - start);
-      char* end = nullptr;
-      v.number = std::strtod(text.c_str(), &end);
-      if (end != text.c_str() + text.size()) fail("malformed number '" + text + "'");
-      v.type = Value::Type::Number;
+      number(v);
     } else {
-      fail(std::string("unexpected character '") + c + "'");
+      fail("unexpected character " + foreign_text(std::string_view(&c, 1)));
     }
     return v;
   }
@@ -112,6 +114,61 @@ class Parser {
       out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
       out += static_cast<char>(0x80 | (cp & 0x3F));
     }
+  }
+
+  // A JSON number (RFC 8259 section 6): -? (0 | [1-9][0-9]*) (. [0-9]+)? ([eE] [+-]? [0-9]+)?,
+  // finite as a double. Leading zeros and a bare '.' or 'e' are refused, not read leniently.
+  void number(Value& v) {
+    const size_t start = pos_;
+    auto digits = [&] {
+      const size_t from = pos_;
+      while (pos_ < s_.size() && s_[pos_] >= '0' && s_[pos_] <= '9') ++pos_;
+      return pos_ - from;
+    };
+    auto malformed = [&](const char* why) {
+      const size_t end = std::min(s_.size(), s_.find_first_of(",]} \t\r\n", start));
+      const std::string text = s_.substr(start, std::min<size_t>(end - start, 40));
+      pos_ = start;
+      fail("malformed number " + foreign_text(text) + ": " + why);
+    };
+    if (s_[pos_] == '-') ++pos_;
+    const size_t int_start = pos_;
+    const size_t int_digits = digits();
+    if (int_digits == 0) malformed("no digits");
+    if (int_digits > 1 && s_[int_start] == '0') malformed("a leading zero");
+    v.integer = true;
+    if (pos_ < s_.size() && s_[pos_] == '.') {
+      ++pos_;
+      if (digits() == 0) malformed("no digits after '.'");
+      v.integer = false;
+    }
+    if (pos_ < s_.size() && (s_[pos_] == 'e' || s_[pos_] == 'E')) {
+      ++pos_;
+      if (pos_ < s_.size() && (s_[pos_] == '+' || s_[pos_] == '-')) ++pos_;
+      if (digits() == 0) malformed("no digits in the exponent");
+      v.integer = false;
+    }
+    v.text = s_.substr(start, pos_ - start);
+    v.number = std::strtod(v.text.c_str(), nullptr);
+    if (!std::isfinite(v.number)) malformed("outside the range of a double");
+    v.type = Value::Type::Number;
+  }
+
+  // One UTF-8 encoded character of raw string text, checked (RFC 3629: no overlong forms,
+  // no surrogates, nothing above U+10FFFF), appended to `out`.
+  void utf8_sequence(std::string& out) {
+    const auto at = [&](size_t k) { return pos_ + k < s_.size() ? static_cast<unsigned char>(s_[pos_ + k]) : 0u; };
+    const unsigned lead = at(0);
+    size_t n = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // the range of the second byte
+    if (lead >= 0xC2 && lead <= 0xDF) n = 2;
+    else if (lead >= 0xE0 && lead <= 0xEF) n = 3, lo = lead == 0xE0 ? 0xA0 : 0x80, hi = lead == 0xED ? 0x9F : 0xBF;
+    else if (lead >= 0xF0 && lead <= 0xF4) n = 4, lo = lead == 0xF0 ? 0x90 : 0x80, hi = lead == 0xF4 ? 0x8F : 0xBF;
+    bool ok = n > 0 && at(1) >= lo && at(1) <= hi;
+    for (size_t k = 2; ok && k < n; ++k) ok = at(k) >= 0x80 && at(k) <= 0xBF;
+    if (!ok) fail("a string holds bytes that are not UTF-8");
+    out.append(s_, pos_, n);
+    pos_ += n;
   }
 
   unsigned hex4() {
@@ -136,6 +193,11 @@ class Parser {
       const char c = s_[pos_++];
       if (c == '"') return out;
       if (static_cast<unsigned char>(c) < 0x20) fail("control character inside a string");
+      if (static_cast<unsigned char>(c) >= 0x80) {
+        --pos_;
+        utf8_sequence(out);
+        continue;
+      }
       if (c != '\\') {
         out += c;
         continue;
@@ -153,7 +215,11 @@ class Parser {
         case 't': out += '\t'; break;
         case 'u': {
           unsigned cp = hex4();
-          if (cp >= 0xD800 && cp < 0xDC00 && s_.compare(pos_, 2, "\\u") == 0) {
+          // A surrogate is only half of a character: a high one must be followed by a low one,
+          // and a low one never stands alone (either would become bytes that are not UTF-8).
+          if (cp >= 0xDC00 && cp < 0xE000) fail("lone low surrogate in \\u escape");
+          if (cp >= 0xD800 && cp < 0xDC00) {
+            if (s_.compare(pos_, 2, "\\u") != 0) fail("lone high surrogate in \\u escape");
             pos_ += 2;
             const unsigned low = hex4();
             if (low < 0xDC00 || low >= 0xE000) fail("unpaired surrogate in \\u escape");
@@ -163,7 +229,7 @@ class Parser {
           break;
         }
         default:
-          fail(std::string("unknown escape '\\") + e + "'");
+          fail("unknown escape " + foreign_text(std::string("\\") + e));
       }
     }
   }

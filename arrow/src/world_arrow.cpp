@@ -4,11 +4,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <set>
+#include <stdexcept>
 
 #include "json_lite.hpp"
 #include "mapfw/arrow/trainer_schemas.hpp"
 #include "mapfw/core/errors.hpp"
+#include "mapfw/core/foreign_text.hpp"
 
 namespace mapfw::arrow {
 
@@ -71,6 +74,22 @@ tokens::ShardRows WorldArrowFile::read_batch(size_t b) const {
   return rows;
 }
 
+namespace {
+
+// Digits only (no sign), within uint64.
+std::optional<uint64_t> whole_uint64(const std::string& text) {
+  if (text.empty() || text.size() > 20) return std::nullopt;
+  uint64_t v = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    if (__builtin_mul_overflow(v, 10, &v) || __builtin_add_overflow(v, static_cast<uint64_t>(c - '0'), &v))
+      return std::nullopt;
+  }
+  return v;
+}
+
+}  // namespace
+
 Manifest read_manifest(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "cannot open the manifest");
@@ -90,27 +109,44 @@ Manifest read_manifest(const std::string& path) {
     const json::Value& f = files->array[i];
     const std::string field = "field 'files'[" + std::to_string(i) + "]";
     if (f.type != json::Value::Type::String || f.string.empty()) throw InputError(path, 0, field + ": not a file name");
-    const fs::path file = (base / f.string).lexically_normal();
-    if (file.extension() != ".arrow") throw InputError(path, 0, field + ": '" + f.string + "' is not an .arrow file");
-    if (!fs::is_regular_file(file)) throw InputError(path, 0, field + ": '" + file.string() + "' does not exist");
+    const std::string shown = foreign_text(f.string);
+    // A manifest names files of its own folder: an absolute path or a '..' would let a
+    // downloaded dataset make the trainer read (and report on) any file of the machine.
+    const fs::path named(f.string);
+    if (named.has_root_name() || named.has_root_directory())
+      throw InputError(path, 0, field + ": " + shown + " is an absolute path; a manifest names files inside its folder");
+    for (const auto& part : named)
+      if (part == "..") throw InputError(path, 0, field + ": " + shown + " leaves the manifest's folder ('..')");
+    const fs::path file = (base / named).lexically_normal();
+    if (file.extension() != ".arrow") throw InputError(path, 0, field + ": " + shown + " is not an .arrow file");
+    if (!fs::is_regular_file(file)) throw InputError(path, 0, field + ": " + foreign_text(file.string()) + " does not exist");
     if (!seen.insert(fs::weakly_canonical(file).string()).second)
-      throw InputError(path, 0, field + ": '" + f.string + "' is listed twice");
+      throw InputError(path, 0, field + ": " + shown + " is listed twice");
     m.files.push_back(file.string());
   }
   if (const json::Value* rows = doc.find("rows")) {
-    if (rows->type != json::Value::Type::Number || rows->number < 0 || rows->number != std::floor(rows->number))
-      throw InputError(path, 0, "field 'rows': not a row count");
+    // Read from the literal, not the double: 2^64 or 1e400 as a double is no row count, and
+    // converting one to uint64 is undefined.
+    const std::optional<uint64_t> n = rows->type == json::Value::Type::Number && rows->integer
+                                          ? whole_uint64(rows->text) : std::nullopt;
+    if (!n)
+      throw InputError(path, 0, "field 'rows': " + (rows->type == json::Value::Type::Number ? foreign_text(rows->text) : std::string("a non-number")) +
+                                    " is not a row count (a whole number from 0 to 18446744073709551615)");
     m.has_rows = true;
-    m.rows = static_cast<uint64_t>(rows->number);
+    m.rows = *n;
   }
   return m;
 }
 
 namespace {
 
-// A manifest's files, with its row count (where it states one) checked against them.
-std::vector<std::string> manifest_files(const std::string& path) {
+// A manifest's files, with its split checked against the one it is read as and its row
+// count (where it states one) against its files.
+std::vector<std::string> manifest_files(const std::string& path, Split split) {
   const Manifest m = read_manifest(path);
+  if (m.split != split_name(split))
+    throw InputError(path, 0, "field 'split': the manifest declares " + foreign_text(m.split) + " and is read as '" +
+                                  split_name(split) + "' (mapfw train reads 'train' from --shards, 'val' from --val-shards)");
   if (m.has_rows) {
     uint64_t rows = 0;
     for (const auto& f : m.files) rows += static_cast<uint64_t>(FileReader(f).rows());
@@ -122,20 +158,34 @@ std::vector<std::string> manifest_files(const std::string& path) {
 
 }  // namespace
 
-std::vector<std::string> world_arrow_files(const std::string& path) {
+const char* split_name(Split s) { return s == Split::Train ? "train" : "val"; }
+
+Split parse_split(const std::string& name) {
+  if (name == "train") return Split::Train;
+  if (name == "val") return Split::Val;
+  throw std::invalid_argument("unknown split '" + name + "' (train or val)");
+}
+
+std::vector<std::string> world_arrow_files(const std::string& path, Split split) {
   if (fs::is_directory(path)) {
-    const fs::path manifest = fs::path(path) / "train.json";
-    if (fs::exists(manifest)) return manifest_files(manifest.string());
+    const fs::path manifest = fs::path(path) / (std::string(split_name(split)) + ".json");
+    if (fs::exists(manifest)) return manifest_files(manifest.string(), split);
+    const Split other = split == Split::Train ? Split::Val : Split::Train;
+    if (const fs::path theirs = fs::path(path) / (std::string(split_name(other)) + ".json"); fs::exists(theirs))
+      throw InputError(path, 0, "the folder's manifest is " + theirs.filename().string() + ", the '" + split_name(other) +
+                                    "' split; it is read as '" + split_name(split) + "' (no " +
+                                    manifest.filename().string() + ")");
     std::vector<std::string> files;
     for (const auto& entry : fs::directory_iterator(path))
       if (entry.is_regular_file() && entry.path().extension() == ".arrow") files.push_back(entry.path().string());
-    if (files.empty()) throw InputError(path, 0, "folder holds neither a train.json manifest nor .arrow files");
+    if (files.empty())
+      throw InputError(path, 0, "folder holds neither a " + manifest.filename().string() + " manifest nor .arrow files");
     std::sort(files.begin(), files.end());
     return files;
   }
   if (!fs::exists(path)) throw InputError(path, 0, "no such Arrow dataset file or folder");
   const auto ext = fs::path(path).extension();
-  if (ext == ".json") return manifest_files(path);
+  if (ext == ".json") return manifest_files(path, split);
   if (ext == ".arrow") return {path};
   throw InputError(path, 0, "not an Arrow dataset (a .arrow file, a train.json manifest, or a folder of them)");
 }

@@ -114,6 +114,7 @@ TEST(TrainCli, ArrowDatasetTrainsAsItsShards) {
     arrow::ArrowExportOptions o;
     o.out_dir = (dir / (std::string(name) + "-arrow")).string();
     o.rows_per_file = 32;
+    o.split = arrow::parse_split(name);  // the held-out export declares "val" (val.json)
     arrow::export_arrow({(dir / (std::string(name) + ".mapfw")).string()}, o);
   }
   const std::string common = " --model tiny --micro-batch 8 --accumulation 2 --warmup 1 --eval-every 2 --eval-batches 2"
@@ -122,9 +123,16 @@ TEST(TrainCli, ArrowDatasetTrainsAsItsShards) {
                                          " --val-shards " + (dir / "val.mapfw").string() + " --out " + (dir / "a").string());
   ASSERT_EQ(shards.code, 0) << shards.out;
   const CommandResult arrow = run_shell(kTrainer + common + " --shards " + (dir / "train-arrow").string() +
-                                        " --val-shards " + (dir / "val-arrow" / "train.json").string() + " --out " +
+                                        " --val-shards " + (dir / "val-arrow" / "val.json").string() + " --out " +
                                         (dir / "b").string());
   ASSERT_EQ(arrow.code, 0) << arrow.out;
+  // Each manifest is read as the split it declares: training rows are no held-out rows.
+  const CommandResult swapped = run_shell(kTrainer + common + " --shards " + (dir / "train-arrow").string() +
+                                          " --val-shards " + (dir / "train-arrow" / "train.json").string() + " --out " +
+                                          (dir / "c").string());
+  EXPECT_NE(swapped.code, 0);
+  EXPECT_NE(swapped.out.find("field 'split': the manifest declares 'train' and is read as 'val'"), std::string::npos)
+      << swapped.out;
   EXPECT_NE(read_file_bytes(dir / "b" / "train.log").find("7 Arrow file(s), 200 rows"), std::string::npos)
       << read_file_bytes(dir / "b" / "train.log");
   const auto a = metrics_without_clock(dir / "a" / "metrics.csv"), b = metrics_without_clock(dir / "b" / "metrics.csv");

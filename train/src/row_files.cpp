@@ -52,7 +52,7 @@ std::vector<std::string> sorted_files(const fs::path& dir, const std::string& ex
 
 }  // namespace
 
-std::vector<std::unique_ptr<RowFile>> open_row_files(const std::vector<std::string>& paths) {
+std::vector<std::unique_ptr<RowFile>> open_row_files(const std::vector<std::string>& paths, arrow::Split split) {
   std::vector<std::unique_ptr<RowFile>> files;
   const auto add_arrow = [&](const std::vector<std::string>& names) {
     for (const auto& f : names) files.push_back(std::make_unique<ArrowFile>(f));
@@ -61,14 +61,15 @@ std::vector<std::unique_ptr<RowFile>> open_row_files(const std::vector<std::stri
     if (fs::is_directory(path)) {
       const auto shards = sorted_files(path, ".mapfw");
       for (const auto& f : shards) files.push_back(std::make_unique<ShardFile>(f));
-      const bool has_arrow = fs::exists(fs::path(path) / "train.json") || !sorted_files(path, ".arrow").empty();
-      if (has_arrow) add_arrow(arrow::world_arrow_files(path));
+      const bool has_arrow = fs::exists(fs::path(path) / "train.json") || fs::exists(fs::path(path) / "val.json") ||
+                             !sorted_files(path, ".arrow").empty();
+      if (has_arrow) add_arrow(arrow::world_arrow_files(path, split));
       if (shards.empty() && !has_arrow)
-        throw InputError(path, 0, "folder holds no .mapfw shard files, no train.json and no .arrow files");
+        throw InputError(path, 0, "folder holds no .mapfw shard files, no train.json or val.json and no .arrow files");
     } else if (!fs::exists(path)) {
       throw InputError(path, 0, "no such shard file, Arrow dataset or folder");
     } else if (const auto ext = fs::path(path).extension(); ext == ".arrow" || ext == ".json") {
-      add_arrow(arrow::world_arrow_files(path));
+      add_arrow(arrow::world_arrow_files(path, split));
     } else {
       files.push_back(std::make_unique<ShardFile>(path));
     }

@@ -74,7 +74,7 @@ std::unique_ptr<RowSource> held_out_rows(const TrainConfig& config, int& val_row
     return make_stream(config, Rng::derive(kHeldOutSeed, kValStream), "held-out stream maps");
   }
   auto shards = std::make_unique<ShardRowSource>(config.val_shards, Rng::derive(kHeldOutSeed, kValShardOrder),
-                                                 static_cast<uint64_t>(config.shard_shuffle_rows));
+                                                 static_cast<uint64_t>(config.shard_shuffle_rows), arrow::Split::Val);
   const int asked = config.val_row_count();
   if (static_cast<uint64_t>(asked) > shards->rows()) {
     val_rows = static_cast<int>(shards->rows());

@@ -8,8 +8,9 @@
 
 namespace mapfw::train {
 
-ShardRowSource::ShardRowSource(const std::vector<std::string>& paths, uint64_t seed, uint64_t window_rows)
-    : files_(open_row_files(paths)), seed_(seed), window_rows_(window_rows) {
+ShardRowSource::ShardRowSource(const std::vector<std::string>& paths, uint64_t seed, uint64_t window_rows,
+                               arrow::Split split)
+    : files_(open_row_files(paths, split)), seed_(seed), window_rows_(window_rows) {
   for (size_t f = 0; f < files_.size(); ++f) {
     for (size_t b = 0; b < files_[f]->blocks(); ++b) {
       const uint64_t rows = files_[f]->block_size(b);

@@ -28,8 +28,17 @@ uint64_t default_rows_per_file(TrainerSchema s);
 // Record batches hold at most this many rows (the export's memory bound).
 inline constexpr uint64_t kMaxBatchRows = 1 << 16;
 
+// What a dataset is read as, and the split its manifest declares: "train" for the rows a
+// model trains on (mapfw train --shards), "val" for held-out rows (--val-shards). A manifest
+// read as the other split is refused, so held-out rows never train by mistake and training
+// rows never pass for held-out ones.
+enum class Split { Train, Val };
+const char* split_name(Split s);  // "train", "val"
+Split parse_split(const std::string& name);  // throws std::invalid_argument for another name
+
 struct ArrowExportOptions {
   TrainerSchema schema = TrainerSchema::MapfWorld;
+  Split split = Split::Train;  // mapf-world: <split>-NNNNN.arrow files and a <split>.json manifest
   std::string out_dir;
   uint64_t rows_per_file = 0;   // 0: default_rows_per_file
   bool drop_remainder = false;  // drop the rows that would make the last file shorter
@@ -68,11 +77,13 @@ class WorldArrowFile {
   FileReader reader_;
 };
 
-// The .arrow files of a MAPF-World dataset named by `path`: a manifest
-// (train.json or any *.json of the release's form), a folder holding
-// train.json, a folder of .arrow files (name order), or one .arrow file.
-// Throws mapfw::InputError naming the path and what is wrong.
-std::vector<std::string> world_arrow_files(const std::string& path);
+// The .arrow files of a MAPF-World dataset named by `path`, read as `split`: a
+// manifest (train.json, val.json or any *.json of the release's form) that
+// declares that split, a folder holding <split>.json, a folder of .arrow files
+// (name order) without any manifest, or one .arrow file. Throws
+// mapfw::InputError naming the path and what is wrong (a folder whose only
+// manifest is another split's, a manifest of another split).
+std::vector<std::string> world_arrow_files(const std::string& path, Split split = Split::Train);
 
 // A release manifest: {"split": ..., "files": [names relative to it], "rows": N, ...}.
 struct Manifest {

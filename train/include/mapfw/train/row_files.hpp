@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "mapfw/arrow/trainer_schemas.hpp"
 #include "mapfw/tokens/shard.hpp"
 
 namespace mapfw::train {
@@ -25,7 +26,9 @@ class RowFile {
 // Opens what `paths` name: shard files; .arrow files; release manifests (*.json,
 // e.g. train.json); folders, meaning their *.mapfw shards plus either their
 // train.json's files or, without one, their *.arrow files (name order).
+// Arrow datasets are read as `split` (a manifest must declare it: arrow::world_arrow_files).
 // Throws mapfw::InputError naming a path that does not exist or holds no rows.
-std::vector<std::unique_ptr<RowFile>> open_row_files(const std::vector<std::string>& paths);
+std::vector<std::unique_ptr<RowFile>> open_row_files(const std::vector<std::string>& paths,
+                                                     arrow::Split split = arrow::Split::Train);
 
 }  // namespace mapfw::train

@@ -24,8 +24,9 @@ class ShardRowSource : public RowSource {
  public:
   // Opens (and checks the headers of) every file open_row_files finds; throws mapfw::InputError.
   // A window always holds at least one whole block, whatever `window_rows` says.
+  // Arrow datasets are read as `split` (held-out rows: arrow::Split::Val).
   ShardRowSource(const std::vector<std::string>& paths, uint64_t seed,
-                 uint64_t window_rows = kDefaultShuffleWindowRows);
+                 uint64_t window_rows = kDefaultShuffleWindowRows, arrow::Split split = arrow::Split::Train);
   void next(std::span<Row> out) override;
   void restart_at(uint64_t rows_consumed) override;
   std::string describe() const override;
