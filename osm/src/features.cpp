@@ -210,7 +210,13 @@ FeatureSet read_features(const std::string& path, const ReadOptions& options) {
   set.ways = collector->ways;
   set.relations = collector->relations;
   set.areas = collector->areas;
-  set.data_bounds = header_box.valid() ? header_box : to_geobox(collector->node_box);
+  // The region comes from the data, the extent of its nodes. A <bounds> header only narrows
+  // it (an extract's clip box, which the nodes of ways crossing it overshoot); on its own it
+  // proves nothing: a 327-byte file claiming 10 degrees once planned 18.8 million tiles.
+  const GeoBox nodes = to_geobox(collector->node_box);
+  if (!nodes.valid())
+    throw InputError(path, 0, "the nodes span no area (" + std::to_string(collector->nodes) + " nodes on one line or point)");
+  set.data_bounds = header_box.valid() && header_box.intersects(nodes) ? header_box.intersection(nodes) : nodes;
   set.region = set.data_bounds;
   if (options.bbox) {
     if (!options.bbox->intersects(set.data_bounds))

@@ -32,8 +32,18 @@ TileGenerator::TileGenerator(const FeatureSet& features, const GenerateOptions& 
   if (!(res > 0) || !std::isfinite(res)) throw InputError("--resolution-m", 0, "must be a positive number of metres");
   if (options_.tile < 8) throw InputError("--tile", 0, "must be at least 8 cells");
   if (options_.stride < 1) throw InputError("--stride", 0, "must be at least 1 cell");
-  grid_cols_ = static_cast<int>(std::floor(set_.region_m.width() / res));
-  grid_rows_ = static_cast<int>(std::floor(set_.region_m.height() / res));
+  // The grid's size as doubles first: a hostile region at a fine resolution overflows int.
+  const double cols_d = std::floor(set_.region_m.width() / res), rows_d = std::floor(set_.region_m.height() / res);
+  if (!(cols_d <= kMaxRegionSide && rows_d <= kMaxRegionSide)) {
+    char buffer[320];
+    std::snprintf(buffer, sizeof buffer,
+                  "the region is %.0f x %.0f m, which at %g m per cell is %.0f x %.0f cells: more than the %lld cells a "
+                  "side may have (map a part of it with --bbox, or use a coarser resolution)",
+                  set_.region_m.width(), set_.region_m.height(), res, cols_d, rows_d, static_cast<long long>(kMaxRegionSide));
+    throw InputError("--resolution-m", 0, buffer);
+  }
+  grid_cols_ = static_cast<int>(cols_d);
+  grid_rows_ = static_cast<int>(rows_d);
   if (grid_cols_ < options_.tile || grid_rows_ < options_.tile) {
     char buffer[256];
     std::snprintf(buffer, sizeof buffer,
@@ -45,6 +55,15 @@ TileGenerator::TileGenerator(const FeatureSet& features, const GenerateOptions& 
   }
   tiles_x_ = (grid_cols_ - options_.tile) / options_.stride + 1;
   tiles_y_ = (grid_rows_ - options_.tile) / options_.stride + 1;
+  if (int64_t{tiles_x_} * tiles_y_ > kMaxRegionTiles) {
+    char buffer[320];
+    std::snprintf(buffer, sizeof buffer,
+                  "the region (%d x %d cells at %g m per cell) makes %d x %d = %lld tiles of %d cells, more than the "
+                  "limit of %lld (map a part of it with --bbox, or use a coarser resolution or a larger --stride)",
+                  grid_cols_, grid_rows_, res, tiles_x_, tiles_y_, static_cast<long long>(int64_t{tiles_x_} * tiles_y_),
+                  options_.tile, static_cast<long long>(kMaxRegionTiles));
+    throw InputError("--resolution-m", 0, buffer);
+  }
   top_y_ = set_.region_m.min_y + grid_rows_ * res;
 
   // Wide enough that every clean-up step sees a tile's cells exactly as it would
@@ -56,7 +75,14 @@ TileGenerator::TileGenerator(const FeatureSet& features, const GenerateOptions& 
   bucket_m_ = options_.tile * res;
   buckets_x_ = static_cast<int>(std::ceil(grid_cols_ * res / bucket_m_)) + 1;
   buckets_y_ = static_cast<int>(std::ceil(grid_rows_ * res / bucket_m_)) + 1;
+  if (int64_t{buckets_x_} * buckets_y_ > kMaxBuckets) {  // a stride far above the tile side
+    char buffer[256];
+    std::snprintf(buffer, sizeof buffer, "the feature index of the region needs %d x %d buckets, more than the limit of %lld",
+                  buckets_x_, buckets_y_, static_cast<long long>(kMaxBuckets));
+    throw InputError("--stride", 0, buffer);
+  }
   buckets_.resize(static_cast<size_t>(buckets_x_) * buckets_y_);
+  int64_t entries = 0;
   const double reach = margin_ * res;
   const RectM& region = set_.region_m;
   for (uint32_t i = 0; i < set_.features.size(); ++i) {
@@ -71,6 +97,14 @@ TileGenerator::TileGenerator(const FeatureSet& features, const GenerateOptions& 
     };
     const int x0 = bucket(b.min_x, region.min_x, buckets_x_), x1 = bucket(b.max_x, region.min_x, buckets_x_);
     const int y0 = bucket(b.min_y, region.min_y, buckets_y_), y1 = bucket(b.max_y, region.min_y, buckets_y_);
+    entries += int64_t{x1 - x0 + 1} * (y1 - y0 + 1);
+    if (entries > kMaxBucketEntries) {
+      char buffer[256];
+      std::snprintf(buffer, sizeof buffer,
+                    "the features cover more than %lld bucket cells of the region's index (%zu features, %d x %d buckets)",
+                    static_cast<long long>(kMaxBucketEntries), set_.features.size(), buckets_x_, buckets_y_);
+      throw InputError("--input", 0, buffer);
+    }
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) buckets_[static_cast<size_t>(y) * buckets_x_ + x].push_back(i);
   }

@@ -14,3 +14,5 @@ if(TARGET mapfw)
   mapfw_add_test(NAME osm_cli_test LABELS e2e SOURCES cli_test.cpp LIBS mapfw_osm)
   add_dependencies(osm_cli_test mapfw)
 endif()
+# Crafted hostile files, under the tests' allocation cap.
+mapfw_add_test(NAME osm_hostile_test LABELS unit SOURCES hostile_test.cpp ../allocation_cap.cpp LIBS mapfw_osm)

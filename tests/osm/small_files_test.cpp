@@ -32,12 +32,13 @@ TEST(OsmSmallFiles, SouthTyrolChurchIsBlockedAndDrivewayFree) {
 
 TEST(OsmSmallFiles, SmallTownBuildingBlockedStreetFree) {
   const FeatureSet set = read_features(osm_test::data("small-town.osm"), {});
-  // Header <bounds minlat="48.135" minlon="10.068" maxlat="48.137" maxlon="10.071"/>.
-  EXPECT_DOUBLE_EQ(set.data_bounds.west, 10.068);
-  EXPECT_DOUBLE_EQ(set.data_bounds.north, 48.137);
-  // About 223 x 222 m on the ground.
-  EXPECT_NEAR(set.region_m.width(), 223, 3);
-  EXPECT_NEAR(set.region_m.height(), 222, 3);
+  // Header <bounds minlat="48.135" minlon="10.068" maxlat="48.137" maxlon="10.071"/>; its nodes lie
+  // inside, and the region is theirs (the data's), not the header's 223 x 222 m.
+  EXPECT_NEAR(set.data_bounds.west, 10.0682089, 1e-7);
+  EXPECT_NEAR(set.data_bounds.north, 48.1363985, 1e-7);
+  // About 207 x 154 m on the ground.
+  EXPECT_NEAR(set.region_m.width(), 207, 3);
+  EXPECT_NEAR(set.region_m.height(), 154, 3);
   for (Background background : {Background::Free, Background::Blocked}) {
     const TileGenerator g(set, small_tiles(background));
     EXPECT_EQ(osm_test::drawn_value(g, 10.0701382, 48.1360021), 0);  // building, way 275490755

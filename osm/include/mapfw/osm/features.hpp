@@ -31,7 +31,7 @@ struct ReadOptions {
 
 struct FeatureSet {
   std::vector<Feature> features;  // in layer order, then file order (the drawing order)
-  GeoBox data_bounds;             // from the file header, or from the nodes when it has none
+  GeoBox data_bounds;             // the nodes' extent, narrowed by the file's <bounds> where it overlaps them
   GeoBox region;                  // the part of the data that is mapped (data ∩ bbox)
   LocalProjection projection;     // centred on `region`
   RectM region_m;                 // `region` in projected metres (inscribed rectangle)

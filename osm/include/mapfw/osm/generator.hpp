@@ -15,6 +15,16 @@
 
 namespace mapfw::osm {
 
+// Bounds on the plan of one region, checked before anything is sized from it: a file of a
+// few hundred bytes whose nodes (or --bbox) span a continent at 1 m per cell is refused with
+// its size, not planned (10 degrees at 1 m once made 18.8 million tiles and hung). A million
+// 256-cell tiles is 256 km x 256 km at 1 m, far beyond a city (Helsinki's extract: 18 tiles)
+// and hours of work at several ms a tile.
+inline constexpr int64_t kMaxRegionSide = int64_t{1} << 24;     // cells per side of the region grid
+inline constexpr int64_t kMaxRegionTiles = 1000000;             // tiles planned in one region
+inline constexpr int64_t kMaxBuckets = 4 * kMaxRegionTiles;     // cells of the feature index (one per tile side)
+inline constexpr int64_t kMaxBucketEntries = int64_t{1} << 26;  // feature ids in it (256 MB)
+
 // What a cell no rule speaks for becomes.
 enum class Background { Free, Blocked };
 
