@@ -51,17 +51,39 @@ std::vector<std::string> split_list(const std::string& text, const std::string& 
   }
 }
 
-std::vector<int> parse_int_list(const std::string& text, const std::string& what) {
-  std::vector<int> out;
-  for (const std::string& item : split_list(text, what)) {
+std::string Bound::text() const { return std::to_string(lo) + ".." + std::to_string(hi); }
+
+CLI::Range within(Bound b) { return CLI::Range(b.lo, b.hi); }
+
+std::string list_help(const std::string& help, Bound items) {
+  return help + " (each " + items.text() + ", at most " + std::to_string(kMaxListValues) + " values)";
+}
+
+std::vector<int> parse_int_list(const std::string& text, const std::string& what, Bound items, int64_t max_values) {
+  const std::vector<std::string> parts = split_list(text, what);
+  // First every item's range, checked and counted; only then the values.
+  std::vector<std::pair<int64_t, int64_t>> ranges;
+  int64_t total = 0;
+  for (const std::string& item : parts) {
     const size_t dash = item.find('-', 1);
-    const std::optional<int> lo = whole_int(dash == std::string::npos ? item : item.substr(0, dash));
-    const std::optional<int> hi = dash == std::string::npos ? lo : whole_int(item.substr(dash + 1));
+    const std::optional<int64_t> lo = whole_int64(dash == std::string::npos ? item : item.substr(0, dash));
+    const std::optional<int64_t> hi = dash == std::string::npos ? lo : whole_int64(item.substr(dash + 1));
     if (!lo || !hi || *hi < *lo) {
       throw CommandFailed(what + ": '" + item + "' is not an integer or range (expected e.g. 8,16,32 or 0-9)", 2);
     }
-    for (int v = *lo; v <= *hi; ++v) out.push_back(v);
+    if (*lo < items.lo || *hi > items.hi)
+      throw CommandFailed(what + ": '" + item + "' lies outside " + items.text(), 2);
+    total += *hi - *lo + 1;  // at most 2^32 per item, so no overflow over a list of command-line size
+    if (total > max_values)
+      throw CommandFailed(what + ": '" + text.substr(0, 64) + (text.size() > 64 ? "...'" : "'") + " holds more than " +
+                              std::to_string(max_values) + " values",
+                          2);
+    ranges.emplace_back(*lo, *hi);
   }
+  std::vector<int> out;
+  out.reserve(static_cast<size_t>(total));
+  for (const auto& [lo, hi] : ranges)
+    for (int64_t v = lo; v <= hi; ++v) out.push_back(static_cast<int>(v));
   return out;
 }
 

@@ -1,11 +1,13 @@
 #pragma once
 // Helpers shared by the subcommands: comma lists, progress lines, map loading.
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "mapfw/core/grid.hpp"
+#include "mapfw/core/limits.hpp"
 #include "mapfw/core/map_spec.hpp"
 
 namespace mapfw::app {
@@ -24,8 +26,34 @@ std::optional<int64_t> whole_int64(const std::string& text);
 // parameters, and the items of parse_int_list).
 std::vector<std::string> split_list(const std::string& text, const std::string& what);
 
-// "8,16,32" -> {8, 16, 32}; "0-3" ranges allowed ("0-3,7" -> {0,1,2,3,7}). Throws CommandFailed naming `what`.
-std::vector<int> parse_int_list(const std::string& text, const std::string& what);
+// ---- Counts and ranges: one bound each, checked before anything is sized from it ----
+// Every count, range and list a command takes is held to one of these (from core/limits.hpp), so
+// that a value no input could justify (--seeds 0-2147483647, --count 2000000000, instance
+// --agents 2147483647) is a usage error, exit 2, naming the option and the bound, never gigabytes
+// allocated first; and --help states the bound ("INT in [1 - 100000]", "each 1..100000").
+struct Bound {
+  int64_t lo, hi;
+  std::string text() const;  // "1..100000"
+};
+inline constexpr Bound kAgentsBound{1, kMaxAgents};          // agents of one episode
+inline constexpr Bound kMapsBound{1, kMaxMaps};              // maps of one command or family
+inline constexpr Bound kSeedCountBound{1, kMaxListEntries};  // --seeds S: seeds 0..S-1
+inline constexpr Bound kSeedBound{0, INT32_MAX};             // one seed of a list or range
+inline constexpr Bound kHorizonBound{1, kMaxHorizon};        // steps of one episode
+inline constexpr int64_t kMaxListValues = kMaxListEntries;   // values of one list, ranges expanded
+
+// A CLI11 check holding an integer option within `b` (shown in --help).
+CLI::Range within(Bound b);
+// `help` with the bound of a list's items and its length, for --help: "agent counts, e.g. 8,16
+// (each 1..100000, at most 100000 values)".
+std::string list_help(const std::string& help, Bound items);
+
+// "8,16,32" -> {8, 16, 32}; "0-3" ranges allowed ("0-3,7" -> {0,1,2,3,7}). Every value lies within
+// `items` and the list holds at most `max_values` values: a range is counted (in 64 bits) before it
+// is expanded, so none is stored for a list that will be refused and no loop overflows at INT_MAX.
+// Throws CommandFailed (exit 2) naming `what`, the item and the bound.
+std::vector<int> parse_int_list(const std::string& text, const std::string& what,
+                                Bound items = {INT32_MIN, INT32_MAX}, int64_t max_values = kMaxListValues);
 
 // A one-line progress indicator on stderr (only when stderr is a terminal, else every 10%).
 class ProgressLine {

@@ -27,7 +27,7 @@ struct DdgArgs {
 
 void run(DdgArgs& a) {
   const std::vector<mapfw::MapSpec> maps = mapfw::app::training_maps(a.maps_file, a.families, a.maps, a.map_seed);
-  const std::vector<int> agents = mapfw::app::parse_int_list(a.agents, "--agents");
+  const std::vector<int> agents = mapfw::app::parse_int_list(a.agents, "--agents", mapfw::app::kAgentsBound);
   std::vector<uint64_t> seeds;
   for (int s = 0; s < a.seeds; ++s) seeds.push_back(static_cast<uint64_t>(s));
   const auto tasks = tk::plan_tasks(maps.size(), agents, seeds);
@@ -107,11 +107,11 @@ void setup(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--maps-file", a->maps_file, "use the maps of this .map/maps.yaml instead of generated families")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--maps", a->maps, "maps per family (or the first K of --maps-file)")->capture_default_str();
+  cmd->add_option("--maps", a->maps, "maps per family (or the first K of --maps-file)")->capture_default_str()->check(mapfw::app::within(mapfw::app::kMapsBound));
   cmd->add_option("--map-seed", a->map_seed, "seed of the first generated map")->capture_default_str();
-  cmd->add_option("--seeds", a->seeds, "instance seeds per map and agent count (0..S-1)")->capture_default_str();
-  cmd->add_option("--agents", a->agents, "agent counts, comma list")->capture_default_str();
-  cmd->add_option("--steps", a->o.horizon, "rollout horizon")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--seeds", a->seeds, "instance seeds per map and agent count (0..S-1)")->capture_default_str()->check(mapfw::app::within(mapfw::app::kSeedCountBound));
+  cmd->add_option("--agents", a->agents, mapfw::app::list_help("agent counts, comma list", mapfw::app::kAgentsBound))->capture_default_str();
+  cmd->add_option("--steps", a->o.horizon, "rollout horizon")->capture_default_str()->check(mapfw::app::within(mapfw::app::kHorizonBound));
   cmd->add_option("--probe-every", a->o.probe_every, "steps between LaCAM* probes")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--probe-ms", a->o.probe_ms, "LaCAM* budget of one probe (ms)")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--label-ms", a->o.label_ms, "LaCAM* budget of a labelled plan (ms); <= --probe-ms reuses the probe's plan")

@@ -90,10 +90,10 @@ std::vector<std::string> choose_solvers(const Options& o, const ev::Suite& suite
 
 void apply_overrides(const Options& o, ev::Suite& suite) {
   for (auto& fam : suite.families) {
-    if (o.suite.empty() || o.agents_opt->count() > 0) fam.agents = mapfw::app::parse_int_list(o.agents, "--agents");
+    if (o.suite.empty() || o.agents_opt->count() > 0) fam.agents = mapfw::app::parse_int_list(o.agents, "--agents", mapfw::app::kAgentsBound);
     if (o.suite.empty() || o.seeds_opt->count() > 0) {
       fam.seeds.clear();
-      for (int s : mapfw::app::parse_int_list(o.seeds, "--seeds")) fam.seeds.push_back(static_cast<uint64_t>(s));
+      for (int s : mapfw::app::parse_int_list(o.seeds, "--seeds", mapfw::app::kSeedBound)) fam.seeds.push_back(static_cast<uint64_t>(s));
     }
     if (o.suite.empty() || o.steps_opt->count() > 0) fam.sim.max_steps = o.max_steps;
     if (o.finish) fam.sim.on_target = mapfw::OnTarget::Finish;
@@ -194,11 +194,11 @@ const bool registered = mapfw::app::register_command({"eval", [](CLI::App& root)
   cmd->add_option("--crop", opts->crop, "with a pogema config: cut --maps / --maps-dir maps into NxN tiles first");
   cmd->add_option("--family", opts->family, "without --suite: generate maps of this family (random, mazes, warehouse, puzzles, empty)");
   cmd->add_option("--maps", opts->maps, "without --suite: a .map or maps.yaml file; with a pogema config: where its maps are");
-  cmd->add_option("--count", opts->count, "number of maps (generated, or first K of --maps)");
+  cmd->add_option("--count", opts->count, "number of maps (generated, or first K of --maps)")->check(mapfw::app::within(mapfw::app::kMapsBound));
   cmd->add_option("--seed", opts->seed, "first map seed of --family");
-  opts->agents_opt = cmd->add_option("--agents", opts->agents, "agent counts, e.g. 8,16,32 (overrides the suite's)");
-  opts->seeds_opt = cmd->add_option("--seeds", opts->seeds, "instance seeds, e.g. 0 or 0-9 (overrides the suite's)");
-  opts->steps_opt = cmd->add_option("--max-steps", opts->max_steps, "episode horizon (overrides the suite's)")->check(CLI::PositiveNumber);
+  opts->agents_opt = cmd->add_option("--agents", opts->agents, mapfw::app::list_help("agent counts, e.g. 8,16,32 (overrides the suite's)", mapfw::app::kAgentsBound));
+  opts->seeds_opt = cmd->add_option("--seeds", opts->seeds, mapfw::app::list_help("instance seeds, e.g. 0 or 0-9 (overrides the suite's)", mapfw::app::kSeedBound));
+  opts->steps_opt = cmd->add_option("--max-steps", opts->max_steps, "episode horizon (overrides the suite's)")->check(mapfw::app::within(mapfw::app::kHorizonBound));
   opts->solver_opt = cmd->add_option("--solver", opts->solvers, "solver name(s), comma separated (see --list-solvers)");
   cmd->add_option("--model", opts->model, "weight file for MAPF-World solvers");
   cmd->add_option("--time-limit-ms", opts->time_limit_ms, "planning budget for centralised solvers");

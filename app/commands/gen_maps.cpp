@@ -100,7 +100,7 @@ const bool registered = mapfw::app::register_command({"gen-maps", [](CLI::App& r
   layouts->excludes(family);
   layouts->excludes(warehouse);
   // A MovingAI warehouse or a warehouse layout is one map per set of numbers and has no seed.
-  auto* count = cmd->add_option("--count", opts->count, "number of maps (seeds seed..seed+count-1)")->check(CLI::PositiveNumber);
+  auto* count = cmd->add_option("--count", opts->count, "number of maps (seeds seed..seed+count-1)")->check(mapfw::app::within(mapfw::app::kMapsBound));
   auto* seed = cmd->add_option("--seed", opts->seed, "first seed");
   for (auto* fixed : {warehouse, layouts}) fixed->excludes(count), fixed->excludes(seed);
   cmd->add_option("--out", opts->out, "output directory")->required();

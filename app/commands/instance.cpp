@@ -59,7 +59,7 @@ const bool registered = mapfw::app::register_command({"instance", [](CLI::App& r
   auto* maps = cmd->add_option("--maps", opts->maps, "a maps.yaml (or .map) file; pick one with --map-name");
   map->excludes(maps);
   cmd->add_option("--map-name", opts->map_name, "map inside --maps (default: the first)")->needs(maps);
-  cmd->add_option("--agents", opts->agents, "number of agents")->required()->check(CLI::PositiveNumber);
+  cmd->add_option("--agents", opts->agents, "number of agents")->required()->check(mapfw::app::within(mapfw::app::kAgentsBound));
   cmd->add_option("--seed", opts->seed, "instance seed (POGEMA's GridConfig.seed)")->required();
   cmd->add_flag("--json", opts->json, "print {\"starts\":[[row,col],...],\"goals\":[[row,col],...]}");
   cmd->callback([opts, map, maps] {

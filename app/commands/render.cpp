@@ -83,13 +83,13 @@ const bool registered = mapfw::app::register_command({"render", [](CLI::App& roo
   cmd->add_option("--map", opts->map, ".map or maps.yaml file")->required();
   cmd->add_option("--map-name", opts->map_name, "map inside a maps.yaml (default: the first)");
   cmd->add_option("--scen", opts->scen, "MovingAI .scen file (default: agents placed by --seed)");
-  cmd->add_option("--agents", opts->agents, "number of agents")->check(CLI::PositiveNumber);
+  cmd->add_option("--agents", opts->agents, "number of agents")->check(mapfw::app::within(mapfw::app::kAgentsBound));
   cmd->add_option("--seed", opts->seed, "instance seed (without --scen) and solver seed");
   cmd->add_option("--solver", opts->solver, "solver name (see `mapfw eval --list-solvers`)");
   cmd->add_option("--model", opts->model, "weight file for MAPF-World solvers");
   cmd->add_option("--threads", opts->threads, "threads of the MAPF-World inference engine")->check(CLI::PositiveNumber);
   cmd->add_option("--time-limit-ms", opts->time_limit_ms, "planning budget for centralised solvers");
-  cmd->add_option("--max-steps", opts->max_steps, "episode horizon")->check(CLI::PositiveNumber);
+  cmd->add_option("--max-steps", opts->max_steps, "episode horizon")->check(mapfw::app::within(mapfw::app::kHorizonBound));
   cmd->add_option("--seconds-per-step", opts->seconds_per_step, "animation speed")->check(CLI::PositiveNumber);
   cmd->add_flag("--no-trails", opts->no_trails, "leave out the paths so far (smaller file)");
   cmd->add_option("--out", opts->out, "episode.svg or episode.html")->required();

@@ -53,7 +53,7 @@ const bool registered = mapfw::app::register_command({"replay", [](CLI::App& roo
   auto* cmd = root.add_subcommand("replay", "Run a joint-action file through the simulator and print the episode metrics");
   cmd->add_option("--map", opts->map, "MovingAI .map file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--scen", opts->scen, "MovingAI .scen file (first N rows)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--agents", opts->agents, "number of agents N")->required()->check(CLI::PositiveNumber);
+  cmd->add_option("--agents", opts->agents, "number of agents N")->required()->check(mapfw::app::within(mapfw::app::kAgentsBound));
   cmd->add_option("--actions", opts->actions, "one line per step: N digits 0-4 or N space-separated actions")->required();
   cmd->add_option("--max-steps", opts->max_steps, "horizon (default: the number of lines)");
   cmd->add_flag("--finish", opts->finish, "on_target=finish: agents leave at their goal");

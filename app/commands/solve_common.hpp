@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/generators.hpp"
@@ -78,7 +79,7 @@ inline void add_problem_options(CLI::App* cmd, ProblemSource& src) {
   cmd->add_option("--scen", src.scen, "MovingAI .scen file (first --agents rows); default: sample by --seed")
       ->check(CLI::ExistingFile);
   cmd->add_option("--family", src.family, "generate the map instead: random, mazes, warehouse, puzzles, empty");
-  cmd->add_option("--agents", src.agents, "number of agents")->required();
+  cmd->add_option("--agents", src.agents, "number of agents")->required()->check(mapfw::app::within(mapfw::app::kAgentsBound));
 }
 
 inline nlohmann::json result_json(const solvers::SolveResult& r) {

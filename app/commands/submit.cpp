@@ -68,8 +68,8 @@ mapfw::v1::JobSpec spec_from_flags(const Options& o) {
     g->set_count(o.count);
     g->set_seed(o.map_seed);
   }
-  for (int a : mapfw::app::parse_int_list(o.agents, "--agents")) spec.add_agents(a);
-  for (int s : mapfw::app::parse_int_list(o.seeds, "--seeds")) spec.add_seeds(static_cast<uint64_t>(s));
+  for (int a : mapfw::app::parse_int_list(o.agents, "--agents", mapfw::app::kAgentsBound)) spec.add_agents(a);
+  for (int s : mapfw::app::parse_int_list(o.seeds, "--seeds", mapfw::app::kSeedBound)) spec.add_seeds(static_cast<uint64_t>(s));
   spec.set_horizon(o.horizon);
   for (const auto& s : o.solvers) *spec.add_solvers() = parse_solver(s);
   spec.set_shard_size(o.shard_size);
@@ -125,13 +125,13 @@ const bool registered = mapfw::app::register_command({"submit", [](CLI::App& roo
   cmd->add_option("--kind", o->kind, "eval or datagen");
   cmd->add_option("--name", o->name, "a name for the job");
   cmd->add_option("--family", o->family, "generated maps of this family (or the results label of --maps)");
-  cmd->add_option("--count", o->count, "number of generated maps");
+  cmd->add_option("--count", o->count, "number of generated maps")->check(mapfw::app::within(mapfw::app::kMapsBound));
   cmd->add_option("--map-seed", o->map_seed, "seed of the first generated map");
   cmd->add_option("--maps", o->maps, "a .map or maps.yaml file sent with the job (repeatable)");
   cmd->add_option("--scen", o->scens, "MAP=FILE: a .scen for the map named MAP (repeatable)");
-  cmd->add_option("--agents", o->agents, "agent counts, e.g. 8,16,32");
-  cmd->add_option("--seeds", o->seeds, "instance seeds, e.g. 0-9");
-  cmd->add_option("--horizon", o->horizon, "episode horizon (max steps)");
+  cmd->add_option("--agents", o->agents, mapfw::app::list_help("agent counts, e.g. 8,16,32", mapfw::app::kAgentsBound));
+  cmd->add_option("--seeds", o->seeds, mapfw::app::list_help("instance seeds, e.g. 0-9", mapfw::app::kSeedBound));
+  cmd->add_option("--horizon", o->horizon, "episode horizon (max steps)")->check(mapfw::app::within(mapfw::app::kHorizonBound));
   cmd->add_option("--solver", o->solvers, "solver[:key=value,...] (repeatable; see mapfw eval --list-solvers)");
   cmd->add_option("--model", o->model, "weight file for MAPF-World solvers (uploaded, referenced by hash)");
   cmd->add_option("--shard-size", o->shard_size, "episodes per shard");

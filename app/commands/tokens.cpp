@@ -92,7 +92,7 @@ const bool registered = mapfw::app::register_command({"tokens", [](CLI::App& roo
   cmd->add_option("--scen", opts->scen, "MovingAI .scen file (first N rows); without it the instance is sampled by --seed")
       ->check(CLI::ExistingFile);
   cmd->add_option("--seed", opts->seed, "instance seed when there is no --scen");
-  cmd->add_option("--agents", opts->agents, "number of agents N")->required()->check(CLI::PositiveNumber);
+  cmd->add_option("--agents", opts->agents, "number of agents N")->required()->check(mapfw::app::within(mapfw::app::kAgentsBound));
   cmd->add_option("--actions", opts->actions, "joint actions, one line per step (N digits or N integers 0-4)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--plan", opts->plan, "or: a plan file (lacam3 `solution=` or JSON paths) of the same instance")

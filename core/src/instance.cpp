@@ -42,8 +42,9 @@ Instance sample_instance(const Grid& grid, int agents, uint64_t seed, const std:
   rng.shuffle(cells);
   std::vector<int> open_agent(num_comp, -1);
   Instance inst;
-  inst.starts.reserve(agents);
-  inst.goals.reserve(agents);
+  // An agent takes two cells: reserving for more would size memory from the request alone.
+  inst.starts.reserve(std::min<size_t>(static_cast<size_t>(agents), cells.size() / 2));
+  inst.goals.reserve(std::min<size_t>(static_cast<size_t>(agents), cells.size() / 2));
   int goals_done = 0;
   for (CellId v : cells) {
     if (goals_done == agents) break;

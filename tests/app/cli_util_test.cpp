@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "allocation_cap.hpp"
 #include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "test_files.hpp"
@@ -54,6 +55,27 @@ TEST(ParseIntList, RangesAndTheSameEmptyItemRule) {
   EXPECT_NE(bad.first.find("'x' is not an integer or range"), std::string::npos) << bad.first;
   EXPECT_EQ(bad.second, 2);
   EXPECT_NE(failure([] { parse_int_list("5-3", "--seeds"); }).first, "");
+}
+
+TEST(ParseIntList, ValuesAndLengthAreBoundedBeforeAnyIsStored) {
+  using mapfw::app::Bound;
+  const Bound seeds{0, INT32_MAX};
+  // A range up to INT_MAX ends there (the loop once overflowed and never stopped).
+  EXPECT_EQ(parse_int_list("2147483645-2147483647", "--seeds", seeds), (std::vector<int>{2147483645, 2147483646, 2147483647}));
+  {
+    // 2^31 values are refused by their count: nothing of that size is ever allocated.
+    mapfw::test::AllocationCap cap(1 << 20);
+    const auto f = failure([&] { parse_int_list("0-2147483647", "--seeds", seeds); });
+    EXPECT_EQ(f.first, "--seeds: '0-2147483647' holds more than 100000 values");
+    EXPECT_EQ(f.second, 2);
+    EXPECT_NE(failure([&] { parse_int_list("0-60000,0-60000", "--seeds", seeds); }).first.find("more than 100000"),
+              std::string::npos);
+  }
+  EXPECT_EQ(parse_int_list("0-99999", "--seeds", seeds).size(), 100000u);
+  EXPECT_EQ(failure([] { parse_int_list("8,0", "--agents", mapfw::app::kAgentsBound); }).first,
+            "--agents: '0' lies outside 1..100000");
+  EXPECT_EQ(failure([] { parse_int_list("99999999999", "--seeds", {0, INT32_MAX}); }).first,
+            "--seeds: '99999999999' lies outside 0..2147483647");
 }
 
 TEST(WholeInt64, WholeTextOnly) {
