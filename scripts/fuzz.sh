@@ -42,10 +42,12 @@ for t in "${targets[@]}"; do
   work="$build_dir/fuzz-corpus/$t"
   mkdir -p "$work"
   log="$build_dir/fuzz-$t.log"
-  # -rss_limit_mb: a parser that allocates far beyond what its input justifies is a finding.
+  # -rss_limit_mb, -malloc_limit_mb: a parser that allocates far beyond what its input (at most
+  # 64 KB here) justifies is a finding, not a pass: 512 MB of resident memory in all (ASan's
+  # shadow included), 128 MB in one allocation.
   # -timeout: one input running longer than this is a hang.
   set +e
-  "$bin" "$work" "tests/fuzz/corpus/$t" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
+  "$bin" "$work" "tests/fuzz/corpus/$t" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=512 -malloc_limit_mb=128 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/$t-" >"$log" 2>&1
   rc=$?
   set -e
