@@ -97,14 +97,6 @@ Builder::Writer schema_writer(const Schema& schema) {
 
 // ---- reading helpers ---------------------------------------------------------
 
-// A field name as messages show it: a plain short name as it is, anything else escaped and cut.
-std::string shown(const std::string& name) {
-  const bool plain = name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
-                       return static_cast<unsigned char>(c) >= 0x20 && static_cast<unsigned char>(c) < 0x7f;
-                     });
-  return plain ? name : foreign_text(name);
-}
-
 // `name_bytes`: what the names may still take. Each name's bytes lie in the footer, so
 // together they cannot exceed it, unless a hostile footer points many fields at one long
 // string (4,096 fields on one 200 KB name: 820 MB of names from a 221 KB file).
@@ -167,7 +159,7 @@ std::string type_name(const Field& f) {
 
 }  // namespace
 
-std::string Field::describe() const { return shown(name) + ": " + type_name(*this) + (nullable ? "" : " not null"); }
+std::string Field::describe() const { return shown_name(name) + ": " + type_name(*this) + (nullable ? "" : " not null"); }
 
 std::string describe(const Schema& schema) {
   std::string s;
@@ -463,7 +455,7 @@ Batch FileReader::read_batch(size_t i) const {
   };
   for (const Field& f : schema_) {
     Column col;
-    const std::string name = shown(f.name);
+    const std::string name = shown_name(f.name);
     const int64_t length = node(name);
     if (length != batch.rows) mbuf.fail("column " + name + " has " + std::to_string(length) + " rows, the batch " +
                                         std::to_string(batch.rows));

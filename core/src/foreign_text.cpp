@@ -24,4 +24,10 @@ std::string foreign_text(std::string_view bytes, size_t max_bytes) {
   return out;
 }
 
+std::string shown_name(std::string_view name, size_t max_bytes) {
+  for (const char c : name)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) return foreign_text(name, max_bytes);
+  return name.size() <= max_bytes ? std::string(name) : foreign_text(name, max_bytes);
+}
+
 }  // namespace mapfw

@@ -55,8 +55,8 @@ std::string PyValue::type_name() const {
     case Kind::Tuple: return "tuple";
     case Kind::List: return "list";
     case Kind::Dict: return "dict";
-    case Kind::Global: return "global " + foreign_text(s);  // names come from the file: escaped, cut short
-    case Kind::Call: return "object " + foreign_text(s) + "(...)";
+    case Kind::Global: return "global " + shown_name(s);  // names come from the file: escaped, cut short
+    case Kind::Call: return "object " + shown_name(s) + "(...)";
     case Kind::Storage: return "storage";
     case Kind::Tensor: return "tensor";
     case Kind::Opaque: return "object";

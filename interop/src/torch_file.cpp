@@ -65,7 +65,7 @@ TorchFile TorchFile::read(const std::string& path) {
   if (slash == std::string::npos) throw InputError(path, 0, "not a checkpoint: entry " + foreign_text(first) + " is not in an archive folder");
   std::string prefix = first.substr(0, slash + 1);
   const ZipEntry* pkl = zip.find(prefix + "data.pkl");
-  if (!pkl) throw InputError(path, 0, "not a checkpoint: no " + foreign_text(prefix + "data.pkl") + " (is this a torch.save file?)");
+  if (!pkl) throw InputError(path, 0, "not a checkpoint: no " + shown_name(prefix + "data.pkl") + " (is this a torch.save file?)");
   const ZipEntry* version = zip.find(prefix + "version");
   if (!version) version = zip.find(prefix + ".data/version");
   if (version) {
@@ -75,25 +75,25 @@ TorchFile TorchFile::read(const std::string& path) {
   }
   if (const ZipEntry* order = zip.find(prefix + "byteorder"); order && zip.data(*order) != "little")
     throw InputError(path, 0, "checkpoint byte order " + foreign_text(zip.data(*order)) + " is not supported (little only)");
-  PyRef root = read_pickle(zip.data(*pkl), path + " (" + foreign_text(prefix + "data.pkl") + ")");
+  PyRef root = read_pickle(zip.data(*pkl), path + " (" + shown_name(prefix + "data.pkl") + ")");
   return TorchFile(std::move(zip), std::move(prefix), std::move(root));
 }
 
 std::string_view TorchFile::storage_bytes(const PyTensor& t, const std::string& name) const {
   const ZipEntry* e = zip_.find(prefix_ + "data/" + t.key);
-  if (!e) throw InputError(path(), 0, "tensor " + foreign_text(name) + ": its storage " + foreign_text(prefix_ + "data/" + t.key) + " is missing");
+  if (!e) throw InputError(path(), 0, "tensor " + shown_name(name) + ": its storage " + shown_name(prefix_ + "data/" + t.key) + " is missing");
   return zip_.data(*e);
 }
 
 std::vector<float> TorchFile::floats(const PyTensor& t, const std::string& name) const {
   const int esize = element_size(t.storage_type);
   if (t.storage_type != "FloatStorage" && t.storage_type != "HalfStorage" && t.storage_type != "BFloat16Storage")
-    throw InputError(path(), 0, "tensor " + foreign_text(name) + " has dtype " + foreign_text(t.storage_type) +
+    throw InputError(path(), 0, "tensor " + shown_name(name) + " has dtype " + shown_name(t.storage_type) +
                                     "; float32, float16 and bfloat16 are read");
   const std::string_view storage = storage_bytes(t, name);
   const uint64_t storage_numel = storage.size() / static_cast<uint64_t>(esize);
   if (static_cast<uint64_t>(t.storage_numel) > storage_numel)
-    throw InputError(path(), 0, "tensor " + foreign_text(name) + ": storage " + foreign_text(t.key) + " declares " + std::to_string(t.storage_numel) +
+    throw InputError(path(), 0, "tensor " + shown_name(name) + ": storage " + shown_name(t.key) + " declares " + std::to_string(t.storage_numel) +
                                     " elements but holds " + std::to_string(storage_numel));
   // Elements and the last one's index, checked in 64 bits.
   uint64_t numel = 1, last = static_cast<uint64_t>(t.offset);
@@ -102,10 +102,10 @@ std::vector<float> TorchFile::floats(const PyTensor& t, const std::string& name)
     uint64_t span = 0;
     if (__builtin_mul_overflow(numel, d, &numel) || (d > 0 && __builtin_mul_overflow(d - 1, s, &span)) ||
         __builtin_add_overflow(last, span, &last))
-      throw InputError(path(), 0, "tensor " + foreign_text(name) + ": its size overflows");
+      throw InputError(path(), 0, "tensor " + shown_name(name) + ": its size overflows");
   }
   if (numel > 0 && last >= static_cast<uint64_t>(t.storage_numel))
-    throw InputError(path(), 0, "tensor " + foreign_text(name) + " reaches element " + std::to_string(last) + " of a storage of " +
+    throw InputError(path(), 0, "tensor " + shown_name(name) + " reaches element " + std::to_string(last) + " of a storage of " +
                                     std::to_string(t.storage_numel));
   std::vector<float> out(numel);
   std::vector<int64_t> index(t.shape.size(), 0);

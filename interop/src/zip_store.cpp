@@ -102,7 +102,7 @@ ZipReader::ZipReader(std::string bytes, std::string source) : bytes_(std::move(b
     if (!c.fits(p + 46, uint64_t{name_len} + extra_len + comment_len)) fail("central directory entry " + std::to_string(i) + " is truncated");
     ZipEntry e;
     e.name.assign(bytes_.data() + p + 46, name_len);
-    const std::string shown = foreign_text(e.name);
+    const std::string shown = shown_name(e.name);
     // ZIP64 extra field (id 1): the 64-bit values of the fields set to 0xffffffff, in order.
     for (uint64_t x = p + 46 + name_len, xe = x + extra_len; x + 4 <= xe;) {
       const uint16_t id = c.get<uint16_t>(x, "extra field"), n = c.get<uint16_t>(x + 2, "extra field");
@@ -147,12 +147,12 @@ ZipReader::ZipReader(std::string bytes, std::string source) : bytes_(std::move(b
   for (size_t k = 1; k < order.size(); ++k) {
     const ZipEntry &before = entries_[order[k - 1]], &after = entries_[order[k]];
     if (after.data_offset < before.data_offset + before.size)
-      fail("entries " + foreign_text(before.name) + " and " + foreign_text(after.name) +
+      fail("entries " + shown_name(before.name) + " and " + shown_name(after.name) +
            " share bytes " + std::to_string(after.data_offset) + ".. of the file (a ZIP entry's data is its own)");
   }
   for (size_t i = 0; i < entries_.size(); ++i)
     if (crc32(data(entries_[i])) != crcs[i])
-      fail("entry " + foreign_text(entries_[i].name) + ": CRC-32 mismatch (the file is corrupt)");
+      fail("entry " + shown_name(entries_[i].name) + ": CRC-32 mismatch (the file is corrupt)");
   // Names in order, for lookups in log time (a checkpoint looks one up per tensor); a name
   // given twice would make which entry is read a matter of search order, so it is refused.
   by_name_.resize(entries_.size());
@@ -160,7 +160,7 @@ ZipReader::ZipReader(std::string bytes, std::string source) : bytes_(std::move(b
   std::sort(by_name_.begin(), by_name_.end(), [&](size_t a, size_t b) { return entries_[a].name < entries_[b].name; });
   for (size_t k = 1; k < by_name_.size(); ++k)
     if (entries_[by_name_[k - 1]].name == entries_[by_name_[k]].name)
-      fail("entry " + foreign_text(entries_[by_name_[k]].name) + " appears twice in the central directory");
+      fail("entry " + shown_name(entries_[by_name_[k]].name) + " appears twice in the central directory");
 }
 
 const ZipEntry* ZipReader::find(std::string_view name) const {

@@ -15,4 +15,8 @@ namespace mapfw {
 // "'xxxx...'... (1048576 bytes)". The result is at most about 4 * max_bytes + 32 bytes.
 std::string foreign_text(std::string_view bytes, size_t max_bytes = 64);
 
+// A name as a message shows it without quotes when it is plain: printable ASCII of at most
+// `max_bytes` as it is ("transformer.wte.weight"), anything else as foreign_text.
+std::string shown_name(std::string_view name, size_t max_bytes = 64);
+
 }  // namespace mapfw
