@@ -174,7 +174,7 @@ std::vector<std::string> shard_files(const std::vector<std::string>& inputs) {
 
 struct ExportArgs {
   std::vector<std::string> inputs;
-  std::string out, format = "npy", schema = "mapf-world";
+  std::string out, format = "npy", schema = "mapf-world", split = "train";
   uint64_t rows_per_file = 0;
   bool drop_remainder = false;
 };
@@ -197,7 +197,8 @@ void export_command(const ExportArgs& a) {
   o.out_dir = a.out;
   o.rows_per_file = a.rows_per_file;
   o.drop_remainder = a.drop_remainder;
-  o.command = "mapfw dataset export --format arrow --schema " + a.schema + " --out " + a.out;
+  o.split = ar::parse_split(a.split);
+  o.command = "mapfw dataset export --format arrow --schema " + a.schema + " --split " + a.split + " --out " + a.out;
   for (const auto& in : a.inputs) o.command += " " + in;
   mapfw::app::ProgressLine line("export");
   o.progress = [&](uint64_t done, uint64_t total) {
@@ -240,7 +241,7 @@ const bool registered = mapfw::app::register_command({"dataset", [](CLI::App& ro
   mapfw::app::add_training_set_options(gen, g->set);
   gen->add_option("--max-steps,--steps", g->steps, "horizon: plans longer than this are dropped (--steps: older spelling)")
       ->capture_default_str()
-      ->check(mapfw::app::positive_number());
+      ->check(mapfw::app::within(mapfw::app::kHorizonBound));
   gen->add_option("--time-limit-ms,--expert-ms", g->expert_ms,
                   "LaCAM* time budget per instance, whole ms (--expert-ms: older spelling)")
       ->capture_default_str()
@@ -270,6 +271,11 @@ const bool registered = mapfw::app::register_command({"dataset", [](CLI::App& ro
       ->capture_default_str();
   exp->add_option("--rows-per-file", ex->rows_per_file, "arrow: rows per .arrow file (default 10000 for mapf-world, 2097152 for mapf-gpt)")
       ->check(mapfw::app::positive_number());
+  exp->add_option("--split", ex->split,
+                  "arrow mapf-world: the split the manifest declares, <split>.json and <split>-NNNNN.arrow "
+                  "(mapfw train reads 'train' from --shards, 'val' from --val-shards)")
+      ->check(CLI::IsMember({"train", "val"}))
+      ->capture_default_str();
   exp->add_flag("--drop-remainder", ex->drop_remainder,
                 "arrow: leave out the rows that would make the last file shorter (MAPF-GPT's loader needs equal files)");
   exp->add_option("--out", ex->out, "output directory")->required();

@@ -107,7 +107,7 @@ void setup(CLI::App& root) {
   mapfw::app::add_training_set_options(cmd, a->set);
   cmd->add_option("--max-steps,--steps", a->o.horizon, "rollout horizon (--steps: older spelling)")
       ->capture_default_str()
-      ->check(mapfw::app::positive_number());
+      ->check(mapfw::app::within(mapfw::app::kHorizonBound));
   cmd->add_option("--probe-every", a->o.probe_every, "steps between LaCAM* probes")->capture_default_str()->check(mapfw::app::positive_number());
   cmd->add_option("--probe-ms", a->o.probe_ms, "LaCAM* budget of one probe (ms)")->capture_default_str()->check(mapfw::app::positive_number());
   cmd->add_option("--label-ms", a->o.label_ms, "LaCAM* budget of a labelled plan (ms); <= --probe-ms reuses the probe's plan")

@@ -91,23 +91,12 @@ std::vector<std::string> choose_solvers(const Options& o, const ev::Suite& suite
   return names;
 }
 
-// A list whose every value is at least `least`: an episode of 0 agents or a negative seed means
-// nothing, and must not run and report CSR 1.000.
-std::vector<int> values_at_least(const std::string& text, const std::string& what, int least, const char* meaning) {
-  const std::vector<int> values = mapfw::app::parse_int_list(text, what);
-  for (int v : values)
-    if (v < least)
-      throw mapfw::app::CommandFailed(what + " " + text + ": " + std::to_string(v) + " is not " + meaning + " (at least " +
-                                          std::to_string(least) + ")", 2);
-  return values;
-}
-
 void apply_overrides(const Options& o, ev::Suite& suite) {
   for (auto& fam : suite.families) {
-    if (o.suite.empty() || o.agents_opt->count() > 0) fam.agents = values_at_least(o.agents, "--agents", 1, "a number of agents");
+    if (o.suite.empty() || o.agents_opt->count() > 0) fam.agents = mapfw::app::parse_int_list(o.agents, "--agents", mapfw::app::kAgentsBound);
     if (o.suite.empty() || o.seeds_opt->count() > 0) {
       fam.seeds.clear();
-      for (int s : values_at_least(o.seeds, "--seeds", 0, "an instance seed")) fam.seeds.push_back(static_cast<uint64_t>(s));
+      for (int s : mapfw::app::parse_int_list(o.seeds, "--seeds", mapfw::app::kSeedBound)) fam.seeds.push_back(static_cast<uint64_t>(s));
     }
     if (o.suite.empty() || o.steps_opt->count() > 0) fam.sim.max_steps = o.max_steps;
     if (o.finish) fam.sim.on_target = mapfw::OnTarget::Finish;
@@ -315,13 +304,13 @@ const bool registered = mapfw::app::register_command({"eval", [](CLI::App& root)
   cmd->add_option("--count", opts->count, "without --suite: number of maps (generated, or the first K of --maps)")
       ->capture_default_str()
       ->excludes(suite_opt)
-      ->check(mapfw::app::positive_number());
+      ->check(mapfw::app::within(mapfw::app::kMapsBound));
   cmd->add_option("--map-seed,--seed", opts->seed, "without --suite: seed of the first map of --family (--seed: older spelling)")
       ->capture_default_str()
       ->excludes(suite_opt);
-  opts->agents_opt = cmd->add_option("--agents", opts->agents, "agent counts, e.g. 8,16,32 (overrides the suite's)");
-  opts->seeds_opt = cmd->add_option("--seeds", opts->seeds, "instance seeds, e.g. 0 or 0-9 (overrides the suite's)");
-  opts->steps_opt = cmd->add_option("--max-steps", opts->max_steps, "episode horizon (overrides the suite's)")->check(mapfw::app::positive_number());
+  opts->agents_opt = cmd->add_option("--agents", opts->agents, mapfw::app::list_help("agent counts, e.g. 8,16,32 (overrides the suite's)", mapfw::app::kAgentsBound));
+  opts->seeds_opt = cmd->add_option("--seeds", opts->seeds, mapfw::app::list_help("instance seeds, e.g. 0 or 0-9 (overrides the suite's)", mapfw::app::kSeedBound));
+  opts->steps_opt = cmd->add_option("--max-steps", opts->max_steps, "episode horizon (overrides the suite's)")->check(mapfw::app::within(mapfw::app::kHorizonBound));
   opts->solver_opt = cmd->add_option("--solver", opts->solvers, "solver name(s), comma separated (see --list-solvers)");
   cmd->add_option("--model", opts->model, "weight file for MAPF-World solvers");
   cmd->add_option("--time-limit-ms", opts->time_limit_ms, "planning budget for centralised solvers");

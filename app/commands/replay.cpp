@@ -76,7 +76,7 @@ const bool registered = mapfw::app::register_command({"replay", [](CLI::App& roo
   auto* cmd = root.add_subcommand("replay", "Run a joint-action file through the simulator and print the episode metrics");
   cmd->add_option("--map", opts->map, "MovingAI .map file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--scen", opts->scen, "MovingAI .scen file (first N rows)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--agents", opts->agents, "number of agents N")->required()->check(mapfw::app::positive_number());
+  cmd->add_option("--agents", opts->agents, "number of agents N")->required()->check(mapfw::app::within(mapfw::app::kAgentsBound));
   auto* actions = cmd->add_option("--actions", opts->actions, "one line per step: N digits 0-4 or N space-separated actions");
   auto* plan = cmd->add_option("--plan", opts->plan, "a plan file instead: what `mapfw solve --out` writes")->excludes(actions);
   actions->excludes(plan);

@@ -98,7 +98,7 @@ TEST(EvalCli, OptionsThatCannotApplyAndMeaninglessValuesAreErrors) {
   EXPECT_NE(maps_dir.out.find("--maps-dir requires --suite"), std::string::npos) << maps_dir.out;
   const CommandResult zero = run_mapfw("eval --family random --count 1 --agents 0 --solver greedy");
   EXPECT_EQ(zero.code, 2) << zero.out;
-  EXPECT_NE(zero.out.find("--agents 0: 0 is not a number of agents (at least 1)"), std::string::npos) << zero.out;
+  EXPECT_NE(zero.out.find("--agents: '0' lies outside 1..100000"), std::string::npos) << zero.out;
   const CommandResult negative_seed = run_mapfw("eval --family random --count 1 --agents 2 --seeds -1 --solver greedy");
   EXPECT_EQ(negative_seed.code, 2) << negative_seed.out;
   const CommandResult no_maps = run_mapfw("eval --family random --count 0 --agents 2 --solver greedy");
