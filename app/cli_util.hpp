@@ -6,8 +6,6 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "mapfw/core/grid.hpp"
 #include "mapfw/core/limits.hpp"
 #include "mapfw/core/map_spec.hpp"

@@ -1,4 +1,7 @@
 // mapfw solve: run LaCAM* or PIBT on one instance; JSON summary, lacam3-style plan file.
+#include <unistd.h>
+
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 
@@ -9,7 +12,7 @@ namespace {
 struct Options {
   mapfw::app::ProblemSource problem;
   std::string solver = "lacam", out, objective = "soc", save_scen;
-  double time_limit_ms = 1000;
+  int time_limit_ms = 1000;
   int threads = 1, samples = 0;
   uint64_t seed = 0;
   bool json = false, first_only = false, cpu_clock = false, stats = false;
@@ -29,6 +32,16 @@ void run(const Options& o) {
   opt.anytime = !o.first_only;
   opt.cpu_clock = o.cpu_clock;
   opt.objective = app::parse_objective(o.objective);
+  // The anytime search's progress on a terminal, as lacam3's -v: the first solution, then each
+  // improvement with the lower bound and the time. Quiet in a pipe or a log, and with --json.
+  if (!o.json && isatty(STDERR_FILENO)) {
+    opt.on_improvement = [first = true, objective = o.objective](long value, double at_ms, long lower_bound) mutable {
+      const double gap = lower_bound > 0 ? 100.0 * static_cast<double>(value - lower_bound) / static_cast<double>(lower_bound) : 0.0;
+      std::fprintf(stderr, "%s %s %ld (lower bound %ld, +%.1f%%) at %.0f ms\n", first ? "first solution:" : "improved:",
+                   objective == "soc" ? "SoC" : "sum-of-loss", value, lower_bound, gap, at_ms);
+      first = false;
+    };
+  }
   if (!o.json) {
     std::cerr << "solving " << p.inst.size() << " agents on " << p.map_label << " (" << p.map.grid.rows() << "x"
               << p.map.grid.cols() << ") with " << o.solver << ", " << o.time_limit_ms << " ms...\n";

@@ -1,6 +1,7 @@
 #include "mapfw/client/results_table.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <sstream>
 
@@ -13,11 +14,14 @@
 namespace mapfw::client {
 namespace {
 
-std::string fixed(double v, int digits) {
+// A measured value rounded to `digits` decimals: the one number both the CSV and the JSON carry,
+// written the same way in both (the JSON library's shortest form: 0.5, 1.0, 12.345).
+double rounded(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
+  return std::strtod(buf, nullptr);
 }
+std::string number(double v, int digits) { return nlohmann::json(rounded(v, digits)).dump(); }
 
 // A row's instance scheme; empty (a worker older than the field) is the old one.
 std::string scheme_of(const v1::EpisodeRow& r) {
@@ -33,8 +37,8 @@ std::string rows_csv(const std::vector<v1::EpisodeRow>& rows) {
   for (const auto& r : rows)
     out << r.episode_index() << ',' << r.shard_index() << ',' << csv_field(r.family()) << ',' << csv_field(r.map_name())
         << ',' << r.map_hash() << ',' << csv_field(r.solver()) << ',' << r.model_hash() << ',' << r.agents() << ','
-        << r.seed() << ',' << r.csr() << ',' << fixed(r.isr(), 6) << ',' << r.soc() << ',' << r.makespan() << ','
-        << r.steps() << ',' << fixed(r.wall_ms(), 3) << ',' << scheme_of(r) << '\n';
+        << r.seed() << ',' << number(r.csr(), 6) << ',' << number(r.isr(), 6) << ',' << r.soc() << ',' << r.makespan()
+        << ',' << r.steps() << ',' << number(r.wall_ms(), 3) << ',' << scheme_of(r) << '\n';
   return out.str();
 }
 
@@ -43,9 +47,9 @@ std::string rows_json(const std::vector<v1::EpisodeRow>& rows) {
   for (const auto& r : rows)
     out.push_back({{"episode", r.episode_index()}, {"shard", r.shard_index()}, {"family", r.family()},
                    {"map", r.map_name()}, {"map_hash", r.map_hash()}, {"solver", r.solver()},
-                   {"model_hash", r.model_hash()}, {"agents", r.agents()}, {"seed", r.seed()}, {"csr", r.csr()},
-                   {"isr", r.isr()}, {"soc", r.soc()}, {"makespan", r.makespan()}, {"steps", r.steps()},
-                   {"wall_ms", r.wall_ms()}, {"instance_scheme", scheme_of(r)}});
+                   {"model_hash", r.model_hash()}, {"agents", r.agents()}, {"seed", r.seed()}, {"csr", rounded(r.csr(), 6)},
+                   {"isr", rounded(r.isr(), 6)}, {"soc", r.soc()}, {"makespan", r.makespan()}, {"steps", r.steps()},
+                   {"wall_ms", rounded(r.wall_ms(), 3)}, {"instance_scheme", scheme_of(r)}});
   return out.dump(1) + "\n";
 }
 

@@ -333,6 +333,8 @@ SolveResult solve_lacam(const Grid& grid, const Instance& inst, const SolveOptio
   }
   lacam::SharedIncumbent shared;
   shared.set_lower_bound(soc_lb);  // Σ dist bounds both objectives from below
+  if (options.on_improvement)
+    shared.set_listener([&options, soc_lb](long value, double at_ms) { options.on_improvement(value, at_ms, soc_lb); });
   lns::Exchange exchange(std::max(1, options.threads));
   std::vector<Worker> workers = make_workers(grid, inst, dist, adjacency, options, deadline, shared, exchange);
   run_workers(workers, inst, options, deadline, shared, exchange);

@@ -16,6 +16,7 @@ void SharedIncumbent::offer(const Solution& plan, long objective_value, double e
   value_ = objective_value;
   from_search_ = from_search;
   version_.fetch_add(1, std::memory_order_acq_rel);
+  if (listener_) listener_(objective_value, elapsed_ms);
   if (objective_value <= lower_bound_) {
     // Small instances often reach the bound within milliseconds; the rest of
     // the budget could not improve anything (data generation spends it otherwise).

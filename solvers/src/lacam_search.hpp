@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <unordered_map>
@@ -39,6 +40,8 @@ class SharedIncumbent {
 
   // A plan whose objective equals this bound is optimal: offering it stops every worker.
   void set_lower_bound(long bound) { lower_bound_ = bound; }
+  // Told of every plan kept (its value and time), under the incumbent's lock.
+  void set_listener(std::function<void(long value, double at_ms)> listener) { listener_ = std::move(listener); }
   bool reached_lower_bound() const { return reached_lower_bound_.load(); }
 
   std::atomic<bool> stop{false};  // set when a search proves optimality or infeasibility
@@ -51,6 +54,7 @@ class SharedIncumbent {
   double first_ms_ = -1.0;
   std::vector<Improvement> improvements_;
   long lower_bound_ = -1;
+  std::function<void(long, double)> listener_;
   std::atomic<bool> reached_lower_bound_{false};
   std::atomic<uint64_t> version_{0};
 };

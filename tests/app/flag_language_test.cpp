@@ -75,5 +75,21 @@ TEST(FlagLanguage, ReplayReadsThePlanSolveWrites) {
   EXPECT_NE(neither.out.find("give --actions FILE or --plan FILE"), std::string::npos) << neither.out;
 }
 
+// `mapfw solve` shows the anytime search's progress on a terminal, as lacam3's -v does (the first
+// solution, then each improvement with the lower bound and the time), and is quiet in a pipe.
+TEST(FlagLanguage, SolveShowsItsProgressOnATerminalOnly) {
+  const std::string movingai = std::string(MAPFW_SHARED_DIR) + "/data/maps/movingai/";
+  const std::string args = "solve --map " + movingai + "random-32-32-10.map --scen " + movingai +
+                           "random-32-32-10-random-1.scen --agents 100 --solver lacam --time-limit-ms 500";
+  // script(1) gives the command a terminal; its output is the terminal's.
+  const auto tty = run_shell("script -qec '" + mapfw_binary() + " " + args + "' /dev/null");
+  EXPECT_EQ(tty.code, 0) << tty.out;
+  EXPECT_NE(tty.out.find("first solution: SoC "), std::string::npos) << tty.out;
+  EXPECT_NE(tty.out.find("(lower bound "), std::string::npos) << tty.out;
+  const auto pipe = run_mapfw(args);
+  EXPECT_EQ(pipe.code, 0) << pipe.out;
+  EXPECT_EQ(pipe.out.find("first solution:"), std::string::npos) << pipe.out;
+}
+
 }  // namespace
 }  // namespace mapfw::test

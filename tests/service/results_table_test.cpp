@@ -1,6 +1,8 @@
 // Result grouping and output formats of `mapfw results`.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <nlohmann/json.hpp>
 
 #include "mapfw/client/episode_rows.hpp"
@@ -70,6 +72,19 @@ TEST(ResultsTable, CsvAndJsonCarryEveryRow) {
   const auto json = nlohmann::json::parse(mapfw::client::rows_json(rows));
   ASSERT_EQ(json.size(), 6u);
   EXPECT_EQ(json[5]["soc"], 50);
+  // One spelling per number: each row's csr, isr and wall_ms read the same in the CSV as in the JSON.
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);  // the header
+  for (size_t i = 0; std::getline(lines, line); ++i) {
+    std::vector<std::string> f;
+    std::stringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+    if (f.size() != 16) continue;  // the row whose quoted map name holds a comma
+    EXPECT_EQ(f[9], json[i]["csr"].dump()) << line;
+    EXPECT_EQ(f[10], json[i]["isr"].dump()) << line;
+    EXPECT_EQ(f[14], json[i]["wall_ms"].dump()) << line;
+  }
   const auto summary = nlohmann::json::parse(mapfw::report::summary_json(group_results(rows)));
   EXPECT_EQ(summary.size(), 4u);
   // The summary CSV is the report's: one line per family x solver x agents.

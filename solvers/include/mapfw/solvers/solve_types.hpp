@@ -41,6 +41,10 @@ struct SolveOptions {
   std::function<double()> clock;
   // One-shot PIBT: give up after this many steps (0 = automatic from the map size).
   int max_steps = 0;
+  // LaCAM*: called with every plan better than the one before (the first solution, then each
+  // improvement): its objective value, the time since the call began, and the lower bound. From
+  // a search thread, one call at a time (e.g. `mapfw solve`'s progress on a terminal).
+  std::function<void(long value, double at_ms, long lower_bound)> on_improvement;
 };
 
 // Where one LNS refiner's rounds went (solvers/src/lns_refiner.cpp).
