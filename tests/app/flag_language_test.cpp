@@ -21,7 +21,7 @@ TEST(FlagLanguage, HelpShowsEveryDefault) {
   EXPECT_NE(work.out.find("mapfw-worker-cache"), std::string::npos) << work.out;
   const auto eval = run_mapfw("eval --help");
   EXPECT_NE(eval.out.find("--time-limit-ms INT=1000"), std::string::npos) << eval.out;
-  EXPECT_NE(eval.out.find("--max-steps INT=128"), std::string::npos) << eval.out;
+  EXPECT_NE(eval.out.find("--max-steps INT:INT in [1 - 1000000]=128"), std::string::npos) << eval.out;
 }
 
 TEST(FlagLanguage, AnUnknownCommandSuggestsTheNearestOne) {
@@ -39,10 +39,11 @@ TEST(FlagLanguage, AnUnknownCommandSuggestsTheNearestOne) {
 TEST(FlagLanguage, RangeErrorsSayTheBoundInWords) {
   const auto r = run_mapfw("eval --family random --count 1 --agents 2 --max-steps 0");
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("--max-steps: '0': must be above 0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--max-steps: Value 0 not in range 1 to 1000000"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("e+308"), std::string::npos) << r.out;
-  const auto lease = run_mapfw("serve --db x.sqlite --lease-ms -5");
+  const auto lease = run_mapfw("serve --db x.sqlite --lease-ms -5");  // CLI11's PositiveNumber said 1.79769e+308
   EXPECT_EQ(lease.code, 2) << lease.out;
+  EXPECT_NE(lease.out.find("--lease-ms: '-5': must be above 0"), std::string::npos) << lease.out;
   EXPECT_EQ(lease.out.find("e+308"), std::string::npos) << lease.out;
 }
 
