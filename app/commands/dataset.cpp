@@ -57,7 +57,7 @@ std::vector<mapfw::app::DatasetParameter> shard_parameters(const GenerateArgs& a
     p.push_back({"--families", a.set.families});
     p.push_back({"--map-seed", std::to_string(a.set.map_seed)});
   }
-  p.push_back({"--count", std::to_string(set.maps.size())});
+  p.push_back({"--count", std::to_string(set.count)});
   p.push_back({"--agents", joined(set.agents)});
   p.push_back({"--seeds", joined(set.seeds)});
   p.push_back({"--max-steps", std::to_string(a.steps)});

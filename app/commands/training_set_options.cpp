@@ -42,6 +42,7 @@ TrainingSet training_set(const TrainingSetArgs& given) {
   if (!a.maps_file.empty() && !std::filesystem::is_regular_file(a.maps_file, ec))
     throw CommandFailed("--maps " + a.maps_file + ": no such file", 2);
   TrainingSet set;
+  set.count = a.count;
   set.maps = training_maps(a.maps_file, a.families, a.count, a.map_seed);
   set.agents = parse_int_list(a.agents, "--agents", kAgentsBound);
   for (int s : parse_int_list(a.seeds, "--seeds", kSeedBound)) set.seeds.push_back(static_cast<uint64_t>(s));

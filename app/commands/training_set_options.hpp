@@ -24,6 +24,7 @@ struct TrainingSetArgs {
 void add_training_set_options(CLI::App* cmd, TrainingSetArgs& args);
 
 struct TrainingSet {
+  int count = 0;  // maps per family (or the first of the file), as given (--count, or the older --maps K)
   std::vector<MapSpec> maps;
   std::vector<int> agents;
   std::vector<uint64_t> seeds;
