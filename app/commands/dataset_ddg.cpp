@@ -9,6 +9,7 @@
 #include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "training_set_options.hpp"
+#include "precision_option.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/model/engine.hpp"
 #include "mapfw/model/policies.hpp"
@@ -20,7 +21,7 @@ using mapfw::app::CommandFailed;
 namespace tk = mapfw::tokens;
 
 struct DdgArgs {
-  std::string model;
+  std::string model, precision;
   mapfw::app::TrainingSetArgs set;
   int threads = 1;
   tk::DdgOptions o;
@@ -37,6 +38,7 @@ void run(DdgArgs& a) {
   try {
     mapfw::model::EngineOptions eo;
     eo.threads = a.threads;
+    eo.precision = mapfw::app::precision_of(a.precision);
     policy = mapfw::model::make_model_batch_policy("mapfw-fast", mapfw::model::load_engine(a.model, eo));
   } catch (const mapfw::InputError& e) {
     throw CommandFailed(std::string("--model: ") + e.what(), 2);
@@ -104,6 +106,7 @@ void setup(CLI::App& root) {
   cmd->footer("Rows are deduplicated by (observation, action) and capped per action class; `mapfw train --shards DIR` "
               "reads the folder as is (docs/shards.md, \"On-policy rows\", has the mixing recipe).");
   cmd->add_option("--model", a->model, "weight file (.mfw) of the model to roll out (Fast, argmax)")->required();
+  mapfw::app::add_precision_option(cmd, a->precision);
   mapfw::app::add_training_set_options(cmd, a->set);
   cmd->add_option("--max-steps,--steps", a->o.horizon, "rollout horizon (--steps: older spelling)")
       ->capture_default_str()
