@@ -121,11 +121,12 @@ ev::SuiteRecord episode_of(const ev::Suite& suite, const ev::SuiteFamily& fam, c
 
 // Every episode this run makes, identity fields only (for checking a file to resume).
 std::vector<ev::SuiteRecord> run_episodes(const ev::Suite& suite, const std::vector<std::string>& solvers,
-                                          const std::string& model) {
+                                          const std::string& model, const std::string& precision) {
   std::vector<ev::SuiteRecord> all;
   ev::ModelCache models;
   ev::SolverOptions options;
   options.model_path = model;
+  options.precision = mapfw::app::precision_of(precision);  // the name recorded is the run's
   for (const auto& name : solvers) {
     const std::string solver = ev::canonical_solver_name(name), model_hash = ev::solver_model_hash(name, options, models);
     for (const auto& fam : suite.families) {
@@ -187,7 +188,7 @@ void run(const Options& o) {
     using Mode = mapfw::app::EpisodeFile::Mode;
     out = std::make_unique<mapfw::app::EpisodeFile>(o.out, o.resume ? Mode::Resume : o.force ? Mode::Force : Mode::Create);
     if (o.resume) {
-      out->check_belongs_to(run_episodes(suite, solvers, o.model));
+      out->check_belongs_to(run_episodes(suite, solvers, o.model, o.precision));
       if (!out->earlier().empty())
         std::cerr << "resume: " << out->earlier().size() << " episode(s) already in " << o.out << " are not run again\n";
     }
