@@ -85,9 +85,9 @@ TEST(BrowserReport, ChromiumShowsThePlotsAndTheNumbersOfTheRun) {
   ASSERT_EQ(chromium(dir, "--dump-dom", page, dir.file("dom.html")), 0) << read_file(dir.file("chromium.log"));
   const std::string dom = read_file(dir.file("dom.html"));
   ASSERT_FALSE(dom.empty()) << read_file(dir.file("chromium.log"));
-  EXPECT_EQ(occurrences(dom, "class=\"plot\""), 6u);  // CSR, SoC, makespan for each family
-  EXPECT_EQ(occurrences(dom, "<polyline class=\"line\""), 6u);
-  EXPECT_EQ(occurrences(dom, "class=\"band\""), 6u);
+  EXPECT_EQ(occurrences(dom, "class=\"plot\""), 10u);  // CSR, ISR, SoC, makespan, runtime for each family
+  EXPECT_EQ(occurrences(dom, "<polyline class=\"line\""), 10u);
+  EXPECT_EQ(occurrences(dom, "class=\"band\""), 10u);
   // Every table row shows the mean CSR of its episodes, computed here from the JSON lines.
   std::map<std::pair<std::string, int>, std::pair<double, int>> csr;
   for (const auto& r : eval::read_results_jsonl(dir.file("r.jsonl"))) {

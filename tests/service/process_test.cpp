@@ -229,8 +229,12 @@ TEST_F(Service, WorkerAndClientWithoutTheTokenAreRefused) {
 
 TEST_F(Service, SubmitWithABadFieldExitsSixNamingIt) {
   auto server = serve(5000);
-  auto [rc, out] = cli({"submit", "--coordinator", address(), "--token-file", token_file_, "--family", "random",
-                        "--agents", "8,0", "--solver", mapfw::test::stepwise_solver()},
+  // `--agents 8,0` is now refused by the command line itself (exit 2); a --spec file carries the
+  // bad field to the coordinator, whose refusal is exit 6 naming it.
+  const std::string spec = (dir_ / "bad-agents.json").string();
+  std::ofstream(spec) << R"({"kind":"EVAL","instances":{"generated":{"family":"random","count":1}},"agents":[8,0],)"
+                      << R"("solvers":[{"name":")" << mapfw::test::stepwise_solver() << R"("}]})";
+  auto [rc, out] = cli({"submit", "--coordinator", address(), "--token-file", token_file_, "--spec", spec},
                        "submit-bad.log");
   EXPECT_EQ(rc, 6) << out;
   EXPECT_NE(out.find("agents[1]"), std::string::npos) << out;
