@@ -19,6 +19,7 @@ struct Options {
   bool no_metrics = false;
   int lease_ms = 30000, heartbeat_ms = 5000;
   int drain_ms = 0;
+  mapfw::server::ServerOptions bounds;  // the bounds on what one token holder can queue, watch and upload
 };
 
 void run(const Options& o) {
@@ -32,6 +33,12 @@ void run(const Options& o) {
   so.tls.cert_file = o.tls_cert;
   so.tls.key_file = o.tls_key;
   so.lease_ms = o.lease_ms;
+  so.max_queued_jobs = o.bounds.max_queued_jobs;
+  so.max_queued_shards = o.bounds.max_queued_shards;
+  so.max_watchers_per_job = o.bounds.max_watchers_per_job;
+  so.max_watchers_per_client = o.bounds.max_watchers_per_client;
+  so.max_concurrent_uploads = o.bounds.max_concurrent_uploads;
+  so.max_model_bytes = o.bounds.max_model_bytes;
   so.heartbeat_ms = o.heartbeat_ms;
   so.solver_known = [](const std::string& name) { return mapfw::eval::solver_exists(name); };
   so.solver_model_problem = mapfw::eval::solver_model_problem;
@@ -96,6 +103,19 @@ const bool registered = mapfw::app::register_command({"serve", [](CLI::App& root
                   "on SIGTERM, report NOT_SERVING and hand out no new leases for this long before stopping, "
                   "so results in flight still land (0: stop at once)")
       ->check(CLI::NonNegativeNumber);
+  auto& b = o->bounds;
+  cmd->add_option("--max-queued-jobs", b.max_queued_jobs, "jobs queued or running at once; SubmitJob beyond is refused")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--max-queued-shards", b.max_queued_shards, "unfinished shards of all jobs; SubmitJob beyond is refused")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--max-watchers-per-job", b.max_watchers_per_job, "WatchJob streams on one job at once")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--max-watchers-per-client", b.max_watchers_per_client, "WatchJob streams of one client connection")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--max-concurrent-uploads", b.max_concurrent_uploads, "model uploads at once (the others wait)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--max-model-bytes", b.max_model_bytes, "largest model upload accepted")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   cmd->callback([o] { run(*o); });
 }, 60});
 

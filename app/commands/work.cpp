@@ -20,6 +20,7 @@ struct Options {
   mapfw::app::service_cli::Connection connection;
   int threads = 1, pause_ms = 0;
   int parent_pid = 0;
+  int64_t max_model_bytes = mapfw::worker::WorkerOptions{}.max_model_bytes;
   std::string name, cache_dir;
   bool quiet = false;
 };
@@ -33,6 +34,7 @@ void run(const Options& o) {
   wo.threads = o.threads;
   wo.name = o.name;
   wo.cache_dir = o.cache_dir;
+  wo.max_model_bytes = o.max_model_bytes;
   wo.pause_ms = o.pause_ms;
   wo.rpc_timeout_ms = o.connection.timeout_ms;
   static std::mutex log_mutex;
@@ -87,6 +89,9 @@ const bool registered = mapfw::app::register_command({"work", [](CLI::App& root)
   cmd->add_option("--threads", o->threads, "shards run at once")->check(CLI::PositiveNumber);
   cmd->add_option("--name", o->name, "name shown by the coordinator (default host:pid)");
   cmd->add_option("--cache-dir", o->cache_dir, "where fetched models are kept");
+  cmd->add_option("--max-model-bytes", o->max_model_bytes,
+                  "largest model fetched from the coordinator (a larger one fails its shard, and nothing is kept)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--pause-ms", o->pause_ms, "sleep after each episode (emulates a slow solver for demos and fault drills)");
   cmd->add_flag("--quiet", o->quiet, "no log lines");
   cmd->add_option("--parent-pid", o->parent_pid, "stop (giving leases back) when this parent process exits (embedded mode)")

@@ -77,6 +77,23 @@ void parse_map_file(const v1::MapFile& file, const std::string& field, JobMaps& 
   }
 }
 
+// The maps a file holds, counted without parsing them: one for a .map; for a maps.yaml, its
+// top-level keys (lines that start in column 0 with neither a comment nor a list item).
+int64_t maps_in(const v1::MapFile& file) {
+  if (!ends_with(file.name(), ".yaml") && !ends_with(file.name(), ".yml")) return 1;
+  int64_t keys = 0;
+  const std::string& text = file.content();
+  for (size_t at = 0; at < text.size();) {
+    const size_t end = std::min(text.find('\n', at), text.size());
+    const char first = text[at];
+    if (end > at && first != ' ' && first != '\t' && first != '#' && first != '-' && first != '\r' &&
+        text.find(':', at) < end)
+      ++keys;
+    at = end + 1;
+  }
+  return keys;
+}
+
 void require_map_cells(const JobMaps& maps, const std::string& field) {
   int64_t cells = 0;
   for (const MapSpec& m : maps.maps) cells += m.grid.size();
@@ -203,6 +220,11 @@ JobMaps load_job_maps(const v1::JobSpec& spec) {
   const auto& files = src.files();
   out.family = files.family().empty() ? "custom" : files.family();
   require(files.maps_size() > 0, "instances.files.maps", "no map file given");
+  // Counted before any is parsed: a spec of 250,000 maps was once refused only after all were.
+  int64_t declared = 0;
+  for (const auto& f : files.maps()) declared += maps_in(f);
+  require(declared <= kMaxMaps, "instances.files.maps",
+          std::to_string(declared) + " maps, more than the " + std::to_string(kMaxMaps) + " one job may hold");
   for (int i = 0; i < files.maps_size(); ++i) parse_map_file(files.maps(i), indexed("instances.files.maps", i), out);
   require(static_cast<int>(out.maps.size()) <= kMaxMaps, "instances.files.maps", "too many maps");
   require_map_cells(out, "instances.files.maps");

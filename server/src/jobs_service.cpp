@@ -1,5 +1,10 @@
 #include "jobs_service.hpp"
 
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "mapfw/core/sha256.hpp"
@@ -16,7 +21,61 @@ bool finished(v1::JobState s) { return s == v1::DONE || s == v1::FAILED || s == 
 // than a client could mean.
 constexpr int kMinWatchIntervalMs = 50, kDefaultWatchIntervalMs = 500, kMaxWatchIntervalMs = 60000;
 
+// An upload's temporary file under the store's files folder, removed when it goes out of scope.
+class UploadFile {
+ public:
+  explicit UploadFile(const std::string& dir) {
+    static std::atomic<int64_t> next{0};
+    std::filesystem::create_directories(dir);
+    path_ = dir + "/upload-" + std::to_string(getpid()) + "-" + std::to_string(next++);
+    out_.open(path_, std::ios::binary | std::ios::trunc);
+  }
+  ~UploadFile() {
+    out_.close();
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);
+  }
+  std::ofstream& out() { return out_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+};
+
 }  // namespace
+
+class JobsService::WatchSlot {
+ public:
+  // Takes a place, or leaves `refusal` saying which bound is full.
+  WatchSlot(JobsService& s, int64_t job, std::string client) : s_(s), job_(job), client_(std::move(client)) {
+    std::lock_guard lock(s_.watch_mutex_);
+    const auto& o = s_.state_.options;
+    if (s_.watchers_by_job_[job_] >= o.max_watchers_per_job)
+      refusal = "job " + std::to_string(job_) + " already has " + std::to_string(o.max_watchers_per_job) +
+                " watchers (the coordinator's max_watchers_per_job): poll GetJob, or watch later";
+    else if (s_.watchers_by_client_[client_] >= o.max_watchers_per_client)
+      refusal = "this connection already watches " + std::to_string(o.max_watchers_per_client) +
+                " jobs (the coordinator's max_watchers_per_client)";
+    if (!refusal.empty()) return;
+    ++s_.watchers_by_job_[job_];
+    ++s_.watchers_by_client_[client_];
+    held_ = true;
+  }
+  ~WatchSlot() {
+    if (!held_) return;
+    std::lock_guard lock(s_.watch_mutex_);
+    if (--s_.watchers_by_job_[job_] == 0) s_.watchers_by_job_.erase(job_);
+    if (--s_.watchers_by_client_[client_] == 0) s_.watchers_by_client_.erase(client_);
+  }
+  std::string refusal;
+
+ private:
+  JobsService& s_;
+  int64_t job_;
+  std::string client_;
+  bool held_ = false;
+};
 
 grpc::Status JobsService::SubmitJob(grpc::ServerContext* context, const v1::SubmitJobRequest* request,
                                     v1::SubmitJobReply* reply) {
@@ -43,6 +102,18 @@ grpc::Status JobsService::SubmitJob(grpc::ServerContext* context, const v1::Subm
       }
     }
     const int64_t episodes = proto::episode_count(spec, maps.maps.size());
+    // Bounded work queued per coordinator: one token holder cannot queue without end.
+    const storage::QueueCounts queued = state_.store.queued();
+    const int64_t new_shards = (episodes + spec.shard_size() - 1) / spec.shard_size();
+    if (queued.jobs + 1 > state_.options.max_queued_jobs)
+      return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+              std::to_string(queued.jobs) + " jobs are queued or running, the coordinator's limit (max_queued_jobs " +
+                  std::to_string(state_.options.max_queued_jobs) + "): wait for some to finish"};
+    if (queued.shards + new_shards > state_.options.max_queued_shards)
+      return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+              "this job's " + std::to_string(new_shards) + " shards and the " + std::to_string(queued.shards) +
+                  " unfinished ones are more than the coordinator's limit (max_queued_shards " +
+                  std::to_string(state_.options.max_queued_shards) + ")"};
     std::vector<storage::NewShard> shards;
     for (int64_t first = 0; first < episodes; first += spec.shard_size())
       shards.push_back({first, static_cast<int32_t>(std::min<int64_t>(spec.shard_size(), episodes - first))});
@@ -87,6 +158,8 @@ grpc::Status JobsService::WatchJob(grpc::ServerContext* context, const v1::Watch
                                                       "] (0: " + std::to_string(kDefaultWatchIntervalMs) + ")"};
     const auto interval = std::chrono::milliseconds(
         request->interval_ms() > 0 ? std::max(request->interval_ms(), kMinWatchIntervalMs) : kDefaultWatchIntervalMs);
+    const WatchSlot slot(*this, request->job_id(), context->peer());
+    if (!slot.refusal.empty()) return {grpc::StatusCode::RESOURCE_EXHAUSTED, slot.refusal};
     std::string last;
     while (!context->IsCancelled() && !state_.stopping) {
       auto status = state_.store.job_status(request->job_id());
@@ -127,22 +200,53 @@ grpc::Status JobsService::QueryResults(grpc::ServerContext* context, const v1::Q
 grpc::Status JobsService::UploadModel(grpc::ServerContext* context, grpc::ServerReader<v1::ModelChunk>* reader,
                                       v1::UploadModelReply* reply) {
   return handle(state_, context, "UploadModel", [&]() -> grpc::Status {
-    std::string data, claimed;
+    // At most max_concurrent_uploads at once; the others wait for a turn (or their deadline).
+    {
+      std::unique_lock lock(upload_mutex_);
+      while (uploads_ >= state_.options.max_concurrent_uploads) {
+        if (context->IsCancelled() || state_.stopping)
+          return {grpc::StatusCode::CANCELLED, "cancelled while waiting for an upload slot"};
+        upload_cv_.wait_for(lock, std::chrono::milliseconds(100));
+      }
+      ++uploads_;
+    }
+    struct Turn {
+      JobsService& s;
+      ~Turn() {
+        {
+          std::lock_guard lock(s.upload_mutex_);
+          --s.uploads_;
+        }
+        s.upload_cv_.notify_one();
+      }
+    } turn{*this};
+    // Streamed to a file and hashed as it comes: memory holds one chunk, not the model (three
+    // 300 MB uploads once peaked at 1.7 GB: each whole in memory, plus a copy for SQLite).
+    UploadFile file(state_.store.files_dir() + "/uploads");
+    if (!file.out()) return {grpc::StatusCode::INTERNAL, "cannot write the upload to " + file.path()};
+    Sha256 hash;
+    int64_t size = 0;
+    std::string claimed;
     v1::ModelChunk chunk;
     while (reader->Read(&chunk)) {
-      if (static_cast<int64_t>(data.size() + chunk.data().size()) > state_.options.max_model_bytes)
-        return {grpc::StatusCode::RESOURCE_EXHAUSTED, "model larger than the coordinator accepts"};
-      data += chunk.data();
+      size += static_cast<int64_t>(chunk.data().size());
+      if (size > state_.options.max_model_bytes)
+        return {grpc::StatusCode::RESOURCE_EXHAUSTED, "model larger than the coordinator accepts (max_model_bytes " +
+                                                          std::to_string(state_.options.max_model_bytes) + ")"};
+      file.out().write(chunk.data().data(), static_cast<std::streamsize>(chunk.data().size()));
+      hash.update(chunk.data());
       if (!chunk.sha256().empty()) claimed = chunk.sha256();
     }
-    if (data.empty()) return {grpc::StatusCode::INVALID_ARGUMENT, "data: empty model upload"};
-    const std::string hash = sha256_hex(data);
-    if (!claimed.empty() && claimed != hash)
-      return {grpc::StatusCode::DATA_LOSS, "sha256: upload hashes to " + hash + ", the client said " + claimed};
-    reply->set_already_present(state_.store.has_model(hash));
-    if (!reply->already_present()) state_.store.put_model(hash, data, State::now_ms());
-    reply->set_sha256(hash);
-    reply->set_size(static_cast<int64_t>(data.size()));
+    file.out().close();
+    if (!file.out()) return {grpc::StatusCode::INTERNAL, "cannot write the upload to " + file.path()};
+    if (size == 0) return {grpc::StatusCode::INVALID_ARGUMENT, "data: empty model upload"};
+    const std::string digest = hash.hex();
+    if (!claimed.empty() && claimed != digest)
+      return {grpc::StatusCode::DATA_LOSS, "sha256: upload hashes to " + digest + ", the client said " + claimed};
+    reply->set_already_present(state_.store.has_model(digest));
+    if (!reply->already_present()) state_.store.put_model_file(digest, file.path(), size, State::now_ms());
+    reply->set_sha256(digest);
+    reply->set_size(size);
     return grpc::Status::OK;
   });
 }

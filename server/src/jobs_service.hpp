@@ -1,5 +1,8 @@
 #pragma once
+#include <condition_variable>
+#include <map>
 #include <mutex>
+#include <string>
 
 #include "mapfw/v1/service.grpc.pb.h"
 #include "state.hpp"
@@ -20,8 +23,16 @@ class JobsService final : public v1::Jobs::Service {
   grpc::Status UploadModel(grpc::ServerContext*, grpc::ServerReader<v1::ModelChunk>*, v1::UploadModelReply*) override;
 
  private:
+  // A WatchJob stream's place, counted per job and per client connection while it lasts.
+  class WatchSlot;
   State& state_;
   std::mutex submit_mutex_;
+  std::mutex watch_mutex_;
+  std::map<int64_t, int> watchers_by_job_;
+  std::map<std::string, int> watchers_by_client_;
+  std::mutex upload_mutex_;
+  std::condition_variable upload_cv_;
+  int uploads_ = 0;
 };
 
 }  // namespace mapfw::server

@@ -107,6 +107,38 @@ INSERT INTO episode_groups
   SELECT job_id, family, solver, agents, instance_scheme, COUNT(*), SUM(csr), SUM(isr) FROM episodes
   GROUP BY job_id, family, solver, agents, instance_scheme;
 )sql"},
+      {5, "job status in constant time: shard counts per job and state kept by triggers, files per job, recent errors indexed", R"sql(
+CREATE TABLE job_shard_counts(
+  job_id INTEGER NOT NULL,
+  state INTEGER NOT NULL,
+  shards INTEGER NOT NULL,
+  episodes INTEGER NOT NULL,
+  PRIMARY KEY(job_id, state));
+INSERT INTO job_shard_counts SELECT job_id, state, COUNT(*), SUM(episode_count) FROM shards GROUP BY job_id, state;
+CREATE TRIGGER job_shard_counts_insert AFTER INSERT ON shards BEGIN
+  INSERT INTO job_shard_counts VALUES(NEW.job_id, NEW.state, 1, NEW.episode_count)
+    ON CONFLICT(job_id, state) DO UPDATE SET shards=shards+1, episodes=episodes+excluded.episodes;
+END;
+CREATE TRIGGER job_shard_counts_update AFTER UPDATE OF state ON shards WHEN OLD.state<>NEW.state BEGIN
+  UPDATE job_shard_counts SET shards=shards-1, episodes=episodes-OLD.episode_count
+    WHERE job_id=OLD.job_id AND state=OLD.state;
+  INSERT INTO job_shard_counts VALUES(NEW.job_id, NEW.state, 1, NEW.episode_count)
+    ON CONFLICT(job_id, state) DO UPDATE SET shards=shards+1, episodes=episodes+excluded.episodes;
+END;
+CREATE TRIGGER job_shard_counts_delete AFTER DELETE ON shards BEGIN
+  UPDATE job_shard_counts SET shards=shards-1, episodes=episodes-OLD.episode_count
+    WHERE job_id=OLD.job_id AND state=OLD.state;
+END;
+CREATE TABLE job_file_counts(job_id INTEGER PRIMARY KEY, files INTEGER NOT NULL);
+INSERT INTO job_file_counts SELECT job_id, COUNT(*) FROM shard_files GROUP BY job_id;
+CREATE TRIGGER job_file_counts_insert AFTER INSERT ON shard_files BEGIN
+  INSERT INTO job_file_counts VALUES(NEW.job_id, 1) ON CONFLICT(job_id) DO UPDATE SET files=files+1;
+END;
+CREATE TRIGGER job_file_counts_delete AFTER DELETE ON shard_files BEGIN
+  UPDATE job_file_counts SET files=files-1 WHERE job_id=OLD.job_id;
+END;
+CREATE INDEX attempts_errors ON attempts(job_id, ended_ms) WHERE error IS NOT NULL;
+)sql"},
   };
   return all;
 }

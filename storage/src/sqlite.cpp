@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -153,6 +154,27 @@ void Database::exec(std::string_view sql) {
   }
 }
 int64_t Database::last_insert_id() const { return sqlite3_last_insert_rowid(db_); }
+
+void Database::write_blob(const char* table, const char* column, int64_t rowid, std::istream& in, int64_t size) {
+  sqlite3_blob* blob = nullptr;
+  if (sqlite3_blob_open(db_, "main", table, column, rowid, 1, &blob) != SQLITE_OK)
+    throw std::runtime_error(path_ + ": cannot open " + table + "." + column + " for writing: " + sqlite3_errmsg(db_));
+  std::string chunk(1 << 20, '\0');
+  int64_t done = 0;
+  int rc = SQLITE_OK;
+  while (done < size && rc == SQLITE_OK) {
+    const auto n = static_cast<std::streamsize>(std::min<int64_t>(static_cast<int64_t>(chunk.size()), size - done));
+    if (!in.read(chunk.data(), n)) {
+      sqlite3_blob_close(blob);
+      throw std::runtime_error(path_ + ": the data for " + table + "." + column + " ended early");
+    }
+    rc = sqlite3_blob_write(blob, chunk.data(), static_cast<int>(n), static_cast<int>(done));
+    done += n;
+  }
+  const int closed = sqlite3_blob_close(blob);
+  if (rc != SQLITE_OK || closed != SQLITE_OK)
+    throw std::runtime_error(path_ + ": writing " + table + "." + column + ": " + sqlite3_errmsg(db_));
+}
 int Database::changes() const { return sqlite3_changes(db_); }
 int64_t Database::total_changes() const { return sqlite3_total_changes64(db_); }
 

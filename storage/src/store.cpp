@@ -1,5 +1,6 @@
 #include "mapfw/storage/store.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -36,29 +37,101 @@ const char* shard_state_label(int state) {
   }
 }
 
-Store::Store(const std::string& path) : db_(path) { migrate(db_); }
+Store::Store(const std::string& path) : db_(path) {
+  migrate(db_);
+  complete_interrupted_jobs();
+}
+
+// Shards [from, to) of a job, in the caller's transaction. A job cancelled while its shards
+// were still going in gets the rest cancelled, so none of them is ever leased.
+void Store::insert_shards(int64_t job_id, const std::vector<NewShard>& shards, size_t from, size_t to) {
+  auto state = db_.prepare("SELECT state FROM jobs WHERE id=?");
+  state.bind(1, job_id);
+  const bool cancelled = state.step() && state.int64(0) == v1::CANCELLED;
+  auto shard = db_.prepare(
+      "INSERT INTO shards(job_id, shard_index, first_episode, episode_count, state) VALUES(?,?,?,?,?)");
+  for (size_t i = from; i < to; ++i) {
+    shard.bind(1, job_id).bind(2, static_cast<int64_t>(i)).bind(3, shards[i].first_episode);
+    shard.bind(4, shards[i].episode_count).bind(5, cancelled ? kCancelled : kPending);
+    shard.run();
+  }
+}
 
 int64_t Store::create_job(const v1::JobSpec& spec, const std::string& family, int64_t episodes,
                           const std::vector<NewShard>& shards, int64_t now_ms) {
-  std::lock_guard lock(mutex_);
-  Transaction tx(db_);
-  auto job = db_.prepare(
-      "INSERT INTO jobs(name, kind, state, family, spec, shards, episodes, max_attempts, created_ms) "
-      "VALUES(?,?,?,?,?,?,?,?,?)");
-  job.bind(1, spec.name()).bind(2, static_cast<int>(spec.kind())).bind(3, static_cast<int>(v1::QUEUED));
-  job.bind(4, family).bind_blob(5, spec.SerializeAsString()).bind(6, static_cast<int64_t>(shards.size()));
-  job.bind(7, episodes).bind(8, spec.max_attempts()).bind(9, now_ms);
-  job.run();
-  const int64_t job_id = db_.last_insert_id();
-  auto shard = db_.prepare(
-      "INSERT INTO shards(job_id, shard_index, first_episode, episode_count, state) VALUES(?,?,?,?,?)");
-  for (size_t i = 0; i < shards.size(); ++i) {
-    shard.bind(1, job_id).bind(2, static_cast<int64_t>(i)).bind(3, shards[i].first_episode);
-    shard.bind(4, shards[i].episode_count).bind(5, kPending);
-    shard.run();
+  int64_t job_id = 0;
+  for (size_t from = 0; from == 0 || from < shards.size(); from += kShardBatch) {
+    const size_t to = std::min(shards.size(), from + kShardBatch);
+    std::lock_guard lock(mutex_);
+    Transaction tx(db_);
+    if (from == 0) {
+      auto job = db_.prepare(
+          "INSERT INTO jobs(name, kind, state, family, spec, shards, episodes, max_attempts, created_ms) "
+          "VALUES(?,?,?,?,?,?,?,?,?)");
+      job.bind(1, spec.name()).bind(2, static_cast<int>(spec.kind())).bind(3, static_cast<int>(v1::QUEUED));
+      job.bind(4, family).bind_blob(5, spec.SerializeAsString()).bind(6, static_cast<int64_t>(shards.size()));
+      job.bind(7, episodes).bind(8, spec.max_attempts()).bind(9, now_ms);
+      job.run();
+      job_id = db_.last_insert_id();
+    }
+    insert_shards(job_id, shards, from, to);
+    // The shards of the last batch may all be done already (leased and completed in between).
+    if (to == shards.size()) finish_job_if_done(job_id, now_ms);
+    tx.commit();
   }
-  tx.commit();
   return job_id;
+}
+
+// Jobs whose shards were still going in when the coordinator stopped: the rest are made
+// again from the stored spec (shard i covers episodes i*shard_size onwards, as SubmitJob cuts them).
+void Store::complete_interrupted_jobs() {
+  std::lock_guard lock(mutex_);
+  struct Interrupted {
+    int64_t id, shards, inserted, episodes;
+  };
+  std::vector<Interrupted> jobs;
+  {
+    auto st = db_.prepare(
+        "SELECT j.id, j.shards, COALESCE((SELECT SUM(c.shards) FROM job_shard_counts c WHERE c.job_id=j.id), 0), "
+        "j.episodes FROM jobs j WHERE j.shards > COALESCE((SELECT SUM(c.shards) FROM job_shard_counts c WHERE c.job_id=j.id), 0)");
+    while (st.step()) jobs.push_back({st.int64(0), st.int64(1), st.int64(2), st.int64(3)});
+  }
+  for (const Interrupted& j : jobs) {
+    const auto spec = [&] {
+      auto st = db_.prepare("SELECT spec FROM jobs WHERE id=?");
+      st.bind(1, j.id);
+      st.step();
+      v1::JobSpec s;
+      if (!s.ParseFromString(st.text(0)) || s.shard_size() <= 0)
+        throw std::runtime_error("job " + std::to_string(j.id) + ": stored spec is corrupt");
+      return s;
+    }();
+    std::vector<NewShard> shards;
+    for (int64_t first = 0; first < j.episodes; first += spec.shard_size())
+      shards.push_back({first, static_cast<int32_t>(std::min<int64_t>(spec.shard_size(), j.episodes - first))});
+    if (static_cast<int64_t>(shards.size()) != j.shards)
+      throw std::runtime_error("job " + std::to_string(j.id) + ": " + std::to_string(j.shards) + " shards stored, its spec makes " +
+                               std::to_string(shards.size()));
+    for (auto from = static_cast<size_t>(j.inserted); from < shards.size(); from += kShardBatch) {
+      Transaction tx(db_);
+      insert_shards(j.id, shards, from, std::min(shards.size(), from + kShardBatch));
+      tx.commit();
+    }
+  }
+}
+
+QueueCounts Store::queued() {
+  std::lock_guard lock(mutex_);
+  QueueCounts q;
+  auto jobs = db_.prepare("SELECT COUNT(*) FROM jobs WHERE state IN (?,?)");
+  jobs.bind(1, static_cast<int>(v1::QUEUED)).bind(2, static_cast<int>(v1::RUNNING));
+  jobs.step();
+  q.jobs = jobs.int64(0);
+  auto shards = db_.prepare("SELECT COALESCE(SUM(shards), 0) FROM job_shard_counts WHERE state IN (?,?)");
+  shards.bind(1, kPending).bind(2, kLeased);
+  shards.step();
+  q.shards = shards.int64(0);
+  return q;
 }
 
 std::optional<v1::JobSpec> Store::job_spec(int64_t job_id) {
@@ -92,7 +165,9 @@ std::optional<v1::JobStatus> Store::job_status_locked(int64_t job_id) {
   s.set_started_ms(job.is_null(6) ? 0 : job.int64(6));
   s.set_finished_ms(job.is_null(7) ? 0 : job.int64(7));
 
-  auto counts = db_.prepare("SELECT state, COUNT(*), SUM(episode_count) FROM shards WHERE job_id=? GROUP BY state");
+  // Counts kept per job and state by triggers (migration 5): a few rows, however many shards
+  // the job has, so a poll costs the same for a job of ten shards and one of a million.
+  auto counts = db_.prepare("SELECT state, shards, episodes FROM job_shard_counts WHERE job_id=?");
   counts.bind(1, job_id);
   while (counts.step()) {
     const auto n = static_cast<int32_t>(counts.int64(1));
@@ -111,10 +186,9 @@ std::optional<v1::JobStatus> Store::job_status_locked(int64_t job_id) {
   while (errors.step())
     s.add_errors("shard " + std::to_string(errors.int64(0)) + " attempt " + std::to_string(errors.int64(1)) +
                  " (worker " + std::to_string(errors.int64(2)) + ", " + errors.text(3) + "): " + errors.text(4));
-  auto files = db_.prepare("SELECT COUNT(*) FROM shard_files WHERE job_id=?");
+  auto files = db_.prepare("SELECT files FROM job_file_counts WHERE job_id=?");
   files.bind(1, job_id);
-  files.step();
-  s.set_shard_files(files.int64(0));
+  s.set_shard_files(files.step() ? files.int64(0) : 0);
   if (s.started_ms() > 0) {
     const int64_t end = s.finished_ms() > 0 ? s.finished_ms() : wall_now_ms();
     const double seconds = std::max<int64_t>(1, end - s.started_ms()) / 1000.0;
@@ -232,10 +306,14 @@ void Store::end_attempt(const v1::ShardRef& ref, const char* outcome, const std:
 void Store::finish_job_if_done(int64_t job_id, int64_t now_ms) {
   // Index lookups (state, job_id) only: this runs at every completion, and a
   // job may have many thousands of shards.
+  // A job whose shards are still going in (create_job's batches) is not done either.
   auto st = db_.prepare(
       "SELECT EXISTS(SELECT 1 FROM shards WHERE state=? AND job_id=?) OR "
-      "EXISTS(SELECT 1 FROM shards WHERE state=? AND job_id=?), EXISTS(SELECT 1 FROM shards WHERE state=? AND job_id=?)");
-  st.bind(1, kPending).bind(2, job_id).bind(3, kLeased).bind(4, job_id).bind(5, kFailed).bind(6, job_id);
+      "EXISTS(SELECT 1 FROM shards WHERE state=? AND job_id=?) OR "
+      "(SELECT shards FROM jobs WHERE id=?) > COALESCE((SELECT SUM(shards) FROM job_shard_counts WHERE job_id=?), 0), "
+      "EXISTS(SELECT 1 FROM shards WHERE state=? AND job_id=?)");
+  st.bind(1, kPending).bind(2, job_id).bind(3, kLeased).bind(4, job_id).bind(5, job_id).bind(6, job_id);
+  st.bind(7, kFailed).bind(8, job_id);
   st.step();
   if (st.int64(0) != 0) return;
   const int state = st.int64(1) != 0 ? v1::FAILED : v1::DONE;
@@ -416,7 +494,9 @@ CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id,
   if (file) {
     if (written.empty()) return {CompleteOutcome::Rejected, "the shard changed while its file was written; send it again"};
     auto st = db_.prepare(
-        "INSERT OR REPLACE INTO shard_files(job_id, shard_index, name, path, size, sha256) VALUES(?,?,?,?,?,?)");
+        "INSERT INTO shard_files(job_id, shard_index, name, path, size, sha256) VALUES(?,?,?,?,?,?) "
+        "ON CONFLICT(job_id, shard_index) DO UPDATE SET name=excluded.name, path=excluded.path, size=excluded.size, "
+        "sha256=excluded.sha256");  // an update, not a delete and insert: job_file_counts stays right
     st.bind(1, ref.job_id()).bind(2, ref.shard_index()).bind(3, file->name).bind(4, relative);
     st.bind(5, static_cast<int64_t>(file->data.size())).bind(6, file->sha256);
     st.run();
@@ -522,6 +602,18 @@ void Store::put_model(const std::string& sha256, const std::string& data, int64_
   st.run();
 }
 
+void Store::put_model_file(const std::string& sha256, const std::string& path, int64_t size, int64_t now_ms) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read the uploaded model " + path);
+  std::lock_guard lock(mutex_);
+  Transaction tx(db_);
+  auto st = db_.prepare("INSERT OR IGNORE INTO models(sha256, size, data, created_ms) VALUES(?,?,zeroblob(?),?)");
+  st.bind(1, sha256).bind(2, size).bind(3, size).bind(4, now_ms);
+  st.run();
+  if (db_.changes() == 1) db_.write_blob("models", "data", db_.last_insert_id(), in, size);
+  tx.commit();
+}
+
 std::optional<std::string> Store::model(const std::string& sha256) {
   std::lock_guard lock(mutex_);
   auto st = db_.prepare("SELECT data FROM models WHERE sha256=?");
@@ -556,7 +648,7 @@ std::vector<ShardStateCount> Store::shard_state_counts() {
   // A finished job's counts never change: counted once and kept, so a scrape counts only
   // the shards of jobs still running.
   auto jobs = db_.prepare("SELECT id, state FROM jobs ORDER BY id");
-  auto count = db_.prepare("SELECT state, COUNT(*) FROM shards WHERE job_id=? GROUP BY state ORDER BY state");
+  auto count = db_.prepare("SELECT state, shards FROM job_shard_counts WHERE job_id=? AND shards>0 ORDER BY state");
   while (jobs.step()) {
     const int64_t job = jobs.int64(0);
     const auto state = static_cast<v1::JobState>(jobs.int64(1));

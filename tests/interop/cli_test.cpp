@@ -113,7 +113,7 @@ TEST(InteropCli, BadTokenLinesAndBadCheckpointsAreErrorsNamingTheLineOrFile) {
   test::write_file_bytes(d.file("id.txt"), bad_id);
   r = run_mapfw("model forward --model " + m + " --tokens " + d.file("id.txt") + " --json");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find(d.file("id.txt") + ":3: token 1 '67' is not an id in 0..66"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(d.file("id.txt") + ":3: column 1: token 1 '67' is not an id in 0..66"), std::string::npos) << r.out;
   test::write_file_bytes(d.file("junk.pt"), "not a zip at all, just text\n");
   r = run_mapfw("model import --from mapf-gpt " + d.file("junk.pt") + " --out " + d.file("x.mfw"));
   EXPECT_EQ(r.code, 2);

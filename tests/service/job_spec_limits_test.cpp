@@ -116,6 +116,38 @@ TEST(JobSpecLimits, MapCellsOfAJobAreBounded) {
 
 // The one budget field is time_limit_ms; an older spec's time_limit_s and per-solver
 // params["time_limit_ms"] are read into it as the old worker read them, or refused.
+// The message of the SpecError a spec gets ("" when accepted).
+std::string refusal(const v1::JobSpec& spec) {
+  try {
+    mapfw::proto::validate_job_spec(spec);
+  } catch (const SpecError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(JobSpecLimits, MapsAreCountedBeforeAnyIsParsed) {
+  // 100,001 map files, and one maps.yaml of 100,001 maps: once parsed whole before "too many maps".
+  v1::JobSpec files = small_spec();
+  files.mutable_instances()->clear_generated();
+  files.mutable_instances()->mutable_files()->set_family("custom");
+  for (int i = 0; i < 100001; ++i) {
+    auto* m = files.mutable_instances()->mutable_files()->add_maps();
+    m->set_name("m" + std::to_string(i) + ".map");
+    m->set_content("type octile\nheight 1\nwidth 2\nmap\n..\n");
+  }
+  mapfw::test::AllocationCap cap(64 << 20);
+  EXPECT_NE(refusal(files).find("100001 maps, more than the 100000 one job may hold"), std::string::npos) << refusal(files);
+  v1::JobSpec yaml = small_spec();
+  yaml.mutable_instances()->clear_generated();
+  std::string text;
+  for (int i = 0; i < 100001; ++i) text += "m" + std::to_string(i) + ": |-\n  ..\n";
+  auto* m = yaml.mutable_instances()->mutable_files()->add_maps();
+  m->set_name("maps.yaml");
+  m->set_content(text);
+  EXPECT_NE(refusal(yaml).find("100001 maps, more than"), std::string::npos) << refusal(yaml);
+}
+
 TEST(JobSpecBudget, NewFieldIsBoundedAndNamed) {
   v1::JobSpec spec = small_spec();
   spec.set_time_limit_ms(-1);

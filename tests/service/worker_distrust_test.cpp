@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 
@@ -64,11 +65,24 @@ class HostileCoordinator final : public v1::Work::Service {
     reply->set_recorded(true);
     return grpc::Status::OK;
   }
-  grpc::Status FetchModel(grpc::ServerContext*, const v1::FetchModelRequest* request, grpc::ServerWriter<v1::ModelChunk>*) override {
-    std::lock_guard lock(mutex_);
-    fetched_.push_back(request->sha256());
-    return {grpc::StatusCode::NOT_FOUND, "no such model"};
+  grpc::Status FetchModel(grpc::ServerContext*, const v1::FetchModelRequest* request,
+                          grpc::ServerWriter<v1::ModelChunk>* writer) override {
+    {
+      std::lock_guard lock(mutex_);
+      fetched_.push_back(request->sha256());
+    }
+    if (model_bytes_ == 0) return {grpc::StatusCode::NOT_FOUND, "no such model"};
+    // A model without end (until the worker hangs up, or model_bytes_).
+    v1::ModelChunk chunk;
+    chunk.set_data(std::string(1 << 20, 'm'));
+    for (int64_t sent = 0; sent < model_bytes_; sent += static_cast<int64_t>(chunk.data().size())) {
+      if (!writer->Write(chunk)) break;
+      model_sent_ = sent + static_cast<int64_t>(chunk.data().size());
+    }
+    return grpc::Status::OK;
   }
+  int64_t model_bytes_ = 0;  // FetchModel: 0 answers NOT_FOUND, else streams this many bytes
+  std::atomic<int64_t> model_sent_{0};
 
   std::string error() {
     std::lock_guard lock(mutex_);
@@ -91,7 +105,7 @@ class HostileCoordinator final : public v1::Work::Service {
 };
 
 // Serves `fake`, runs one worker against it until it reports the shard failed (or completed).
-void run_worker_against(HostileCoordinator& fake, const std::string& name) {
+void run_worker_against(HostileCoordinator& fake, const std::string& name, int64_t max_model_bytes = int64_t{1} << 30) {
   grpc::ServerBuilder builder;
   int port = 0;
   builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
@@ -102,6 +116,7 @@ void run_worker_against(HostileCoordinator& fake, const std::string& name) {
   o.coordinator = "127.0.0.1:" + std::to_string(port);
   o.token = "t";
   o.cache_dir = mapfw::test::scratch_dir(name).string();
+  o.max_model_bytes = max_model_bytes;
   mapfw::worker::Worker worker(o);
   std::thread t([&] { worker.run(); });
   mapfw::test::eventually([&] { return fake.failed_ || fake.completed_; });
@@ -130,6 +145,27 @@ TEST(HostileCoordinator, ModelHashThatIsAPathIsNeverFetchedOrOpened) {
   EXPECT_TRUE(fake.failed_);
   EXPECT_TRUE(fake.fetched().empty()) << "fetched " << fake.fetched().front();
   EXPECT_NE(fake.error().find("model_hash"), std::string::npos) << fake.error();
+}
+
+TEST(HostileCoordinator, AModelLargerThanTheWorkerFetchesIsCutOffAndNotKept) {
+  // A coordinator that streams a model without end must not fill the worker's disk.
+  auto spec = two_episode_job();
+  spec.mutable_solvers(0)->set_name("mapfw-fast");
+  spec.mutable_solvers(0)->set_model_hash(std::string(64, 'a'));
+  HostileCoordinator fake(spec, 0, 2);
+  fake.model_bytes_ = int64_t{256} << 20;
+  run_worker_against(fake, "distrust-model-size", int64_t{4} << 20);
+  EXPECT_TRUE(fake.failed_);
+  EXPECT_FALSE(fake.completed_);
+  EXPECT_NE(fake.error().find("larger than the 4194304 bytes this worker fetches"), std::string::npos) << fake.error();
+  EXPECT_LT(fake.model_sent_.load(), int64_t{64} << 20) << "the worker read on past its bound";
+  // Nothing of it is left in the cache.
+  const auto models = std::filesystem::path(MAPFW_BINARY_DIR) / "test-scratch" / "distrust-model-size" / "models";
+  int64_t kept = 0;
+  if (std::filesystem::exists(models))
+    for (const auto& e : std::filesystem::recursive_directory_iterator(models))
+      if (e.is_regular_file()) kept += static_cast<int64_t>(e.file_size());
+  EXPECT_EQ(kept, 0);
 }
 
 TEST(HostileCoordinator, InvalidSpecIsRefusedBeforeItRuns) {

@@ -236,7 +236,14 @@ struct Worker::Impl {
     // renamed into place only once the hash matches, and removed on any failure.
     AtomicFile out(path);
     v1::ModelChunk chunk;
+    int64_t size = 0;
     while (reader->Read(&chunk)) {
+      size += static_cast<int64_t>(chunk.data().size());
+      if (size > options.max_model_bytes) {
+        context.TryCancel();
+        throw std::runtime_error("model " + sha256.substr(0, 12) + " is larger than the " +
+                                 std::to_string(options.max_model_bytes) + " bytes this worker fetches (--max-model-bytes)");
+      }
       out.write(chunk.data().data(), chunk.data().size());
       hash.update(chunk.data());
     }

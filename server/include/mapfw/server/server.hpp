@@ -24,6 +24,15 @@ struct ServerOptions {
   int heartbeat_ms = 5000;              // what workers are told to use
   int max_message_bytes = 16 << 20;     // bound on one request message
   int64_t max_model_bytes = int64_t{1} << 30;
+  // What one token holder can make the coordinator hold (docs/service.md, "Bounds"): work
+  // queued (jobs not finished, and their shards not finished; SubmitJob beyond either is
+  // RESOURCE_EXHAUSTED), WatchJob streams at once per job and per client connection, and
+  // model uploads at once (each streams to a file; more wait for a turn).
+  int64_t max_queued_jobs = 1000;
+  int64_t max_queued_shards = 10000000;
+  int max_watchers_per_job = 64;
+  int max_watchers_per_client = 16;
+  int max_concurrent_uploads = 2;
   int64_t max_shard_file_bytes = int64_t{1} << 30;
   // Decides whether a solver name is runnable by the workers (empty: accept any name).
   std::function<bool(const std::string&)> solver_known;

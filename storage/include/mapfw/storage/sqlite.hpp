@@ -6,6 +6,7 @@
 // of times a second, and compiling them was a third of its time).
 #include <cstdint>
 #include <mutex>
+#include <istream>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -82,6 +83,9 @@ class Database {
   int64_t total_changes() const;  // rows inserted, updated or deleted since the connection opened
   const std::string& path() const { return path_; }
   sqlite3* handle() { return db_; }
+  // Fills `size` bytes of the blob in `column` of row `rowid` of `table` (made with zeroblob)
+  // from `in`, a chunk at a time: a large value never sits whole in memory.
+  void write_blob(const char* table, const char* column, int64_t rowid, std::istream& in, int64_t size);
 
  private:
   sqlite3* db_ = nullptr;

@@ -67,6 +67,11 @@ struct SuccessRate {
   double csr_mean, isr_mean;
   std::string instance_scheme;  // groups of different schemes are never averaged together
 };
+// Work waiting in the coordinator: jobs not finished, and their shards not finished.
+struct QueueCounts {
+  int64_t jobs = 0;
+  int64_t shards = 0;  // pending or leased
+};
 struct WorkerInfo {
   int64_t id;
   std::string name;
@@ -81,9 +86,15 @@ class Store {
   const std::string& path() const { return db_.path(); }
   std::string files_dir() const { return db_.path() + ".files"; }
 
-  // Jobs. `spec` is the serialised spec with defaults applied.
+  // Jobs. `spec` is the serialised spec with defaults applied. The shards go in in batches of
+  // kShardBatch, each its own transaction under the mutex, so a job of a million shards never
+  // holds the store for more than one batch (other calls, and leases of the job's first
+  // shards, go on in between). A job counts as finished only once all its shards are in; a
+  // coordinator stopped halfway completes the job's shards when it opens the store again.
+  static constexpr size_t kShardBatch = 10000;
   int64_t create_job(const v1::JobSpec& spec, const std::string& family, int64_t episodes,
                      const std::vector<NewShard>& shards, int64_t now_ms);
+  QueueCounts queued();
   std::optional<v1::JobSpec> job_spec(int64_t job_id);
   std::optional<v1::JobStatus> job_status(int64_t job_id);
   std::vector<v1::JobStatus> list_jobs(int limit);
@@ -123,6 +134,8 @@ class Store {
   // Models by content hash.
   bool has_model(const std::string& sha256);
   void put_model(const std::string& sha256, const std::string& data, int64_t now_ms);
+  // The same from a file of `size` bytes, copied into the database a chunk at a time.
+  void put_model_file(const std::string& sha256, const std::string& path, int64_t size, int64_t now_ms);
   std::optional<std::string> model(const std::string& sha256);
 
   // Persistent counters (rejected calls, dropped duplicates) and metric queries.
@@ -135,6 +148,8 @@ class Store {
 
  private:
   void finish_job_if_done(int64_t job_id, int64_t now_ms);
+  void insert_shards(int64_t job_id, const std::vector<NewShard>& shards, size_t from, size_t to);
+  void complete_interrupted_jobs();
   void end_attempt(const v1::ShardRef& ref, const char* outcome, const std::string& error, int64_t now_ms);
   std::optional<v1::JobStatus> job_status_locked(int64_t job_id);
   CompletionCheck check_completion_locked(const v1::ShardRef& ref, int64_t worker_id);

@@ -19,6 +19,9 @@ struct WorkerOptions {
   int threads = 1;
   std::string name;       // shown by the coordinator (default: host name and pid)
   std::string cache_dir;  // models fetched from the coordinator (default: $TMPDIR/mapfw-worker-cache)
+  // A fetch that goes past this is cancelled and its partial file removed: a hostile or
+  // broken coordinator cannot fill the worker's disk.
+  int64_t max_model_bytes = int64_t{1} << 30;
   int pause_ms = 0;       // sleep after each episode (emulates slow solvers in demos and fault drills)
   int max_backoff_ms = 3000;
   int rpc_timeout_ms = 10000;
