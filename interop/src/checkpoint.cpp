@@ -5,6 +5,7 @@
 // are permuted head by head (an exact reordering: q.k is unchanged).
 #include "mapfw/interop/checkpoint.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -13,6 +14,7 @@
 #include <stdexcept>
 
 #include "mapfw/core/errors.hpp"
+#include "mapfw/core/foreign_text.hpp"
 #include "mapfw/core/json_string.hpp"
 #include "mapfw/interop/torch_file.hpp"
 #include "mapfw/model/tensor_table.hpp"
@@ -116,27 +118,33 @@ class Importer {
       if (k->kind != PyValue::Kind::Str) fail("field 'model' has a key that is a " + k->type_name() + ", not a name");
       std::string name = k->s;
       if (name.starts_with(kCompilePrefix)) name = name.substr(std::char_traits<char>::length(kCompilePrefix));
-      if (v->kind != PyValue::Kind::Tensor) fail("model['" + k->s + "'] is a " + v->type_name() + ", not a tensor");
-      if (!s.tensors.emplace(name, &v->tensor).second) fail("tensor " + name + " appears twice (with and without _orig_mod.)");
+      if (v->kind != PyValue::Kind::Tensor) fail("model[" + foreign_text(k->s) + "] is a " + v->type_name() + ", not a tensor");
+      if (!s.tensors.emplace(name, &v->tensor).second)
+        fail("tensor " + shown_name(name) + " appears twice (with and without _orig_mod.)");
       s.order.push_back(name);
     }
     return s;
   }
 
-  // Copies every mapped tensor into `w` after checking names, shapes and values.
-  void fill(const State& s, Weights& w, const std::string& shape_note) {
-    const std::vector<Mapping> table = format_table(w.config(), format_);
-    const Naming naming = naming_of(format_);
+  // The whole state dict against the network of `c`, before any Weights is built from it:
+  // every name expected (none missing, none unexpected), every shape, dtype and storage,
+  // each view inside its storage. And the tensors must fit the file: their bytes together
+  // at most the file's plus its largest tensor's (a tied head shares the embedding's
+  // storage), so no configuration claims more parameters than the file holds (a 497-byte
+  // checkpoint once made `model import` allocate 1.6 GB before it said "missing tensor").
+  void check_state(const State& s, const ModelConfig& c, const std::string& shape_note) const {
+    const std::vector<Mapping> table = format_table(c, format_);
     std::set<std::string> known;
     for (const Mapping& m : table) known.insert(m.source);
     for (const std::string& name : s.order)
       if (!known.count(name)) {
-        std::string why = "unexpected tensor " + name + " (not part of a " + std::string(checkpoint_format_name(format_)) +
-                          " network " + shape_note + ")";
+        std::string why = "unexpected tensor " + shown_name(name) + " (not part of a " +
+                          std::string(checkpoint_format_name(format_)) + " network " + shape_note + ")";
         if (name.ends_with(".bias") && name.find(format_ == CheckpointFormat::MapfGpt ? "transformer." : "shared_backbone.") == 0)
           why += ": the checkpoint has biases (bias=True); the backbone has none";
         fail(why);
       }
+    uint64_t bytes = 0, largest = 0;
     for (const Mapping& m : table) {
       auto it = s.tensors.find(m.source);
       if (it == s.tensors.end()) {
@@ -147,6 +155,23 @@ class Importer {
       if (t.shape != m.shape)
         fail("tensor " + m.source + " has shape " + shape_text(t.shape) + ", expected " + shape_text(m.shape) + " for " +
              shape_note);
+      const uint64_t b = file_.check(t, m.source);  // at most the file's size each: the sum cannot wrap
+      bytes += b;
+      largest = std::max(largest, b);
+    }
+    if (bytes > file_.size() + largest)
+      fail("the tensors of " + shape_note + " take " + std::to_string(bytes) + " bytes, more than the " +
+           std::to_string(file_.size()) + "-byte file holds (views that share storages beyond a tied head)");
+  }
+
+  // Copies every mapped tensor into `w`, checking values (check_state checked the rest).
+  void fill(const State& s, Weights& w) {
+    const std::vector<Mapping> table = format_table(w.config(), format_);
+    const Naming naming = naming_of(format_);
+    for (const Mapping& m : table) {
+      auto it = s.tensors.find(m.source);
+      if (it == s.tensors.end()) continue;  // optional: check_state refused the others
+      const PyTensor& t = *it->second;
       std::vector<float> v = file_.floats(t, m.source);
       if (m.target.empty()) {
         check_buffer(m, v, w.config());
@@ -245,11 +270,12 @@ Imported import_mapf_gpt(const std::string& path, const ImportOptions& o) {
   c.backbone_layers = static_cast<int>(layers);
   c.backbone_heads = static_cast<int>(heads);
   c.validate();
-  Imported out{Weights(c), {}};
   const State s = im.state(root);
   const std::string note = "n_layer=" + std::to_string(layers) + " n_head=" + std::to_string(heads) +
                            " n_embd=" + std::to_string(d);
-  im.fill(s, out.weights, "(" + note + ")");
+  im.check_state(s, c, "(" + note + ")");
+  Imported out{Weights(c), {}};
+  im.fill(s, out.weights);
   if (const PyValue* dropout = args->get("dropout"); dropout && dropout->kind == PyValue::Kind::Float && dropout->f != 0)
     out.notes.push_back("model_args['dropout'] = " + std::to_string(dropout->f) + " is a training setting; inference runs without dropout");
   std::string extra = R"(, "model_args": {"n_layer": )" + std::to_string(layers) + R"(, "n_head": )" + std::to_string(heads) +
@@ -339,10 +365,11 @@ Imported import_mapf_world(const std::string& path, const ImportOptions& o) {
   } catch (const std::invalid_argument& e) {
     im.fail(e.what());
   }
-  Imported out{Weights(c), {}};
   const std::string note = "n_embd=" + std::to_string(d) + ", backbone " + std::to_string(layers) + "x" +
                            std::to_string(heads) + ", world " + std::to_string(world_layers) + "x" + std::to_string(world_heads);
-  im.fill(s, out.weights, "(" + note + ")");
+  im.check_state(s, c, "(" + note + ")");
+  Imported out{Weights(c), {}};
+  im.fill(s, out.weights);
   std::string extra = R"(, "backbone_heads": )" + std::to_string(heads);
   if (const PyValue* st = root.get("step"); st && st->kind == PyValue::Kind::Int) extra += R"(, "step": )" + std::to_string(st->i);
   out.weights.metadata = metadata(CheckpointFormat::MapfWorld, path, o, extra);

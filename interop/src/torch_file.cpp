@@ -76,7 +76,7 @@ TorchFile TorchFile::read(const std::string& path) {
   if (const ZipEntry* order = zip.find(prefix + "byteorder"); order && zip.data(*order) != "little")
     throw InputError(path, 0, "checkpoint byte order " + foreign_text(zip.data(*order)) + " is not supported (little only)");
   PyRef root = read_pickle(zip.data(*pkl), path + " (" + shown_name(prefix + "data.pkl") + ")");
-  return TorchFile(std::move(zip), std::move(prefix), std::move(root));
+  return TorchFile(std::move(zip), std::move(prefix), std::move(root), static_cast<uint64_t>(size));
 }
 
 std::string_view TorchFile::storage_bytes(const PyTensor& t, const std::string& name) const {
@@ -85,7 +85,7 @@ std::string_view TorchFile::storage_bytes(const PyTensor& t, const std::string& 
   return zip_.data(*e);
 }
 
-std::vector<float> TorchFile::floats(const PyTensor& t, const std::string& name) const {
+uint64_t TorchFile::check(const PyTensor& t, const std::string& name) const {
   const int esize = element_size(t.storage_type);
   if (t.storage_type != "FloatStorage" && t.storage_type != "HalfStorage" && t.storage_type != "BFloat16Storage")
     throw InputError(path(), 0, "tensor " + shown_name(name) + " has dtype " + shown_name(t.storage_type) +
@@ -107,6 +107,19 @@ std::vector<float> TorchFile::floats(const PyTensor& t, const std::string& name)
   if (numel > 0 && last >= static_cast<uint64_t>(t.storage_numel))
     throw InputError(path(), 0, "tensor " + shown_name(name) + " reaches element " + std::to_string(last) + " of a storage of " +
                                     std::to_string(t.storage_numel));
+  // A view that repeats elements (a zero stride, as expand() makes) could claim far more
+  // elements than its file holds: one float as [2^30] asked 4 GB. No parameter is such a view.
+  if (numel > static_cast<uint64_t>(t.storage_numel))
+    throw InputError(path(), 0, "tensor " + shown_name(name) + " has " + std::to_string(numel) +
+                                    " elements, more than its storage's " + std::to_string(t.storage_numel) +
+                                    " (a view that repeats elements)");
+  return numel * static_cast<uint64_t>(esize);  // numel <= the storage's elements: no overflow
+}
+
+std::vector<float> TorchFile::floats(const PyTensor& t, const std::string& name) const {
+  const int esize = element_size(t.storage_type);
+  const uint64_t numel = check(t, name) / static_cast<uint64_t>(esize);
+  const std::string_view storage = storage_bytes(t, name);
   std::vector<float> out(numel);
   std::vector<int64_t> index(t.shape.size(), 0);
   const char* base = storage.data();

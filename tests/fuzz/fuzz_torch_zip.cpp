@@ -1,10 +1,12 @@
 // torch.save archives as `mapfw model import` reads them (interop::TorchFile::read: the ZIP
 // directory, entry overlap and CRC checks, the version and byte order entries, the pickle),
-// then every tensor reachable from the root widened to float32 (TorchFile::floats).
+// then every tensor reachable from the root widened to float32 (TorchFile::floats), and the
+// archive through both importers (the state dict checked whole before any Weights is built).
 #include <unordered_set>
 #include <vector>
 
 #include "fuzz_target.hpp"
+#include "mapfw/interop/checkpoint.hpp"
 #include "mapfw/interop/torch_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -26,5 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       }
     }
   });
+  for (const auto format : {mapfw::interop::CheckpointFormat::MapfGpt, mapfw::interop::CheckpointFormat::MapfWorld})
+    mapfw::fuzz::refusals_allowed([&] { (void)mapfw::interop::import_checkpoint(path, format); });
   return 0;
 }

@@ -5,14 +5,19 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <span>
+#include <utility>
+#include <vector>
 #include <fstream>
 #include <string>
 
 #include "allocation_cap.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/foreign_text.hpp"
+#include "mapfw/interop/checkpoint.hpp"
 #include "mapfw/interop/pickle.hpp"
 #include "mapfw/interop/token_lines.hpp"
+#include "mapfw/interop/torch_file.hpp"
 #include "mapfw/interop/zip_store.hpp"
 #include "test_files.hpp"
 
@@ -210,11 +215,58 @@ TEST(HostileTokenLines, EveryByteOfAFieldIsADigit) {
   EXPECT_NE(token_error(token_line("1 1")).find("column 513: more than 256 tokens"), std::string::npos);
 }
 
+TEST(HostileCheckpoint, TheStateDictIsCheckedWholeBeforeAnyWeightsAreBuilt) {
+  // model_args of a 64-layer, 4096-wide network over an empty state dict: a few hundred bytes
+  // that once made `model import` allocate the whole network before it said "missing tensor".
+  PickleWriter p;
+  p.begin_dict(false);
+  p.str("model");
+  p.begin_dict(true);
+  p.end_dict();
+  p.str("model_args");
+  p.begin_dict(false);
+  for (const auto& [key, value] : std::vector<std::pair<std::string, int>>{
+           {"n_layer", 64}, {"n_head", 16}, {"n_embd", 4096}, {"block_size", 256}, {"vocab_size", 67}}) {
+    p.str(key);
+    p.integer(value);
+  }
+  p.str("bias");
+  p.boolean(false);
+  p.end_dict();
+  p.end_dict();
+  test::TempDir dir;
+  write_torch_file(dir.file("tiny.pt"), p.finish(), {});
+  test::AllocationCap cap(64u << 20);
+  const std::string e = error_of([&] { import_checkpoint(dir.file("tiny.pt"), CheckpointFormat::MapfGpt); });
+  EXPECT_NE(e.find("missing tensor transformer.wte.weight"), std::string::npos) << e;
+  EXPECT_LT(cap.largest_request(), size_t{1} << 20) << "sized something from model_args";
+}
+
+TEST(HostileCheckpoint, AViewThatRepeatsOneElementIsRefusedBeforeItIsRead) {
+  // One float stored, seen as [2^28] with stride 0: a 1 GB read from a file of a few hundred bytes.
+  const std::string pkl("\x80\x02" "ctorch._utils\n_rebuild_tensor_v2\n((X\x07\x00\x00\x00" "storage"
+                        "ctorch\nFloatStorage\nX\x01\x00\x00\x00" "0" "X\x03\x00\x00\x00" "cpu" "K\x01tQ"
+                        "K\x00J\x00\x00\x00\x10\x85K\x00\x85\x89tR.",
+                        102);
+  test::TempDir dir;
+  const float one = 1.0f;
+  write_torch_file(dir.file("repeat.pt"), pkl, {{"0", std::span<const float>(&one, 1)}});
+  const TorchFile file = TorchFile::read(dir.file("repeat.pt"));
+  ASSERT_EQ(file.root().kind, PyValue::Kind::Tensor);
+  test::AllocationCap cap(64u << 20);
+  const std::string e = error_of([&] { file.floats(file.root().tensor, "w"); });
+  EXPECT_NE(e.find("tensor w has 268435456 elements, more than its storage's 1"), std::string::npos) << e;
+}
+
 TEST(ForeignText, EscapesAndCuts) {
   EXPECT_EQ(foreign_text("plain name"), "'plain name'");
   EXPECT_EQ(foreign_text(std::string("a\0b\n'\\", 6)), "'a\\x00b\\x0a\\'\\\\'");
   EXPECT_EQ(foreign_text("\xff\xfe"), "'\\xff\\xfe'");
   EXPECT_EQ(foreign_text(std::string(100, 'x'), 4), "'xxxx'... (100 bytes)");
+  EXPECT_EQ(shown_name("transformer.wte.weight"), "transformer.wte.weight");
+  EXPECT_EQ(shown_name("a b'c"), "a b'c");
+  EXPECT_EQ(shown_name("a\tb"), "'a\\x09b'");
+  EXPECT_EQ(shown_name(std::string(70, 'n')), "'" + std::string(64, 'n') + "'... (70 bytes)");
 }
 
 }  // namespace
