@@ -1,0 +1,193 @@
+// The coordinator under one token holder (issue 30), each figure beside a baseline of the same
+// run and printed as a ratio:
+//  - GetJob latency of a small job while 32 clients WatchJob a big job at the minimum interval,
+//    against the same GetJob on an idle coordinator;
+//  - SubmitJob of a big job (default a million one-episode shards): its wall time, and the
+//    worst GetJob latency of another job while it goes in, against the idle latency;
+//  - the coordinator's peak resident memory during 3 concurrent model uploads, against the bytes
+//    uploaded.
+// Run: build/bench/service/token_holder_bench [SHARDS] [UPLOAD_MB]   (defaults 1000000 and 300)
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "mapfw/client/client.hpp"
+#include "mapfw/proto/security.hpp"
+#include "mapfw/server/server.hpp"
+#include "mapfw/v1/service.grpc.pb.h"
+
+namespace {
+
+namespace v1 = mapfw::v1;
+using Clock = std::chrono::steady_clock;
+const std::string kToken = "bench-token";
+
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+// Peak resident set of this process (kB), and its reset (Linux: clear_refs 5).
+long peak_rss_kb() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+long rss_kb() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
+
+// A job of (about) `shards` one-episode shards: maps x seeds, a spec of a few KB.
+v1::JobSpec one_episode_shards(int64_t shards) {
+  const int64_t seeds = std::min<int64_t>(shards, 1000), maps = std::max<int64_t>(1, shards / seeds);
+  v1::JobSpec spec;
+  spec.set_kind(v1::EVAL);
+  spec.set_name("bench");
+  spec.mutable_instances()->mutable_generated()->set_family("empty");
+  spec.mutable_instances()->mutable_generated()->set_count(static_cast<int>(maps));
+  spec.add_agents(1);
+  for (int64_t s = 0; s < seeds; ++s) spec.add_seeds(static_cast<uint64_t>(s));
+  spec.add_solvers()->set_name("greedy");
+  spec.set_shard_size(1);
+  return spec;
+}
+
+struct Latency {
+  double median = 0, p99 = 0, max = 0;
+};
+Latency summarize(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return {v[v.size() / 2], v[std::min(v.size() - 1, v.size() * 99 / 100)], v.back()};
+}
+
+// GetJob of `job`, `n` times back to back.
+Latency get_latency(mapfw::client::Client& c, int64_t job, int n) {
+  std::vector<double> ms;
+  for (int i = 0; i < n; ++i) {
+    const auto t0 = Clock::now();
+    c.get(job);
+    ms.push_back(ms_since(t0));
+  }
+  return summarize(ms);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int64_t shards = argc > 1 ? std::stoll(argv[1]) : 1000000;
+  const int64_t upload_mb = argc > 2 ? std::stoll(argv[2]) : 300;
+  const auto dir = std::filesystem::temp_directory_path() / ("mapfw-token-holder-bench-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  mapfw::server::ServerOptions o;
+  o.db_path = (dir / "bench.sqlite").string();
+  o.token = kToken;
+  o.max_model_bytes = (upload_mb + 1) << 20;
+  auto server = std::make_unique<mapfw::server::Server>(o);
+  const std::string address = "127.0.0.1:" + std::to_string(server->port());
+  const mapfw::client::ClientOptions co{address, kToken, {}, 600000};
+  mapfw::client::Client client(co);
+
+  // 1. Uploads: 3 at once, of upload_mb each.
+  {
+    std::vector<std::string> files;
+    for (int k = 0; k < 3; ++k) {
+      files.push_back((dir / ("model" + std::to_string(k))).string());
+      std::ofstream out(files.back(), std::ios::binary);
+      std::string block(1 << 20, static_cast<char>('a' + k));
+      for (int64_t m = 0; m < upload_mb; ++m) {
+        block[0] = static_cast<char>(m);
+        out.write(block.data(), static_cast<std::streamsize>(block.size()));
+      }
+    }
+    reset_peak_rss();
+    const long before = rss_kb();
+    const auto t0 = Clock::now();
+    std::vector<std::thread> uploads;
+    for (const auto& f : files) uploads.emplace_back([&, f] { mapfw::client::Client(co).upload_model(f); });
+    for (auto& t : uploads) t.join();
+    const double seconds = ms_since(t0) / 1000;
+    const double grew_mb = (peak_rss_kb() - before) / 1024.0;
+    std::printf("uploads: 3 x %lld MB in %.1f s; peak resident growth %.0f MB = %.3fx the %lld MB uploaded\n",
+                static_cast<long long>(upload_mb), seconds, grew_mb, grew_mb / (3.0 * upload_mb),
+                static_cast<long long>(3 * upload_mb));
+    for (const auto& f : files) std::filesystem::remove(f);
+  }
+
+  // 2. Idle GetJob baseline, then SubmitJob of the big job with a GetJob poller beside it.
+  const int64_t small = client.submit(one_episode_shards(2)).job_id();
+  const Latency idle = get_latency(client, small, 300);
+  std::printf("GetJob idle: median %.3f ms, p99 %.3f ms, max %.3f ms (baseline)\n", idle.median, idle.p99, idle.max);
+  std::atomic<bool> submitting{true};
+  std::vector<double> during;
+  std::thread poller([&] {
+    mapfw::client::Client c(co);
+    while (submitting) {
+      const auto t0 = Clock::now();
+      c.get(small);
+      during.push_back(ms_since(t0));
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+  const auto t0 = Clock::now();
+  const int64_t big = client.submit(one_episode_shards(shards)).job_id();
+  const double submit_s = ms_since(t0) / 1000;
+  submitting = false;
+  poller.join();
+  const Latency beside = summarize(during);
+  std::printf("SubmitJob of %lld shards: %.2f s; GetJob of another job meanwhile: median %.3f ms, max %.1f ms = %.1fx "
+              "the idle median (%zu polls)\n",
+              static_cast<long long>(shards), submit_s, beside.median, beside.max, beside.max / idle.median, during.size());
+
+  // 3. 32 watchers of the big job at the minimum interval, each on a connection of its own.
+  std::atomic<bool> watching{true};
+  std::vector<std::thread> watchers;
+  std::atomic<int64_t> updates{0};
+  for (int k = 0; k < 32; ++k)
+    watchers.emplace_back([&, k] {
+      grpc::ChannelArguments args;
+      args.SetInt("mapfw.watcher", k);  // distinct arguments: a connection each
+      auto channel = grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+      auto stub = v1::Jobs::NewStub(channel);
+      grpc::ClientContext c;
+      mapfw::proto::prepare_call(c, kToken, std::chrono::seconds(600));
+      v1::WatchJobRequest req;
+      req.set_job_id(big);
+      req.set_interval_ms(50);
+      std::thread stopper([&] {
+        while (watching) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        c.TryCancel();
+      });
+      auto reader = stub->WatchJob(&c, req);
+      v1::JobStatus s;
+      while (reader->Read(&s)) ++updates;
+      reader->Finish();
+      stopper.join();
+    });
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // the watchers are polling
+  const Latency watched = get_latency(client, small, 300);
+  watching = false;
+  for (auto& t : watchers) t.join();
+  std::printf("GetJob with 32 watchers of the %lld-shard job: median %.3f ms (%.2fx idle), p99 %.3f ms, max %.1f ms "
+              "(%.1fx idle median)\n",
+              static_cast<long long>(shards), watched.median, watched.median / idle.median, watched.p99, watched.max,
+              watched.max / idle.median);
+  server->shutdown();
+  server.reset();
+  std::filesystem::remove_all(dir);
+  return 0;
+}
