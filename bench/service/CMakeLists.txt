@@ -6,4 +6,6 @@ if(TARGET mapfw_client)
   # The coordinator under one token holder: a plain program printing each figure beside its baseline.
   add_executable(token_holder_bench token_holder_bench.cpp)
   target_link_libraries(token_holder_bench PRIVATE mapfw_client mapfw_server)
+  target_include_directories(token_holder_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(token_holder_bench PRIVATE MAPFW_BINARY_DIR="${PROJECT_BINARY_DIR}")
 endif()

@@ -4,15 +4,17 @@
 //    against the same GetJob on an idle coordinator;
 //  - SubmitJob of a big job (default a million one-episode shards): its wall time, and the
 //    worst GetJob latency of another job while it goes in, against the idle latency;
-//  - the coordinator's peak resident memory during 3 concurrent model uploads, against the bytes
-//    uploaded.
-// Run: build/bench/service/token_holder_bench [SHARDS] [UPLOAD_MB]   (defaults 1000000 and 300)
+//  - the peak resident memory of a `mapfw serve` during 3 concurrent model uploads, against the
+//    bytes uploaded.
+// Run: build/bench/service/token_holder_bench [SHARDS] [UPLOAD_MB]   (defaults 1000000 and 300; uploads of
+// at most the coordinator's 1 GiB max_model_bytes)
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -25,6 +27,7 @@
 #include "mapfw/proto/security.hpp"
 #include "mapfw/server/server.hpp"
 #include "mapfw/v1/service.grpc.pb.h"
+#include "process.hpp"
 
 namespace {
 
@@ -34,22 +37,15 @@ const std::string kToken = "bench-token";
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-// Peak resident set of this process (kB), and its reset (Linux: clear_refs 5).
-long peak_rss_kb() {
-  std::ifstream in("/proc/self/status");
+// A process's resident set now and at its peak (kB), and the peak's reset (Linux: clear_refs 5).
+long status_kb(pid_t pid, const char* field) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
   std::string line;
   while (std::getline(in, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
+    if (line.rfind(field, 0) == 0) return std::stol(line.substr(std::string(field).size()));
   return -1;
 }
-long rss_kb() {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-  return -1;
-}
-void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
+void reset_peak_rss(pid_t pid) { std::ofstream("/proc/" + std::to_string(pid) + "/clear_refs") << "5"; }
 
 // A job of (about) `shards` one-episode shards: maps x seeds, a spec of a few KB.
 v1::JobSpec one_episode_shards(int64_t shards) {
@@ -96,14 +92,28 @@ int main(int argc, char** argv) {
   mapfw::server::ServerOptions o;
   o.db_path = (dir / "bench.sqlite").string();
   o.token = kToken;
-  o.max_model_bytes = (upload_mb + 1) << 20;
   auto server = std::make_unique<mapfw::server::Server>(o);
   const std::string address = "127.0.0.1:" + std::to_string(server->port());
   const mapfw::client::ClientOptions co{address, kToken, {}, 600000};
   mapfw::client::Client client(co);
 
-  // 1. Uploads: 3 at once, of upload_mb each.
+  // 1. Uploads: 3 at once, of upload_mb each, to a `mapfw serve` of its own (so that only the
+  // coordinator's memory is measured, not the clients').
   {
+    std::ofstream(dir / "token") << kToken << "\n";
+    std::filesystem::permissions(dir / "token", std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+    // MAPFW_SERVE_BINARY: another build's mapfw (an older one gives the figure before a change).
+    const char* other = std::getenv("MAPFW_SERVE_BINARY");
+    mapfw::test::Process serve({other ? std::string(other) : mapfw::test::mapfw_binary(), "serve", "--db",
+                                (dir / "uploads.sqlite").string(), "--port", "0", "--no-metrics", "--token-file",
+                                (dir / "token").string()},
+                               (dir / "serve.log").string());
+    const auto port = serve.wait_for("listening on 127\\.0\\.0\\.1:([0-9]+)");
+    if (!port) {
+      std::fprintf(stderr, "mapfw serve did not start: %s\n", serve.output().c_str());
+      return 1;
+    }
+    mapfw::client::ClientOptions uo{"127.0.0.1:" + *port, kToken, {}, 600000};
     std::vector<std::string> files;
     for (int k = 0; k < 3; ++k) {
       files.push_back((dir / ("model" + std::to_string(k))).string());
@@ -114,17 +124,19 @@ int main(int argc, char** argv) {
         out.write(block.data(), static_cast<std::streamsize>(block.size()));
       }
     }
-    reset_peak_rss();
-    const long before = rss_kb();
+    mapfw::client::Client(uo).list(1);  // the coordinator is up and has served a call
+    reset_peak_rss(serve.pid());
+    const long before = status_kb(serve.pid(), "VmRSS:");
     const auto t0 = Clock::now();
     std::vector<std::thread> uploads;
-    for (const auto& f : files) uploads.emplace_back([&, f] { mapfw::client::Client(co).upload_model(f); });
+    for (const auto& f : files) uploads.emplace_back([&, f] { mapfw::client::Client(uo).upload_model(f); });
     for (auto& t : uploads) t.join();
     const double seconds = ms_since(t0) / 1000;
-    const double grew_mb = (peak_rss_kb() - before) / 1024.0;
-    std::printf("uploads: 3 x %lld MB in %.1f s; peak resident growth %.0f MB = %.3fx the %lld MB uploaded\n",
+    const double grew_mb = (status_kb(serve.pid(), "VmHWM:") - before) / 1024.0;
+    std::printf("uploads: 3 x %lld MB at once in %.1f s; the coordinator's peak resident set grew %.0f MB = %.3fx the %lld MB "
+                "uploaded (from %.0f MB)\n",
                 static_cast<long long>(upload_mb), seconds, grew_mb, grew_mb / (3.0 * upload_mb),
-                static_cast<long long>(3 * upload_mb));
+                static_cast<long long>(3 * upload_mb), before / 1024.0);
     for (const auto& f : files) std::filesystem::remove(f);
   }
 
