@@ -6,6 +6,7 @@
 #include <memory>
 #include <thread>
 
+#include "cli_util.hpp"
 #include "command_registry.hpp"
 #include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/server/server.hpp"
@@ -96,26 +97,26 @@ const bool registered = mapfw::app::register_command({"serve", [](CLI::App& root
   cmd->add_option("--tls-cert", o->tls_cert, "PEM certificate: serve TLS");
   cmd->add_option("--tls-key", o->tls_key, "PEM private key of --tls-cert");
   cmd->add_option("--lease-ms", o->lease_ms, "a lease not renewed for this long returns its shard to the queue")
-      ->check(CLI::PositiveNumber);
+      ->check(mapfw::app::positive_number());
   cmd->add_option("--heartbeat-ms", o->heartbeat_ms, "heartbeat interval the workers are told to use")
-      ->check(CLI::PositiveNumber);
+      ->check(mapfw::app::positive_number());
   cmd->add_option("--drain-ms", o->drain_ms,
                   "on SIGTERM, report NOT_SERVING and hand out no new leases for this long before stopping, "
                   "so results in flight still land (0: stop at once)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(mapfw::app::non_negative_number());
   auto& b = o->bounds;
   cmd->add_option("--max-queued-jobs", b.max_queued_jobs, "jobs queued or running at once; SubmitJob beyond is refused")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(mapfw::app::positive_number());
   cmd->add_option("--max-queued-shards", b.max_queued_shards, "unfinished shards of all jobs; SubmitJob beyond is refused")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(mapfw::app::positive_number());
   cmd->add_option("--max-watchers-per-job", b.max_watchers_per_job, "WatchJob streams on one job at once")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(mapfw::app::positive_number());
   cmd->add_option("--max-watchers-per-client", b.max_watchers_per_client, "WatchJob streams of one client connection")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(mapfw::app::positive_number());
   cmd->add_option("--max-concurrent-uploads", b.max_concurrent_uploads, "model uploads at once (the others wait)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(mapfw::app::positive_number());
   cmd->add_option("--max-model-bytes", b.max_model_bytes, "largest model upload accepted")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(mapfw::app::positive_number());
   cmd->callback([o] { run(*o); });
 }, 60});
 

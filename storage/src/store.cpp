@@ -11,6 +11,7 @@
 
 #include "mapfw/core/atomic_file.hpp"
 #include "mapfw/core/instance.hpp"
+#include "job_spec_columns.hpp"
 #include "mapfw/storage/migrations.hpp"
 
 namespace mapfw::storage {
@@ -39,6 +40,7 @@ const char* shard_state_label(int state) {
 
 Store::Store(const std::string& path) : db_(path) {
   migrate(db_);
+  backfill_job_spec_columns(db_);  // jobs stored before the views existed
   complete_interrupted_jobs();
 }
 
@@ -73,6 +75,7 @@ int64_t Store::create_job(const v1::JobSpec& spec, const std::string& family, in
       job.bind(7, episodes).bind(8, spec.max_attempts()).bind(9, now_ms);
       job.run();
       job_id = db_.last_insert_id();
+      insert_job_spec_columns(db_, job_id, spec);
     }
     insert_shards(job_id, shards, from, to);
     // The shards of the last batch may all be done already (leased and completed in between).
@@ -165,7 +168,7 @@ std::optional<v1::JobStatus> Store::job_status_locked(int64_t job_id) {
   s.set_started_ms(job.is_null(6) ? 0 : job.int64(6));
   s.set_finished_ms(job.is_null(7) ? 0 : job.int64(7));
 
-  // Counts kept per job and state by triggers (migration 6): a few rows, however many shards
+  // Counts kept per job and state by triggers (migration 7): a few rows, however many shards
   // the job has, so a poll costs the same for a job of ten shards and one of a million.
   auto counts = db_.prepare("SELECT state, shards, episodes FROM job_shard_counts WHERE job_id=?");
   counts.bind(1, job_id);

@@ -27,7 +27,9 @@ TEST(CommandBounds, CountsOutsideTheirBoundAreUsageErrors) {
   expect_usage_error("instance --maps " + kMap + " --seed 0 --agents 2147483647", "not in range 1 to 100000");
   expect_usage_error("gen-maps --family random --count 2000000000 --out /nonexistent", "not in range 1 to 100000");
   expect_usage_error("dataset generate --maps 2000000000 --out /nonexistent", "not in range 1 to 100000");
-  expect_usage_error("dataset generate --seeds 2000000000 --out /nonexistent", "not in range 1 to 100000");
+  expect_usage_error("dataset generate --count 2000000000 --out /nonexistent", "not in range 1 to 100000");
+  // --seeds is a list there too now; the count older mapfw read is refused before anything is sized.
+  expect_usage_error("dataset generate --seeds 2000000000 --out /nonexistent", "--seeds 2000000000: a list of instance seeds");
   expect_usage_error("solve --family random --agents 2147483647", "not in range 1 to 100000");
 }
 
