@@ -24,6 +24,7 @@ struct EvalServiceOptions {
   // Filled by eval from its own flags.
   std::string model;
   int time_limit_ms = 0;
+  std::string precision;  // --precision: the jobs' spec field (empty: fp32)
   int worker_threads = 1;
   // Polled while the jobs run (Ctrl-C): embedded, the run's jobs are cancelled and the rows stored
   // so far come back; with --coordinator, the wait ends and the jobs keep running there.
