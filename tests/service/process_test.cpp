@@ -229,11 +229,13 @@ TEST_F(Service, WorkerAndClientWithoutTheTokenAreRefused) {
 
 TEST_F(Service, SubmitWithABadFieldExitsSixNamingIt) {
   auto server = serve(5000);
+  // A field the command line lets through (its own bounds refuse e.g. --agents 8,0 with exit 2,
+  // tests/app/cli_bounds_test.cpp) and the coordinator's validation refuses.
   auto [rc, out] = cli({"submit", "--coordinator", address(), "--token-file", token_file_, "--family", "random",
-                        "--agents", "8,0", "--solver", mapfw::test::stepwise_solver()},
+                        "--agents", "8", "--time-limit-ms", "99999999", "--solver", mapfw::test::stepwise_solver()},
                        "submit-bad.log");
   EXPECT_EQ(rc, 6) << out;
-  EXPECT_NE(out.find("agents[1]"), std::string::npos) << out;
+  EXPECT_NE(out.find("time_limit_ms"), std::string::npos) << out;
   auto [rc2, out2] = cli({"status", "999", "--coordinator", address(), "--token-file", token_file_}, "status-missing.log");
   EXPECT_EQ(rc2, 5) << out2;
 }
