@@ -26,11 +26,23 @@ set(MAPFW_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/mapfw)
 set(mapfw_python_sources src/module.cpp src/common.cpp src/interrupt.cpp src/bind_maps.cpp src/bind_env.cpp
     src/bind_solve.cpp src/bind_tokens.cpp)
 set(mapfw_python_libs mapfw_core mapfw_solvers mapfw_tokens mapfw_expert_data)
-
+set(mapfw_python_definitions)
+# The lean build has the model but no eval layer or service: their bindings are left out.
+if(TARGET mapfw_model AND TARGET mapfw_interop)
+  list(APPEND mapfw_python_sources src/bind_model.cpp)
+  list(APPEND mapfw_python_libs mapfw_model mapfw_interop)
+  list(APPEND mapfw_python_definitions MAPFW_PYTHON_MODEL)
+endif()
+if(TARGET mapfw_embedded)
+  list(APPEND mapfw_python_sources src/bind_eval.cpp src/bind_service.cpp)
+  list(APPEND mapfw_python_libs mapfw_eval mapfw_client mapfw_embedded)
+  list(APPEND mapfw_python_definitions MAPFW_PYTHON_SERVICE)
+endif()
 
 pybind11_add_module(mapfw_python MODULE ${mapfw_python_sources})
 set_target_properties(mapfw_python PROPERTIES OUTPUT_NAME _mapfw LIBRARY_OUTPUT_DIRECTORY ${MAPFW_PYTHON_PACKAGE_DIR})
 target_link_libraries(mapfw_python PRIVATE ${mapfw_python_libs})
+target_compile_definitions(mapfw_python PRIVATE ${mapfw_python_definitions})
 
 
 # A shared module can hold only position-independent code: every static library linked

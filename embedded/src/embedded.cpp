@@ -90,58 +90,94 @@ class WorkerProcesses {
 
 }  // namespace
 
-EmbeddedResult run_embedded(const std::vector<v1::JobSpec>& specs, const EmbeddedOptions& options) {
-  if (options.workers < 1) throw std::runtime_error("--workers must be at least 1");
-  EmbeddedResult result;
-  const auto tmp = std::filesystem::temp_directory_path();
-  const std::string tag = std::to_string(getpid()) + "-" + random_hex(4);
-  result.db_path = options.db_path.empty() ? (tmp / ("mapfw-embedded-" + tag + ".sqlite")).string() : options.db_path;
-
-  // A fresh secret for this run, handed to the workers in a private file.
-  const std::string token = random_hex(24);
-  const std::string token_file = (tmp / ("mapfw-embedded-" + tag + ".token")).string();
-  {
-    const int fd = ::open(token_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    if (fd < 0 || ::write(fd, token.data(), token.size()) != static_cast<ssize_t>(token.size()))
-      throw std::runtime_error(token_file + ": cannot write the token file");
-    ::close(fd);
-  }
+struct LocalService::Impl {
   struct RemoveOnExit {
     std::string path;
-    ~RemoveOnExit() { std::filesystem::remove(path); }
-  } remove_token{token_file};
+    ~RemoveOnExit() {
+      if (!path.empty()) std::filesystem::remove(path);
+    }
+  };
+  EmbeddedOptions options;
+  std::string db_path, token, token_file, address;
+  RemoveOnExit remove_token;  // declared before the server and workers: removed after they stop
+  std::unique_ptr<server::Server> server;
+  WorkerProcesses workers;
+};
+
+LocalService::LocalService(const EmbeddedOptions& options) : impl_(std::make_unique<Impl>()) {
+  if (options.workers < 1) throw std::runtime_error("--workers must be at least 1");
+  Impl& s = *impl_;
+  s.options = options;
+  const auto tmp = std::filesystem::temp_directory_path();
+  const std::string tag = std::to_string(getpid()) + "-" + random_hex(4);
+  s.db_path = options.db_path.empty() ? (tmp / ("mapfw-embedded-" + tag + ".sqlite")).string() : options.db_path;
+
+  // A fresh secret for this run, handed to the workers in a private file.
+  s.token = random_hex(24);
+  s.token_file = (tmp / ("mapfw-embedded-" + tag + ".token")).string();
+  {
+    const int fd = ::open(s.token_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    if (fd < 0 || ::write(fd, s.token.data(), s.token.size()) != static_cast<ssize_t>(s.token.size())) {
+      if (fd >= 0) ::close(fd);
+      throw std::runtime_error(s.token_file + ": cannot write the token file");
+    }
+    ::close(fd);
+  }
+  s.remove_token.path = s.token_file;
 
   server::ServerOptions so;
-  so.db_path = result.db_path;
+  so.db_path = s.db_path;
   so.address = "127.0.0.1:0";
-  so.token = token;
+  so.token = s.token;
   so.lease_ms = options.lease_ms;
   so.heartbeat_ms = options.heartbeat_ms;
   so.solver_known = options.solver_known ? options.solver_known : [](const std::string& n) { return eval::solver_exists(n); };
   so.solver_model_problem = eval::solver_model_problem;
-  server::Server server(so);
-  const std::string address = "127.0.0.1:" + std::to_string(server.port());
-  client::Client client({address, token, {}, 15000});
+  s.server = std::make_unique<server::Server>(so);
+  s.address = "127.0.0.1:" + std::to_string(s.server->port());
+}
+
+LocalService::~LocalService() { stop(); }
+
+const std::string& LocalService::address() const { return impl_->address; }
+const std::string& LocalService::token() const { return impl_->token; }
+const std::string& LocalService::db_path() const { return impl_->db_path; }
+
+void LocalService::start_workers() {
+  Impl& s = *impl_;
+  const std::string program = s.options.worker_program.empty() ? self_executable() : s.options.worker_program;
+  for (int i = 0; i < s.options.workers; ++i)
+    s.workers.spawn({program, "work", "--coordinator", s.address, "--token-file", s.token_file, "--threads",
+                     std::to_string(s.options.worker_threads), "--name", "embedded-" + std::to_string(i), "--parent-pid",
+                     std::to_string(getpid())});
+}
+
+int LocalService::workers_alive() { return impl_->workers.alive(); }
+
+void LocalService::stop() {
+  impl_->workers.stop();
+  if (impl_->server) impl_->server->shutdown();
+}
+
+EmbeddedResult run_embedded(const std::vector<v1::JobSpec>& specs, const EmbeddedOptions& options) {
+  LocalService service(options);
+  EmbeddedResult result;
+  result.db_path = service.db_path();
+  client::Client client({service.address(), service.token(), {}, 15000});
   // Submitted before the workers start, so their first lease finds work (and a
   // refused spec starts no process). An RpcError keeps its code for the caller.
   result.jobs = client::submit_jobs(client, specs, options.model_path);
-
-  const std::string program = options.worker_program.empty() ? self_executable() : options.worker_program;
-  WorkerProcesses workers;
-  for (int i = 0; i < options.workers; ++i)
-    workers.spawn({program, "work", "--coordinator", address, "--token-file", token_file, "--threads",
-                   std::to_string(options.worker_threads), "--name", "embedded-" + std::to_string(i), "--parent-pid",
-                   std::to_string(getpid())});
+  service.start_workers();
 
   client::RunJobsOptions ro;
   ro.progress = options.progress;
   ro.poll_ms = 50;  // the job's end is noticed within 50 ms
   ro.check = [&] {
-    if (workers.alive() == 0) throw std::runtime_error("every worker process exited before the jobs ended");
+    if (service.workers_alive() == 0) throw std::runtime_error("every worker process exited before the jobs ended");
+    if (options.check) options.check();
   };
   client::wait_for_jobs(client, result.jobs, ro);
-  workers.stop();
-  server.shutdown();
+  service.stop();
   return result;
 }
 

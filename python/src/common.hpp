@@ -66,6 +66,7 @@ void bind_env(py::module_& m);
 void bind_solve(py::module_& m);
 void bind_tokens(py::module_& m);
 void bind_model(py::module_& m);
+void bind_eval(py::module_& m);
 void bind_service(py::module_& m);
 
 }  // namespace mapfw::python

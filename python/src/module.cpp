@@ -28,6 +28,7 @@ PYBIND11_MODULE(_mapfw, m) {
   mapfw::python::bind_model(m);
 #endif
 #ifdef MAPFW_PYTHON_SERVICE
+  mapfw::python::bind_eval(m);
   mapfw::python::bind_service(m);
 #endif
 }

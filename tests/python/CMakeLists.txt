@@ -21,11 +21,16 @@ function(mapfw_add_pytest)
   add_test(NAME ${T_NAME}
            COMMAND ${MAPFW_PYTHON_EXECUTABLE} -B -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/${T_FILE})
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}"
-    ENVIRONMENT "PYTHONPATH=${MAPFW_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;MAPFW_BINARY=$<TARGET_FILE:mapfw>;MAPFW_SHARED_DIR=${MAPFW_SHARED_DIR}")
+    ENVIRONMENT "PYTHONPATH=${MAPFW_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;MAPFW_BINARY=$<TARGET_FILE:mapfw>;MAPFW_SHARED_DIR=${MAPFW_SHARED_DIR};MAPFW_BUILD_DIR=${PROJECT_BINARY_DIR}")
 endfunction()
 
 mapfw_add_pytest(NAME python_maps_test FILE test_maps.py)
 mapfw_add_pytest(NAME python_env_test FILE test_env.py)
 mapfw_add_pytest(NAME python_solve_test FILE test_solve.py)
 mapfw_add_pytest(NAME python_tokens_test FILE test_tokens.py)
+mapfw_add_pytest(NAME python_numpy_tokenizer_test FILE test_numpy_tokenizer.py)
 mapfw_add_pytest(NAME python_interrupt_test FILE test_interrupt.py LABELS e2e)
+mapfw_add_pytest(NAME python_model_test FILE test_model.py)
+mapfw_add_pytest(NAME python_toolbox_test FILE test_toolbox.py)
+mapfw_add_pytest(NAME python_service_test FILE test_service.py LABELS e2e)
+mapfw_add_pytest(NAME python_install_test FILE test_install.py LABELS e2e)

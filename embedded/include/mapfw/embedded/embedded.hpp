@@ -6,6 +6,7 @@
 // the client library, a thin client of the protocol, holds no server.)
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,36 @@ struct EmbeddedOptions {
   std::function<void(const std::vector<v1::JobStatus>&)> progress;
   // Solver names the coordinator accepts (default: the eval layer's registry).
   std::function<bool(const std::string&)> solver_known;
+  // Called on every poll while run_embedded waits; throws to give up (e.g. Ctrl-C in Python).
+  std::function<void()> check;
+};
+
+// The parts of embedded mode, up until stop() or destruction: a coordinator on loopback in
+// this process with its SQLite file (db_path, or a fresh temporary one) and a fresh token,
+// handed to the worker processes in a private file. run_embedded runs jobs on one; the Python
+// module keeps one up while a `with mapfw.embedded(...)` block runs (docs/python.md).
+class LocalService {
+ public:
+  // Starts the coordinator (no workers yet). Throws std::runtime_error if it cannot.
+  explicit LocalService(const EmbeddedOptions& options);
+  ~LocalService();  // stop()
+  LocalService(const LocalService&) = delete;
+  LocalService& operator=(const LocalService&) = delete;
+
+  const std::string& address() const;  // 127.0.0.1:PORT
+  const std::string& token() const;
+  const std::string& db_path() const;
+  // Spawns options.workers `mapfw work` processes (options.worker_program, default: this
+  // process's executable); their output goes to /dev/null.
+  void start_workers();
+  // Worker processes that have not exited.
+  int workers_alive();
+  // Workers sent SIGTERM (leases given back) and reaped, then the coordinator shut down.
+  void stop();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 struct EmbeddedResult {
