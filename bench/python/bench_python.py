@@ -72,14 +72,17 @@ def main():
     obs = mapfw.Env(m, starts, goals).observations()
     py["model_fast"] = us_per_call(20, lambda: model.fast(obs))
 
-    what = {"instance": f"instance(map, {a.agents}, seed)", "env_step": f"Env.step, {a.agents} agents",
-            "env_observations": f"Env.observations, {a.agents} agents",
-            "observations_cold": f"observations, {a.token_agents} agents, new map",
-            "solve_first": f"solve lacam first_only, {a.agents} agents", "model_fast": f"Model.fast, {a.agents} obs"}
-    print(f"{'case':44} {'C++ us':>12} {'Python us':>12} {'overhead us':>12} {'Python/C++':>11}")
-    for key, label in what.items():
+    what = {"instance": (f"instance(map, {a.agents}, seed)", a.agents),
+            "env_step": (f"Env.step, {a.agents} agents", a.agents),
+            "env_observations": (f"Env.observations, {a.agents} agents", a.agents),
+            "observations_cold": (f"observations, {a.token_agents} agents, new map", a.token_agents),
+            "solve_first": (f"solve lacam first_only, {a.agents} agents", a.agents),
+            "model_fast": (f"Model.fast, {a.agents} obs", a.agents)}
+    print(f"{'case':42} {'C++ us':>11} {'Python us':>11} {'overhead us':>11} {'Python/C++':>10} "
+          f"{'C++ us/agent':>12} {'Py us/agent':>12}")
+    for key, (label, n) in what.items():
         c, p = baseline[key], py[key]
-        print(f"{label:44} {c:12.2f} {p:12.2f} {p - c:12.2f} {p / c:11.3f}")
+        print(f"{label:42} {c:11.2f} {p:11.2f} {p - c:11.2f} {p / c:10.3f} {c / n:12.3f} {p / n:12.3f}")
 
     # One state of many agents: mapfw against the numpy reference, the same tokens.
     t0 = time.perf_counter()

@@ -59,15 +59,23 @@ int main(int argc, char** argv) {
   std::printf("{");
   std::printf("\"instance\": %.3f", us_per_call(200, [&] { (void)make_instance(map, agents, 0); }));
 
-  {  // Env.step: the simulator's step and the tokenizer's (the env keeps both at the same step)
+  {  // Env.step: the simulator's step and the tokenizer's (the env keeps both at the same step), and
+     // what Env.step returns: positions, who is on its goal, done, the metrics
     Simulator sim(map.grid, inst, {OnTarget::Nothing, 1 << 30}, cache);
     tokens::ObservationEncoder enc(cache);
     enc.reset(sim);
     std::vector<Action> waits(agents, kWait);
+    std::vector<CellId> positions;
+    std::vector<uint8_t> on_goal(agents);
+    long sink = 0;
     std::printf(", \"env_step\": %.3f", us_per_call(2000, [&] {
       sim.step(waits);
       enc.step(sim);
+      positions = sim.positions();
+      for (int i = 0; i < agents; ++i) on_goal[i] = sim.on_goal(i);
+      sink += sim.metrics().soc + sim.done();
     }));
+    if (sink == -1) std::printf(" ");  // keeps the results used
     std::vector<uint8_t> tokens(static_cast<size_t>(agents) * tokens::kSeqLen);
     std::printf(", \"env_observations\": %.3f", us_per_call(200, [&] { enc.encode_all(tokens); }));
   }
