@@ -115,3 +115,19 @@ def test_refusals_carry_the_cli_messages(cli, service, token_file, tmp_path):
     with pytest.raises(mapfw.RpcError) as err:
         wrong.jobs()
     assert err.value.exit_code == 4
+
+
+def test_cancel_and_an_abandoned_watch(cli, service, token_file):
+    client = service.client
+    # Long LaCAM* episodes: the job is still running when it is cancelled.
+    spec = mapfw.eval_spec(mapfw.generate("random", 4, 1), [48], ["lacam"], seeds=list(range(16)), horizon=128,
+                           time_limit_ms=20000, shard_size=1)
+    job = client.submit(spec)
+    first = next(iter(client.watch(job, interval_ms=50)))  # dropped after one status: its reader stops
+    assert first["job_id"] == job
+    cancelled = client.cancel(job)
+    assert cancelled["state"] == "CANCELLED"
+    assert client.status(job)["state"] == "CANCELLED"
+    assert json.loads(cli.run("status", job, "--json", *connection(service, token_file)).stdout)["state"] == "CANCELLED"
+    # The watch of a cancelled job ends with that state.
+    assert list(client.watch(job, interval_ms=50))[-1]["state"] == "CANCELLED"
