@@ -26,6 +26,34 @@ py::array_t<int8_t> observations_of(const Env& env, int threads) {
   return to_numpy<uint8_t, int8_t>(std::move(tokens), {static_cast<py::ssize_t>(n), tokens::kSeqLen});
 }
 
+void EnvPolicy::reset(const EnvPtr& env, uint64_t seed) {
+  const Simulator* sims[] = {&env->sim};
+  const uint64_t seeds[] = {seed};
+  {
+    py::gil_scoped_release release;
+    policy_->reset(sims, seeds);
+  }
+  env_ = env;
+  last_t_ = -1;
+}
+
+py::array_t<uint8_t> EnvPolicy::act(const EnvPtr& env) {
+  if (env_.lock() != env) throw py::value_error("act: reset(env) first (this policy was reset with another env)");
+  if (env->sim.done()) throw py::value_error("act: the episode is over");
+  if (env->sim.t() == last_t_) throw py::value_error("act: one act per step (step the env first)");
+  std::vector<std::vector<Action>> actions(1);
+  actions[0].resize(static_cast<size_t>(env->sim.num_agents()));
+  {
+    py::gil_scoped_release release;
+    const Simulator* sims[] = {&env->sim};
+    const int slots[] = {0};
+    policy_->act(sims, slots, actions);
+  }
+  last_t_ = env->sim.t();
+  std::vector<uint8_t> out(actions[0].begin(), actions[0].end());
+  return to_numpy(std::move(out), {static_cast<py::ssize_t>(out.size())});
+}
+
 namespace {
 
 py::array_t<bool> on_goal_array(const Simulator& sim) {
@@ -43,6 +71,19 @@ OnTarget on_target_of(const std::string& name) {
 }  // namespace
 
 void bind_env(py::module_& m) {
+  py::class_<EnvPolicy>(m, "Policy",
+                        "A step-wise policy acting in one Env: a solver of the registry (`mapfw.Policy(solver, ...)`, "
+                        "where the service is built) or a MAPF-World mode (`Model.policy(...)`).")
+#ifdef MAPFW_PYTHON_SERVICE
+      .def(py::init(&registry_policy), py::arg("solver"), py::arg("model") = "", py::arg("time_limit_ms") = 1000,
+           py::arg("threads") = 1, "A solver of the registry (`solvers()`, `mapfw eval --list-solvers`).")
+#endif
+      .def("reset", &EnvPolicy::reset, py::arg("env"), py::arg("seed") = 0,
+           "Starts on env's current state (histories from here; LaCAM* plans the episode here). seed: an "
+           "evaluation passes the instance seed.")
+      .def("act", &EnvPolicy::act, py::arg("env"), "One action per agent (uint8) for env's current step.")
+      .def_property_readonly("solver", &EnvPolicy::solver, "The name results record.");
+
   py::class_<Env, EnvPtr>(m, "Env",
                           "One episode of the step simulator with POGEMA's soft collision system (swaps cancelled, "
                           "contested or blocked moves reverted to wait, the lowest index winning a contested free cell).")

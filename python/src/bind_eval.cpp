@@ -8,52 +8,20 @@
 #include "mapfw/eval/suite.hpp"
 
 namespace mapfw::python {
+
+// A solver of the registry with the model cache it was made with (kept alive beside it).
+std::unique_ptr<EnvPolicy> registry_policy(const std::string& solver, const std::string& model, int time_limit_ms,
+                                           int threads) {
+  eval::SolverOptions o;
+  o.time_limit_ms = time_limit_ms;
+  o.model_path = model;
+  o.threads = threads;
+  auto models = std::make_shared<eval::ModelCache>();
+  auto policy = eval::make_solver(solver, o, *models);
+  return std::make_unique<EnvPolicy>(std::move(policy), eval::canonical_solver_name(solver), std::move(models));
+}
+
 namespace {
-
-class SolverPolicy {
- public:
-  SolverPolicy(const std::string& solver, const std::string& model, int time_limit_ms, int threads) : name_(solver) {
-    eval::SolverOptions o;
-    o.time_limit_ms = time_limit_ms;
-    o.model_path = model;
-    o.threads = threads;
-    policy_ = eval::make_solver(solver, o, models_);
-  }
-  void reset(const EnvPtr& env, uint64_t seed) {
-    const Simulator* sims[] = {&env->sim};
-    const uint64_t seeds[] = {seed};
-    {
-      py::gil_scoped_release release;  // LaCAM* plans the whole episode here
-      policy_->reset(sims, seeds);
-    }
-    env_ = env;
-    last_t_ = -1;
-  }
-  py::array_t<uint8_t> act(const EnvPtr& env) {
-    if (env_.lock() != env) throw py::value_error("act: reset(env) first (this policy was reset with another env)");
-    if (env->sim.done()) throw py::value_error("act: the episode is over");
-    if (env->sim.t() == last_t_) throw py::value_error("act: one act per step (step the env first)");
-    std::vector<std::vector<Action>> actions(1);
-    actions[0].resize(static_cast<size_t>(env->sim.num_agents()));
-    {
-      py::gil_scoped_release release;
-      const Simulator* sims[] = {&env->sim};
-      const int slots[] = {0};
-      policy_->act(sims, slots, actions);
-    }
-    last_t_ = env->sim.t();
-    std::vector<uint8_t> out(actions[0].begin(), actions[0].end());
-    return to_numpy(std::move(out), {static_cast<py::ssize_t>(out.size())});
-  }
-  const std::string& name() const { return name_; }
-
- private:
-  std::string name_;
-  eval::ModelCache models_;
-  std::unique_ptr<BatchPolicy> policy_;
-  std::weak_ptr<Env> env_;
-  int last_t_ = -1;
-};
 
 py::dict suite_to_py(const eval::Suite& suite) {
   py::list families;
@@ -81,15 +49,6 @@ py::dict suite_to_py(const eval::Suite& suite) {
 }  // namespace
 
 void bind_eval(py::module_& m) {
-  py::class_<SolverPolicy>(m, "Policy",
-                           "A solver of the registry (`mapfw eval --list-solvers`) acting step by step in an Env, as "
-                           "evaluations run it: pibt, lacam (plans at reset, then follows its plan), greedy, mapfw-*.")
-      .def(py::init<const std::string&, const std::string&, int, int>(), py::arg("solver"), py::arg("model") = "",
-           py::arg("time_limit_ms") = 1000, py::arg("threads") = 1)
-      .def("reset", &SolverPolicy::reset, py::arg("env"), py::arg("seed") = 0,
-           "Starts on env's current state (an evaluation passes the instance seed).")
-      .def("act", &SolverPolicy::act, py::arg("env"), "One action per agent (uint8) for env's current step.")
-      .def_property_readonly("solver", &SolverPolicy::name);
   m.def("solvers", [] {
     std::vector<std::pair<std::string, std::string>> out;
     for (const auto& s : eval::list_solvers()) out.emplace_back(s.name, s.description);

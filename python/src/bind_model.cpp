@@ -22,44 +22,6 @@ namespace {
 
 namespace tk = tokens;
 
-// A policy acting in one Env at a time, reset with it (its episode state: histories, Slow's
-// predictions, the sampler, the shield's priorities).
-class EnvPolicy {
- public:
-  EnvPolicy(std::unique_ptr<model::ModelPolicy> policy) : policy_(std::move(policy)) {}
-  void reset(const EnvPtr& env, uint64_t seed) {
-    const Simulator* sims[] = {&env->sim};
-    const uint64_t seeds[] = {seed};
-    policy_->reset(sims, seeds);
-    env_ = env;
-    last_t_ = -1;
-  }
-  py::array_t<uint8_t> act(const EnvPtr& env) {
-    if (env_.lock() != env) throw py::value_error("act: reset(env) first (this policy was reset with another env)");
-    if (env->sim.done()) throw py::value_error("act: the episode is over");
-    if (env->sim.t() == last_t_) throw py::value_error("act: one act per step (step the env first)");
-    std::vector<std::vector<Action>> actions(1);
-    actions[0].resize(static_cast<size_t>(env->sim.num_agents()));
-    {
-      py::gil_scoped_release release;
-      const Simulator* sims[] = {&env->sim};
-      const int slots[] = {0};
-      policy_->act(sims, slots, actions);
-    }
-    last_t_ = env->sim.t();
-    std::vector<uint8_t> out(actions[0].begin(), actions[0].end());
-    return to_numpy(std::move(out), {static_cast<py::ssize_t>(out.size())});
-  }
-  // Whether this policy continues the episode of `env` at its current step.
-  bool continues(const EnvPtr& env) const { return env_.lock() == env && env->sim.t() == last_t_ + 1; }
-  const model::ModelPolicy& policy() const { return *policy_; }
-
- private:
-  std::unique_ptr<model::ModelPolicy> policy_;
-  std::weak_ptr<Env> env_;
-  int last_t_ = -1;
-};
-
 std::string solver_name(const std::string& mode, bool sample, bool shield) {
   return mode + (sample ? "+sample" : "") + (shield ? "+shield" : "");
 }
@@ -104,8 +66,10 @@ class Model {
                           to_numpy(std::move(world), {static_cast<py::ssize_t>(n), tk::kSeqLen, static_cast<py::ssize_t>(vocab)}));
   }
 
-  EnvPolicy policy(const std::string& mode, bool sample, bool shield) const {
-    return EnvPolicy(model::make_model_batch_policy(solver_name(mode, sample, shield), engine_));
+  std::unique_ptr<EnvPolicy> policy(const std::string& mode, bool sample, bool shield) const {
+    auto p = model::make_model_batch_policy(solver_name(mode, sample, shield), engine_);
+    std::string name = p->solver_name();
+    return std::make_unique<EnvPolicy>(std::move(p), std::move(name));
   }
 
   // One policy per (env, mode, seed), kept while it continues that env's episode.
@@ -114,7 +78,7 @@ class Model {
     std::erase_if(attached_, [&](const Attached& a) { return a.env.expired() || (a.env.lock() == env && !a.policy->continues(env)); });
     for (Attached& a : attached_)
       if (a.env.lock() == env && a.name == name && a.seed == seed) return a.policy->act(env);
-    auto p = std::make_unique<EnvPolicy>(policy(mode, sample, shield));
+    auto p = policy(mode, sample, shield);
     p->reset(env, seed);
     auto actions = p->act(env);
     attached_.push_back({env, name, seed, std::move(p)});
@@ -183,12 +147,6 @@ std::vector<std::string> export_checkpoint(const std::string& weights, const std
 }  // namespace
 
 void bind_model(py::module_& m) {
-  py::class_<EnvPolicy>(m, "ModelPolicy", "A MAPF-World policy (Fast, Slow(H), Thinking(H)) acting in one Env.")
-      .def("reset", &EnvPolicy::reset, py::arg("env"), py::arg("seed") = 0,
-           "Starts the policy on env's current state (histories from here); seed: the sampler's.")
-      .def("act", &EnvPolicy::act, py::arg("env"), "One action per agent (uint8) for env's current step.")
-      .def_property_readonly("solver", [](const EnvPolicy& self) { return self.policy().solver_name(); });
-
   py::class_<Model>(m, "Model", "A MAPF-World weight file (.mfw) on the Eigen inference engine.")
       .def(py::init<const std::string&, int>(), py::arg("path"), py::arg("threads") = 0,
            "threads: engine threads (0: every hardware thread).")
@@ -197,7 +155,7 @@ void bind_model(py::module_& m) {
       .def("hybrid", &Model::hybrid, py::arg("obs"),
            "Fast and world pass: (action logits (n, 5), world logits (n, 256, vocab)), the predicted next observation.")
       .def("policy", &Model::policy, py::arg("mode") = "fast", py::arg("sample") = false, py::arg("shield") = false,
-           "A policy for an Env: mode 'fast', 'slow2', 'think2', ... (docs/model.md).")
+           "A mapfw.Policy for an Env: mode 'fast', 'slow2', 'think2', ... (docs/model.md).")
       .def("act", &Model::act, py::arg("env"), py::arg("mode") = "fast", py::arg("sample") = false, py::arg("seed") = 0,
            py::arg("shield") = false,
            "The actions of every agent of env at its current step. The policy's episode state is kept between calls "
