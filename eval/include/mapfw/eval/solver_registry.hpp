@@ -9,12 +9,15 @@
 #include <string>
 #include <utility>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include "mapfw/core/policy.hpp"
+#include "mapfw/model/precision.hpp"
 
 namespace mapfw::model {
 class Engine;
+class Weights;
 }
 
 namespace mapfw::eval {
@@ -23,6 +26,7 @@ struct SolverOptions {
   int time_limit_ms = 1000;   // budget of planning solvers per episode
   std::string model_path;     // weight file of MAPF-World solvers
   int threads = 1;            // threads a solver may use inside one batch
+  model::Precision precision = model::kDefaultPrecision;  // MAPF-World solvers' matrix products
 };
 
 struct SolverInfo {
@@ -30,7 +34,7 @@ struct SolverInfo {
   std::string description;
 };
 
-// Loaded MAPF-World engines, one per (weight file, threads), each with its identity hashed over
+// Loaded MAPF-World engines, one per (weight file, threads, precision), each with its identity hashed over
 // the very bytes the engine was built from (read_weights keeps the file), so that a file replaced
 // while an evaluation runs cannot give its rows another model's name. An evaluation owns one and
 // passes it to every solver it makes: its batches share the loaded weights, and the file is
@@ -39,17 +43,17 @@ class ModelCache {
  public:
   struct Loaded {
     std::shared_ptr<model::Engine> engine;
-    std::string identity;  // model_identity of the bytes the engine was built from
+    std::string identity;  // model_identity of the weights the engine was built from
   };
   ModelCache();
   ~ModelCache();
   // Loads the weight file at the first call for (path, threads); throws InputError as load_engine.
-  Loaded get(const std::string& path, int threads);
+  Loaded get(const std::string& path, int threads, model::Precision precision = model::kDefaultPrecision);
   size_t loaded() const;  // engines loaded so far
 
  private:
   mutable std::mutex mutex_;
-  std::map<std::pair<std::string, int>, Loaded> loaded_;
+  std::map<std::tuple<std::string, int, model::Precision>, Loaded> loaded_;
 };
 
 // Known solver names (e.g. "greedy", "pibt", "lacam", "mapfw-fast", ...).
@@ -71,13 +75,15 @@ std::string solver_model_problem(const std::string& solver, std::string_view wei
 // The name recorded with results ("slow:2" -> "mapfw-slow2").
 std::string canonical_solver_name(const std::string& name);
 // A MAPF-World model's name in every result row, report, JSON line and log: the
-// SHA-256 (64 lowercase hex digits) of its weight file's bytes -- the identity the
-// service uploads, fetches and caches it by, and what `sha256sum FILE` prints.
-// (The FNV-1a checksum inside the file is an integrity check, not a name.)
-std::string model_identity(std::string_view weight_file_bytes);
-// model_identity of the weight file a solver's engine runs on ("" for solvers
+// SHA-256 of its canonical content (model::content_sha256: configuration and
+// tensors), so a model keeps its name through export and import. The SHA-256 of
+// the weight file, what `sha256sum FILE` prints and the key the service uploads,
+// fetches and caches a model by, is its provenance; the FNV-1a checksum inside
+// the file is an integrity check. Neither is a name.
+std::string model_identity(const model::Weights& weights);
+// model_identity of the weights a solver's engine runs on ("" for solvers
 // without a model): the identity `models` holds for it, computed once per loaded
-// engine over the bytes it was built from, so with the cache the solver was made
+// engine over the weights it was built from, so with the cache the solver was made
 // with it names exactly what the solver runs.
 std::string solver_model_hash(const std::string& name, const SolverOptions& options, ModelCache& models);
 
