@@ -37,10 +37,10 @@ for family in suite["families"]:
 print(f"suite {suite['name']}: " + ", ".join(f"{f['name']} ({min(len(f['maps']), args.maps or 10**9)} maps, agents "
                                               f"{f['agents']}, horizon {f['horizon']})" for f in suite["families"]))
 
-# 2. One eval job per family, the model uploaded and named by its SHA-256 in every row.
+# 2. One eval job per family, the model uploaded and named by its identity in every row.
 specs = mapfw.suite_specs(suite, args.solvers.split(","), max_maps=args.maps)
 model = mapfw.Model(args.model)
-print(f"model {args.model}: {model.config}, sha256 {model.sha256[:16]}...")
+print(f"model {args.model}: {model.config}, identity {model.identity[:16]}...")
 
 
 def progress(statuses):

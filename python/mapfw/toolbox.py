@@ -68,7 +68,7 @@ class PibtConfig(_Config):
 class MapfWorldConfig(_Config):
     """A MAPF-World weight file in mode fast, slow<H> or think<H>, argmax or seeded sampling."""
     _own = {"name": "mapfw-MAPF-World", "path_to_weights": "models/tiny-long-wait/model.mfw", "mode": "fast",
-            "sample": False, "shield": False, "threads": 0}
+            "sample": False, "shield": False, "threads": 0, "precision": "fp32"}
 
 
 class _Inference:
@@ -146,7 +146,7 @@ class PibtInference(_RegistryInference):
 
 class MapfWorldInference(_Inference):
     def __init__(self, cfg):
-        self.model = mapfw.Model(cfg.path_to_weights, threads=int(cfg.threads))
+        self.model = mapfw.Model(cfg.path_to_weights, threads=int(cfg.threads), precision=cfg.precision)
         super().__init__(cfg)
 
     def _start(self, env):

@@ -76,7 +76,9 @@ void bind_env(py::module_& m) {
                         "where the service is built) or a MAPF-World mode (`Model.policy(...)`).")
 #ifdef MAPFW_PYTHON_SERVICE
       .def(py::init(&registry_policy), py::arg("solver"), py::arg("model") = "", py::arg("time_limit_ms") = 1000,
-           py::arg("threads") = 1, "A solver of the registry (`solvers()`, `mapfw eval --list-solvers`).")
+           py::arg("threads") = 1, py::arg("precision") = "fp32",
+           "A solver of the registry (`solvers()`, `mapfw eval --list-solvers`); precision: a model's, as `mapfw eval "
+           "--precision`.")
 #endif
       .def("reset", &EnvPolicy::reset, py::arg("env"), py::arg("seed") = 0,
            "Starts on env's current state (histories from here; LaCAM* plans the episode here). seed: an "

@@ -11,11 +11,16 @@ namespace mapfw::python {
 
 // A solver of the registry with the model cache it was made with (kept alive beside it).
 std::unique_ptr<EnvPolicy> registry_policy(const std::string& solver, const std::string& model, int time_limit_ms,
-                                           int threads) {
+                                           int threads, const std::string& precision) {
   eval::SolverOptions o;
   o.time_limit_ms = time_limit_ms;
   o.model_path = model;
   o.threads = threads;
+  try {
+    o.precision = model::parse_precision(precision);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(std::string("precision: ") + e.what());
+  }
   auto models = std::make_shared<eval::ModelCache>();
   auto policy = eval::make_solver(solver, o, *models);
   return std::make_unique<EnvPolicy>(std::move(policy), eval::canonical_solver_name(solver), std::move(models));

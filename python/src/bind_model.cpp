@@ -13,14 +13,21 @@
 #include "mapfw/model/weights.hpp"
 #include "mapfw/tokens/sre.hpp"
 #include "mapfw/tokens/vocab.hpp"
-#ifdef MAPFW_PYTHON_SERVICE
-#include "mapfw/eval/solver_registry.hpp"
-#endif
 
 namespace mapfw::python {
 namespace {
 
 namespace tk = tokens;
+
+// The CLI's --precision values (app/commands/precision_option.hpp); where the CPU lacks the
+// instructions the engine runs fp32, which Model.precision shows.
+model::Precision precision_of(const std::string& name) {
+  try {
+    return model::parse_precision(name);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(std::string("precision: ") + e.what());
+  }
+}
 
 std::string solver_name(const std::string& mode, bool sample, bool shield) {
   return mode + (sample ? "+sample" : "") + (shield ? "+shield" : "");
@@ -28,9 +35,10 @@ std::string solver_name(const std::string& mode, bool sample, bool shield) {
 
 class Model {
  public:
-  Model(const std::string& path, int threads) {
+  Model(const std::string& path, int threads, const std::string& precision) {
     model::EngineOptions o;
     o.threads = threads;
+    o.precision = precision_of(precision);
     engine_ = model::load_engine(path, o);
     path_ = path;
   }
@@ -100,13 +108,9 @@ class Model {
   std::vector<Attached> attached_;
 };
 
-std::string identity(const model::Weights& w) {
-#ifdef MAPFW_PYTHON_SERVICE
-  return eval::model_identity(w.file_bytes());  // the name results give the model
-#else
-  return sha256_hex(w.file_bytes());
-#endif
-}
+// The model's name in results (docs/weights.md, "Model identity"): the SHA-256 of its canonical
+// content, the same after export and import (eval::model_identity names it so).
+std::string identity(const model::Weights& w) { return model::content_sha256(w); }
 
 interop::CheckpointFormat format_of(const std::string& name) {
   try {
@@ -133,7 +137,7 @@ py::dict import_checkpoint(const std::string& checkpoint, const std::string& out
   }
   py::dict d;
   d["path"] = out;
-  d["sha256"] = sha;
+  d["model"] = sha;
   d["notes"] = notes;
   return d;
 }
@@ -148,8 +152,12 @@ std::vector<std::string> export_checkpoint(const std::string& weights, const std
 
 void bind_model(py::module_& m) {
   py::class_<Model>(m, "Model", "A MAPF-World weight file (.mfw) on the Eigen inference engine.")
-      .def(py::init<const std::string&, int>(), py::arg("path"), py::arg("threads") = 0,
-           "threads: engine threads (0: every hardware thread).")
+      .def(py::init<const std::string&, int, const std::string&>(), py::arg("path"), py::arg("threads") = 0,
+           py::arg("precision") = "fp32",
+           "threads: engine threads (0: every hardware thread); precision: the matrix products in fp32 (the "
+           "reference), bf16 or int8 (docs/model.md), fp32 where the CPU lacks the instructions.")
+      .def_property_readonly("precision", [](const Model& self) { return model::precision_name(self.engine().precision()); },
+                             "What the matrix products run in.")
       .def("fast", &Model::fast, py::arg("obs"),
            "Action logits of observations ((n, 256) or (256,) token ids): float32 (n, 5), the fast head.")
       .def("hybrid", &Model::hybrid, py::arg("obs"),
@@ -165,15 +173,17 @@ void bind_model(py::module_& m) {
       .def_property_readonly("threads", [](const Model& self) { return self.engine().threads(); })
       .def_property_readonly("config", [](const Model& self) { return self.engine().config().describe(); })
       .def_property_readonly("parameters", [](const Model& self) { return self.engine().weights().parameter_count(); })
-      .def_property_readonly("sha256", [](const Model& self) { return identity(self.engine().weights()); },
-                             "The SHA-256 of the weight file, the model's name in results.")
+      .def_property_readonly("identity", [](const Model& self) { return identity(self.engine().weights()); },
+                             "The model's name in results: the SHA-256 of its content (configuration and tensors).")
+      .def_property_readonly("file_sha256", [](const Model& self) { return sha256_hex(self.engine().weights().file_bytes()); },
+                             "The SHA-256 of the weight file (provenance: what the service stores and fetches it by).")
       .def_property_readonly("metadata", [](const Model& self) { return self.engine().weights().metadata; })
       .def("__repr__", [](const Model& self) { return "<mapfw.Model " + self.path() + ": " + self.engine().config().describe() + ">"; });
 
   m.def("import_checkpoint", &import_checkpoint, py::arg("checkpoint"), py::arg("out"), py::arg("format") = "mapf-gpt",
         py::arg("name") = "", py::arg("backbone_heads") = 0,
         "A PyTorch checkpoint (format 'mapf-gpt' or 'mapf-world') as a weight file at `out`, as `mapfw model import`. "
-        "Returns {path, sha256, notes}.");
+        "Returns {path, model (its identity), notes}.");
   m.def("export_checkpoint", &export_checkpoint, py::arg("weights"), py::arg("out"), py::arg("format") = "mapf-world",
         "A weight file as a PyTorch checkpoint ('mapf-gpt' or 'mapf-world'), as `mapfw model export`. Returns the notes.");
 }

@@ -52,10 +52,10 @@ class EnvPolicy {
   int last_t_ = -1;
 };
 
-// mapfw.Policy(solver, model, time_limit_ms, threads): a solver of the eval layer's registry, as
+// mapfw.Policy(solver, model, time_limit_ms, threads, precision): a solver of the eval layer's registry, as
 // evaluations build it (bind_eval.cpp; the service build only).
 std::unique_ptr<EnvPolicy> registry_policy(const std::string& solver, const std::string& model, int time_limit_ms,
-                                           int threads);
+                                           int threads, const std::string& precision);
 
 // The metrics of the episode so far as a dict (csr, isr, soc, makespan, steps).
 py::dict metrics_dict(const EpisodeMetrics& m);

@@ -53,6 +53,19 @@ def test_fast_and_world_logits_equal_the_cli(cli, tmp_path, model):
     assert np.array_equal(model.fast(obs.view(np.uint8)), fast)
 
 
+@pytest.mark.parametrize("precision", ["bf16", "int8"])
+def test_lower_precision_logits_equal_the_cli(cli, tmp_path, precision):
+    obs = some_observations()
+    write_token_lines(tmp_path / "obs.txt", obs)
+    lines = cli.run("model", "forward", "--model", MODEL, "--tokens", tmp_path / "obs.txt", "--json", "--threads", 1,
+                    "--precision", precision).stdout.splitlines()
+    low = mapfw.Model(MODEL, threads=1, precision=precision)
+    assert low.precision in (precision, "fp32")  # fp32 where this CPU lacks the instructions
+    assert np.array_equal(low.fast(obs), np.array([json.loads(line)["fast"] for line in lines], dtype=np.float32))
+    with pytest.raises(ValueError, match="precision"):
+        mapfw.Model(MODEL, precision="fp8")
+
+
 @pytest.mark.parametrize("mode,sample", [("fast", False), ("slow2", True)])
 def test_an_episode_of_act_equals_mapfw_eval(cli, tmp_path, model, mode, sample):
     m = mapfw.load_map(RANDOM_MAPS, NAME)
@@ -103,7 +116,8 @@ def test_checkpoints_equal_the_cli(cli, tmp_path, model):
     printed = cli.run("model", "import", "--from", "mapf-world", ours, "--out", tmp_path / "cli.mfw", "--name",
                       "round-trip").stdout
     assert (tmp_path / "back.mfw").read_bytes() == (tmp_path / "cli.mfw").read_bytes()
-    assert back["sha256"] in printed and back["sha256"] == mapfw.Model(back["path"]).sha256
+    # The model keeps its name through export and import (its content's SHA-256), as the CLI prints it.
+    assert back["model"] in printed and back["model"] == mapfw.Model(back["path"]).identity == model.identity
     obs = some_observations()
     assert np.array_equal(mapfw.Model(back["path"], threads=1).fast(obs), model.fast(obs))
     # MAPF-GPT's format holds the fast path only: the import is a fast-only model.

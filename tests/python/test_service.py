@@ -68,7 +68,7 @@ def test_a_job_round_trip(cli, service, token_file):
         metrics = env.metrics()
         assert (metrics["csr"], metrics["soc"], metrics["makespan"]) == (row["csr"], row["soc"], row["makespan"])
         if row["solver"] == "mapfw-fast":
-            assert row["model_hash"] == model.sha256
+            assert row["model_hash"] == model.identity
 
 
 def json_status(cli, service, token_file, job):
