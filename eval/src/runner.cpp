@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "mapfw/core/instance.hpp"
+#include "mapfw/model/engine.hpp"
 #include "mapfw/eval/text_table.hpp"
 
 namespace mapfw::eval {
@@ -28,7 +29,21 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
   if (!solver_exists(config.solver)) make_solver(config.solver, config.options);  // throws with the known names
   std::vector<EpisodeRecord> records(tasks.size());
   std::atomic<size_t> next{0}, done{0};
+  std::atomic<bool> stopped{false};
   std::mutex progress_mutex;
+  // Guarded by progress_mutex: which records are finished, and how many lead ones went to on_record.
+  std::vector<char> finished(tasks.size(), 0);
+  size_t handed = 0;
+  auto hand_over = [&](bool with_gaps) {
+    if (!config.on_record) return;
+    for (size_t k = handed; k < tasks.size(); ++k) {
+      if (finished[k] == 0 && !with_gaps) break;
+      if (finished[k] != 1) continue;
+      config.on_record(k, records[k]);
+      finished[k] = 2;  // handed
+    }
+    while (handed < tasks.size() && finished[handed] == 2) ++handed;
+  };
   std::exception_ptr failure;
   int threads = std::max(1, std::min<int>(config.threads, static_cast<int>(tasks.size())));
   size_t batch = static_cast<size_t>(std::max(1, config.batch_size));
@@ -47,6 +62,9 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
   std::vector<std::unique_ptr<BatchPolicy>> solvers;
   for (int t = 0; t < threads; ++t) solvers.push_back(make_solver(config.solver, options, models));
   const std::string model_hash = solver_model_hash(config.solver, options, models);
+  // What the engine runs (fp32 where the CPU lacks the instructions asked for).
+  const std::string precision =
+      model_hash.empty() ? "" : model::precision_name(models.get(options.model_path, options.threads, options.precision).engine->precision());
   // The episodes of one map that run at the same time read one distance cache, which their
   // simulators carry to the solver (its planner, encoder, shield).
   DistanceCaches distances;
@@ -56,6 +74,10 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
       std::vector<uint64_t> seeds;
       std::vector<size_t> index;
       while (true) {
+        if (config.stop && config.stop()) {
+          stopped = true;
+          break;
+        }
         const size_t begin = next.fetch_add(batch);
         if (begin >= tasks.size()) break;
         const size_t end = std::min(tasks.size(), begin + batch);
@@ -68,6 +90,7 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
           EpisodeRecord& r = records[k];
           r.solver = solver_name;
           r.model_hash = model_hash;
+          r.precision = precision;
           r.map_name = map.name;
           r.map_hash = map.grid.hash();
           r.agents = task.agents;
@@ -85,11 +108,11 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
           const auto metrics = run_episodes(sims, solver, seeds);
           for (size_t j = 0; j < index.size(); ++j) records[index[j]].metrics = metrics[j];
         }
-        const size_t finished = done.fetch_add(end - begin) + (end - begin);
-        if (progress) {
-          std::lock_guard lock(progress_mutex);
-          progress(finished, tasks.size());
-        }
+        const size_t finished_count = done.fetch_add(end - begin) + (end - begin);
+        std::lock_guard lock(progress_mutex);
+        for (size_t k = begin; k < end; ++k) finished[k] = 1;
+        hand_over(false);
+        if (progress) progress(finished_count, tasks.size());
       }
     } catch (...) {
       std::lock_guard lock(progress_mutex);
@@ -102,11 +125,17 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
   worker(*solvers[0]);
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  if (stopped && done < tasks.size()) {
+    hand_over(true);  // nothing finished is lost: the caller keeps it and can resume the rest
+    throw Interrupted();
+  }
   return records;
 }
 
 std::vector<EpisodeRecord> run_eval(const EvalConfig& config, const Progress& progress) {
-  return run_tasks(config, expand_tasks(config), progress);
+  std::vector<EpisodeTask> tasks = expand_tasks(config);
+  if (config.skip) std::erase_if(tasks, config.skip);
+  return run_tasks(config, tasks, progress);
 }
 
 std::vector<TableRow> aggregate(const std::vector<EpisodeRecord>& records) {

@@ -344,7 +344,7 @@ py::dict run_embedded(const py::handle& specs, int workers, int worker_threads, 
   o.model_path = model;
   o.worker_program = worker_program;
   o.progress = progress_of(progress);
-  o.check = throw_if_interrupted;
+  o.interrupted = &InterruptScope::interrupted;  // the run's jobs cancelled, the rows so far kept
   embedded::EmbeddedResult result;
   interruptible([&] { result = embedded::run_embedded(all, o); });
   py::dict d;
