@@ -6,6 +6,7 @@
 // the client library, a thin client of the protocol, holds no server.)
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,34 @@ struct EmbeddedOptions {
   // Called before the workers start with the unfinished jobs of earlier runs in db_path (a run
   // that was killed): the workers take them up too, so the caller shows them.
   std::function<void(const std::vector<v1::JobStatus>&)> earlier_jobs;
+};
+
+// The parts of embedded mode, up until stop() or destruction: a coordinator on loopback in
+// this process with its SQLite file (db_path, or a fresh temporary one) and a fresh token,
+// handed to the worker processes in a private file. run_embedded runs jobs on one; the Python
+// module keeps one up while a `with mapfw.embedded(...)` block runs (docs/python.md).
+class LocalService {
+ public:
+  // Starts the coordinator (no workers yet). Throws std::runtime_error if it cannot.
+  explicit LocalService(const EmbeddedOptions& options);
+  ~LocalService();  // stop()
+  LocalService(const LocalService&) = delete;
+  LocalService& operator=(const LocalService&) = delete;
+
+  const std::string& address() const;  // 127.0.0.1:PORT
+  const std::string& token() const;
+  const std::string& db_path() const;
+  // Spawns options.workers `mapfw work` processes (options.worker_program, default: this
+  // process's executable); their output goes to /dev/null.
+  void start_workers();
+  // Worker processes that have not exited.
+  int workers_alive();
+  // Workers sent SIGTERM (leases given back) and reaped, then the coordinator shut down.
+  void stop();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 struct EmbeddedResult {
