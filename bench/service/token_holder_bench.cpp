@@ -3,7 +3,9 @@
 //  - GetJob latency of a small job while 32 clients WatchJob a big job at the minimum interval,
 //    against the same GetJob on an idle coordinator;
 //  - SubmitJob of a big job (default a million one-episode shards): its wall time, and the
-//    worst GetJob latency of another job while it goes in, against the idle latency;
+//    GetJob latency of another job while it goes in, against the idle latency and against the
+//    same on a coordinator whose reads share the writer's SQLite connection (the store before
+//    it had read-only connections, store_read_connections 0);
 //  - the peak resident memory of a `mapfw serve` during 3 concurrent model uploads, against the
 //    bytes uploaded.
 // Run: build/bench/service/token_holder_bench [SHARDS] [UPLOAD_MB]   (defaults 1000000 and 300; uploads of
@@ -81,6 +83,40 @@ Latency get_latency(mapfw::client::Client& c, int64_t job, int n) {
   return summarize(ms);
 }
 
+// The idle GetJob latency of a small job, then the GetJob latency of that job polled every 5 ms
+// while a job of `shards` shards is submitted, on the coordinator at `co`.
+struct SubmitFigures {
+  double submit_s = 0;
+  Latency idle, beside;
+  size_t polls = 0;
+  int64_t small = 0, big = 0;
+};
+SubmitFigures submit_beside_poller(const mapfw::client::ClientOptions& co, int64_t shards) {
+  mapfw::client::Client client(co);
+  SubmitFigures f;
+  f.small = client.submit(one_episode_shards(2)).job_id();
+  f.idle = get_latency(client, f.small, 300);
+  std::atomic<bool> submitting{true};
+  std::vector<double> during;
+  std::thread poller([&] {
+    mapfw::client::Client c(co);
+    while (submitting) {
+      const auto t0 = Clock::now();
+      c.get(f.small);
+      during.push_back(ms_since(t0));
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+  const auto t0 = Clock::now();
+  f.big = client.submit(one_episode_shards(shards)).job_id();
+  f.submit_s = ms_since(t0) / 1000;
+  submitting = false;
+  poller.join();
+  f.beside = summarize(during);
+  f.polls = during.size();
+  return f;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -140,30 +176,31 @@ int main(int argc, char** argv) {
     for (const auto& f : files) std::filesystem::remove(f);
   }
 
-  // 2. Idle GetJob baseline, then SubmitJob of the big job with a GetJob poller beside it.
-  const int64_t small = client.submit(one_episode_shards(2)).job_id();
-  const Latency idle = get_latency(client, small, 300);
+  // 2. Idle GetJob baseline, then SubmitJob of the big job with a GetJob poller beside it: first
+  // on a coordinator whose reads share the writer's connection (store_read_connections 0, the
+  // store before it had read connections), then on this one.
+  SubmitFigures shared_writer;
+  {
+    mapfw::server::ServerOptions wo = o;
+    wo.db_path = (dir / "writer-only.sqlite").string();
+    wo.store_read_connections = 0;
+    mapfw::server::Server writer_only(wo);
+    shared_writer = submit_beside_poller({"127.0.0.1:" + std::to_string(writer_only.port()), kToken, {}, 600000}, shards);
+    writer_only.shutdown();
+  }
+  const SubmitFigures readers = submit_beside_poller(co, shards);
+  const Latency& idle = readers.idle;
+  const int64_t small = readers.small, big = readers.big;
   std::printf("GetJob idle: median %.3f ms, p99 %.3f ms, max %.3f ms (baseline)\n", idle.median, idle.p99, idle.max);
-  std::atomic<bool> submitting{true};
-  std::vector<double> during;
-  std::thread poller([&] {
-    mapfw::client::Client c(co);
-    while (submitting) {
-      const auto t0 = Clock::now();
-      c.get(small);
-      during.push_back(ms_since(t0));
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-  });
-  const auto t0 = Clock::now();
-  const int64_t big = client.submit(one_episode_shards(shards)).job_id();
-  const double submit_s = ms_since(t0) / 1000;
-  submitting = false;
-  poller.join();
-  const Latency beside = summarize(during);
-  std::printf("SubmitJob of %lld shards: %.2f s; GetJob of another job meanwhile: median %.3f ms, max %.1f ms = %.1fx "
-              "the idle median (%zu polls)\n",
-              static_cast<long long>(shards), submit_s, beside.median, beside.max, beside.max / idle.median, during.size());
+  for (const SubmitFigures* f : std::initializer_list<const SubmitFigures*>{&shared_writer, &readers})
+    std::printf("SubmitJob of %lld shards, reads %s: %.2f s; GetJob of another job meanwhile: median %.3f ms, p99 %.1f ms, "
+                "max %.1f ms = %.1fx the idle median (%zu polls)\n",
+                static_cast<long long>(shards), f == &readers ? "on their own connections" : "through the writer's connection",
+                f->submit_s, f->beside.median, f->beside.p99, f->beside.max, f->beside.max / idle.median, f->polls);
+  std::printf("GetJob during the submit, own read connections against the writer's connection in this run: median %.3fx, "
+              "p99 %.3fx, max %.3fx\n",
+              readers.beside.median / shared_writer.beside.median, readers.beside.p99 / shared_writer.beside.p99,
+              readers.beside.max / shared_writer.beside.max);
 
   // 3. 32 watchers of the big job at the minimum interval, each on a connection of its own.
   std::atomic<bool> watching{true};

@@ -124,6 +124,13 @@ void AtomicFile::commit() {
   sync_directory(path_.parent_path().empty() ? std::filesystem::path(".") : path_.parent_path());
 }
 
+void AtomicFile::commit_as(const std::filesystem::path& path) {
+  if (path.parent_path() != path_.parent_path())
+    throw WriteError(path.string(), "not in the directory of its temporary file " + temp_.string(), 0);
+  path_ = path;
+  commit();
+}
+
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
   AtomicFile file(path);
   file.write(bytes);

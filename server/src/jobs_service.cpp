@@ -1,10 +1,5 @@
 #include "jobs_service.hpp"
 
-#include <unistd.h>
-
-#include <atomic>
-#include <filesystem>
-#include <fstream>
 #include <thread>
 
 #include "mapfw/core/sha256.hpp"
@@ -20,28 +15,6 @@ bool finished(v1::JobState s) { return s == v1::DONE || s == v1::FAILED || s == 
 // WatchJob polls the store: not faster than this (each poll reads the job), not slower
 // than a client could mean.
 constexpr int kMinWatchIntervalMs = 50, kDefaultWatchIntervalMs = 500, kMaxWatchIntervalMs = 60000;
-
-// An upload's temporary file under the store's files folder, removed when it goes out of scope.
-class UploadFile {
- public:
-  explicit UploadFile(const std::string& dir) {
-    static std::atomic<int64_t> next{0};
-    std::filesystem::create_directories(dir);
-    path_ = dir + "/upload-" + std::to_string(getpid()) + "-" + std::to_string(next++);
-    out_.open(path_, std::ios::binary | std::ios::trunc);
-  }
-  ~UploadFile() {
-    out_.close();
-    std::error_code ec;
-    std::filesystem::remove(path_, ec);
-  }
-  std::ofstream& out() { return out_; }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-  std::ofstream out_;
-};
 
 }  // namespace
 
@@ -220,31 +193,28 @@ grpc::Status JobsService::UploadModel(grpc::ServerContext* context, grpc::Server
         s.upload_cv_.notify_one();
       }
     } turn{*this};
-    // Streamed to a file and hashed as it comes: memory holds one chunk, not the model (three
-    // 300 MB uploads once peaked at 1.7 GB: each whole in memory, plus a copy for SQLite).
-    UploadFile file(state_.store.files_dir() + "/uploads");
-    if (!file.out()) return {grpc::StatusCode::INTERNAL, "cannot write the upload to " + file.path()};
-    Sha256 hash;
-    int64_t size = 0;
+    // Streamed to a temporary file beside the stored models and hashed as it comes: memory holds
+    // one chunk, not the model (three 300 MB uploads once peaked at 1.7 GB with each whole in
+    // memory, then at 620 MB while each was copied into SQLite). Every way out but the last
+    // line removes the file.
+    storage::ModelUpload upload(state_.store.models_dir());
     std::string claimed;
     v1::ModelChunk chunk;
     while (reader->Read(&chunk)) {
-      size += static_cast<int64_t>(chunk.data().size());
-      if (size > state_.options.max_model_bytes)
+      if (static_cast<int64_t>(chunk.data().size()) > state_.options.max_model_bytes - upload.size())
         return {grpc::StatusCode::RESOURCE_EXHAUSTED, "model larger than the coordinator accepts (max_model_bytes " +
                                                           std::to_string(state_.options.max_model_bytes) + ")"};
-      file.out().write(chunk.data().data(), static_cast<std::streamsize>(chunk.data().size()));
-      hash.update(chunk.data());
+      upload.add(chunk.data());
       if (!chunk.sha256().empty()) claimed = chunk.sha256();
     }
-    file.out().close();
-    if (!file.out()) return {grpc::StatusCode::INTERNAL, "cannot write the upload to " + file.path()};
+    if (context->IsCancelled()) return {grpc::StatusCode::CANCELLED, "the upload was cancelled"};
+    const int64_t size = upload.size();
     if (size == 0) return {grpc::StatusCode::INVALID_ARGUMENT, "data: empty model upload"};
-    const std::string digest = hash.hex();
+    const std::string digest = upload.sha256();
     if (!claimed.empty() && claimed != digest)
       return {grpc::StatusCode::DATA_LOSS, "sha256: upload hashes to " + digest + ", the client said " + claimed};
     reply->set_already_present(state_.store.has_model(digest));
-    if (!reply->already_present()) state_.store.put_model_file(digest, file.path(), size, State::now_ms());
+    if (!reply->already_present()) state_.store.add_model(upload, State::now_ms());
     reply->set_sha256(digest);
     reply->set_size(size);
     return grpc::Status::OK;

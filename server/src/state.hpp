@@ -18,7 +18,7 @@
 namespace mapfw::server {
 
 struct State {
-  explicit State(ServerOptions o) : options(std::move(o)), store(options.db_path), metrics(store, options.lease_ms) {}
+  explicit State(ServerOptions o) : options(std::move(o)), store(options.db_path, {options.store_read_connections}), metrics(store, options.lease_ms) {}
   ServerOptions options;
   storage::Store store;
   CoordinatorMetrics metrics;

@@ -1,6 +1,7 @@
 #include "work_service.hpp"
 
 #include <algorithm>
+#include <fstream>
 
 #include "mapfw/core/sha256.hpp"
 #include "mapfw/proto/job_spec.hpp"
@@ -257,14 +258,22 @@ grpc::Status WorkService::FailShard(grpc::ServerContext* context, const v1::Fail
 grpc::Status WorkService::FetchModel(grpc::ServerContext* context, const v1::FetchModelRequest* request,
                                      grpc::ServerWriter<v1::ModelChunk>* writer) {
   return handle(state_, context, "FetchModel", [&]() -> grpc::Status {
-    auto data = state_.store.model(request->sha256());
-    if (!data) return {grpc::StatusCode::NOT_FOUND, "no model " + request->sha256()};
-    for (size_t offset = 0; offset < data->size() || offset == 0; offset += kModelChunkBytes) {
+    const auto stored = state_.store.model_file(request->sha256());
+    if (!stored) return {grpc::StatusCode::NOT_FOUND, "no model " + request->sha256()};
+    // From the file a chunk at a time: a fetch holds one chunk, whatever the model's size.
+    std::ifstream in(stored->path, std::ios::binary);
+    if (!in) return {grpc::StatusCode::DATA_LOSS, "model " + request->sha256() + ": cannot open " + stored->path};
+    std::string buffer(kModelChunkBytes, '\0');
+    for (int64_t sent = 0; sent < stored->size;) {
+      const auto n = static_cast<std::streamsize>(std::min<int64_t>(static_cast<int64_t>(buffer.size()), stored->size - sent));
+      if (!in.read(buffer.data(), n))
+        return {grpc::StatusCode::DATA_LOSS, "model " + request->sha256() + ": " + stored->path + " is shorter than the " +
+                                                 std::to_string(stored->size) + " bytes uploaded"};
+      sent += n;
       v1::ModelChunk chunk;
-      chunk.set_data(data->substr(offset, kModelChunkBytes));
-      if (offset + kModelChunkBytes >= data->size()) chunk.set_sha256(request->sha256());
+      chunk.set_data(buffer.data(), static_cast<size_t>(n));
+      if (sent == stored->size) chunk.set_sha256(request->sha256());
       if (!writer->Write(chunk)) break;
-      if (data->empty()) break;
     }
     return grpc::Status::OK;
   });

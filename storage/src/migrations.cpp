@@ -192,6 +192,17 @@ CREATE TRIGGER job_file_counts_delete AFTER DELETE ON shard_files BEGIN
 END;
 CREATE INDEX attempts_errors ON attempts(job_id, ended_ms) WHERE error IS NOT NULL;
 )sql"},
+      {8, "models kept as files beside the database, not as values in it", R"sql(
+-- The model itself is the file models/<sha256> in the store's files folder, written whole
+-- (fsync, rename) before its row goes in. An upload then holds one chunk in memory, where a
+-- value in the database took the whole model (SQLite builds a record of zeroblob(n) that is
+-- not its last column in memory). Models stored in the models table by an older coordinator
+-- are moved out when the store opens (Store::move_models_to_files).
+CREATE TABLE model_files(
+  sha256 TEXT PRIMARY KEY,
+  size INTEGER NOT NULL,
+  created_ms INTEGER NOT NULL);
+)sql"},
   };
   return all;
 }

@@ -124,14 +124,16 @@ std::string Statement::text(int column) const {
 }
 bool Statement::is_null(int column) const { return sqlite3_column_type(stmt_, column) == SQLITE_NULL; }
 
-Database::Database(const std::string& path) : path_(path) {
-  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
-                      nullptr) != SQLITE_OK) {
+Database::Database(const std::string& path, Access access) : path_(path) {
+  const int flags = (access == Access::ReadOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) |
+                    SQLITE_OPEN_FULLMUTEX;
+  if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
     throw std::runtime_error("sqlite: cannot open " + path + ": " + message);
   }
   sqlite3_busy_timeout(db_, 5000);
+  if (access == Access::ReadOnly) return;  // the journal mode is the file's, set by its writer
   // WAL: readers never block the writer. synchronous=NORMAL keeps every
   // committed transaction across a process kill (SIGKILL); only a power loss
   // can drop the last commits, which a re-run shard then redoes.
@@ -153,30 +155,55 @@ void Database::exec(std::string_view sql) {
     throw std::runtime_error("sqlite: " + owned.substr(0, 80) + ": " + message);
   }
 }
+std::string Database::journal_mode() {
+  auto st = prepare("PRAGMA journal_mode");
+  st.step();
+  return st.text(0);
+}
+
 int64_t Database::last_insert_id() const { return sqlite3_last_insert_rowid(db_); }
 
-void Database::write_blob(const char* table, const char* column, int64_t rowid, std::istream& in, int64_t size) {
+void Database::read_blob(const char* table, const char* column, int64_t rowid,
+                         const std::function<void(std::string_view)>& sink) {
   sqlite3_blob* blob = nullptr;
-  if (sqlite3_blob_open(db_, "main", table, column, rowid, 1, &blob) != SQLITE_OK)
-    throw std::runtime_error(path_ + ": cannot open " + table + "." + column + " for writing: " + sqlite3_errmsg(db_));
+  if (sqlite3_blob_open(db_, "main", table, column, rowid, 0, &blob) != SQLITE_OK)
+    throw std::runtime_error(path_ + ": cannot open " + table + "." + column + " of row " + std::to_string(rowid) +
+                             " for reading: " + sqlite3_errmsg(db_));
+  const int size = sqlite3_blob_bytes(blob);
   std::string chunk(1 << 20, '\0');
-  int64_t done = 0;
-  int rc = SQLITE_OK;
-  while (done < size && rc == SQLITE_OK) {
-    const auto n = static_cast<std::streamsize>(std::min<int64_t>(static_cast<int64_t>(chunk.size()), size - done));
-    if (!in.read(chunk.data(), n)) {
+  for (int done = 0; done < size;) {
+    const int n = std::min(static_cast<int>(chunk.size()), size - done);
+    if (sqlite3_blob_read(blob, chunk.data(), n, done) != SQLITE_OK) {
+      const std::string message = sqlite3_errmsg(db_);
       sqlite3_blob_close(blob);
-      throw std::runtime_error(path_ + ": the data for " + table + "." + column + " ended early");
+      throw std::runtime_error(path_ + ": reading " + table + "." + column + ": " + message);
     }
-    rc = sqlite3_blob_write(blob, chunk.data(), static_cast<int>(n), static_cast<int>(done));
+    try {
+      sink(std::string_view(chunk.data(), static_cast<size_t>(n)));
+    } catch (...) {
+      sqlite3_blob_close(blob);
+      throw;
+    }
     done += n;
   }
-  const int closed = sqlite3_blob_close(blob);
-  if (rc != SQLITE_OK || closed != SQLITE_OK)
-    throw std::runtime_error(path_ + ": writing " + table + "." + column + ": " + sqlite3_errmsg(db_));
+  sqlite3_blob_close(blob);
 }
 int Database::changes() const { return sqlite3_changes(db_); }
 int64_t Database::total_changes() const { return sqlite3_total_changes64(db_); }
+
+ReadTransaction::ReadTransaction(Database& db) : db_(db) { db_.exec("BEGIN"); }
+ReadTransaction::~ReadTransaction() {
+  // Nothing was written: this only ends the snapshot. It must end, or a pooled connection
+  // would go on reading an old one.
+  try {
+    db_.exec("COMMIT");
+  } catch (...) {
+    try {
+      db_.exec("ROLLBACK");
+    } catch (...) {
+    }
+  }
+}
 
 Transaction::Transaction(Database& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }
 Transaction::~Transaction() {

@@ -1,6 +1,9 @@
 #include "mapfw/storage/store.hpp"
 
+#include <signal.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -13,12 +16,33 @@
 #include "mapfw/core/instance.hpp"
 #include "job_spec_columns.hpp"
 #include "mapfw/storage/migrations.hpp"
+#include "read_connections.hpp"
 
 namespace mapfw::storage {
 namespace {
 
 constexpr int kPending = v1::PENDING, kLeased = v1::LEASED, kCompleted = v1::COMPLETED, kFailed = v1::SHARD_FAILED,
               kCancelled = v1::SHARD_CANCELLED;
+
+// The temporary name of an upload in the models folder (AtomicFile adds .tmp.PID.N): never a
+// SHA-256, so never taken for a model.
+constexpr std::string_view kIncomingModel = "incoming";
+
+std::filesystem::path incoming_model(const std::string& models_dir) {
+  std::filesystem::create_directories(models_dir);
+  return std::filesystem::path(models_dir) / kIncomingModel;
+}
+
+// Whether an upload's temporary file (incoming.tmp.PID.N) belongs to a process that has ended.
+bool left_by_an_ended_process(const std::string& name) {
+  const std::string prefix = std::string(kIncomingModel) + ".tmp.";
+  if (name.rfind(prefix, 0) != 0) return false;
+  const std::string rest = name.substr(prefix.size());
+  const auto dot = rest.find('.');
+  if (dot == 0 || dot == std::string::npos || rest.find_first_not_of("0123456789") != dot) return false;
+  const long pid = std::stol(rest.substr(0, dot));
+  return pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
 
 int64_t wall_now_ms() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
@@ -38,11 +62,21 @@ const char* shard_state_label(int state) {
   }
 }
 
-Store::Store(const std::string& path) : db_(path) {
+Store::Store(const std::string& path, StoreOptions options) : db_(path) {
   migrate(db_);
   backfill_job_spec_columns(db_);  // jobs stored before the views existed
   complete_interrupted_jobs();
+  move_models_to_files();
+  // Opened after the migrations, so the readers see the current schema. Outside WAL mode (a
+  // file system without the shared memory WAL needs) a reader would wait for the writer's
+  // commit anyway, so the reads stay on the writer's connection.
+  const bool wal = db_.journal_mode() == "wal";
+  readers_ = std::make_unique<ReadConnections>(db_, mutex_, wal ? std::max(0, options.read_connections) : 0);
 }
+
+Store::~Store() = default;
+
+int Store::read_connections() const { return readers_->count(); }
 
 // Shards [from, to) of a job, in the caller's transaction. A job cancelled while its shards
 // were still going in gets the rest cancelled, so none of them is ever leased.
@@ -124,13 +158,15 @@ void Store::complete_interrupted_jobs() {
 }
 
 QueueCounts Store::queued() {
-  std::lock_guard lock(mutex_);
+  const auto read = readers_->take();
+  Database& db = read.db();
+  const ReadTransaction snapshot(db);
   QueueCounts q;
-  auto jobs = db_.prepare("SELECT COUNT(*) FROM jobs WHERE state IN (?,?)");
+  auto jobs = db.prepare("SELECT COUNT(*) FROM jobs WHERE state IN (?,?)");
   jobs.bind(1, static_cast<int>(v1::QUEUED)).bind(2, static_cast<int>(v1::RUNNING));
   jobs.step();
   q.jobs = jobs.int64(0);
-  auto shards = db_.prepare("SELECT COALESCE(SUM(shards), 0) FROM job_shard_counts WHERE state IN (?,?)");
+  auto shards = db.prepare("SELECT COALESCE(SUM(shards), 0) FROM job_shard_counts WHERE state IN (?,?)");
   shards.bind(1, kPending).bind(2, kLeased);
   shards.step();
   q.shards = shards.int64(0);
@@ -138,8 +174,9 @@ QueueCounts Store::queued() {
 }
 
 std::optional<v1::JobSpec> Store::job_spec(int64_t job_id) {
-  std::lock_guard lock(mutex_);
-  auto st = db_.prepare("SELECT spec FROM jobs WHERE id=?");
+  const auto read = readers_->take();
+  Database& db = read.db();
+  auto st = db.prepare("SELECT spec FROM jobs WHERE id=?");
   st.bind(1, job_id);
   if (!st.step()) return std::nullopt;
   v1::JobSpec spec;
@@ -148,12 +185,13 @@ std::optional<v1::JobSpec> Store::job_spec(int64_t job_id) {
 }
 
 std::optional<v1::JobStatus> Store::job_status(int64_t job_id) {
-  std::lock_guard lock(mutex_);
-  return job_status_locked(job_id);
+  const auto read = readers_->take();
+  const ReadTransaction snapshot(read.db());  // the job's row and its counts as of one commit
+  return job_status_in(read.db(), job_id);
 }
 
-std::optional<v1::JobStatus> Store::job_status_locked(int64_t job_id) {
-  auto job = db_.prepare(
+std::optional<v1::JobStatus> Store::job_status_in(Database& db, int64_t job_id) {
+  auto job = db.prepare(
       "SELECT name, kind, state, shards, episodes, created_ms, started_ms, finished_ms FROM jobs WHERE id=?");
   job.bind(1, job_id);
   if (!job.step()) return std::nullopt;
@@ -170,7 +208,7 @@ std::optional<v1::JobStatus> Store::job_status_locked(int64_t job_id) {
 
   // Counts kept per job and state by triggers (migration 7): a few rows, however many shards
   // the job has, so a poll costs the same for a job of ten shards and one of a million.
-  auto counts = db_.prepare("SELECT state, shards, episodes FROM job_shard_counts WHERE job_id=?");
+  auto counts = db.prepare("SELECT state, shards, episodes FROM job_shard_counts WHERE job_id=?");
   counts.bind(1, job_id);
   while (counts.step()) {
     const auto n = static_cast<int32_t>(counts.int64(1));
@@ -182,14 +220,14 @@ std::optional<v1::JobStatus> Store::job_status_locked(int64_t job_id) {
       default: break;
     }
   }
-  auto errors = db_.prepare(
+  auto errors = db.prepare(
       "SELECT shard_index, attempt, worker_id, outcome, error FROM attempts WHERE job_id=? AND error IS NOT NULL "
       "ORDER BY ended_ms DESC LIMIT 20");
   errors.bind(1, job_id);
   while (errors.step())
     s.add_errors("shard " + std::to_string(errors.int64(0)) + " attempt " + std::to_string(errors.int64(1)) +
                  " (worker " + std::to_string(errors.int64(2)) + ", " + errors.text(3) + "): " + errors.text(4));
-  auto files = db_.prepare("SELECT files FROM job_file_counts WHERE job_id=?");
+  auto files = db.prepare("SELECT files FROM job_file_counts WHERE job_id=?");
   files.bind(1, job_id);
   s.set_shard_files(files.step() ? files.int64(0) : 0);
   if (s.started_ms() > 0) {
@@ -201,13 +239,15 @@ std::optional<v1::JobStatus> Store::job_status_locked(int64_t job_id) {
 }
 
 std::vector<v1::JobStatus> Store::list_jobs(int limit) {
-  std::lock_guard lock(mutex_);
+  const auto read = readers_->take();
+  Database& db = read.db();
+  const ReadTransaction snapshot(db);
   std::vector<int64_t> ids;
-  auto st = db_.prepare("SELECT id FROM jobs ORDER BY id DESC LIMIT ?");
+  auto st = db.prepare("SELECT id FROM jobs ORDER BY id DESC LIMIT ?");
   st.bind(1, static_cast<int64_t>(limit > 0 ? limit : 100));
   while (st.step()) ids.push_back(st.int64(0));
   std::vector<v1::JobStatus> out;
-  for (int64_t id : ids) out.push_back(*job_status_locked(id));
+  for (int64_t id : ids) out.push_back(*job_status_in(db, id));
   return out;
 }
 
@@ -248,9 +288,10 @@ bool Store::touch_worker(int64_t worker_id, int64_t now_ms) {
 }
 
 std::vector<WorkerInfo> Store::workers() {
-  std::lock_guard lock(mutex_);
+  const auto read = readers_->take();
+  Database& db = read.db();
   std::vector<WorkerInfo> out;
-  auto st = db_.prepare("SELECT id, name, threads, last_heartbeat_ms FROM workers ORDER BY id");
+  auto st = db.prepare("SELECT id, name, threads, last_heartbeat_ms FROM workers ORDER BY id");
   while (st.step()) out.push_back({st.int64(0), st.text(1), static_cast<int>(st.int64(2)), st.int64(3)});
   return out;
 }
@@ -365,9 +406,9 @@ int Store::expire_leases(int64_t now_ms) {
   return static_cast<int>(expired.size());
 }
 
-CompletionCheck Store::check_completion_locked(const v1::ShardRef& ref, int64_t worker_id) {
+CompletionCheck Store::check_completion_in(Database& db, const v1::ShardRef& ref, int64_t worker_id) {
   CompletionCheck check;
-  auto shard = db_.prepare(
+  auto shard = db.prepare(
       "SELECT s.state, s.attempts, s.first_episode, s.episode_count, j.kind, a.worker_id FROM shards s "
       "JOIN jobs j ON j.id=s.job_id LEFT JOIN attempts a ON a.job_id=s.job_id AND a.shard_index=s.shard_index "
       "AND a.attempt=? WHERE s.job_id=? AND s.shard_index=?");
@@ -402,8 +443,8 @@ CompletionCheck Store::check_completion_locked(const v1::ShardRef& ref, int64_t 
 }
 
 CompletionCheck Store::check_completion(const v1::ShardRef& ref, int64_t worker_id) {
-  std::lock_guard lock(mutex_);
-  return check_completion_locked(ref, worker_id);
+  const auto read = readers_->take();
+  return check_completion_in(read.db(), ref, worker_id);
 }
 
 CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id, const std::vector<v1::EpisodeRow>& rows,
@@ -435,7 +476,7 @@ CompleteResult Store::complete_shard(const v1::ShardRef& ref, int64_t worker_id,
   } unreferenced{written};
   std::lock_guard lock(mutex_);
   Transaction tx(db_);
-  const CompletionCheck check = check_completion_locked(ref, worker_id);
+  const CompletionCheck check = check_completion_in(db_, ref, worker_id);
   const int64_t first = check.first_episode, count = check.episode_count;
   const auto kind = check.kind;
   if (check.outcome == CompleteOutcome::Rejected) return {CompleteOutcome::Rejected, check.message};
@@ -547,8 +588,9 @@ bool Store::fail_shard(const v1::ShardRef& ref, int64_t worker_id, const std::st
 }
 
 std::vector<v1::EpisodeRow> Store::rows_after(int64_t job_id, int64_t after, int limit) {
-  std::lock_guard lock(mutex_);
-  auto st = db_.prepare(
+  const auto read = readers_->take();
+  Database& db = read.db();
+  auto st = db.prepare(
       "SELECT episode_index, shard_index, solver, model_hash, family, map_name, map_hash, agents, seed, csr, isr, soc, "
       "makespan, steps, wall_ms, instance_scheme FROM episodes WHERE job_id=? AND episode_index>? ORDER BY episode_index "
       "LIMIT ?");
@@ -577,57 +619,116 @@ std::vector<v1::EpisodeRow> Store::rows_after(int64_t job_id, int64_t after, int
 }
 
 int64_t Store::row_count(int64_t job_id) {
-  std::lock_guard lock(mutex_);
-  auto st = db_.prepare("SELECT COUNT(*) FROM episodes WHERE job_id=?");
+  const auto read = readers_->take();
+  Database& db = read.db();
+  auto st = db.prepare("SELECT COUNT(*) FROM episodes WHERE job_id=?");
   st.bind(1, job_id);
   st.step();
   return st.int64(0);
 }
 
 std::optional<std::string> Store::shard_file_path(int64_t job_id, int shard_index) {
-  std::lock_guard lock(mutex_);
-  auto st = db_.prepare("SELECT path FROM shard_files WHERE job_id=? AND shard_index=?");
+  const auto read = readers_->take();
+  Database& db = read.db();
+  auto st = db.prepare("SELECT path FROM shard_files WHERE job_id=? AND shard_index=?");
   st.bind(1, job_id).bind(2, shard_index);
   if (!st.step()) return std::nullopt;
   return (std::filesystem::path(files_dir()) / st.text(0)).string();
 }
 
+ModelUpload::ModelUpload(const std::string& models_dir) : file_(incoming_model(models_dir)) {}
+
+void ModelUpload::add(std::string_view chunk) {
+  if (!digest_.empty()) throw std::logic_error("ModelUpload::add after sha256()");
+  file_.write(chunk);
+  hash_.update(chunk);
+}
+
+const std::string& ModelUpload::sha256() {
+  if (digest_.empty()) digest_ = hash_.hex();
+  return digest_;
+}
+
 bool Store::has_model(const std::string& sha256) {
-  std::lock_guard lock(mutex_);
-  auto st = db_.prepare("SELECT 1 FROM models WHERE sha256=?");
+  const auto read = readers_->take();
+  auto st = read.db().prepare("SELECT 1 FROM model_files WHERE sha256=?");
   st.bind(1, sha256);
   return st.step();
 }
 
-void Store::put_model(const std::string& sha256, const std::string& data, int64_t now_ms) {
+void Store::add_model(ModelUpload& upload, int64_t now_ms) {
+  const std::string& sha256 = upload.sha256();
+  // The file is in place (synced, renamed, its folder synced) before the row that names it goes
+  // in, so a row never names a missing file; a crash in between leaves a file a later upload of
+  // the same model renames over. Outside the writer's mutex: a slow disk holds up no other call.
+  upload.file_.commit_as(std::filesystem::path(models_dir()) / sha256);
   std::lock_guard lock(mutex_);
-  auto st = db_.prepare("INSERT OR IGNORE INTO models(sha256, size, data, created_ms) VALUES(?,?,?,?)");
-  st.bind(1, sha256).bind(2, static_cast<int64_t>(data.size())).bind_blob(3, data).bind(4, now_ms);
+  auto st = db_.prepare("INSERT OR IGNORE INTO model_files(sha256, size, created_ms) VALUES(?,?,?)");
+  st.bind(1, sha256).bind(2, upload.size()).bind(3, now_ms);
   st.run();
 }
 
-void Store::put_model_file(const std::string& sha256, const std::string& path, int64_t size, int64_t now_ms) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read the uploaded model " + path);
-  std::lock_guard lock(mutex_);
-  Transaction tx(db_);
-  auto st = db_.prepare("INSERT OR IGNORE INTO models(sha256, size, data, created_ms) VALUES(?,?,zeroblob(?),?)");
-  st.bind(1, sha256).bind(2, size).bind(3, size).bind(4, now_ms);
-  st.run();
-  if (db_.changes() == 1) db_.write_blob("models", "data", db_.last_insert_id(), in, size);
-  tx.commit();
+std::optional<StoredModel> Store::model_file(const std::string& sha256) {
+  const auto read = readers_->take();
+  auto st = read.db().prepare("SELECT sha256, size FROM model_files WHERE sha256=?");
+  st.bind(1, sha256);
+  if (!st.step()) return std::nullopt;
+  // The name from the row, never the caller's text: only a stored hash becomes a path.
+  return StoredModel{models_dir() + "/" + st.text(0), st.int64(1)};
 }
 
 std::optional<std::string> Store::model(const std::string& sha256) {
-  std::lock_guard lock(mutex_);
-  auto st = db_.prepare("SELECT data FROM models WHERE sha256=?");
-  st.bind(1, sha256);
-  if (!st.step()) return std::nullopt;
-  return st.text(0);
+  const auto stored = model_file(sha256);
+  if (!stored) return std::nullopt;
+  std::ifstream in(stored->path, std::ios::binary);
+  std::string data(static_cast<size_t>(stored->size), '\0');
+  if (!in.read(data.data(), static_cast<std::streamsize>(data.size())))
+    throw std::runtime_error("model " + sha256 + ": cannot read " + std::to_string(stored->size) + " bytes from " +
+                             stored->path);
+  return data;
+}
+
+// Models an older coordinator kept inside the database (before migration 8): each is written out
+// a chunk at a time, then its row moves from models to model_files in one transaction. Also
+// removes what the uploads in progress of a killed coordinator left (they are never resumed).
+void Store::move_models_to_files() {
+  // Another process may have the file open (mapfw report --db beside a running coordinator):
+  // only the uploads of processes that have ended are removed.
+  std::error_code ec;
+  if (std::filesystem::is_directory(models_dir(), ec))
+    for (const auto& entry : std::filesystem::directory_iterator(models_dir(), ec))
+      if (left_by_an_ended_process(entry.path().filename().string())) std::filesystem::remove(entry.path(), ec);
+  struct Old {
+    int64_t rowid;
+    std::string sha256;
+    int64_t size, created_ms;
+  };
+  std::vector<Old> old;
+  {
+    auto st = db_.prepare("SELECT rowid, sha256, size, created_ms FROM models ORDER BY rowid");
+    while (st.step()) old.push_back({st.int64(0), st.text(1), st.int64(2), st.int64(3)});
+  }
+  for (const Old& m : old) {
+    if (m.sha256.size() != 64 || m.sha256.find_first_not_of("0123456789abcdef") != std::string::npos)
+      throw std::runtime_error(path() + ": stored model '" + m.sha256.substr(0, 80) + "' is not named by a SHA-256");
+    std::filesystem::create_directories(models_dir());
+    AtomicFile file(std::filesystem::path(models_dir()) / m.sha256);
+    db_.read_blob("models", "data", m.rowid, [&](std::string_view bytes) { file.write(bytes); });
+    file.commit();
+    Transaction tx(db_);
+    auto put = db_.prepare("INSERT OR IGNORE INTO model_files(sha256, size, created_ms) VALUES(?,?,?)");
+    put.bind(1, m.sha256).bind(2, m.size).bind(3, m.created_ms);
+    put.run();
+    auto drop = db_.prepare("DELETE FROM models WHERE rowid=?");
+    drop.bind(1, m.rowid);
+    drop.run();
+    tx.commit();
+  }
 }
 
 int64_t Store::row_changes() {
-  std::lock_guard lock(mutex_);
+  // SQLite's own counter of the writer's connection (which serialises calls on it): no need
+  // to wait for the store's mutex, and so for a write in progress.
   return db_.total_changes();
 }
 
@@ -640,23 +741,27 @@ void Store::add_counter(const std::string& name, int64_t delta) {
 }
 
 int64_t Store::counter(const std::string& name) {
-  std::lock_guard lock(mutex_);
-  auto st = db_.prepare("SELECT value FROM counters WHERE name=?");
+  const auto read = readers_->take();
+  Database& db = read.db();
+  auto st = db.prepare("SELECT value FROM counters WHERE name=?");
   st.bind(1, name);
   return st.step() ? st.int64(0) : 0;
 }
 
 std::vector<ShardStateCount> Store::shard_state_counts() {
-  std::lock_guard lock(mutex_);
+  const auto read = readers_->take();
+  Database& db = read.db();
+  const ReadTransaction snapshot(db);
   std::vector<ShardStateCount> out;
   // A finished job's counts never change: counted once and kept, so a scrape counts only
   // the shards of jobs still running.
-  auto jobs = db_.prepare("SELECT id, state FROM jobs ORDER BY id");
-  auto count = db_.prepare("SELECT state, shards FROM job_shard_counts WHERE job_id=? AND shards>0 ORDER BY state");
+  auto jobs = db.prepare("SELECT id, state FROM jobs ORDER BY id");
+  auto count = db.prepare("SELECT state, shards FROM job_shard_counts WHERE job_id=? AND shards>0 ORDER BY state");
   while (jobs.step()) {
     const int64_t job = jobs.int64(0);
     const auto state = static_cast<v1::JobState>(jobs.int64(1));
     const bool finished = state == v1::DONE || state == v1::FAILED || state == v1::CANCELLED;
+    std::lock_guard cache_lock(finished_shard_counts_mutex_);
     auto cached = finished_shard_counts_.find(job);
     if (cached == finished_shard_counts_.end()) {
       std::vector<ShardStateCount> counts;
@@ -675,9 +780,10 @@ std::vector<ShardStateCount> Store::shard_state_counts() {
 }
 
 std::vector<SuccessRate> Store::success_rates() {
-  std::lock_guard lock(mutex_);
+  const auto read = readers_->take();
+  Database& db = read.db();
   std::vector<SuccessRate> out;
-  auto st = db_.prepare(
+  auto st = db.prepare(
       "SELECT job_id, family, solver, model_hash, agents, episodes, csr_sum, isr_sum, instance_scheme "
       "FROM episode_groups ORDER BY job_id, family, solver, model_hash, agents, instance_scheme");
   while (st.step())
@@ -687,10 +793,11 @@ std::vector<SuccessRate> Store::success_rates() {
 }
 
 std::vector<LeaseAge> Store::lease_ages() {
-  std::lock_guard lock(mutex_);
+  const auto read = readers_->take();
+  Database& db = read.db();
   std::vector<LeaseAge> out;
   // Leased shards through the state index, each joined with its current attempt (primary key).
-  auto st = db_.prepare(
+  auto st = db.prepare(
       "SELECT s.job_id, s.worker_id, COUNT(*), MIN(a.started_ms) FROM shards s JOIN attempts a "
       "ON a.job_id=s.job_id AND a.shard_index=s.shard_index AND a.attempt=s.attempts "
       "WHERE s.state=? GROUP BY s.job_id, s.worker_id ORDER BY s.job_id, s.worker_id");
@@ -700,8 +807,9 @@ std::vector<LeaseAge> Store::lease_ages() {
 }
 
 int64_t Store::total_rows() {
-  std::lock_guard lock(mutex_);
-  auto st = db_.prepare("SELECT COALESCE(SUM(episodes), 0) FROM episode_groups");
+  const auto read = readers_->take();
+  Database& db = read.db();
+  auto st = db.prepare("SELECT COALESCE(SUM(episodes), 0) FROM episode_groups");
   st.step();
   return st.int64(0);
 }

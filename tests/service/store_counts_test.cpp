@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <map>
 
 #include "mapfw/storage/sqlite.hpp"
@@ -129,22 +128,6 @@ TEST(StoreCounts, AJobWhoseShardsAreNotAllInIsNotDoneAndIsCompletedOnReopen) {
     reopened.complete_shard(lease->ref, w, row(lease->first_episode), std::nullopt, 2100);
   }
   EXPECT_EQ(reopened.job_status(job)->state(), v1::DONE);
-}
-
-TEST(StoreCounts, ModelsAreCopiedFromAFileAChunkAtATime) {
-  const std::string path = fresh_db("models");
-  Store store(path);
-  const std::string file = path + ".model";
-  std::string data(3 << 20, '\0');
-  for (size_t i = 0; i < data.size(); ++i) data[i] = static_cast<char>(i * 7 + i / 4096);
-  {
-    std::ofstream out(file, std::ios::binary);
-    out << data;
-  }
-  store.put_model_file("ab", file, static_cast<int64_t>(data.size()), 1000);
-  store.put_model_file("ab", file, static_cast<int64_t>(data.size()), 1000);  // present: ignored
-  EXPECT_EQ(store.model("ab"), data);
-  std::filesystem::remove(file);
 }
 
 }  // namespace

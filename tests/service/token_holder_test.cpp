@@ -4,6 +4,7 @@
 // file and still arrive whole.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -35,6 +36,13 @@ class TokenHolder : public mapfw::test::LoopbackCoordinatorTest {
     const grpc::Status s = jobs_->SubmitJob(&c, req, &reply);
     if (id) *id = reply.job_id();
     return s;
+  }
+  std::filesystem::path models_dir() const { return dir_ / "coordinator.sqlite.files" / "models"; }
+  static std::vector<std::string> files_in(const std::filesystem::path& dir) {
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
   }
   // A job of `shards` one-episode shards (no worker runs here: it stays queued).
   static v1::JobSpec job(int shards) { return mapfw::test::generated_job("random", 1, {2}, shards, {"greedy"}, 1); }
@@ -128,8 +136,7 @@ TEST_F(TokenHolder, UploadsStreamToAFileAndWaitForTheirTurn) {
   // before that could take it instead, so the wait is for the first one's file.
   ASSERT_TRUE(mapfw::test::eventually([&] {
     std::error_code ec;
-    return std::filesystem::exists(dir_ / "coordinator.sqlite.files" / "uploads", ec) &&
-           !std::filesystem::is_empty(dir_ / "coordinator.sqlite.files" / "uploads", ec);
+    return std::filesystem::exists(models_dir(), ec) && !std::filesystem::is_empty(models_dir(), ec);
   }));
   {
     grpc::ClientContext waiting;
@@ -145,8 +152,8 @@ TEST_F(TokenHolder, UploadsStreamToAFileAndWaitForTheirTurn) {
   ASSERT_TRUE(writer->Finish().ok());
   EXPECT_EQ(first_reply.size(), 2 << 20);
   EXPECT_EQ(first_reply.sha256(), mapfw::sha256_hex(std::string(2 << 20, 'x')));
-  // The temporary file is gone; the model is stored whole.
-  EXPECT_TRUE(std::filesystem::is_empty(dir_ / "coordinator.sqlite.files" / "uploads"));
+  // The temporary file became the model's file, named by its hash; the model is stored whole.
+  EXPECT_EQ(files_in(models_dir()), std::vector<std::string>{first_reply.sha256()});
   grpc::ClientContext fetch;
   call(fetch);
   v1::FetchModelRequest req;
@@ -157,6 +164,52 @@ TEST_F(TokenHolder, UploadsStreamToAFileAndWaitForTheirTurn) {
   while (reader->Read(&chunk)) got += chunk.data();
   ASSERT_TRUE(reader->Finish().ok());
   EXPECT_EQ(got, std::string(2 << 20, 'x'));
+}
+
+TEST_F(TokenHolder, RefusedAndCancelledUploadsLeaveNothingBehind) {
+  start(kToken, [](mapfw::server::ServerOptions& o) {
+    o.max_concurrent_uploads = 1;  // so each upload below starts only once the one before has ended
+    o.max_model_bytes = 3 << 20;
+  });
+  v1::ModelChunk part;
+  part.set_data(std::string(1 << 20, 'y'));
+  const auto upload = [&](int chunks, const std::string& claimed, v1::UploadModelReply* reply) {
+    grpc::ClientContext c;
+    call(c);
+    auto writer = jobs_->UploadModel(&c, reply);
+    for (int k = 0; k < chunks; ++k) {
+      v1::ModelChunk chunk = part;
+      if (k + 1 == chunks) chunk.set_sha256(claimed);
+      if (!writer->Write(chunk)) break;
+    }
+    writer->WritesDone();
+    return writer->Finish();
+  };
+  v1::UploadModelReply reply;
+  // Past max_model_bytes: refused at the chunk that would cross it, before it is written.
+  const grpc::Status big = upload(4, "", &reply);
+  EXPECT_EQ(big.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << big.error_message();
+  EXPECT_NE(big.error_message().find("max_model_bytes"), std::string::npos) << big.error_message();
+  // A hash that does not match what arrived.
+  const grpc::Status wrong = upload(2, std::string(64, 'a'), &reply);
+  EXPECT_EQ(wrong.error_code(), grpc::StatusCode::DATA_LOSS) << wrong.error_message();
+  // Cancelled by the client halfway (the coordinator has read its first chunk, so it holds the turn).
+  {
+    grpc::ClientContext c;
+    call(c);
+    auto writer = jobs_->UploadModel(&c, &reply);
+    ASSERT_TRUE(writer->Write(part));
+    ASSERT_TRUE(mapfw::test::eventually([&] {
+      std::error_code ec;
+      return std::filesystem::exists(models_dir(), ec) && !std::filesystem::is_empty(models_dir(), ec);
+    }));
+    c.TryCancel();
+    EXPECT_EQ(writer->Finish().error_code(), grpc::StatusCode::CANCELLED);
+  }
+  // The next upload gets the one turn only after the cancelled one has ended, its file removed.
+  const grpc::Status good = upload(2, mapfw::sha256_hex(std::string(2 << 20, 'y')), &reply);
+  ASSERT_TRUE(good.ok()) << good.error_message();
+  EXPECT_EQ(files_in(models_dir()), std::vector<std::string>{reply.sha256()});
 }
 
 }  // namespace

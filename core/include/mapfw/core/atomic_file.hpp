@@ -55,6 +55,9 @@ class AtomicFile {
 
   // fsync, rename over path(), fsync the directory. After a throw nothing is left behind.
   void commit();
+  // The same, renamed over `path` instead: a name known only once the content is (a file named
+  // by its hash). It must be in path()'s directory, where the temporary file is.
+  void commit_as(const std::filesystem::path& path);
   bool committed() const { return committed_; }
 
  private:

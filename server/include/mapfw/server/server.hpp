@@ -34,6 +34,9 @@ struct ServerOptions {
   int max_watchers_per_client = 16;
   int max_concurrent_uploads = 2;
   int64_t max_shard_file_bytes = int64_t{1} << 30;
+  // Read-only SQLite connections for the read RPCs (GetJob, ListJobs, WatchJob, results, FetchModel,
+  // metrics), so none waits behind a write (storage::StoreOptions; 0: reads share the writer's).
+  int store_read_connections = 4;
   // Decides whether a solver name is runnable by the workers (empty: accept any name).
   std::function<bool(const std::string&)> solver_known;
   // Why a solver cannot run an uploaded model ("" when it can; e.g. Slow on a

@@ -6,7 +6,7 @@
 // of times a second, and compiling them was a third of its time).
 #include <cstdint>
 #include <mutex>
-#include <istream>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -70,27 +70,42 @@ class StatementCache {
 
 class Database {
  public:
-  // Opens (creating) the file in WAL mode with a busy timeout.
-  explicit Database(const std::string& path);
+  enum class Access { ReadWrite, ReadOnly };
+  // ReadWrite: opens (creating) the file and puts it in WAL mode; ReadOnly: opens an existing
+  // file for reading only (SQLITE_OPEN_READONLY: any write through it fails). Both with a busy timeout.
+  explicit Database(const std::string& path, Access access = Access::ReadWrite);
   ~Database();
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;
 
   void exec(std::string_view sql);
+  // The file's journal mode as SQLite reports it ("wal", "delete", "memory", ...).
+  std::string journal_mode();
   Statement prepare(std::string_view sql) { return Statement(db_, sql, &cache_); }
   int64_t last_insert_id() const;
   int changes() const;
   int64_t total_changes() const;  // rows inserted, updated or deleted since the connection opened
   const std::string& path() const { return path_; }
   sqlite3* handle() { return db_; }
-  // Fills `size` bytes of the blob in `column` of row `rowid` of `table` (made with zeroblob)
-  // from `in`, a chunk at a time: a large value never sits whole in memory.
-  void write_blob(const char* table, const char* column, int64_t rowid, std::istream& in, int64_t size);
+  // Hands the blob in `column` of row `rowid` of `table` to `sink` a chunk at a time: a large
+  // value never sits whole in memory.
+  void read_blob(const char* table, const char* column, int64_t rowid, const std::function<void(std::string_view)>& sink);
 
  private:
   sqlite3* db_ = nullptr;
   std::string path_;
   StatementCache cache_;
+};
+
+// BEGIN ... COMMIT around reads: the statements inside see one snapshot of the file (in WAL
+// mode, the last commit when the first of them ran), however the writer moves on meanwhile.
+class ReadTransaction {
+ public:
+  explicit ReadTransaction(Database& db);
+  ~ReadTransaction();
+
+ private:
+  Database& db_;
 };
 
 // BEGIN IMMEDIATE ... COMMIT; the destructor rolls back an uncommitted transaction.

@@ -2,19 +2,25 @@
 // The coordinator's state machine over SQLite. Every method is one transaction,
 // so a coordinator killed at any instant restarts from a consistent file:
 // a shard is PENDING, LEASED (with an expiry), COMPLETED (its rows stored in
-// the same transaction that marked it), FAILED or CANCELLED. Thread-safe (one
-// connection behind a mutex; SQLite serialises writers anyway).
+// the same transaction that marked it), FAILED or CANCELLED. Thread-safe: every write goes
+// through one connection behind a mutex (SQLite serialises writers anyway); reads go through
+// read-only connections of their own (StoreOptions::read_connections), so in WAL mode they see
+// the last commit without waiting for a write in progress.
 //
 // Times are wall-clock milliseconds since the epoch passed in by the caller,
 // so leases survive a restart and tests can drive the clock.
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "mapfw/core/atomic_file.hpp"
+#include "mapfw/core/sha256.hpp"
 #include "mapfw/storage/sqlite.hpp"
 #include "mapfw/v1/service.pb.h"
 
@@ -85,10 +91,45 @@ struct WorkerInfo {
   int64_t last_heartbeat_ms;
 };
 
+struct StoreOptions {
+  // Read-only connections for the reads (job status and listings, results, models, counters,
+  // metrics). 0: the reads share the writer's connection and wait for its mutex, as before
+  // (the baseline token_holder_bench measures against). A file that is not in WAL mode gets 0.
+  int read_connections = 4;
+};
+
+class ReadConnections;
+
+// A model arriving in chunks (UploadModel), written to a temporary file in the store's models
+// folder and hashed as it comes, so memory holds one chunk whatever the model's size. The caller
+// bounds the size before each add(). Store::add_model names the file by its hash (fsync, rename,
+// then its row); dropped without that (refused, failed or cancelled), the file is removed.
+class ModelUpload {
+ public:
+  explicit ModelUpload(const std::string& models_dir);
+  void add(std::string_view chunk);
+  int64_t size() const { return static_cast<int64_t>(file_.size()); }
+  const std::string& sha256();  // of everything added; add() ends with it
+
+ private:
+  friend class Store;
+  AtomicFile file_;
+  Sha256 hash_;
+  std::string digest_;
+};
+
+// An uploaded model: its file (models/<sha256> in the store's files folder) and size.
+struct StoredModel {
+  std::string path;
+  int64_t size = 0;
+};
+
 class Store {
  public:
   // Opens (creating) the database and migrates it; shard files go to `<path>.files/`.
-  explicit Store(const std::string& path);
+  explicit Store(const std::string& path, StoreOptions options = {});
+  ~Store();
+  int read_connections() const;  // as opened: 0 when the reads use the writer's connection
   const std::string& path() const { return db_.path(); }
   std::string files_dir() const { return db_.path() + ".files"; }
 
@@ -137,11 +178,13 @@ class Store {
   int64_t row_count(int64_t job_id);
   std::optional<std::string> shard_file_path(int64_t job_id, int shard_index);
 
-  // Models by content hash.
+  // Models by the SHA-256 of their file, each a file in models_dir().
+  std::string models_dir() const { return files_dir() + "/models"; }
   bool has_model(const std::string& sha256);
-  void put_model(const std::string& sha256, const std::string& data, int64_t now_ms);
-  // The same from a file of `size` bytes, copied into the database a chunk at a time.
-  void put_model_file(const std::string& sha256, const std::string& path, int64_t size, int64_t now_ms);
+  // Puts the finished upload in place under its hash (a model already there is kept as it is).
+  void add_model(ModelUpload& upload, int64_t now_ms);
+  std::optional<StoredModel> model_file(const std::string& sha256);
+  // The whole model in memory (SubmitJob's check of a solver against its model).
   std::optional<std::string> model(const std::string& sha256);
 
   // Persistent counters (rejected calls, dropped duplicates) and metric queries.
@@ -157,12 +200,16 @@ class Store {
   void finish_job_if_done(int64_t job_id, int64_t now_ms);
   void insert_shards(int64_t job_id, const std::vector<NewShard>& shards, size_t from, size_t to);
   void complete_interrupted_jobs();
+  void move_models_to_files();
   void end_attempt(const v1::ShardRef& ref, const char* outcome, const std::string& error, int64_t now_ms);
-  std::optional<v1::JobStatus> job_status_locked(int64_t job_id);
-  CompletionCheck check_completion_locked(const v1::ShardRef& ref, int64_t worker_id);
+  // Reads on a given connection: a reader's, or the writer's inside its transaction.
+  static std::optional<v1::JobStatus> job_status_in(Database& db, int64_t job_id);
+  static CompletionCheck check_completion_in(Database& db, const v1::ShardRef& ref, int64_t worker_id);
 
-  std::mutex mutex_;
+  std::mutex mutex_;  // the writer's: held for each write transaction
   Database db_;
+  std::unique_ptr<ReadConnections> readers_;
+  std::mutex finished_shard_counts_mutex_;
   std::map<int64_t, std::vector<ShardStateCount>> finished_shard_counts_;  // see shard_state_counts()
 };
 
