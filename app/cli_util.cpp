@@ -137,10 +137,10 @@ namespace {
 double monotonic_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
-// "ETA 1m20s" from the rate so far; "" before there is one.
-std::string eta(size_t done, size_t total, double elapsed_s) {
-  if (done == 0 || done >= total || elapsed_s <= 0) return "";
-  const double left = elapsed_s / static_cast<double>(done) * static_cast<double>(total - done);
+// "ETA 1m20s" from the rate so far, `work` (0 to 1) done in `elapsed_s`; "" before there is one.
+std::string eta(double work, double elapsed_s) {
+  if (work <= 0 || work >= 1 || elapsed_s <= 0) return "";
+  const double left = elapsed_s / work * (1 - work);
   const long s = static_cast<long>(left + 0.5);
   char buf[48];
   if (s >= 3600) std::snprintf(buf, sizeof buf, "ETA %ldh%02ldm", s / 3600, s / 60 % 60);
@@ -154,20 +154,34 @@ ProgressLine::ProgressLine(std::string label) : label_(std::move(label)), start_
 
 void ProgressLine::update(size_t done, size_t total, const std::string& extra) {
   if (total == 0) return;
+  update_work(static_cast<double>(done) / static_cast<double>(total), done, total, extra);
+}
+
+void ProgressLine::update_work(double work, size_t done, size_t total, const std::string& extra) {
+  if (total == 0) return;
+  work = std::clamp(work, 0.0, 1.0);
   const double now = monotonic_s();
-  const std::string left = eta(done, total, now - start_s_);
+  const bool end = done >= total;
   std::string tail = extra;
+  const std::string left = end ? "" : eta(work, now - start_s_);
   if (!left.empty()) tail += (tail.empty() ? "" : ", ") + left;
   if (isatty(STDERR_FILENO)) {
-    std::fprintf(stderr, "\r%s %zu/%zu (%.0f%%)%s%s\033[K", label_.c_str(), done, total, 100.0 * done / total,
+    // Updates come after every simulator step of a fast solver: redrawing each would cost more
+    // than the steps.
+    if (!end && last_draw_s_ >= 0 && now - last_draw_s_ < 0.1) return;
+    last_draw_s_ = now;
+    std::fprintf(stderr, "\r%s %zu/%zu (%.0f%%)%s%s\033[K", label_.c_str(), done, total, 100.0 * work,
                  tail.empty() ? "" : "  ", tail.c_str());
     drawn_ = true;
   } else {
-    const int decile = static_cast<int>(10 * done / total);
-    if (decile != last_decile_ || now - last_line_s_ >= 5.0) {
+    const int decile = static_cast<int>(10 * work);
+    // The end always gets its line, even where the work reached its last tenth before the count
+    // did.
+    if (decile != last_decile_ || (end && !ended_) || now - last_line_s_ >= 5.0) {
       last_decile_ = decile;
+      ended_ = ended_ || end;
       last_line_s_ = now;
-      std::fprintf(stderr, "%s %zu/%zu (%.0f%%)%s%s\n", label_.c_str(), done, total, 100.0 * done / total,
+      std::fprintf(stderr, "%s %zu/%zu (%.0f%%)%s%s\n", label_.c_str(), done, total, 100.0 * work,
                    tail.empty() ? "" : "  ", tail.c_str());
     }
   }

@@ -65,20 +65,24 @@ CLI::Validator non_negative_number();  // "must be 0 or more"
 std::string nearest_name(const std::string& typed, const std::vector<std::string>& names);
 
 // A one-line progress indicator on stderr with the time left at the rate so far ("ETA 1m20s"):
-// redrawn in place on a terminal; elsewhere (a log file) a line at every tenth of the work and at
-// least every 5 seconds while updates come.
+// redrawn in place on a terminal (at most ten times a second, and always at the end); elsewhere
+// (a log file) a line at every tenth of the work and at least every 5 seconds while updates come.
 class ProgressLine {
  public:
   explicit ProgressLine(std::string label);
   // `extra` (e.g. a rate) is shown after the count.
   void update(size_t done, size_t total, const std::string& extra = "");
+  // As update, with the share of the work done (0 to 1) given apart from the count shown: the
+  // percentage, the ETA and the log's tenths follow `work` (e.g. the steps of episodes still
+  // running, while `done` counts finished episodes).
+  void update_work(double work, size_t done, size_t total, const std::string& extra = "");
   void finish();
 
  private:
   std::string label_;
   int last_decile_ = -1;
-  bool drawn_ = false;
-  double start_s_ = 0, last_line_s_ = 0;
+  bool drawn_ = false, ended_ = false;
+  double start_s_ = 0, last_line_s_ = 0, last_draw_s_ = -1;
 };
 
 // One map of a .map or maps.yaml file given with option `option` (named in errors): the one

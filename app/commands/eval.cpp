@@ -268,7 +268,8 @@ void run(const Options& o) {
         };
         mapfw::app::ProgressLine progress(fam.name + " " + name);
         try {
-          ev::run_suite_family(suite, fam, base, [&](size_t done, size_t total) { progress.update(done, total); });
+          ev::run_suite_family(suite, fam, base,
+                               [&](const ev::RunProgress& p) { progress.update_work(p.work, p.done, p.total); });
         } catch (const ev::Interrupted&) {
           progress.finish();
           throw interrupted(episodes + family_records.size());

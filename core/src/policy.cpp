@@ -42,7 +42,8 @@ EpisodeMetrics run_episode(Simulator& sim, Policy& policy, uint64_t seed) {
   return m;
 }
 
-std::vector<EpisodeMetrics> run_episodes(std::vector<Simulator>& sims, BatchPolicy& policy, std::span<const uint64_t> seeds) {
+std::vector<EpisodeMetrics> run_episodes(std::vector<Simulator>& sims, BatchPolicy& policy, std::span<const uint64_t> seeds,
+                                         const OnBatchStep& on_step) {
   // Each episode is charged what was spent on it: stepping its own simulator,
   // and its policy time as the policy reports it (per-episode solvers), else an
   // equal share of every shared call it was part of (one forward pass for
@@ -67,7 +68,7 @@ std::vector<EpisodeMetrics> run_episodes(std::vector<Simulator>& sims, BatchPoli
   };
   for (size_t i = 0; i < sims.size(); ++i)
     if (sims[i].done()) finish(i);
-  while (true) {
+  for (int step = 1;; ++step) {
     slots.clear();
     for (size_t i = 0; i < sims.size(); ++i)
       if (!sims[i].done()) slots.push_back(static_cast<int>(i));
@@ -83,6 +84,11 @@ std::vector<EpisodeMetrics> run_episodes(std::vector<Simulator>& sims, BatchPoli
       sims[slots[k]].step(actions[k]);
       step_ms[slots[k]] += ms_since(t0);
       if (sims[slots[k]].done()) finish(slots[k]);
+    }
+    if (on_step) {
+      size_t running = 0;
+      for (int i : slots) running += sims[i].done() ? 0 : 1;
+      on_step({step, running, sims.size() - running});
     }
   }
   return out;

@@ -46,6 +46,19 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
   };
   std::exception_ptr failure;
   int threads = std::max(1, std::min<int>(config.threads, static_cast<int>(tasks.size())));
+  // Progress in episode steps: each finished episode counts its horizon, and each thread's running
+  // batch (batch_steps[t], guarded by progress_mutex) its finished episodes' horizons and its
+  // running ones' steps so far.
+  const uint64_t horizon = static_cast<uint64_t>(std::max(1, config.sim.max_steps));
+  std::vector<uint64_t> batch_steps(static_cast<size_t>(threads), 0);
+  size_t finished_episodes = 0;
+  auto report = [&] {  // with progress_mutex held
+    if (!progress) return;
+    uint64_t steps = finished_episodes * horizon;
+    for (uint64_t b : batch_steps) steps += b;
+    const double all = static_cast<double>(tasks.size()) * static_cast<double>(horizon);
+    progress({finished_episodes, tasks.size(), all > 0 ? std::min(1.0, static_cast<double>(steps) / all) : 1.0});
+  };
   size_t batch = static_cast<size_t>(std::max(1, config.batch_size));
   SolverOptions options = config.options;
   const std::string solver_name = canonical_solver_name(config.solver);
@@ -68,7 +81,7 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
   // The episodes of one map that run at the same time read one distance cache, which their
   // simulators carry to the solver (its planner, encoder, shield).
   DistanceCaches distances;
-  auto worker = [&](BatchPolicy& solver) {
+  auto worker = [&](BatchPolicy& solver, size_t thread) {
     try {
       std::vector<Simulator> sims;
       std::vector<uint64_t> seeds;
@@ -105,14 +118,26 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
           }
         }
         if (!sims.empty()) {
-          const auto metrics = run_episodes(sims, solver, seeds);
+          // The batch's episodes that could not be built count as finished from the start.
+          const uint64_t unbuilt = (end - begin) - sims.size();
+          OnBatchStep on_step;
+          if (progress)
+            on_step = [&](const BatchStep& b) {
+              if (b.running == 0) return;  // the batch's end, reported below with its episodes done
+              std::lock_guard lock(progress_mutex);
+              batch_steps[thread] = (unbuilt + b.finished) * horizon + b.running * static_cast<uint64_t>(b.step);
+              report();
+            };
+          const auto metrics = run_episodes(sims, solver, seeds, on_step);
           for (size_t j = 0; j < index.size(); ++j) records[index[j]].metrics = metrics[j];
         }
-        const size_t finished_count = done.fetch_add(end - begin) + (end - begin);
+        done.fetch_add(end - begin);
         std::lock_guard lock(progress_mutex);
         for (size_t k = begin; k < end; ++k) finished[k] = 1;
         hand_over(false);
-        if (progress) progress(finished_count, tasks.size());
+        finished_episodes += end - begin;
+        batch_steps[thread] = 0;
+        report();
       }
     } catch (...) {
       std::lock_guard lock(progress_mutex);
@@ -121,8 +146,8 @@ std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, std::ref(*solvers[t]));
-  worker(*solvers[0]);
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, std::ref(*solvers[t]), static_cast<size_t>(t));
+  worker(*solvers[0], 0);
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
   if (stopped && done < tasks.size()) {

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <regex>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -85,6 +87,31 @@ TEST(EvalCli, MissingModelFileIsNamedAsMissing) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("absent.mfw: cannot open the weight file"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("bad magic"), std::string::npos) << r.out;
+}
+
+// A model's episodes run in batches of 64 and more, and progress used to come only when a batch
+// ended: this run (four episodes, one batch) printed one line, at its end. Now a line comes at
+// every tenth of the episodes' steps while the batch runs, with an ETA (stderr is a pipe here,
+// so the lines are a log's, not a redrawn terminal line). Counted, not timed.
+TEST(EvalCli, InProcessModelEvalReportsProgressInsideABatch) {
+  const std::string model = std::string(MAPFW_SOURCE_DIR) + "/models/tiny/model.mfw";
+  const CommandResult r = mapfw::test::run_mapfw_split(
+      "eval --family random --count 2 --agents 16 --seeds 0-1 --max-steps 64 --solver mapfw-fast --threads 1 --model " + model);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::regex line(R"(^random mapfw-fast (\d+)/4 \((\d+)%\)(.*)$)");
+  int inside = 0, with_eta = 0, at_end = 0;
+  std::istringstream err(r.err);
+  for (std::string text; std::getline(err, text);) {
+    std::smatch m;
+    if (!std::regex_match(text, m, line)) continue;
+    const int done = std::stoi(m[1]), percent = std::stoi(m[2]);
+    if (done == 4) ++at_end;
+    if (done < 4 && percent > 0) ++inside;
+    if (done < 4 && m[3].str().find("ETA") != std::string::npos) ++with_eta;
+  }
+  EXPECT_GE(inside, 3) << r.err;
+  EXPECT_GE(with_eta, 3) << r.err;
+  EXPECT_EQ(at_end, 1) << r.err;
 }
 
 // An option that cannot apply used to be ignored (`--suite X --count 16` ran the suite's own maps),

@@ -1,6 +1,8 @@
 // The episode runner: greedy episodes run and aggregated.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "mapfw/core/generators.hpp"
 #include "mapfw/eval/runner.hpp"
 
@@ -49,6 +51,61 @@ TEST(Eval, UnbuildableInstancesAreSkippedNotCrashed) {
   ASSERT_EQ(records.size(), 1u);
   EXPECT_FALSE(records[0].error.empty());
   EXPECT_EQ(aggregate(records)[0].skipped, 1);
+}
+
+// Progress comes after every simulator step of a batch, not only when its episodes end: one batch
+// of four episodes reports after each of its steps but the last, and once at its end (in place of
+// its last step), and its share of work is what the episodes' step counts make it.
+TEST(EvalProgress, ABatchReportsEveryStepWithItsShareOfTheWork) {
+  EvalConfig cfg;
+  cfg.maps = generate_family("random", 2, 0);
+  cfg.agents = {8};
+  cfg.seeds = {0, 1};
+  cfg.sim.max_steps = 40;
+  cfg.solver = "greedy";
+  cfg.threads = 1;
+  cfg.batch_size = 4;  // the whole run in one batch
+  std::vector<RunProgress> calls;
+  const auto records = run_eval(cfg, [&](const RunProgress& p) { calls.push_back(p); });
+  ASSERT_EQ(records.size(), 4u);
+  int batch_steps = 0;
+  for (const auto& r : records) batch_steps = std::max(batch_steps, r.metrics.steps);
+  ASSERT_GT(batch_steps, 1) << "the batch runs more than one step";
+  ASSERT_EQ(calls.size(), static_cast<size_t>(batch_steps));
+  const double horizon = cfg.sim.max_steps;
+  for (int s = 1; s < batch_steps; ++s) {
+    const RunProgress& p = calls[static_cast<size_t>(s - 1)];
+    EXPECT_EQ(p.done, 0u) << "no episode is handed over before its batch ends";
+    EXPECT_EQ(p.total, 4u);
+    // An episode that took k steps is done after step k: it counts its whole horizon from then.
+    double steps = 0;
+    for (const auto& r : records) steps += r.metrics.steps <= s ? horizon : s;
+    EXPECT_DOUBLE_EQ(p.work, steps / (4 * horizon)) << "after step " << s;
+  }
+  EXPECT_EQ(calls.back().done, 4u);
+  EXPECT_DOUBLE_EQ(calls.back().work, 1.0);
+}
+
+// With several threads, each with its running batch, the share of work only grows and ends at 1.
+TEST(EvalProgress, WorkGrowsAcrossThreadsAndEndsWhole) {
+  EvalConfig cfg;
+  cfg.maps = generate_family("random", 3, 5);
+  cfg.agents = {4, 8};
+  cfg.seeds = {0, 1};
+  cfg.sim.max_steps = 32;
+  cfg.solver = "greedy";
+  cfg.threads = 2;
+  cfg.batch_size = 2;
+  std::vector<RunProgress> calls;
+  run_eval(cfg, [&](const RunProgress& p) { calls.push_back(p); });
+  ASSERT_FALSE(calls.empty());
+  for (size_t k = 1; k < calls.size(); ++k) {
+    EXPECT_GE(calls[k].work, calls[k - 1].work) << "call " << k;
+    EXPECT_GE(calls[k].done, calls[k - 1].done) << "call " << k;
+  }
+  EXPECT_EQ(calls.back().done, 12u);
+  EXPECT_EQ(calls.back().total, 12u);
+  EXPECT_DOUBLE_EQ(calls.back().work, 1.0);
 }
 
 TEST(Eval, UnknownSolverIsAClearError) {

@@ -63,11 +63,21 @@ class PerEpisodeBatch final : public BatchPolicy {
 
 // Runs one episode to its end; fills wall_ms (its planning and stepping).
 EpisodeMetrics run_episode(Simulator& sim, Policy& policy, uint64_t seed);
+// Where a batch of run_episodes stands after one of its lock-step steps.
+struct BatchStep {
+  int step = 0;         // steps the batch has taken (1 after its first)
+  size_t running = 0;   // its episodes not done yet
+  size_t finished = 0;  // its episodes done (running + finished: the batch)
+};
+// Called once after each step of the batch, before the next act: a batch of a model's episodes
+// can run for minutes, and its caller reports progress meanwhile.
+using OnBatchStep = std::function<void(const BatchStep&)>;
+
 // Runs several episodes in lock-step until each is done; metrics in input order.
 // Each episode's wall_ms is its own time: its planning (episode_policy_ms, or
 // its share of the batch's shared calls) plus stepping its simulator, not the
 // batch's elapsed time.
 std::vector<EpisodeMetrics> run_episodes(std::vector<Simulator>& sims, BatchPolicy& policy,
-                                         std::span<const uint64_t> seeds);
+                                         std::span<const uint64_t> seeds, const OnBatchStep& on_step = {});
 
 }  // namespace mapfw

@@ -50,7 +50,17 @@ struct Interrupted : std::runtime_error {
 // Every (map, agents, seed) combination, agents outermost so partial results come per table row.
 std::vector<EpisodeTask> expand_tasks(const EvalConfig& config);
 
-using Progress = std::function<void(size_t done, size_t total)>;
+// How far a run is. Reported (serialised) when a batch ends and after every simulator step of a
+// running batch, so that a batch of many long episodes (a model's) is not silent for minutes.
+struct RunProgress {
+  size_t done = 0;   // episodes finished
+  size_t total = 0;  // episodes in the run
+  // The share of the run's episode steps done, 0 to 1: a finished episode counts its whole
+  // horizon (however early it ended), a running one the steps it has taken. What a rate and an
+  // ETA are read from; it only grows.
+  double work = 0;
+};
+using Progress = std::function<void(const RunProgress&)>;
 // Records in task order; throws std::invalid_argument for an unknown solver.
 std::vector<EpisodeRecord> run_tasks(const EvalConfig& config, const std::vector<EpisodeTask>& tasks,
                                      const Progress& progress = {});
