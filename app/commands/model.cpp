@@ -4,7 +4,7 @@
 //   mapfw model info tiny.mapfw                             # config, parameters, sha256, metadata
 //   mapfw model import --from mapf-gpt ckpt.pt --out gpt.mfw
 //   mapfw model export --to mapf-world model.mfw --out ckpt.pt
-//   mapfw model forward --model gpt.mfw --tokens obs.txt [--world] --json
+//   mapfw model forward --model gpt.mfw --tokens obs.txt [--world]   # or: mapfw tokens --json ... | ... --tokens -
 // A model's name everywhere (results, reports, logs) is the SHA-256 of its content
 // (eval::model_identity: configuration and tensors, the same after export and import);
 // the SHA-256 of the file is its provenance (and its key in the service's model store);
@@ -14,12 +14,12 @@
 #include <iostream>
 
 #include "command_registry.hpp"
+#include "observation_input.hpp"
 #include "precision_option.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/sha256.hpp"
 #include "mapfw/eval/solver_registry.hpp"
 #include "mapfw/interop/checkpoint.hpp"
-#include "mapfw/interop/token_lines.hpp"
 #include "mapfw/model/engine.hpp"
 #include "mapfw/model/weights.hpp"
 #include "mapfw/tokens/sre.hpp"
@@ -77,7 +77,7 @@ void forward_cmd(const Options& o) {
   auto engine = mapfw::model::load_engine(o.file, eo);
   if (o.world && !engine->has_world_head())
     throw mapfw::app::CommandFailed("--world: " + o.file + ": the model has no world head (a fast-only model)", 2);
-  const std::vector<uint8_t> tokens = mapfw::interop::read_token_lines(o.tokens, engine->config().vocab);
+  const std::vector<uint8_t> tokens = mapfw::app::read_observations(o.tokens, engine->config().vocab);
   const size_t n = tokens.size() / 256, vocab = static_cast<size_t>(engine->config().vocab);
   std::vector<float> fast(n * 5), world;
   if (o.world) {
@@ -175,8 +175,13 @@ const bool registered = mapfw::app::register_command({"model", [](CLI::App& root
 
   auto* forward_c = cmd->add_subcommand("forward", "Run the network on token lines and print its logits as JSON lines (parity checks, debugging)");
   forward_c->add_option("--model", opts->file, "weight file")->required()->check(CLI::ExistingFile);
-  forward_c->add_option("--tokens", opts->tokens, "one observation per line: 256 token ids separated by spaces")
-      ->required()->check(CLI::ExistingFile);
+  forward_c
+      ->add_option("--tokens", opts->tokens,
+                   "observations, one a line: 256 token ids separated by spaces, or a JSON line of `mapfw tokens --json`; "
+                   "- reads standard input")
+      ->required()
+      ->check(CLI::Validator([](std::string& path) { return path == "-" ? std::string() : CLI::ExistingFile(path); },
+                             "FILE or -"));
   forward_c->add_flag("--world", opts->world, "also run the world head and print each position's argmax token");
   // JSON lines are its one format, so they are the default; --json stays accepted for older scripts.
   forward_c->add_flag("--json", opts->json, "print one JSON line per observation (the default and only format)");

@@ -1,8 +1,10 @@
 // `mapfw model import / export / forward` and the fast-only refusals, run as a user would.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli_runner.hpp"
@@ -94,6 +96,63 @@ TEST(InteropCli, ImportExportAndForwardAgreeWithTheEngine) {
   for (int i = 0; i < 6; ++i)
     for (int a = 0; a < 5; ++a) EXPECT_EQ(static_cast<float>(gpt_fast[i][a]), fast[i * 5 + a]);
   EXPECT_EQ(r.out.find("world_argmax"), std::string::npos);
+}
+
+// `mapfw tokens --json` writes what `mapfw model forward` reads: its JSON lines, from a file or
+// piped into `--tokens -`, give the same logits, byte for byte, as the same ids as token lines.
+TEST(InteropCli, ForwardReadsWhatTokensJsonWrites) {
+  test::TempDir d;
+  const std::string m = d.file("m.mfw");
+  ASSERT_EQ(run_mapfw("model init --config tiny --seed 5 -o " + m).code, 0);
+  const std::string maps = std::string(MAPFW_SHARED_DIR) + "/data/maps/random/maps.yaml";
+  const auto tokens_of = [&](int agent) {
+    return "tokens --map " + maps + " --agents 16 --seed 1 --step 2 --agent " + std::to_string(agent) + " --json";
+  };
+  std::string json_lines, token_lines;
+  for (int agent = 0; agent < 4; ++agent) {
+    const auto r = test::run_mapfw_split(tokens_of(agent));
+    ASSERT_EQ(r.code, 0) << r.err;
+    json_lines += r.out;
+    // The same ids as a token line, read here from the JSON on their own.
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j.at("tokens").size(), 256u) << r.out;
+    for (size_t p = 0; p < 256; ++p) token_lines += (p ? " " : "") + std::to_string(j["tokens"][p].get<int>());
+    token_lines += "\n";
+  }
+  test::write_file_bytes(d.file("obs.jsonl"), json_lines);
+  test::write_file_bytes(d.file("obs.txt"), token_lines);
+  const std::string forward = "model forward --model " + m + " --world --threads 1 --tokens ";
+  const auto from_lines = test::run_mapfw_split(forward + d.file("obs.txt"));
+  ASSERT_EQ(from_lines.code, 0) << from_lines.err;
+  ASSERT_EQ(std::count(from_lines.out.begin(), from_lines.out.end(), '\n'), 4) << from_lines.out;
+  const auto from_json = test::run_mapfw_split(forward + d.file("obs.jsonl"));
+  ASSERT_EQ(from_json.code, 0) << from_json.err;
+  EXPECT_EQ(from_json.out, from_lines.out);
+  // Standard input, straight from the other command.
+  const std::string bin = test::mapfw_binary();
+  const auto piped = test::stdout_of(bin + " " + tokens_of(0) + " | " + bin + " " + forward + "-");
+  ASSERT_EQ(piped.code, 0) << piped.out;
+  EXPECT_EQ(piped.out, from_lines.out.substr(0, from_lines.out.find('\n') + 1));
+  const auto all_piped = test::stdout_of("cat " + d.file("obs.jsonl") + " | " + bin + " " + forward + "-");
+  EXPECT_EQ(all_piped.out, from_lines.out);
+
+  // A JSON line that is not a whole observation is an error naming the line and the member.
+  test::write_file_bytes(d.file("short.jsonl"), json_lines.substr(0, json_lines.find('\n') + 1) + "{\"tokens\":[1,2]}\n");
+  auto r = run_mapfw("model forward --model " + m + " --tokens - < " + d.file("short.jsonl"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("stdin:2: \"tokens\" holds 2 ids, expected 256"), std::string::npos) << r.out;
+  std::string bad_id = json_lines.substr(0, json_lines.find('\n'));
+  const size_t at = bad_id.find("\"tokens\":[") + 10;
+  bad_id.replace(at, bad_id.find(',', at) - at, "67");
+  test::write_file_bytes(d.file("id.jsonl"), bad_id + "\n");
+  r = run_mapfw("model forward --model " + m + " --tokens " + d.file("id.jsonl"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find(d.file("id.jsonl") + ":1: \"tokens\"[0] '67' is not an id in 0..66"), std::string::npos) << r.out;
+  test::write_file_bytes(d.file("cut.jsonl"), json_lines.substr(0, 40) + "\n");
+  r = run_mapfw("model forward --model " + m + " --tokens " + d.file("cut.jsonl"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find(d.file("cut.jsonl") + ":1: column"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not JSON"), std::string::npos) << r.out;
 }
 
 TEST(InteropCli, BadTokenLinesAndBadCheckpointsAreErrorsNamingTheLineOrFile) {

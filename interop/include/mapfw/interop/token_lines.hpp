@@ -15,4 +15,8 @@ namespace mapfw::interop {
 // `vocab`, any other byte (a NUL, a sign, trailing text), or an empty file.
 std::vector<uint8_t> read_token_lines(const std::string& path, int vocab = 67);
 
+// One line of such a file (line `number` of `path`, for the errors above; a trailing \r already
+// removed): its 256 ids appended to `out`, true; false for a blank line, which adds nothing.
+bool parse_token_line(const std::string& line, const std::string& path, int number, int vocab, std::vector<uint8_t>& out);
+
 }  // namespace mapfw::interop
