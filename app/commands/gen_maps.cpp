@@ -100,8 +100,12 @@ const bool registered = mapfw::app::register_command({"gen-maps", [](CLI::App& r
   layouts->excludes(family);
   layouts->excludes(warehouse);
   // A MovingAI warehouse or a warehouse layout is one map per set of numbers and has no seed.
-  auto* count = cmd->add_option("--count", opts->count, "number of maps (seeds seed..seed+count-1)")->check(mapfw::app::within(mapfw::app::kMapsBound));
-  auto* seed = cmd->add_option("--seed", opts->seed, "first seed");
+  auto* count = cmd->add_option("--count", opts->count, "number of maps (map seeds S..S+count-1)")
+                    ->capture_default_str()
+                    ->check(mapfw::app::within(mapfw::app::kMapsBound));
+  // --map-seed as in eval, submit, dataset and solve; --seed stays for older scripts.
+  auto* seed = cmd->add_option("--map-seed,--seed", opts->seed, "S, the seed of the first map (--seed: older spelling)")
+                   ->capture_default_str();
   for (auto* fixed : {warehouse, layouts}) fixed->excludes(count), fixed->excludes(seed);
   cmd->add_option("--out", opts->out, "output directory")->required();
   cmd->callback([opts, family, warehouse, layouts] {

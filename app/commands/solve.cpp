@@ -100,7 +100,7 @@ const bool registered = mapfw::app::register_command({"solve", [](CLI::App& root
   cmd->add_option("--solver", opts->solver, "lacam (anytime, complete) or pibt")->check(CLI::IsMember({"lacam", "pibt"}));
   cmd->add_option("--time-limit-ms", opts->time_limit_ms, "budget for the whole call, distance tables included");
   cmd->add_option("--threads", opts->threads, "LaCAM* search threads (they share their best plans)");
-  cmd->add_option("--seed", opts->seed, "seed of the solver, of the sampled instance and of a generated map");
+  cmd->add_option("--seed", opts->seed, "seed of the solver, of the sampled instance and (without --map-seed) of a generated map");
   cmd->add_option("--objective", opts->objective, "soc (default) or sum-of-loss");
   cmd->add_option("--samples", opts->samples, "LaCAM*: PIBT samples per successor (0 = automatic)");
   cmd->add_flag("--first-only", opts->first_only, "LaCAM*: stop at the first solution");

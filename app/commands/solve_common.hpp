@@ -3,6 +3,7 @@
 // the command line's map/scenario/family options, and the result as JSON.
 #include <memory>
 #include <ostream>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -24,6 +25,9 @@ struct ProblemSource {
   std::string map, map_name, scen, family;
   int agents = 0;
   uint64_t seed = 0;
+  // --map-seed: the generated map's seed, when it is not --seed (the map seed's name in eval,
+  // submit, dataset and gen-maps).
+  std::optional<uint64_t> map_seed;
 };
 
 struct Problem {
@@ -55,7 +59,7 @@ inline Problem load_problem(const ProblemSource& src) {
     p.map_label = src.map;
   } else if (!src.family.empty()) {
     try {
-      p.map = generate_family(src.family, 1, src.seed).front();
+      p.map = generate_family(src.family, 1, src.map_seed.value_or(src.seed)).front();
     } catch (const std::invalid_argument& e) {
       throw InputError("--family", 0, e.what());
     }
@@ -78,7 +82,8 @@ inline void add_problem_options(CLI::App* cmd, ProblemSource& src) {
   cmd->add_option("--map-name", src.map_name, "map to use from a maps.yaml (default: the first)");
   cmd->add_option("--scen", src.scen, "MovingAI .scen file (first --agents rows); default: sample by --seed")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--family", src.family, "generate the map instead: random, mazes, warehouse, puzzles, empty");
+  auto* family = cmd->add_option("--family", src.family, "generate the map instead: random, mazes, warehouse, puzzles, empty");
+  cmd->add_option("--map-seed", src.map_seed, "with --family: seed of the generated map (default: --seed)")->needs(family);
   cmd->add_option("--agents", src.agents, "number of agents")->required()->check(mapfw::app::within(mapfw::app::kAgentsBound));
 }
 

@@ -92,5 +92,43 @@ TEST(FlagLanguage, SolveShowsItsProgressOnATerminalOnly) {
   EXPECT_EQ(pipe.out.find("first solution:"), std::string::npos) << pipe.out;
 }
 
+// The seed of the first generated map is --map-seed in every command that generates maps (eval,
+// submit, dataset, gen-maps, solve); gen-maps called it --seed, which stays as its older spelling.
+TEST(FlagLanguage, TheMapSeedHasOneNameEverywhere) {
+  TempDir dir;
+  const auto common = run_mapfw("gen-maps --family random --count 2 --map-seed 7 --out " + dir.file("common"));
+  ASSERT_EQ(common.code, 0) << common.out;
+  const auto older = run_mapfw("gen-maps --family random --count 2 --seed 7 --out " + dir.file("older"));
+  ASSERT_EQ(older.code, 0) << older.out;
+  const auto other = run_mapfw("gen-maps --family random --count 2 --map-seed 8 --out " + dir.file("other"));
+  ASSERT_EQ(other.code, 0) << other.out;
+  const std::string maps = read_file_bytes(dir.file("common") + "/maps.yaml");
+  ASSERT_FALSE(maps.empty());
+  EXPECT_EQ(read_file_bytes(dir.file("older") + "/maps.yaml"), maps) << "--seed is --map-seed's older spelling";
+  EXPECT_NE(read_file_bytes(dir.file("other") + "/maps.yaml"), maps) << "the seed is read";
+  const auto help = run_mapfw("gen-maps --help");
+  EXPECT_NE(help.out.find("--map-seed"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("older spelling"), std::string::npos) << help.out;
+  // eval names the maps it generates as gen-maps does: the same first map for the same --map-seed.
+  const std::string first_map = maps.substr(0, maps.find('\n'));
+  const auto eval = run_mapfw("eval --family random --count 1 --map-seed 7 --agents 2 --solver greedy --json");
+  ASSERT_EQ(eval.code, 0) << eval.out;
+  const std::string first_name = first_map.substr(0, first_map.find(':'));
+  EXPECT_NE(eval.out.find("\"map\":\"" + first_name + "\""), std::string::npos) << first_map << "\n" << eval.out;
+  // solve takes it too: the map it generates with --map-seed 7 is gen-maps' first one (the
+  // instance still sampled by --seed), so both give the same plan's cost.
+  const std::string solve = "solve --agents 6 --seed 3 --solver pibt --json ";
+  const auto generated = run_mapfw_split(solve + "--family random --map-seed 7");
+  ASSERT_EQ(generated.code, 0) << generated.err;
+  const auto from_file = run_mapfw_split(solve + "--map " + dir.file("common") + "/maps.yaml");
+  ASSERT_EQ(from_file.code, 0) << from_file.err;
+  const auto soc = [](const std::string& out) { return out.substr(out.find("\"soc\":"), 16); };
+  EXPECT_EQ(soc(generated.out), soc(from_file.out)) << generated.out << "\n" << from_file.out;
+  // With a map file there is no map to seed: refused, not ignored.
+  const auto cannot = run_mapfw(solve + "--map " + dir.file("common") + "/maps.yaml --map-seed 7");
+  EXPECT_EQ(cannot.code, 2) << cannot.out;
+  EXPECT_NE(cannot.out.find("--map-seed requires --family"), std::string::npos) << cannot.out;
+}
+
 }  // namespace
 }  // namespace mapfw::test
