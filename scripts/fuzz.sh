@@ -28,8 +28,11 @@ if ((${#targets[@]} == 0)); then
   for dir in tests/fuzz/corpus/*/; do targets+=("$(basename "$dir")"); done
 fi
 
-# Every finding is fatal; leaks are reported at exit.
-export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
+# Every finding is fatal; leaks are reported at exit. ASan keeps freed memory in a
+# quarantine (256 MB by default) to catch use-after-free; held against the 512 MB
+# RSS limit below it turned an input that briefly used 25 MB into an out-of-memory
+# "finding" after 200,000 runs. 32 MB still catches a use shortly after a free.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:quarantine_size_mb=32}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 artifacts="$build_dir/fuzz-artifacts"
 mkdir -p "$artifacts"

@@ -101,14 +101,18 @@ MapSpec generate_maze(const MazeParams& p, uint64_t seed) {
   return from_mask(seeded_name("mazes", seed), rows, cols, std::move(free));
 }
 
+// Period-4 rows: a corridor row, then endpoint / shelf / endpoint rows. Shelf
+// blocks are separated by one corridor column; each flank repeats
+// "corridor, station, station" and ends with a corridor column.
+std::pair<int64_t, int64_t> warehouse_shape(const WarehouseParams& p) {
+  return {4 * int64_t{p.shelf_rows} + 1,
+          2 * int64_t{p.flank} + int64_t{p.blocks_per_row} * p.block_length + (int64_t{p.blocks_per_row} - 1)};
+}
+
 MapSpec generate_warehouse(const WarehouseParams& p, uint64_t /*seed: the layout is fixed by its parameters*/) {
-  // Period-4 rows: a corridor row, then endpoint / shelf / endpoint rows. Shelf
-  // blocks are separated by one corridor column; each flank repeats
-  // "corridor, station, station" and ends with a corridor column.
   if (p.shelf_rows < 1 || p.blocks_per_row < 1 || p.block_length < 1 || p.flank < 1 || p.flank % 3 != 1)
     throw std::invalid_argument("warehouse: shelf_rows, blocks_per_row, block_length >= 1 and flank = 3k+1 required");
-  const int64_t want_rows = 4 * int64_t{p.shelf_rows} + 1;
-  const int64_t want_cols = 2 * int64_t{p.flank} + int64_t{p.blocks_per_row} * p.block_length + (p.blocks_per_row - 1);
+  const auto [want_rows, want_cols] = warehouse_shape(p);
   if (want_rows > kMaxGeneratedSide || want_cols > kMaxGeneratedSide)
     throw std::invalid_argument("warehouse: the layout would be " + std::to_string(want_rows) + " x " +
                                 std::to_string(want_cols) + ", sides are at most " + std::to_string(kMaxGeneratedSide));

@@ -156,6 +156,7 @@ Suite parse_pogema_config(const YamlContext& ctx, const YAML::Node& root) {
     for (const auto& m : matched)
       if (taken.insert(m.name).second) fam.maps.push_back(m);
   }
+  charge_cells(ctx, env, "environment.map_name", fam.maps);
   check_family_size(ctx, env, "environment: episodes", fam);
   Suite suite;
   suite.source = ctx.source;

@@ -28,10 +28,12 @@ std::vector<MapSpec> generate(const YamlContext& ctx, const YAML::Node& src, con
   // Every map of the entry has at most (max_side + 2)^2 cells: the total is bounded once the first
   // map has shown the parameters are valid, before the others are made.
   auto require_cells = [&](int64_t cells_per_map) {
-    if (cells_per_map * count > kMaxTotalCells)
+    const int64_t left = ctx.cell_budget() - ctx.cells_used;
+    if (cells_per_map * count > left)
       fail(ctx, src["count"], field + ".count",
            std::to_string(count) + " maps of up to " + std::to_string(cells_per_map) + " cells are more than the " +
-               std::to_string(kMaxTotalCells) + " cells a family may hold");
+               std::to_string(std::max<int64_t>(left, 0)) + " cells left of the " + std::to_string(ctx.cell_budget()) +
+               " one suite may hold");
   };
   auto side = [](int s) { return static_cast<int64_t>(std::clamp(s, 0, kMaxGeneratedSide)) + 2; };  // mazes add a border
   const YAML::Node params = src["params"] ? src["params"] : YAML::Node(YAML::NodeType::Map);
@@ -70,6 +72,10 @@ std::vector<MapSpec> generate(const YamlContext& ctx, const YAML::Node& src, con
       p.block_length = param_int("block_length", p.block_length);
       p.flank = param_int("flank", p.flank);
       if (count != 1) fail(ctx, src["count"], field + ".count", "the warehouse layout is fixed: vary the seeds instead");
+      const auto [rows, cols] = warehouse_shape(p);
+      // Sides past the generator's limit are refused by it, naming them; only a layout that
+      // could be made is held to the budget.
+      if (rows <= kMaxGeneratedSide && cols <= kMaxGeneratedSide) require_cells(rows * cols);
       maps.push_back(generate_warehouse(p, 0));
     } else if (family == "puzzles") {
       check_keys(ctx, params, pfield, {});
@@ -143,7 +149,17 @@ std::vector<MapSpec> load_map_source(const YamlContext& ctx, const YAML::Node& s
     if (src["max_tiles"]) osm.max_tiles = get_int(ctx, src["max_tiles"], field + ".max_tiles");
     if (src["preset"]) osm.preset = get_string(ctx, src["preset"], field + ".preset");
     if (src["name"]) osm.name = get_string(ctx, src["name"], field + ".name");
-    if (osm.size < 2) fail(ctx, src["size"], field + ".size", "must be at least 2");
+    if (osm.size < 2 || osm.size > kMaxGeneratedSide)
+      fail(ctx, src["size"], field + ".size", "must be in [2, " + std::to_string(kMaxGeneratedSide) + "]");
+    if (osm.max_tiles < 0) fail(ctx, src["max_tiles"], field + ".max_tiles", "must not be negative");
+    // One tile must fit what is left of the budget (and all of them when max_tiles says how many).
+    const int64_t tile_cells = int64_t{osm.size} * osm.size;
+    const int64_t left = ctx.cell_budget() - ctx.cells_used;
+    if (tile_cells * std::max(osm.max_tiles, 1) > left)
+      fail(ctx, src["size"], field + ".size",
+           std::to_string(std::max(osm.max_tiles, 1)) + " tile(s) of " + std::to_string(tile_cells) +
+               " cells are more than the " + std::to_string(std::max<int64_t>(left, 0)) + " cells left of the " +
+               std::to_string(ctx.cell_budget()) + " one suite may hold");
     maps = load_osm_maps(osm, ctx.source + ": " + field + ".osm");
   } else {
     fail(ctx, src, field, "needs one of generator, file, folder, osm");
@@ -159,6 +175,7 @@ std::vector<MapSpec> load_map_source(const YamlContext& ctx, const YAML::Node& s
     if (pick < 1) fail(ctx, src["pick"], field + ".pick", "must be at least 1");
     maps = pick_evenly(maps, pick);
   }
+  charge_cells(ctx, src, field, maps);
   return maps;
 }
 

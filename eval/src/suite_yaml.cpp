@@ -18,6 +18,17 @@ std::string how_to_set(const std::string& var) {
 
 }  // namespace
 
+int64_t YamlContext::cell_budget() const { return options ? options->max_cells : kMaxTotalCells; }
+
+void charge_cells(const YamlContext& ctx, const YAML::Node& node, const std::string& field,
+                  const std::vector<MapSpec>& maps) {
+  for (const auto& m : maps) ctx.cells_used += m.grid.size();
+  if (ctx.cells_used > ctx.cell_budget())
+    fail(ctx, node, field,
+         "the suite's maps reach " + std::to_string(ctx.cells_used) + " cells here, more than the " +
+             std::to_string(ctx.cell_budget()) + " cells one suite may hold");
+}
+
 int line_of(const YAML::Node& node) {
   if (!node.IsDefined()) return 0;
   const YAML::Mark mark = node.Mark();

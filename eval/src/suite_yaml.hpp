@@ -16,6 +16,11 @@ struct YamlContext {
   std::string source;    // file name (or builtin:<name>) for errors
   std::string base_dir;  // relative paths resolve against it
   const SuiteOptions* options = nullptr;
+  // Cells of every map the suite has loaded or generated so far, across all its
+  // families and map entries: one budget for the whole file (SuiteOptions::max_cells),
+  // so a 64 KB suite cannot list its way past it one family at a time.
+  mutable int64_t cells_used = 0;
+  int64_t cell_budget() const;
 };
 
 int line_of(const YAML::Node& node);  // 1-based, 0 when unknown
@@ -31,6 +36,9 @@ std::vector<int> get_int_list(const YamlContext& ctx, const YAML::Node& node, co
 int get_count(const YamlContext& ctx, const YAML::Node& node, const std::string& field, int max);
 // maps x agents x seeds of a family, refused above kMaxEpisodes (its tasks are enumerated in memory).
 void check_family_size(const YamlContext& ctx, const YAML::Node& node, const std::string& field, const SuiteFamily& family);
+// Charges `maps` to the suite's cell budget; an InputError naming `field` once it is spent.
+void charge_cells(const YamlContext& ctx, const YAML::Node& node, const std::string& field,
+                  const std::vector<MapSpec>& maps);
 // Rejects keys of a mapping that are not in `known`, naming the first unknown one.
 void check_keys(const YamlContext& ctx, const YAML::Node& map, const std::string& where,
                 const std::vector<std::string>& known);

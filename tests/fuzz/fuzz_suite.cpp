@@ -17,8 +17,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                                         "open: |-\n  ......\n  ......\n";
     return dir.string();
   }();
+  // A suite may legitimately hold 2^24 cells of maps (~400 MB as Grids): more than the
+  // fuzzer's 512 MB under ASan once its quarantine holds the last input's. The budget is
+  // the same code path at a size the fuzzer can afford (1 MB of cells, ~25 MB).
+  static const mapfw::eval::SuiteOptions options = [] {
+    mapfw::eval::SuiteOptions o;
+    o.max_cells = int64_t{1} << 20;
+    return o;
+  }();
   mapfw::fuzz::refusals_allowed([&] {
-    (void)mapfw::eval::parse_suite(std::string(mapfw::fuzz::text_of(data, size)), "fuzz-suite.yaml", base);
+    (void)mapfw::eval::parse_suite(std::string(mapfw::fuzz::text_of(data, size)), "fuzz-suite.yaml", base, options);
   });
   return 0;
 }

@@ -3,6 +3,7 @@
 // name encodes the family and seed, e.g. "random-seed-007".
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mapfw/core/map_spec.hpp"
@@ -31,6 +32,9 @@ struct WarehouseParams {
 // Layout of `wfi_warehouse` (kiva.map, 33x46 with the defaults): `@` start
 // stations on the flanks, `$` endpoints beside shelves, `!` corridors.
 MapSpec generate_warehouse(const WarehouseParams& params, uint64_t seed);
+// Rows and cols the layout of `params` has, in 64 bits (the parameters may be
+// hostile: callers bound the cells before generate_warehouse allocates them).
+std::pair<int64_t, int64_t> warehouse_shape(const WarehouseParams& params);
 
 // 5x5 cooperation puzzles: corridors, dead ends and rings.
 MapSpec generate_puzzle(uint64_t seed);

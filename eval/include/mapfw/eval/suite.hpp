@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "mapfw/core/errors.hpp"
+#include "mapfw/core/limits.hpp"
 #include "mapfw/core/map_spec.hpp"
 #include "mapfw/core/simulator.hpp"
 #include "mapfw/eval/episode_results.hpp"
@@ -53,6 +54,10 @@ struct SuiteOptions {
   // before matching (0: none). 64 turns Berlin_1_256.map into the tiles
   // Berlin_1_256_00..15 that MAPF-GPT's 04-movingai config names.
   int crop = 0;
+  // Cells the maps of the whole suite may hold, every family and entry together
+  // (about 25 bytes a cell as Grids: the default 2^24 is ~400 MB). Checked before
+  // a generator makes its maps and after each file, folder or OSM entry is read.
+  int64_t max_cells = kMaxTotalCells;
 };
 
 // Thrown when a family needs an input the user did not give (an unset `${var}`,
