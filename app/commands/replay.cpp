@@ -18,8 +18,9 @@
 namespace {
 
 struct Options {
-  std::string map, scen, actions, plan;
+  std::string map, map_name, scen, actions, plan;
   int agents = 0;
+  uint64_t seed = 0;
   int max_steps = 0;
   bool finish = false;
   bool json = false;
@@ -47,9 +48,12 @@ std::vector<std::vector<mapfw::Action>> plan_actions(const mapfw::Grid& grid, co
 }
 
 void run(const Options& o) {
-  const mapfw::Grid grid = mapfw::read_movingai_map(o.map);
-  const auto scen = mapfw::read_scen(o.scen);
-  const mapfw::Instance inst = mapfw::instance_from_scen(grid, scen, o.agents, o.scen);
+  const mapfw::MapSpec map = mapfw::app::pick_map(o.map, "--map", o.map_name);
+  const mapfw::Grid& grid = map.grid;
+  // The instance as `mapfw solve` and `mapfw tokens` make it: the first N rows of --scen, or
+  // sampled by --seed, so that a plan solve wrote for a sampled instance replays too.
+  const mapfw::Instance inst = o.scen.empty() ? mapfw::make_instance(map, o.agents, o.seed)
+                                              : mapfw::instance_from_scen(grid, mapfw::read_scen(o.scen), o.agents, o.scen);
   const auto steps = o.plan.empty() ? mapfw::app::read_joint_actions(o.actions, o.agents) : plan_actions(grid, o.plan, o.agents);
   mapfw::SimConfig cfg;
   cfg.on_target = o.finish ? mapfw::OnTarget::Finish : mapfw::OnTarget::Nothing;
@@ -74,8 +78,13 @@ void run(const Options& o) {
 const bool registered = mapfw::app::register_command({"replay", [](CLI::App& root) {
   auto opts = std::make_shared<Options>();
   auto* cmd = root.add_subcommand("replay", "Run a joint-action file through the simulator and print the episode metrics");
-  cmd->add_option("--map", opts->map, "MovingAI .map file")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--scen", opts->scen, "MovingAI .scen file (first N rows)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--map", opts->map, "MovingAI .map file or maps.yaml")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--map-name", opts->map_name, "map to use from a maps.yaml (default: the first)");
+  auto* scen = cmd->add_option("--scen", opts->scen, "MovingAI .scen file (first N rows); without it the instance is sampled by --seed")
+                   ->check(CLI::ExistingFile);
+  cmd->add_option("--seed", opts->seed, "instance seed when there is no --scen (as `mapfw solve --seed` samples it)")
+      ->capture_default_str()
+      ->excludes(scen);
   cmd->add_option("--agents", opts->agents, "number of agents N")->required()->check(mapfw::app::within(mapfw::app::kAgentsBound));
   auto* actions = cmd->add_option("--actions", opts->actions, "one line per step: N digits 0-4 or N space-separated actions");
   auto* plan = cmd->add_option("--plan", opts->plan, "a plan file instead: what `mapfw solve --out` writes")->excludes(actions);

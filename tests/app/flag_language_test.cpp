@@ -71,6 +71,21 @@ TEST(FlagLanguage, ReplayReadsThePlanSolveWrites) {
   const auto replay = run_mapfw_split("replay " + instance + " --plan " + dir.file("plan.txt") + " --json");
   ASSERT_EQ(replay.code, 0) << replay.err;
   EXPECT_NE(replay.out.find("\"csr\":1.0"), std::string::npos) << replay.out;
+  // An instance sampled by seed from a maps.yaml, as solve makes it without --scen, replays too
+  // (replay once required a --scen and a .map).
+  const std::string maps = std::string(MAPFW_SHARED_DIR) + "/data/maps/random/maps.yaml";
+  const std::string sampled = "--map " + maps + " --map-name " + "validation-random-seed-000 --agents 8 --seed 3";
+  const auto solved = run_mapfw_split("solve " + sampled + " --solver lacam --first-only --json --out " + dir.file("sampled.txt"));
+  ASSERT_EQ(solved.code, 0) << solved.err;
+  const auto sampled_replay = run_mapfw_split("replay " + sampled + " --plan " + dir.file("sampled.txt") + " --json");
+  ASSERT_EQ(sampled_replay.code, 0) << sampled_replay.err;
+  EXPECT_NE(sampled_replay.out.find("\"csr\":1.0"), std::string::npos) << sampled_replay.out;
+  // Another seed is another instance: the plan does not bring its agents to their goals.
+  const auto other_seed = run_mapfw_split("replay --map " + maps + " --map-name validation-random-seed-000 --agents 8 --seed 4 --plan " +
+                                          dir.file("sampled.txt") + " --json");
+  EXPECT_EQ(other_seed.out.find("\"csr\":1.0"), std::string::npos) << other_seed.out << other_seed.err;
+  const auto both = run_mapfw("replay " + instance + " --seed 3 --plan " + dir.file("plan.txt"));
+  EXPECT_EQ(both.code, 2) << both.out;
   const auto neither = run_mapfw("replay " + instance);
   EXPECT_EQ(neither.code, 2) << neither.out;
   EXPECT_NE(neither.out.find("give --actions FILE or --plan FILE"), std::string::npos) << neither.out;
