@@ -352,12 +352,16 @@ cli results "$job_a" --format csv -o "$work/service-a-again.csv"
 say "down + up: the database survived (job $job_a's $total_a rows byte-identical)"
 
 # SIGTERM mid-job: the coordinator drains (NOT_SERVING), exits, comes back, loses nothing.
-job_c=$(cli submit --family random --count 32 --agents 16,32 --seeds 0 --solver pibt --name deploy-check-drain --json |
+# LaCAM* with a 300 ms budget on 256 instances: tens of seconds of work on two cores, so the
+# SIGTERM lands mid-job (64 PIBT episodes were sometimes all done before it was sent).
+job_c=$(cli submit --family random --count 32 --agents 32,64 --seeds 0-3 --solver lacam --time-limit-ms 300 \
+          --name deploy-check-drain --json |
         python3 -c 'import json,sys; print(json.load(sys.stdin)["job_id"])')
 read -r _ total_c _ <<<"$(episodes "$job_c")"
 running() { read -r done_ _ _ <<<"$(episodes "$job_c")"; ((done_ > 0)); }
 wait_for 120 "job $job_c under way" running
 read -r done_term _ _ <<<"$(episodes "$job_c")"
+((done_term < total_c)) || fail "job $job_c finished ($done_term/$total_c) before the SIGTERM: the drain was not tested mid-job"
 coordinator=$(dc ps -q coordinator)
 started=$("$engine" inspect --format '{{.State.StartedAt}}' "$coordinator")
 "$engine" kill --signal TERM "$coordinator" >/dev/null

@@ -10,6 +10,7 @@
 #include <condition_variable>
 #include <deque>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "common.hpp"
@@ -312,26 +313,60 @@ class Embedded {
     o.worker_program = worker_program;
     py::gil_scoped_release release;
     service_ = std::make_unique<embedded::LocalService>(o);
-    service_->start_workers();
     client_ = std::make_shared<client::Client>(client::ClientOptions{service_->address(), service_->token(), {}, 15000});
+    // The database may hold jobs of earlier runs: only the jobs this block submits are its own.
+    for (const auto& job : client_->list(1 << 20)) earlier_.insert(job.job_id());
+    db_path_ = service_->db_path();
+    service_->start_workers();
   }
   Client client() const { return Client(client_); }
   py::list run(const py::handle& specs, const std::string& model, const py::object& progress) {
+    if (!service_) throw std::runtime_error("the embedded service has stopped");
     return Client(client_).run(specs, model, progress, [this] {
       if (service_->workers_alive() == 0) throw std::runtime_error("every worker process exited before the jobs ended");
     });
   }
+  // The end of the `with` block (or stop()): jobs of this block that have not ended are
+  // cancelled rather than left queued in the database, where the next run on the same file
+  // would pick them up without being asked (Ctrl-C in service.run, an exception, or a block
+  // that submitted and did not wait). The rows they stored are kept; a warning names them.
   void stop() {
     if (!service_) return;
-    py::gil_scoped_release release;
-    service_->stop();
+    std::vector<int64_t> cancelled;
+    {
+      py::gil_scoped_release release;
+      try {
+        for (const auto& job : client_->list(1 << 20))
+          if (!earlier_.count(job.job_id()) && !client::job_finished(job.state())) {
+            client_->cancel(job.job_id());
+            cancelled.push_back(job.job_id());
+          }
+      } catch (const std::exception&) {
+        // The coordinator is ours and in this process; if it cannot answer, stopping it is all that is left.
+      }
+      service_->stop();
+    }
+    service_.reset();
+    if (!cancelled.empty()) {
+      std::string ids;
+      for (int64_t id : cancelled) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+      const std::string message = "mapfw.embedded: job(s) " + ids +
+                                  " had not ended when the service stopped and were cancelled; the rows they stored are kept"
+                                  " in " + db_path_;
+      if (PyErr_WarnEx(PyExc_RuntimeWarning, message.c_str(), 1) != 0) throw py::error_already_set();
+    }
   }
-  const embedded::LocalService& service() const { return *service_; }
-  int workers_alive() { return service_->workers_alive(); }
+  const embedded::LocalService& service() const {
+    if (!service_) throw std::runtime_error("the embedded service has stopped");
+    return *service_;
+  }
+  int workers_alive() { return service_ ? service_->workers_alive() : 0; }
 
  private:
   std::unique_ptr<embedded::LocalService> service_;
   std::shared_ptr<client::Client> client_;
+  std::set<int64_t> earlier_;
+  std::string db_path_;
 };
 
 py::dict run_embedded(const py::handle& specs, int workers, int worker_threads, const std::string& db,

@@ -100,3 +100,65 @@ def test_ctrl_c_stops_an_embedded_run_and_its_workers(tmp_path):
     out, err = proc.communicate(timeout=300)
     assert proc.returncode == 0, err
     assert out.splitlines() == ["interrupted at: mapfw.run_embedded([spec], workers=2)", "worker processes left: 0"], out + err
+
+
+WITH_CHILD = textwrap.dedent("""
+    import sys, warnings
+    import mapfw
+    db = sys.argv[1]
+    maps = mapfw.generate("random", 8, 0)
+    spec = mapfw.eval_spec(maps, [32, 48], ["lacam"], seeds=list(range(20)), horizon=128, time_limit_ms=20000)
+    print("ready", flush=True)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            with mapfw.embedded(workers=2, db=db) as service:
+                service.run([spec])
+        except KeyboardInterrupt:
+            print("interrupted", flush=True)
+    for w in caught:
+        print("warning:", w.message, flush=True)
+""")
+
+
+def job_states(db):
+    import sqlite3
+    with sqlite3.connect(db) as con:
+        return [row[0] for row in con.execute("SELECT state FROM jobs_v ORDER BY job_id")]
+
+
+def test_ctrl_c_in_a_with_block_cancels_its_jobs_instead_of_leaving_them_queued(tmp_path):
+    # Before: the service stopped with the job queued in the file, and the next run on it ran the old job first.
+    db = str(tmp_path / "results.db")
+    script = tmp_path / "with_child.py"
+    script.write_text(WITH_CHILD)
+    proc = subprocess.Popen([sys.executable, str(script), db], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert proc.stdout.readline().strip() == "ready"
+    time.sleep(2.0)  # the coordinator up, the workers leasing shards
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, err
+    lines = out.splitlines()
+    assert lines[0] == "interrupted", out + err
+    assert lines[1].startswith("warning: mapfw.embedded: job(s) 1 had not ended") and db in lines[1], out + err
+    assert job_states(db) == ["cancelled"]
+
+
+def test_a_block_that_does_not_wait_cancels_only_its_own_jobs(tmp_path):
+    import warnings
+    import mapfw
+    db = str(tmp_path / "results.db")
+    maps = mapfw.generate("random", 2, 0)
+    quick = mapfw.eval_spec(maps, [4], ["pibt"])
+    long = mapfw.eval_spec(maps, [32], ["lacam"], seeds=list(range(50)), time_limit_ms=20000)
+    with mapfw.embedded(workers=1, db=db) as service:
+        service.run([quick])  # ends: done
+        earlier = service.client.submit(long)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        # The job the earlier block left is not this block's: it stays as it was (cancelled by that block).
+        with mapfw.embedded(workers=1, db=db) as service:
+            mine = service.client.submit(long)
+    assert earlier == 2 and mine == 3
+    assert job_states(db) == ["done", "cancelled", "cancelled"]
+    assert len(caught) == 1 and "job(s) 3 " in str(caught[0].message), [str(w.message) for w in caught]
