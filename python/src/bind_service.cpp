@@ -229,54 +229,25 @@ class Client {
 
   int64_t submit(const py::handle& spec, const std::string& model) {
     const v1::JobSpec s = spec_from_py(spec, "spec");
-    std::vector<client::JobOutcome> jobs;
-    {
-      py::gil_scoped_release release;
-      jobs = client::submit_jobs(*client_, {s}, model);  // uploads the model, names it in its solvers
-    }
-    return jobs.front().job_id;
+    // Uploads the model and names it in the job's solvers.
+    return without_gil([&] { return client::submit_jobs(*client_, {s}, model); }).front().job_id;
   }
   py::object status(int64_t job) {
-    v1::JobStatus s;
-    {
-      py::gil_scoped_release release;
-      s = client_->get(job);
-    }
-    return message_to_py(s);
+    return message_to_py(without_gil([&] { return client_->get(job); }));
   }
   py::list jobs(int limit) {
-    std::vector<v1::JobStatus> all;
-    {
-      py::gil_scoped_release release;
-      all = client_->list(limit);
-    }
     py::list out;
-    for (const auto& s : all) out.append(message_to_py(s));
+    for (const auto& s : without_gil([&] { return client_->list(limit); })) out.append(message_to_py(s));
     return out;
   }
   py::object cancel(int64_t job) {
-    v1::JobStatus s;
-    {
-      py::gil_scoped_release release;
-      s = client_->cancel(job);
-    }
-    return message_to_py(s);
+    return message_to_py(without_gil([&] { return client_->cancel(job); }));
   }
   py::list results(int64_t job) {
-    std::vector<v1::EpisodeRow> rows;
-    {
-      py::gil_scoped_release release;
-      rows = client_->results(job);
-    }
-    return rows_to_py(rows);
+    return rows_to_py(without_gil([&] { return client_->results(job); }));
   }
   py::object upload_model(const std::string& path) {
-    v1::UploadModelReply r;
-    {
-      py::gil_scoped_release release;
-      r = client_->upload_model(path);
-    }
-    return message_to_py(r);
+    return message_to_py(without_gil([&] { return client_->upload_model(path); }));
   }
   WatchIterator watch(int64_t job, int interval_ms) { return WatchIterator(client_, job, interval_ms); }
   // Submits every spec, then waits for all of them (the client layer's run_jobs), Ctrl-C honoured.

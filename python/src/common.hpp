@@ -21,6 +21,14 @@ namespace mapfw::python {
 
 namespace py = pybind11;
 
+// `f()` with the GIL released, for a blocking call into C++ that touches no Python object
+// (an RPC, a solve); its C++ value is returned once the GIL is held again.
+template <class F>
+auto without_gil(F&& f) {
+  py::gil_scoped_release release;
+  return f();
+}
+
 // A map as Python holds it. Immutable once made; shared by everything built on it.
 class Map {
  public:
