@@ -73,12 +73,65 @@ uint64_t step_layer(const uint64_t* cur, uint64_t* next, const Reservations& res
   return any;
 }
 
+// step_layer for maps narrower than 64 columns (all of the training
+// distribution, where it was half of dataset generation's CPU): the same
+// bits, computed in one pass over the words. A move's source word j and its
+// target word i differ by at most one, so the pass carries the source words it
+// still needs in registers (e: east, w: west, s: south, n: north sources).
+// The four-pass form above made the compiler keep a[] and b[] on the stack and
+// read them back shifted by one word, a store-forwarding stall per word.
+template <int W>
+uint64_t step_layer_narrow(const uint64_t* cur, uint64_t* next, const Reservations& res, int t, const StepMasks& m,
+                           const uint64_t* near) {
+  const uint64_t* east = res.layer(t, Reservations::kEast);
+  const uint64_t* west = res.layer(t, Reservations::kWest);
+  const uint64_t* south = res.layer(t, Reservations::kSouth);
+  const uint64_t* north = res.layer(t, Reservations::kNorth);
+  const uint64_t* busy = res.layer(t + 1, Reservations::kBusy);
+  const int s = m.cols, r = 64 - m.cols;  // 0 < s < 64
+  const auto word = [](const uint64_t* bits, int j) { return j >= 0 && j < W ? bits[j] : uint64_t{0}; };
+  // Agents in source word j that may move east / west / south / north: not
+  // into the one coming the other way (a swap), and not off the map's side.
+  const auto east_src = [&](int j) {
+    return word(cur, j) & word(m.not_last_col, j) & ~((word(west, j) >> 1) | (word(west, j + 1) << 63));
+  };
+  const auto west_src = [&](int j) {
+    return word(cur, j) & word(m.not_first_col, j) & ~((word(east, j) << 1) | (word(east, j - 1) >> 63));
+  };
+  const auto south_src = [&](int j) { return word(cur, j) & ~((word(north, j) >> s) | (word(north, j + 1) << r)); };
+  const auto north_src = [&](int j) { return word(cur, j) & ~((word(south, j) << s) | (word(south, j - 1) >> r)); };
+  uint64_t e_prev = 0, s_prev = 0;                // sources in word i - 1
+  uint64_t w_here = west_src(0), n_here = north_src(0);  // sources in word i
+  uint64_t any = 0;
+#pragma GCC unroll 16
+  for (int i = 0; i < W; ++i) {
+    const uint64_t e_here = east_src(i), s_here = south_src(i);
+    const uint64_t w_next = west_src(i + 1), n_next = north_src(i + 1);
+    uint64_t x = cur[i];  // waiting
+    x |= (e_here << 1) | (e_prev >> 63);
+    x |= (w_here >> 1) | (w_next << 63);
+    x |= (s_here << s) | (s_prev >> r);
+    x |= (n_here >> s) | (n_next << r);
+    x &= m.free[i] & ~busy[i];
+    if (near != nullptr) x &= near[i];
+    next[i] = x;
+    any |= x;
+    e_prev = e_here, s_prev = s_here, w_here = w_next, n_here = n_next;
+  }
+  return any;
+}
+
 using StepFn = uint64_t (*)(const uint64_t*, uint64_t*, const Reservations&, int, const StepMasks&, const uint64_t*);
 template <int... Ws>
 constexpr auto make_steps(std::integer_sequence<int, Ws...>) {
   return std::array<StepFn, sizeof...(Ws)>{{&step_layer<Ws + 1>...}};
 }
+template <int... Ws>
+constexpr auto make_narrow_steps(std::integer_sequence<int, Ws...>) {
+  return std::array<StepFn, sizeof...(Ws)>{{&step_layer_narrow<Ws + 1>...}};
+}
 constexpr auto kSteps = make_steps(std::make_integer_sequence<int, kMaxWords>{});  // kSteps[W - 1]
+constexpr auto kNarrowSteps = make_narrow_steps(std::make_integer_sequence<int, kMaxWords>{});
 
 bool has(const uint64_t* bits, CellId v) { return (bits[v >> 6] >> (v & 63)) & 1u; }
 }  // namespace
@@ -141,7 +194,7 @@ Path LayeredPlanner::plan(int agent, CellId start, CellId goal, const AgentDista
   if (reach_.size() < static_cast<size_t>(max_arrival + 1) * W) reach_.resize(static_cast<size_t>(max_arrival + 1) * W);
   std::fill(reach_.begin(), reach_.begin() + W, 0);
   reach_[start >> 6] |= uint64_t{1} << (start & 63);
-  const StepFn step = kSteps[W - 1];
+  const StepFn step = cols_ < 64 ? kNarrowSteps[W - 1] : kSteps[W - 1];
   const StepMasks step_masks{free_.data(), not_last_col_.data(), not_first_col_.data(), cols_};
   int arrival = -1;
   for (int t = 0;; ++t) {

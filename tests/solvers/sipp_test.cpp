@@ -82,15 +82,17 @@ void expect_fits(const Grid& grid, const Reservations& res, const Path& path, Ce
 }
 
 // Both planners (SIPP, and the layered one of small maps) against the brute
-// force, on random maps (1-2 words per layer) and on a wide corridor map
-// (70 columns: moves north/south shift a layer by more than a word).
+// force, on random maps (1-2 words per layer), on a wide corridor map
+// (70 columns: moves north/south shift a layer by more than a word) and on
+// maps of the training distribution's size and a bit more (17-24 a side, 5-9
+// words: the narrow-map step's carries between inner words).
 TEST(SafeIntervalPlanner, MatchesBruteForceEarliestArrival) {
   int solved = 0;
-  for (uint64_t seed = 0; seed < 66; ++seed) {
+  for (uint64_t seed = 0; seed < 76; ++seed) {
     RandomMapParams params;
-    params.min_side = 6;
-    params.max_side = 10;
-    const Grid grid = seed < 60 ? generate_random_map(params, seed).grid : Grid::empty(3 + seed % 3, 70);
+    params.min_side = seed < 66 ? 6 : 17;
+    params.max_side = seed < 66 ? 10 : 24;
+    const Grid grid = seed < 60 || seed >= 66 ? generate_random_map(params, seed).grid : Grid::empty(3 + seed % 3, 70);
     const Adjacency adj(grid);
     Rng rng(seed * 7 + 1);
     Reservations res(grid);
@@ -131,7 +133,7 @@ TEST(SafeIntervalPlanner, MatchesBruteForceEarliestArrival) {
       }
     }
   }
-  EXPECT_GT(solved, 150);  // most queries have an answer; the comparison covers both kinds
+  EXPECT_GT(solved, 175);  // most queries have an answer; the comparison covers both kinds
 }
 
 TEST(SafeIntervalPlanner, BoundAndBudgetGiveUp) {
