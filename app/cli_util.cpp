@@ -150,7 +150,8 @@ std::string eta(double work, double elapsed_s) {
 }
 }  // namespace
 
-ProgressLine::ProgressLine(std::string label) : label_(std::move(label)), start_s_(monotonic_s()), last_line_s_(start_s_) {}
+ProgressLine::ProgressLine(std::string label)
+    : label_(std::move(label)), terminal_(isatty(STDERR_FILENO) != 0), start_s_(monotonic_s()), last_line_s_(start_s_) {}
 
 void ProgressLine::update(size_t done, size_t total, const std::string& extra) {
   if (total == 0) return;
@@ -162,28 +163,28 @@ void ProgressLine::update_work(double work, size_t done, size_t total, const std
   work = std::clamp(work, 0.0, 1.0);
   const double now = monotonic_s();
   const bool end = done >= total;
+  // Updates come after every simulator step of a fast solver: what is not drawn is decided before
+  // any text is made, and a terminal is redrawn at most ten times a second.
+  const int decile = static_cast<int>(10 * work);
+  const bool draw = terminal_ ? end || last_draw_s_ < 0 || now - last_draw_s_ >= 0.1
+                              // The end always gets its line, even where the work reached its
+                              // last tenth before the count did.
+                              : decile != last_decile_ || (end && !ended_) || now - last_line_s_ >= 5.0;
+  if (!draw) return;
   std::string tail = extra;
   const std::string left = end ? "" : eta(work, now - start_s_);
   if (!left.empty()) tail += (tail.empty() ? "" : ", ") + left;
-  if (isatty(STDERR_FILENO)) {
-    // Updates come after every simulator step of a fast solver: redrawing each would cost more
-    // than the steps.
-    if (!end && last_draw_s_ >= 0 && now - last_draw_s_ < 0.1) return;
+  if (terminal_) {
     last_draw_s_ = now;
     std::fprintf(stderr, "\r%s %zu/%zu (%.0f%%)%s%s\033[K", label_.c_str(), done, total, 100.0 * work,
                  tail.empty() ? "" : "  ", tail.c_str());
     drawn_ = true;
   } else {
-    const int decile = static_cast<int>(10 * work);
-    // The end always gets its line, even where the work reached its last tenth before the count
-    // did.
-    if (decile != last_decile_ || (end && !ended_) || now - last_line_s_ >= 5.0) {
-      last_decile_ = decile;
-      ended_ = ended_ || end;
-      last_line_s_ = now;
-      std::fprintf(stderr, "%s %zu/%zu (%.0f%%)%s%s\n", label_.c_str(), done, total, 100.0 * work,
-                   tail.empty() ? "" : "  ", tail.c_str());
-    }
+    last_decile_ = decile;
+    ended_ = ended_ || end;
+    last_line_s_ = now;
+    std::fprintf(stderr, "%s %zu/%zu (%.0f%%)%s%s\n", label_.c_str(), done, total, 100.0 * work,
+                 tail.empty() ? "" : "  ", tail.c_str());
   }
 }
 

@@ -81,6 +81,7 @@ class ProgressLine {
  private:
   std::string label_;
   int last_decile_ = -1;
+  bool terminal_ = false;  // stderr is one (asked once: updates come after every simulator step)
   bool drawn_ = false, ended_ = false;
   double start_s_ = 0, last_line_s_ = 0, last_draw_s_ = -1;
 };
