@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "mapfw/core/byte_io.hpp"
 #include "mapfw/core/errors.hpp"
 
 namespace mapfw::arrow::fb {
@@ -13,13 +14,9 @@ void Builder::align(size_t a) {
   while (buf_.size() % a != 0) buf_.push_back(0);
 }
 
-void Builder::put(uint64_t bits, size_t size) {
-  for (size_t k = 0; k < size; ++k) buf_.push_back(static_cast<uint8_t>(bits >> (8 * k)));
-}
+void Builder::put(uint64_t bits, size_t size) { ByteWriter(buf_).put_n(bits, size); }
 
-void Builder::patch_u32(size_t at, uint32_t v) {
-  for (size_t k = 0; k < 4; ++k) buf_[at + k] = static_cast<uint8_t>(v >> (8 * k));
-}
+void Builder::patch_u32(size_t at, uint32_t v) { store_le(buf_.data() + at, v); }
 
 uint32_t Builder::table(const std::vector<Field>& fields) {
   uint16_t slots = 0;
@@ -114,9 +111,7 @@ void Buffer::require(size_t at, size_t size) const {
 uint64_t Buffer::read(size_t at, size_t size) const {
   require(at, size);
   if (size > sizeof(uint64_t)) fail("internal: a scalar of " + std::to_string(size) + " bytes");
-  uint64_t v = 0;
-  for (size_t k = 0; k < size; ++k) v |= static_cast<uint64_t>(bytes[at + k]) << (8 * k);
-  return v;
+  return load_le_n(bytes.data() + at, size);
 }
 
 Table::Table(const Buffer* b, size_t pos) : b_(b), pos_(pos) {

@@ -7,6 +7,7 @@
 #include <algorithm>
 
 #include "mapfw/arrow/flatbuffer.hpp"
+#include "mapfw/core/byte_io.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/foreign_text.hpp"
 
@@ -39,16 +40,6 @@ constexpr uint64_t kBatchMetadataBase = 4096, kBatchMetadataPerField = 128;
 constexpr size_t kMaxDescribed = 240;  // bytes of a schema description in a message
 
 uint64_t pad8(uint64_t n) { return (n + 7) / 8 * 8; }
-
-void put_le(std::vector<uint8_t>& out, uint64_t v, size_t size) {
-  for (size_t k = 0; k < size; ++k) out.push_back(static_cast<uint8_t>(v >> (8 * k)));
-}
-
-uint64_t get_le(const uint8_t* p, size_t size) {
-  uint64_t v = 0;
-  for (size_t k = 0; k < size; ++k) v |= static_cast<uint64_t>(p[k]) << (8 * k);
-  return v;
-}
 
 Builder::Writer field_writer(const Field& f) {
   return [&f](Builder& b) {
@@ -216,8 +207,8 @@ void FileWriter::write_message(const std::vector<uint8_t>& metadata) {
   const uint32_t cont = kContinuation;
   const auto size = static_cast<int32_t>(metadata.size());
   uint8_t prefix[8];
-  std::memcpy(prefix, &cont, 4);
-  for (int k = 0; k < 4; ++k) prefix[4 + k] = static_cast<uint8_t>(static_cast<uint32_t>(size) >> (8 * k));
+  store_le(prefix, cont);
+  store_le(prefix + 4, size);
   write(prefix, 8);
   write(metadata.data(), metadata.size());
 }
@@ -229,13 +220,15 @@ void FileWriter::write_batch(int64_t rows, const std::vector<std::span<const uin
   std::vector<uint8_t> nodes, buffers;
   uint64_t body = 0;
   auto add_buffer = [&](uint64_t length) {
-    put_le(buffers, body, 8);
-    put_le(buffers, length, 8);
+    ByteWriter w(buffers);
+    w.put<uint64_t>(body);
+    w.put<uint64_t>(length);
     body += pad8(length);
   };
   auto add_node = [&](int64_t length) {
-    put_le(nodes, static_cast<uint64_t>(length), 8);
-    put_le(nodes, 0, 8);  // null_count: our columns have no nulls
+    ByteWriter w(nodes);
+    w.put<uint64_t>(static_cast<uint64_t>(length));
+    w.put<uint64_t>(0);  // null_count: our columns have no nulls
   };
   std::vector<int32_t> lengths(schema_.size(), 0);
   for (size_t c = 0; c < schema_.size(); ++c) {
@@ -276,7 +269,7 @@ void FileWriter::write_batch(int64_t rows, const std::vector<std::span<const uin
       for (int64_t first = 0; first <= rows; first += kChunk) {
         offsets.clear();
         for (int64_t i = first; i <= rows && i < first + kChunk; ++i)
-          put_le(offsets, static_cast<uint32_t>(i * lengths[c]), 4);
+          ByteWriter(offsets).put<uint32_t>(static_cast<uint32_t>(i * lengths[c]));
         write(offsets.data(), offsets.size());
       }
       pad_to_8();
@@ -290,14 +283,17 @@ void FileWriter::write_batch(int64_t rows, const std::vector<std::span<const uin
 
 void FileWriter::close() {
   if (closed_) return;
-  const uint32_t eos[2] = {kContinuation, 0};  // end-of-stream marker
+  uint8_t eos[8];  // end-of-stream marker
+  store_le(eos, kContinuation);
+  store_le(eos + 4, uint32_t{0});
   write(eos, 8);
   std::vector<uint8_t> blocks;
   for (const Block& blk : blocks_) {
-    put_le(blocks, static_cast<uint64_t>(blk.offset), 8);
-    put_le(blocks, static_cast<uint32_t>(blk.metadata_length), 4);
-    put_le(blocks, 0, 4);  // struct padding
-    put_le(blocks, static_cast<uint64_t>(blk.body_length), 8);
+    ByteWriter w(blocks);
+    w.put<uint64_t>(static_cast<uint64_t>(blk.offset));
+    w.put<uint32_t>(static_cast<uint32_t>(blk.metadata_length));
+    w.put<uint32_t>(0);  // struct padding
+    w.put<uint64_t>(static_cast<uint64_t>(blk.body_length));
   }
   Builder::Writer schema = schema_writer(schema_);
   const std::vector<uint8_t> footer = Builder::finish([&](Builder& b) {
@@ -308,7 +304,7 @@ void FileWriter::close() {
   });
   write(footer.data(), footer.size());
   uint8_t size[4];
-  for (int k = 0; k < 4; ++k) size[k] = static_cast<uint8_t>(footer.size() >> (8 * k));
+  store_le(size, static_cast<uint32_t>(footer.size()));
   write(size, 4);
   write(kMagic, 6);
   out_.commit();
@@ -342,7 +338,7 @@ FileReader::FileReader(std::string path) : path_(std::move(path)) {
   const auto tail = read_at(size_ - 10, 10, "file trailer");
   if (std::memcmp(tail.data() + 4, kMagic, 6) != 0)
     throw InputError(path_, 0, "no ARROW1 magic at the end: the file is truncated or was not closed");
-  const auto footer_size = static_cast<uint32_t>(get_le(tail.data(), 4));
+  const auto footer_size = load_le<uint32_t>(tail.data());
   if (footer_size == 0 || footer_size > size_ - 18)
     throw InputError(path_, 0, "footer size " + std::to_string(footer_size) + " does not fit the file (corrupt)");
   const uint64_t footer_at = size_ - 10 - footer_size;
@@ -362,7 +358,7 @@ FileReader::FileReader(std::string path) : path_(std::move(path)) {
   for (uint32_t i = 0; i < blocks.size(); ++i) {
     const size_t at = blocks.struct_at(i, 24);
     const uint8_t* p = footer_bytes.data() + at;
-    Block b{static_cast<int64_t>(get_le(p, 8)), static_cast<int32_t>(get_le(p + 8, 4)), static_cast<int64_t>(get_le(p + 16, 8))};
+    Block b{static_cast<int64_t>(load_le<uint64_t>(p)), static_cast<int32_t>(load_le<uint32_t>(p + 8)), static_cast<int64_t>(load_le<uint64_t>(p + 16))};
     const std::string what = "record batch " + std::to_string(i);
     if (b.offset < 8 || b.metadata_length < 8 || b.body_length < 0 ||
         static_cast<uint64_t>(b.offset) + static_cast<uint64_t>(b.metadata_length) + static_cast<uint64_t>(b.body_length) >
@@ -394,7 +390,7 @@ FileReader::FileReader(std::string path) : path_(std::move(path)) {
   for (size_t i = 0; i < blocks_.size(); ++i) {
     const auto meta = read_at(static_cast<uint64_t>(blocks_[i].offset), static_cast<uint64_t>(blocks_[i].metadata_length),
                               "record batch " + std::to_string(i));
-    size_t skip = get_le(meta.data(), 4) == kContinuation ? 8 : 4;  // files before Arrow 0.15 have no continuation marker
+    size_t skip = load_le<uint32_t>(meta.data()) == kContinuation ? 8 : 4;  // files before Arrow 0.15 have no continuation marker
     const fb::Buffer mbuf{std::span<const uint8_t>(meta).subspan(skip), path_, "record batch " + std::to_string(i)};
     const fb::Table msg = fb::Table::root(mbuf);
     if (msg.u8(kMessageHeaderType) != kHeaderRecordBatch) mbuf.fail("message is not a record batch");
@@ -420,7 +416,7 @@ Batch FileReader::read_batch(size_t i) const {
   const Block& blk = blocks_.at(i);
   const std::string what = "record batch " + std::to_string(i);
   const auto meta = read_at(static_cast<uint64_t>(blk.offset), static_cast<uint64_t>(blk.metadata_length), what);
-  const size_t skip = get_le(meta.data(), 4) == kContinuation ? 8 : 4;
+  const size_t skip = load_le<uint32_t>(meta.data()) == kContinuation ? 8 : 4;
   const fb::Buffer mbuf{std::span<const uint8_t>(meta).subspan(skip), path_, what};
   const fb::Table msg = fb::Table::root(mbuf);
   const auto rb = msg.table(kMessageHeader);
@@ -438,7 +434,7 @@ Batch FileReader::read_batch(size_t i) const {
     if (next_node >= nodes.size()) mbuf.fail("fewer field nodes than the schema needs");
     const size_t at = nodes.struct_at(next_node++, 16);
     const auto* p = mbuf.bytes.data() + at;
-    const auto length = static_cast<int64_t>(get_le(p, 8)), nulls = static_cast<int64_t>(get_le(p + 8, 8));
+    const auto length = static_cast<int64_t>(load_le<uint64_t>(p)), nulls = static_cast<int64_t>(load_le<uint64_t>(p + 8));
     if (length < 0) mbuf.fail("column " + column + ": negative length");
     if (nulls != 0) mbuf.fail("column " + column + " holds " + std::to_string(nulls) + " null values");
     return length;
@@ -448,7 +444,7 @@ Batch FileReader::read_batch(size_t i) const {
     if (next_buffer >= buffers.size()) mbuf.fail("fewer buffers than the schema needs");
     const size_t at = buffers.struct_at(next_buffer++, 16);
     const auto* p = mbuf.bytes.data() + at;
-    const uint64_t off = get_le(p, 8), len = get_le(p + 8, 8);
+    const uint64_t off = load_le<uint64_t>(p), len = load_le<uint64_t>(p + 8);
     if (off > batch.body.size() || len > batch.body.size() - off)
       mbuf.fail("column " + column + ": a buffer lies outside the batch body (corrupt file)");
     return std::span<const uint8_t>(batch.body).subspan(off, len);
@@ -469,7 +465,7 @@ Batch FileReader::read_batch(size_t i) const {
       if (static_cast<uint64_t>(length) + 1 > raw.size() / 4) mbuf.fail("column " + name + ": offsets buffer too short");
       col.offsets.resize(static_cast<size_t>(length + 1));
       for (size_t r = 0; r < col.offsets.size(); ++r) {
-        col.offsets[r] = static_cast<int32_t>(get_le(raw.data() + 4 * r, 4));
+        col.offsets[r] = static_cast<int32_t>(load_le<uint32_t>(raw.data() + 4 * r));
         if (col.offsets[r] < 0 || (r > 0 && col.offsets[r] < col.offsets[r - 1]))
           mbuf.fail("column " + name + ": list offsets are not increasing at row " + std::to_string(r));
       }

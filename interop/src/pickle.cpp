@@ -4,9 +4,9 @@
 #include "mapfw/interop/pickle.hpp"
 
 #include <bit>
-#include <cstring>
 #include <unordered_map>
 
+#include "mapfw/core/byte_io.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/foreign_text.hpp"
 
@@ -260,9 +260,7 @@ class Reader {
   }
   template <class T>
   T le() {
-    T v;
-    std::memcpy(&v, bytes(sizeof(T)).data(), sizeof(T));
-    return v;
+    return load_le<T>(bytes(sizeof(T)).data());
   }
   std::string line(size_t at) {
     const size_t end = b_.find('\n', pos_);
@@ -375,8 +373,7 @@ class Reader {
   PyRef long_int(uint64_t n, size_t at) {
     const auto d = bytes(n);
     if (n > 8) return fresh(PyValue::Kind::Opaque);  // beyond 64 bits: kept only as "some number"
-    uint64_t u = 0;
-    for (size_t k = 0; k < n; ++k) u |= static_cast<uint64_t>(static_cast<uint8_t>(d[k])) << (8 * k);
+    uint64_t u = load_le_n(d.data(), n);
     if (n > 0 && n < 8 && (static_cast<uint8_t>(d[n - 1]) & 0x80)) u |= ~uint64_t{0} << (8 * n);  // sign-extend
     return integer(static_cast<int64_t>(u));
   }
@@ -470,12 +467,11 @@ void PickleWriter::integer(int64_t v) {
     out_ += static_cast<char>(v);
   } else if (v >= INT32_MIN && v <= INT32_MAX) {
     out_ += 'J';
-    const int32_t x = static_cast<int32_t>(v);
-    out_.append(reinterpret_cast<const char*>(&x), 4);
+    ByteWriter(out_).put<int32_t>(static_cast<int32_t>(v));
   } else {
     out_ += static_cast<char>(0x8a);
     out_ += static_cast<char>(8);
-    out_.append(reinterpret_cast<const char*>(&v), 8);
+    ByteWriter(out_).put<int64_t>(v);
   }
 }
 
@@ -487,8 +483,7 @@ void PickleWriter::real(double v) {
 
 void PickleWriter::str(std::string_view s) {
   out_ += 'X';
-  const uint32_t n = static_cast<uint32_t>(s.size());
-  out_.append(reinterpret_cast<const char*>(&n), 4);
+  ByteWriter(out_).put<uint32_t>(static_cast<uint32_t>(s.size()));
   out_ += s;
 }
 

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "mapfw/core/byte_io.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/foreign_text.hpp"
 
@@ -127,10 +128,9 @@ std::vector<float> TorchFile::floats(const PyTensor& t, const std::string& name)
     uint64_t at = static_cast<uint64_t>(t.offset);
     for (size_t k = 0; k < index.size(); ++k) at += static_cast<uint64_t>(index[k] * t.stride[k]);
     if (esize == 4) {
-      std::memcpy(&out[n], base + at * 4, 4);
+      out[n] = load_le<float>(base + at * 4);
     } else {
-      uint16_t h;
-      std::memcpy(&h, base + at * 2, 2);
+      const uint16_t h = load_le<uint16_t>(base + at * 2);
       out[n] = t.storage_type == "HalfStorage" ? half_to_float(h) : std::bit_cast<float>(static_cast<uint32_t>(h) << 16);
     }
     for (size_t k = index.size(); k-- > 0;) {  // next row-major index

@@ -4,10 +4,10 @@
 #include "mapfw/interop/zip_store.hpp"
 
 #include <algorithm>
-#include <array>
-#include <cstring>
 #include <limits>
 
+#include "mapfw/core/byte_io.hpp"
+#include "mapfw/core/crc32.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/foreign_text.hpp"
 
@@ -19,49 +19,23 @@ constexpr uint32_t kLocalSig = 0x04034b50, kCentralSig = 0x02014b50, kEndSig = 0
 constexpr uint32_t kZip64EndSig = 0x06064b50, kZip64LocatorSig = 0x07064b50;
 constexpr uint64_t kAlign = 64;
 
-const std::array<uint32_t, 256>& crc_table() {
-  static const std::array<uint32_t, 256> t = [] {
-    std::array<uint32_t, 256> table{};
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      table[i] = c;
-    }
-    return table;
-  }();
-  return t;
-}
-
-// Little-endian reads inside [0, size), each checked (no pos + n that could wrap).
+// Reads inside the archive, each checked (no pos + n that could wrap); `what` names the
+// record for the error.
 struct Cursor {
-  const std::string& bytes;
+  ByteReader bytes;
   const std::string& source;
-  bool fits(uint64_t pos, uint64_t n) const { return pos <= bytes.size() && n <= bytes.size() - pos; }
+  bool fits(uint64_t pos, uint64_t n) const { return bytes.fits(pos, n); }
   template <class T>
   T get(uint64_t pos, const char* what) const {
     if (!fits(pos, sizeof(T))) throw InputError(source, 0, std::string("not a checkpoint: ZIP ") + what + " lies outside the file");
-    T v;
-    std::memcpy(&v, bytes.data() + pos, sizeof(T));
-    return v;
+    return bytes.get_at<T>(pos);
   }
 };
 
-template <class T>
-void put(std::string& out, T v) {
-  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-
 }  // namespace
 
-uint32_t crc32(std::string_view bytes, uint32_t crc) {
-  const auto& t = crc_table();
-  crc = ~crc;
-  for (unsigned char b : bytes) crc = t[(crc ^ b) & 0xff] ^ (crc >> 8);
-  return ~crc;
-}
-
 ZipReader::ZipReader(std::string bytes, std::string source) : bytes_(std::move(bytes)), source_(std::move(source)) {
-  const Cursor c{bytes_, source_};
+  const Cursor c{ByteReader(bytes_), source_};
   auto fail = [&](const std::string& what) { throw InputError(source_, 0, "not a checkpoint: " + what); };
   if (bytes_.size() < 22) fail("too short for a ZIP archive (" + std::to_string(bytes_.size()) + " bytes)");
   // The end record sits in the last 22 + 65535 (comment) bytes.
@@ -172,62 +146,64 @@ const ZipEntry* ZipReader::find(std::string_view name) const {
 void ZipWriter::add(const std::string& name, std::string_view data) {
   if (data.size() >= 0xffffffffu || out_.size() >= 0xffffffffu)
     throw std::length_error("checkpoint export: archives of 4 GiB or more are not written (entry " + name + ")");
+  ByteWriter w(out_);
   const uint64_t header = out_.size();
   const uint32_t crc = crc32(data);
   // Pad the extra field so that the data starts on a 64-byte boundary.
   uint64_t pad = (kAlign - (header + 30 + name.size() + 4) % kAlign) % kAlign;
-  put<uint32_t>(out_, kLocalSig);
-  put<uint16_t>(out_, 20);  // version needed
-  put<uint16_t>(out_, 0);   // flags
-  put<uint16_t>(out_, 0);   // STORED
-  put<uint16_t>(out_, 0);   // time
-  put<uint16_t>(out_, 0x21);  // date: 1980-01-01
-  put<uint32_t>(out_, crc);
-  put<uint32_t>(out_, static_cast<uint32_t>(data.size()));
-  put<uint32_t>(out_, static_cast<uint32_t>(data.size()));
-  put<uint16_t>(out_, static_cast<uint16_t>(name.size()));
-  put<uint16_t>(out_, static_cast<uint16_t>(4 + pad));
+  w.put<uint32_t>(kLocalSig);
+  w.put<uint16_t>(20);  // version needed
+  w.put<uint16_t>(0);   // flags
+  w.put<uint16_t>(0);   // STORED
+  w.put<uint16_t>(0);   // time
+  w.put<uint16_t>(0x21);  // date: 1980-01-01
+  w.put<uint32_t>(crc);
+  w.put<uint32_t>(static_cast<uint32_t>(data.size()));
+  w.put<uint32_t>(static_cast<uint32_t>(data.size()));
+  w.put<uint16_t>(static_cast<uint16_t>(name.size()));
+  w.put<uint16_t>(static_cast<uint16_t>(4 + pad));
   out_ += name;
-  put<uint16_t>(out_, 0x4246);  // "FB": padding, the id torch's writer uses
-  put<uint16_t>(out_, static_cast<uint16_t>(pad));
+  w.put<uint16_t>(0x4246);  // "FB": padding, the id torch's writer uses
+  w.put<uint16_t>(static_cast<uint16_t>(pad));
   out_.append(pad, 'Z');
   out_.append(data);
   central_.push_back({name, crc, data.size(), header});
 }
 
 std::string ZipWriter::finish() {
+  ByteWriter w(out_);
   const uint64_t cd_offset = out_.size();
   for (const Central& e : central_) {
-    put<uint32_t>(out_, kCentralSig);
-    put<uint16_t>(out_, 20);  // made by
-    put<uint16_t>(out_, 20);  // needed
-    put<uint16_t>(out_, 0);
-    put<uint16_t>(out_, 0);
-    put<uint16_t>(out_, 0);
-    put<uint16_t>(out_, 0x21);
-    put<uint32_t>(out_, e.crc);
-    put<uint32_t>(out_, static_cast<uint32_t>(e.size));
-    put<uint32_t>(out_, static_cast<uint32_t>(e.size));
-    put<uint16_t>(out_, static_cast<uint16_t>(e.name.size()));
-    put<uint16_t>(out_, 0);  // extra
-    put<uint16_t>(out_, 0);  // comment
-    put<uint16_t>(out_, 0);  // disk
-    put<uint16_t>(out_, 0);  // internal attributes
-    put<uint32_t>(out_, 0);  // external attributes
-    put<uint32_t>(out_, static_cast<uint32_t>(e.header_offset));
+    w.put<uint32_t>(kCentralSig);
+    w.put<uint16_t>(20);  // made by
+    w.put<uint16_t>(20);  // needed
+    w.put<uint16_t>(0);
+    w.put<uint16_t>(0);
+    w.put<uint16_t>(0);
+    w.put<uint16_t>(0x21);
+    w.put<uint32_t>(e.crc);
+    w.put<uint32_t>(static_cast<uint32_t>(e.size));
+    w.put<uint32_t>(static_cast<uint32_t>(e.size));
+    w.put<uint16_t>(static_cast<uint16_t>(e.name.size()));
+    w.put<uint16_t>(0);  // extra
+    w.put<uint16_t>(0);  // comment
+    w.put<uint16_t>(0);  // disk
+    w.put<uint16_t>(0);  // internal attributes
+    w.put<uint32_t>(0);  // external attributes
+    w.put<uint32_t>(static_cast<uint32_t>(e.header_offset));
     out_ += e.name;
   }
   const uint64_t cd_size = out_.size() - cd_offset;
   if (out_.size() >= 0xffffffffu || central_.size() >= 0xffff)
     throw std::length_error("checkpoint export: archive too large for a plain ZIP end record");
-  put<uint32_t>(out_, kEndSig);
-  put<uint16_t>(out_, 0);
-  put<uint16_t>(out_, 0);
-  put<uint16_t>(out_, static_cast<uint16_t>(central_.size()));
-  put<uint16_t>(out_, static_cast<uint16_t>(central_.size()));
-  put<uint32_t>(out_, static_cast<uint32_t>(cd_size));
-  put<uint32_t>(out_, static_cast<uint32_t>(cd_offset));
-  put<uint16_t>(out_, 0);
+  w.put<uint32_t>(kEndSig);
+  w.put<uint16_t>(0);
+  w.put<uint16_t>(0);
+  w.put<uint16_t>(static_cast<uint16_t>(central_.size()));
+  w.put<uint16_t>(static_cast<uint16_t>(central_.size()));
+  w.put<uint32_t>(static_cast<uint32_t>(cd_size));
+  w.put<uint32_t>(static_cast<uint32_t>(cd_offset));
+  w.put<uint16_t>(0);
   central_.clear();
   return std::move(out_);
 }

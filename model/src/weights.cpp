@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "mapfw/core/atomic_file.hpp"
+#include "mapfw/core/byte_io.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/rng.hpp"
 #include "mapfw/core/sha256.hpp"
@@ -37,40 +38,35 @@ uint32_t flags_of(const ModelConfig& c) {
 
 size_t align_up(size_t n) { return (n + kAlign - 1) / kAlign * kAlign; }
 
-// Appends little-endian scalars and strings to a byte buffer.
-struct ByteWriter {
+// Appends little-endian scalars and strings to a byte buffer (core's writer).
+struct HeaderWriter {
   std::vector<char> bytes;
+  ByteWriter<std::vector<char>> w{bytes};
+  HeaderWriter() = default;
+  HeaderWriter(const HeaderWriter&) = delete;  // w refers to this object's bytes
   template <class T>
   void put(T v) {
-    const char* p = reinterpret_cast<const char*>(&v);
-    bytes.insert(bytes.end(), p, p + sizeof(T));
+    w.put<T>(v);
   }
   void put_string(const std::string& s) {
     put<uint32_t>(static_cast<uint32_t>(s.size()));
-    bytes.insert(bytes.end(), s.begin(), s.end());
+    w.bytes(s);
   }
 };
 
-// Reads the header fields back, naming the field in every error.
-struct ByteReader {
-  const char* data;
-  size_t size;
-  size_t pos;
+// Reads the header fields back (core's bounds-checked cursor), naming the field in every error.
+struct HeaderReader {
+  ByteReader r;
   const std::string& path;
   template <class T>
   T get(const char* field) {
-    if (pos + sizeof(T) > size) throw InputError(path, 0, "truncated header while reading " + std::string(field));
-    T v;
-    std::memcpy(&v, data + pos, sizeof(T));
-    pos += sizeof(T);
-    return v;
+    if (!r.fits(r.pos(), sizeof(T))) throw InputError(path, 0, "truncated header while reading " + std::string(field));
+    return r.get<T>();
   }
   std::string get_string(const char* field, size_t max_len) {
     const uint32_t n = get<uint32_t>(field);
-    if (n > max_len || pos + n > size) throw InputError(path, 0, "bad length " + std::to_string(n) + " of " + field);
-    std::string s(data + pos, n);
-    pos += n;
-    return s;
+    if (n > max_len || !r.fits(r.pos(), n)) throw InputError(path, 0, "bad length " + std::to_string(n) + " of " + field);
+    return std::string(r.bytes(n));
   }
 };
 
@@ -80,7 +76,7 @@ std::string shape_text(const std::vector<int64_t>& shape) {
   return s + "]";
 }
 
-void put_config(ByteWriter& w, const ModelConfig& c) {
+void put_config(HeaderWriter& w, const ModelConfig& c) {
   for (int v : {c.vocab, c.seq_len, c.d_model, c.backbone_layers, c.backbone_heads, c.world_layers, c.world_heads,
                 c.mlp_ratio})
     w.put<uint32_t>(static_cast<uint32_t>(v));
@@ -90,7 +86,7 @@ void put_config(ByteWriter& w, const ModelConfig& c) {
   if (const uint32_t flags = flags_of(c)) w.put<uint32_t>(flags);  // version 2 only
 }
 
-ModelConfig get_config(ByteReader& r) {
+ModelConfig get_config(HeaderReader& r) {
   ModelConfig c;
   for (auto [field, name] : {std::pair{&c.vocab, "config.vocab"}, {&c.seq_len, "config.seq_len"},
                              {&c.d_model, "config.d_model"}, {&c.backbone_layers, "config.backbone_layers"},
@@ -106,7 +102,7 @@ ModelConfig get_config(ByteReader& r) {
   return c;
 }
 
-void get_flags(ByteReader& r, ModelConfig& c) {
+void get_flags(HeaderReader& r, ModelConfig& c) {
   const uint32_t flags = r.get<uint32_t>("config.flags");
   if (flags & ~kKnownFlags)
     throw InputError(r.path, 0, "config.flags " + std::to_string(flags) + " has bits this build does not know");
@@ -188,8 +184,8 @@ uint64_t fnv1a64(const void* data, size_t bytes, uint64_t h) {
 
 std::string write_weights(const std::string& path, Weights& weights) {
   // Header: everything up to the data region, padded to the alignment.
-  ByteWriter w;
-  w.bytes.insert(w.bytes.end(), std::begin(kWeightMagic), std::end(kWeightMagic));
+  HeaderWriter w;
+  w.w.bytes(kWeightMagic, sizeof kWeightMagic);
   w.put<uint32_t>(flags_of(weights.config_) ? kWeightVersion : 1u);
   w.put<uint32_t>(kDtypeF32);
   const size_t sizes_at = w.bytes.size();
@@ -210,8 +206,8 @@ std::string write_weights(const std::string& path, Weights& weights) {
   }
   const uint64_t header_bytes = align_up(w.bytes.size());
   w.bytes.resize(header_bytes, 0);
-  std::memcpy(w.bytes.data() + sizes_at, &header_bytes, 8);
-  std::memcpy(w.bytes.data() + sizes_at + 8, &data_bytes, 8);
+  w.w.patch<uint64_t>(sizes_at, header_bytes);
+  w.w.patch<uint64_t>(sizes_at + 8, data_bytes);
 
   // Data: each tensor at its aligned offset, zero padding between.
   std::vector<char> data(data_bytes, 0);
@@ -226,7 +222,9 @@ std::string write_weights(const std::string& path, Weights& weights) {
   AtomicFile out(path);
   out.write(w.bytes.data(), w.bytes.size());
   out.write(data.data(), data.size());
-  out.write(&hash, sizeof hash);
+  char hash_bytes[8];
+  store_le(hash_bytes, hash);
+  out.write(hash_bytes, sizeof hash_bytes);
   out.commit();
   weights.checksum_ = hex64(hash);
   weights.file_size_ = 0;  // storage_ no longer mirrors a file (it may never have)
@@ -260,7 +258,8 @@ void parse_weights(Weights& wts, size_t file_bytes, const std::string& path) {
 
   if (file_bytes < sizeof kWeightMagic || std::memcmp(bytes, kWeightMagic, sizeof kWeightMagic) != 0)
     throw InputError(path, 0, "not a mapfw weight file (bad magic)");
-  ByteReader r{bytes, file_bytes, sizeof kWeightMagic, path};
+  HeaderReader r{ByteReader(bytes, file_bytes), path};
+  r.r.seek(sizeof kWeightMagic);
   const uint32_t version = r.get<uint32_t>("version");
   if (version != 1 && version != kWeightVersion)
     throw InputError(path, 0, "weight file version " + std::to_string(version) + " is not supported (this build reads versions 1 and " +
@@ -275,11 +274,10 @@ void parse_weights(Weights& wts, size_t file_bytes, const std::string& path) {
     throw InputError(path, 0, "file is " + std::to_string(file_bytes) + " bytes but the header declares " +
                                   std::to_string(header_bytes) + " header + " + std::to_string(data_bytes) +
                                   " data + 8 hash bytes (truncated or corrupt)");
-  r.size = header_bytes;
+  r.r.narrow(header_bytes);
 
   // The checksum first: a flipped byte anywhere is reported as corruption.
-  uint64_t stored_hash;
-  std::memcpy(&stored_hash, bytes + header_bytes + data_bytes, sizeof stored_hash);
+  const uint64_t stored_hash = load_le<uint64_t>(bytes + header_bytes + data_bytes);
   const uint64_t hash = fnv1a64(bytes, header_bytes + data_bytes);
   if (hash != stored_hash)
     throw InputError(path, 0, "checksum mismatch (stored " + hex64(stored_hash) + ", computed " + hex64(hash) +
@@ -334,9 +332,8 @@ std::string content_sha256(const Weights& w) {
   // in the canonical order as name, shape and float32 bytes. Not hashed: the
   // version (it follows from the flags), metadata, offsets, padding, the checksum.
   Sha256 h;
-  ByteWriter head;
-  const std::string_view tag = "mapfw model content 1\n";
-  head.bytes.insert(head.bytes.end(), tag.begin(), tag.end());
+  HeaderWriter head;
+  head.w.bytes("mapfw model content 1\n");
   const ModelConfig& c = w.config();
   for (int v : {c.vocab, c.seq_len, c.d_model, c.backbone_layers, c.backbone_heads, c.world_layers, c.world_heads,
                 c.mlp_ratio})
@@ -348,7 +345,7 @@ std::string content_sha256(const Weights& w) {
   head.put<uint32_t>(static_cast<uint32_t>(w.specs().size()));
   h.update({head.bytes.data(), head.bytes.size()});
   for (const TensorSpec& t : w.specs()) {
-    ByteWriter entry;
+    HeaderWriter entry;
     entry.put_string(t.name);
     entry.put<uint32_t>(static_cast<uint32_t>(t.shape.size()));
     for (int64_t d : t.shape) entry.put<uint64_t>(static_cast<uint64_t>(d));

@@ -4,6 +4,7 @@
 
 #include <cstring>
 
+#include "mapfw/core/crc32.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/interop/pickle.hpp"
 #include "mapfw/interop/zip_store.hpp"

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "allocation_cap.hpp"
+#include "mapfw/core/crc32.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/foreign_text.hpp"
 #include "mapfw/interop/checkpoint.hpp"

@@ -10,7 +10,7 @@
 #include "allocation_cap.hpp"
 #include "test_files.hpp"
 #include "mapfw/core/errors.hpp"
-#include "mapfw/tokens/crc32.hpp"
+#include "mapfw/core/crc32.hpp"
 #include "mapfw/tokens/shard.hpp"
 
 using namespace mapfw;
@@ -42,7 +42,7 @@ void put(std::string& b, size_t at, uint64_t v, int n) {
 }
 // Recomputes the CRC stored at `crc_at` over [from, crc_at).
 void fix_crc(std::string& b, size_t from, size_t crc_at) {
-  put(b, crc_at, crc32(b.data() + from, crc_at - from), 4);
+  put(b, crc_at, crc32(std::string_view(b).substr(from, crc_at - from)), 4);
 }
 
 size_t header_size(const std::string& b) { return get(b, 12, 4); }

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "mapfw/core/atomic_file.hpp"
+#include "mapfw/core/byte_io.hpp"
 #include "mapfw/core/grid.hpp"
 #include "mapfw/core/json_string.hpp"
 #include "mapfw/tokens/shard.hpp"
@@ -27,8 +28,7 @@ class NpyColumn {
     } else {
       // Little-endian explicitly, whatever the host.
       std::vector<uint8_t> bytes(v.size() * sizeof(T));
-      for (size_t i = 0; i < v.size(); ++i)
-        for (size_t k = 0; k < sizeof(T); ++k) bytes[i * sizeof(T) + k] = static_cast<uint8_t>(v[i] >> (8 * k));
+      for (size_t i = 0; i < v.size(); ++i) store_le(bytes.data() + i * sizeof(T), v[i]);
       out_.write(bytes.data(), bytes.size());
     }
   }

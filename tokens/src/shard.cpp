@@ -5,9 +5,9 @@
 #include <cstring>
 #include <filesystem>
 
+#include "mapfw/core/byte_io.hpp"
+#include "mapfw/core/crc32.hpp"
 #include "mapfw/core/errors.hpp"
-#include "mapfw/tokens/crc32.hpp"
-
 
 namespace mapfw::tokens {
 namespace {
@@ -25,68 +25,47 @@ constexpr size_t kFooterBytes = 40;
 // An episode record: two u16-length strings, map hash, seed, agents, steps, soc.
 constexpr size_t kMinEpisodeBytes = 2 + 2 + 8 + 8 + 4 + 4 + 8;
 
-class Bytes {
- public:
+// A part of the file being built: core's little-endian writer over its bytes.
+struct Bytes {
   std::vector<uint8_t> data;
-  void u8(uint8_t v) { data.push_back(v); }
-  void u16(uint16_t v) { le(v, 2); }
-  void u32(uint32_t v) { le(v, 4); }
-  void u64(uint64_t v) { le(v, 8); }
-  void raw(const void* p, size_t n) {
-    const auto* b = static_cast<const uint8_t*>(p);
-    data.insert(data.end(), b, b + n);
-  }
+  ByteWriter<std::vector<uint8_t>> w{data};
+  Bytes() = default;
+  Bytes(const Bytes&) = delete;  // w refers to this object's data
   void str16(const std::string& s) {
-    u16(static_cast<uint16_t>(std::min<size_t>(s.size(), 65535)));
-    raw(s.data(), std::min<size_t>(s.size(), 65535));
+    const size_t n = std::min<size_t>(s.size(), 65535);
+    w.put<uint16_t>(static_cast<uint16_t>(n));
+    w.bytes(s.data(), n);
   }
-  void crc() { u32(crc32(data.data(), data.size())); }
-
- private:
-  void le(uint64_t v, int n) {
-    for (int i = 0; i < n; ++i) data.push_back(static_cast<uint8_t>(v >> (8 * i)));
-  }
+  void crc() { w.put<uint32_t>(crc32(data)); }
 };
 
-// Bounds-checked little-endian reads; `what` names the part for errors.
+// One part of the file read back: core's bounds-checked cursor, whose errors name the
+// file and the part (`what`).
 class Cursor {
  public:
   Cursor(const std::string& path, const std::vector<uint8_t>& data, const char* what)
-      : path_(path), data_(data), what_(what) {}
-  uint64_t le(int n) {
-    need(n);
-    uint64_t v = 0;
-    for (int i = 0; i < n; ++i) v |= static_cast<uint64_t>(data_[pos_ + i]) << (8 * i);
-    pos_ += n;
-    return v;
-  }
-  uint8_t u8() { return static_cast<uint8_t>(le(1)); }
-  uint16_t u16() { return static_cast<uint16_t>(le(2)); }
-  uint32_t u32() { return static_cast<uint32_t>(le(4)); }
-  uint64_t u64() { return le(8); }
-  std::string str(size_t n) {
-    need(n);
-    std::string s(reinterpret_cast<const char*>(data_.data() + pos_), n);
-    pos_ += n;
-    return s;
-  }
+      : path_(path), what_(what), r_(data.data(), data.size(), [this](uint64_t, uint64_t) {
+          fail("ends early (truncated or corrupt file)");
+        }) {}
+  Cursor(const Cursor&) = delete;  // the cursor's handler refers to this object
+  uint8_t u8() { return r_.get<uint8_t>(); }
+  uint16_t u16() { return r_.get<uint16_t>(); }
+  uint32_t u32() { return r_.get<uint32_t>(); }
+  uint64_t u64() { return r_.get<uint64_t>(); }
+  std::string str(size_t n) { return std::string(r_.bytes(n)); }
   std::string str16() { return str(u16()); }
-  size_t pos() const { return pos_; }
+  size_t pos() const { return r_.pos(); }
   // The stored CRC after the bytes read so far must match them.
   void check_crc() {
-    const uint32_t computed = crc32(data_.data(), pos_);
+    const uint32_t computed = crc32(std::span(r_.data(), r_.pos()));
     if (u32() != computed) fail("checksum mismatch (corrupt file)");
   }
   [[noreturn]] void fail(const std::string& msg) const { throw InputError(path_, 0, std::string(what_) + ": " + msg); }
 
  private:
-  void need(size_t n) const {
-    if (pos_ + n > data_.size()) fail("ends early (truncated or corrupt file)");
-  }
   const std::string& path_;
-  const std::vector<uint8_t>& data_;
   const char* what_;
-  size_t pos_ = 0;
+  ByteReader r_;
 };
 
 std::vector<uint8_t> read_range(std::ifstream& in, const std::string& path, uint64_t offset, uint64_t size,
@@ -100,26 +79,25 @@ std::vector<uint8_t> read_range(std::ifstream& in, const std::string& path, uint
   return buf;
 }
 
-Bytes header_bytes(uint64_t rows, uint32_t block_rows, uint32_t blocks, uint32_t episodes) {
+std::vector<uint8_t> header_bytes(uint64_t rows, uint32_t block_rows, uint32_t blocks, uint32_t episodes) {
   Bytes h;
-  h.raw(kShardMagic, 8);
-  h.u32(kShardVersion);
-  h.u32(0);  // header size, patched below
-  h.u64(rows);
-  h.u32(block_rows);
-  h.u32(blocks);
-  h.u32(episodes);
-  h.u32(static_cast<uint32_t>(std::size(kColumns)));
+  h.w.bytes(kShardMagic, 8);
+  h.w.put<uint32_t>(kShardVersion);
+  h.w.put<uint32_t>(0);  // header size, patched below
+  h.w.put<uint64_t>(rows);
+  h.w.put<uint32_t>(block_rows);
+  h.w.put<uint32_t>(blocks);
+  h.w.put<uint32_t>(episodes);
+  h.w.put<uint32_t>(static_cast<uint32_t>(std::size(kColumns)));
   for (const Column& c : kColumns) {
-    h.u8(static_cast<uint8_t>(std::strlen(c.name)));
-    h.raw(c.name, std::strlen(c.name));
-    h.u8(c.elem_bytes);
-    h.u32(c.width);
+    h.w.put<uint8_t>(static_cast<uint8_t>(std::strlen(c.name)));
+    h.w.bytes(c.name, std::strlen(c.name));
+    h.w.put<uint8_t>(c.elem_bytes);
+    h.w.put<uint32_t>(c.width);
   }
-  const uint32_t size = static_cast<uint32_t>(h.data.size() + 4);
-  for (int i = 0; i < 4; ++i) h.data[12 + i] = static_cast<uint8_t>(size >> (8 * i));
+  h.w.patch<uint32_t>(12, static_cast<uint32_t>(h.data.size() + 4));
   h.crc();
-  return h;
+  return std::move(h.data);
 }
 
 }  // namespace
@@ -210,10 +188,10 @@ ShardWriter::ShardWriter(std::string* bytes, uint32_t block_rows)
 ShardWriter::~ShardWriter() = default;
 
 void ShardWriter::write_header() {
-  const Bytes h = header_bytes(rows_, block_rows_, static_cast<uint32_t>(block_offsets_.size()),
-                               static_cast<uint32_t>(episodes_.size()));
-  if (out_->size() == 0) out_->write(h.data.data(), h.data.size());
-  else out_->write_at(0, h.data.data(), h.data.size());  // same size: only the counts differ
+  const std::vector<uint8_t> h = header_bytes(rows_, block_rows_, static_cast<uint32_t>(block_offsets_.size()),
+                                              static_cast<uint32_t>(episodes_.size()));
+  if (out_->size() == 0) out_->write(h.data(), h.size());
+  else out_->write_at(0, h.data(), h.size());  // same size: only the counts differ
 }
 
 uint32_t ShardWriter::add_episode(const ShardEpisode& e) {
@@ -240,13 +218,13 @@ void ShardWriter::flush_block() {
   const uint32_t n = static_cast<uint32_t>(pending_.size());
   Bytes b;
   b.data.reserve(8 + n * kRowBytes);
-  b.u32(n);
-  b.raw(pending_.obs.data(), pending_.obs.size());
-  b.raw(pending_.next_obs.data(), pending_.next_obs.size());
-  b.raw(pending_.action.data(), pending_.action.size());
-  for (uint32_t e : pending_.episode) b.u32(e);
-  for (uint16_t a : pending_.agent) b.u16(a);
-  for (uint16_t s : pending_.step) b.u16(s);
+  b.w.put<uint32_t>(n);
+  b.w.bytes(pending_.obs.data(), pending_.obs.size());
+  b.w.bytes(pending_.next_obs.data(), pending_.next_obs.size());
+  b.w.bytes(pending_.action.data(), pending_.action.size());
+  for (uint32_t e : pending_.episode) b.w.put<uint32_t>(e);
+  for (uint16_t a : pending_.agent) b.w.put<uint16_t>(a);
+  for (uint16_t s : pending_.step) b.w.put<uint16_t>(s);
   b.crc();
   block_offsets_.push_back(out_->size());
   out_->write(b.data.data(), b.data.size());
@@ -258,30 +236,30 @@ void ShardWriter::close() {
   flush_block();
   const uint64_t episodes_offset = out_->size();
   Bytes e;
-  e.u32(static_cast<uint32_t>(episodes_.size()));
+  e.w.put<uint32_t>(static_cast<uint32_t>(episodes_.size()));
   for (const ShardEpisode& ep : episodes_) {
     e.str16(ep.instance);
     e.str16(ep.map_name);
-    e.u64(ep.map_hash);
-    e.u64(ep.seed);
-    e.u32(ep.agents);
-    e.u32(ep.steps);
-    e.u64(static_cast<uint64_t>(ep.soc));
+    e.w.put<uint64_t>(ep.map_hash);
+    e.w.put<uint64_t>(ep.seed);
+    e.w.put<uint32_t>(ep.agents);
+    e.w.put<uint32_t>(ep.steps);
+    e.w.put<uint64_t>(static_cast<uint64_t>(ep.soc));
   }
   e.crc();
   out_->write(e.data.data(), e.data.size());
   const uint64_t index_offset = out_->size();
   Bytes idx;
-  for (uint64_t off : block_offsets_) idx.u64(off);
+  for (uint64_t off : block_offsets_) idx.w.put<uint64_t>(off);
   idx.crc();
   out_->write(idx.data.data(), idx.data.size());
   Bytes f;
-  f.u64(episodes_offset);
-  f.u64(index_offset);
-  f.u64(rows_);
-  f.u32(static_cast<uint32_t>(block_offsets_.size()));
+  f.w.put<uint64_t>(episodes_offset);
+  f.w.put<uint64_t>(index_offset);
+  f.w.put<uint64_t>(rows_);
+  f.w.put<uint32_t>(static_cast<uint32_t>(block_offsets_.size()));
   f.crc();
-  f.raw(kShardEndMagic, 8);
+  f.w.bytes(kShardEndMagic, 8);
   out_->write(f.data.data(), f.data.size());
   write_header();
   out_->commit();
@@ -398,8 +376,7 @@ ShardRows ShardReader::read_block(size_t b) const {
   } else {
     // The episode table follows the last block; its offset is in the footer.
     const std::vector<uint8_t> foot = read_range(in, path_, file_size_ - kFooterBytes, 8, "footer");
-    end = 0;
-    for (int i = 0; i < 8; ++i) end |= static_cast<uint64_t>(foot[i]) << (8 * i);
+    end = load_le<uint64_t>(foot.data());
   }
   // The constructor checked these offsets; a file replaced or grown since then must not size a buffer.
   if (end < begin || end > file_size_)
@@ -409,21 +386,17 @@ ShardRows ShardReader::read_block(size_t b) const {
   Cursor c(path_, data, what.c_str());
   const uint32_t n = c.u32();
   if (8ull + n * kRowBytes != data.size()) c.fail("row count does not match its size (corrupt file)");
-  const uint32_t stored = [&] {
-    uint32_t v = 0;
-    for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(data[data.size() - 4 + i]) << (8 * i);
-    return v;
-  }();
-  if (crc32(data.data(), data.size() - 4) != stored) c.fail("checksum mismatch (corrupt file)");
+  const uint32_t stored = load_le<uint32_t>(data.data() + data.size() - 4);
+  if (crc32(std::span(data).first(data.size() - 4)) != stored) c.fail("checksum mismatch (corrupt file)");
   ShardRows rows;
   const uint8_t* p = data.data() + 4;
   rows.obs.assign(p, p + n * kSeqLen), p += n * kSeqLen;
   rows.next_obs.assign(p, p + n * kSeqLen), p += n * kSeqLen;
   rows.action.assign(p, p + n), p += n;
   rows.episode.resize(n), rows.agent.resize(n), rows.step.resize(n);
-  for (uint32_t r = 0; r < n; ++r, p += 4) rows.episode[r] = p[0] | p[1] << 8 | p[2] << 16 | static_cast<uint32_t>(p[3]) << 24;
-  for (uint32_t r = 0; r < n; ++r, p += 2) rows.agent[r] = static_cast<uint16_t>(p[0] | p[1] << 8);
-  for (uint32_t r = 0; r < n; ++r, p += 2) rows.step[r] = static_cast<uint16_t>(p[0] | p[1] << 8);
+  for (uint32_t r = 0; r < n; ++r, p += 4) rows.episode[r] = load_le<uint32_t>(p);
+  for (uint32_t r = 0; r < n; ++r, p += 2) rows.agent[r] = load_le<uint16_t>(p);
+  for (uint32_t r = 0; r < n; ++r, p += 2) rows.step[r] = load_le<uint16_t>(p);
   // A CRC-valid block can still hold values no writer produces (a buggy writer): say where.
   for (size_t i = 0; i < rows.obs.size(); ++i)
     if (rows.obs[i] >= kVocabSize || rows.next_obs[i] >= kVocabSize)

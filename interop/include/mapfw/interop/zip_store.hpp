@@ -12,8 +12,6 @@
 
 namespace mapfw::interop {
 
-uint32_t crc32(std::string_view bytes, uint32_t crc = 0);
-
 struct ZipEntry {
   std::string name;
   uint64_t data_offset = 0;  // where the entry's bytes start in the archive

@@ -1,9 +1,9 @@
-// Table-driven CRC-32; the table is built once at first use.
-#include "mapfw/tokens/crc32.hpp"
+// Table-driven CRC-32 (crc32.hpp); the table is built once at first use.
+#include "mapfw/core/crc32.hpp"
 
 #include <array>
 
-namespace mapfw::tokens {
+namespace mapfw {
 namespace {
 const std::array<uint32_t, 256>& crc_table() {
   static const std::array<uint32_t, 256> table = [] {
@@ -19,12 +19,11 @@ const std::array<uint32_t, 256>& crc_table() {
 }
 }  // namespace
 
-uint32_t crc32(const void* data, size_t size, uint32_t crc) {
+uint32_t crc32(std::span<const uint8_t> bytes, uint32_t crc) {
   const auto& table = crc_table();
-  const auto* p = static_cast<const uint8_t*>(data);
   crc = ~crc;
-  for (size_t i = 0; i < size; ++i) crc = table[(crc ^ p[i]) & 0xFFu] ^ (crc >> 8);
+  for (const uint8_t b : bytes) crc = table[(crc ^ b) & 0xFFu] ^ (crc >> 8);
   return ~crc;
 }
 
-}  // namespace mapfw::tokens
+}  // namespace mapfw
