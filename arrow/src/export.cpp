@@ -9,8 +9,9 @@
 #include "json_lite.hpp"
 #include "mapfw/arrow/trainer_schemas.hpp"
 #include "mapfw/core/atomic_file.hpp"
-#include "mapfw/core/grid.hpp"
 #include "mapfw/core/errors.hpp"
+#include "mapfw/core/grid.hpp"
+#include "mapfw/core/json_string.hpp"
 
 namespace mapfw::arrow {
 
@@ -49,14 +50,14 @@ std::string file_name(TrainerSchema s, Split split, size_t index) {
 // the release's run directories record it).
 std::string run_json(const ArrowExportOptions& o, const std::vector<std::string>& shards, uint64_t rows_per_file,
                      uint64_t episodes, const std::string& status, const std::string& error) {
-  std::string j = "{\n  \"generator\": \"mapfw dataset export\",\n  \"schema\": " + json::quote(schema_name(o.schema)) +
-                  ",\n  \"split\": " + json::quote(split_name(o.split)) + ",\n  \"command\": " + json::quote(o.command) + ",\n  \"shards\": [";
-  for (size_t i = 0; i < shards.size(); ++i) j += std::string(i ? ", " : "") + json::quote(shards[i]);
+  std::string j = "{\n  \"generator\": \"mapfw dataset export\",\n  \"schema\": " + json_string(schema_name(o.schema)) +
+                  ",\n  \"split\": " + json_string(split_name(o.split)) + ",\n  \"command\": " + json_string(o.command) + ",\n  \"shards\": [";
+  for (size_t i = 0; i < shards.size(); ++i) j += std::string(i ? ", " : "") + json_string(shards[i]);
   j += "],\n  \"total_episodes\": " + std::to_string(episodes) + ",\n  \"selected_episodes\": " + std::to_string(episodes) +
        ",\n  \"expert\": \"mapfw LaCAM* (see the shards' episode tables)\",\n  \"coordinate_encoding\": \"clip\",\n"
        "  \"rows_per_shard\": " + std::to_string(rows_per_file) +
-       ",\n  \"terminal_padding\": false,\n  \"wait_downsampling\": false,\n  \"status\": " + json::quote(status);
-  if (!error.empty()) j += ",\n  \"error\": " + json::quote(error);
+       ",\n  \"terminal_padding\": false,\n  \"wait_downsampling\": false,\n  \"status\": " + json_string(status);
+  if (!error.empty()) j += ",\n  \"error\": " + json_string(error);
   return j + "\n}\n";
 }
 
@@ -185,12 +186,12 @@ ArrowExportSummary export_arrow(const std::vector<std::string>& shard_paths, con
     uint64_t index = 0;
     for (const auto& shard : shards) {
       for (const tokens::ShardEpisode& e : shard->episodes()) {
-        ledger += "{\"episode\": " + std::to_string(index) + ", \"environment\": {\"map_name\": " + json::quote(e.map_name) +
+        ledger += "{\"episode\": " + std::to_string(index) + ", \"environment\": {\"map_name\": " + json_string(e.map_name) +
                   ", \"num_agents\": " + std::to_string(e.agents) + ", \"seed\": " + std::to_string(e.seed) +
                   "}, \"status\": \"solved\", \"rows\": " + std::to_string(episode_rows[index]) +
-                  ", \"steps\": " + std::to_string(e.steps) + ", \"instance\": " + json::quote(e.instance) +
+                  ", \"steps\": " + std::to_string(e.steps) + ", \"instance\": " + json_string(e.instance) +
                   ", \"map_hash\": \"" + hash_hex(e.map_hash) + "\", \"soc\": " + std::to_string(e.soc) +
-                  ", \"shard\": " + json::quote(shard->path()) + "}\n";
+                  ", \"shard\": " + json_string(shard->path()) + "}\n";
         ++index;
       }
     }
@@ -198,9 +199,9 @@ ArrowExportSummary export_arrow(const std::vector<std::string>& shard_paths, con
     summary.side_files.push_back((dir / "episodes.jsonl").string());
     if (o.schema == TrainerSchema::MapfWorld) {
       // The manifest the release's loader reads: split, files (relative), rows.
-      std::string m = "{\n  \"split\": " + json::quote(split_name(o.split)) + ",\n  \"files\": [";
+      std::string m = "{\n  \"split\": " + json_string(split_name(o.split)) + ",\n  \"files\": [";
       for (size_t i = 0; i < summary.files.size(); ++i)
-        m += std::string(i ? ",\n    " : "\n    ") + json::quote(fs::path(summary.files[i]).filename().string());
+        m += std::string(i ? ",\n    " : "\n    ") + json_string(fs::path(summary.files[i]).filename().string());
       m += "\n  ],\n  \"rows\": " + std::to_string(summary.rows) + ",\n  \"solved_episodes\": " + std::to_string(episodes) +
            ",\n  \"coordinate_encoding\": \"clip\"\n}\n";
       const std::string manifest = std::string(split_name(o.split)) + ".json";

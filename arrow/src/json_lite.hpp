@@ -29,7 +29,4 @@ struct Value {
 // Parses a whole document; throws mapfw::InputError(source, line, message).
 Value parse(const std::string& text, const std::string& source);
 
-// `s` as a JSON string literal, quotes included.
-std::string quote(const std::string& s);
-
 }  // namespace mapfw::arrow::json

@@ -10,10 +10,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "mapfw/core/comma_list.hpp"
 #include "mapfw/core/generators.hpp"
 #include "mapfw/core/instance.hpp"
 #include "mapfw/solvers/solvers.hpp"
@@ -58,12 +60,15 @@ Run run_all(const std::vector<MapSpec>& maps, const std::vector<int>& agents, do
   return run;
 }
 
+// The budgets argument, "10,30,100": core's comma list, each item a number of milliseconds.
 std::vector<double> parse_list(const char* s) {
   std::vector<double> out;
-  for (const char* p = s; *p;) {
-    char* end;
-    out.push_back(std::strtod(p, &end));
-    p = *end == ',' ? end + 1 : end;
+  for (const std::string& item : mapfw::split_comma_list(s, "budgets")) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (end == item.c_str() || *end != '\0' || !(v > 0))
+      throw std::invalid_argument("budgets: '" + item + "' is not a positive number of milliseconds");
+    out.push_back(v);
   }
   return out;
 }
@@ -73,7 +78,13 @@ std::vector<double> parse_list(const char* s) {
 int main(int argc, char** argv) {
   const int n = argc > 1 ? std::atoi(argv[1]) : 8;
   const double reference_ms = argc > 2 ? std::atof(argv[2]) : 10000;
-  const std::vector<double> budgets = parse_list(argc > 3 ? argv[3] : "10,30,100,300");
+  std::vector<double> budgets;
+  try {
+    budgets = parse_list(argc > 3 ? argv[3] : "10,30,100,300");
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "expert_data_bench: %s\n", e.what());
+    return 2;
+  }
   std::vector<MapSpec> maps;
   std::vector<int> agents;
   const int counts[3] = {16, 24, 32};

@@ -32,15 +32,6 @@ using Shape = std::vector<int64_t>;
 constexpr const char* kCompilePrefix = "_orig_mod.";
 constexpr int kVocab = 67, kBlock = 256;
 
-std::string shape_text(const Shape& s) {
-  std::string t = "[";
-  for (size_t i = 0; i < s.size(); ++i) {
-    if (i) t += ',';
-    t += std::to_string(s[i]);
-  }
-  return t + "]";
-}
-
 // One tensor of a format: its name in the checkpoint, ours ("" for a buffer we
 // do not store: optional, torch may or may not save it) and its table row.
 struct Mapping {
@@ -149,11 +140,11 @@ class Importer {
       auto it = s.tensors.find(m.source);
       if (it == s.tensors.end()) {
         if (m.optional()) continue;
-        fail("missing tensor " + m.source + " (expected shape " + shape_text(m.shape) + " for " + shape_note + ")");
+        fail("missing tensor " + m.source + " (expected shape " + model::shape_text(m.shape) + " for " + shape_note + ")");
       }
       const PyTensor& t = *it->second;
       if (t.shape != m.shape)
-        fail("tensor " + m.source + " has shape " + shape_text(t.shape) + ", expected " + shape_text(m.shape) + " for " +
+        fail("tensor " + m.source + " has shape " + model::shape_text(t.shape) + ", expected " + model::shape_text(m.shape) + " for " +
              shape_note);
       const uint64_t b = file_.check(t, m.source);  // at most the file's size each: the sum cannot wrap
       bytes += b;
@@ -316,11 +307,11 @@ Imported import_mapf_world(const std::string& path, const ImportOptions& o) {
     return it->second->shape;
   };
   const Shape& emb = shape_of("fast_token_embedding.weight");
-  if (emb.size() != 2) im.fail("tensor fast_token_embedding.weight has shape " + shape_text(emb) + ", expected [67, n_embd]");
+  if (emb.size() != 2) im.fail("tensor fast_token_embedding.weight has shape " + model::shape_text(emb) + ", expected [67, n_embd]");
   if (emb[0] != kVocab) im.fail("tensor fast_token_embedding.weight: vocabulary " + std::to_string(emb[0]) + ", only 67 is supported");
   const Shape& pos = shape_of("fast_position_embedding.weight");
   if (pos.empty() || pos[0] != kBlock)
-    im.fail("tensor fast_position_embedding.weight has shape " + shape_text(pos) + ": block_size must be 256");
+    im.fail("tensor fast_position_embedding.weight has shape " + model::shape_text(pos) + ": block_size must be 256");
   const int64_t d = emb[1];
   if (d < 1 || d > ModelConfig::kMaxWidth) im.fail("n_embd " + std::to_string(d) + " is out of range");
   const int layers = count_blocks(s, "shared_backbone."), world_layers = count_blocks(s, "world_branch.");
@@ -328,7 +319,7 @@ Imported import_mapf_world(const std::string& path, const ImportOptions& o) {
   if (world_layers < 1) im.fail("missing tensor world_branch.0.ln1.weight (no world blocks)");
   const Shape& freq = shape_of("world_branch.0.attn.inv_freq");
   if (freq.size() != 1 || freq[0] < 1 || d % (2 * freq[0]) != 0)
-    im.fail("tensor world_branch.0.attn.inv_freq has shape " + shape_text(freq) + ", which gives no head dimension dividing n_embd");
+    im.fail("tensor world_branch.0.attn.inv_freq has shape " + model::shape_text(freq) + ", which gives no head dimension dividing n_embd");
   const int world_heads = static_cast<int>(d / (2 * freq[0]));
 
   // The backbone's heads are not in the state dict: our own exports record them,

@@ -3,9 +3,9 @@
 
 #include <bit>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 
+#include "mapfw/core/atomic_file.hpp"
 #include "mapfw/core/byte_io.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/foreign_text.hpp"
@@ -149,24 +149,9 @@ void write_torch_file(const std::string& path, const std::string& pickle,
   for (const auto& [key, data] : storages)
     zip.add("archive/data/" + key, std::string_view(reinterpret_cast<const char*>(data.data()), data.size_bytes()));
   zip.add("archive/version", "3\n");
-  const std::string bytes = zip.finish();
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, 0, "cannot open for writing");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw InputError(path, 0, "write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw InputError(path, 0, "cannot rename " + tmp + ": " + ec.message());
-  }
+  // AtomicFile: a temporary of its own beside `path` (never a fixed name another writer
+  // could share), fsync, rename, fsync of the folder; WriteError naming the path on failure.
+  write_file_atomically(path, zip.finish());
 }
 
 }  // namespace mapfw::interop

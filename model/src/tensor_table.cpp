@@ -4,6 +4,12 @@
 
 namespace mapfw::model {
 
+std::string shape_text(std::span<const int64_t> shape) {
+  std::string s = "[";
+  for (size_t i = 0; i < shape.size(); ++i) s += (i ? "," : "") + std::to_string(shape[i]);
+  return s + "]";
+}
+
 namespace {
 
 constexpr bool indexed_by_id() {

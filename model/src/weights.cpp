@@ -42,7 +42,7 @@ size_t align_up(size_t n) { return (n + kAlign - 1) / kAlign * kAlign; }
 struct HeaderWriter {
   std::vector<char> bytes;
   ByteWriter<std::vector<char>> w{bytes};
-  HeaderWriter() = default;
+  HeaderWriter() { bytes.reserve(4096); }  // a header's size: one allocation (and no GCC 12 false stringop-overflow)
   HeaderWriter(const HeaderWriter&) = delete;  // w refers to this object's bytes
   template <class T>
   void put(T v) {
@@ -70,19 +70,18 @@ struct HeaderReader {
   }
 };
 
-std::string shape_text(const std::vector<int64_t>& shape) {
-  std::string s = "[";
-  for (size_t i = 0; i < shape.size(); ++i) s += (i ? "," : "") + std::to_string(shape[i]);
-  return s + "]";
-}
-
-void put_config(HeaderWriter& w, const ModelConfig& c) {
+// The sizes and constants, in the order of the file's header and of the content hash.
+void put_config_fields(HeaderWriter& w, const ModelConfig& c) {
   for (int v : {c.vocab, c.seq_len, c.d_model, c.backbone_layers, c.backbone_heads, c.world_layers, c.world_heads,
                 c.mlp_ratio})
     w.put<uint32_t>(static_cast<uint32_t>(v));
   w.put<float>(c.ln_eps);
   w.put<float>(c.rms_eps);
   w.put<float>(c.rope_base);
+}
+
+void put_config(HeaderWriter& w, const ModelConfig& c) {
+  put_config_fields(w, c);
   if (const uint32_t flags = flags_of(c)) w.put<uint32_t>(flags);  // version 2 only
 }
 
@@ -334,14 +333,8 @@ std::string content_sha256(const Weights& w) {
   Sha256 h;
   HeaderWriter head;
   head.w.bytes("mapfw model content 1\n");
-  const ModelConfig& c = w.config();
-  for (int v : {c.vocab, c.seq_len, c.d_model, c.backbone_layers, c.backbone_heads, c.world_layers, c.world_heads,
-                c.mlp_ratio})
-    head.put<uint32_t>(static_cast<uint32_t>(v));
-  head.put<float>(c.ln_eps);
-  head.put<float>(c.rms_eps);
-  head.put<float>(c.rope_base);
-  head.put<uint32_t>(flags_of(c));
+  put_config_fields(head, w.config());
+  head.put<uint32_t>(flags_of(w.config()));
   head.put<uint32_t>(static_cast<uint32_t>(w.specs().size()));
   h.update({head.bytes.data(), head.bytes.size()});
   for (const TensorSpec& t : w.specs()) {

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
+#include <vector>
 
+#include "test_files.hpp"
 #include "mapfw/core/crc32.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/interop/pickle.hpp"
+#include "mapfw/interop/torch_file.hpp"
 #include "mapfw/interop/zip_store.hpp"
 
 namespace mapfw::interop {
@@ -39,6 +43,24 @@ TEST(Zip, DamagedArchivesAreRefused) {
   const uint32_t huge = 0xfffffff0u;
   std::memcpy(far.data() + cd + 42, &huge, 4);
   EXPECT_THROW(ZipReader(far, "x"), InputError);
+}
+
+// The checkpoint is written through AtomicFile: a temporary of its own, not the fixed
+// "<path>.tmp" that another writer (or anything left there) shares.
+TEST(TorchFile, WritingIgnoresWhatLiesAtPathDotTmp) {
+  test::TempDir dir;
+  const std::string path = dir.file("model.pt");
+  std::filesystem::create_directory(path + ".tmp");  // a folder where a fixed temporary name would go
+  PickleWriter p;
+  p.none();
+  const std::vector<float> data = {1.0f, -2.5f};
+  write_torch_file(path, p.finish(), {{"0", std::span<const float>(data)}});
+  const TorchFile f = TorchFile::read(path);
+  EXPECT_EQ(f.root().kind, PyValue::Kind::None);
+  EXPECT_TRUE(std::filesystem::is_directory(path + ".tmp"));  // left as it was
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) names.push_back(e.path().filename().string());
+  EXPECT_EQ(names.size(), 2u);  // model.pt and the folder: no temporary left behind
 }
 
 TEST(Pickle, WriterOutputReadsBack) {

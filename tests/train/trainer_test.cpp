@@ -149,6 +149,17 @@ TEST(Trainer, CpuBf16AutocastTrainsLikeFp32) {
   EXPECT_EQ(model::read_weights((dir / "m.mfw").string()).config(), model::ModelConfig::tiny());
 }
 
+// Its lists are core's comma lists: an empty item is refused naming the option, never
+// dropped (before, "--shards a,,b" read a and b).
+TEST(TrainBench, AnEmptyItemInAListIsRefusedNamingTheOption) {
+  for (const auto& [option, value] : {std::pair{"--shards", "a.mapfw,,b.mapfw"}, {"--shards", "a.mapfw,"},
+                                      {"--models", "tiny,"}, {"--models", ""}}) {
+    std::ostringstream out, err;
+    EXPECT_NE(train_bench_main({option, value}, out, err), 0) << option << " " << value;
+    EXPECT_NE(err.str().find(std::string(option) + ": empty"), std::string::npos) << err.str();
+  }
+}
+
 TEST(TrainBench, PrintsEverySettingWithItsRatio) {
   TrainBenchOptions o;
   o.models = {"tiny"};

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "mapfw/core/comma_list.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/train/options.hpp"
 #include "mapfw/train/shard_source.hpp"
@@ -293,16 +294,10 @@ int train_bench_main(const std::vector<std::string>& args, std::ostream& out, st
         return n;
       };
       if (a == "--models") {
-        options.models.clear();
-        std::istringstream in(v);
-        std::string m;
-        while (std::getline(in, m, ',')) {
-          if (m != "tiny" && m != "small" && m != "base") {
+        options.models = split_comma_list(v, "--models");
+        for (const std::string& m : options.models)
+          if (m != "tiny" && m != "small" && m != "base")
             throw std::invalid_argument("--models: '" + m + "' is not tiny, small or base");
-          }
-          options.models.push_back(m);
-        }
-        if (options.models.empty()) throw std::invalid_argument("--models is empty");
       } else if (a == "--setting") {
         options.settings.push_back(parse_bench_setting(v));
       } else if (a == "--samples") {
@@ -314,11 +309,7 @@ int train_bench_main(const std::vector<std::string>& args, std::ostream& out, st
       } else if (a == "--rows") {
         rows = static_cast<int>(whole(1));
       } else if (a == "--shards") {
-        std::istringstream in(v);
-        std::string s;
-        while (std::getline(in, s, ',')) {
-          if (!s.empty()) shards.push_back(s);
-        }
+        for (std::string& s : split_comma_list(v, "--shards")) shards.push_back(std::move(s));
       } else {
         throw std::invalid_argument("unknown option " + a + " (see --help)");
       }

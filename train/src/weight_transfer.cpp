@@ -5,18 +5,9 @@
 #include <set>
 
 #include "mapfw/core/errors.hpp"
+#include "mapfw/model/tensor_table.hpp"
 
 namespace mapfw::train {
-
-namespace {
-
-std::string shape_text(const std::vector<int64_t>& shape) {
-  std::string s = "[";
-  for (size_t i = 0; i < shape.size(); ++i) s += (i ? "," : "") + std::to_string(shape[i]);
-  return s + "]";
-}
-
-}  // namespace
 
 model::Weights to_weights(MapfWorldNet& net, const std::string& metadata) {
   torch::NoGradGuard no_grad;
@@ -26,8 +17,8 @@ model::Weights to_weights(MapfWorldNet& net, const std::string& metadata) {
     const auto& spec = weights.spec(item.key());  // throws on a name outside the contract
     auto cpu = item.value().detach().to(torch::kCPU, torch::kFloat32).contiguous();
     if (std::vector<int64_t>(cpu.sizes().begin(), cpu.sizes().end()) != spec.shape) {
-      throw std::logic_error("tensor " + item.key() + " has shape " + shape_text(cpu.sizes().vec()) +
-                             ", the weight file expects " + shape_text(spec.shape));
+      throw std::logic_error("tensor " + item.key() + " has shape " + model::shape_text(cpu.sizes().vec()) +
+                             ", the weight file expects " + model::shape_text(spec.shape));
     }
     auto out = weights.tensor(item.key());
     std::memcpy(out.data(), cpu.data_ptr<float>(), out.size() * sizeof(float));

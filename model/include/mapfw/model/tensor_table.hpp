@@ -121,6 +121,8 @@ std::vector<int64_t> tensor_shape(const TensorRow& row, const ModelConfig& confi
 int64_t tensor_numel(const TensorRow& row, const ModelConfig& config);
 // One size of the shape column for a configuration (0 for Dim::None).
 int64_t dim_size(Dim dim, const ModelConfig& config);
+// A shape as errors print it: "[67,256]", "[]" for a scalar.
+std::string shape_text(std::span<const int64_t> shape);
 
 // One tensor of one model, as a format lists it.
 struct TensorEntry {
