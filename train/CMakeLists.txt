@@ -76,8 +76,6 @@ endif()
 # The online expert stream: LaCAM* rows (mapfw_expert_data = tokens + solvers).
 target_sources(mapfw_train PRIVATE src/stream_source.cpp)
 target_link_libraries(mapfw_train PUBLIC mapfw_expert_data)
-# The app compiles `mapfw train` only when this target exists.
-target_compile_definitions(mapfw_train INTERFACE MAPFW_HAVE_TRAIN=1)
 if(MAPFW_TRAIN_AUTOCAST)
   set_source_files_properties(src/trainer.cpp PROPERTIES COMPILE_DEFINITIONS MAPFW_TRAIN_AUTOCAST=1)
 endif()

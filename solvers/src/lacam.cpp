@@ -24,6 +24,9 @@ constexpr double kSearchSliceMs = 10.0;
 constexpr double kRefineSliceMs = 40.0;
 constexpr double kMaxRefineSliceMs = 320.0;
 constexpr long kSearchSliceSteps = 100;
+// PIBT samples per successor of the guided search after the first solution (one thread, or
+// worker 1 of several): fixed, no caller ever chose another.
+constexpr int kSamplesAfterFirst = 10;
 constexpr long kRefineSliceRounds = 50;
 constexpr long kClockEveryRounds = 4;
 // Guide paths may use up to this share of the budget (lacam3 gives SUO half of
@@ -137,8 +140,9 @@ bool restart_with_guidance(Worker& w, const Instance& inst, const SolveOptions& 
   w.search.reset();
   w.guidance = w.make_guidance();
   build_guidance(*w.guidance, options, deadline);
-  // The second search has time to spare: more PIBT samples per successor.
-  w.search = w.make_search(w.guidance.get(), inst.size() <= 2000 ? options.samples_after_first : 0);
+  // The second search has time to spare: more PIBT samples per successor (up to 2000 agents;
+  // 0 = automatic above that).
+  w.search = w.make_search(w.guidance.get(), inst.size() <= 2000 ? kSamplesAfterFirst : 0);
   // It looks for a solution of its own first, for a while: some instances it
   // does not solve at all (a 32-agent random map: nothing in 1 s), and then
   // it takes the unguided plan instead of leaving no time to refine it.

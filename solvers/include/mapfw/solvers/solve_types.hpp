@@ -21,9 +21,6 @@ struct SolveOptions {
   Objective objective = Objective::SumOfCosts;
   // LaCAM*: PIBT samples per successor generation (best of K kept); 0 = automatic.
   int pibt_samples = 0;
-  // LaCAM* with one thread: PIBT samples of the guided search that follows the
-  // first (unguided) solution, up to 2000 agents; 0 = automatic.
-  int samples_after_first = 10;
   // LaCAM*: false stops at the first solution (plain LaCAM with swap).
   bool anytime = true;
   // LaCAM*: space-utilisation guide paths for PIBT (worker 0 and every even
