@@ -14,6 +14,7 @@
 #include "mapfw/core/limits.hpp"
 #include "mapfw/core/map_io.hpp"
 #include "mapfw/core/scen_io.hpp"
+#include "mapfw/core/solver_name.hpp"
 
 namespace mapfw::proto {
 namespace {
@@ -320,13 +321,7 @@ JobMaps validate_job_spec(const v1::JobSpec& spec, const std::function<bool(cons
   return maps;
 }
 
-bool solver_takes_model(const std::string& solver) {
-  std::string_view name = solver;
-  if (name.starts_with("mapfw-")) name.remove_prefix(6);
-  const size_t word_end = std::min(name.size(), name.find_first_not_of("abcdefghijklmnopqrstuvwxyz"));
-  const std::string_view word = name.substr(0, word_end);
-  return word == "fast" || word == "slow" || word == "think" || word == "thinking";
-}
+bool solver_takes_model(const std::string& solver) { return parse_model_solver_name(solver).name.has_value(); }
 
 bool is_model_hash(const std::string& s) {
   return s.size() == 64 && std::all_of(s.begin(), s.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });

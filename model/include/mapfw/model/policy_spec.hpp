@@ -10,13 +10,16 @@
 //                          each agent's preferences in one PIBT step (the chosen action first),
 //                          so the joint move is conflict-free (docs/model.md)
 // Accepted spellings: "fast", "slow", "slow:3", "thinking:2", "think2", "mapfw-slow2+sample", "fast+argmax",
-// "fast+shield", "slow:2+sample+shield"
+// "fast+shield", "slow:2+sample+shield" (the grammar: core/solver_name.hpp)
 #include <string>
 #include <string_view>
 
+#include "mapfw/core/solver_name.hpp"
+
 namespace mapfw::model {
 
-enum class Mode { Fast, Slow, Thinking };
+// The names' grammar is core's (solver_name.hpp), shared with the protocol.
+using Mode = ModelSolverName::Mode;
 
 struct PolicySpec {
   Mode mode = Mode::Fast;

@@ -64,10 +64,10 @@ JobMaps validate_job_spec(const v1::JobSpec& spec, const std::function<bool(cons
 
 // Whether a solver of a job takes the job's model (its SolverSpec.model_hash): the
 // protocol's rule, so a client attaches an uploaded model without knowing the model layer.
-// The MAPF-World solvers are named by a mode word, optionally after "mapfw-": fast,
-// slow, think or thinking, then anything (a horizon, "+sample", ...), e.g. "mapfw-slow2",
-// "fast+shield", "thinking:3". Whether the rest is well-formed is the solver registry's
-// to say (the coordinator refuses an unknown name either way).
+// True exactly for the names of core's MAPF-World solver grammar (core/solver_name.hpp,
+// which the model layer and the solver registry parse with too), e.g. "mapfw-slow2",
+// "fast+shield", "thinking:3"; a malformed one ("slow:x") takes none, and the coordinator
+// refuses it as an unknown solver.
 bool solver_takes_model(const std::string& solver);
 
 // A model's name: its sha256 in 64 lower-case hex digits. Nothing else may name a
