@@ -3,9 +3,10 @@
 
 #include <bit>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 
+#include "mapfw/core/atomic_file.hpp"
+#include "mapfw/core/byte_io.hpp"
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/foreign_text.hpp"
 
@@ -127,10 +128,9 @@ std::vector<float> TorchFile::floats(const PyTensor& t, const std::string& name)
     uint64_t at = static_cast<uint64_t>(t.offset);
     for (size_t k = 0; k < index.size(); ++k) at += static_cast<uint64_t>(index[k] * t.stride[k]);
     if (esize == 4) {
-      std::memcpy(&out[n], base + at * 4, 4);
+      out[n] = load_le<float>(base + at * 4);
     } else {
-      uint16_t h;
-      std::memcpy(&h, base + at * 2, 2);
+      const uint16_t h = load_le<uint16_t>(base + at * 2);
       out[n] = t.storage_type == "HalfStorage" ? half_to_float(h) : std::bit_cast<float>(static_cast<uint32_t>(h) << 16);
     }
     for (size_t k = index.size(); k-- > 0;) {  // next row-major index
@@ -149,24 +149,9 @@ void write_torch_file(const std::string& path, const std::string& pickle,
   for (const auto& [key, data] : storages)
     zip.add("archive/data/" + key, std::string_view(reinterpret_cast<const char*>(data.data()), data.size_bytes()));
   zip.add("archive/version", "3\n");
-  const std::string bytes = zip.finish();
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, 0, "cannot open for writing");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw InputError(path, 0, "write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw InputError(path, 0, "cannot rename " + tmp + ": " + ec.message());
-  }
+  // AtomicFile: a temporary of its own beside `path` (never a fixed name another writer
+  // could share), fsync, rename, fsync of the folder; WriteError naming the path on failure.
+  write_file_atomically(path, zip.finish());
 }
 
 }  // namespace mapfw::interop
