@@ -6,6 +6,7 @@
 
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/foreign_text.hpp"
+#include "mapfw/core/line_reader.hpp"
 #include "mapfw/interop/token_lines.hpp"
 
 namespace mapfw::app {
@@ -51,7 +52,7 @@ std::vector<uint8_t> read_observations(const std::string& path, int vocab) {
   std::vector<uint8_t> out;
   std::string line;
   int number = 0;
-  while (std::getline(in, line)) {
+  while (read_line_capped(in, line, interop::kMaxObservationLineBytes, name, number + 1)) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();  // a file written on Windows
     const size_t first = line.find_first_not_of(" \t");

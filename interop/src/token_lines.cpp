@@ -4,6 +4,7 @@
 
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/foreign_text.hpp"
+#include "mapfw/core/line_reader.hpp"
 
 namespace mapfw::interop {
 
@@ -49,7 +50,7 @@ std::vector<uint8_t> read_token_lines(const std::string& path, int vocab) {
   std::vector<uint8_t> out;
   std::string line;
   int number = 0;
-  while (std::getline(in, line)) {
+  while (read_line_capped(in, line, kMaxObservationLineBytes, path, number + 1)) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();  // a file written on Windows
     parse_token_line(line, path, number, vocab, out);

@@ -155,6 +155,18 @@ TEST(InteropCli, ForwardReadsWhatTokensJsonWrites) {
   EXPECT_NE(r.out.find("not JSON"), std::string::npos) << r.out;
 }
 
+// A stream that never sends a newline (here: endless) ends at the line cap, an error naming
+// stdin and the line; std::getline grew one string until memory ran out.
+TEST(InteropCli, ForwardRefusesALineWithoutEndFromAStream) {
+  test::TempDir d;
+  const std::string m = d.file("m.mfw");
+  ASSERT_EQ(run_mapfw("model init --config tiny --seed 5 -o " + m).code, 0);
+  const std::string bin = test::mapfw_binary();
+  const auto r = test::stdout_of("yes 1 | tr -d '\\n' | " + bin + " model forward --model " + m + " --tokens - 2>&1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("stdin:1: line longer than 1048576 bytes"), std::string::npos) << r.out;
+}
+
 TEST(InteropCli, BadTokenLinesAndBadCheckpointsAreErrorsNamingTheLineOrFile) {
   test::TempDir d;
   const std::string m = d.file("m.mapfw");

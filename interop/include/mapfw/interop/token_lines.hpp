@@ -2,11 +2,17 @@
 // Observations as text, for exchanging inputs with other tools (`mapfw model
 // forward`, the parity tests): one observation per line, 256 token ids
 // separated by spaces; blank lines are skipped.
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace mapfw::interop {
+
+// The longest line an observation reader takes: 256 ids are under 1 KB of text and a
+// `mapfw tokens --json` line a few KB, so 1 MiB is generous; a line without end (a stream
+// that never sends '\n') is refused at it instead of growing without bound.
+inline constexpr size_t kMaxObservationLineBytes = size_t{1} << 20;
 
 // All observations of the file, concatenated (n x 256 ids). A field is digits
 // only; fields are separated by spaces or tabs (a line may end in \r). Throws
