@@ -9,7 +9,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 mapfw_add_test(NAME service_unit_test LABELS unit
   SOURCES storage_test.cpp store_counts_test.cpp job_spec_test.cpp job_spec_limits_test.cpp results_table_test.cpp
-    episode_row_test.cpp ../allocation_cap.cpp
+    episode_row_test.cpp worker_parts_test.cpp ../allocation_cap.cpp
   LIBS mapfw_storage mapfw_client mapfw_server mapfw_worker mapfw_proto_results mapfw_report nlohmann_json::nlohmann_json)
 mapfw_add_test(NAME service_rpc_test LABELS e2e
   SOURCES rpc_test.cpp rpc_limits_test.cpp worker_distrust_test.cpp token_holder_test.cpp

@@ -5,23 +5,22 @@
 #include <atomic>
 #include <condition_variable>
 #include <filesystem>
-#include <fstream>
-#include <map>
 #include <mutex>
 #include <optional>
-#include <set>
 #include <stdexcept>
 #include <thread>
 #include <vector>
 
-#include "mapfw/core/atomic_file.hpp"
-#include "mapfw/eval/solver_registry.hpp"
+#include "mapfw/worker/backoff.hpp"
+#include "mapfw/worker/job_cache.hpp"
+#include "mapfw/worker/lease_set.hpp"
 #include "mapfw/core/sha256.hpp"
 #include "mapfw/proto/job_spec.hpp"
 #include "mapfw/proto/security.hpp"
 #include "mapfw/v1/service.grpc.pb.h"
 #include "mapfw/worker/datagen_runner.hpp"
 #include "mapfw/worker/shard_runner.hpp"
+#include "mapfw/worker/model_cache.hpp"
 
 namespace mapfw::worker {
 namespace {
@@ -41,54 +40,55 @@ bool transient(const grpc::Status& s) {
          s.error_code() == grpc::StatusCode::INTERNAL || s.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED;
 }
 
-std::string key_of(const v1::ShardRef& r) {
-  return std::to_string(r.job_id()) + "/" + std::to_string(r.shard_index()) + "/" + std::to_string(r.attempt());
+WorkerOptions with_defaults(WorkerOptions o) {
+  if (o.name.empty()) o.name = default_name();
+  if (o.cache_dir.empty()) o.cache_dir = (std::filesystem::temp_directory_path() / "mapfw-worker-cache").string();
+  o.threads = std::max(1, o.threads);
+  return o;
 }
+
+// What running one shard gave: the rows of an eval shard, or the file of a datagen shard.
+struct ShardResult {
+  std::vector<v1::EpisodeRow> rows;
+  std::optional<DatagenOutput> file;
+};
 
 }  // namespace
 
+// The worker's threads: `threads` lease loops (lease, run, deliver) and one heartbeat loop.
+// The state they share lives in its own classes (the leases held, the jobs and the models
+// known); what is here is the protocol with the coordinator.
 struct Worker::Impl {
-  explicit Impl(WorkerOptions o) : options(std::move(o)) {
-    if (options.name.empty()) options.name = default_name();
-    if (options.cache_dir.empty())
-      options.cache_dir = (std::filesystem::temp_directory_path() / "mapfw-worker-cache").string();
-    options.threads = std::max(1, options.threads);
-    stub = v1::Work::NewStub(proto::make_channel(options.coordinator, options.tls));
-  }
+  explicit Impl(WorkerOptions o)
+      : options(with_defaults(std::move(o))),
+        stub(v1::Work::NewStub(proto::make_channel(options.coordinator, options.tls))),
+        models(*stub, options) {}
 
   WorkerOptions options;
   std::unique_ptr<v1::Work::Stub> stub;
-  std::atomic<bool> stopping{false};
-  std::mutex wait_mutex;
-  std::condition_variable wake;
-  std::string fatal;  // set once; ends run()
+  LeaseSet leases;
+  JobCache jobs;
+  ModelCache models;
 
-  std::mutex id_mutex;
+  std::atomic<bool> stopping{false};
+  std::mutex wait_mutex;  // with `wake`: pause() sleeps until its time or stop()
+  std::condition_variable wake;
+  std::string fatal;      // set once, under wait_mutex; ends run()
+
+  std::mutex id_mutex;    // the registration: re-registering after a coordinator restart changes both
   int64_t worker_id = 0;
   int heartbeat_ms = 1000;
-
-  struct Held {
-    v1::ShardRef ref;
-    std::atomic<bool> abort{false};
-    std::atomic<bool> lost{false};
-  };
-  std::mutex held_mutex;
-  std::map<std::string, Held*> held;
-
-  struct JobCache {
-    v1::JobSpec spec;
-    proto::JobMaps maps;
-  };
-  std::mutex jobs_mutex;
-  std::map<int64_t, std::shared_ptr<JobCache>> jobs;
-  std::mutex models_mutex;
-  std::set<std::string> verified_models;  // cached files this process has re-hashed
 
   mutable std::mutex stats_mutex;
   WorkerStats stats;
 
   void log(const std::string& line) {
     if (options.log) options.log(line);
+  }
+
+  void count(int64_t WorkerStats::*field, int64_t n = 1) {
+    std::lock_guard lock(stats_mutex);
+    stats.*field += n;
   }
 
   // Sleeps unless stopping; false when woken by stop().
@@ -107,10 +107,7 @@ struct Worker::Impl {
 
   void stop() {
     stopping = true;
-    {
-      std::lock_guard lock(held_mutex);
-      for (auto& [k, h] : held) h->abort = true;
-    }
+    leases.abort_all();
     wake.notify_all();
   }
 
@@ -132,7 +129,7 @@ struct Worker::Impl {
 
   // Registers (again), retrying with backoff until it succeeds or the worker stops.
   bool register_worker() {
-    int backoff = 100;
+    Backoff backoff(options.max_backoff_ms);
     while (!stopping) {
       v1::RegisterRequest request;
       request.set_name(options.name.substr(0, proto::kMaxNameTextBytes));
@@ -151,9 +148,9 @@ struct Worker::Impl {
         return true;
       }
       if (check_fatal(status)) return false;
-      log("coordinator unreachable (" + status.error_message() + "), retrying in " + std::to_string(backoff) + " ms");
-      if (!pause(backoff)) return false;
-      backoff = std::min(backoff * 2, options.max_backoff_ms);
+      const int wait = backoff.next();
+      log("coordinator unreachable (" + status.error_message() + "), retrying in " + std::to_string(wait) + " ms");
+      if (!pause(wait)) return false;
     }
     return false;
   }
@@ -162,10 +159,7 @@ struct Worker::Impl {
     while (pause(heartbeat_ms)) {
       v1::HeartbeatRequest request;
       request.set_worker_id(id());
-      {
-        std::lock_guard lock(held_mutex);
-        for (auto& [k, h] : held) *request.add_held() = h->ref;
-      }
+      for (const auto& ref : leases.refs()) *request.add_held() = ref;
       v1::HeartbeatReply reply;
       grpc::ClientContext context;
       proto::prepare_call(context, options.token, std::chrono::milliseconds(options.rpc_timeout_ms));
@@ -175,90 +169,13 @@ struct Worker::Impl {
         if (status.error_code() == grpc::StatusCode::NOT_FOUND) register_worker();
         continue;  // transient: the next beat tries again
       }
-      std::lock_guard lock(held_mutex);
-      for (const auto& ref : reply.lost()) {
-        auto it = held.find(key_of(ref));
-        if (it != held.end()) {
-          it->second->lost = true;
-          it->second->abort = true;
-        }
-      }
+      leases.mark_lost(reply.lost());
     }
   }
 
-  std::shared_ptr<JobCache> job(const v1::ShardLease& lease) {
-    std::lock_guard lock(jobs_mutex);
-    auto& slot = jobs[lease.shard().job_id()];
-    if (!slot) {
-      if (!lease.has_spec()) throw std::runtime_error("coordinator sent no spec for an unknown job");
-      auto cache = std::make_shared<JobCache>();
-      cache->spec = proto::with_defaults(lease.spec());  // a job stored by an older coordinator too
-      // The coordinator validated it, but a worker runs what arrives over the wire: the same
-      // checks here keep a compromised or buggy coordinator from making it spin or allocate.
-      cache->maps = proto::validate_job_spec(cache->spec, eval::solver_exists);
-      slot = cache;
-    }
-    proto::check_episode_range(slot->spec, slot->maps.maps.size(), lease.first_episode(), lease.episode_count());
-    return slot;
-  }
-
-  // The local path of a model, fetched from the coordinator once and checked against its hash.
-  // A file already in the cache is re-hashed once per process before it is trusted: the cache
-  // is a plain folder that other processes, a full disk or a user may have left damaged.
-  std::string model_path(const std::string& sha256) {
-    if (!proto::is_model_hash(sha256)) throw std::runtime_error("model hash '" + sha256.substr(0, 80) + "' is not 64 hex digits");
-    std::lock_guard lock(models_mutex);
-    const auto path = std::filesystem::path(options.cache_dir) / "models" / sha256;
-    // Only a plain file counts: a link planted in a shared cache folder is replaced, not followed.
-    if (std::filesystem::is_symlink(path) || (std::filesystem::exists(path) && !std::filesystem::is_regular_file(path))) {
-      log("cached model " + path.string() + " is not a plain file; fetching it again");
-      std::filesystem::remove_all(path);
-    }
-    if (std::filesystem::exists(path)) {
-      if (verified_models.count(sha256)) return path.string();
-      const std::string on_disk = sha256_file(path.string()).sha256_hex;
-      if (on_disk == sha256) {
-        verified_models.insert(sha256);
-        return path.string();
-      }
-      log("cached model " + path.string() + " has hash " + on_disk.substr(0, 12) + ", not its name; fetching it again");
-      std::filesystem::remove(path);
-    }
-    std::filesystem::create_directories(path.parent_path());
-    v1::FetchModelRequest request;
-    request.set_sha256(sha256);
-    grpc::ClientContext context;
-    proto::prepare_call(context, options.token, std::chrono::minutes(10));
-    auto reader = stub->FetchModel(&context, request);
-    Sha256 hash;
-    // A temporary file of its own (created exclusively) per fetch: workers on one machine share
-    // the cache, and two fetching the same model must not write into each other's file. It is
-    // renamed into place only once the hash matches, and removed on any failure.
-    AtomicFile out(path);
-    v1::ModelChunk chunk;
-    int64_t size = 0;
-    while (reader->Read(&chunk)) {
-      size += static_cast<int64_t>(chunk.data().size());
-      if (size > options.max_model_bytes) {
-        context.TryCancel();
-        throw std::runtime_error("model " + sha256.substr(0, 12) + " is larger than the " +
-                                 std::to_string(options.max_model_bytes) + " bytes this worker fetches (--max-model-bytes)");
-      }
-      out.write(chunk.data().data(), chunk.data().size());
-      hash.update(chunk.data());
-    }
-    const auto status = reader->Finish();
-    if (!status.ok()) throw std::runtime_error("fetching model " + sha256 + ": " + status.error_message());
-    const std::string got = hash.hex();
-    if (got != sha256) throw std::runtime_error("model " + sha256 + " arrived with hash " + got);
-    out.commit();
-    verified_models.insert(sha256);
-    log("fetched model " + sha256.substr(0, 12));
-    return path.string();
-  }
-
-  grpc::Status send_completion(const v1::ShardRef& ref, const std::vector<v1::EpisodeRow>& rows, const DatagenOutput* file,
-                               v1::CompleteReply& reply) {
+  grpc::Status send_completion(const v1::ShardRef& ref, const ShardResult& result, v1::CompleteReply& reply) {
+    const std::vector<v1::EpisodeRow>& rows = result.rows;
+    const DatagenOutput* file = result.file ? &*result.file : nullptr;
     grpc::ClientContext context;
     proto::prepare_call(context, options.token, std::chrono::milliseconds(options.rpc_timeout_ms * 6));
     auto writer = stub->CompleteShard(&context, &reply);
@@ -303,95 +220,86 @@ struct Worker::Impl {
     stub->FailShard(&context, request, &reply);  // best effort: an unrecorded failure expires as a lease
   }
 
-  void process(const v1::ShardLease& lease) {
-    Held slot;
-    slot.ref = lease.shard();
-    const std::string key = key_of(slot.ref);
-    {
-      std::lock_guard lock(held_mutex);
-      held[key] = &slot;
-      if (stopping) slot.abort = true;
+  // The shard's episodes (eval) or its file (datagen); throws on a bad job or a failed run.
+  ShardResult run_shard(const v1::ShardLease& lease, const LeaseSet::Lease& held) {
+    const auto job = jobs.of(lease);
+    ShardWork work{&job->spec, &job->maps, lease.first_episode(), lease.episode_count(), lease.shard().shard_index()};
+    ShardResult result;
+    if (job->spec.kind() == v1::DATAGEN) {
+      result.file = run_datagen_shard(work, held.ref().job_id());
+      log("shard " + held.key() + ": " + std::to_string(result.file->rows) + " rows from " +
+          std::to_string(result.file->solved) + "/" + std::to_string(lease.episode_count()) + " solved instances");
+    } else {
+      result.rows = run_eval_shard(work, [&](const std::string& h) { return models.path(h); }, held.abort_flag(),
+                                   options.pause_ms);
     }
-    auto release = [&] {
-      std::lock_guard lock(held_mutex);
-      held.erase(key);
-    };
-    std::vector<v1::EpisodeRow> rows;
-    std::optional<DatagenOutput> file;
-    try {
-      auto cache = job(lease);
-      ShardWork work{&cache->spec, &cache->maps, lease.first_episode(), lease.episode_count(), lease.shard().shard_index()};
-      if (cache->spec.kind() == v1::DATAGEN) {
-        file = run_datagen_shard(work, slot.ref.job_id());
-        log("shard " + key + ": " + std::to_string(file->rows) + " rows from " + std::to_string(file->solved) + "/" +
-            std::to_string(lease.episode_count()) + " solved instances");
-      } else {
-        rows = run_eval_shard(work, [&](const std::string& h) { return model_path(h); }, &slot.abort, options.pause_ms);
-      }
-    } catch (const std::exception& e) {
-      log("shard " + key + " failed: " + e.what());
-      fail(slot.ref, e.what(), false);
-      release();
-      std::lock_guard lock(stats_mutex);
-      ++stats.failures;
-      return;
-    }
-    if (slot.lost) {
-      log("shard " + key + ": lease lost, result dropped");
-      release();
-      return;
-    }
-    if (!file && static_cast<int32_t>(rows.size()) < lease.episode_count()) {  // stopped mid-shard: hand it back
-      fail(slot.ref, "worker shutting down", true);
-      log("shard " + key + " given back");
-      release();
-      std::lock_guard lock(stats_mutex);
-      ++stats.given_back;
-      return;
-    }
-    // Deliver, retrying transient failures (a coordinator restart) with backoff;
-    // a repeat after a lost reply is answered as a duplicate, never stored twice.
-    int backoff = 100, tries_while_stopping = 0;
+    return result;
+  }
+
+  // Delivers a result, retrying transient failures (a coordinator restart) with backoff; a
+  // repeat after a lost reply is answered as a duplicate, never stored twice.
+  void deliver(const LeaseSet::Lease& held, const ShardResult& result, int64_t episodes) {
+    Backoff backoff(options.max_backoff_ms);
+    int tries_while_stopping = 0;
     while (true) {
       v1::CompleteReply reply;
-      const auto status = send_completion(slot.ref, rows, file ? &*file : nullptr, reply);
+      const auto status = send_completion(held.ref(), result, reply);
       if (status.ok()) {
-        std::lock_guard lock(stats_mutex);
         if (reply.accepted()) {
+          std::lock_guard lock(stats_mutex);
           ++stats.shards_completed;
-          stats.episodes += file ? lease.episode_count() : static_cast<int64_t>(rows.size());
+          stats.episodes += episodes;
         } else {
-          ++stats.duplicates;
+          count(&WorkerStats::duplicates);
         }
-        break;
+        return;
       }
-      if (check_fatal(status)) break;
+      if (check_fatal(status)) return;
       if (!transient(status)) {
-        log("shard " + key + " result refused: " + status.error_message());
-        break;
+        log("shard " + held.key() + " result refused: " + status.error_message());
+        return;
       }
-      log("shard " + key + " result not delivered (" + status.error_message() + "), retrying");
+      log("shard " + held.key() + " result not delivered (" + status.error_message() + "), retrying");
       if (stopping) {
-        if (++tries_while_stopping > 3) break;  // the lease expires and another worker redoes it
-        std::this_thread::sleep_for(std::chrono::milliseconds(backoff));
+        if (++tries_while_stopping > 3) return;  // the lease expires and another worker redoes it
+        std::this_thread::sleep_for(std::chrono::milliseconds(backoff.next()));
       } else {
-        pause(backoff);
+        pause(backoff.next());
       }
-      backoff = std::min(backoff * 2, options.max_backoff_ms);
     }
-    release();
+  }
+
+  void process(const v1::ShardLease& lease) {
+    const LeaseSet::Lease held(leases, lease.shard());  // in the heartbeats until this returns
+    ShardResult result;
+    try {
+      result = run_shard(lease, held);
+    } catch (const std::exception& e) {
+      log("shard " + held.key() + " failed: " + e.what());
+      fail(held.ref(), e.what(), false);
+      count(&WorkerStats::failures);
+      return;
+    }
+    if (held.lost()) {
+      log("shard " + held.key() + ": lease lost, result dropped");
+      return;
+    }
+    if (!result.file && static_cast<int32_t>(result.rows.size()) < lease.episode_count()) {  // stopped mid-shard
+      fail(held.ref(), "worker shutting down", true);
+      log("shard " + held.key() + " given back");
+      count(&WorkerStats::given_back);
+      return;
+    }
+    deliver(held, result, result.file ? lease.episode_count() : static_cast<int64_t>(result.rows.size()));
   }
 
   void lease_loop() {
-    int backoff = 100;
+    Backoff backoff(options.max_backoff_ms);
     std::string last_failure;  // logged once per streak of the same error, not at every retry
     while (!stopping) {
       v1::LeaseRequest request;
       request.set_worker_id(id());
-      {
-        std::lock_guard lock(jobs_mutex);
-        for (const auto& [job_id, cache] : jobs) request.add_known_jobs(job_id);
-      }
+      for (int64_t job_id : jobs.known()) request.add_known_jobs(job_id);
       v1::LeaseReply reply;
       grpc::ClientContext context;
       proto::prepare_call(context, options.token, std::chrono::milliseconds(options.rpc_timeout_ms));
@@ -405,13 +313,12 @@ struct Worker::Impl {
         // Say why the worker is idle (a coordinator whose disk is full refuses leases too).
         if (status.error_message() != last_failure) {
           last_failure = status.error_message();
-          log("lease refused (" + last_failure + "), retrying with backoff from " + std::to_string(backoff) + " ms");
+          log("lease refused (" + last_failure + "), retrying with backoff from " + std::to_string(backoff.peek()) + " ms");
         }
-        if (!pause(backoff)) return;
-        backoff = std::min(backoff * 2, options.max_backoff_ms);
+        if (!pause(backoff.next())) return;
         continue;
       }
-      backoff = 100;
+      backoff.reset();
       last_failure.clear();
       if (!reply.has_shard()) {
         if (!pause(std::max(10, reply.retry_after_ms()))) return;
