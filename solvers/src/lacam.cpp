@@ -41,23 +41,49 @@ constexpr long kRaceSliceSteps = 32;  // iterations of each search's first turn 
 constexpr double kSmallSearchSliceMs = 2.0;
 constexpr double kSmallRefineSliceMs = 80.0;
 
+// How a worker finds its first plan and slices its anytime phase: one value per worker,
+// chosen in make_workers from the thread count, the agents and whether guidance is on.
+enum class Strategy {
+  Plain,          // its own search (guided where it was given guide paths), the normal slices
+  GuidedRestart,  // an unguided search for a quick first plan, then a guided one from scratch
+  SmallRace,      // one thread, few agents: an unguided and a guided search race; short slices
+  Small,          // one thread, few agents, guidance off: its own search; short slices
+};
+
+Strategy choose_strategy(int threads, int worker, int agents, bool guidance) {
+  // Even workers search with guide paths, odd ones without (diversity). A
+  // single worker does both: unguided first (fast), then guided (better).
+  // So does worker 1 with threads: its refinement of the quick unguided plan
+  // is overtaken by worker 0's guided plan anyway, and the better of two
+  // guided plans is a better start (lak303d, 1000 agents, 2 threads: SoC
+  // median 278k of 6 runs against 284k of 10).
+  // Small instances race the two searches instead.
+  const bool small = threads == 1 && agents <= kSmallMaxAgents;
+  if (small) return guidance ? Strategy::SmallRace : Strategy::Small;
+  return guidance && (threads == 1 || worker == 1) ? Strategy::GuidedRestart : Strategy::Plain;
+}
+
+bool short_slices(Strategy s) { return s == Strategy::SmallRace || s == Strategy::Small; }
+
+// A reproducible run (max_iterations set): counted iterations and rounds, never cut by the clock
+// except at the deadline.
+bool counted(const SolveOptions& options) { return options.max_iterations > 0; }
+
 struct Worker {
+  Strategy strategy = Strategy::Plain;
   std::unique_ptr<Guidance> guidance;
   std::unique_ptr<lacam::Search> search;
   std::unique_ptr<lns::Refiner> refiner;
   std::function<std::unique_ptr<Guidance>()> make_guidance;
   std::function<std::unique_ptr<lacam::Search>(const Guidance*, int)> make_search;
   lacam::Outcome outcome = lacam::Outcome::Running;
-  bool guided_restart = false;  // first an unguided search, then a guided one
-  bool small = false;           // one thread, few agents: short search slices
-  bool race = false;            // an unguided and a guided search race for the first plan (small, guidance on)
   long earlier_iterations = 0;   // of a search that was replaced
   long iterations() const { return earlier_iterations + (search ? search->iterations() : 0); }
 };
 
 void build_guidance(Guidance& guidance, const SolveOptions& options, const Deadline& deadline) {
   // Counted (reproducible) runs are not cut by the clock, except at the deadline.
-  const double until = options.max_iterations > 0
+  const double until = counted(options)
                            ? deadline.limit_ms()
                            : std::min(deadline.limit_ms(), deadline.elapsed_ms() + deadline.limit_ms() * kGuidanceShare);
   guidance.build(deadline, until, kGuidancePasses);
@@ -99,7 +125,7 @@ lacam::Outcome race_for_first_plan(Worker& w, const SolveOptions& options, const
 
 // The guided search's first turn: a plan of its own, without grafting others', until this time.
 double guided_alone_until(const SolveOptions& options, const Deadline& deadline) {
-  return options.max_iterations > 0
+  return counted(options)
              ? deadline.limit_ms()
              : std::min(deadline.limit_ms(), deadline.elapsed_ms() + kGuidedAloneShare * deadline.limit_ms());
 }
@@ -117,8 +143,8 @@ lacam::Outcome run_alone_first(lacam::Search& search, double alone_until, const 
 // (if it has them) are built first; small instances race an unguided and a guided search.
 lacam::Outcome find_first_plan(Worker& w, const SolveOptions& options, const Deadline& deadline) {
   if (w.guidance) build_guidance(*w.guidance, options, deadline);
-  if (w.race) return race_for_first_plan(w, options, deadline);
-  if (w.guidance && options.anytime && options.max_iterations == 0) {
+  if (w.strategy == Strategy::SmallRace) return race_for_first_plan(w, options, deadline);
+  if (w.guidance && options.anytime && !counted(options)) {
     // With several threads a guided search first looks for a plan of its own
     // for a while: grafting the quick unguided plan would end its first phase
     // before the guide paths pay off (on warehouse-10-20 with 1000 agents, 206k
@@ -156,7 +182,7 @@ struct Slices {
 // Phase 3, one search slice. False when the worker is done (a proof, or the deadline).
 bool search_slice(Worker& w, const SolveOptions& options, const Deadline& deadline, const Slices& slices,
                   lacam::SharedIncumbent& shared) {
-  w.outcome = options.max_iterations > 0 ? w.search->run(deadline.limit_ms(), false, kSearchSliceSteps)
+  w.outcome = counted(options) ? w.search->run(deadline.limit_ms(), false, kSearchSliceSteps)
                                          : w.search->run(deadline.elapsed_ms() + slices.search_ms, false);
   if (w.outcome == lacam::Outcome::Exhausted) {
     shared.stop.store(true);  // optimal (for sum-of-loss): nothing left to refine
@@ -186,15 +212,15 @@ void take_search_plan(Worker& w, Slices& slices, uint64_t& seen_search, Solution
 // Phase 3, one LNS slice on the worker's plan (or the exchange's common plan); an improvement is offered to all.
 void refine_slice(Worker& w, const SolveOptions& options, const Deadline& deadline, const Slices& slices,
                   lacam::SharedIncumbent& shared) {
-  const bool counted = options.max_iterations > 0;
-  const double until = counted ? deadline.limit_ms() : deadline.elapsed_ms() + slices.refine_ms;
+  const bool counted_run = counted(options);
+  const double until = counted_run ? deadline.limit_ms() : deadline.elapsed_ms() + slices.refine_ms;
   bool improved = false;
   // The slice's end is read every kClockEveryRounds rounds: with --cpu-clock a
   // read is a system call, and a round on a small map takes only ~20 us. The
   // budget itself is kept by the refiner, whose rounds past it change nothing.
   const double slice_end = std::min(until, deadline.limit_ms());
   for (long round = 0; (round % kClockEveryRounds != 0 || deadline.elapsed_ms() < slice_end) && !shared.stop.load() &&
-                       (!counted || round < kRefineSliceRounds);
+                       (!counted_run || round < kRefineSliceRounds);
        ++round) {
     improved |= w.refiner->step();
     if (!w.refiner->loaded()) break;  // no common plan yet
@@ -207,8 +233,8 @@ void refine_slice(Worker& w, const SolveOptions& options, const Deadline& deadli
 void improve_until_deadline(Worker& w, const SolveOptions& options, const Deadline& deadline,
                             lacam::SharedIncumbent& shared, lns::Exchange* exchange) {
   Slices slices;
-  slices.search_ms = w.small ? kSmallSearchSliceMs : kSearchSliceMs;
-  slices.first_refine_ms = w.small ? kSmallRefineSliceMs : kRefineSliceMs;
+  slices.search_ms = short_slices(w.strategy) ? kSmallSearchSliceMs : kSearchSliceMs;
+  slices.first_refine_ms = short_slices(w.strategy) ? kSmallRefineSliceMs : kRefineSliceMs;
   slices.refine_ms = slices.first_refine_ms;
   uint64_t seen_search = 0;
   Solution plan;
@@ -228,7 +254,7 @@ void run_worker(Worker& w, const Instance& inst, const SolveOptions& options, co
     if (!options.anytime && w.search->found_goal()) shared.stop.store(true);
     return;
   }
-  if (w.guided_restart && !restart_with_guidance(w, inst, options, deadline, shared)) return;
+  if (w.strategy == Strategy::GuidedRestart && !restart_with_guidance(w, inst, options, deadline, shared)) return;
   improve_until_deadline(w, options, deadline, shared, exchange);
 }
 
@@ -248,16 +274,7 @@ std::vector<Worker> make_workers(const Grid& grid, const Instance& inst, const A
     w.make_search = [&grid, &inst, &dist, &adjacency, &options, &deadline, &shared, seed](const Guidance* g, int samples) {
       return std::make_unique<lacam::Search>(grid, inst, dist, adjacency, options, seed, deadline, shared, g, samples);
     };
-    // Even workers search with guide paths, odd ones without (diversity). A
-    // single worker does both: unguided first (fast), then guided (better).
-    // So does worker 1 with threads: its refinement of the quick unguided plan
-    // is overtaken by worker 0's guided plan anyway, and the better of two
-    // guided plans is a better start (lak303d, 1000 agents, 2 threads: SoC
-    // median 278k of 6 runs against 284k of 10).
-    // Small instances race the two searches instead.
-    w.small = threads == 1 && inst.size() <= kSmallMaxAgents;
-    w.race = w.small && options.guidance;
-    w.guided_restart = options.guidance && (threads == 1 || k == 1) && !w.race;
+    w.strategy = choose_strategy(threads, k, inst.size(), options.guidance);
     if (options.guidance && k % 2 == 0 && threads > 1) w.guidance = w.make_guidance();
     w.search = w.make_search(w.guidance.get(), 0);
     w.refiner = std::make_unique<lns::Refiner>(grid, inst, dist, adjacency, options.objective, Rng::derive(seed, 77));
