@@ -11,7 +11,6 @@
 namespace mapfw::app {
 
 namespace {
-constexpr int kUsageError = 2;
 }  // namespace
 
 // "did you mean eval?" for a word that names no subcommand where one is expected: the first word
@@ -51,18 +50,18 @@ int run_cli(CLI::App& cli, int argc, char** argv, const std::string& program, co
   } catch (const CLI::ParseError& e) {
     // CLI11 prints the message (or the help); its own codes (106, 109, ...) all
     // mean "bad command line", which is 2 for every mapfw program.
-    const int code = cli.exit(e) == static_cast<int>(CLI::ExitCodes::Success) ? 0 : kUsageError;
+    const int code = cli.exit(e) == static_cast<int>(CLI::ExitCodes::Success) ? 0 : exit_status(ExitCode::Usage);
     if (code != 0) suggest_subcommand(cli, argc, argv, program);
     return code;
   } catch (const CommandFailed& e) {
     std::cerr << program << ": " << e.what() << "\n";
-    return e.exit_code;
+    return exit_status(e.exit_code);
   } catch (const InputError& e) {
     std::cerr << program << ": " << e.what() << "\n";
-    return kUsageError;
+    return exit_status(ExitCode::Usage);
   } catch (const std::exception& e) {
     std::cerr << program << ": error: " << e.what() << "\n";
-    return 1;
+    return exit_status(ExitCode::Failed);
   }
   return 0;
 }

@@ -50,7 +50,7 @@ std::vector<std::string> split_list(const std::string& text, const std::string& 
   try {
     return split_comma_list(text, what);
   } catch (const std::invalid_argument& e) {
-    throw CommandFailed(e.what(), 2);
+    throw CommandFailed(e.what(), ExitCode::Usage);
   }
 }
 
@@ -72,15 +72,14 @@ std::vector<int> parse_int_list(const std::string& text, const std::string& what
     const std::optional<int64_t> lo = whole_int64(dash == std::string::npos ? item : item.substr(0, dash));
     const std::optional<int64_t> hi = dash == std::string::npos ? lo : whole_int64(item.substr(dash + 1));
     if (!lo || !hi || *hi < *lo) {
-      throw CommandFailed(what + ": '" + item + "' is not an integer or range (expected e.g. 8,16,32 or 0-9)", 2);
+      throw CommandFailed(what + ": '" + item + "' is not an integer or range (expected e.g. 8,16,32 or 0-9)", ExitCode::Usage);
     }
     if (*lo < items.lo || *hi > items.hi)
-      throw CommandFailed(what + ": '" + item + "' lies outside " + items.text(), 2);
+      throw CommandFailed(what + ": '" + item + "' lies outside " + items.text(), ExitCode::Usage);
     total += *hi - *lo + 1;  // at most 2^32 per item, so no overflow over a list of command-line size
     if (total > max_values)
       throw CommandFailed(what + ": '" + text.substr(0, 64) + (text.size() > 64 ? "...'" : "'") + " holds more than " +
-                              std::to_string(max_values) + " values",
-                          2);
+                              std::to_string(max_values) + " values", ExitCode::Usage);
     ranges.emplace_back(*lo, *hi);
   }
   std::vector<int> out;
@@ -180,11 +179,11 @@ void ProgressLine::finish() {
 
 MapSpec pick_map(const std::string& path, const std::string& option, const std::string& name) {
   auto maps = load_maps(path);
-  if (maps.empty()) throw CommandFailed(option + ": '" + path + "' holds no map", 2);
+  if (maps.empty()) throw CommandFailed(option + ": '" + path + "' holds no map", ExitCode::Usage);
   if (name.empty()) return std::move(maps.front());
   for (auto& m : maps)
     if (m.name == name) return std::move(m);
-  throw CommandFailed("--map-name: no map '" + name + "' in " + path, 2);
+  throw CommandFailed("--map-name: no map '" + name + "' in " + path, ExitCode::Usage);
 }
 
 std::vector<MapSpec> load_or_generate_maps(const std::string& maps_path, const std::string& family, int count, uint64_t seed) {
@@ -193,11 +192,11 @@ std::vector<MapSpec> load_or_generate_maps(const std::string& maps_path, const s
     if (count > 0 && static_cast<int>(maps.size()) > count) maps.resize(count);
     return maps;
   }
-  if (family.empty()) throw CommandFailed("give --maps FILE or --family NAME", 2);
+  if (family.empty()) throw CommandFailed("give --maps FILE or --family NAME", ExitCode::Usage);
   try {
     return generate_family(family, count, seed);
   } catch (const std::invalid_argument& e) {
-    throw CommandFailed(std::string("--family: ") + e.what(), 2);
+    throw CommandFailed(std::string("--family: ") + e.what(), ExitCode::Usage);
   }
 }
 
@@ -212,11 +211,11 @@ std::vector<MapSpec> training_maps(const std::string& maps_file, const std::stri
         auto fam = generate_family(family, count, seed);
         maps.insert(maps.end(), fam.begin(), fam.end());
       } catch (const std::invalid_argument& e) {
-        throw CommandFailed(std::string("--families: ") + e.what(), 2);
+        throw CommandFailed(std::string("--families: ") + e.what(), ExitCode::Usage);
       }
     }
   }
-  if (maps.empty()) throw CommandFailed("no maps to generate from", 2);
+  if (maps.empty()) throw CommandFailed("no maps to generate from", ExitCode::Usage);
   return maps;
 }
 
@@ -254,9 +253,9 @@ std::vector<std::vector<Action>> read_joint_actions(const std::string& path, int
 std::string read_input_file(const std::string& option, const std::string& path, const std::string& what) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
-    throw CommandFailed(option + " " + path + ": is a directory, not a file", 2);
+    throw CommandFailed(option + " " + path + ": is a directory, not a file", ExitCode::Usage);
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw CommandFailed(option + " " + path + ": cannot open " + what, 2);
+  if (!in) throw CommandFailed(option + " " + path + ": cannot open " + what, ExitCode::Usage);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 

@@ -8,6 +8,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "mapfw/core/exit_code.hpp"
+
 namespace mapfw::app {
 
 // What `mapfw --version` prints, and reports name as their maker.
@@ -27,10 +29,11 @@ std::vector<CommandSpec>& registered_commands();
 // subcommand. Commands registering into one group call this with the same name.
 CLI::App& command_group(CLI::App& root, const std::string& name, const std::string& description);
 
-// Thrown by a command to end with a message and a non-zero exit code.
+// Thrown by a command to end with a message and a non-zero exit code (core's one table).
 struct CommandFailed : std::runtime_error {
-  explicit CommandFailed(const std::string& message, int code = 1) : std::runtime_error(message), exit_code(code) {}
-  int exit_code;
+  explicit CommandFailed(const std::string& message, ExitCode code = ExitCode::Failed)
+      : std::runtime_error(message), exit_code(code) {}
+  ExitCode exit_code;
 };
 
 }  // namespace mapfw::app

@@ -308,7 +308,7 @@ void verify(const Options& o, const std::string& db_path, int64_t eval_job, cons
 }
 
 void run(const Options& o) {
-  if (o.worker_kills < 0 || o.coordinator_restarts < 0) throw mapfw::app::CommandFailed("kills and restarts must be >= 0", 2);
+  if (o.worker_kills < 0 || o.coordinator_restarts < 0) throw mapfw::app::CommandFailed("kills and restarts must be >= 0", mapfw::ExitCode::Usage);
   const fs::path dir = o.dir.empty() ? fs::temp_directory_path() / ("mapfw-soak-" + std::to_string(::getpid())) : fs::path(o.dir);
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -430,7 +430,7 @@ void run(const Options& o) {
                 static_cast<long long>(f.duplicates));
     for (const auto& p : f.problems) std::printf("  problem: %s\n", p.c_str());
   }
-  if (!f.problems.empty()) throw mapfw::app::CommandFailed("bench soak: " + std::to_string(f.problems.size()) + " problem(s)", 1);
+  if (!f.problems.empty()) throw mapfw::app::CommandFailed("bench soak: " + std::to_string(f.problems.size()) + " problem(s)", mapfw::ExitCode::Failed);
 }
 
 const bool registered = mapfw::app::register_command({"bench-soak", [](CLI::App& root) {

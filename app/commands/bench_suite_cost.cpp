@@ -44,7 +44,7 @@ void run(const Options& o) {
   try {
     suite = ev::load_suite(o.suite, so);
   } catch (const mapfw::InputError& e) {
-    throw mapfw::app::CommandFailed(e.what(), 2);
+    throw mapfw::app::CommandFailed(e.what(), mapfw::ExitCode::Usage);
   }
   const mapfw::model::Precision precision = mapfw::app::precision_of(o.precision);
   std::printf("%-12s %7s %9s %9s %14s %12s\n", "family", "agents", "episodes", "sampled", "decisions/cpu-s", "cpu-hours");

@@ -168,7 +168,7 @@ std::vector<std::string> shard_files(const std::vector<std::string>& inputs) {
       files.push_back(in);
     }
   }
-  if (files.empty()) throw CommandFailed("no shard files (*.mapfw) in the inputs", 2);
+  if (files.empty()) throw CommandFailed("no shard files (*.mapfw) in the inputs", mapfw::ExitCode::Usage);
   return files;
 }
 

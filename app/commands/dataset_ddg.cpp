@@ -41,7 +41,7 @@ void run(DdgArgs& a) {
     eo.precision = mapfw::app::precision_of(a.precision);
     policy = mapfw::model::make_model_batch_policy("mapfw-fast", mapfw::model::load_engine(a.model, eo));
   } catch (const mapfw::InputError& e) {
-    throw CommandFailed(std::string("--model: ") + e.what(), 2);
+    throw CommandFailed(std::string("--model: ") + e.what(), mapfw::ExitCode::Usage);
   }
   a.o.threads = a.threads;
 
@@ -59,9 +59,9 @@ void run(DdgArgs& a) {
       line.update(p.instances_done, p.instances_total, extra);
     });
   } catch (const mapfw::InputError& e) {
-    throw CommandFailed(e.what(), 2);
+    throw CommandFailed(e.what(), mapfw::ExitCode::Usage);
   } catch (const std::invalid_argument& e) {
-    throw CommandFailed(e.what(), 2);
+    throw CommandFailed(e.what(), mapfw::ExitCode::Usage);
   }
   line.finish();
 

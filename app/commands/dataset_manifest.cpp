@@ -33,8 +33,7 @@ void claim_dataset_folder(const std::string& dir, const std::vector<DatasetParam
     if (fs::is_directory(dir, ec) && holds_shards(dir))
       throw CommandFailed("--out " + dir + ": holds shard files but no " + kDatasetManifestName +
                               " (an older mapfw's folder?), so their parameters are unknown and a resume could mix "
-                              "them with these; give a new --out folder",
-                          2);
+                              "them with these; give a new --out folder", ExitCode::Usage);
     fs::create_directories(dir);
     write_file_atomically(manifest, nlohmann::json{{"format", kFormat}, {"parameters", mine}}.dump(2) + "\n");
     return;
@@ -48,7 +47,7 @@ void claim_dataset_folder(const std::string& dir, const std::vector<DatasetParam
       throw std::runtime_error("not a " + std::string(kFormat) + " manifest");
     theirs = j["parameters"];
   } catch (const std::exception& e) {
-    throw CommandFailed(manifest.string() + ": " + e.what(), 2);
+    throw CommandFailed(manifest.string() + ": " + e.what(), ExitCode::Usage);
   }
   std::string differences;
   auto differ = [&](const std::string& option, const std::string& there, const std::string& here) {
@@ -63,8 +62,7 @@ void claim_dataset_folder(const std::string& dir, const std::vector<DatasetParam
     if (!mine.contains(option)) differ(option, value.is_string() ? value.get<std::string>() : value.dump(), "(not set)");
   if (!differences.empty())
     throw CommandFailed("--out " + dir + " holds shards of other parameters (" + manifest.string() +
-                            "); a resume needs the same ones, or give a new --out folder:" + differences,
-                        2);
+                            "); a resume needs the same ones, or give a new --out folder:" + differences, ExitCode::Usage);
 }
 
 }  // namespace mapfw::app

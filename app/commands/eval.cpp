@@ -63,7 +63,7 @@ ev::Suite suite_from_options(const Options& o) {
   if (!o.osm.empty()) so.vars["osm"] = o.osm;
   for (const auto& kv : o.sets) {
     const size_t eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) throw mapfw::app::CommandFailed("--set: expected NAME=VALUE, got '" + kv + "'", 2);
+    if (eq == std::string::npos || eq == 0) throw mapfw::app::CommandFailed("--set: expected NAME=VALUE, got '" + kv + "'", mapfw::ExitCode::Usage);
     so.vars[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
   if (!o.maps.empty()) so.map_files.push_back(o.maps);
@@ -78,7 +78,7 @@ std::vector<std::string> choose_solvers(const Options& o, const ev::Suite& suite
     names = mapfw::app::split_list(o.solvers, "--solver");
     for (const auto& name : names)
       if (!ev::solver_exists(name))
-        throw mapfw::app::CommandFailed("--solver: unknown solver '" + name + "' (known: " + known_solvers() + ")", 2);
+        throw mapfw::app::CommandFailed("--solver: unknown solver '" + name + "' (known: " + known_solvers() + ")", mapfw::ExitCode::Usage);
     return names;
   }
   std::string missing;
@@ -88,7 +88,7 @@ std::vector<std::string> choose_solvers(const Options& o, const ev::Suite& suite
   }
   if (names.empty())
     throw mapfw::app::CommandFailed("none of the suite's solvers (" + missing + ") is available; give --solver (known: " +
-                                        known_solvers() + ")", 2);
+                                        known_solvers() + ")", mapfw::ExitCode::Usage);
   if (!missing.empty()) std::cerr << "note: the suite also names " << missing << ", which this build lacks\n";
   return names;
 }
@@ -163,7 +163,7 @@ void run(const Options& o) {
     try {
       std::cout << ev::builtin_suite_text(o.print_suite);
     } catch (const std::invalid_argument& e) {
-      throw mapfw::app::CommandFailed(std::string("--print-suite: ") + e.what(), 2);
+      throw mapfw::app::CommandFailed(std::string("--print-suite: ") + e.what(), mapfw::ExitCode::Usage);
     }
     return;
   }
@@ -171,7 +171,7 @@ void run(const Options& o) {
   try {
     suite = suite_from_options(o);
   } catch (const mapfw::InputError& e) {
-    throw mapfw::app::CommandFailed(e.what(), 2);
+    throw mapfw::app::CommandFailed(e.what(), mapfw::ExitCode::Usage);
   }
   for (const auto& note : suite.notes) std::cerr << "note: " << note << "\n";
   apply_overrides(o, suite);
@@ -181,7 +181,7 @@ void run(const Options& o) {
   if (!o.model.empty()) mapfw::app::check_model_for_solvers(o.model, solvers);
   for (const auto& name : solvers)
     if (o.model.empty() && ev::solver_is_model(name))
-      throw mapfw::app::CommandFailed("--solver " + name + " needs a MAPF-World weight file: give --model FILE", 2);
+      throw mapfw::app::CommandFailed("--solver " + name + " needs a MAPF-World weight file: give --model FILE", mapfw::ExitCode::Usage);
 
   std::unique_ptr<mapfw::app::EpisodeFile> out;
   if (!o.out.empty()) {
@@ -199,7 +199,7 @@ void run(const Options& o) {
     std::string how = o.out.empty() ? "" : "; " + std::to_string(out->appended()) + " episode(s) of this run are in " + o.out +
                                                  ": run the same command with --resume to finish the rest";
     return mapfw::app::CommandFailed("interrupted after " + std::to_string(kept) + " episode(s)" + how,
-                                     128 + mapfw::app::Interrupt::signal());
+                                     mapfw::signal_exit(mapfw::app::Interrupt::signal()));
   };
   // An episode ends: its line goes to --out at once (and to stdout with --json).
   auto keep = [&](const ev::SuiteRecord& r) {

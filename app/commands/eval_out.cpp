@@ -48,10 +48,10 @@ EpisodeFile::EpisodeFile(std::string path, Mode mode) : path_(std::move(path)) {
   std::error_code ec;
   const bool exists = std::filesystem::exists(path_, ec);
   if (exists && std::filesystem::is_directory(path_, ec))
-    throw CommandFailed("--out " + path_ + ": is a directory, not a file", 2);
+    throw CommandFailed("--out " + path_ + ": is a directory, not a file", ExitCode::Usage);
   if (mode == Mode::Create && exists && std::filesystem::file_size(path_, ec) > 0)
     throw CommandFailed("--out " + path_ + " already holds results; --resume runs only the episodes missing from it, "
-                        "--force overwrites it", 2);
+                        "--force overwrites it", ExitCode::Usage);
   if (mode == Mode::Resume && exists) {
     std::istringstream text(without_torn_line(path_, read_all(path_)));
     earlier_ = eval::parse_results_jsonl(text, path_);  // InputError naming the line: exit 2
@@ -59,7 +59,7 @@ EpisodeFile::EpisodeFile(std::string path, Mode mode) : path_(std::move(path)) {
   }
   const int flags = O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | (mode == Mode::Force ? O_TRUNC : 0);
   fd_ = ::open(path_.c_str(), flags, 0644);
-  if (fd_ < 0) throw CommandFailed("--out " + path_ + ": cannot write: " + std::strerror(errno), 1);
+  if (fd_ < 0) throw CommandFailed("--out " + path_ + ": cannot write: " + std::strerror(errno), ExitCode::Failed);
 }
 
 EpisodeFile::~EpisodeFile() {
@@ -93,7 +93,7 @@ void EpisodeFile::check_belongs_to(const std::vector<eval::SuiteRecord>& run) co
     if (differs.empty()) differs = "a combination of map, agents, seed and solver";
     throw CommandFailed("--resume: " + path_ + " episode " + std::to_string(i + 1) +
                             " is not one of this run's (" + differs +
-                            " not in this run): a resume needs the same suite, maps, solvers, model and options", 2);
+                            " not in this run): a resume needs the same suite, maps, solvers, model and options", ExitCode::Usage);
   }
 }
 
@@ -102,7 +102,7 @@ void EpisodeFile::append(const eval::SuiteRecord& record) {
   for (size_t written = 0; written < line.size();) {
     const ssize_t n = ::write(fd_, line.data() + written, line.size() - written);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw CommandFailed("--out " + path_ + ": writing failed: " + std::strerror(errno), 1);
+    if (n <= 0) throw CommandFailed("--out " + path_ + ": writing failed: " + std::strerror(errno), ExitCode::Failed);
     written += static_cast<size_t>(n);
   }
   ++appended_;

@@ -99,7 +99,7 @@ void EvalServiceRun::throw_if_failed() const {
   if (failures.empty()) return;
   std::string message;
   for (const auto& f : failures) message += (message.empty() ? "" : "; ") + f;
-  throw CommandFailed(message, 7);
+  throw CommandFailed(message, ExitCode::JobNotDone);
 }
 
 EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vector<std::string>& solvers,
@@ -131,7 +131,7 @@ EvalServiceRun run_eval_through_service(const eval::Suite& suite, const std::vec
       } catch (const client::RpcError&) {
         throw;  // refused spec, token: mapped to exit codes by with_rpc_errors
       } catch (const std::runtime_error& e) {
-        throw CommandFailed(e.what(), 1);  // a worker could not start or every worker died
+        throw CommandFailed(e.what(), ExitCode::Failed);  // a worker could not start or every worker died
       }
       jobs = std::move(result.jobs);
       run.interrupted = result.interrupted;

@@ -107,7 +107,7 @@ const bool registered = mapfw::app::register_command({"gen-maps", [](CLI::App& r
   cmd->callback([opts, family, warehouse, layouts] {
     if (family->count() == 0 && warehouse->count() == 0 && layouts->count() == 0)
       throw mapfw::app::CommandFailed(
-          "give --family NAME or --movingai-warehouse C,R,L,H,W or --warehouse-layout R,B,L,F", 2);
+          "give --family NAME or --movingai-warehouse C,R,L,H,W or --warehouse-layout R,B,L,F", mapfw::ExitCode::Usage);
     if (warehouse->count() > 0) write_movingai_warehouse(*opts);
     else if (layouts->count() > 0) write_warehouse_layouts(*opts);
     else write_family(*opts);

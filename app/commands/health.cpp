@@ -24,7 +24,7 @@ void run(const Options& o) {
     throw mapfw::app::CommandFailed(o.connection.coordinator + ": health check failed: " + answer.status.error_message(),
                                     mapfw::client::exit_code_for(answer.status.error_code()));
   if (!o.quiet) std::cout << o.connection.coordinator << ": " << answer.serving << "\n";
-  if (!answer.ok()) throw mapfw::app::CommandFailed(o.connection.coordinator + " is " + answer.serving + " (draining or starting)", 1);
+  if (!answer.ok()) throw mapfw::app::CommandFailed(o.connection.coordinator + " is " + answer.serving + " (draining or starting)", mapfw::ExitCode::Failed);
 }
 
 const bool registered = mapfw::app::register_command({"health", [](CLI::App& root) {

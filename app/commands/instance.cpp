@@ -26,7 +26,7 @@ void run(const Options& o) {
   try {
     inst = mapfw::make_instance(map, o.agents, o.seed);
   } catch (const std::invalid_argument& e) {
-    throw mapfw::app::CommandFailed(e.what(), 2);
+    throw mapfw::app::CommandFailed(e.what(), mapfw::ExitCode::Usage);
   }
   const mapfw::Grid& g = map.grid;
   if (o.json) {
@@ -63,7 +63,7 @@ const bool registered = mapfw::app::register_command({"instance", [](CLI::App& r
   cmd->add_option("--seed", opts->seed, "instance seed (POGEMA's GridConfig.seed)")->required();
   cmd->add_flag("--json", opts->json, "print {\"starts\":[[row,col],...],\"goals\":[[row,col],...]}");
   cmd->callback([opts, map, maps] {
-    if (map->count() == 0 && maps->count() == 0) throw mapfw::app::CommandFailed("give --map FILE or --maps FILE", 2);
+    if (map->count() == 0 && maps->count() == 0) throw mapfw::app::CommandFailed("give --map FILE or --maps FILE", mapfw::ExitCode::Usage);
     run(*opts);
   });
 }, 37});

@@ -40,7 +40,7 @@ mapfw::interop::CheckpointFormat format_of(const std::string& name, const char* 
   try {
     return mapfw::interop::parse_checkpoint_format(name);
   } catch (const std::invalid_argument& e) {
-    throw mapfw::app::CommandFailed(std::string(option) + ": " + e.what(), 2);
+    throw mapfw::app::CommandFailed(std::string(option) + ": " + e.what(), mapfw::ExitCode::Usage);
   }
 }
 
@@ -76,7 +76,7 @@ void forward_cmd(const Options& o) {
   eo.precision = mapfw::app::precision_of(o.precision);
   auto engine = mapfw::model::load_engine(o.file, eo);
   if (o.world && !engine->has_world_head())
-    throw mapfw::app::CommandFailed("--world: " + o.file + ": the model has no world head (a fast-only model)", 2);
+    throw mapfw::app::CommandFailed("--world: " + o.file + ": the model has no world head (a fast-only model)", mapfw::ExitCode::Usage);
   const std::vector<uint8_t> tokens = mapfw::interop::read_token_lines(o.tokens, engine->config().vocab);
   const size_t n = tokens.size() / 256, vocab = static_cast<size_t>(engine->config().vocab);
   std::vector<float> fast(n * 5), world;
@@ -118,7 +118,7 @@ void init(const Options& o) {
   try {
     config = mapfw::model::ModelConfig::preset(o.config);
   } catch (const std::invalid_argument& e) {
-    throw mapfw::app::CommandFailed(std::string("--config: ") + e.what(), 2);
+    throw mapfw::app::CommandFailed(std::string("--config: ") + e.what(), mapfw::ExitCode::Usage);
   }
   mapfw::model::Weights w = mapfw::model::random_weights(config, o.seed);
   w.metadata = R"({"init": "random", "preset": ")" + o.config + R"(", "seed": )" + std::to_string(o.seed) + "}";

@@ -19,7 +19,7 @@ inline void check_model_for_solvers(const std::string& path, const std::vector<s
   const std::string bytes = read_input_file("--model", path, "the weight file");
   for (const auto& name : solvers)
     if (const std::string problem = eval::solver_model_problem(name, bytes); !problem.empty())
-      throw CommandFailed("--model " + path + ": " + problem, 2);
+      throw CommandFailed("--model " + path + ": " + problem, ExitCode::Usage);
 }
 
 }  // namespace mapfw::app

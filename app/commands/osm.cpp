@@ -111,7 +111,7 @@ void run_osm(const OsmArgs& a, const Given& given) {
               s.preview_png.empty() ? "" : (", " + s.preview_png).c_str(),
               s.downsampled_yaml.empty() ? "" : (", " + s.downsampled_yaml).c_str());
   std::printf("%s\n", osm::kAttribution);
-  if (s.selected.empty()) throw CommandFailed("no tile passed the filters (see " + s.provenance_json + ")", 3);
+  if (s.selected.empty()) throw CommandFailed("no tile passed the filters (see " + s.provenance_json + ")", ExitCode::Failed);
 }
 
 void setup(CLI::App& root) {

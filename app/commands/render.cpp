@@ -27,8 +27,8 @@ struct Options {
 void run(const Options& o) {
   namespace rp = mapfw::report;
   const std::string ext = std::filesystem::path(o.out).extension().string();
-  if (ext != ".svg" && ext != ".html") throw mapfw::app::CommandFailed("--out: expected a .svg or .html file name", 2);
-  if (!mapfw::eval::solver_exists(o.solver)) throw mapfw::app::CommandFailed("--solver: unknown solver '" + o.solver + "'", 2);
+  if (ext != ".svg" && ext != ".html") throw mapfw::app::CommandFailed("--out: expected a .svg or .html file name", mapfw::ExitCode::Usage);
+  if (!mapfw::eval::solver_exists(o.solver)) throw mapfw::app::CommandFailed("--solver: unknown solver '" + o.solver + "'", mapfw::ExitCode::Usage);
   mapfw::MapSpec map;
   mapfw::Instance instance;
   try {
@@ -37,9 +37,9 @@ void run(const Options& o) {
                               : mapfw::instance_from_scen(map.grid, mapfw::read_scen(o.scen), o.agents, o.scen);
     mapfw::check_instance(map.grid, instance, o.scen.empty() ? o.map : o.scen);
   } catch (const mapfw::InputError& e) {
-    throw mapfw::app::CommandFailed(e.what(), 2);
+    throw mapfw::app::CommandFailed(e.what(), mapfw::ExitCode::Usage);
   } catch (const std::invalid_argument& e) {
-    throw mapfw::app::CommandFailed(std::string("cannot place the agents: ") + e.what(), 2);
+    throw mapfw::app::CommandFailed(std::string("cannot place the agents: ") + e.what(), mapfw::ExitCode::Usage);
   }
   mapfw::eval::SolverOptions so;
   so.time_limit_ms = o.time_limit_ms;

@@ -81,7 +81,7 @@ const bool registered = mapfw::app::register_command({"replay", [](CLI::App& roo
   auto* plan = cmd->add_option("--plan", opts->plan, "a plan file instead: what `mapfw solve --out` writes")->excludes(actions);
   actions->excludes(plan);
   cmd->callback([opts, actions, plan] {
-    if (actions->count() + plan->count() == 0) throw mapfw::app::CommandFailed("give --actions FILE or --plan FILE", 2);
+    if (actions->count() + plan->count() == 0) throw mapfw::app::CommandFailed("give --actions FILE or --plan FILE", mapfw::ExitCode::Usage);
     run(*opts);
   });
   cmd->add_option("--max-steps", opts->max_steps, "horizon (default: the number of lines)");

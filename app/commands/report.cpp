@@ -83,9 +83,9 @@ void run(const Options& o) {
       source = o.db + (o.jobs.empty() ? "" : (o.jobs.size() == 1 ? " (job " : " (jobs ") + ids + ")");
     }
   } catch (const mapfw::InputError& e) {
-    throw mapfw::app::CommandFailed(e.what(), 2);
+    throw mapfw::app::CommandFailed(e.what(), mapfw::ExitCode::Usage);
   }
-  if (rows.empty()) throw mapfw::app::CommandFailed("no episode rows in " + source, 2);
+  if (rows.empty()) throw mapfw::app::CommandFailed("no episode rows in " + source, mapfw::ExitCode::Usage);
   // The comparisons first: a label that names nothing fails before any file is written.
   std::vector<std::pair<std::string, std::vector<rp::PairedCell>>> comparisons;
   std::string paired_csv = rp::paired_csv_header();
@@ -96,7 +96,7 @@ void run(const Options& o) {
       paired_csv += rp::paired_csv(cells, a, b);
       comparisons.emplace_back(rp::paired_table(cells, a, b), std::move(cells));
     } catch (const std::invalid_argument& e) {
-      throw mapfw::app::CommandFailed(std::string("--compare: ") + e.what(), 2);
+      throw mapfw::app::CommandFailed(std::string("--compare: ") + e.what(), mapfw::ExitCode::Usage);
     }
   }
   rp::ReportOptions options;
@@ -149,9 +149,9 @@ const bool registered = mapfw::app::register_command({"report", [](CLI::App& roo
   cmd->callback([opts] {
     if (opts->compare.size() % 2 != 0)
       throw mapfw::app::CommandFailed("--compare takes two labels, A and B (got " + std::to_string(opts->compare.size()) +
-                                          " in all)", 2);
+                                          " in all)", mapfw::ExitCode::Usage);
     if (opts->results.empty() && opts->db.empty())
-      throw mapfw::app::CommandFailed("give the episodes: --results FILE.jsonl or --db FILE.sqlite", 2);
+      throw mapfw::app::CommandFailed("give the episodes: --results FILE.jsonl or --db FILE.sqlite", mapfw::ExitCode::Usage);
     run(*opts);
   });
 }, 35});

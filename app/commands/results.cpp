@@ -49,7 +49,7 @@ void run(const Options& o) {
   } else {
     std::ofstream out(o.output);
     out << text;
-    if (!out) throw mapfw::app::CommandFailed(o.output + ": cannot write", 1);
+    if (!out) throw mapfw::app::CommandFailed(o.output + ": cannot write", mapfw::ExitCode::Failed);
   }
   std::cerr << "job " << id << ": " << rows.size() << " episode row(s)" << mark << "\n" << mc::model_name_warning(rows);
 }

@@ -43,7 +43,7 @@ inline std::string token_or_fail(const std::string& token_file) {
       std::cerr << "mapfw: " << warning << "\n";
     return proto::load_token(token_file);
   } catch (const std::exception& e) {
-    throw CommandFailed(e.what(), 4);
+    throw CommandFailed(e.what(), ExitCode::Refused);
   }
 }
 
@@ -68,7 +68,7 @@ void with_rpc_errors(F&& f) {
 
 inline int64_t parse_job_id(const std::string& text) {
   if (const auto id = whole_int64(text); id && *id > 0) return *id;
-  throw CommandFailed("JOB: '" + text + "' is not a job id", 2);
+  throw CommandFailed("JOB: '" + text + "' is not a job id", ExitCode::Usage);
 }
 
 // "[##########..........]  50.0%  shards 10/20 (3 leased, 0 failed)  episodes 500/1000  41.2 ep/s  ETA 12 s  running"

@@ -61,7 +61,7 @@ inline Problem load_problem(const ProblemSource& src) {
     }
     p.map_label = p.map.name;
   } else {
-    throw CommandFailed("give --map FILE or --family NAME", 2);
+    throw CommandFailed("give --map FILE or --family NAME", ExitCode::Usage);
   }
   if (src.agents <= 0) throw InputError("--agents", 0, "must be a positive number of agents");
   if (!src.scen.empty()) {

@@ -44,12 +44,12 @@ std::vector<mapfw::v1::SolverSpec> parse_solvers(const std::vector<std::string>&
       const bool named = colon != std::string::npos && colon < eq;  // NAME:key=value
       if (!named && !params_go_on)
         throw mapfw::app::CommandFailed("--solver " + value + ": '" + item + "' is a parameter without a solver (NAME:" +
-                                            item + ")", 2);
+                                            item + ")", mapfw::ExitCode::Usage);
       if (named) out.emplace_back().set_name(item.substr(0, colon));
       params_go_on = true;
       const std::string kv = named ? item.substr(colon + 1) : item;
       const size_t at = kv.find('=');
-      if (at == 0) throw mapfw::app::CommandFailed("--solver " + value + ": '" + kv + "' is not key=value", 2);
+      if (at == 0) throw mapfw::app::CommandFailed("--solver " + value + ": '" + kv + "' is not key=value", mapfw::ExitCode::Usage);
       (*out.back().mutable_params())[kv.substr(0, at)] = kv.substr(at + 1);
     }
   }
@@ -61,7 +61,7 @@ mapfw::v1::JobSpec spec_from_flags(const Options& o) {
   spec.set_spec_version(mapfw::proto::kSpecVersion);
   if (o.kind == "eval") spec.set_kind(mapfw::v1::EVAL);
   else if (o.kind == "datagen") spec.set_kind(mapfw::v1::DATAGEN);
-  else throw mapfw::app::CommandFailed("--kind: must be eval or datagen", 2);
+  else throw mapfw::app::CommandFailed("--kind: must be eval or datagen", mapfw::ExitCode::Usage);
   spec.set_name(o.name);
   if (!o.maps.empty()) {
     auto* files = spec.mutable_instances()->mutable_files();
@@ -73,13 +73,13 @@ mapfw::v1::JobSpec spec_from_flags(const Options& o) {
     }
     for (const auto& entry : o.scens) {
       const size_t eq = entry.find('=');
-      if (eq == std::string::npos) throw mapfw::app::CommandFailed("--scen: expected MAP=FILE, got '" + entry + "'", 2);
+      if (eq == std::string::npos) throw mapfw::app::CommandFailed("--scen: expected MAP=FILE, got '" + entry + "'", mapfw::ExitCode::Usage);
       auto* s = files->add_scens();
       s->set_map_name(entry.substr(0, eq));
       s->set_content(mapfw::app::read_input_file("--scen", entry.substr(eq + 1), "the scenario"));
     }
   } else {
-    if (o.family.empty()) throw mapfw::app::CommandFailed("give --family (generated maps) or --maps FILE", 2);
+    if (o.family.empty()) throw mapfw::app::CommandFailed("give --family (generated maps) or --maps FILE", mapfw::ExitCode::Usage);
     auto* g = spec.mutable_instances()->mutable_generated();
     g->set_family(o.family);
     g->set_count(o.count);
@@ -105,7 +105,7 @@ void run(const Options& o) {
     const auto status = google::protobuf::util::JsonStringToMessage(mapfw::app::read_input_file("--spec", o.spec_file, "the job spec"), &spec);
     // A malformed spec is refused the same way, with the JSON parser's own account of it (the
     // field, or the text around a syntax error).
-    if (!status.ok()) throw mapfw::app::CommandFailed(o.spec_file + ": not a JobSpec: " + status.ToString(), 2);
+    if (!status.ok()) throw mapfw::app::CommandFailed(o.spec_file + ": not a JobSpec: " + status.ToString(), mapfw::ExitCode::Usage);
   } else {
     spec = spec_from_flags(o);
   }

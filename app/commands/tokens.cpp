@@ -30,7 +30,7 @@ std::vector<std::vector<mapfw::Action>> plan_actions(const mapfw::Grid& grid, co
                                                      const std::string& path) {
   const mapfw::Solution sol = mapfw::read_plan(grid, path);
   const auto violations = mapfw::validate_solution(grid, inst, sol, 1);
-  if (!violations.empty()) throw CommandFailed(path + ": " + violations.front().message, 2);
+  if (!violations.empty()) throw CommandFailed(path + ": " + violations.front().message, mapfw::ExitCode::Usage);
   std::vector<std::vector<mapfw::Action>> steps(sol.size() - 1, std::vector<mapfw::Action>(inst.size()));
   for (size_t t = 0; t + 1 < sol.size(); ++t)
     for (int i = 0; i < inst.size(); ++i)
@@ -44,15 +44,15 @@ void run(const Options& o) {
                                    ? mapfw::make_instance(map, o.agents, o.seed)
                                    : mapfw::instance_from_scen(map.grid, mapfw::read_scen(o.scen), o.agents, o.scen);
   if (o.agent < 0 || o.agent >= inst.size())
-    throw CommandFailed("--agent " + std::to_string(o.agent) + " is not one of the " + std::to_string(inst.size()) + " agents", 2);
+    throw CommandFailed("--agent " + std::to_string(o.agent) + " is not one of the " + std::to_string(inst.size()) + " agents", mapfw::ExitCode::Usage);
   std::vector<std::vector<mapfw::Action>> steps;
   if (!o.actions.empty()) steps = mapfw::app::read_joint_actions(o.actions, o.agents);
   if (!o.plan.empty()) steps = plan_actions(map.grid, inst, o.plan);
   const std::string& source = o.actions.empty() ? o.plan : o.actions;
-  if (o.step < 0) throw CommandFailed("--step must be >= 0", 2);
+  if (o.step < 0) throw CommandFailed("--step must be >= 0", mapfw::ExitCode::Usage);
   if (o.step > static_cast<int>(steps.size()) && !source.empty())
     throw CommandFailed("--step " + std::to_string(o.step) + " is beyond the " + std::to_string(steps.size()) +
-                            " steps of " + source, 2);
+                            " steps of " + source, mapfw::ExitCode::Usage);
 
   mapfw::Simulator sim(map.grid, inst, mapfw::SimConfig{mapfw::OnTarget::Nothing, std::max(o.step, 1)});
   tk::ObservationEncoder enc(map.grid);

@@ -40,8 +40,7 @@ std::string trainer_path() {
   argv.push_back(nullptr);
   ::execvp(trainer.c_str(), argv.data());
   throw mapfw::app::CommandFailed("train: cannot run the trainer '" + trainer + "': " + std::strerror(errno) +
-                                      " (it is built only where CMake finds libtorch, see docs/training.md)",
-                                  1);
+                                      " (it is built only where CMake finds libtorch, see docs/training.md)", mapfw::ExitCode::Failed);
 }
 
 void setup(CLI::App& root) {

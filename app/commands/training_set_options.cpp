@@ -29,18 +29,16 @@ TrainingSet training_set(const TrainingSetArgs& given) {
   if (const auto k = whole_int64(a.maps_file); k && !std::filesystem::exists(a.maps_file, ec)) {
     if (*k < kMapsBound.lo || *k > kMapsBound.hi)  // held to --count's bound, as --count itself is
       throw CommandFailed("--maps " + a.maps_file + " (the number of maps, older spelling of --count): not in range " +
-                              std::to_string(kMapsBound.lo) + " to " + std::to_string(kMapsBound.hi),
-                          2);
+                              std::to_string(kMapsBound.lo) + " to " + std::to_string(kMapsBound.hi), ExitCode::Usage);
     a.count = static_cast<int>(*k);  // `--maps K`, the count's older spelling
     a.maps_file.clear();
   }
   if (const auto n = whole_int64(a.seeds); n && *n > 0)
     throw CommandFailed("--seeds " + a.seeds + ": a list of instance seeds, as in eval (older mapfw read a count here: for its " +
                             a.seeds + " seeds write --seeds 0-" + std::to_string(*n - 1) + "; for seed " + a.seeds +
-                            " alone, --seeds " + a.seeds + "-" + a.seeds + ")",
-                        2);
+                            " alone, --seeds " + a.seeds + "-" + a.seeds + ")", ExitCode::Usage);
   if (!a.maps_file.empty() && !std::filesystem::is_regular_file(a.maps_file, ec))
-    throw CommandFailed("--maps " + a.maps_file + ": no such file", 2);
+    throw CommandFailed("--maps " + a.maps_file + ": no such file", ExitCode::Usage);
   TrainingSet set;
   set.count = a.count;
   set.maps = training_maps(a.maps_file, a.families, a.count, a.map_seed);

@@ -23,7 +23,7 @@ void run(const Options& o) {
   const auto violations = mapfw::validate_solution(grid, inst, sol);
   if (!violations.empty()) {
     for (const auto& v : violations) std::cerr << o.plan << ": " << v.message << "\n";
-    throw mapfw::app::CommandFailed("plan is invalid (" + std::to_string(violations.size()) + " violation(s) shown)", 1);
+    throw mapfw::app::CommandFailed("plan is invalid (" + std::to_string(violations.size()) + " violation(s) shown)", mapfw::ExitCode::Failed);
   }
   const auto cost = mapfw::plan_cost(inst, sol);
   std::cout << "valid: " << agents << " agents, makespan " << cost.makespan << ", SoC " << cost.soc << ", sum-of-loss "

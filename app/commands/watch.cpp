@@ -32,7 +32,7 @@ void run(const Options& o) {
   for (const auto& e : last.errors()) std::cout << "  error: " << e << "\n";
   if (last.state() != mapfw::v1::DONE)
     throw mapfw::app::CommandFailed("job " + std::to_string(last.job_id()) + " ended " +
-                                        mapfw::proto::job_state_name(last.state()), 7);
+                                        mapfw::proto::job_state_name(last.state()), mapfw::ExitCode::JobNotDone);
 }
 
 const bool registered = mapfw::app::register_command({"watch", [](CLI::App& root) {

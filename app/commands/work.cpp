@@ -75,7 +75,7 @@ void run(const Options& o) {
   try {
     worker->run();
   } catch (const std::runtime_error& e) {
-    throw mapfw::app::CommandFailed(e.what(), 4);
+    throw mapfw::app::CommandFailed(e.what(), mapfw::ExitCode::Refused);
   }
   const auto s = worker->stats();
   std::cerr << "mapfw work: stopped after " << s.shards_completed << " shard(s), " << s.episodes << " episode(s), "

@@ -14,16 +14,16 @@ void check(const grpc::Status& status, const char* what) {
 
 }  // namespace
 
-int exit_code_for(grpc::StatusCode code) {
+ExitCode exit_code_for(grpc::StatusCode code) {
   switch (code) {
-    case grpc::StatusCode::OK: return 0;
+    case grpc::StatusCode::OK: return ExitCode::Ok;
     case grpc::StatusCode::UNAVAILABLE:
-    case grpc::StatusCode::DEADLINE_EXCEEDED: return 3;
+    case grpc::StatusCode::DEADLINE_EXCEEDED: return ExitCode::Unreachable;
     case grpc::StatusCode::UNAUTHENTICATED:
-    case grpc::StatusCode::PERMISSION_DENIED: return 4;
-    case grpc::StatusCode::NOT_FOUND: return 5;
-    case grpc::StatusCode::INVALID_ARGUMENT: return 6;
-    default: return 1;
+    case grpc::StatusCode::PERMISSION_DENIED: return ExitCode::Refused;
+    case grpc::StatusCode::NOT_FOUND: return ExitCode::NoSuchJob;
+    case grpc::StatusCode::INVALID_ARGUMENT: return ExitCode::InvalidSpec;
+    default: return ExitCode::Failed;
   }
 }
 

@@ -382,7 +382,7 @@ void bind_service(py::module_& m) {
     } catch (const client::RpcError& e) {
       py::object err = py::reinterpret_borrow<py::object>(rpc_error)(e.what());
       err.attr("code") = static_cast<int>(e.code());
-      err.attr("exit_code") = client::exit_code_for(e.code());  // what the CLI would exit with
+      err.attr("exit_code") = exit_status(client::exit_code_for(e.code()));  // what the CLI would exit with
       PyErr_SetObject(rpc_error.ptr(), err.ptr());
     }
   });

@@ -22,7 +22,7 @@ std::pair<std::string, int> failure(F f) {
   try {
     f();
   } catch (const CommandFailed& e) {
-    return {e.what(), e.exit_code};
+    return {e.what(), exit_status(e.exit_code)};
   }
   return {"", 0};
 }

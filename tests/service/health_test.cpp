@@ -104,7 +104,7 @@ TEST(Health, ServingWhileAcceptingWorkNotServingWhileDrainingGoneWhenStopped) {
   server.reset();
   const auto gone = mapfw::client::check_health(address, {}, 2000);
   EXPECT_FALSE(gone.status.ok());
-  EXPECT_EQ(mapfw::client::exit_code_for(gone.status.error_code()), 3) << gone.status.error_message();
+  EXPECT_EQ(mapfw::client::exit_code_for(gone.status.error_code()), mapfw::ExitCode::Unreachable) << gone.status.error_message();
 }
 
 // `mapfw serve --drain-ms`: SIGTERM turns health NOT_SERVING at once (seen by

@@ -9,6 +9,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "mapfw/core/exit_code.hpp"
 #include "mapfw/proto/security.hpp"
 #include "mapfw/v1/service.grpc.pb.h"
 
@@ -26,7 +27,7 @@ class RpcError : public std::runtime_error {
 // Exit codes of the client commands (docs/service.md): 0 ok, 1 other error,
 // 2 usage, 3 coordinator unreachable, 4 token refused, 5 no such job,
 // 6 invalid job spec, 7 the job failed or was cancelled.
-int exit_code_for(grpc::StatusCode code);
+ExitCode exit_code_for(grpc::StatusCode code);
 
 struct ClientOptions {
   std::string coordinator;  // host:port
