@@ -6,6 +6,7 @@
 
 #include "mapfw/storage/migrations.hpp"
 #include "mapfw/storage/store.hpp"
+#include "store_test_util.hpp"
 
 namespace {
 
@@ -13,14 +14,7 @@ using mapfw::storage::CompleteOutcome;
 using mapfw::storage::Store;
 namespace v1 = mapfw::v1;
 
-std::string fresh_db(const std::string& name) {
-  const auto dir = std::filesystem::path(MAPFW_BINARY_DIR) / "test-scratch" / "storage";
-  std::filesystem::create_directories(dir);
-  const auto path = dir / (name + ".sqlite");
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
-  std::filesystem::remove_all(path.string() + ".files");
-  return path.string();
-}
+std::string fresh_db(const std::string& name) { return mapfw::test::fresh_db_path("storage", name); }
 
 v1::JobSpec eval_spec(int max_attempts = 3) {
   v1::JobSpec spec;

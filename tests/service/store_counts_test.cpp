@@ -9,6 +9,7 @@
 
 #include "mapfw/storage/sqlite.hpp"
 #include "mapfw/storage/store.hpp"
+#include "store_test_util.hpp"
 
 namespace {
 
@@ -17,14 +18,7 @@ using mapfw::storage::NewShard;
 using mapfw::storage::Store;
 namespace v1 = mapfw::v1;
 
-std::string fresh_db(const std::string& name) {
-  const auto dir = std::filesystem::path(MAPFW_BINARY_DIR) / "test-scratch" / "store-counts";
-  std::filesystem::create_directories(dir);
-  const auto path = dir / (name + ".sqlite");
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
-  std::filesystem::remove_all(path.string() + ".files");
-  return path.string();
-}
+std::string fresh_db(const std::string& name) { return mapfw::test::fresh_db_path("store-counts", name); }
 
 // An eval job of `shards` one-episode shards.
 int64_t one_episode_shards(Store& store, int shards, int max_attempts = 3) {

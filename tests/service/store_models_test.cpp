@@ -16,6 +16,7 @@
 #include "mapfw/storage/migrations.hpp"
 #include "mapfw/storage/sqlite.hpp"
 #include "mapfw/storage/store.hpp"
+#include "store_test_util.hpp"
 
 namespace {
 
@@ -23,14 +24,7 @@ using mapfw::storage::Database;
 using mapfw::storage::ModelUpload;
 using mapfw::storage::Store;
 
-std::string fresh_db(const std::string& name) {
-  const auto dir = std::filesystem::path(MAPFW_BINARY_DIR) / "test-scratch" / "store-models";
-  std::filesystem::create_directories(dir);
-  const auto path = dir / (name + ".sqlite");
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
-  std::filesystem::remove_all(path.string() + ".files");
-  return path.string();
-}
+std::string fresh_db(const std::string& name) { return mapfw::test::fresh_db_path("store-models", name); }
 
 std::string model_bytes(size_t size) {
   std::string data(size, '\0');

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "mapfw/storage/store.hpp"
+#include "store_test_util.hpp"
 
 namespace {
 
@@ -19,14 +20,7 @@ using mapfw::storage::Store;
 using mapfw::storage::StoreOptions;
 namespace v1 = mapfw::v1;
 
-std::string fresh_db(const std::string& name) {
-  const auto dir = std::filesystem::path(MAPFW_BINARY_DIR) / "test-scratch" / "store-readers";
-  std::filesystem::create_directories(dir);
-  const auto path = dir / (name + ".sqlite");
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix);
-  std::filesystem::remove_all(path.string() + ".files");
-  return path.string();
-}
+std::string fresh_db(const std::string& name) { return mapfw::test::fresh_db_path("store-readers", name); }
 
 // The next commit, once armed, waits inside the hook until released.
 struct HeldCommit {
