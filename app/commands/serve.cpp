@@ -40,6 +40,7 @@ void run(const Options& o) {
   so.max_watchers_per_client = o.bounds.max_watchers_per_client;
   so.max_concurrent_uploads = o.bounds.max_concurrent_uploads;
   so.max_model_bytes = o.bounds.max_model_bytes;
+  so.store_read_connections = o.bounds.store_read_connections;
   so.heartbeat_ms = o.heartbeat_ms;
   so.solver_known = [](const std::string& name) { return mapfw::eval::solver_exists(name); };
   so.solver_model_problem = mapfw::eval::solver_model_problem;
@@ -117,6 +118,10 @@ const bool registered = mapfw::app::register_command({"serve", [](CLI::App& root
       ->capture_default_str()->check(mapfw::app::positive_number());
   cmd->add_option("--max-model-bytes", b.max_model_bytes, "largest model upload accepted")
       ->capture_default_str()->check(mapfw::app::positive_number());
+  cmd->add_option("--read-connections", b.store_read_connections,
+                  "read-only SQLite connections for the read calls (status, lists, results, model fetches, metrics), "
+                  "so none waits behind a write; 0: reads share the writer's connection")
+      ->capture_default_str()->check(CLI::Range(0, 64));
   cmd->callback([o] { run(*o); });
 }, 60});
 

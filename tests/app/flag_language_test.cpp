@@ -13,7 +13,7 @@ namespace {
 TEST(FlagLanguage, HelpShowsEveryDefault) {
   const auto serve = run_mapfw("serve --help");
   EXPECT_EQ(serve.code, 0) << serve.out;
-  for (const char* shown : {"50051", "9464", "30000", "5000", "127.0.0.1"})
+  for (const char* shown : {"50051", "9464", "30000", "5000", "127.0.0.1", "--read-connections INT:INT in [0 - 64]=4"})
     EXPECT_NE(serve.out.find(shown), std::string::npos) << shown << "\n" << serve.out;
   const auto work = run_mapfw("work --help");
   EXPECT_EQ(work.code, 0) << work.out;
