@@ -13,21 +13,13 @@
 #include "mapfw/arrow/ipc.hpp"
 #include "mapfw/core/errors.hpp"
 #include "test_files.hpp"
+#include "input_error_of.hpp"
 
 using namespace mapfw;
 using namespace mapfw::arrow;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 bool same_rows(const tokens::ShardRows& a, const tokens::ShardRows& b) {
   return a.obs == b.obs && a.next_obs == b.next_obs && a.action == b.action;
@@ -138,7 +130,7 @@ TEST(ArrowIpc, TruncatedAndCorruptFilesAreRefusedNamingTheFile) {
   // Every truncation: an InputError naming the file, never a crash or a silent read.
   for (size_t len = 0; len < good.size(); len += 5) {
     rewrite(good.substr(0, len));
-    const std::string e = error_of([&] {
+    const std::string e = test::input_error_of([&] {
       const WorldArrowFile f(bad);
       for (size_t b = 0; b < f.batches(); ++b) f.read_batch(b);
     });
@@ -150,7 +142,7 @@ TEST(ArrowIpc, TruncatedAndCorruptFilesAreRefusedNamingTheFile) {
     std::string damaged = good;
     damaged[at] = static_cast<char>(damaged[at] ^ 0x5A);
     rewrite(damaged);
-    const std::string e = error_of([&] {
+    const std::string e = test::input_error_of([&] {
       const WorldArrowFile f(bad);
       for (size_t b = 0; b < f.batches(); ++b) f.read_batch(b);
     });
@@ -161,7 +153,7 @@ TEST(ArrowIpc, TruncatedAndCorruptFilesAreRefusedNamingTheFile) {
   }
   EXPECT_GT(refused, 0);
   rewrite("PAR1 not arrow at all, just text");
-  EXPECT_NE(error_of([&] { FileReader r(bad); }).find("not an Arrow IPC file"), std::string::npos);
+  EXPECT_NE(test::input_error_of([&] { FileReader r(bad); }).find("not an Arrow IPC file"), std::string::npos);
 }
 
 TEST(ArrowIpc, OutOfRangeTokensAndForeignSchemasAreRefused) {
@@ -173,14 +165,14 @@ TEST(ArrowIpc, OutOfRangeTokensAndForeignSchemasAreRefused) {
     w.write_batch(5, {rows.obs, rows.next_obs, rows.action});
     w.close();
   }
-  EXPECT_NE(error_of([&] { WorldArrowFile(dir.file("neg.arrow")).read_batch(0); }).find("row 3: obs token -1 outside 0..66"),
+  EXPECT_NE(test::input_error_of([&] { WorldArrowFile(dir.file("neg.arrow")).read_batch(0); }).find("row 3: obs token -1 outside 0..66"),
             std::string::npos);
   {
     FileWriter w(dir.file("gpt.arrow"), schema_of(TrainerSchema::MapfGpt));
     w.write_batch(5, {rows.obs, rows.action}, {256, 0});
     w.close();
   }
-  const std::string e = error_of([&] { WorldArrowFile f(dir.file("gpt.arrow")); });
+  const std::string e = test::input_error_of([&] { WorldArrowFile f(dir.file("gpt.arrow")); });
   EXPECT_NE(e.find("MAPF-GPT dataset"), std::string::npos) << e;
   EXPECT_NE(e.find("gpt.arrow"), std::string::npos) << e;
 }
@@ -193,7 +185,7 @@ TEST(ArrowIpc, SchemasOfThousandsOfFieldsAreRefused) {
     FileWriter w(dir.file("wide.arrow"), wide);
     w.close();
   }
-  const std::string e = error_of([&] { FileReader r(dir.file("wide.arrow")); });
+  const std::string e = test::input_error_of([&] { FileReader r(dir.file("wide.arrow")); });
   EXPECT_NE(e.find("wide.arrow: footer: schema of more than 4096 fields"), std::string::npos) << e;
   wide.resize(4000);
   {
@@ -237,7 +229,7 @@ TEST(ArrowExport, MapfWorldLayoutHoldsTheShardRows) {
   EXPECT_EQ(std::count(ledger.begin(), ledger.end(), '\n'), 5);
   EXPECT_NE(test::read_file_bytes(o.out_dir + "/run.json").find("\"status\": \"completed\""), std::string::npos);
   // A second export into the same folder would mix datasets: refused.
-  EXPECT_NE(error_of([&] { export_arrow({dir.file("a.mapfw")}, o); }).find("already holds a dataset"), std::string::npos);
+  EXPECT_NE(test::input_error_of([&] { export_arrow({dir.file("a.mapfw")}, o); }).find("already holds a dataset"), std::string::npos);
 }
 
 TEST(ArrowExport, MapfGptFilesAndDropRemainder) {
@@ -275,7 +267,7 @@ TEST(ArrowExport, ADamagedShardFailsNamingItAndLeavesNoHalfDataset) {
   ArrowExportOptions o;
   o.out_dir = dir.file("out");
   o.rows_per_file = 500;
-  const std::string e = error_of([&] { export_arrow({dir.file("a.mapfw"), dir.file("b.mapfw")}, o); });
+  const std::string e = test::input_error_of([&] { export_arrow({dir.file("a.mapfw"), dir.file("b.mapfw")}, o); });
   EXPECT_NE(e.find("b.mapfw"), std::string::npos) << e;
   size_t arrow_files = 0;
   for (const auto& entry : fs::directory_iterator(o.out_dir)) arrow_files += entry.path().extension() == ".arrow";
@@ -295,7 +287,7 @@ TEST(ArrowTrainerSchemas, ManifestsAreCheckedNamingTheField) {
   EXPECT_EQ(world_arrow_files(dir.path()).size(), 1u);
   const auto manifest_error = [&](const std::string& text) {
     dir.write("train.json", text);
-    return error_of([&] { world_arrow_files(dir.path()); });
+    return test::input_error_of([&] { world_arrow_files(dir.path()); });
   };
   EXPECT_EQ(manifest_error(R"({"split": "train", "files": ["train-00000.arrow"], "rows": 10})"), "");
   EXPECT_NE(manifest_error(R"({"split": "train", "files": ["train-00000.arrow"], "rows": 11})").find("'rows' says 11"),
@@ -307,5 +299,5 @@ TEST(ArrowTrainerSchemas, ManifestsAreCheckedNamingTheField) {
   EXPECT_NE(manifest_error(R"({"files": ["train-00000.arrow"]})").find("field 'split'"), std::string::npos);
   const std::string syntax = manifest_error("{\n\"split\": \"train\",\n \"files\": [\"a.arrow\" \"b\"]}");
   EXPECT_NE(syntax.find("train.json:3:"), std::string::npos) << syntax;
-  EXPECT_NE(error_of([&] { world_arrow_files(dir.file("nope")); }).find("no such Arrow dataset"), std::string::npos);
+  EXPECT_NE(test::input_error_of([&] { world_arrow_files(dir.file("nope")); }).find("no such Arrow dataset"), std::string::npos);
 }

@@ -15,20 +15,12 @@
 #include "mapfw/core/errors.hpp"
 #include "mapfw/core/json_string.hpp"
 #include "test_files.hpp"
+#include "input_error_of.hpp"
 
 using namespace mapfw;
 using namespace mapfw::arrow;
 
 namespace {
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -80,7 +72,7 @@ TEST(HostileArrow, FieldsSharingOneLongNameAreRefusedBeforeTheirNamesAreCopied) 
     std::memcpy(bytes.data() + p, &to_long, 4);
   }
   spit(dir.file("shared.arrow"), bytes);
-  const std::string e = error_of([&] { FileReader r(dir.file("shared.arrow")); });
+  const std::string e = test::input_error_of([&] { FileReader r(dir.file("shared.arrow")); });
   EXPECT_NE(e.find("footer: field names of more bytes than"), std::string::npos) << e.substr(0, 300);
   EXPECT_LT(e.size(), 400u);
 }
@@ -94,7 +86,7 @@ TEST(HostileArrow, ASchemaMismatchMessageIsShort) {
     FileWriter w(dir.file("wide.arrow"), schema);
     w.close();
   }
-  const std::string e = error_of([&] { WorldArrowFile f(dir.file("wide.arrow")); });
+  const std::string e = test::input_error_of([&] { WorldArrowFile f(dir.file("wide.arrow")); });
   EXPECT_NE(e.find("schema is {"), std::string::npos) << e.substr(0, 300);
   EXPECT_NE(e.find("(4000 fields)"), std::string::npos) << e.substr(0, 300);
   EXPECT_LT(e.size(), 800u);
@@ -103,7 +95,7 @@ TEST(HostileArrow, ASchemaMismatchMessageIsShort) {
     FileWriter w(dir.file("odd.arrow"), {int8_field("a\x1b[2Jb")});
     w.close();
   }
-  const std::string odd = error_of([&] { WorldArrowFile f(dir.file("odd.arrow")); });
+  const std::string odd = test::input_error_of([&] { WorldArrowFile f(dir.file("odd.arrow")); });
   EXPECT_EQ(odd.find('\x1b'), std::string::npos);
   EXPECT_NE(odd.find("'a\\x1b[2Jb'"), std::string::npos) << odd;
 }
@@ -139,7 +131,7 @@ TEST(HostileArrow, AFooterNamingOneBatchTwiceIsRefused) {
   EXPECT_EQ(FileReader(dir.file("two.arrow")).rows(), 200);
   std::memcpy(t.bytes.data() + t.blocks + 24, t.bytes.data() + t.blocks, 8);  // block 1 := block 0
   spit(dir.file("repeat.arrow"), t.bytes);
-  const std::string e = error_of([&] { FileReader r(dir.file("repeat.arrow")); });
+  const std::string e = test::input_error_of([&] { FileReader r(dir.file("repeat.arrow")); });
   EXPECT_NE(e.find("record batches 0 and 1 are the same bytes"), std::string::npos) << e;
 }
 
@@ -150,7 +142,7 @@ TEST(HostileArrow, BatchMetadataIsBoundedByTheSchema) {
   const int32_t meta = 6000;  // inside the file, more than 3 fields' metadata can take
   std::memcpy(t.bytes.data() + t.blocks + 8, &meta, 4);
   spit(dir.file("meta.arrow"), t.bytes);
-  const std::string e = error_of([&] { FileReader r(dir.file("meta.arrow")); });
+  const std::string e = test::input_error_of([&] { FileReader r(dir.file("meta.arrow")); });
   EXPECT_NE(e.find("record batch 0: 6000 bytes of metadata"), std::string::npos) << e;
 }
 
@@ -166,14 +158,14 @@ class HostileManifest : public ::testing::Test {
   }
   std::string error(const std::string& text) {
     dir.write("train.json", text);
-    return error_of([&] { world_arrow_files(dir.path()); });
+    return test::input_error_of([&] { world_arrow_files(dir.path()); });
   }
   test::TempDir dir;
 };
 
 TEST_F(HostileManifest, RowCountsAreWholeNumbersWithinUint64) {
   const std::string files = R"("split": "train", "files": ["train-00000.arrow"])";
-  EXPECT_EQ(error("{" + files + R"(, "rows": 10})"), "(no InputError)");
+  EXPECT_EQ(error("{" + files + R"(, "rows": 10})"), "");
   for (const std::string rows : {"1e400", "18446744073709551616", "1e1", "10.0", "-10", "1.5"}) {
     const std::string e = error("{" + files + R"(, "rows": )" + rows + "}");
     EXPECT_TRUE(e.find("field 'rows'") != std::string::npos || e.find("malformed number") != std::string::npos)
@@ -204,13 +196,13 @@ TEST_F(HostileManifest, TheDeclaredSplitIsTheSplitItIsReadAs) {
   EXPECT_NE(error(R"({"split": "val", )" + files).find("field 'split': the manifest declares 'val' and is read as 'train'"),
             std::string::npos);
   dir.write("train.json", R"({"split": "train", )" + files);
-  EXPECT_NE(error_of([&] { world_arrow_files(dir.file("train.json"), Split::Val); }).find("declares 'train' and is read as 'val'"),
+  EXPECT_NE(test::input_error_of([&] { world_arrow_files(dir.file("train.json"), Split::Val); }).find("declares 'train' and is read as 'val'"),
             std::string::npos);
   // A folder is read through the manifest of its split: val.json for held-out rows.
   std::filesystem::remove(dir.file("train.json"));
   dir.write("val.json", R"({"split": "val", )" + files);
   EXPECT_EQ(world_arrow_files(dir.path(), Split::Val).size(), 1u);
-  const std::string e = error_of([&] { world_arrow_files(dir.path(), Split::Train); });
+  const std::string e = test::input_error_of([&] { world_arrow_files(dir.path(), Split::Train); });
   EXPECT_NE(e.find("the folder's manifest is val.json, the 'val' split; it is read as 'train'"), std::string::npos) << e;
 }
 

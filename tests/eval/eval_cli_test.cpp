@@ -7,20 +7,15 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
+#include "json_lines.hpp"
 
 namespace {
 
 const std::string kShared = MAPFW_SHARED_DIR;
 
 using mapfw::test::CommandResult;
+using mapfw::test::json_lines_of;
 using mapfw::test::run_mapfw;
-
-std::vector<nlohmann::json> lines_of(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<nlohmann::json> out;
-  for (std::string line; std::getline(in, line);) out.push_back(nlohmann::json::parse(line));
-  return out;
-}
 
 TEST(EvalCli, UnknownSuitesAndMissingMapsFailWithTheOptionToGive) {
   mapfw::test::TempDir dir;
@@ -40,7 +35,7 @@ TEST(EvalCli, BuiltinSuiteWithMapsDirWritesOneLinePerEpisode) {
   const CommandResult run = run_mapfw("eval --suite movingai-quick --maps-dir " + kShared +
                                  "/data/maps/movingai_street --solver greedy --agents 8 --threads 2 --out " + dir.file("r.jsonl"));
   ASSERT_EQ(run.code, 0) << run.out;
-  const auto lines = lines_of(dir.file("r.jsonl"));
+  const auto lines = json_lines_of(dir.file("r.jsonl"));
   ASSERT_EQ(lines.size(), 4u);  // 4 picked tiles x 1 agent count x 1 seed
   for (const auto& j : lines) {
     EXPECT_EQ(j.at("suite"), "movingai-quick");
@@ -56,7 +51,7 @@ TEST(EvalCli, PublishedConfigRunsWithTheMapsGivenBeside) {
   const CommandResult run = run_mapfw("eval --suite " + kShared + "/data/configs/mapf-world-suites/05-puzzles.yaml --maps " + kShared +
                                  "/data/maps/puzzles/maps.yaml --solver greedy --seeds 0 --out " + dir.file("p.jsonl"));
   ASSERT_EQ(run.code, 0) << run.out;
-  const auto lines = lines_of(dir.file("p.jsonl"));
+  const auto lines = json_lines_of(dir.file("p.jsonl"));
   EXPECT_EQ(lines.size(), 48u);  // 16 puzzles x agents 2,3,4 x seed 0
   EXPECT_EQ(lines.front().at("family"), "puzzles");
   EXPECT_NE(run.out.find("puzzles: 16 map(s) x 1 seed(s), horizon 128"), std::string::npos) << run.out;

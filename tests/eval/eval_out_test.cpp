@@ -12,19 +12,14 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
+#include "json_lines.hpp"
 #include "process.hpp"
 
 namespace {
 
 using mapfw::test::CommandResult;
+using mapfw::test::json_lines_of;
 using mapfw::test::run_mapfw;
-
-std::vector<nlohmann::json> lines_of(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<nlohmann::json> out;
-  for (std::string line; std::getline(in, line);) out.push_back(nlohmann::json::parse(line));
-  return out;
-}
 
 // The episodes of a file by what identifies them (not their metrics or time).
 std::multiset<std::string> identities(const std::vector<nlohmann::json>& lines) {
@@ -43,20 +38,20 @@ TEST(EvalOut, AnExistingFileIsRefusedUnlessResumeOrForce) {
   const std::string out = dir.file("r.jsonl");
   const CommandResult first = run_mapfw(kEval + out + " --agents 4");
   ASSERT_EQ(first.code, 0) << first.out;
-  const auto before = lines_of(out);
+  const auto before = json_lines_of(out);
   ASSERT_EQ(before.size(), 4u);
 
   const CommandResult again = run_mapfw(kEval + out + " --agents 4");
   EXPECT_EQ(again.code, 2) << again.out;
   EXPECT_NE(again.out.find("already holds results; --resume"), std::string::npos) << again.out;
-  EXPECT_EQ(lines_of(out), before);  // untouched
+  EXPECT_EQ(json_lines_of(out), before);  // untouched
 
   // --resume with one more agent count runs only the new episodes and appends them.
   const CommandResult more = run_mapfw(kEval + out + " --agents 4,8 --resume");
   ASSERT_EQ(more.code, 0) << more.out;
   EXPECT_NE(more.out.find("resume: 4 episode(s) already in"), std::string::npos) << more.out;
   EXPECT_NE(more.out.find("\n4 episode(s) in"), std::string::npos) << more.out;  // only the new ones ran
-  const auto after = lines_of(out);
+  const auto after = json_lines_of(out);
   ASSERT_EQ(after.size(), 8u);
   EXPECT_EQ(std::vector<nlohmann::json>(after.begin(), after.begin() + 4), before);
   // The table covers the file's episodes too: 4 at 4 agents, 4 at 8.
@@ -67,11 +62,11 @@ TEST(EvalOut, AnExistingFileIsRefusedUnlessResumeOrForce) {
   const CommandResult other = run_mapfw(kEval + out + " --agents 4,8 --max-steps 64 --resume");
   EXPECT_EQ(other.code, 2) << other.out;
   EXPECT_NE(other.out.find("horizon 128 not in this run"), std::string::npos) << other.out;
-  EXPECT_EQ(lines_of(out).size(), 8u);
+  EXPECT_EQ(json_lines_of(out).size(), 8u);
 
   const CommandResult forced = run_mapfw(kEval + out + " --agents 4 --force");
   ASSERT_EQ(forced.code, 0) << forced.out;
-  EXPECT_EQ(lines_of(out).size(), 4u);
+  EXPECT_EQ(json_lines_of(out).size(), 4u);
   EXPECT_EQ(run_mapfw(kEval + out + " --agents 4 --force --resume").code, 2);  // one or the other
 }
 
@@ -87,7 +82,7 @@ TEST(EvalOut, ResumeDropsATornLastLine) {
   ASSERT_EQ(resumed.code, 0) << resumed.out;
   EXPECT_NE(resumed.out.find("its last line was cut off"), std::string::npos) << resumed.out;
   EXPECT_NE(resumed.out.find("\n1 episode(s) in"), std::string::npos) << resumed.out;
-  const auto lines = lines_of(out);
+  const auto lines = json_lines_of(out);
   EXPECT_EQ(lines.size(), 4u);
   const auto ids = identities(lines);
   EXPECT_EQ(std::set<std::string>(ids.begin(), ids.end()).size(), 4u);
@@ -109,7 +104,7 @@ TEST(EvalOut, SigintKeepsEveryFinishedEpisodeAndResumeCompletesTheRun) {
   eval.signal(SIGINT);
   EXPECT_EQ(eval.wait(), 130) << eval.output();
   EXPECT_NE(eval.output().find("run the same command with --resume"), std::string::npos) << eval.output();
-  const auto kept = lines_of(out);  // each line parses: whole lines only
+  const auto kept = json_lines_of(out);  // each line parses: whole lines only
   ASSERT_GT(kept.size(), 0u);
   ASSERT_LT(kept.size(), 1600u) << "the run ended before the signal; make it longer";
   EXPECT_NE(eval.output().find(std::to_string(kept.size()) + " episode(s) of this run are in"), std::string::npos)
@@ -117,7 +112,7 @@ TEST(EvalOut, SigintKeepsEveryFinishedEpisodeAndResumeCompletesTheRun) {
 
   const CommandResult resumed = run_mapfw("eval " + args + " --resume");
   ASSERT_EQ(resumed.code, 0) << resumed.out;
-  const auto all = lines_of(out);
+  const auto all = json_lines_of(out);
   EXPECT_EQ(all.size(), 1600u);
   const auto ids = identities(all);
   EXPECT_EQ(std::set<std::string>(ids.begin(), ids.end()).size(), 1600u);  // each episode once

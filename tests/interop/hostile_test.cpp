@@ -21,6 +21,7 @@
 #include "mapfw/interop/torch_file.hpp"
 #include "mapfw/interop/zip_store.hpp"
 #include "test_files.hpp"
+#include "input_error_of.hpp"
 
 namespace mapfw::interop {
 namespace {
@@ -77,15 +78,6 @@ std::string local_part(const std::string& name, const std::string& data) {
   return whole.substr(0, whole.rfind("PK\x01\x02"));
 }
 
-std::string error_of(const auto& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
-
 TEST(HostileZip, EntriesSharingOnePayloadAreRefusedBeforeTheirCrc) {
   // Many directory entries naming one 64 KB payload: before, each cost a CRC of the whole
   // payload (work = entries x payload, unbounded by the file); now the overlap is refused.
@@ -96,7 +88,7 @@ TEST(HostileZip, EntriesSharingOnePayloadAreRefusedBeforeTheirCrc) {
   const int n = 1000;
   for (int i = 0; i < n; ++i) entries += central_entry("a/data/" + std::to_string(i), crc, 65536, 0);
   const std::string hostile = with_directory(local, entries, n);
-  const std::string what = error_of([&] { ZipReader(hostile, "many.zip"); });
+  const std::string what = test::input_error_of([&] { ZipReader(hostile, "many.zip"); });
   EXPECT_NE(what.find("share bytes"), std::string::npos) << what;
   EXPECT_EQ(what.rfind("many.zip: ", 0), 0u) << what;
   // One entry over the same bytes is a fine archive.
@@ -108,7 +100,7 @@ TEST(HostileZip, ANameGivenTwiceIsRefused) {
   ZipWriter w;
   w.add("a/data/0", "first");
   w.add("a/data/0", "second");
-  const std::string what = error_of([&] { ZipReader(w.finish(), "twice.zip"); });
+  const std::string what = test::input_error_of([&] { ZipReader(w.finish(), "twice.zip"); });
   EXPECT_NE(what.find("appears twice"), std::string::npos) << what;
 }
 
@@ -118,7 +110,7 @@ TEST(HostileZip, ForeignBytesInNamesAreEscapedAndCut) {
   std::string local = local_part(name, "data");
   std::string entry = central_entry(name, crc32("data"), 4, 0);
   entry[10] = 8;  // method: deflate
-  const std::string what = error_of([&] { ZipReader(with_directory(local, entry, 1), "esc.zip"); });
+  const std::string what = test::input_error_of([&] { ZipReader(with_directory(local, entry, 1), "esc.zip"); });
   EXPECT_NE(what.find("is compressed"), std::string::npos) << what;
   EXPECT_EQ(what.find('\x1b'), std::string::npos) << "the escape byte reached the message";
   EXPECT_NE(what.find("\\x1b[31mred"), std::string::npos) << what;
@@ -131,7 +123,7 @@ TEST(HostilePickle, OneByteValuesAreBoundedByTheInputSize) {
   for (const char op : std::string("N]})\x88")) {
     std::string bytes = "\x80\x02" + std::string(1 << 20, op) + ".";
     test::AllocationCap cap(12u << 20);
-    const std::string what = error_of([&] { read_pickle(bytes, "flood.pkl"); });
+    const std::string what = test::input_error_of([&] { read_pickle(bytes, "flood.pkl"); });
     EXPECT_NE(what.find("the bound for 1048579 bytes of pickle"), std::string::npos) << int(op) << ": " << what;
   }
 }
@@ -139,7 +131,7 @@ TEST(HostilePickle, OneByteValuesAreBoundedByTheInputSize) {
 TEST(HostilePickle, MemoEntriesAreBoundedByTheInputSize) {
   std::string bytes = "\x80\x02]" + std::string(1 << 20, '\x94') + ".";  // MEMOIZE a million times
   test::AllocationCap cap(12u << 20);
-  const std::string what = error_of([&] { read_pickle(bytes, "memo.pkl"); });
+  const std::string what = test::input_error_of([&] { read_pickle(bytes, "memo.pkl"); });
   EXPECT_NE(what.find("memo entries"), std::string::npos) << what;
   // LONG_BINPUT over one key is one entry, however often.
   std::string same = "\x80\x02]";
@@ -150,15 +142,15 @@ TEST(HostilePickle, MemoEntriesAreBoundedByTheInputSize) {
 TEST(HostilePickle, MarksAreBoundedByTheInputSize) {
   std::string bytes = "\x80\x02" + std::string(1 << 20, '(') + ".";
   test::AllocationCap cap(12u << 20);
-  const std::string what = error_of([&] { read_pickle(bytes, "marks.pkl"); });
+  const std::string what = test::input_error_of([&] { read_pickle(bytes, "marks.pkl"); });
   EXPECT_NE(what.find("open MARKs"), std::string::npos) << what;
 }
 
 TEST(HostilePickle, AContainerHoldingItselfIsRefused) {
   // EMPTY_LIST, DUP, APPEND: a list inside itself (a reference cycle that shared ownership
   // would never free); and a cycle through a tuple and the memo.
-  EXPECT_NE(error_of([] { read_pickle("\x80\x02]2a.", "cycle.pkl"); }).find("holds itself"), std::string::npos);
-  EXPECT_NE(error_of([] { read_pickle("\x80\x02]q\x01h\x01\x85" "a.", "cycle2.pkl"); }).find("holds itself"),
+  EXPECT_NE(test::input_error_of([] { read_pickle("\x80\x02]2a.", "cycle.pkl"); }).find("holds itself"), std::string::npos);
+  EXPECT_NE(test::input_error_of([] { read_pickle("\x80\x02]q\x01h\x01\x85" "a.", "cycle2.pkl"); }).find("holds itself"),
             std::string::npos);
   // Sharing without a cycle is fine: one list twice in another.
   const PyRef v = read_pickle("\x80\x02]]q\x01" "ah\x01" "a.", "shared.pkl");
@@ -197,11 +189,11 @@ std::string token_error(const std::string& text) {
     std::ofstream out(path, std::ios::binary);
     out << text;
   }
-  return error_of([&] { read_token_lines(path); });
+  return test::input_error_of([&] { read_token_lines(path); });
 }
 
 TEST(HostileTokenLines, EveryByteOfAFieldIsADigit) {
-  EXPECT_EQ(token_error(token_line("66") + "\n\n" + token_line("0") + "\r\n"), "(no InputError)");
+  EXPECT_EQ(token_error(token_line("66") + "\n\n" + token_line("0") + "\r\n"), "");
   // An embedded NUL (strtol stopped at it and took "1"), a NUL as a field of its own (read
   // as 0), a sign, trailing letters and a form feed: each names line and column.
   const std::string nul = token_error("\n" + token_line(std::string("1\0", 2)) + "\n");
@@ -238,7 +230,7 @@ TEST(HostileCheckpoint, TheStateDictIsCheckedWholeBeforeAnyWeightsAreBuilt) {
   test::TempDir dir;
   write_torch_file(dir.file("tiny.pt"), p.finish(), {});
   test::AllocationCap cap(64u << 20);
-  const std::string e = error_of([&] { import_checkpoint(dir.file("tiny.pt"), CheckpointFormat::MapfGpt); });
+  const std::string e = test::input_error_of([&] { import_checkpoint(dir.file("tiny.pt"), CheckpointFormat::MapfGpt); });
   EXPECT_NE(e.find("missing tensor transformer.wte.weight"), std::string::npos) << e;
   EXPECT_LT(cap.largest_request(), size_t{1} << 20) << "sized something from model_args";
 }
@@ -255,7 +247,7 @@ TEST(HostileCheckpoint, AViewThatRepeatsOneElementIsRefusedBeforeItIsRead) {
   const TorchFile file = TorchFile::read(dir.file("repeat.pt"));
   ASSERT_EQ(file.root().kind, PyValue::Kind::Tensor);
   test::AllocationCap cap(64u << 20);
-  const std::string e = error_of([&] { file.floats(file.root().tensor, "w"); });
+  const std::string e = test::input_error_of([&] { file.floats(file.root().tensor, "w"); });
   EXPECT_NE(e.find("tensor w has 268435456 elements, more than its storage's 1"), std::string::npos) << e;
 }
 

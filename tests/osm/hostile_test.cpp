@@ -11,6 +11,7 @@
 #include "mapfw/osm/features.hpp"
 #include "mapfw/osm/generator.hpp"
 #include "osm_test_util.hpp"
+#include "input_error_of.hpp"
 
 using namespace mapfw;
 using namespace mapfw::osm;
@@ -32,15 +33,6 @@ const char* kBuilding =
     " <node id=\"4\" version=\"1\" lat=\"50.0000\" lon=\"10.0040\"/>\n"
     " <way id=\"10\" version=\"1\"><nd ref=\"1\"/><nd ref=\"2\"/><nd ref=\"3\"/><nd ref=\"4\"/><nd ref=\"1\"/>"
     "<tag k=\"building\" v=\"yes\"/></way>\n";
-
-std::string input_error(const auto& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
 
 TEST(HostileOsm, ATenDegreeBoundsHeaderDoesNotMakeTheRegion) {
   // 10 degrees of <bounds> around one building: the region was the header's, 18.8 million
@@ -64,13 +56,13 @@ TEST(HostileOsm, DataSpanningTenDegreesIsRefusedWithItsSizeAndTheLimit) {
                                                  "<tag k=\"highway\" v=\"footway\"/></way>\n");
   test::AllocationCap cap(64u << 20);
   const FeatureSet set = read_features(path, {});
-  const std::string e = input_error([&] { TileGenerator g(set, GenerateOptions::for_preset(Preset::Paper)); });
+  const std::string e = test::input_error_of([&] { TileGenerator g(set, GenerateOptions::for_preset(Preset::Paper)); });
   EXPECT_EQ(e.rfind("--resolution-m: ", 0), 0u) << e;
   EXPECT_NE(e.find("tiles of 256 cells, more than the limit of 1000000"), std::string::npos) << e;
   // At a resolution fine enough, the grid's side itself is over its bound (and over int).
   GenerateOptions fine = GenerateOptions::for_preset(Preset::Paper);
   fine.resolution_m = 0.01;
-  const std::string side = input_error([&] { TileGenerator g(set, fine); });
+  const std::string side = test::input_error_of([&] { TileGenerator g(set, fine); });
   EXPECT_NE(side.find("more than the 16777216 cells a side may have"), std::string::npos) << side;
   // An explicit --bbox maps a part of it.
   ReadOptions read;
@@ -85,7 +77,7 @@ TEST(HostileOsm, NodesOnOnePointAreRefused) {
                                      " <node id=\"1\" version=\"1\" lat=\"50\" lon=\"10\"/>\n"
                                      " <way id=\"10\" version=\"1\"><nd ref=\"1\"/><nd ref=\"1\"/>"
                                      "<tag k=\"highway\" v=\"footway\"/></way>\n");
-  EXPECT_NE(input_error([&] { read_features(path, {}); }).find("the nodes span no area"), std::string::npos);
+  EXPECT_NE(test::input_error_of([&] { read_features(path, {}); }).find("the nodes span no area"), std::string::npos);
 }
 
 }  // namespace
