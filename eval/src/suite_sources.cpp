@@ -28,12 +28,9 @@ std::vector<MapSpec> generate(const YamlContext& ctx, const YAML::Node& src, con
   // Every map of the entry has at most (max_side + 2)^2 cells: the total is bounded once the first
   // map has shown the parameters are valid, before the others are made.
   auto require_cells = [&](int64_t cells_per_map) {
-    const int64_t left = ctx.cell_budget() - ctx.cells_used;
-    if (cells_per_map * count > left)
-      fail(ctx, src["count"], field + ".count",
-           std::to_string(count) + " maps of up to " + std::to_string(cells_per_map) + " cells are more than the " +
-               std::to_string(std::max<int64_t>(left, 0)) + " cells left of the " + std::to_string(ctx.cell_budget()) +
-               " one suite may hold");
+    require_cells_left(ctx, src["count"], field + ".count",
+                       std::to_string(count) + " maps of up to " + std::to_string(cells_per_map) + " cells",
+                       cells_per_map * count);
   };
   auto side = [](int s) { return static_cast<int64_t>(std::clamp(s, 0, kMaxGeneratedSide)) + 2; };  // mazes add a border
   const YAML::Node params = src["params"] ? src["params"] : YAML::Node(YAML::NodeType::Map);
@@ -154,12 +151,9 @@ std::vector<MapSpec> load_map_source(const YamlContext& ctx, const YAML::Node& s
     if (osm.max_tiles < 0) fail(ctx, src["max_tiles"], field + ".max_tiles", "must not be negative");
     // One tile must fit what is left of the budget (and all of them when max_tiles says how many).
     const int64_t tile_cells = int64_t{osm.size} * osm.size;
-    const int64_t left = ctx.cell_budget() - ctx.cells_used;
-    if (tile_cells * std::max(osm.max_tiles, 1) > left)
-      fail(ctx, src["size"], field + ".size",
-           std::to_string(std::max(osm.max_tiles, 1)) + " tile(s) of " + std::to_string(tile_cells) +
-               " cells are more than the " + std::to_string(std::max<int64_t>(left, 0)) + " cells left of the " +
-               std::to_string(ctx.cell_budget()) + " one suite may hold");
+    const int tiles = std::max(osm.max_tiles, 1);
+    require_cells_left(ctx, src["size"], field + ".size",
+                       std::to_string(tiles) + " tile(s) of " + std::to_string(tile_cells) + " cells", tile_cells * tiles);
     maps = load_osm_maps(osm, ctx.source + ": " + field + ".osm");
   } else {
     fail(ctx, src, field, "needs one of generator, file, folder, osm");

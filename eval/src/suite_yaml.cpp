@@ -20,6 +20,15 @@ std::string how_to_set(const std::string& var) {
 
 int64_t YamlContext::cell_budget() const { return options ? options->max_cells : kMaxTotalCells; }
 
+void require_cells_left(const YamlContext& ctx, const YAML::Node& node, const std::string& field, const std::string& what,
+                        int64_t cells) {
+  const int64_t left = ctx.cell_budget() - ctx.cells_used;
+  if (cells > left)
+    fail(ctx, node, field,
+         what + " are more than the " + std::to_string(std::max<int64_t>(left, 0)) + " cells left of the " +
+             std::to_string(ctx.cell_budget()) + " one suite may hold");
+}
+
 void charge_cells(const YamlContext& ctx, const YAML::Node& node, const std::string& field,
                   const std::vector<MapSpec>& maps) {
   for (const auto& m : maps) ctx.cells_used += m.grid.size();

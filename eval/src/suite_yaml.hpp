@@ -36,6 +36,10 @@ std::vector<int> get_int_list(const YamlContext& ctx, const YAML::Node& node, co
 int get_count(const YamlContext& ctx, const YAML::Node& node, const std::string& field, int max);
 // maps x agents x seeds of a family, refused above kMaxEpisodes (its tasks are enumerated in memory).
 void check_family_size(const YamlContext& ctx, const YAML::Node& node, const std::string& field, const SuiteFamily& family);
+// Refuses, before anything is made, `what` (e.g. "3 maps of up to 400 cells") of `cells` cells
+// when they do not fit what is left of the suite's cell budget: an InputError naming `field`.
+void require_cells_left(const YamlContext& ctx, const YAML::Node& node, const std::string& field, const std::string& what,
+                        int64_t cells);
 // Charges `maps` to the suite's cell budget; an InputError naming `field` once it is spent.
 void charge_cells(const YamlContext& ctx, const YAML::Node& node, const std::string& field,
                   const std::vector<MapSpec>& maps);
